@@ -1,0 +1,1 @@
+//! Generic fuzzy inference. Knows nothing of robots.

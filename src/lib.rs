@@ -1,0 +1,13 @@
+//! fuzzynav: fuzzy behaviour control with a virtual obstacle algorithm for a differential-drive
+//! robot, its baseline, and the tools around them (scenario files, headless renderer, window).
+//!
+//! The layers, each using only the ones listed before it: [`fuzzy`] (generic inference),
+//! [`sim`] (world, robot, sonar, metrics), [`nav`] (the navigation methods), [`scenario`]
+//! (RON files), [`render`] (wgpu), `app` (window) and [`cli`]. See ARCHITECTURE.md.
+
+pub mod cli;
+pub mod fuzzy;
+pub mod nav;
+pub mod render;
+pub mod scenario;
+pub mod sim;

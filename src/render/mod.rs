@@ -1,0 +1,1 @@
+//! wgpu scene renderer.

@@ -1,0 +1,1 @@
+//! RON scenario files.

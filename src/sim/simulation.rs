@@ -1,0 +1,1 @@
+//! The fixed-step loop: sense, decide, integrate, check, record.
