@@ -6,6 +6,7 @@
 //! (RON files), [`render`] (wgpu), `app` (window) and [`cli`]. See ARCHITECTURE.md.
 
 pub mod cli;
+pub mod experiment;
 pub mod fuzzy;
 pub mod nav;
 pub mod render;

@@ -1,1 +1,53 @@
-//! Command line.
+//! The command line (clap derive). Each subcommand is a few lines that call the library.
+
+pub mod bench;
+pub mod compare;
+pub mod fis;
+pub mod render;
+pub mod run;
+
+use clap::{Parser, Subcommand};
+
+/// fuzzynav: fuzzy behaviour control + virtual obstacle navigation for a differential-drive
+/// robot, with its baseline, a scenario editor and a GPU visualizer.
+#[derive(Debug, Parser)]
+#[command(name = "fuzzynav", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+/// The subcommands; with none, the window opens on the default scenario.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Run one scenario headless and print its outcome and metrics.
+    Run(run::RunArgs),
+    /// Run both methods on scenarios and print a table like the paper's Table 3.
+    Compare(compare::CompareArgs),
+    /// Render a scenario's final state to a PNG, headless.
+    Render(render::RenderArgs),
+    /// The fuzzy engine on its own: export, evaluate and benchmark FLL files.
+    Fis(fis::FisArgs),
+    /// Measure sonar reads, steps and whole scenarios per second.
+    Bench(bench::BenchArgs),
+}
+
+/// The scenario opened when none is named.
+pub const DEFAULT_SCENARIO: &str = "scenarios/complex_field_deep_trap.ron";
+
+/// Runs the parsed command line.
+pub fn dispatch(cli: Cli) -> anyhow::Result<()> {
+    match cli.command {
+        Some(Command::Run(args)) => run::run(&args),
+        Some(Command::Compare(args)) => compare::run(&args),
+        Some(Command::Render(args)) => render::run(&args),
+        Some(Command::Fis(args)) => fis::run(&args),
+        Some(Command::Bench(args)) => bench::run(&args),
+        None => anyhow::bail!("the window is not built yet; try `fuzzynav run {DEFAULT_SCENARIO}`"),
+    }
+}
+
+/// Formats a float for a table: fixed decimals, or "-" when it is not finite.
+pub(crate) fn fixed(value: f64, decimals: usize) -> String {
+    if value.is_finite() { format!("{value:.decimals$}") } else { "-".to_string() }
+}

@@ -1,11 +1,24 @@
 //! Navigation methods behind the [`crate::sim::Navigator`] trait: the paper's proposed method
 //! (fuzzy behaviour control + virtual obstacle algorithm) and its baseline (fuzzy virtual
-//! targets).
+//! targets). Both read the world only through the sonar readings.
+
+pub mod baseline;
+pub mod controllers;
+pub mod perception;
+pub mod proposed;
 
 use serde::{Deserialize, Serialize};
 
+pub use baseline::BaselineNavigator;
+pub use controllers::{BindError, ControllerKind, Controllers};
+pub use proposed::ProposedNavigator;
+
+use crate::sim::Navigator;
+
 /// Which navigation method drives the robot.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize, clap::ValueEnum,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum Method {
     /// Fuzzy behaviour control with the virtual obstacle algorithm (the paper's method).
@@ -13,4 +26,37 @@ pub enum Method {
     Proposed,
     /// The fuzzy virtual-targets method with random escape (the paper's reference [18]).
     Baseline,
+}
+
+impl Method {
+    /// Both methods, in the order tables list them.
+    pub const ALL: [Method; 2] = [Method::Proposed, Method::Baseline];
+
+    /// The lower-case name used in files, tables and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Proposed => "proposed",
+            Method::Baseline => "baseline",
+        }
+    }
+}
+
+impl std::fmt::Display for Method {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// Builds the navigator of a method. `seed` drives the baseline's random escape; the proposed
+/// method is deterministic without it. Fails only when a (tuned) controller lacks a variable
+/// the method feeds.
+pub fn build_navigator(
+    method: Method,
+    controllers: &Controllers,
+    seed: u64,
+) -> Result<Box<dyn Navigator>, BindError> {
+    Ok(match method {
+        Method::Proposed => Box::new(ProposedNavigator::new(controllers)?),
+        Method::Baseline => Box::new(BaselineNavigator::new(controllers, seed)?),
+    })
 }

@@ -1,0 +1,120 @@
+//! `fuzzynav compare [SCENARIO...]`: both methods on each scenario, as a table like the
+//! paper's Table 3 (Lt, Dc, Ro, N and the outcome), or JSON / CSV.
+
+use std::path::PathBuf;
+
+use anyhow::Context;
+use rayon::prelude::*;
+
+use crate::experiment::{RunSummary, run_scenario};
+use crate::nav::{Controllers, Method};
+use crate::scenario::Scenario;
+
+/// The paper's four experiments (Fig. 7a, 7b, 9a, 9b), compared when no scenario is named.
+pub const PAPER_SCENARIOS: [&str; 4] = [
+    "scenarios/simple_field.ron",
+    "scenarios/deep_u_trap.ron",
+    "scenarios/complex_field.ron",
+    "scenarios/complex_field_deep_trap.ron",
+];
+
+/// Arguments of `fuzzynav compare`.
+#[derive(Debug, clap::Args)]
+pub struct CompareArgs {
+    /// Scenario files; the paper's four when none are given.
+    pub scenarios: Vec<PathBuf>,
+    /// Override every scenario's seed.
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Print a JSON array of runs.
+    #[arg(long, conflicts_with = "csv")]
+    pub json: bool,
+    /// Print CSV rows.
+    #[arg(long)]
+    pub csv: bool,
+}
+
+/// Runs the subcommand.
+pub fn run(args: &CompareArgs) -> anyhow::Result<()> {
+    let paths: Vec<PathBuf> = if args.scenarios.is_empty() {
+        PAPER_SCENARIOS.iter().map(PathBuf::from).collect()
+    } else {
+        args.scenarios.clone()
+    };
+    let scenarios = paths
+        .iter()
+        .map(|path| Scenario::load(path).map_err(anyhow::Error::from))
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    let controllers = Controllers::defaults().context("the embedded controllers")?;
+    let started = std::time::Instant::now();
+    let summaries = compare(&scenarios, args.seed, &controllers)?;
+    let elapsed = started.elapsed().as_secs_f64();
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&summaries)?);
+    } else if args.csv {
+        let mut writer = csv::Writer::from_writer(std::io::stdout());
+        writer.write_record(["scenario", "method", "seed", "outcome", "reason", "Lt_m", "Dc_s", "Ro_rad_s", "N", "escapes", "virtual_obstacles"])?;
+        for s in &summaries {
+            writer.write_record([
+                s.scenario.clone(),
+                s.method.to_string(),
+                s.seed.to_string(),
+                s.outcome.to_string(),
+                s.reason.clone().unwrap_or_default(),
+                s.course_length_m.to_string(),
+                s.course_duration_s.to_string(),
+                s.rate_of_oscillations_rad_s.to_string(),
+                s.steps.to_string(),
+                s.escapes.to_string(),
+                s.virtual_obstacles.to_string(),
+            ])?;
+        }
+        writer.flush()?;
+    } else {
+        print!("{}", comparison_table(&summaries));
+        println!("{} runs in {:.3} s", summaries.len(), elapsed);
+    }
+    Ok(())
+}
+
+/// Runs every scenario with both methods (in parallel), in scenario then method order.
+pub fn compare(scenarios: &[Scenario], seed: Option<u64>, controllers: &Controllers) -> anyhow::Result<Vec<RunSummary>> {
+    let jobs: Vec<(&Scenario, Method)> =
+        scenarios.iter().flat_map(|s| Method::ALL.into_iter().map(move |m| (s, m))).collect();
+    jobs.par_iter()
+        .map(|(scenario, method)| {
+            run_scenario(scenario, *method, seed, controllers)
+                .map(|(summary, _)| summary)
+                .with_context(|| format!("running {} with {}", scenario.name, method))
+        })
+        .collect()
+}
+
+/// The Table 3 layout: one row per scenario and method.
+pub fn comparison_table(summaries: &[RunSummary]) -> String {
+    use super::fixed;
+    let name_width = summaries.iter().map(|s| s.scenario.len()).max().unwrap_or(8).max(8);
+    let mut out = format!(
+        "{:<name_width$}  {:<8}  {:<18}  {:>8}  {:>8}  {:>10}  {:>6}  {:>7}\n",
+        "scenario", "method", "outcome", "Lt (m)", "Dc (s)", "Ro (rad/s)", "N", "escapes"
+    );
+    for s in summaries {
+        let outcome = match (s.outcome, &s.reason) {
+            ("timed_out", Some(reason)) => format!("timed out ({})", reason.replace('_', " ")),
+            ("reached", _) => "reached".to_string(),
+            (other, _) => other.to_string(),
+        };
+        out.push_str(&format!(
+            "{:<name_width$}  {:<8}  {:<18}  {:>8}  {:>8}  {:>10}  {:>6}  {:>7}\n",
+            s.scenario,
+            s.method.to_string(),
+            outcome,
+            fixed(s.course_length_m, 2),
+            fixed(s.course_duration_s, 2),
+            fixed(s.rate_of_oscillations_rad_s, 3),
+            s.steps,
+            s.escapes,
+        ));
+    }
+    out
+}

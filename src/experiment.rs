@@ -1,0 +1,126 @@
+//! One run of a scenario with a method, summarised: what `run`, `compare`, `batch` and the
+//! tests share, so every table and file reports the same numbers the same way.
+
+use std::time::Instant;
+
+use serde::Serialize;
+
+use crate::nav::{BindError, Controllers, Method, build_navigator};
+use crate::scenario::Scenario;
+use crate::sim::{Behaviour, Metrics, Outcome, Simulation, TimeoutReason};
+
+/// The outcome and metrics of one finished run, in the units the tables print.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunSummary {
+    pub scenario: String,
+    pub method: Method,
+    pub seed: u64,
+    /// `reached`, `collided` or `timed_out`.
+    pub outcome: &'static str,
+    /// For `timed_out`: `time_limit` or `loop`; for `collided`: what was hit.
+    pub reason: Option<String>,
+    /// Lt = Σ|v_k|τ (m).
+    pub course_length_m: f64,
+    /// Σ‖p_k − p_{k−1}‖ (m).
+    pub path_length_m: f64,
+    /// Dc = Nτ (s).
+    pub course_duration_s: f64,
+    /// Ro = (1/N)Σ|w_k| (rad/s).
+    pub rate_of_oscillations_rad_s: f64,
+    /// Σ|w_k|τ (rad).
+    pub total_turning_rad: f64,
+    /// Σ|w_k|τ / Lt (rad/m).
+    pub turning_per_metre_rad_m: f64,
+    /// N.
+    pub steps: u64,
+    pub min_clearance_m: f64,
+    /// ESP episodes (proposed) or random VT perturbations (baseline).
+    pub escapes: u32,
+    pub virtual_obstacles: usize,
+    /// Seconds in TR, WF, OA, ESP.
+    pub time_per_behaviour_s: [f64; 4],
+    /// Wall-clock time of the run (s); the only non-deterministic field.
+    pub wall_time_s: f64,
+}
+
+impl RunSummary {
+    /// Summarises a finished (or stopped) simulation.
+    pub fn from_simulation(scenario: &str, method: Method, seed: u64, sim: &Simulation, wall_time_s: f64) -> Self {
+        let metrics: &Metrics = sim.metrics();
+        let (outcome, reason) = match sim.outcome() {
+            Some(Outcome::ReachedTarget) => ("reached", None),
+            Some(Outcome::Collided { obstacle }) => (
+                "collided",
+                Some(match obstacle {
+                    Some(index) => format!("obstacle {index}"),
+                    None => "arena wall".to_string(),
+                }),
+            ),
+            Some(Outcome::TimedOut { reason }) => (
+                "timed_out",
+                Some(match reason {
+                    TimeoutReason::TimeLimit => "time_limit".to_string(),
+                    TimeoutReason::Loop => "loop".to_string(),
+                }),
+            ),
+            None => ("running", None),
+        };
+        let overlay = sim.navigator_overlay();
+        RunSummary {
+            scenario: scenario.to_string(),
+            method,
+            seed,
+            outcome,
+            reason,
+            course_length_m: metrics.course_length,
+            path_length_m: metrics.path_length,
+            course_duration_s: metrics.course_duration,
+            rate_of_oscillations_rad_s: metrics.rate_of_oscillations(),
+            total_turning_rad: metrics.total_turning,
+            turning_per_metre_rad_m: metrics.turning_per_metre(),
+            steps: metrics.steps,
+            min_clearance_m: metrics.min_clearance,
+            escapes: sim.navigator().escapes(),
+            virtual_obstacles: overlay.virtual_obstacles.iter().filter(|vo| vo.active).count(),
+            time_per_behaviour_s: Behaviour::ALL.map(|b| metrics.time_in(b)),
+            wall_time_s,
+        }
+    }
+
+    /// Whether the robot reached the target.
+    pub fn reached(&self) -> bool {
+        self.outcome == "reached"
+    }
+}
+
+/// Builds the simulation of `scenario` driven by `method` (the scenario's seed unless
+/// `seed` overrides it), ready to step. The scenario was validated when it was loaded; this
+/// fails only when a tuned controller lacks a variable the method feeds.
+pub fn build_simulation(
+    scenario: &Scenario,
+    method: Method,
+    seed: Option<u64>,
+    controllers: &Controllers,
+) -> Result<Simulation, BindError> {
+    let mut config = scenario.simulation_config();
+    if let Some(seed) = seed {
+        config.seed = seed;
+    }
+    let navigator = build_navigator(method, controllers, config.seed)?;
+    Ok(Simulation::new(config, navigator))
+}
+
+/// Runs `scenario` with `method` to the end and summarises it.
+pub fn run_scenario(
+    scenario: &Scenario,
+    method: Method,
+    seed: Option<u64>,
+    controllers: &Controllers,
+) -> Result<(RunSummary, Simulation), BindError> {
+    let started = Instant::now();
+    let mut sim = build_simulation(scenario, method, seed, controllers)?;
+    sim.run_to_end();
+    let wall = started.elapsed().as_secs_f64();
+    let seed = seed.unwrap_or(scenario.seed);
+    Ok((RunSummary::from_simulation(&scenario.name, method, seed, &sim, wall), sim))
+}

@@ -1,0 +1,63 @@
+//! The fuzzy behaviour controller (paper §3, Fig. 4): sonar group counts and the heading error
+//! select one behaviour value B_v on a single normalised universe.
+
+use std::sync::Arc;
+
+use crate::fuzzy::Engine;
+use crate::nav::controllers::{BindError, BoundController};
+use crate::sim::{Behaviour, Perception};
+
+/// Input names the behaviour controller must declare, in the order we feed them.
+pub const INPUTS: [&str; 4] = ["n_left", "n_front", "n_right", "phi_target_deg"];
+/// Output name of B_v.
+pub const OUTPUT: &str = "behaviour";
+
+/// Centres of TR, WF, OA, ESP on the B_v universe (paper-spec §3, severity order).
+pub const CENTRES: [f64; 4] = [0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0];
+
+/// The behaviour controller bound to its engine.
+#[derive(Debug, Clone)]
+pub struct BehaviourController {
+    bound: BoundController,
+}
+
+impl BehaviourController {
+    /// Binds a behaviour engine (the embedded default or a tuned one).
+    pub fn new(engine: Arc<Engine>) -> Result<Self, BindError> {
+        Ok(Self { bound: BoundController::bind(engine, &INPUTS, &[OUTPUT])? })
+    }
+
+    /// The bound definition.
+    pub fn engine(&self) -> &Arc<Engine> {
+        self.bound.engine()
+    }
+
+    /// B_v for this perception. When no rule fires (only possible with a tuned rule base that
+    /// leaves a gap) the engine's default is NaN; we then fall back to target reaching (0),
+    /// the behaviour that needs no obstacle information.
+    pub fn evaluate(&mut self, perception: &Perception) -> f64 {
+        let inputs = [
+            f64::from(perception.n_left),
+            f64::from(perception.n_front),
+            f64::from(perception.n_right),
+            perception.phi_target.to_degrees(),
+        ];
+        let mut output = [0.0];
+        self.bound.evaluate(&inputs, &mut output);
+        if output[0].is_finite() { output[0].clamp(0.0, 1.0) } else { 0.0 }
+    }
+}
+
+/// The behaviour whose centre is nearest to B_v: the label used in the trace and the legend.
+pub fn dominant_behaviour(behaviour_value: f64) -> Behaviour {
+    let mut best = Behaviour::TargetReaching;
+    let mut best_distance = f64::INFINITY;
+    for (behaviour, centre) in Behaviour::ALL.into_iter().zip(CENTRES) {
+        let distance = (behaviour_value - centre).abs();
+        if distance < best_distance {
+            best = behaviour;
+            best_distance = distance;
+        }
+    }
+    best
+}

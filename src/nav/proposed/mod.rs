@@ -1,0 +1,149 @@
+//! The paper's method: a fuzzy behaviour controller and a fuzzy motion controller, with the
+//! virtual obstacle algorithm behind the emergency situation preventing behaviour.
+
+pub mod behaviour;
+pub mod motion;
+pub mod virtual_obstacle;
+
+use std::sync::Arc;
+
+use glam::DVec2;
+
+pub use behaviour::{BehaviourController, dominant_behaviour};
+pub use motion::{MotionController, Side};
+pub use virtual_obstacle::{Episode, Mouth, VirtualObstacleAlgorithm, VirtualObstacleParams};
+
+use crate::fuzzy::Engine;
+use crate::nav::controllers::{BindError, Controllers};
+use crate::nav::perception::perceive;
+use crate::sim::{Behaviour, Decision, NavInput, NavOverlay, Navigator, Perception};
+
+/// Fuzzy behaviour control + virtual obstacle navigation (the proposed method).
+#[derive(Debug, Clone)]
+pub struct ProposedNavigator {
+    behaviour: BehaviourController,
+    motion: MotionController,
+    virtual_obstacles: VirtualObstacleAlgorithm,
+    /// B_v of the previous step (the trigger looks one step back, paper-spec §5).
+    previous_behaviour_value: f64,
+    /// The last perception (relative to the current target), for the panels.
+    last_perception: Option<Perception>,
+    last_behaviour_value: f64,
+}
+
+impl ProposedNavigator {
+    /// A navigator with the given controller definitions and the default VO constants.
+    pub fn new(controllers: &Controllers) -> Result<Self, BindError> {
+        Self::with_params(controllers, VirtualObstacleParams::default())
+    }
+
+    /// A navigator with explicit virtual obstacle constants.
+    pub fn with_params(controllers: &Controllers, params: VirtualObstacleParams) -> Result<Self, BindError> {
+        Ok(Self {
+            behaviour: BehaviourController::new(controllers.behaviour.clone())?,
+            motion: MotionController::new(controllers.motion.clone())?,
+            virtual_obstacles: VirtualObstacleAlgorithm::new(params),
+            previous_behaviour_value: 0.0,
+            last_perception: None,
+            last_behaviour_value: 0.0,
+        })
+    }
+
+    /// Swaps the behaviour controller's definition; the run goes on with the same memory.
+    pub fn set_behaviour_engine(&mut self, engine: Arc<Engine>) -> Result<(), BindError> {
+        self.behaviour = BehaviourController::new(engine)?;
+        Ok(())
+    }
+
+    /// Swaps the motion controller's definition, keeping the latched side.
+    pub fn set_motion_engine(&mut self, engine: Arc<Engine>) -> Result<(), BindError> {
+        let side = self.motion.side();
+        self.motion = MotionController::new(engine)?;
+        self.motion.restore_side(side);
+        Ok(())
+    }
+
+    /// The virtual obstacle algorithm's state.
+    pub fn virtual_obstacle_algorithm(&self) -> &VirtualObstacleAlgorithm {
+        &self.virtual_obstacles
+    }
+
+    /// The last perception the controllers saw.
+    pub fn last_perception(&self) -> Option<&Perception> {
+        self.last_perception.as_ref()
+    }
+
+    /// The behaviour value of the last step.
+    pub fn last_behaviour_value(&self) -> f64 {
+        self.last_behaviour_value
+    }
+
+    /// The latched side of the motion controller.
+    pub fn side(&self) -> Side {
+        self.motion.side()
+    }
+
+    /// The current target given the final one.
+    pub fn current_target(&self, final_target: DVec2) -> DVec2 {
+        self.virtual_obstacles.current_target(final_target)
+    }
+}
+
+impl Navigator for ProposedNavigator {
+    fn name(&self) -> &str {
+        "proposed"
+    }
+
+    fn decide(&mut self, input: &NavInput<'_>) -> Decision {
+        let pose = input.pose;
+        let body_radius = input.robot.body_radius;
+        // 1. Sense: the real readings plus a virtual sonar pass over the active obstacles.
+        let mut readings = *input.readings;
+        let segments = self.virtual_obstacles.active_segments();
+        if !segments.is_empty() {
+            let virtual_ranges = input.sonar.read_segments(segments, pose);
+            for (range, virtual_range) in readings.ranges.iter_mut().zip(virtual_ranges) {
+                *range = range.min(virtual_range);
+            }
+        }
+        // 2. Memory of hits.
+        self.virtual_obstacles.remember(pose, &readings, input.sonar);
+        // 3. The open episode.
+        self.virtual_obstacles.update_episode(pose.position, input.time, body_radius);
+        // 4. The trigger, on the previous step's behaviour value.
+        self.virtual_obstacles.consider_trigger(
+            self.previous_behaviour_value,
+            pose.position,
+            input.target,
+            input.time,
+            body_radius,
+        );
+        // 5. Controllers on the current target.
+        let current_target = self.virtual_obstacles.current_target(input.target);
+        let perception =
+            perceive(&readings, pose, current_target, input.sonar.params().detection_threshold);
+        let behaviour_value = self.behaviour.evaluate(&perception);
+        let speeds = self.motion.evaluate(behaviour_value, &perception);
+        self.previous_behaviour_value = behaviour_value;
+        self.last_behaviour_value = behaviour_value;
+        self.last_perception = Some(perception);
+        let behaviour = if self.virtual_obstacles.episode().is_some() {
+            Behaviour::EmergencyPreventing
+        } else {
+            dominant_behaviour(behaviour_value)
+        };
+        Decision { speeds, behaviour: Some(behaviour), behaviour_value: Some(behaviour_value) }
+    }
+
+    fn overlay(&self) -> NavOverlay {
+        NavOverlay {
+            current_target: self.virtual_obstacles.episode().map(|e| e.goal),
+            intermediate_targets: self.virtual_obstacles.intermediate_targets().to_vec(),
+            virtual_obstacles: self.virtual_obstacles.obstacles(),
+        }
+    }
+
+    fn escapes(&self) -> u32 {
+        self.virtual_obstacles.episode_counts().0
+    }
+}
