@@ -18,8 +18,12 @@ pub enum Outcome {
     ReachedTarget,
     /// The body disc touched a real obstacle; `obstacle` indexes `World::obstacles()`, or is
     /// `None` for an arena wall.
-    Collided { obstacle: Option<usize> },
-    TimedOut { reason: TimeoutReason },
+    Collided {
+        obstacle: Option<usize>,
+    },
+    TimedOut {
+        reason: TimeoutReason,
+    },
 }
 
 /// The metrics of paper-spec §7, accumulated step by step.
@@ -44,16 +48,65 @@ pub struct Metrics {
 impl Metrics {
     /// Ro = (1/N)Σ|w_k| (rad/s), the paper's rate of oscillations.
     pub fn rate_of_oscillations(&self) -> f64 {
-        if self.course_duration > 0.0 { self.total_turning / self.course_duration } else { 0.0 }
+        if self.course_duration > 0.0 {
+            self.total_turning / self.course_duration
+        } else {
+            0.0
+        }
     }
 
     /// Σ|w_k|τ / Lt (rad/m), the turning per metre travelled.
     pub fn turning_per_metre(&self) -> f64 {
-        if self.course_length > 0.0 { self.total_turning / self.course_length } else { 0.0 }
+        if self.course_length > 0.0 {
+            self.total_turning / self.course_length
+        } else {
+            0.0
+        }
     }
 
     /// Time spent in one behaviour (s).
     pub fn time_in(&self, behaviour: Behaviour) -> f64 {
         self.time_per_behaviour[behaviour.index()]
+    }
+}
+
+/// What one step contributes to the metrics; built by the simulation, or by hand in tests.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepSample {
+    /// v_k (m/s).
+    pub linear: f64,
+    /// w_k (rad/s).
+    pub angular: f64,
+    /// The time the step actually lasted (s): τ, or less when a collision cut it short.
+    pub duration: f64,
+    /// The geometric displacement of P during the step (m).
+    pub displacement: f64,
+    /// Clearance of the body disc after the step (m).
+    pub clearance: f64,
+    pub behaviour: Option<Behaviour>,
+}
+
+impl Metrics {
+    /// Metrics before the first step, with the clearance of the start pose.
+    pub fn starting_at(clearance: f64) -> Self {
+        Self {
+            min_clearance: clearance,
+            ..Self::default()
+        }
+    }
+
+    /// Adds one step: N += 1, Lt += |v|·duration, path += displacement, Σ|w|·duration,
+    /// Dc = N·τ (`dt`, so it does not drift with summation), clearance minimum and behaviour time.
+    pub fn record_step(&mut self, sample: &StepSample, dt: f64) {
+        debug_assert!(sample.linear.is_finite() && sample.angular.is_finite());
+        self.steps += 1;
+        self.course_length += sample.linear.abs() * sample.duration;
+        self.path_length += sample.displacement;
+        self.total_turning += sample.angular.abs() * sample.duration;
+        self.course_duration = self.steps as f64 * dt;
+        self.min_clearance = self.min_clearance.min(sample.clearance);
+        if let Some(behaviour) = sample.behaviour {
+            self.time_per_behaviour[behaviour.index()] += sample.duration;
+        }
     }
 }

@@ -106,4 +106,14 @@ pub trait Navigator: Send {
     fn escapes(&self) -> u32 {
         0
     }
+    /// The target steered to now, for the per-step trace. The default goes through
+    /// [`Navigator::overlay`]; override it when the overlay is costly to build.
+    fn current_target(&self) -> Option<DVec2> {
+        self.overlay().current_target
+    }
+    /// How many virtual obstacles the method has built, for the per-step trace. The default goes
+    /// through [`Navigator::overlay`]; override it when the overlay is costly to build.
+    fn virtual_obstacle_count(&self) -> u32 {
+        self.overlay().virtual_obstacles.len() as u32
+    }
 }

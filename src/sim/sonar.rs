@@ -1,7 +1,25 @@
 //! The ring of seven ultrasonic sonars. Each is a cone; its reading is the distance to the
 //! nearest obstacle point inside the cone's sector (exact, not a few rays).
+//!
+//! The sector of a cone is the intersection of a wedge (apex, axis, half-angle) with the disc of
+//! radius `max_range` about the apex. For a wedge no wider than a half-plane both sets are
+//! convex, so the obstacle points inside the sector nearest to the apex are found exactly:
+//! - a segment is clipped to the wedge's two half-planes (Liang–Barsky), and the distance, a
+//!   convex function along the segment, is minimised by clamping the perpendicular foot to the
+//!   clipped interval; the result counts if it is within `max_range`;
+//! - a disc: if its centre lies in the wedge the nearest point is on the line to the centre;
+//!   otherwise it lies on one of the two boundary rays, where it is the ray's entry point;
+//! - an apex inside a solid reads 0.
+//!
+//! Wider cones (half-angle above π/2) are split into two convex halves.
 
 use glam::DVec2;
+use parry2d::bounding_volume::Aabb;
+use rand::Rng;
+use rand_distr::{Distribution, Normal};
+
+use super::robot::{Pose, wrap_angle};
+use super::world::{Solid, World};
 
 /// The paper's robot carries seven sonars, numbered 1..7 from left to right.
 pub const SONAR_COUNT: usize = 7;
@@ -40,4 +58,415 @@ impl Default for SonarParams {
 pub struct SonarReadings {
     /// d_1..d_7 (m), each in [0, max_range].
     pub ranges: [f64; SONAR_COUNT],
+}
+
+impl SonarReadings {
+    /// Wraps seven ranges (index 0 = sensor 1, the leftmost).
+    pub fn new(ranges: [f64; SONAR_COUNT]) -> Self {
+        Self { ranges }
+    }
+
+    /// The smallest range among sensors `first..=last` (0-based indices), e.g. a group minimum.
+    pub fn min_of(&self, first: usize, last: usize) -> f64 {
+        self.ranges[first.min(SONAR_COUNT - 1)..=last.min(SONAR_COUNT - 1)]
+            .iter()
+            .copied()
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// Element-wise minimum with another set of ranges: real and virtual sonar combined.
+    pub fn merged_min(&self, other: &[f64; SONAR_COUNT]) -> Self {
+        let mut ranges = self.ranges;
+        for (r, o) in ranges.iter_mut().zip(other) {
+            *r = r.min(*o);
+        }
+        Self { ranges }
+    }
+}
+
+/// One sensor's field of view in the world: the sector the reading is taken over and the shape
+/// the renderer draws, so that what is drawn is what is modelled.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Cone {
+    /// The sensor's position on the body circle.
+    pub apex_in_world: DVec2,
+    /// Direction of the cone's axis in the world frame (rad).
+    pub direction: f64,
+    /// Half of the aperture (rad).
+    pub half_angle: f64,
+    /// Radius of the sector (m).
+    pub max_range: f64,
+}
+
+/// The nearest point found in a cone, with its distance from the apex.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ConeHit {
+    /// Distance from the apex (m).
+    pub distance: f64,
+    pub point_in_world: DVec2,
+}
+
+/// A convex wedge (half-angle ≤ π/2) given by its two edge directions.
+#[derive(Debug, Clone, Copy)]
+struct Wedge {
+    apex: DVec2,
+    /// Unit direction of the counter-clockwise edge (axis + half-angle).
+    left: DVec2,
+    /// Unit direction of the clockwise edge (axis − half-angle).
+    right: DVec2,
+}
+
+fn closer(best: Option<ConeHit>, candidate: Option<ConeHit>) -> Option<ConeHit> {
+    match (best, candidate) {
+        (Some(b), Some(c)) => Some(if c.distance < b.distance { c } else { b }),
+        (b, c) => b.or(c),
+    }
+}
+
+impl Wedge {
+    fn new(apex: DVec2, direction: f64, half_angle: f64) -> Self {
+        Self {
+            apex,
+            left: DVec2::from_angle(direction + half_angle),
+            right: DVec2::from_angle(direction - half_angle),
+        }
+    }
+
+    /// Whether a point (relative to the apex) is inside the wedge, edges included.
+    fn contains_relative(&self, q: DVec2) -> bool {
+        self.right.perp_dot(q) >= 0.0 && q.perp_dot(self.left) >= 0.0
+    }
+
+    /// The nearest point of the segment [a, b] inside the wedge, with no range limit.
+    fn nearest_on_segment(&self, a: DVec2, b: DVec2) -> Option<ConeHit> {
+        let p0 = a - self.apex;
+        let d = b - a;
+        let (mut t0, mut t1) = (0.0_f64, 1.0_f64);
+        // Half-planes n·q ≥ 0 with n·q = right × q and n·q = q × left.
+        let normals = [
+            DVec2::new(-self.right.y, self.right.x),
+            DVec2::new(self.left.y, -self.left.x),
+        ];
+        for n in normals {
+            let offset = n.dot(p0);
+            let rate = n.dot(d);
+            if rate == 0.0 {
+                if offset < 0.0 {
+                    return None;
+                }
+            } else {
+                let t = -offset / rate;
+                if rate > 0.0 {
+                    t0 = t0.max(t);
+                } else {
+                    t1 = t1.min(t);
+                }
+            }
+        }
+        if t0 > t1 {
+            return None;
+        }
+        let len2 = d.length_squared();
+        let foot = if len2 > 0.0 { -p0.dot(d) / len2 } else { 0.0 };
+        let t = foot.clamp(t0, t1);
+        let q = p0 + d * t;
+        Some(ConeHit {
+            distance: q.length(),
+            point_in_world: self.apex + q,
+        })
+    }
+
+    /// The nearest point of the disc (centre, radius) inside the wedge, with no range limit.
+    fn nearest_on_disc(&self, center: DVec2, radius: f64) -> Option<ConeHit> {
+        let c = center - self.apex;
+        let center_distance = c.length();
+        if center_distance <= radius {
+            return Some(ConeHit {
+                distance: 0.0,
+                point_in_world: self.apex,
+            });
+        }
+        if self.contains_relative(c) {
+            let distance = center_distance - radius;
+            return Some(ConeHit {
+                distance,
+                point_in_world: self.apex + c * (distance / center_distance),
+            });
+        }
+        // The constrained minimum lies on an edge ray: its entry point into the disc.
+        let mut best = None;
+        for edge in [self.left, self.right] {
+            let along = edge.dot(c);
+            let across = edge.perp_dot(c);
+            if along > 0.0 && across.abs() <= radius {
+                let distance = (along - (radius * radius - across * across).sqrt()).max(0.0);
+                best = closer(
+                    best,
+                    Some(ConeHit {
+                        distance,
+                        point_in_world: self.apex + edge * distance,
+                    }),
+                );
+            }
+        }
+        best
+    }
+}
+
+impl Cone {
+    /// The convex wedges that make up this cone (one, or two halves when wider than π/2).
+    fn wedges(&self) -> ([Wedge; 2], usize) {
+        use std::f64::consts::FRAC_PI_2;
+        let half = self
+            .half_angle
+            .clamp(0.0, std::f64::consts::PI * (1.0 - 1e-12));
+        if half <= FRAC_PI_2 {
+            let w = Wedge::new(self.apex_in_world, self.direction, half);
+            ([w, w], 1)
+        } else {
+            let quarter = half / 2.0;
+            (
+                [
+                    Wedge::new(self.apex_in_world, self.direction + quarter, quarter),
+                    Wedge::new(self.apex_in_world, self.direction - quarter, quarter),
+                ],
+                2,
+            )
+        }
+    }
+
+    /// Whether a world point lies inside the sector (wedge and range), edges included.
+    pub fn contains(&self, point_in_world: DVec2) -> bool {
+        let q = point_in_world - self.apex_in_world;
+        if q.length() > self.max_range {
+            return false;
+        }
+        let (wedges, count) = self.wedges();
+        wedges[..count].iter().any(|w| w.contains_relative(q))
+    }
+
+    /// The nearest point of a segment inside the sector, if any.
+    pub fn nearest_on_segment(&self, a: DVec2, b: DVec2) -> Option<ConeHit> {
+        let (wedges, count) = self.wedges();
+        let hit = wedges[..count]
+            .iter()
+            .map(|w| w.nearest_on_segment(a, b))
+            .fold(None, closer);
+        hit.filter(|h| h.distance <= self.max_range)
+    }
+
+    /// The nearest point of a solid disc inside the sector, if any (exact, no polygon).
+    pub fn nearest_on_disc(&self, center: DVec2, radius: f64) -> Option<ConeHit> {
+        let (wedges, count) = self.wedges();
+        let hit = wedges[..count]
+            .iter()
+            .map(|w| w.nearest_on_disc(center, radius))
+            .fold(None, closer);
+        hit.filter(|h| h.distance <= self.max_range)
+    }
+
+    /// The sector's axis-aligned bounding box (apex, the two rim corners and any axis-extreme
+    /// point of the arc), to cull obstacles through the world's BVH.
+    pub fn aabb(&self) -> Aabb {
+        let a = self.apex_in_world;
+        let r = self.max_range;
+        let half = self.half_angle.clamp(0.0, std::f64::consts::PI);
+        let mut aabb = Aabb::new(a, a);
+        aabb.take_point(a + DVec2::from_angle(self.direction + half) * r);
+        aabb.take_point(a + DVec2::from_angle(self.direction - half) * r);
+        for k in 0..4 {
+            let axis_angle = k as f64 * std::f64::consts::FRAC_PI_2;
+            if wrap_angle(axis_angle - self.direction).abs() <= half {
+                aabb.take_point(a + DVec2::from_angle(axis_angle) * r);
+            }
+        }
+        Aabb::new(
+            aabb.mins - DVec2::splat(1e-9),
+            aabb.maxs + DVec2::splat(1e-9),
+        )
+    }
+
+    /// The exact nearest obstacle point of the real world inside this sector.
+    pub fn nearest_in_world(&self, world: &World) -> Option<ConeHit> {
+        let mut best: Option<ConeHit> = None;
+        world.for_each_collider_in(&self.aabb(), |collider| {
+            let hit = match &collider.solid {
+                Solid::Circle { center, radius } => self.nearest_on_disc(*center, *radius),
+                Solid::Polygon { vertices } => {
+                    if collider.solid.contains(self.apex_in_world) {
+                        Some(ConeHit {
+                            distance: 0.0,
+                            point_in_world: self.apex_in_world,
+                        })
+                    } else {
+                        let n = vertices.len();
+                        (0..n)
+                            .map(|i| self.nearest_on_segment(vertices[i], vertices[(i + 1) % n]))
+                            .fold(None, closer)
+                    }
+                }
+            };
+            best = closer(best, hit);
+        });
+        best
+    }
+}
+
+/// The sonar ring: its parameters and the noise distribution built from them.
+#[derive(Debug, Clone)]
+pub struct SonarRing {
+    params: SonarParams,
+    body_radius: f64,
+    noise: Option<Normal<f64>>,
+}
+
+impl SonarRing {
+    /// A ring with sensors on the body circle of radius `RobotParams::default().body_radius`;
+    /// use [`SonarRing::with_body_radius`] for another body.
+    pub fn new(params: SonarParams) -> Self {
+        Self::with_body_radius(params, super::robot::RobotParams::default().body_radius)
+    }
+
+    /// A ring whose sensors sit on a body circle of the given radius.
+    pub fn with_body_radius(params: SonarParams, body_radius: f64) -> Self {
+        let noise = if params.noise_std > 0.0 && params.noise_std.is_finite() {
+            Normal::new(0.0, params.noise_std).ok()
+        } else {
+            None
+        };
+        Self {
+            params,
+            body_radius,
+            noise,
+        }
+    }
+
+    /// The parameters the ring was built with.
+    pub fn params(&self) -> &SonarParams {
+        &self.params
+    }
+
+    /// The radius of the body circle the sensors sit on (m).
+    pub fn body_radius(&self) -> f64 {
+        self.body_radius
+    }
+
+    /// The field of view of sensor `index` (0 = sensor 1, leftmost) at a pose. Indices past the
+    /// last sensor are clamped to it.
+    pub fn cone(&self, index: usize, pose: Pose) -> Cone {
+        let mounting = self.params.mounting_angles[index.min(SONAR_COUNT - 1)];
+        let direction = pose.heading + mounting;
+        Cone {
+            apex_in_world: pose.position + DVec2::from_angle(direction) * self.body_radius,
+            direction,
+            half_angle: self.params.half_aperture,
+            max_range: self.params.max_range,
+        }
+    }
+
+    /// All seven cones at a pose.
+    pub fn cones(&self, pose: Pose) -> [Cone; SONAR_COUNT] {
+        std::array::from_fn(|i| self.cone(i, pose))
+    }
+
+    /// Exact readings with no noise.
+    pub fn read_exact(&self, world: &World, pose: Pose) -> SonarReadings {
+        self.read_with_hits(world, pose, None::<&mut rand_pcg::Pcg64Mcg>)
+            .0
+    }
+
+    /// The readings at a pose: for each sensor the exact nearest obstacle distance in its sector,
+    /// or `max_range` when nothing is in range. With `noise_std > 0` and an RNG, Gaussian noise
+    /// is added to readings that saw something, then clamped to [0, max_range].
+    pub fn read<R: Rng + ?Sized>(
+        &self,
+        world: &World,
+        pose: Pose,
+        noise_rng: Option<&mut R>,
+    ) -> SonarReadings {
+        self.read_with_hits(world, pose, noise_rng).0
+    }
+
+    /// Like [`SonarRing::read`], also returning each sensor's nearest point (before noise), for
+    /// drawing echoes and for hit-point memories.
+    pub fn read_with_hits<R: Rng + ?Sized>(
+        &self,
+        world: &World,
+        pose: Pose,
+        mut noise_rng: Option<&mut R>,
+    ) -> (SonarReadings, [Option<DVec2>; SONAR_COUNT]) {
+        let max_range = self.params.max_range;
+        let mut ranges = [max_range; SONAR_COUNT];
+        let mut hits = [None; SONAR_COUNT];
+        for i in 0..SONAR_COUNT {
+            if let Some(hit) = self.cone(i, pose).nearest_in_world(world) {
+                let mut range = hit.distance;
+                if let (Some(noise), Some(rng)) = (&self.noise, noise_rng.as_deref_mut()) {
+                    range += noise.sample(rng);
+                }
+                ranges[i] = range.clamp(0.0, max_range);
+                hits[i] = Some(hit.point_in_world);
+            }
+        }
+        (SonarReadings { ranges }, hits)
+    }
+
+    /// A virtual sonar pass over open polylines given as segments (a navigator's virtual
+    /// obstacles): the same exact sector maths, no noise, `max_range` when nothing is seen.
+    pub fn read_segments(&self, segments: &[(DVec2, DVec2)], pose: Pose) -> [f64; SONAR_COUNT] {
+        std::array::from_fn(|i| {
+            let cone = self.cone(i, pose);
+            segments
+                .iter()
+                .filter_map(|(a, b)| cone.nearest_on_segment(*a, *b))
+                .map(|h| h.distance)
+                .fold(self.params.max_range, f64::min)
+        })
+    }
+}
+
+/// The paper's perception (Eq. 4–5) computed from one set of readings: which sensors sense an
+/// obstacle, the group counts and minima, and the target's bearing and distance.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Perception {
+    /// Sensor i senses an obstacle: d_i ≤ threshold.
+    pub senses: [bool; SONAR_COUNT],
+    /// n_L: sensing sensors among 1–3 (indices 0..=2).
+    pub n_left: usize,
+    /// n_F: sensing sensors among 3–5 (indices 2..=4).
+    pub n_front: usize,
+    /// n_R: sensing sensors among 5–7 (indices 4..=6).
+    pub n_right: usize,
+    /// d_L: minimum reading of sensors 1–3 (m).
+    pub d_left: f64,
+    /// d_F: minimum reading of sensors 3–5 (m).
+    pub d_front: f64,
+    /// d_R: minimum reading of sensors 5–7 (m).
+    pub d_right: f64,
+    /// φ_t = α − θ, the target's bearing relative to the heading, wrapped to (−π, π] (rad).
+    pub phi_target: f64,
+    /// d_T, distance from P to the target (m).
+    pub d_target: f64,
+}
+
+impl Perception {
+    /// Computes Eq. (4)–(5); `threshold` is d_th or whatever cap the method applies
+    /// (e.g. min(d_th, d_it)).
+    pub fn new(readings: &SonarReadings, threshold: f64, pose: Pose, target: DVec2) -> Self {
+        let senses = readings.ranges.map(|d| d <= threshold);
+        let count = |first: usize, last: usize| senses[first..=last].iter().filter(|s| **s).count();
+        let to_target = target - pose.position;
+        let bearing = to_target.y.atan2(to_target.x);
+        Self {
+            senses,
+            n_left: count(0, 2),
+            n_front: count(2, 4),
+            n_right: count(4, 6),
+            d_left: readings.min_of(0, 2),
+            d_front: readings.min_of(2, 4),
+            d_right: readings.min_of(4, 6),
+            phi_target: wrap_angle(bearing - pose.heading),
+            d_target: to_target.length(),
+        }
+    }
 }

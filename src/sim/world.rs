@@ -1,7 +1,28 @@
 //! The arena and its obstacles, kept as parry2d shapes so that collision, sonar and drawing all
 //! use one geometry.
+//!
+//! Every obstacle is built once into a [`Collider`]: a parry2d shape with its pose (used by the
+//! swept collision test of the body disc), its world-frame boundary (polygon vertices or an exact
+//! circle, used by the exact sonar sector queries and by point distances) and its AABB (a leaf of
+//! the BVH that culls both).
+
+use std::fmt;
 
 use glam::DVec2;
+use parry2d::bounding_volume::{Aabb, BoundingVolume};
+use parry2d::math::Pose as ParryPose;
+use parry2d::partitioning::{Bvh, BvhBuildStrategy};
+use parry2d::query::{PointQuery, ShapeCastOptions, cast_shapes};
+use parry2d::shape::{Ball, SharedShape};
+
+/// With fewer colliders than this a linear scan of the AABBs is as fast as the BVH.
+const BVH_MIN_COLLIDERS: usize = 12;
+
+/// A polygon whose |area| is below this (m²) is degenerate.
+const MIN_POLYGON_AREA: f64 = 1e-12;
+
+/// Walls thinner than this are thickened to it, so an arena wall is never a zero-width box.
+const MIN_WALL_THICKNESS: f64 = 1e-3;
 
 /// The rectangular arena; its walls lie inside [min, max] with the given thickness.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -11,16 +32,377 @@ pub struct Arena {
     pub wall_thickness: f64,
 }
 
+impl Arena {
+    /// Checks the arena the way [`ObstacleShape::validate`] checks obstacles, so that the
+    /// scenario loader can report it precisely instead of building a broken world.
+    pub fn validate(&self) -> Result<(), ShapeError> {
+        if !(self.min.is_finite() && self.max.is_finite() && self.wall_thickness.is_finite()) {
+            return Err(ShapeError::NonFinite);
+        }
+        if self.min.x >= self.max.x || self.min.y >= self.max.y {
+            return Err(ShapeError::EmptyArena);
+        }
+        if self.wall_thickness <= 0.0 {
+            return Err(ShapeError::NonPositive {
+                what: "wall thickness",
+                value: self.wall_thickness,
+            });
+        }
+        let size = self.max - self.min;
+        if 2.0 * self.wall_thickness >= size.min_element() {
+            return Err(ShapeError::EmptyArena);
+        }
+        Ok(())
+    }
+
+    /// The four walls as axis-aligned rectangles inside [min, max]: bottom, top, left, right.
+    pub fn wall_shapes(&self) -> [ObstacleShape; 4] {
+        let t = self.wall_thickness.max(MIN_WALL_THICKNESS);
+        let (min, max) = (self.min, self.max);
+        let rect = |lo: DVec2, hi: DVec2| ObstacleShape::Rectangle {
+            center: (lo + hi) / 2.0,
+            half_extents: (hi - lo) / 2.0,
+            angle: 0.0,
+        };
+        [
+            rect(min, DVec2::new(max.x, min.y + t)),
+            rect(DVec2::new(min.x, max.y - t), max),
+            rect(min, DVec2::new(min.x + t, max.y)),
+            rect(DVec2::new(max.x - t, min.y), max),
+        ]
+    }
+}
+
+/// Why a shape cannot be used; the scenario module wraps it with the obstacle's location.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ShapeError {
+    #[error("a coordinate, size or angle is not finite")]
+    NonFinite,
+    #[error("the {what} must be positive, got {value}")]
+    NonPositive { what: &'static str, value: f64 },
+    #[error("a polygon needs at least 3 vertices, got {0}")]
+    TooFewVertices(usize),
+    #[error("polygon vertex {0} coincides with the next one")]
+    RepeatedVertex(usize),
+    #[error("the polygon has zero area")]
+    ZeroArea,
+    #[error("polygon edges {first} and {second} intersect")]
+    SelfIntersecting { first: usize, second: usize },
+    #[error("the wall's two end points coincide")]
+    ZeroLengthWall,
+    #[error("the arena is empty: min must be below max and the walls must leave room inside")]
+    EmptyArena,
+}
+
 /// The shape of one real obstacle, in world coordinates (m, rad).
 #[derive(Debug, Clone, PartialEq)]
 pub enum ObstacleShape {
     /// A rectangle rotated by `angle` about its centre.
-    Rectangle { center: DVec2, half_extents: DVec2, angle: f64 },
-    Circle { center: DVec2, radius: f64 },
+    Rectangle {
+        center: DVec2,
+        half_extents: DVec2,
+        angle: f64,
+    },
+    Circle {
+        center: DVec2,
+        radius: f64,
+    },
     /// A simple polygon, convex or concave, either winding.
-    Polygon { vertices: Vec<DVec2> },
+    Polygon {
+        vertices: Vec<DVec2>,
+    },
     /// A straight wall of the given thickness between two points (a capsule-free box).
-    Wall { from: DVec2, to: DVec2, thickness: f64 },
+    Wall {
+        from: DVec2,
+        to: DVec2,
+        thickness: f64,
+    },
+}
+
+/// Twice the signed area of a closed polygon (positive when counter-clockwise).
+fn doubled_signed_area(vertices: &[DVec2]) -> f64 {
+    let n = vertices.len();
+    (0..n)
+        .map(|i| vertices[i].perp_dot(vertices[(i + 1) % n]))
+        .sum()
+}
+
+/// Whether two closed segments share a point (touching counts).
+fn segments_intersect(a0: DVec2, a1: DVec2, b0: DVec2, b1: DVec2) -> bool {
+    let d1 = (a1 - a0).perp_dot(b0 - a0);
+    let d2 = (a1 - a0).perp_dot(b1 - a0);
+    let d3 = (b1 - b0).perp_dot(a0 - b0);
+    let d4 = (b1 - b0).perp_dot(a1 - b0);
+    if ((d1 > 0.0 && d2 < 0.0) || (d1 < 0.0 && d2 > 0.0))
+        && ((d3 > 0.0 && d4 < 0.0) || (d3 < 0.0 && d4 > 0.0))
+    {
+        return true;
+    }
+    let on = |p: DVec2, q0: DVec2, q1: DVec2, d: f64| {
+        d == 0.0
+            && p.x >= q0.x.min(q1.x)
+            && p.x <= q0.x.max(q1.x)
+            && p.y >= q0.y.min(q1.y)
+            && p.y <= q0.y.max(q1.y)
+    };
+    on(b0, a0, a1, d1) || on(b1, a0, a1, d2) || on(a0, b0, b1, d3) || on(a1, b0, b1, d4)
+}
+
+/// Even-odd point-in-polygon test (a point exactly on the boundary may go either way).
+pub fn polygon_contains(vertices: &[DVec2], point: DVec2) -> bool {
+    let n = vertices.len();
+    let mut inside = false;
+    let mut j = n.wrapping_sub(1);
+    for i in 0..n {
+        let (a, b) = (vertices[i], vertices[j]);
+        if (a.y > point.y) != (b.y > point.y) {
+            let x = a.x + (point.y - a.y) * (b.x - a.x) / (b.y - a.y);
+            if point.x < x {
+                inside = !inside;
+            }
+        }
+        j = i;
+    }
+    inside
+}
+
+/// Distance from a point to a segment.
+pub fn point_segment_distance(point: DVec2, a: DVec2, b: DVec2) -> f64 {
+    let d = b - a;
+    let len2 = d.length_squared();
+    let t = if len2 > 0.0 {
+        ((point - a).dot(d) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (a + d * t).distance(point)
+}
+
+impl ObstacleShape {
+    /// Checks finiteness, positive sizes and (for polygons) ≥ 3 distinct vertices, non-zero area
+    /// and no self-intersection, so that an invalid scenario is rejected with a reason instead of
+    /// producing a world with NaN boxes or inside-out polygons.
+    pub fn validate(&self) -> Result<(), ShapeError> {
+        match self {
+            ObstacleShape::Rectangle {
+                center,
+                half_extents,
+                angle,
+            } => {
+                if !(center.is_finite() && half_extents.is_finite() && angle.is_finite()) {
+                    return Err(ShapeError::NonFinite);
+                }
+                for value in [half_extents.x, half_extents.y] {
+                    if value <= 0.0 {
+                        return Err(ShapeError::NonPositive {
+                            what: "half extent",
+                            value,
+                        });
+                    }
+                }
+                Ok(())
+            }
+            ObstacleShape::Circle { center, radius } => {
+                if !(center.is_finite() && radius.is_finite()) {
+                    return Err(ShapeError::NonFinite);
+                }
+                if *radius <= 0.0 {
+                    return Err(ShapeError::NonPositive {
+                        what: "radius",
+                        value: *radius,
+                    });
+                }
+                Ok(())
+            }
+            ObstacleShape::Wall {
+                from,
+                to,
+                thickness,
+            } => {
+                if !(from.is_finite() && to.is_finite() && thickness.is_finite()) {
+                    return Err(ShapeError::NonFinite);
+                }
+                if *thickness <= 0.0 {
+                    return Err(ShapeError::NonPositive {
+                        what: "thickness",
+                        value: *thickness,
+                    });
+                }
+                if from == to {
+                    return Err(ShapeError::ZeroLengthWall);
+                }
+                Ok(())
+            }
+            ObstacleShape::Polygon { vertices } => {
+                let n = vertices.len();
+                if n < 3 {
+                    return Err(ShapeError::TooFewVertices(n));
+                }
+                if vertices.iter().any(|v| !v.is_finite()) {
+                    return Err(ShapeError::NonFinite);
+                }
+                for i in 0..n {
+                    if vertices[i] == vertices[(i + 1) % n] {
+                        return Err(ShapeError::RepeatedVertex(i));
+                    }
+                }
+                if doubled_signed_area(vertices).abs() / 2.0 < MIN_POLYGON_AREA {
+                    return Err(ShapeError::ZeroArea);
+                }
+                for i in 0..n {
+                    for j in (i + 1)..n {
+                        // Adjacent edges share a vertex by construction; skip them.
+                        if j == i + 1 || (i == 0 && j == n - 1) {
+                            continue;
+                        }
+                        let (a0, a1) = (vertices[i], vertices[(i + 1) % n]);
+                        let (b0, b1) = (vertices[j], vertices[(j + 1) % n]);
+                        if segments_intersect(a0, a1, b0, b1) {
+                            return Err(ShapeError::SelfIntersecting {
+                                first: i,
+                                second: j,
+                            });
+                        }
+                    }
+                }
+                // Adjacent edges that fold back onto each other also self-intersect.
+                for i in 0..n {
+                    let (prev, here, next) = (
+                        vertices[(i + n - 1) % n],
+                        vertices[i],
+                        vertices[(i + 1) % n],
+                    );
+                    let (u, w) = (prev - here, next - here);
+                    if u.perp_dot(w) == 0.0 && u.dot(w) > 0.0 {
+                        return Err(ShapeError::SelfIntersecting {
+                            first: (i + n - 1) % n,
+                            second: i,
+                        });
+                    }
+                }
+                Ok(())
+            }
+        }
+    }
+
+    /// The corners of a polygonal shape in the world frame, counter-clockwise for rectangles and
+    /// walls, in the given order for polygons; `None` for a circle (handled exactly elsewhere).
+    pub fn corners(&self) -> Option<Vec<DVec2>> {
+        match self {
+            ObstacleShape::Rectangle {
+                center,
+                half_extents,
+                angle,
+            } => {
+                let rotation = DVec2::from_angle(*angle);
+                let (hx, hy) = (half_extents.x, half_extents.y);
+                Some(
+                    [
+                        DVec2::new(-hx, -hy),
+                        DVec2::new(hx, -hy),
+                        DVec2::new(hx, hy),
+                        DVec2::new(-hx, hy),
+                    ]
+                    .map(|corner_in_shape| *center + rotation.rotate(corner_in_shape))
+                    .to_vec(),
+                )
+            }
+            ObstacleShape::Wall {
+                from,
+                to,
+                thickness,
+            } => {
+                let along = (*to - *from).normalize_or_zero();
+                let side = along.perp() * (thickness / 2.0);
+                Some(vec![*from - side, *to - side, *to + side, *from + side])
+            }
+            ObstacleShape::Polygon { vertices } => Some(vertices.clone()),
+            ObstacleShape::Circle { .. } => None,
+        }
+    }
+
+    /// A closed outline for drawing: the exact corners, or `circle_segments` points on a circle.
+    /// Queries never use the circle's polygon; it is only what gets drawn.
+    pub fn outline(&self, circle_segments: usize) -> Vec<DVec2> {
+        match self {
+            ObstacleShape::Circle { center, radius } => {
+                let n = circle_segments.max(3);
+                (0..n)
+                    .map(|k| {
+                        let angle = std::f64::consts::TAU * k as f64 / n as f64;
+                        *center + DVec2::from_angle(angle) * *radius
+                    })
+                    .collect()
+            }
+            _ => self.corners().unwrap_or_default(),
+        }
+    }
+
+    /// Whether a world point lies in the solid shape (boundary included, up to rounding).
+    pub fn contains_point(&self, point_in_world: DVec2) -> bool {
+        match self {
+            ObstacleShape::Circle { center, radius } => {
+                center.distance_squared(point_in_world) <= radius * radius
+            }
+            ObstacleShape::Rectangle {
+                center,
+                half_extents,
+                angle,
+            } => {
+                let point_in_shape = DVec2::from_angle(-angle).rotate(point_in_world - *center);
+                point_in_shape.x.abs() <= half_extents.x && point_in_shape.y.abs() <= half_extents.y
+            }
+            ObstacleShape::Wall {
+                from,
+                to,
+                thickness,
+            } => {
+                let along = (*to - *from).normalize_or_zero();
+                let d = point_in_world - *from;
+                let s = d.dot(along);
+                s >= 0.0 && s <= to.distance(*from) && along.perp_dot(d).abs() <= thickness / 2.0
+            }
+            ObstacleShape::Polygon { vertices } => polygon_contains(vertices, point_in_world),
+        }
+    }
+
+    /// The parry2d shape and its pose in the world: Cuboid, Ball, or (for polygons, convex or
+    /// not) the closed boundary Polyline, completed by a point-in-polygon test in the queries.
+    fn parry_shape(&self) -> (SharedShape, ParryPose) {
+        match self {
+            ObstacleShape::Rectangle {
+                center,
+                half_extents,
+                angle,
+            } => (
+                SharedShape::cuboid(half_extents.x, half_extents.y),
+                ParryPose::new(*center, *angle),
+            ),
+            ObstacleShape::Circle { center, radius } => (
+                SharedShape::ball(*radius),
+                ParryPose::from_translation(*center),
+            ),
+            ObstacleShape::Wall {
+                from,
+                to,
+                thickness,
+            } => {
+                let d = *to - *from;
+                (
+                    SharedShape::cuboid(d.length() / 2.0, thickness / 2.0),
+                    ParryPose::new((*from + *to) / 2.0, d.y.atan2(d.x)),
+                )
+            }
+            ObstacleShape::Polygon { vertices } => {
+                let n = vertices.len() as u32;
+                let indices = (0..n).map(|i| [i, (i + 1) % n]).collect();
+                (
+                    SharedShape::polyline(vertices.clone(), Some(indices)),
+                    ParryPose::IDENTITY,
+                )
+            }
+        }
+    }
 }
 
 /// One obstacle of the scenario; the optional name (e.g. "OBS1") is shown in the UI.
@@ -28,4 +410,258 @@ pub enum ObstacleShape {
 pub struct Obstacle {
     pub name: Option<String>,
     pub shape: ObstacleShape,
+}
+
+impl Obstacle {
+    /// An unnamed obstacle, the common case in code-built scenes.
+    pub fn new(shape: ObstacleShape) -> Self {
+        Self { name: None, shape }
+    }
+
+    /// The closed boundary as segments (last joins first); circles as `circle_segments` chords,
+    /// for drawing only.
+    pub fn boundary_segments(&self, circle_segments: usize) -> Vec<(DVec2, DVec2)> {
+        let outline = self.shape.outline(circle_segments);
+        let n = outline.len();
+        (0..n).map(|i| (outline[i], outline[(i + 1) % n])).collect()
+    }
+}
+
+/// The world-frame boundary of a collider, in the form the exact queries use.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) enum Solid {
+    /// An exact disc.
+    Circle { center: DVec2, radius: f64 },
+    /// A closed simple polygon (last vertex joins the first).
+    Polygon { vertices: Vec<DVec2> },
+}
+
+impl Solid {
+    /// Whether the world point is inside the solid.
+    pub(crate) fn contains(&self, point: DVec2) -> bool {
+        match self {
+            Solid::Circle { center, radius } => center.distance_squared(point) <= radius * radius,
+            Solid::Polygon { vertices } => polygon_contains(vertices, point),
+        }
+    }
+
+    /// Distance from a world point to the solid (0 inside).
+    pub(crate) fn distance(&self, point: DVec2) -> f64 {
+        match self {
+            Solid::Circle { center, radius } => (center.distance(point) - radius).max(0.0),
+            Solid::Polygon { vertices } => {
+                if polygon_contains(vertices, point) {
+                    return 0.0;
+                }
+                let n = vertices.len();
+                (0..n)
+                    .map(|i| point_segment_distance(point, vertices[i], vertices[(i + 1) % n]))
+                    .fold(f64::INFINITY, f64::min)
+            }
+        }
+    }
+}
+
+/// One obstacle or arena wall, built for queries.
+#[derive(Clone)]
+pub(crate) struct Collider {
+    /// Index into `World::obstacles()`, or `None` for an arena wall.
+    pub(crate) obstacle: Option<usize>,
+    pub(crate) solid: Solid,
+    shape: SharedShape,
+    world_from_shape: ParryPose,
+    pub(crate) aabb: Aabb,
+}
+
+/// Where the swept body disc first touched something during a move.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BodyHit {
+    /// Fraction of the move in [0, 1] at which the disc touched.
+    pub fraction: f64,
+    /// Index into `World::obstacles()`, or `None` for an arena wall.
+    pub obstacle: Option<usize>,
+}
+
+/// The real world: arena walls and obstacles, built once into query-ready shapes.
+#[derive(Clone)]
+pub struct World {
+    arena: Arena,
+    obstacles: Vec<Obstacle>,
+    colliders: Vec<Collider>,
+    bvh: Bvh,
+}
+
+impl fmt::Debug for World {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("World")
+            .field("arena", &self.arena)
+            .field("obstacles", &self.obstacles)
+            .field("shape_count", &self.colliders.len())
+            .finish()
+    }
+}
+
+impl World {
+    /// Builds the shapes of every obstacle and of the four arena walls, and a BVH over them.
+    /// Obstacles that fail [`ObstacleShape::validate`] are kept in `obstacles()` but get no
+    /// shape (they would poison the BVH with NaN); use [`World::try_new`] to reject them.
+    pub fn new(arena: Arena, obstacles: Vec<Obstacle>) -> World {
+        let mut colliders = Vec::with_capacity(obstacles.len() + 4);
+        for (index, obstacle) in obstacles.iter().enumerate() {
+            if obstacle.shape.validate().is_ok() {
+                colliders.push(Self::collider(&obstacle.shape, Some(index)));
+            }
+        }
+        if arena.min.is_finite() && arena.max.is_finite() {
+            for wall in arena.wall_shapes() {
+                colliders.push(Self::collider(&wall, None));
+            }
+        }
+        let aabbs: Vec<Aabb> = colliders.iter().map(|c| c.aabb).collect();
+        let bvh = Bvh::from_leaves(BvhBuildStrategy::default(), &aabbs);
+        World {
+            arena,
+            obstacles,
+            colliders,
+            bvh,
+        }
+    }
+
+    /// Like [`World::new`] but fails on the first invalid obstacle (its index) or arena.
+    pub fn try_new(
+        arena: Arena,
+        obstacles: Vec<Obstacle>,
+    ) -> Result<World, (Option<usize>, ShapeError)> {
+        arena.validate().map_err(|e| (None, e))?;
+        for (index, obstacle) in obstacles.iter().enumerate() {
+            obstacle.shape.validate().map_err(|e| (Some(index), e))?;
+        }
+        Ok(World::new(arena, obstacles))
+    }
+
+    fn collider(shape: &ObstacleShape, obstacle: Option<usize>) -> Collider {
+        let (parry_shape, world_from_shape) = shape.parry_shape();
+        let aabb = parry_shape.compute_aabb(&world_from_shape);
+        let solid = match shape {
+            ObstacleShape::Circle { center, radius } => Solid::Circle {
+                center: *center,
+                radius: *radius,
+            },
+            _ => Solid::Polygon {
+                vertices: shape.corners().unwrap_or_default(),
+            },
+        };
+        Collider {
+            obstacle,
+            solid,
+            shape: parry_shape,
+            world_from_shape,
+            aabb,
+        }
+    }
+
+    /// The arena the world was built with.
+    pub fn arena(&self) -> &Arena {
+        &self.arena
+    }
+
+    /// The real obstacles, in scenario order (the indices used by `Outcome::Collided`).
+    pub fn obstacles(&self) -> &[Obstacle] {
+        &self.obstacles
+    }
+
+    /// How many parry2d shapes the world holds: valid obstacles plus the four arena walls.
+    pub fn shape_count(&self) -> usize {
+        self.colliders.len()
+    }
+
+    /// Calls `visit` for every collider whose AABB meets `aabb` (BVH when there are many).
+    pub(crate) fn for_each_collider_in(&self, aabb: &Aabb, mut visit: impl FnMut(&Collider)) {
+        if self.colliders.len() >= BVH_MIN_COLLIDERS {
+            for leaf in self.bvh.intersect_aabb(aabb) {
+                if let Some(collider) = self.colliders.get(leaf as usize) {
+                    visit(collider);
+                }
+            }
+        } else {
+            for collider in &self.colliders {
+                if collider.aabb.intersects(aabb) {
+                    visit(collider);
+                }
+            }
+        }
+    }
+
+    /// Distance from a world point to the nearest obstacle or arena wall surface (0 inside one),
+    /// and which obstacle it is (`None` for an arena wall). Used for clearance and to reject a
+    /// start or target placed inside an obstacle.
+    pub fn distance_to_obstacles(&self, point_in_world: DVec2) -> (f64, Option<usize>) {
+        let mut best = (f64::INFINITY, None);
+        for collider in &self.colliders {
+            // The AABB distance is a lower bound; skip colliders that cannot beat the best.
+            let lower_bound = collider.aabb.distance_to_local_point(point_in_world, true);
+            if lower_bound >= best.0 {
+                continue;
+            }
+            let distance = collider.solid.distance(point_in_world);
+            if distance < best.0 {
+                best = (distance, collider.obstacle);
+            }
+        }
+        best
+    }
+
+    /// Sweeps the body disc (radius `radius`) in a straight line from `from` to `to` and returns
+    /// the first contact with a real obstacle or wall, if any. Continuous: no thickness of wall
+    /// and no speed can be tunnelled through. A disc that ends with its centre inside a polygon
+    /// (whose parry2d shape is only its boundary) also counts as a hit at the end.
+    pub fn cast_body(&self, from: DVec2, to: DVec2, radius: f64) -> Option<BodyHit> {
+        let ball = Ball::new(radius);
+        let motion = to - from;
+        let swept = Aabb::from_points([from, to]).loosened(radius + 1e-9);
+        let start = ParryPose::from_translation(from);
+        let options = ShapeCastOptions {
+            max_time_of_impact: 1.0,
+            target_distance: 0.0,
+            stop_at_penetration: true,
+            compute_impact_geometry_on_penetration: false,
+        };
+        let mut first: Option<BodyHit> = None;
+        self.for_each_collider_in(&swept, |collider| {
+            if motion == DVec2::ZERO {
+                // Nothing to sweep (a spin in place): the disc either overlaps or it does not.
+                if collider.solid.distance(from) < radius && first.is_none() {
+                    first = Some(BodyHit {
+                        fraction: 0.0,
+                        obstacle: collider.obstacle,
+                    });
+                }
+                return;
+            }
+            let fraction = match cast_shapes(
+                &start,
+                motion,
+                &ball,
+                &collider.world_from_shape,
+                DVec2::ZERO,
+                collider.shape.as_ref(),
+                options,
+            ) {
+                Ok(Some(hit)) => Some(hit.time_of_impact.clamp(0.0, 1.0)),
+                Ok(None) => None,
+                // Every shape built here is supported; fall back to the exact end-point test.
+                Err(_) => (collider.solid.distance(to) < radius).then_some(1.0),
+            };
+            let fraction = fraction.or_else(|| collider.solid.contains(to).then_some(1.0));
+            if let Some(fraction) = fraction
+                && first.is_none_or(|f| fraction < f.fraction)
+            {
+                first = Some(BodyHit {
+                    fraction,
+                    obstacle: collider.obstacle,
+                });
+            }
+        });
+        first
+    }
 }
