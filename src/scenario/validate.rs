@@ -1,0 +1,620 @@
+//! The rules a parsed scenario must meet before it reaches the simulation. Bad input is the
+//! scenario's to reject, with the field path, so that the sim can assume sane numbers and the
+//! user learns what to fix. The geometry here is plain f64 math (signed distances, segment
+//! tests) so it needs nothing from the sim and never panics.
+
+use glam::DVec2;
+
+use super::Scenario;
+use super::locate::FieldPath;
+use super::spec::{Coord, ObstacleSpec};
+use crate::sim::SONAR_COUNT;
+
+/// The longest step the fixed-step loop accepts (s); beyond it the arc integration and the
+/// sonar sampling get too coarse for the paper's speeds.
+pub const MAX_DT_S: f64 = 0.1;
+
+/// Polygons are checked for self-intersection pairwise; this bounds that work.
+pub const MAX_POLYGON_VERTICES: usize = 4096;
+
+/// One broken rule: which field, and what is wrong with it.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Issue {
+    /// Where in the scenario.
+    pub path: FieldPath,
+    /// What is wrong, in plain words.
+    pub message: String,
+}
+
+#[derive(Default)]
+struct Checker {
+    issues: Vec<Issue>,
+}
+
+impl Checker {
+    fn push(&mut self, path: FieldPath, message: impl Into<String>) {
+        self.issues.push(Issue {
+            path,
+            message: message.into(),
+        });
+    }
+
+    /// True when `v` is finite; records an issue otherwise.
+    fn finite(&mut self, path: FieldPath, v: f64) -> bool {
+        if v.is_finite() {
+            true
+        } else {
+            self.push(path, format!("must be a finite number, got {v}"));
+            false
+        }
+    }
+
+    fn coord(&mut self, path: FieldPath, c: Coord) -> bool {
+        let a = self.finite(path.index(0), c.0);
+        let b = self.finite(path.index(1), c.1);
+        a && b
+    }
+
+    /// True when `v` is finite and > 0.
+    fn positive(&mut self, path: FieldPath, v: f64) -> bool {
+        if !self.finite(path.clone(), v) {
+            return false;
+        }
+        if v > 0.0 {
+            true
+        } else {
+            self.push(path, format!("must be positive, got {v}"));
+            false
+        }
+    }
+
+    /// True when `v` is finite and ≥ 0.
+    fn non_negative(&mut self, path: FieldPath, v: f64) -> bool {
+        if !self.finite(path.clone(), v) {
+            return false;
+        }
+        if v >= 0.0 {
+            true
+        } else {
+            self.push(path, format!("must not be negative, got {v}"));
+            false
+        }
+    }
+}
+
+/// Every broken rule of `s`, in file order as far as possible; empty when `s` is valid.
+pub fn issues(s: &Scenario) -> Vec<Issue> {
+    let root = FieldPath::root();
+    let mut c = Checker::default();
+
+    if s.name.trim().is_empty() {
+        c.push(root.field("name"), "must not be empty");
+    }
+
+    // Arena.
+    let arena_path = root.field("arena");
+    let a = &s.arena;
+    let corners_ok =
+        c.coord(arena_path.field("min"), a.min) & c.coord(arena_path.field("max"), a.max);
+    let wall_ok = c.positive(arena_path.field("wall_thickness"), a.wall_thickness);
+    let mut arena_ok = corners_ok && wall_ok;
+    if corners_ok {
+        let size = a.max.to_dvec2() - a.min.to_dvec2();
+        if !(size.x > 0.0 && size.y > 0.0) {
+            c.push(
+                arena_path.field("max"),
+                format!(
+                    "must lie above and to the right of arena.min (size {} x {} m)",
+                    size.x, size.y
+                ),
+            );
+            arena_ok = false;
+        } else if wall_ok && !(size.x > 2.0 * a.wall_thickness && size.y > 2.0 * a.wall_thickness) {
+            c.push(
+                arena_path.field("wall_thickness"),
+                format!(
+                    "walls {} m thick leave no free interior in a {} x {} m arena",
+                    a.wall_thickness, size.x, size.y
+                ),
+            );
+            arena_ok = false;
+        }
+    }
+
+    // Start and target.
+    let start_path = root.field("start");
+    let target_path = root.field("target");
+    let start_ok = c.finite(start_path.field("x"), s.start.x)
+        & c.finite(start_path.field("y"), s.start.y)
+        & c.finite(start_path.field("heading_deg"), s.start.heading_deg);
+    let target_ok =
+        c.finite(target_path.field("x"), s.target.x) & c.finite(target_path.field("y"), s.target.y);
+
+    // Obstacles.
+    let obstacles_path = root.field("obstacles");
+    let mut obstacles_ok = true;
+    for (i, o) in s.obstacles.iter().enumerate() {
+        obstacles_ok &= check_obstacle(&mut c, obstacles_path.index(i), o);
+    }
+
+    // Robot.
+    let robot_path = root.field("robot");
+    let r = &s.robot;
+    let robot_ok = c.positive(robot_path.field("wheel_radius"), r.wheel_radius)
+        & c.positive(robot_path.field("half_track"), r.half_track)
+        & c.positive(robot_path.field("body_radius"), r.body_radius)
+        & c.positive(
+            robot_path.field("max_wheel_speed_rad_s"),
+            r.max_wheel_speed_rad_s,
+        );
+
+    // Sonar.
+    let sonar_path = root.field("sonar");
+    let so = &s.sonar;
+    let angles_path = sonar_path.field("mounting_angles_deg");
+    if so.mounting_angles_deg.len() != SONAR_COUNT {
+        c.push(
+            angles_path.clone(),
+            format!(
+                "must list exactly {SONAR_COUNT} angles (sensors 1..{SONAR_COUNT}, left to right), got {}",
+                so.mounting_angles_deg.len()
+            ),
+        );
+    }
+    for (i, &angle) in so.mounting_angles_deg.iter().enumerate() {
+        if c.finite(angles_path.index(i), angle) && !(-180.0..=180.0).contains(&angle) {
+            c.push(
+                angles_path.index(i),
+                format!("must be within [-180, 180] degrees, got {angle}"),
+            );
+        }
+    }
+    if c.positive(sonar_path.field("half_aperture_deg"), so.half_aperture_deg)
+        && so.half_aperture_deg > 90.0
+    {
+        c.push(
+            sonar_path.field("half_aperture_deg"),
+            format!("must be at most 90 degrees, got {}", so.half_aperture_deg),
+        );
+    }
+    let range_ok = c.positive(sonar_path.field("max_range"), so.max_range);
+    if c.positive(
+        sonar_path.field("detection_threshold"),
+        so.detection_threshold,
+    ) && range_ok
+        && so.detection_threshold > so.max_range
+    {
+        c.push(
+            sonar_path.field("detection_threshold"),
+            format!(
+                "must not exceed sonar.max_range ({} m), got {}",
+                so.max_range, so.detection_threshold
+            ),
+        );
+    }
+    c.non_negative(sonar_path.field("noise_std"), so.noise_std);
+
+    // Timing.
+    let dt_ok = c.finite(root.field("dt_s"), s.dt_s);
+    if dt_ok && !(s.dt_s > 0.0 && s.dt_s <= MAX_DT_S) {
+        c.push(
+            root.field("dt_s"),
+            format!("must be in (0, {MAX_DT_S}] s, got {}", s.dt_s),
+        );
+    }
+    if c.positive(root.field("max_time_s"), s.max_time_s) && dt_ok && s.max_time_s < s.dt_s {
+        c.push(
+            root.field("max_time_s"),
+            format!(
+                "must be at least one step (dt_s = {} s), got {}",
+                s.dt_s, s.max_time_s
+            ),
+        );
+    }
+    c.positive(root.field("arrival_radius"), s.arrival_radius);
+    if let Some(t) = s.loop_timeout_s {
+        c.positive(root.field("loop_timeout_s"), t);
+    }
+
+    // Placement: only meaningful once the numbers involved are sane.
+    if arena_ok && start_ok && target_ok && robot_ok && obstacles_ok {
+        check_placement(&mut c, s);
+    }
+
+    c.issues
+}
+
+/// Checks one obstacle's numbers and shape; true when it is usable for geometry.
+fn check_obstacle(c: &mut Checker, path: FieldPath, o: &ObstacleSpec) -> bool {
+    match o {
+        ObstacleSpec::Rectangle {
+            min,
+            max,
+            angle_deg,
+            ..
+        } => {
+            let ok = c.coord(path.field("min"), *min)
+                & c.coord(path.field("max"), *max)
+                & c.finite(path.field("angle_deg"), *angle_deg);
+            if !ok {
+                return false;
+            }
+            let size = max.to_dvec2() - min.to_dvec2();
+            if !(size.x > 0.0 && size.y > 0.0) {
+                c.push(
+                    path.field("max"),
+                    format!(
+                        "must exceed min in both x and y (zero or negative size {} x {} m)",
+                        size.x, size.y
+                    ),
+                );
+                return false;
+            }
+            true
+        }
+        ObstacleSpec::Circle { center, radius, .. } => {
+            c.coord(path.field("center"), *center) & c.positive(path.field("radius"), *radius)
+        }
+        ObstacleSpec::Wall {
+            from,
+            to,
+            thickness,
+            ..
+        } => {
+            let ok = c.coord(path.field("from"), *from)
+                & c.coord(path.field("to"), *to)
+                & c.positive(path.field("thickness"), *thickness);
+            if ok && from == to {
+                c.push(
+                    path.field("to"),
+                    "must differ from `from` (zero-length wall)",
+                );
+                return false;
+            }
+            ok
+        }
+        ObstacleSpec::Polygon { vertices, .. } => {
+            check_polygon(c, path.field("vertices"), vertices)
+        }
+    }
+}
+
+fn check_polygon(c: &mut Checker, path: FieldPath, vertices: &[Coord]) -> bool {
+    let n = vertices.len();
+    if n < 3 {
+        c.push(
+            path,
+            format!("a polygon needs at least 3 vertices, got {n}"),
+        );
+        return false;
+    }
+    if n > MAX_POLYGON_VERTICES {
+        c.push(
+            path,
+            format!("at most {MAX_POLYGON_VERTICES} vertices are supported, got {n}"),
+        );
+        return false;
+    }
+    let mut ok = true;
+    for (j, v) in vertices.iter().enumerate() {
+        ok &= c.coord(path.index(j), *v);
+    }
+    if !ok {
+        return false;
+    }
+    let pts: Vec<DVec2> = vertices.iter().map(|v| v.to_dvec2()).collect();
+    for j in 1..n {
+        if pts[j] == pts[j - 1] {
+            c.push(
+                path.index(j),
+                format!("repeats the previous vertex ({}, {})", pts[j].x, pts[j].y),
+            );
+            return false;
+        }
+    }
+    if pts[n - 1] == pts[0] {
+        c.push(
+            path.index(n - 1),
+            "repeats vertex 0: polygons close themselves, do not repeat the first vertex",
+        );
+        return false;
+    }
+    let scale = pts
+        .iter()
+        .fold(0.0f64, |m, p| m.max(p.x.abs()).max(p.y.abs()))
+        .max(1.0);
+    if polygon_area(&pts).abs() <= 1e-12 * scale * scale {
+        c.push(path, "has zero area (all vertices on one line)");
+        return false;
+    }
+    if let Some((e1, e2)) = self_intersection(&pts) {
+        c.push(
+            path,
+            format!(
+                "is self-intersecting: edge {e1} (vertex {e1} to {}) meets edge {e2} (vertex {e2} to {}); \
+                 list the vertices in order around the outline",
+                (e1 + 1) % n,
+                (e2 + 1) % n
+            ),
+        );
+        return false;
+    }
+    true
+}
+
+/// Signed area (shoelace); positive for counter-clockwise.
+fn polygon_area(pts: &[DVec2]) -> f64 {
+    let n = pts.len();
+    (0..n)
+        .map(|i| pts[i].perp_dot(pts[(i + 1) % n]))
+        .sum::<f64>()
+        * 0.5
+}
+
+fn orient(a: DVec2, b: DVec2, c: DVec2) -> f64 {
+    (b - a).perp_dot(c - a)
+}
+
+fn on_segment(a: DVec2, b: DVec2, p: DVec2) -> bool {
+    p.x >= a.x.min(b.x) && p.x <= a.x.max(b.x) && p.y >= a.y.min(b.y) && p.y <= a.y.max(b.y)
+}
+
+/// True when the closed segments `ab` and `cd` share any point.
+fn segments_touch(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> bool {
+    let (o1, o2, o3, o4) = (
+        orient(a, b, c),
+        orient(a, b, d),
+        orient(c, d, a),
+        orient(c, d, b),
+    );
+    if ((o1 > 0.0 && o2 < 0.0) || (o1 < 0.0 && o2 > 0.0))
+        && ((o3 > 0.0 && o4 < 0.0) || (o3 < 0.0 && o4 > 0.0))
+    {
+        return true;
+    }
+    (o1 == 0.0 && on_segment(a, b, c))
+        || (o2 == 0.0 && on_segment(a, b, d))
+        || (o3 == 0.0 && on_segment(c, d, a))
+        || (o4 == 0.0 && on_segment(c, d, b))
+}
+
+/// The first pair of edges (by index) that cross or touch other than at their shared vertex;
+/// edge `i` runs from vertex `i` to vertex `i + 1`.
+fn self_intersection(pts: &[DVec2]) -> Option<(usize, usize)> {
+    let n = pts.len();
+    let edge = |i: usize| (pts[i], pts[(i + 1) % n]);
+    for i in 0..n {
+        let (a, b) = edge(i);
+        // Adjacent edge i+1 shares vertex b: they overlap only if it folds straight back.
+        let c = pts[(i + 2) % n];
+        if orient(a, b, c) == 0.0 && (b - a).dot(c - b) < 0.0 {
+            let j = (i + 1) % n;
+            return Some((i.min(j), i.max(j)));
+        }
+        for j in (i + 2)..n {
+            if i == 0 && j == n - 1 {
+                continue; // adjacent through the closing edge
+            }
+            let (c, d) = edge(j);
+            if segments_touch(a, b, c, d) {
+                return Some((i, j));
+            }
+        }
+    }
+    None
+}
+
+/// Signed distance from `p` to the obstacle (negative inside), in metres.
+pub fn signed_distance(o: &ObstacleSpec, p: DVec2) -> f64 {
+    match o {
+        ObstacleSpec::Circle { center, radius, .. } => (p - center.to_dvec2()).length() - radius,
+        ObstacleSpec::Rectangle {
+            min,
+            max,
+            angle_deg,
+            ..
+        } => {
+            let (min, max) = (min.to_dvec2(), max.to_dvec2());
+            box_distance(
+                (min + max) * 0.5,
+                (max - min) * 0.5,
+                angle_deg.to_radians(),
+                p,
+            )
+        }
+        ObstacleSpec::Wall {
+            from,
+            to,
+            thickness,
+            ..
+        } => {
+            let (from, to) = (from.to_dvec2(), to.to_dvec2());
+            let d = to - from;
+            let half = DVec2::new(d.length() * 0.5, thickness * 0.5);
+            box_distance((from + to) * 0.5, half, d.y.atan2(d.x), p)
+        }
+        ObstacleSpec::Polygon { vertices, .. } => {
+            let pts: Vec<DVec2> = vertices.iter().map(|v| v.to_dvec2()).collect();
+            polygon_distance(&pts, p)
+        }
+    }
+}
+
+fn box_distance(center: DVec2, half: DVec2, angle: f64, p: DVec2) -> f64 {
+    let q = DVec2::from_angle(-angle).rotate(p - center).abs() - half;
+    q.max(DVec2::ZERO).length() + q.x.max(q.y).min(0.0)
+}
+
+fn polygon_distance(pts: &[DVec2], p: DVec2) -> f64 {
+    let n = pts.len();
+    if n == 0 {
+        return f64::INFINITY;
+    }
+    let mut best = f64::INFINITY;
+    let mut inside = false;
+    for i in 0..n {
+        let (a, b) = (pts[i], pts[(i + 1) % n]);
+        let ab = b - a;
+        let len2 = ab.length_squared();
+        let t = if len2 > 0.0 {
+            ((p - a).dot(ab) / len2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        best = best.min((p - (a + ab * t)).length());
+        if (a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) / (b.y - a.y) * (b.x - a.x) {
+            inside = !inside;
+        }
+    }
+    if inside { -best } else { best }
+}
+
+fn describe(i: usize, o: &ObstacleSpec) -> String {
+    if o.name().is_empty() {
+        format!("obstacles[{i}] ({})", o.kind())
+    } else {
+        format!("obstacles[{i}] ({} {:?})", o.kind(), o.name())
+    }
+}
+
+/// Start and target must be in the arena's free interior and clear of the obstacles.
+fn check_placement(c: &mut Checker, s: &Scenario) {
+    let root = FieldPath::root();
+    let a = &s.arena;
+    let lo = a.min.to_dvec2() + DVec2::splat(a.wall_thickness);
+    let hi = a.max.to_dvec2() - DVec2::splat(a.wall_thickness);
+    let interior = format!("[{}, {}] x [{}, {}]", lo.x, hi.x, lo.y, hi.y);
+    let r = s.robot.body_radius;
+    let start = s.start.position();
+    let target = s.target.to_dvec2();
+
+    if !(start.x - r >= lo.x && start.x + r <= hi.x && start.y - r >= lo.y && start.y + r <= hi.y) {
+        c.push(
+            root.field("start"),
+            format!(
+                "the robot's disc (radius {r} m) at ({}, {}) is not inside the arena's free interior {interior}",
+                start.x, start.y
+            ),
+        );
+    }
+    if !(target.x > lo.x && target.x < hi.x && target.y > lo.y && target.y < hi.y) {
+        c.push(
+            root.field("target"),
+            format!(
+                "({}, {}) is outside the arena's free interior {interior}",
+                target.x, target.y
+            ),
+        );
+    }
+    for (i, o) in s.obstacles.iter().enumerate() {
+        if signed_distance(o, start) < r {
+            c.push(
+                root.field("start"),
+                format!(
+                    "the robot's disc (radius {r} m) at ({}, {}) overlaps {}",
+                    start.x,
+                    start.y,
+                    describe(i, o)
+                ),
+            );
+        }
+        if signed_distance(o, target) <= 0.0 {
+            c.push(
+                root.field("target"),
+                format!(
+                    "({}, {}) lies inside {}",
+                    target.x,
+                    target.y,
+                    describe(i, o)
+                ),
+            );
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn poly(pts: &[(f64, f64)]) -> Vec<DVec2> {
+        pts.iter().map(|&(x, y)| DVec2::new(x, y)).collect()
+    }
+
+    #[test]
+    fn bow_tie_is_self_intersecting() {
+        let p = poly(&[(0.0, 0.0), (1.0, 1.0), (1.0, 0.0), (0.0, 1.0)]);
+        assert_eq!(self_intersection(&p), Some((0, 2)));
+    }
+
+    #[test]
+    fn simple_polygons_pass() {
+        let tri = poly(&[(1.0, 1.0), (2.0, 1.0), (1.5, 2.0)]);
+        assert_eq!(self_intersection(&tri), None);
+        let concave_u = poly(&[
+            (0.0, 0.0),
+            (3.0, 0.0),
+            (3.0, 3.0),
+            (2.0, 3.0),
+            (2.0, 1.0),
+            (1.0, 1.0),
+            (1.0, 3.0),
+            (0.0, 3.0),
+        ]);
+        assert_eq!(self_intersection(&concave_u), None);
+        let mut cw = concave_u.clone();
+        cw.reverse();
+        assert_eq!(self_intersection(&cw), None);
+        // A collinear middle vertex is harmless.
+        let sq = poly(&[(0.0, 0.0), (1.0, 0.0), (2.0, 0.0), (2.0, 2.0), (0.0, 2.0)]);
+        assert_eq!(self_intersection(&sq), None);
+    }
+
+    #[test]
+    fn spikes_and_touching_edges_are_self_intersecting() {
+        let spike = poly(&[(0.0, 0.0), (2.0, 0.0), (1.0, 0.0), (1.0, 1.0)]);
+        assert!(self_intersection(&spike).is_some());
+        // Vertex 4 touches edge 0 at its middle.
+        let touch = poly(&[
+            (0.0, 0.0),
+            (2.0, 0.0),
+            (2.0, 2.0),
+            (1.5, 2.0),
+            (1.0, 0.0),
+            (0.0, 2.0),
+        ]);
+        assert!(self_intersection(&touch).is_some());
+    }
+
+    #[test]
+    fn signed_distances() {
+        let circle = ObstacleSpec::Circle {
+            name: String::new(),
+            center: Coord(0.0, 0.0),
+            radius: 1.0,
+        };
+        assert!((signed_distance(&circle, DVec2::new(3.0, 0.0)) - 2.0).abs() < 1e-12);
+        assert!(signed_distance(&circle, DVec2::ZERO) < 0.0);
+        let rect = ObstacleSpec::Rectangle {
+            name: String::new(),
+            min: Coord(-1.0, -0.5),
+            max: Coord(1.0, 0.5),
+            angle_deg: 90.0,
+        };
+        // Rotated 90°: now 1 wide in x, 2 tall in y.
+        assert!((signed_distance(&rect, DVec2::new(1.5, 0.0)) - 1.0).abs() < 1e-9);
+        assert!(signed_distance(&rect, DVec2::new(0.0, 0.9)) < 0.0);
+        let wall = ObstacleSpec::Wall {
+            name: String::new(),
+            from: Coord(0.0, 0.0),
+            to: Coord(0.0, 4.0),
+            thickness: 0.2,
+        };
+        assert!((signed_distance(&wall, DVec2::new(1.1, 2.0)) - 1.0).abs() < 1e-9);
+        let tri = ObstacleSpec::Polygon {
+            name: String::new(),
+            vertices: vec![Coord(0.0, 0.0), Coord(4.0, 0.0), Coord(0.0, 4.0)],
+        };
+        assert!(signed_distance(&tri, DVec2::new(1.0, 1.0)) < 0.0);
+        assert!((signed_distance(&tri, DVec2::new(1.0, -2.0)) - 2.0).abs() < 1e-12);
+    }
+}
