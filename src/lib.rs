@@ -5,6 +5,8 @@
 //! [`sim`] (world, robot, sonar, metrics), [`nav`] (the navigation methods), [`scenario`]
 //! (RON files), [`render`] (wgpu), `app` (window) and [`cli`]. See ARCHITECTURE.md.
 
+#[cfg(feature = "window")]
+pub mod app;
 pub mod cli;
 pub mod experiment;
 pub mod fuzzy;
