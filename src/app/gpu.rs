@@ -1,0 +1,206 @@
+//! wgpu for the window: instance, adapter, device, the window's surface and the egui
+//! painter. Follows the project's feasibility notes (wgpu 30, egui-wgpu 0.37): GL needs the
+//! display handle, `render` needs a `'static` pass, texture deltas must be cleared.
+
+use std::sync::Arc;
+
+use winit::event_loop::ActiveEventLoop;
+use winit::window::Window;
+
+use super::state::App;
+use super::window::WindowError;
+
+/// The GPU objects of the window.
+pub struct Gpu {
+    surface: wgpu::Surface<'static>,
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    config: wgpu::SurfaceConfiguration,
+    egui: egui_wgpu::Renderer,
+    max_texture_side: usize,
+}
+
+impl Gpu {
+    /// Sets up wgpu for `window` (size in physical pixels). A machine with no driver gets a
+    /// [`WindowError::NoAdapter`] saying what to install.
+    pub fn for_window(
+        event_loop: &ActiveEventLoop,
+        window: Arc<Window>,
+        size: [u32; 2],
+    ) -> Result<Gpu, WindowError> {
+        let descriptor = wgpu::InstanceDescriptor::new_with_display_handle(Box::new(
+            event_loop.owned_display_handle(),
+        ))
+        .with_env();
+        let instance = wgpu::Instance::new(descriptor);
+        let surface = instance
+            .create_surface(window)
+            .map_err(|e| WindowError::Setup(format!("cannot create the window surface: {e}")))?;
+        let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
+            power_preference: wgpu::PowerPreference::default(),
+            force_fallback_adapter: false,
+            compatible_surface: Some(&surface),
+            apply_limit_buckets: false,
+        }))
+        .map_err(|e| WindowError::NoAdapter(e.to_string()))?;
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("fuzzynav window"),
+            required_limits: wgpu::Limits::downlevel_defaults().using_resolution(adapter.limits()),
+            ..Default::default()
+        }))
+        .map_err(|e| WindowError::Setup(format!("cannot open the GPU device: {e}")))?;
+        let capabilities = surface.get_capabilities(&adapter);
+        let format = capabilities
+            .formats
+            .iter()
+            .copied()
+            .find(|f| f.is_srgb())
+            .or_else(|| capabilities.formats.first().copied())
+            .ok_or_else(|| {
+                WindowError::Setup("the window surface offers no pixel format".to_owned())
+            })?;
+        let present_mode = if capabilities
+            .present_modes
+            .contains(&wgpu::PresentMode::Fifo)
+        {
+            wgpu::PresentMode::Fifo
+        } else {
+            wgpu::PresentMode::AutoVsync
+        };
+        let config = wgpu::SurfaceConfiguration {
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+            format,
+            width: size[0].max(1),
+            height: size[1].max(1),
+            present_mode,
+            desired_maximum_frame_latency: 2,
+            alpha_mode: capabilities
+                .alpha_modes
+                .first()
+                .copied()
+                .unwrap_or(wgpu::CompositeAlphaMode::Auto),
+            view_formats: Vec::new(),
+            color_space: wgpu::SurfaceColorSpace::Auto,
+        };
+        surface.configure(&device, &config);
+        let egui = egui_wgpu::Renderer::new(
+            &device,
+            format,
+            egui_wgpu::RendererOptions {
+                msaa_samples: 1,
+                ..Default::default()
+            },
+        );
+        let max_texture_side = device.limits().max_texture_dimension_2d as usize;
+        Ok(Gpu {
+            surface,
+            device,
+            queue,
+            config,
+            egui,
+            max_texture_side,
+        })
+    }
+
+    /// The largest texture egui may upload.
+    pub fn max_texture_side(&self) -> usize {
+        self.max_texture_side
+    }
+
+    /// Reconfigures the surface after the window changed size (physical pixels).
+    pub fn resize(&mut self, size: [u32; 2]) {
+        if size[0] == 0 || size[1] == 0 {
+            return;
+        }
+        self.config.width = size[0];
+        self.config.height = size[1];
+        self.surface.configure(&self.device, &self.config);
+    }
+
+    /// Paints one egui frame (and the scene layer) and presents it. Returns a message when
+    /// the frame could not be drawn; the next frame tries again.
+    pub fn paint(
+        &mut self,
+        context: &egui::Context,
+        mut output: egui::FullOutput,
+        pixels_per_point: f32,
+        app: &mut App,
+    ) -> Result<(), String> {
+        // Texture uploads first: a skipped frame must not lose the font atlas.
+        for (id, deltas) in &output.textures_delta.set {
+            for delta in deltas {
+                self.egui
+                    .update_texture(&self.device, &self.queue, *id, delta);
+            }
+        }
+        let frame = match self.surface.get_current_texture() {
+            wgpu::CurrentSurfaceTexture::Success(frame)
+            | wgpu::CurrentSurfaceTexture::Suboptimal(frame) => frame,
+            wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
+                self.surface.configure(&self.device, &self.config);
+                free_textures(&mut self.egui, &mut output.textures_delta);
+                return Ok(());
+            }
+            wgpu::CurrentSurfaceTexture::Timeout
+            | wgpu::CurrentSurfaceTexture::Occluded
+            | wgpu::CurrentSurfaceTexture::Validation => {
+                free_textures(&mut self.egui, &mut output.textures_delta);
+                return Ok(());
+            }
+        };
+        let _ = app;
+        let primitives = context.tessellate(std::mem::take(&mut output.shapes), pixels_per_point);
+        let screen = egui_wgpu::ScreenDescriptor {
+            size_in_pixels: [self.config.width, self.config.height],
+            pixels_per_point,
+        };
+        let view = frame
+            .texture
+            .create_view(&wgpu::TextureViewDescriptor::default());
+        let mut encoder = self
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("fuzzynav frame"),
+            });
+        let mut commands = self.egui.update_buffers(
+            &self.device,
+            &self.queue,
+            &mut encoder,
+            &primitives,
+            &screen,
+        );
+        {
+            let mut pass = encoder
+                .begin_render_pass(&wgpu::RenderPassDescriptor {
+                    label: Some("egui"),
+                    color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                        view: &view,
+                        depth_slice: None,
+                        resolve_target: None,
+                        ops: wgpu::Operations {
+                            load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                            store: wgpu::StoreOp::Store,
+                        },
+                    })],
+                    depth_stencil_attachment: None,
+                    timestamp_writes: None,
+                    occlusion_query_set: None,
+                    multiview_mask: None,
+                })
+                .forget_lifetime();
+            self.egui.render(&mut pass, &primitives, &screen);
+        }
+        commands.push(encoder.finish());
+        self.queue.submit(commands);
+        self.queue.present(frame);
+        free_textures(&mut self.egui, &mut output.textures_delta);
+        Ok(())
+    }
+}
+
+fn free_textures(renderer: &mut egui_wgpu::Renderer, delta: &mut egui::TexturesDelta) {
+    for id in &delta.free {
+        renderer.free_texture(id);
+    }
+    delta.clear();
+}

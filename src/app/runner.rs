@@ -1,0 +1,265 @@
+//! The simulation clock of the window: the simulation steps at its own fixed dt, decoupled
+//! from the frame rate. Each frame adds real time × speed to an accumulator and takes as many
+//! fixed steps as fit, within a bounded amount of work, so a slow frame never snowballs.
+
+use std::time::{Duration, Instant};
+
+use crate::nav::{BindError, Controllers, Method};
+use crate::scenario::Scenario;
+use crate::sim::{Outcome, Simulation};
+
+use super::live::{LinkHandle, LiveNavigator};
+
+/// Most steps one frame may take, whatever the speed; beyond it the backlog is dropped.
+pub const MAX_STEPS_PER_FRAME: u64 = 20_000;
+/// Wall-clock budget for stepping in one frame, so the window stays responsive.
+pub const STEP_BUDGET: Duration = Duration::from_millis(9);
+/// Real time (s) longer than this between frames counts as this much (the window was
+/// dragged or the machine paused): no burst of catch-up steps afterwards.
+pub const MAX_FRAME_DT: f64 = 0.1;
+
+/// How fast simulated time runs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Speed {
+    /// Simulated seconds per real second.
+    Factor(f64),
+    /// As many steps as the per-frame budget allows.
+    Fastest,
+}
+
+impl Speed {
+    /// The speeds the control bar offers, slowest first.
+    pub const PRESETS: [Speed; 8] = [
+        Speed::Factor(0.1),
+        Speed::Factor(0.25),
+        Speed::Factor(0.5),
+        Speed::Factor(1.0),
+        Speed::Factor(2.0),
+        Speed::Factor(5.0),
+        Speed::Factor(10.0),
+        Speed::Fastest,
+    ];
+
+    /// The label in the speed menu.
+    pub fn label(self) -> String {
+        match self {
+            Speed::Factor(f) => format!("{f}x"),
+            Speed::Fastest => "max".to_owned(),
+        }
+    }
+}
+
+/// One telemetry sample per step, for the plots.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// Simulated time at the end of the step (s).
+    pub time: f64,
+    /// ω_l (rad/s).
+    pub omega_left: f64,
+    /// ω_r (rad/s).
+    pub omega_right: f64,
+    /// B_v, when the method has one.
+    pub behaviour_value: Option<f64>,
+    /// Running Lt (m).
+    pub course_length: f64,
+    /// Running Dc (s).
+    pub course_duration: f64,
+    /// Running Ro (rad/s).
+    pub rate_of_oscillations: f64,
+}
+
+/// A simulation with its live link and telemetry.
+pub struct Run {
+    /// The simulation; the window reads it, never edits its state.
+    pub sim: Simulation,
+    /// Which method drives it.
+    pub method: Method,
+    /// The live tuning link of its navigator.
+    pub link: LinkHandle,
+    /// One sample per step taken.
+    pub samples: Vec<Sample>,
+}
+
+impl Run {
+    /// Builds the run of `scenario` with `method` and `controllers`.
+    pub fn new(
+        scenario: &Scenario,
+        method: Method,
+        controllers: &Controllers,
+    ) -> Result<Run, BindError> {
+        let config = scenario.simulation_config();
+        let (navigator, link) = LiveNavigator::new(method, controllers, config.seed)?;
+        Ok(Run {
+            sim: Simulation::new(config, Box::new(navigator)),
+            method,
+            link,
+            samples: Vec::new(),
+        })
+    }
+
+    /// One step plus its telemetry sample; false once the run is over.
+    pub fn step(&mut self) -> bool {
+        if self.sim.outcome().is_some() {
+            return false;
+        }
+        self.sim.step();
+        let decision = self.sim.last_decision();
+        let metrics = self.sim.metrics();
+        self.samples.push(Sample {
+            time: self.sim.time(),
+            omega_left: decision.speeds.left,
+            omega_right: decision.speeds.right,
+            behaviour_value: decision.behaviour_value,
+            course_length: metrics.course_length,
+            course_duration: metrics.course_duration,
+            rate_of_oscillations: metrics.rate_of_oscillations(),
+        });
+        true
+    }
+
+    /// Whether the run has ended.
+    pub fn finished(&self) -> Option<Outcome> {
+        self.sim.outcome()
+    }
+}
+
+/// The runs on screen (the chosen method, and in compare mode the other one as a ghost) and
+/// the clock that steps them together.
+pub struct Runner {
+    /// The method chosen in the control bar.
+    pub primary: Run,
+    /// The other method, from the same start, when comparing.
+    pub ghost: Option<Run>,
+    /// Whether time runs.
+    pub playing: bool,
+    /// How fast.
+    pub speed: Speed,
+    accumulator: f64,
+    /// Steps per real second over the last measurement window, for the status line.
+    steps_per_second: f64,
+    window_steps: u64,
+    window_start: Option<Instant>,
+}
+
+impl Runner {
+    /// Runs `scenario` with `method`, and with the other method as a ghost when `compare`.
+    pub fn new(
+        scenario: &Scenario,
+        method: Method,
+        compare: bool,
+        controllers: &Controllers,
+    ) -> Result<Runner, BindError> {
+        let primary = Run::new(scenario, method, controllers)?;
+        let ghost = if compare {
+            Some(Run::new(scenario, other_method(method), controllers)?)
+        } else {
+            None
+        };
+        Ok(Runner {
+            primary,
+            ghost,
+            playing: false,
+            speed: Speed::Factor(1.0),
+            accumulator: 0.0,
+            steps_per_second: 0.0,
+            window_steps: 0,
+            window_start: None,
+        })
+    }
+
+    /// Keeps the clock settings of `previous` (play state and speed) after a rebuild.
+    pub fn with_clock_of(mut self, previous: &Runner) -> Runner {
+        self.playing = previous.playing;
+        self.speed = previous.speed;
+        self
+    }
+
+    /// Every run, primary first.
+    pub fn runs(&self) -> impl Iterator<Item = &Run> {
+        std::iter::once(&self.primary).chain(self.ghost.as_ref())
+    }
+
+    fn finished(&self) -> bool {
+        self.runs().all(|run| run.finished().is_some())
+    }
+
+    /// One fixed step of every run (the Step button); returns whether anything moved.
+    pub fn step_once(&mut self) -> bool {
+        let moved = self.primary.step();
+        let ghost_moved = self.ghost.as_mut().is_some_and(Run::step);
+        moved || ghost_moved
+    }
+
+    /// Advances by `real_dt` seconds of wall time at the current speed; returns the steps
+    /// taken. Stops playing when every run has ended.
+    pub fn advance(&mut self, real_dt: f64) -> u64 {
+        if !self.playing {
+            self.accumulator = 0.0;
+            return 0;
+        }
+        let started = Instant::now();
+        let dt = self.primary.sim.config().dt;
+        let wanted = match self.speed {
+            Speed::Factor(factor) => {
+                self.accumulator += real_dt.clamp(0.0, MAX_FRAME_DT) * factor;
+                ((self.accumulator / dt).floor() as u64).min(MAX_STEPS_PER_FRAME)
+            }
+            Speed::Fastest => MAX_STEPS_PER_FRAME,
+        };
+        let mut taken = 0;
+        while taken < wanted {
+            if !self.step_once() {
+                break;
+            }
+            taken += 1;
+            // Check the clock every 16 steps: Instant::now is not free.
+            if taken % 16 == 0 && started.elapsed() >= STEP_BUDGET {
+                break;
+            }
+        }
+        match self.speed {
+            Speed::Factor(_) => {
+                self.accumulator -= taken as f64 * dt;
+                // Whatever could not be done this frame is dropped rather than owed.
+                if taken < wanted {
+                    self.accumulator = self.accumulator.min(dt);
+                }
+            }
+            Speed::Fastest => self.accumulator = 0.0,
+        }
+        if self.finished() {
+            self.playing = false;
+        }
+        self.measure(taken);
+        taken
+    }
+
+    fn measure(&mut self, steps: u64) {
+        let now = Instant::now();
+        let start = *self.window_start.get_or_insert(now);
+        self.window_steps += steps;
+        let elapsed = now.duration_since(start).as_secs_f64();
+        if elapsed >= 0.5 {
+            self.steps_per_second = self.window_steps as f64 / elapsed;
+            self.window_steps = 0;
+            self.window_start = Some(now);
+        }
+    }
+
+    /// Measured steps per real second (0 while paused).
+    pub fn steps_per_second(&self) -> f64 {
+        if self.playing {
+            self.steps_per_second
+        } else {
+            0.0
+        }
+    }
+}
+
+/// The method a compare run puts next to `method`.
+pub fn other_method(method: Method) -> Method {
+    match method {
+        Method::Proposed => Method::Baseline,
+        Method::Baseline => Method::Proposed,
+    }
+}

@@ -1,0 +1,491 @@
+//! The panels. [`App::ui`] lays out the whole window in one egui pass: the control bar, the
+//! files panel and inspector, the tuning panel, the telemetry plots, the status line and the
+//! scene. Each panel is a `*_ui` function taking the state it edits.
+
+pub mod scene;
+pub mod telemetry;
+pub mod tuning;
+
+use egui::{Color32, Key, Modifiers, Ui};
+
+use crate::app::editor::{Selection, Tool};
+use crate::app::runner::Speed;
+use crate::app::state::{App, PendingAction};
+use crate::nav::Method;
+use crate::scenario::ObstacleSpec;
+use crate::sim::{Behaviour, Outcome, TimeoutReason};
+
+const ERROR: Color32 = Color32::from_rgb(255, 110, 110);
+
+impl App {
+    /// One frame of the whole window: advances the simulation by the frame's time, handles
+    /// shortcuts, then draws every panel.
+    pub fn ui(&mut self, ui: &mut Ui) {
+        let dt = ui.input(|i| i.stable_dt);
+        self.sync_simulation();
+        self.runner.advance(f64::from(dt));
+        self.shortcuts(ui);
+
+        egui::Panel::top("controls").show(ui, |ui| controls_ui(ui, self));
+        egui::Panel::bottom("status").show(ui, |ui| status_ui(ui, self));
+        if self.show_telemetry {
+            egui::Panel::bottom("telemetry")
+                .resizable(true)
+                .default_size(180.0)
+                .show(ui, |ui| {
+                    telemetry::telemetry_ui(ui, &self.runner.primary, self.runner.ghost.as_ref())
+                });
+        }
+        egui::Panel::left("files")
+            .resizable(true)
+            .default_size(230.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical()
+                    .id_salt("left scroll")
+                    .show(ui, |ui| {
+                        files_ui(ui, self);
+                        ui.separator();
+                        inspector_ui(ui, self);
+                    });
+            });
+        if self.show_tuning {
+            egui::Panel::right("tuning")
+                .resizable(true)
+                .default_size(340.0)
+                .show(ui, |ui| {
+                    tuning::tuning_ui(ui, self);
+                });
+        }
+        egui::CentralPanel::no_frame().show(ui, |ui| {
+            scene::scene_ui(ui, self);
+        });
+        pending_ui(ui, self);
+        self.sync_simulation();
+        if self.runner.playing {
+            ui.ctx().request_repaint();
+        }
+    }
+
+    fn shortcuts(&mut self, ui: &mut Ui) {
+        if ui.ctx().egui_wants_keyboard_input() {
+            return;
+        }
+        let (redo, undo, save, open, delete, escape, enter, step) = ui.input_mut(|i| {
+            let redo = i.consume_key(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z)
+                || i.consume_key(Modifiers::COMMAND, Key::Y);
+            (
+                redo,
+                i.consume_key(Modifiers::COMMAND, Key::Z),
+                i.consume_key(Modifiers::COMMAND, Key::S),
+                i.consume_key(Modifiers::COMMAND, Key::O),
+                i.consume_key(Modifiers::NONE, Key::Delete)
+                    || i.consume_key(Modifiers::NONE, Key::Backspace),
+                i.consume_key(Modifiers::NONE, Key::Escape),
+                i.consume_key(Modifiers::NONE, Key::Enter),
+                i.consume_key(Modifiers::NONE, Key::Period),
+            )
+        });
+        let (space_pressed, space_released) =
+            ui.input(|i| (i.key_pressed(Key::Space), i.key_released(Key::Space)));
+        if space_pressed {
+            self.space_pan_used = false;
+        }
+        if space_released && !self.space_pan_used {
+            self.toggle_play();
+        }
+        if redo {
+            self.editor.redo();
+        } else if undo {
+            self.editor.undo();
+        }
+        if save {
+            self.save();
+        }
+        if open {
+            self.open_path_field();
+        }
+        if delete && let Err(problem) = self.editor.delete_selected() {
+            self.report(problem);
+        }
+        if escape {
+            self.editor.cancel();
+        }
+        if enter
+            && self.editor.tool == Tool::Polygon
+            && !self.editor.polygon_draft().is_empty()
+            && let Err(problem) = self.editor.finish_polygon()
+        {
+            self.report(problem);
+        }
+        if step {
+            self.runner.playing = false;
+            self.runner.step_once();
+        }
+    }
+
+    /// Opens the file named in the path field (Ctrl+O, the Open button).
+    pub fn open_path_field(&mut self) {
+        let path = self.path_field.trim().to_owned();
+        if path.is_empty() {
+            self.report("type the path of a .ron scenario in the path field");
+        } else {
+            self.request_open(path.into());
+        }
+    }
+}
+
+/// The control bar: simulation controls, method and compare, editor tools, undo/redo.
+pub fn controls_ui(ui: &mut Ui, app: &mut App) {
+    ui.horizontal_wrapped(|ui| {
+        let play_label = if app.runner.playing { "Pause" } else { "Play" };
+        if ui.button(play_label).on_hover_text("Space").clicked() {
+            app.toggle_play();
+        }
+        if ui
+            .button("Step")
+            .on_hover_text("one fixed step (.)")
+            .clicked()
+        {
+            app.runner.playing = false;
+            app.runner.step_once();
+        }
+        if ui.button("Reset").clicked() {
+            app.rebuild();
+        }
+        let speed = app.runner.speed;
+        egui::ComboBox::from_id_salt("speed")
+            .selected_text(format!("speed {}", speed.label()))
+            .show_ui(ui, |ui| {
+                for preset in Speed::PRESETS {
+                    if ui
+                        .selectable_label(preset == speed, preset.label())
+                        .clicked()
+                    {
+                        app.set_speed(preset);
+                    }
+                }
+            });
+        ui.separator();
+        for method in Method::ALL {
+            if ui
+                .selectable_label(app.method == method, method.name())
+                .clicked()
+            {
+                app.set_method(method);
+            }
+        }
+        let mut compare = app.compare;
+        if ui
+            .checkbox(&mut compare, "compare")
+            .on_hover_text("run the other method from the same start as a ghost")
+            .changed()
+        {
+            app.set_compare(compare);
+        }
+        ui.separator();
+        for tool in Tool::ALL {
+            if ui
+                .selectable_label(app.editor.tool == tool, tool.label())
+                .clicked()
+            {
+                app.editor.cancel();
+                app.editor.tool = tool;
+            }
+        }
+        ui.checkbox(&mut app.editor.snap.enabled, "snap");
+        if app.editor.snap.enabled {
+            ui.add(
+                egui::DragValue::new(&mut app.editor.snap.grid)
+                    .range(0.01..=2.0)
+                    .speed(0.01)
+                    .suffix(" m"),
+            );
+        }
+        ui.separator();
+        if ui
+            .add_enabled(app.editor.can_undo(), egui::Button::new("Undo"))
+            .on_hover_text("Ctrl+Z")
+            .clicked()
+        {
+            app.editor.undo();
+        }
+        if ui
+            .add_enabled(app.editor.can_redo(), egui::Button::new("Redo"))
+            .on_hover_text("Ctrl+Shift+Z")
+            .clicked()
+        {
+            app.editor.redo();
+        }
+        let deletable = matches!(app.editor.selection(), Some(Selection::Obstacle(_)));
+        if ui
+            .add_enabled(deletable, egui::Button::new("Delete"))
+            .clicked()
+            && let Err(problem) = app.editor.delete_selected()
+        {
+            app.report(problem);
+        }
+        ui.separator();
+        ui.checkbox(&mut app.show_tuning, "tuning");
+        ui.checkbox(&mut app.show_telemetry, "telemetry");
+        if ui.button("Fit").clicked() {
+            app.fit_requested = true;
+        }
+    });
+}
+
+/// Open/save with a path field, the bundled scenario list and the unsaved marker.
+pub fn files_ui(ui: &mut Ui, app: &mut App) {
+    ui.heading("Scenario");
+    let marker = if app.is_dirty() {
+        " (unsaved changes)"
+    } else {
+        ""
+    };
+    ui.label(format!("{}{marker}", app.scenario().name));
+    ui.horizontal(|ui| {
+        let label = ui.label("path");
+        let field = ui
+            .add(egui::TextEdit::singleline(&mut app.path_field).desired_width(170.0))
+            .labelled_by(label.id);
+        if field.lost_focus() && ui.input(|i| i.key_pressed(Key::Enter)) {
+            app.open_path_field();
+        }
+    });
+    ui.horizontal(|ui| {
+        if ui.button("Open").on_hover_text("Ctrl+O").clicked() {
+            app.open_path_field();
+        }
+        if ui.button("Save").on_hover_text("Ctrl+S").clicked() {
+            app.save();
+        }
+        if ui
+            .button("Save As")
+            .on_hover_text("save to the path in the field")
+            .clicked()
+        {
+            let path = std::path::PathBuf::from(app.path_field.trim());
+            app.save_as(&path);
+        }
+    });
+    if !app.bundled.is_empty() {
+        egui::CollapsingHeader::new("Bundled scenarios")
+            .default_open(true)
+            .show(ui, |ui| {
+                let current = app.document.path.clone();
+                for path in app.bundled.clone() {
+                    let name = path
+                        .file_stem()
+                        .map(|n| n.to_string_lossy().into_owned())
+                        .unwrap_or_default();
+                    let selected = current.as_ref() == Some(&path);
+                    if ui.selectable_label(selected, name).clicked() {
+                        app.request_open(path);
+                    }
+                }
+            });
+    }
+}
+
+/// A numeric field that edits the scenario through the editor (validated, undoable).
+fn number_ui(
+    ui: &mut Ui,
+    app: &mut App,
+    label: &str,
+    value: f64,
+    speed: f64,
+    set: impl FnOnce(&mut crate::scenario::Scenario, f64),
+) {
+    ui.label(label);
+    let mut edited = value;
+    let response = ui.add(
+        egui::DragValue::new(&mut edited)
+            .speed(speed)
+            .max_decimals(3),
+    );
+    if response.changed()
+        && edited != value
+        && let Err(problem) = app.editor.apply(|s| set(s, edited))
+    {
+        app.report(format!("refused: {problem}"));
+    }
+    ui.end_row();
+}
+
+/// The selected thing's fields, editable by typing (degrees in the UI, metres elsewhere).
+pub fn inspector_ui(ui: &mut Ui, app: &mut App) {
+    ui.heading("Selection");
+    let Some(selection) = app.editor.selection() else {
+        ui.weak("click an obstacle, the start or the target");
+        return;
+    };
+    egui::Grid::new("inspector")
+        .num_columns(2)
+        .show(ui, |ui| match selection {
+            Selection::Start => {
+                let start = app.scenario().start;
+                number_ui(ui, app, "x (m)", start.x, 0.01, |s, v| s.start.x = v);
+                number_ui(ui, app, "y (m)", start.y, 0.01, |s, v| s.start.y = v);
+                number_ui(ui, app, "heading (°)", start.heading_deg, 1.0, |s, v| {
+                    s.start.heading_deg = v
+                });
+            }
+            Selection::Target => {
+                let target = app.scenario().target;
+                number_ui(ui, app, "x (m)", target.x, 0.01, |s, v| s.target.x = v);
+                number_ui(ui, app, "y (m)", target.y, 0.01, |s, v| s.target.y = v);
+            }
+            Selection::Obstacle(i) => {
+                let Some(obstacle) = app.scenario().obstacles.get(i).cloned() else {
+                    return;
+                };
+                ui.label("kind");
+                ui.label(obstacle.kind());
+                ui.end_row();
+                obstacle_fields_ui(ui, app, i, &obstacle);
+            }
+        });
+}
+
+fn obstacle_fields_ui(ui: &mut Ui, app: &mut App, i: usize, obstacle: &ObstacleSpec) {
+    macro_rules! field {
+        ($label:expr, $value:expr, $speed:expr, $pattern:pat => $target:expr) => {
+            number_ui(ui, app, $label, $value, $speed, move |s, v| {
+                if let Some($pattern) = s.obstacles.get_mut(i) {
+                    *$target = v;
+                }
+            })
+        };
+    }
+    match obstacle {
+        ObstacleSpec::Rectangle {
+            min,
+            max,
+            angle_deg,
+            ..
+        } => {
+            field!("min x (m)", min.0, 0.01, ObstacleSpec::Rectangle { min, .. } => &mut min.0);
+            field!("min y (m)", min.1, 0.01, ObstacleSpec::Rectangle { min, .. } => &mut min.1);
+            field!("max x (m)", max.0, 0.01, ObstacleSpec::Rectangle { max, .. } => &mut max.0);
+            field!("max y (m)", max.1, 0.01, ObstacleSpec::Rectangle { max, .. } => &mut max.1);
+            field!("angle (°)", *angle_deg, 1.0, ObstacleSpec::Rectangle { angle_deg, .. } => angle_deg);
+        }
+        ObstacleSpec::Circle { center, radius, .. } => {
+            field!("centre x (m)", center.0, 0.01, ObstacleSpec::Circle { center, .. } => &mut center.0);
+            field!("centre y (m)", center.1, 0.01, ObstacleSpec::Circle { center, .. } => &mut center.1);
+            field!("radius (m)", *radius, 0.01, ObstacleSpec::Circle { radius, .. } => radius);
+        }
+        ObstacleSpec::Wall {
+            from,
+            to,
+            thickness,
+            ..
+        } => {
+            field!("from x (m)", from.0, 0.01, ObstacleSpec::Wall { from, .. } => &mut from.0);
+            field!("from y (m)", from.1, 0.01, ObstacleSpec::Wall { from, .. } => &mut from.1);
+            field!("to x (m)", to.0, 0.01, ObstacleSpec::Wall { to, .. } => &mut to.0);
+            field!("to y (m)", to.1, 0.01, ObstacleSpec::Wall { to, .. } => &mut to.1);
+            field!("thickness (m)", *thickness, 0.005, ObstacleSpec::Wall { thickness, .. } => thickness);
+        }
+        ObstacleSpec::Polygon { vertices, .. } => {
+            ui.label("corners");
+            ui.label(vertices.len().to_string());
+            ui.end_row();
+            ui.label("");
+            ui.weak("drag the corner handles");
+            ui.end_row();
+        }
+    }
+}
+
+/// "method · behaviour · outcome · t · steps/s" and the last message.
+pub fn status_ui(ui: &mut Ui, app: &mut App) {
+    ui.horizontal(|ui| {
+        let sim = &app.runner.primary.sim;
+        let behaviour = sim
+            .last_decision()
+            .behaviour
+            .map(Behaviour::abbreviation)
+            .unwrap_or("-");
+        let outcome = match sim.outcome() {
+            None if app.runner.playing => "running".to_owned(),
+            None => "paused".to_owned(),
+            Some(outcome) => outcome_text(outcome),
+        };
+        ui.label(format!(
+            "{} | behaviour {} | {} | t = {:.2} s | {:.0} steps/s",
+            app.runner.primary.method,
+            behaviour,
+            outcome,
+            sim.time(),
+            app.runner.steps_per_second()
+        ));
+        if let Some(ghost) = &app.runner.ghost {
+            let ghost_outcome = ghost
+                .sim
+                .outcome()
+                .map(outcome_text)
+                .unwrap_or_else(|| "running".to_owned());
+            ui.separator();
+            ui.label(format!("ghost {}: {}", ghost.method, ghost_outcome));
+        }
+        if let Some(problem) = app.editor.error() {
+            ui.separator();
+            ui.colored_label(ERROR, format!("edit refused: {problem}"));
+        }
+    });
+    if let Some(notice) = app.notice.clone() {
+        ui.horizontal(|ui| {
+            if notice.is_error {
+                ui.colored_label(ERROR, &notice.text);
+            } else {
+                ui.label(&notice.text);
+            }
+            if ui.small_button("dismiss").clicked() {
+                app.notice = None;
+            }
+        });
+    }
+}
+
+/// The words for an outcome in the status line.
+pub fn outcome_text(outcome: Outcome) -> String {
+    match outcome {
+        Outcome::ReachedTarget => "reached the target".to_owned(),
+        Outcome::Collided { obstacle: Some(i) } => format!("collided with obstacle {i}"),
+        Outcome::Collided { obstacle: None } => "collided with an arena wall".to_owned(),
+        Outcome::TimedOut {
+            reason: TimeoutReason::TimeLimit,
+        } => "timed out".to_owned(),
+        Outcome::TimedOut {
+            reason: TimeoutReason::Loop,
+        } => "timed out (loop)".to_owned(),
+    }
+}
+
+/// The "unsaved changes" prompt before anything would be lost.
+fn pending_ui(ui: &mut Ui, app: &mut App) {
+    let Some(pending) = app.pending.clone() else {
+        return;
+    };
+    let what = match &pending {
+        PendingAction::Open(path) => format!("open {}", path.display()),
+        PendingAction::Quit => "quit".to_owned(),
+    };
+    egui::Modal::new(egui::Id::unique("unsaved changes")).show(ui.ctx(), |ui| {
+        ui.heading("Unsaved changes");
+        ui.label(format!(
+            "The scenario has unsaved changes. Save them before you {what}?"
+        ));
+        ui.horizontal(|ui| {
+            if ui.button("Save").clicked() {
+                app.save_then_pending();
+            }
+            if ui.button("Discard changes").clicked() {
+                app.confirm_pending();
+            }
+            if ui.button("Cancel").clicked() {
+                app.pending = None;
+            }
+        });
+    });
+}

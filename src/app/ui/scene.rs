@@ -1,0 +1,492 @@
+//! The central area: the arena, obstacles, robot(s), trails and sonar drawn through the
+//! camera, the editor's handles on top, and the pointer turned into editor calls (in metres)
+//! and camera moves.
+
+use egui::{Color32, Pos2, Rect, Sense, Shape, Stroke, StrokeKind, Ui, Vec2};
+
+use crate::app::camera::{Camera, Viewport};
+use crate::app::editor::{self, Editor, Handle, Selection, Tool, shapes};
+use crate::app::runner::Run;
+use crate::app::state::App;
+use crate::scenario::{ObstacleSpec, Scenario};
+use crate::sim::{Behaviour, DVec2};
+
+/// Pick tolerance in screen points.
+const PICK_POINTS: f64 = 8.0;
+/// At most this many points of a trail are drawn; longer trails are thinned evenly.
+const TRAIL_POINTS: usize = 1500;
+
+const BACKGROUND: Color32 = Color32::from_rgb(24, 26, 30);
+const FLOOR: Color32 = Color32::from_rgb(40, 44, 50);
+const WALL: Color32 = Color32::from_rgb(150, 150, 155);
+const OBSTACLE: Color32 = Color32::from_rgb(96, 106, 124);
+const OBSTACLE_EDGE: Color32 = Color32::from_rgb(170, 180, 200);
+const SELECTED: Color32 = Color32::from_rgb(255, 210, 60);
+const ROBOT: Color32 = Color32::from_rgb(70, 150, 255);
+const GHOST: Color32 = Color32::from_rgba_premultiplied(150, 90, 20, 150);
+const TARGET: Color32 = Color32::from_rgb(80, 220, 120);
+const VIRTUAL: Color32 = Color32::from_rgb(230, 80, 220);
+const SONAR: Color32 = Color32::from_rgba_premultiplied(90, 80, 20, 90);
+
+/// Colour of a behaviour on the trail and in the legend.
+pub fn behaviour_colour(behaviour: Option<Behaviour>) -> Color32 {
+    match behaviour {
+        Some(Behaviour::TargetReaching) => Color32::from_rgb(70, 150, 255),
+        Some(Behaviour::WallFollowing) => Color32::from_rgb(90, 210, 200),
+        Some(Behaviour::ObstacleAvoiding) => Color32::from_rgb(255, 160, 60),
+        Some(Behaviour::EmergencyPreventing) => Color32::from_rgb(235, 70, 90),
+        None => Color32::from_rgb(200, 200, 200),
+    }
+}
+
+/// Converts between the camera and egui's screen points for one frame.
+#[derive(Clone, Copy)]
+pub struct View {
+    /// The camera.
+    pub camera: Camera,
+    /// The screen rectangle.
+    pub viewport: Viewport,
+}
+
+impl View {
+    /// A view of `rect` through `camera`.
+    pub fn new(camera: Camera, rect: Rect) -> View {
+        View {
+            camera,
+            viewport: Viewport {
+                min: DVec2::new(f64::from(rect.min.x), f64::from(rect.min.y)),
+                size: DVec2::new(f64::from(rect.width()), f64::from(rect.height())),
+            },
+        }
+    }
+
+    /// Screen position of a world point.
+    pub fn screen(&self, point_in_world: DVec2) -> Pos2 {
+        let s = self.camera.screen_from_world(self.viewport, point_in_world);
+        Pos2::new(s.x as f32, s.y as f32)
+    }
+
+    /// World point under a screen position.
+    pub fn world(&self, point_on_screen: Pos2) -> DVec2 {
+        self.camera.world_from_screen(
+            self.viewport,
+            DVec2::new(f64::from(point_on_screen.x), f64::from(point_on_screen.y)),
+        )
+    }
+
+    /// A length in metres as screen points.
+    pub fn points(&self, metres: f64) -> f32 {
+        (metres * self.camera.points_per_metre) as f32
+    }
+}
+
+/// Draws the scene into the rest of `ui` and handles the pointer. Returns whether the
+/// scenario changed (an edit was applied).
+pub fn scene_ui(ui: &mut Ui, app: &mut App) -> bool {
+    let (rect, response) = ui.allocate_exact_size(ui.available_size(), Sense::click_and_drag());
+    if app.fit_requested && rect.width() > 10.0 && rect.height() > 10.0 {
+        let arena = app.scenario().arena;
+        let view = View::new(app.camera, rect);
+        app.camera
+            .fit(view.viewport, arena.min.to_dvec2(), arena.max.to_dvec2());
+        app.fit_requested = false;
+    }
+
+    let revision = app.editor.revision();
+    handle_pointer(ui, &response, rect, app);
+    let view = View::new(app.camera, rect);
+
+    let painter = ui.painter_at(rect);
+    painter.rect_filled(rect, 0.0, BACKGROUND);
+    let pointer_in_world = response.hover_pos().map(|p| view.world(p));
+    draw_scenario(&painter, &view, app.scenario(), app.editor.selection());
+    if let Some(ghost) = &app.runner.ghost {
+        draw_run(&painter, &view, ghost, true);
+    }
+    draw_run(&painter, &view, &app.runner.primary, false);
+    draw_editor_overlay(&painter, &view, &app.editor, pointer_in_world);
+    draw_legend(&painter, rect, app);
+    app.editor.revision() != revision
+}
+
+fn handle_pointer(ui: &Ui, response: &egui::Response, rect: Rect, app: &mut App) {
+    let view = View::new(app.camera, rect);
+    let (space, pressed, down, released, scroll, zoom) = ui.input(|i| {
+        (
+            i.key_down(egui::Key::Space),
+            i.pointer.primary_pressed(),
+            i.pointer.primary_down(),
+            i.pointer.primary_released(),
+            i.smooth_scroll_delta.y,
+            i.zoom_delta(),
+        )
+    });
+    let panning = response.dragged_by(egui::PointerButton::Secondary)
+        || response.dragged_by(egui::PointerButton::Middle)
+        || (space && response.dragged_by(egui::PointerButton::Primary));
+    if panning {
+        let delta = response.drag_delta();
+        app.camera
+            .pan(DVec2::new(f64::from(delta.x), f64::from(delta.y)));
+        if space {
+            app.space_pan_used = true;
+        }
+    }
+    if response.hovered() {
+        let factor = f64::from(zoom) * (f64::from(scroll) * 0.0025).exp();
+        if (factor - 1.0).abs() > 1e-6
+            && let Some(at) = response.hover_pos()
+        {
+            app.camera.zoom_at(
+                view.viewport,
+                DVec2::new(f64::from(at.x), f64::from(at.y)),
+                factor,
+            );
+        }
+    }
+    let tolerance = PICK_POINTS / app.camera.points_per_metre;
+    let pointer = response.interact_pointer_pos().or(response.hover_pos());
+    let Some(pointer) = pointer else {
+        return;
+    };
+    let world = view.world(pointer);
+    if !space {
+        if pressed && response.hovered() {
+            app.editor.pointer_down(world, tolerance);
+        } else if down && app.editor.is_dragging() {
+            app.editor.pointer_drag(world);
+        }
+        if released {
+            app.editor.pointer_up(world);
+        }
+    }
+    if response.double_clicked() && app.editor.tool == Tool::Polygon {
+        if let Err(problem) = app.editor.finish_polygon() {
+            app.report(problem);
+        }
+    }
+}
+
+fn to_screen_points(view: &View, points: &[DVec2]) -> Vec<Pos2> {
+    points.iter().map(|p| view.screen(*p)).collect()
+}
+
+/// Outline of an obstacle in world coordinates (a polygon), or `None` for circles.
+fn outline(obstacle: &ObstacleSpec) -> Option<Vec<DVec2>> {
+    match obstacle {
+        ObstacleSpec::Rectangle {
+            min,
+            max,
+            angle_deg,
+            ..
+        } => Some(shapes::rectangle_corners(*min, *max, *angle_deg).to_vec()),
+        ObstacleSpec::Circle { .. } => None,
+        ObstacleSpec::Polygon { vertices, .. } => {
+            Some(vertices.iter().map(|v| v.to_dvec2()).collect())
+        }
+        ObstacleSpec::Wall {
+            from,
+            to,
+            thickness,
+            ..
+        } => {
+            let (a, b) = (from.to_dvec2(), to.to_dvec2());
+            let across = (b - a).normalize_or_zero().perp() * (*thickness * 0.5);
+            Some(vec![a - across, b - across, b + across, a + across])
+        }
+    }
+}
+
+fn is_convex(points: &[DVec2]) -> bool {
+    let n = points.len();
+    if n < 3 {
+        return false;
+    }
+    let mut sign = 0.0;
+    for i in 0..n {
+        let a = points[i];
+        let b = points[(i + 1) % n];
+        let c = points[(i + 2) % n];
+        let cross = (b - a).perp_dot(c - b);
+        if cross.abs() < 1e-12 {
+            continue;
+        }
+        if sign == 0.0 {
+            sign = cross.signum();
+        } else if cross.signum() != sign {
+            return false;
+        }
+    }
+    true
+}
+
+fn draw_obstacle(
+    painter: &egui::Painter,
+    view: &View,
+    obstacle: &ObstacleSpec,
+    fill: Color32,
+    edge: Stroke,
+) {
+    match obstacle {
+        ObstacleSpec::Circle { center, radius, .. } => {
+            painter.circle(
+                view.screen(center.to_dvec2()),
+                view.points(*radius),
+                fill,
+                edge,
+            );
+        }
+        other => {
+            if let Some(points) = outline(other) {
+                let on_screen = to_screen_points(view, &points);
+                if is_convex(&points) {
+                    painter.add(Shape::convex_polygon(on_screen, fill, edge));
+                } else {
+                    painter.add(Shape::closed_line(on_screen, Stroke::new(3.0, fill)));
+                    let outline_points = to_screen_points(view, &points);
+                    painter.add(Shape::closed_line(outline_points, edge));
+                }
+            }
+        }
+    }
+}
+
+fn draw_scenario(
+    painter: &egui::Painter,
+    view: &View,
+    scenario: &Scenario,
+    selection: Option<Selection>,
+) {
+    let arena = scenario.arena;
+    let (min, max) = (arena.min.to_dvec2(), arena.max.to_dvec2());
+    let outer = Rect::from_two_pos(view.screen(min), view.screen(max));
+    painter.rect_filled(outer, 0.0, WALL);
+    let inset = DVec2::splat(arena.wall_thickness);
+    let inner = Rect::from_two_pos(view.screen(min + inset), view.screen(max - inset));
+    painter.rect_filled(inner, 0.0, FLOOR);
+    for (i, obstacle) in scenario.obstacles.iter().enumerate() {
+        let selected = selection == Some(Selection::Obstacle(i));
+        let edge = if selected {
+            Stroke::new(2.5, SELECTED)
+        } else {
+            Stroke::new(1.0, OBSTACLE_EDGE)
+        };
+        draw_obstacle(painter, view, obstacle, OBSTACLE, edge);
+        if !obstacle.name().is_empty() {
+            painter.text(
+                view.screen(shapes::centre(obstacle)),
+                egui::Align2::CENTER_CENTER,
+                obstacle.name(),
+                egui::FontId::proportional(11.0),
+                Color32::from_gray(225),
+            );
+        }
+    }
+    // Start pose: a hollow disc with the heading arrow whose tip is the heading handle.
+    let start = scenario.start.position();
+    let start_stroke = if selection == Some(Selection::Start) {
+        Stroke::new(2.5, SELECTED)
+    } else {
+        Stroke::new(1.5, Color32::from_gray(210))
+    };
+    painter.circle_stroke(
+        view.screen(start),
+        view.points(scenario.robot.body_radius),
+        start_stroke,
+    );
+    let tip = editor::heading_handle(scenario);
+    painter.arrow(
+        view.screen(start),
+        view.screen(tip) - view.screen(start),
+        start_stroke,
+    );
+    painter.circle_filled(view.screen(tip), 4.0, start_stroke.color);
+    // Target: a ring and the arrival radius.
+    let target = scenario.target.to_dvec2();
+    let target_stroke = if selection == Some(Selection::Target) {
+        Stroke::new(2.5, SELECTED)
+    } else {
+        Stroke::new(2.0, TARGET)
+    };
+    painter.circle_stroke(
+        view.screen(target),
+        view.points(scenario.arrival_radius).max(5.0),
+        target_stroke,
+    );
+    painter.circle_filled(view.screen(target), 3.0, TARGET);
+}
+
+fn thinned(len: usize) -> impl Iterator<Item = usize> {
+    let stride = len.div_ceil(TRAIL_POINTS).max(1);
+    (0..len)
+        .step_by(stride)
+        .chain((len > 0 && (len - 1) % stride != 0).then(|| len - 1))
+}
+
+fn draw_run(painter: &egui::Painter, view: &View, run: &Run, ghost: bool) {
+    let sim = &run.sim;
+    let trace = sim.trace();
+    let start = sim.config().start.position;
+    // The trail, coloured by behaviour (one polyline per run of the same behaviour).
+    if !trace.is_empty() {
+        let mut segment: Vec<Pos2> = vec![view.screen(start)];
+        let mut colour = behaviour_colour(trace[0].behaviour);
+        for i in thinned(trace.len()) {
+            let row = &trace[i];
+            let here = view.screen(row.pose.position);
+            let c = if ghost {
+                GHOST
+            } else {
+                behaviour_colour(row.behaviour)
+            };
+            segment.push(here);
+            if c != colour {
+                painter.add(Shape::line(
+                    std::mem::take(&mut segment),
+                    Stroke::new(2.0, colour),
+                ));
+                segment.push(here);
+                colour = c;
+            }
+        }
+        let colour = if ghost { GHOST } else { colour };
+        painter.add(Shape::line(segment, Stroke::new(2.0, colour)));
+    }
+    let overlay = sim.navigator_overlay();
+    for vo in &overlay.virtual_obstacles {
+        let points = to_screen_points(view, &vo.points);
+        let stroke = if vo.active {
+            Stroke::new(3.0, VIRTUAL)
+        } else {
+            Stroke::new(1.0, VIRTUAL.gamma_multiply(0.5))
+        };
+        painter.add(Shape::line(points, stroke));
+    }
+    for g in &overlay.intermediate_targets {
+        painter.circle_stroke(view.screen(*g), 4.0, Stroke::new(1.5, VIRTUAL));
+    }
+    if let Some(current) = overlay.current_target {
+        painter.circle_filled(view.screen(current), 4.0, VIRTUAL);
+    }
+    let pose = sim.robot().pose;
+    let radius = sim.config().robot.body_radius;
+    if !ghost {
+        // Sonar: each cone as a sector outline to the reading.
+        let cones = sim.sonar().cones(pose);
+        for (cone, range) in cones.iter().zip(sim.readings().ranges) {
+            let apex = cone.apex_in_world;
+            let reach = range.min(cone.max_range);
+            let mut fan = vec![view.screen(apex)];
+            for k in 0..=6 {
+                let angle = cone.direction - cone.half_angle + cone.half_angle * f64::from(k) / 3.0;
+                fan.push(view.screen(apex + DVec2::from_angle(angle) * reach));
+            }
+            painter.add(Shape::convex_polygon(fan, SONAR, Stroke::NONE));
+        }
+    }
+    let body = if ghost {
+        GHOST
+    } else {
+        behaviour_colour(sim.last_decision().behaviour).gamma_multiply(0.9)
+    };
+    painter.circle(
+        view.screen(pose.position),
+        view.points(radius),
+        body,
+        Stroke::new(1.5, Color32::WHITE),
+    );
+    let nose = pose.position + pose.direction() * radius;
+    painter.line_segment(
+        [view.screen(pose.position), view.screen(nose)],
+        Stroke::new(2.0, Color32::WHITE),
+    );
+}
+
+fn draw_editor_overlay(
+    painter: &egui::Painter,
+    view: &View,
+    editor: &Editor,
+    pointer: Option<DVec2>,
+) {
+    if let Some(Selection::Obstacle(i)) = editor.selection()
+        && let Some(obstacle) = editor.scenario().obstacles.get(i)
+    {
+        for (handle, at) in shapes::handles(obstacle) {
+            let p = view.screen(at);
+            match handle {
+                Handle::Rotate => {
+                    painter.line_segment(
+                        [view.screen(shapes::centre(obstacle)), p],
+                        Stroke::new(1.0, SELECTED.gamma_multiply(0.6)),
+                    );
+                    painter.circle(p, 5.0, BACKGROUND, Stroke::new(2.0, SELECTED));
+                }
+                _ => {
+                    painter.rect(
+                        Rect::from_center_size(p, Vec2::splat(8.0)),
+                        0.0,
+                        SELECTED,
+                        Stroke::new(1.0, Color32::BLACK),
+                        StrokeKind::Middle,
+                    );
+                }
+            }
+        }
+    }
+    if let Some(point) = pointer {
+        if let Some(preview) = editor.creation_preview(point) {
+            draw_obstacle(
+                painter,
+                view,
+                &preview,
+                OBSTACLE.gamma_multiply(0.5),
+                Stroke::new(1.5, SELECTED),
+            );
+        }
+        let draft = editor.polygon_draft();
+        if !draft.is_empty() {
+            let mut points = to_screen_points(view, draft);
+            points.push(view.screen(editor.snap.point(point)));
+            painter.add(Shape::line(points, Stroke::new(1.5, SELECTED)));
+            for corner in draft {
+                painter.circle_filled(view.screen(*corner), 3.5, SELECTED);
+            }
+        }
+    }
+}
+
+fn draw_legend(painter: &egui::Painter, rect: Rect, app: &App) {
+    let mut y = rect.min.y + 8.0;
+    let x = rect.min.x + 10.0;
+    let font = egui::FontId::proportional(12.0);
+    let primary = format!("● {}", app.runner.primary.method);
+    painter.text(
+        Pos2::new(x, y),
+        egui::Align2::LEFT_TOP,
+        primary,
+        font.clone(),
+        ROBOT,
+    );
+    y += 16.0;
+    if let Some(ghost) = &app.runner.ghost {
+        painter.text(
+            Pos2::new(x, y),
+            egui::Align2::LEFT_TOP,
+            format!("● {} (ghost)", ghost.method),
+            font.clone(),
+            GHOST,
+        );
+        y += 16.0;
+    }
+    let mut lx = x;
+    for behaviour in Behaviour::ALL {
+        let galley = painter.layout_no_wrap(
+            behaviour.abbreviation().to_owned(),
+            font.clone(),
+            behaviour_colour(Some(behaviour)),
+        );
+        let width = galley.size().x;
+        painter.galley(Pos2::new(lx, y), galley, Color32::WHITE);
+        lx += width + 10.0;
+    }
+}
