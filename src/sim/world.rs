@@ -246,9 +246,6 @@ impl ObstacleShape {
                         return Err(ShapeError::RepeatedVertex(i));
                     }
                 }
-                if doubled_signed_area(vertices).abs() / 2.0 < MIN_POLYGON_AREA {
-                    return Err(ShapeError::ZeroArea);
-                }
                 for i in 0..n {
                     for j in (i + 1)..n {
                         // Adjacent edges share a vertex by construction; skip them.
@@ -279,6 +276,9 @@ impl ObstacleShape {
                             second: i,
                         });
                     }
+                }
+                if doubled_signed_area(vertices).abs() / 2.0 < MIN_POLYGON_AREA {
+                    return Err(ShapeError::ZeroArea);
                 }
                 Ok(())
             }

@@ -1,0 +1,478 @@
+//! The exact sonar sector readings, the perception built on them, and the shape validation.
+
+use std::f64::consts::PI;
+
+use fuzzynav::sim::{
+    Arena, Cone, DVec2, Obstacle, ObstacleShape, Perception, Pose, SONAR_COUNT, ShapeError,
+    SonarParams, SonarReadings, SonarRing, World,
+};
+use proptest::prelude::*;
+use rand::SeedableRng;
+use rand_pcg::Pcg64Mcg;
+
+const DEG: f64 = PI / 180.0;
+
+fn big_arena() -> Arena {
+    Arena {
+        min: DVec2::splat(-50.0),
+        max: DVec2::splat(50.0),
+        wall_thickness: 0.1,
+    }
+}
+
+fn ring() -> SonarRing {
+    SonarRing::with_body_radius(SonarParams::default(), 0.2)
+}
+
+fn world_with(shapes: Vec<ObstacleShape>) -> World {
+    World::new(big_arena(), shapes.into_iter().map(Obstacle::new).collect())
+}
+
+#[test]
+fn each_sonar_reads_a_wall_at_a_known_distance_exactly() {
+    let sonar = ring();
+    let pose = Pose::new(DVec2::new(0.4, -0.3), 0.37);
+    for i in 0..SONAR_COUNT {
+        let cone = sonar.cone(i, pose);
+        let axis = DVec2::from_angle(cone.direction);
+        for distance in [0.05, 0.5, 1.234567, 2.999] {
+            let thickness = 0.1;
+            let mid = cone.apex_in_world + axis * (distance + thickness / 2.0);
+            let wall = ObstacleShape::Wall {
+                from: mid - axis.perp() * 5.0,
+                to: mid + axis.perp() * 5.0,
+                thickness,
+            };
+            let readings = sonar.read_exact(&world_with(vec![wall]), pose);
+            assert!(
+                (readings.ranges[i] - distance).abs() < 1e-9,
+                "sensor {}: read {} for a wall at {distance}",
+                i + 1,
+                readings.ranges[i]
+            );
+        }
+    }
+}
+
+#[test]
+fn nothing_in_range_reads_max_range() {
+    let readings = ring().read_exact(&world_with(vec![]), Pose::new(DVec2::ZERO, 0.0));
+    assert_eq!(readings.ranges, [3.0; SONAR_COUNT]);
+}
+
+/// Stage-style single-ray sonars miss an obstacle that only enters the cone near its edge.
+#[test]
+fn a_cone_that_only_grazes_a_corner_still_detects_it() {
+    let sonar = ring();
+    let pose = Pose::new(DVec2::ZERO, 0.0);
+    let front = 3; // sensor 4, axis along the heading
+    let apex = sonar.cone(front, pose).apex_in_world;
+    for (angle, seen) in [(15.0 * DEG - 1e-6, true), (15.0 * DEG + 1e-6, false)] {
+        let corner = apex + DVec2::from_angle(angle) * 2.0;
+        // A square up and to the left of its corner: only the corner can be inside the cone.
+        let square = ObstacleShape::Rectangle {
+            center: corner + DVec2::new(-0.25, 0.25),
+            half_extents: DVec2::splat(0.25),
+            angle: 0.0,
+        };
+        let reading = sonar.read_exact(&world_with(vec![square]), pose).ranges[front];
+        if seen {
+            // The square's bottom edge leaves the cone where it crosses the 15° edge ray; that
+            // crossing, a few µm left of the corner, is the nearest point inside the cone.
+            let expected = (corner - apex).y / (15.0 * DEG).sin();
+            assert!((2.0 - expected) > 1e-6 && (2.0 - expected) < 1e-5);
+            assert!(
+                (reading - expected).abs() < 1e-9,
+                "grazed corner read {reading}, expected {expected}"
+            );
+        } else {
+            assert_eq!(
+                reading, 3.0,
+                "a corner just outside the cone must not be seen"
+            );
+        }
+    }
+}
+
+#[test]
+fn a_disc_half_outside_the_cone_is_read_at_its_entry_on_the_edge_ray() {
+    let sonar = ring();
+    let pose = Pose::new(DVec2::ZERO, 0.0);
+    let cone = sonar.cone(3, pose);
+    let (center, radius) = (
+        cone.apex_in_world + DVec2::from_angle(20.0 * DEG) * 2.0,
+        0.3,
+    );
+    let reading = sonar
+        .read_exact(
+            &world_with(vec![ObstacleShape::Circle { center, radius }]),
+            pose,
+        )
+        .ranges[3];
+    let brute = brute_force_disc(&cone, center, radius, 200_000);
+    assert!(
+        (reading - brute).abs() < 1e-5,
+        "exact {reading}, sampled {brute}"
+    );
+    // The centre is outside the cone, so the reading exceeds the unconstrained distance.
+    assert!(reading > center.distance(cone.apex_in_world) - radius + 1e-3);
+}
+
+#[test]
+fn a_sensor_inside_an_obstacle_reads_zero() {
+    let sonar = ring();
+    let pose = Pose::new(DVec2::ZERO, 0.0);
+    let apex = sonar.cone(0, pose).apex_in_world;
+    let polygon = ObstacleShape::Polygon {
+        vertices: vec![
+            apex + DVec2::new(-0.1, -0.1),
+            apex + DVec2::new(0.1, -0.1),
+            apex + DVec2::new(0.0, 0.2),
+        ],
+    };
+    assert_eq!(
+        sonar.read_exact(&world_with(vec![polygon]), pose).ranges[0],
+        0.0
+    );
+}
+
+#[test]
+fn concave_polygon_pocket_is_read_exactly() {
+    // A U opening towards −x; the robot looks into it from outside.
+    let u = ObstacleShape::Polygon {
+        vertices: vec![
+            DVec2::new(2.0, -1.0),
+            DVec2::new(4.0, -1.0),
+            DVec2::new(4.0, 1.0),
+            DVec2::new(2.0, 1.0),
+            DVec2::new(2.0, 0.8),
+            DVec2::new(3.5, 0.8),
+            DVec2::new(3.5, -0.8),
+            DVec2::new(2.0, -0.8),
+        ],
+    };
+    let sonar = ring();
+    let pose = Pose::new(DVec2::ZERO, 0.0);
+    // Sensor 4's apex is at (0.2, 0); the pocket bottom is at x = 3.5, the arm ends at x = 2.
+    // Within ±15° the arms (|y| ≥ 0.8 at x ≥ 2) are seen first only if 0.8/1.8 < tan 15°: no,
+    // so the reading is the pocket bottom, 3.3 m away — beyond max range, hence 3.0.
+    assert_eq!(
+        sonar.read_exact(&world_with(vec![u.clone()]), pose).ranges[3],
+        3.0
+    );
+    let closer = Pose::new(DVec2::new(1.0, 0.0), 0.0);
+    let reading = sonar.read_exact(&world_with(vec![u]), closer).ranges[3];
+    assert!((reading - 2.3).abs() < 1e-9, "{reading}");
+}
+
+#[test]
+fn virtual_segments_are_read_with_the_same_sector_maths() {
+    let sonar = ring();
+    let pose = Pose::new(DVec2::new(1.0, 1.0), 0.0);
+    let segments = [(DVec2::new(2.5, -2.0), DVec2::new(2.5, 4.0))];
+    let ranges = sonar.read_segments(&segments, pose);
+    assert!((ranges[3] - 1.3).abs() < 1e-12);
+    let wall = ObstacleShape::Wall {
+        from: DVec2::new(2.55, -2.0),
+        to: DVec2::new(2.55, 4.0),
+        thickness: 0.1,
+    };
+    let real = sonar.read_exact(&world_with(vec![wall]), pose);
+    for i in 0..SONAR_COUNT {
+        assert!(
+            (ranges[i] - real.ranges[i]).abs() < 1e-9,
+            "sensor {}",
+            i + 1
+        );
+    }
+    assert_eq!(
+        ranges[0], 3.0,
+        "the left sensor looks along the segment's side"
+    );
+}
+
+#[test]
+fn perception_groups_share_sensors_3_and_5() {
+    let readings = SonarReadings::new([0.5, 0.9, 2.0, 3.0, 1.1, 3.0, 0.4]);
+    let pose = Pose::new(DVec2::new(1.0, 1.0), 0.5 * PI);
+    let p = Perception::new(&readings, 1.2, pose, DVec2::new(2.0, 1.0));
+    assert_eq!(p.senses, [true, true, false, false, true, false, true]);
+    assert_eq!((p.n_left, p.n_front, p.n_right), (2, 1, 2));
+    assert_eq!((p.d_left, p.d_front, p.d_right), (0.5, 1.1, 0.4));
+    assert!(
+        (p.phi_target + 0.5 * PI).abs() < 1e-12,
+        "target to the right: {}",
+        p.phi_target
+    );
+    assert!((p.d_target - 1.0).abs() < 1e-12);
+    let behind = Perception::new(
+        &readings,
+        1.2,
+        Pose::new(DVec2::ZERO, 0.0),
+        DVec2::new(-1.0, 0.0),
+    );
+    assert_eq!(behind.phi_target, PI);
+}
+
+#[test]
+fn noise_is_seeded_and_clamped() {
+    let params = SonarParams {
+        noise_std: 0.5,
+        ..SonarParams::default()
+    };
+    let sonar = SonarRing::with_body_radius(params, 0.2);
+    let world = world_with(vec![ObstacleShape::Circle {
+        center: DVec2::new(1.0, 0.0),
+        radius: 0.3,
+    }]);
+    let pose = Pose::new(DVec2::ZERO, 0.0);
+    let read = |seed| {
+        let mut rng = Pcg64Mcg::seed_from_u64(seed);
+        (0..50)
+            .map(|_| sonar.read(&world, pose, Some(&mut rng)).ranges)
+            .collect::<Vec<_>>()
+    };
+    let (a, b) = (read(7), read(7));
+    assert_eq!(a, b);
+    assert_ne!(a, read(8));
+    assert!(a.iter().flatten().all(|r| (0.0..=3.0).contains(r)));
+    assert!(
+        a.iter().any(|r| r[3] != 0.5),
+        "noise must change the reading"
+    );
+}
+
+#[test]
+fn the_bvh_finds_what_a_scan_of_single_obstacle_worlds_finds() {
+    use rand::Rng;
+    let mut rng = Pcg64Mcg::seed_from_u64(3);
+    let shapes: Vec<ObstacleShape> = (0..60)
+        .map(|k| {
+            let center = DVec2::new(rng.random_range(-6.0..6.0), rng.random_range(-6.0..6.0));
+            if k % 2 == 0 {
+                ObstacleShape::Circle {
+                    center,
+                    radius: rng.random_range(0.05..0.5),
+                }
+            } else {
+                ObstacleShape::Rectangle {
+                    center,
+                    half_extents: DVec2::new(
+                        rng.random_range(0.05..0.5),
+                        rng.random_range(0.05..0.5),
+                    ),
+                    angle: rng.random_range(-PI..PI),
+                }
+            }
+        })
+        .collect();
+    let sonar = ring();
+    let world = world_with(shapes.clone());
+    let singles: Vec<World> = shapes.iter().map(|s| world_with(vec![s.clone()])).collect();
+    for _ in 0..200 {
+        let pose = Pose::new(
+            DVec2::new(rng.random_range(-6.0..6.0), rng.random_range(-6.0..6.0)),
+            rng.random_range(-PI..PI),
+        );
+        let all = sonar.read_exact(&world, pose);
+        for i in 0..SONAR_COUNT {
+            let expected = singles
+                .iter()
+                .map(|w| sonar.read_exact(w, pose).ranges[i])
+                .fold(3.0, f64::min);
+            assert_eq!(all.ranges[i], expected);
+        }
+    }
+}
+
+#[test]
+fn shape_validation_rejects_bad_shapes() {
+    let ok = ObstacleShape::Polygon {
+        vertices: vec![DVec2::ZERO, DVec2::X, DVec2::Y],
+    };
+    assert_eq!(ok.validate(), Ok(()));
+    let bow_tie = ObstacleShape::Polygon {
+        vertices: vec![
+            DVec2::ZERO,
+            DVec2::new(1.0, 1.0),
+            DVec2::new(1.0, 0.0),
+            DVec2::new(0.0, 1.0),
+        ],
+    };
+    assert!(matches!(
+        bow_tie.validate(),
+        Err(ShapeError::SelfIntersecting { .. })
+    ));
+    let line = ObstacleShape::Polygon {
+        vertices: vec![DVec2::ZERO, DVec2::X, DVec2::new(2.0, 0.0)],
+    };
+    assert!(line.validate().is_err());
+    assert_eq!(
+        ObstacleShape::Polygon {
+            vertices: vec![DVec2::ZERO, DVec2::X]
+        }
+        .validate(),
+        Err(ShapeError::TooFewVertices(2))
+    );
+    assert!(
+        ObstacleShape::Circle {
+            center: DVec2::ZERO,
+            radius: 0.0
+        }
+        .validate()
+        .is_err()
+    );
+    assert_eq!(
+        ObstacleShape::Circle {
+            center: DVec2::new(f64::NAN, 0.0),
+            radius: 1.0
+        }
+        .validate(),
+        Err(ShapeError::NonFinite)
+    );
+    assert_eq!(
+        ObstacleShape::Wall {
+            from: DVec2::X,
+            to: DVec2::X,
+            thickness: 0.1
+        }
+        .validate(),
+        Err(ShapeError::ZeroLengthWall)
+    );
+    assert!(
+        ObstacleShape::Rectangle {
+            center: DVec2::ZERO,
+            half_extents: DVec2::new(1.0, -1.0),
+            angle: 0.0
+        }
+        .validate()
+        .is_err()
+    );
+}
+
+#[test]
+fn distance_to_obstacles_is_zero_inside_and_exact_outside() {
+    let world = world_with(vec![
+        ObstacleShape::Circle {
+            center: DVec2::new(5.0, 0.0),
+            radius: 1.0,
+        },
+        ObstacleShape::Rectangle {
+            center: DVec2::new(-5.0, 0.0),
+            half_extents: DVec2::splat(1.0),
+            angle: 0.0,
+        },
+    ]);
+    assert_eq!(
+        world.distance_to_obstacles(DVec2::new(5.2, 0.1)),
+        (0.0, Some(0))
+    );
+    let (d, which) = world.distance_to_obstacles(DVec2::new(2.0, 0.0));
+    assert!((d - 2.0).abs() < 1e-12 && which == Some(0));
+    let (d, which) = world.distance_to_obstacles(DVec2::new(-2.0, 0.0));
+    assert!((d - 2.0).abs() < 1e-12 && which == Some(1));
+    let (d, which) = world.distance_to_obstacles(DVec2::new(0.0, 49.0));
+    assert!(
+        (d - 0.9).abs() < 1e-12 && which.is_none(),
+        "arena wall: {d}"
+    );
+    assert_eq!(world.shape_count(), 6);
+}
+
+/// Minimum distance over `samples` points of the circle boundary that lie inside the cone.
+fn brute_force_disc(cone: &Cone, center: DVec2, radius: f64, samples: usize) -> f64 {
+    (0..samples)
+        .map(|k| center + DVec2::from_angle(2.0 * PI * k as f64 / samples as f64) * radius)
+        .filter(|p| cone.contains(*p))
+        .map(|p| p.distance(cone.apex_in_world))
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Minimum distance over points of a closed outline (with `per_edge` samples per edge and the
+/// corners) that lie inside the cone.
+fn brute_force_outline(cone: &Cone, outline: &[DVec2], per_edge: usize) -> f64 {
+    let n = outline.len();
+    (0..n)
+        .flat_map(|i| {
+            let (a, b) = (outline[i], outline[(i + 1) % n]);
+            (0..=per_edge).map(move |k| a.lerp(b, k as f64 / per_edge as f64))
+        })
+        .filter(|p| cone.contains(*p))
+        .map(|p| p.distance(cone.apex_in_world))
+        .fold(f64::INFINITY, f64::min)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+
+    /// A pole of 2 cm (circle of radius 1 cm) anywhere in a cone, at any range up to max range,
+    /// is detected at exactly its distance.
+    #[test]
+    fn a_thin_round_pole_anywhere_in_a_cone_is_detected_exactly(
+        sensor in 0..SONAR_COUNT,
+        heading in -PI..PI,
+        position in (-2.0..2.0f64, -2.0..2.0f64),
+        offset in -1.0..1.0f64,
+        range in 0.0..3.0f64,
+    ) {
+        let sonar = ring();
+        let pose = Pose::new(DVec2::new(position.0, position.1), heading);
+        let cone = sonar.cone(sensor, pose);
+        let radius = 0.01;
+        let bearing = cone.direction + offset * cone.half_angle;
+        let center = cone.apex_in_world + DVec2::from_angle(bearing) * (range + radius);
+        let world = world_with(vec![ObstacleShape::Circle { center, radius }]);
+        let reading = sonar.read_exact(&world, pose).ranges[sensor];
+        prop_assert!((reading - range).abs() < 1e-9, "read {} for a pole at {}", reading, range);
+    }
+
+    /// A 2 cm square pole, at any angle, centred anywhere in a cone up to max range, is detected,
+    /// and its reading is the nearest of its points inside the cone (checked by dense sampling).
+    #[test]
+    fn a_thin_square_pole_anywhere_in_a_cone_is_detected_exactly(
+        sensor in 0..SONAR_COUNT,
+        heading in -PI..PI,
+        offset in -1.0..1.0f64,
+        range in 0.02..3.0f64,
+        angle in -PI..PI,
+    ) {
+        let sonar = ring();
+        let pose = Pose::new(DVec2::new(0.3, -0.2), heading);
+        let cone = sonar.cone(sensor, pose);
+        let bearing = cone.direction + offset * cone.half_angle;
+        let center = cone.apex_in_world + DVec2::from_angle(bearing) * range;
+        let square = ObstacleShape::Rectangle { center, half_extents: DVec2::splat(0.01), angle };
+        let outline = square.outline(0);
+        let world = world_with(vec![square]);
+        let reading = sonar.read_exact(&world, pose).ranges[sensor];
+        prop_assert!(reading <= range + 1e-12, "a pole centred at {} read {}", range, reading);
+        let sampled = brute_force_outline(&cone, &outline, 4000);
+        prop_assert!(reading <= sampled + 1e-12, "exact {} above sampled {}", reading, sampled);
+        prop_assert!(reading >= sampled - 1e-5, "exact {} far below sampled {}", reading, sampled);
+    }
+
+    /// Any segment: the exact reading agrees with dense sampling of the segment in the sector.
+    #[test]
+    fn segment_readings_agree_with_dense_sampling(
+        a in (-3.0..3.0f64, -3.0..3.0f64),
+        b in (-3.0..3.0f64, -3.0..3.0f64),
+        heading in -PI..PI,
+    ) {
+        let sonar = ring();
+        let pose = Pose::new(DVec2::ZERO, heading);
+        let (a, b) = (DVec2::new(a.0, a.1), DVec2::new(b.0, b.1));
+        let ranges = sonar.read_segments(&[(a, b)], pose);
+        for (i, reading) in ranges.iter().enumerate() {
+            let cone = sonar.cone(i, pose);
+            let samples = 20_000;
+            let sampled = (0..=samples)
+                .map(|k| a.lerp(b, k as f64 / samples as f64))
+                .filter(|p| cone.contains(*p))
+                .map(|p| p.distance(cone.apex_in_world))
+                .fold(3.0, f64::min);
+            let step = a.distance(b) / samples as f64;
+            prop_assert!(*reading <= sampled + 1e-12);
+            prop_assert!(*reading >= sampled - step - 1e-12, "sensor {}: {} vs {}", i + 1, reading, sampled);
+        }
+    }
+}
