@@ -1,1 +1,14 @@
-fn main() {}
+//! The `fuzzynav` binary: parses the command line and hands it to the library.
+
+use clap::Parser;
+
+fn main() -> std::process::ExitCode {
+    let cli = fuzzynav::cli::Cli::parse();
+    match fuzzynav::cli::dispatch(cli) {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(error) => {
+            eprintln!("error: {error:#}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}

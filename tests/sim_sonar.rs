@@ -178,9 +178,9 @@ fn virtual_segments_are_read_with_the_same_sector_maths() {
         thickness: 0.1,
     };
     let real = sonar.read_exact(&world_with(vec![wall]), pose);
-    for i in 0..SONAR_COUNT {
+    for (i, (virtual_range, real_range)) in ranges.iter().zip(real.ranges).enumerate() {
         assert!(
-            (ranges[i] - real.ranges[i]).abs() < 1e-9,
+            (virtual_range - real_range).abs() < 1e-9,
             "sensor {}",
             i + 1
         );
