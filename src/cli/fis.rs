@@ -1,0 +1,179 @@
+//! `fuzzynav fis …`: export, evaluate and benchmark fuzzy inference systems (FLL files).
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use anyhow::{Context, bail};
+
+use crate::fuzzy::{Engine, builtin_controller};
+
+/// Arguments of `fuzzynav fis`: tools for FLL controllers.
+#[derive(Debug, clap::Args)]
+pub struct FisArgs {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: FisCommand,
+}
+
+/// The `fis` subcommands.
+#[derive(Debug, clap::Subcommand)]
+pub enum FisCommand {
+    /// Write a controller as FLL (a built-in one, or re-export an FLL file).
+    Export {
+        /// Built-in controller name (behaviour, motion).
+        #[arg(long, conflicts_with = "input", required_unless_present = "input")]
+        controller: Option<String>,
+        /// FLL file to import and re-export.
+        #[arg(long)]
+        input: Option<PathBuf>,
+        /// Output file (stdout if omitted).
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+    },
+    /// Evaluate an FLL engine on every row of a CSV of inputs (header = input names).
+    Eval {
+        /// The FLL file.
+        fll: PathBuf,
+        /// CSV of inputs.
+        inputs: PathBuf,
+        /// Use fuzzylite-style sampling instead of exact integration.
+        #[arg(long)]
+        sampled: bool,
+    },
+    /// Measure inferences per second of an FLL engine.
+    Bench {
+        /// The FLL file.
+        fll: PathBuf,
+        /// Minimum measuring time in seconds.
+        #[arg(long, default_value_t = 2.0)]
+        seconds: f64,
+        /// Use fuzzylite-style sampling instead of exact integration.
+        #[arg(long)]
+        sampled: bool,
+    },
+}
+
+fn load(path: &PathBuf, sampled: bool) -> anyhow::Result<Engine> {
+    let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    let e = Engine::from_fll(&text).with_context(|| format!("importing {}", path.display()))?;
+    Ok(if sampled {
+        e.with_integration(crate::fuzzy::Integration::Sampled)
+    } else {
+        e
+    })
+}
+
+/// Runs a `fis` subcommand.
+pub fn run(args: &FisArgs) -> anyhow::Result<()> {
+    match &args.command {
+        FisCommand::Export {
+            controller,
+            input,
+            output,
+        } => {
+            let engine = match (controller, input) {
+                (Some(name), _) => {
+                    let text = builtin_controller(name)
+                        .with_context(|| format!("no built-in controller named '{name}'"))?;
+                    Engine::from_fll(text).with_context(|| format!("built-in controller '{name}'"))?
+                }
+                (None, Some(path)) => load(path, false)?,
+                (None, None) => bail!("give --controller NAME or --input FILE.fll"),
+            };
+            let fll = engine.to_fll();
+            match output {
+                Some(p) => std::fs::write(p, fll).with_context(|| format!("writing {}", p.display()))?,
+                None => print!("{fll}"),
+            }
+            Ok(())
+        }
+        FisCommand::Eval {
+            fll,
+            inputs,
+            sampled,
+        } => {
+            let engine = load(fll, *sampled)?;
+            let mut rdr = csv::Reader::from_path(inputs)
+                .with_context(|| format!("reading {}", inputs.display()))?;
+            let header = rdr.headers()?.clone();
+            let mut map = Vec::with_capacity(header.len());
+            for h in header.iter() {
+                let h = h.trim();
+                map.push(
+                    engine
+                        .input_index(h)
+                        .with_context(|| format!("CSV column '{h}' is not an input of the engine"))?,
+                );
+            }
+            let mut out = std::io::BufWriter::new(std::io::stdout().lock());
+            use std::io::Write as _;
+            let names: Vec<&str> = engine.outputs().iter().map(|o| o.name()).collect();
+            writeln!(out, "{}", names.join(","))?;
+            let mut x = vec![f64::NAN; engine.inputs().len()];
+            let mut y = vec![f64::NAN; engine.outputs().len()];
+            let mut scratch = engine.scratch();
+            for (row, rec) in rdr.records().enumerate() {
+                let rec = rec.with_context(|| format!("CSV row {}", row + 2))?;
+                x.iter_mut().for_each(|v| *v = f64::NAN);
+                for (col, field) in rec.iter().enumerate() {
+                    let Some(&i) = map.get(col) else {
+                        bail!("CSV row {}: more fields than header columns", row + 2)
+                    };
+                    x[i] = field.trim().parse::<f64>().with_context(|| {
+                        format!("CSV row {}: '{}' is not a number", row + 2, field)
+                    })?;
+                }
+                engine.evaluate(&x, &mut y, &mut scratch);
+                let cells: Vec<String> = y.iter().map(|v| format!("{v}")).collect();
+                writeln!(out, "{}", cells.join(","))?;
+            }
+            Ok(())
+        }
+        FisCommand::Bench {
+            fll,
+            seconds,
+            sampled,
+        } => {
+            let engine = load(fll, *sampled)?;
+            let n_in = engine.inputs().len();
+            // A fixed pseudo-random grid of inputs inside the ranges, prepared up front.
+            let mut state: u64 = 0x9E37_79B9_7F4A_7C15;
+            let pool = 4096;
+            let mut xs = Vec::with_capacity(pool * n_in);
+            for _ in 0..pool {
+                for v in engine.inputs() {
+                    state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                    let u = (state >> 11) as f64 / (1u64 << 53) as f64;
+                    let (lo, hi) = v.range();
+                    xs.push(lo + u * (hi - lo));
+                }
+            }
+            let mut y = vec![0.0; engine.outputs().len()];
+            let mut scratch = engine.scratch();
+            let mut sink = 0.0;
+            let start = Instant::now();
+            let mut count: u64 = 0;
+            loop {
+                for k in 0..pool {
+                    engine.evaluate(&xs[k * n_in..(k + 1) * n_in], &mut y, &mut scratch);
+                    sink += y.first().copied().unwrap_or(0.0);
+                }
+                count += pool as u64;
+                if start.elapsed().as_secs_f64() >= *seconds {
+                    break;
+                }
+            }
+            let dt = start.elapsed().as_secs_f64();
+            println!(
+                "{}: {} inferences in {:.3} s = {:.0} inferences/s ({}; checksum {})",
+                engine.name(),
+                count,
+                dt,
+                count as f64 / dt,
+                if *sampled { "sampled" } else { "exact" },
+                std::hint::black_box(sink)
+            );
+            Ok(())
+        }
+    }
+}

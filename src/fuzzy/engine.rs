@@ -1,0 +1,973 @@
+//! The engine: immutable controller definition, allocation-free evaluation, explanation.
+
+use super::integrate::{self, ExactBuf, SampledKind};
+use super::ops::{SNorm, TNorm};
+use super::rule::{Names, Rule, RuleError, parse_rule};
+use super::term::{Segment, Shape, Term, segments};
+
+/// How an output's aggregated set is turned into a number.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Defuzzifier {
+    /// Centre of area. `resolution` is only used in sampled mode (or for Gaussian terms).
+    Centroid {
+        /// Number of midpoint samples in sampled mode.
+        resolution: u32,
+    },
+    /// The x that splits the area in two halves.
+    Bisector {
+        /// Number of samples in sampled mode.
+        resolution: u32,
+    },
+    /// Middle of the first plateau of maximum membership.
+    MeanOfMaximum {
+        /// Number of samples in sampled mode.
+        resolution: u32,
+    },
+    /// Weighted average of `Constant` term values. With aggregation `Maximum` (or
+    /// `AlgebraicSum`) the weights are the per-term aggregated activations (Wang's centre
+    /// average, fuzzylite 8); with aggregation `none` they are the per-rule activations
+    /// (fuzzylite 6).
+    WeightedAverage,
+}
+
+impl Defuzzifier {
+    /// Sampling resolution, if this is an integral defuzzifier.
+    pub fn resolution(&self) -> Option<u32> {
+        match *self {
+            Defuzzifier::Centroid { resolution }
+            | Defuzzifier::Bisector { resolution }
+            | Defuzzifier::MeanOfMaximum { resolution } => Some(resolution),
+            Defuzzifier::WeightedAverage => None,
+        }
+    }
+}
+
+/// Whether integral defuzzifiers integrate exactly or sample like fuzzylite.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Integration {
+    /// Exact integration for piecewise-linear terms under max aggregation (default); other
+    /// outputs (Gaussian terms, algebraic-sum aggregation) are sampled at their resolution.
+    #[default]
+    Exact,
+    /// Always sample at the defuzzifier's resolution, midpoint rule, as fuzzylite 6 does.
+    Sampled,
+}
+
+/// An input variable: a named range with terms.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InputVariable {
+    pub(crate) name: String,
+    pub(crate) range: (f64, f64),
+    pub(crate) lock_range: bool,
+    pub(crate) terms: Vec<Term>,
+}
+
+impl InputVariable {
+    /// Creates an input variable; validated when the engine is built.
+    pub fn new(name: impl Into<String>, range: (f64, f64), terms: Vec<Term>) -> Self {
+        InputVariable {
+            name: name.into(),
+            range,
+            lock_range: false,
+            terms,
+        }
+    }
+    /// Sets `lock-range` (clamp inputs into the range before fuzzification).
+    pub fn with_lock_range(mut self, lock: bool) -> Self {
+        self.lock_range = lock;
+        self
+    }
+    /// Name as used in rules.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+    /// `(minimum, maximum)`.
+    pub fn range(&self) -> (f64, f64) {
+        self.range
+    }
+    /// Whether inputs are clamped into the range.
+    pub fn lock_range(&self) -> bool {
+        self.lock_range
+    }
+    /// The terms in declaration order.
+    pub fn terms(&self) -> &[Term] {
+        &self.terms
+    }
+}
+
+/// An output variable: range, terms, aggregation, defuzzifier and the no-rule-fired default.
+#[derive(Debug, Clone)]
+pub struct OutputVariable {
+    pub(crate) name: String,
+    pub(crate) range: (f64, f64),
+    pub(crate) lock_range: bool,
+    pub(crate) terms: Vec<Term>,
+    pub(crate) aggregation: Option<SNorm>,
+    pub(crate) defuzzifier: Defuzzifier,
+    pub(crate) default: f64,
+}
+
+/// Equality treats two NaN defaults as equal (NaN is the usual "no default").
+impl PartialEq for OutputVariable {
+    fn eq(&self, o: &Self) -> bool {
+        self.name == o.name
+            && self.range == o.range
+            && self.lock_range == o.lock_range
+            && self.terms == o.terms
+            && self.aggregation == o.aggregation
+            && self.defuzzifier == o.defuzzifier
+            && (self.default == o.default || (self.default.is_nan() && o.default.is_nan()))
+    }
+}
+
+impl OutputVariable {
+    /// Creates an output variable with default NaN and no range lock.
+    pub fn new(
+        name: impl Into<String>,
+        range: (f64, f64),
+        terms: Vec<Term>,
+        aggregation: Option<SNorm>,
+        defuzzifier: Defuzzifier,
+    ) -> Self {
+        OutputVariable {
+            name: name.into(),
+            range,
+            lock_range: false,
+            terms,
+            aggregation,
+            defuzzifier,
+            default: f64::NAN,
+        }
+    }
+    /// Sets the value written when no rule fires.
+    pub fn with_default(mut self, default: f64) -> Self {
+        self.default = default;
+        self
+    }
+    /// Sets `lock-range` (clamp the defuzzified value into the range).
+    pub fn with_lock_range(mut self, lock: bool) -> Self {
+        self.lock_range = lock;
+        self
+    }
+    /// Name as used in rules.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+    /// `(minimum, maximum)`.
+    pub fn range(&self) -> (f64, f64) {
+        self.range
+    }
+    /// Whether the value is clamped into the range.
+    pub fn lock_range(&self) -> bool {
+        self.lock_range
+    }
+    /// The terms in declaration order.
+    pub fn terms(&self) -> &[Term] {
+        &self.terms
+    }
+    /// Aggregation operator (`None` = FLL `none`).
+    pub fn aggregation(&self) -> Option<SNorm> {
+        self.aggregation
+    }
+    /// The defuzzifier.
+    pub fn defuzzifier(&self) -> Defuzzifier {
+        self.defuzzifier
+    }
+    /// Value reported when no rule fired (NaN unless declared).
+    pub fn default_value(&self) -> f64 {
+        self.default
+    }
+}
+
+/// The rule block's operators.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RuleBlock {
+    /// Rule block name (may be empty).
+    pub name: String,
+    /// Operator for `and` (`None` = FLL `none`: rules may not use `and`).
+    pub conjunction: Option<TNorm>,
+    /// Operator for `or`.
+    pub disjunction: Option<SNorm>,
+    /// Implication for integral-defuzzified outputs.
+    pub implication: Option<TNorm>,
+}
+
+/// Why an engine definition was rejected. Indices point into the definition so the FLL
+/// importer can report the line.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum EngineError {
+    /// An invalid variable name, range or property.
+    #[error("variable '{name}': {message}")]
+    Variable {
+        /// Whether it is an output.
+        output: bool,
+        /// Index in inputs or outputs.
+        index: usize,
+        /// Variable name.
+        name: String,
+        /// Reason.
+        message: String,
+    },
+    /// An invalid term.
+    #[error("term '{term}' of '{variable}': {message}")]
+    Term {
+        /// Whether the variable is an output.
+        output: bool,
+        /// Variable index.
+        index: usize,
+        /// Term index.
+        term_index: usize,
+        /// Variable name.
+        variable: String,
+        /// Term name.
+        term: String,
+        /// Reason.
+        message: String,
+    },
+    /// A rule that does not parse or cannot be evaluated with the block's operators.
+    #[error("rule {index}: {error}")]
+    Rule {
+        /// Rule index.
+        index: usize,
+        /// The parse error, pointing at the word.
+        error: RuleError,
+    },
+    /// Missing rule block operator or other whole-engine problem.
+    #[error("{0}")]
+    Engine(String),
+    /// An index passed to an editing method is out of bounds.
+    #[error("no such variable or term: {0}")]
+    NoSuch(String),
+}
+
+/// What an output evaluation produced; `evaluate` stores one per output in the scratch.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Outcome {
+    /// At least one rule fired and the set was defuzzified.
+    Defuzzified,
+    /// No rule with this output in its consequent fired: the output's default was written.
+    NoRuleFired,
+    /// Rules fired but the aggregated set has zero area / zero weight within the range:
+    /// the default was written (fuzzylite would report NaN).
+    EmptySet,
+}
+
+/// Reusable evaluation buffers sized for one engine, so `evaluate` allocates nothing.
+#[derive(Debug, Clone, Default)]
+pub struct Scratch {
+    memb: Vec<f64>,
+    nan_input: Vec<bool>,
+    act: Vec<f64>,
+    term_act: Vec<f64>,
+    wa_num: Vec<f64>,
+    wa_den: Vec<f64>,
+    outcomes: Vec<Outcome>,
+    exact: ExactBuf,
+}
+
+impl Scratch {
+    /// Outcome of each output from the last `evaluate`, in engine output order.
+    pub fn outcomes(&self) -> &[Outcome] {
+        &self.outcomes
+    }
+    /// Rule activations (weight included) from the last `evaluate`.
+    pub fn activations(&self) -> &[f64] {
+        &self.act
+    }
+}
+
+/// A complete controller. Immutable: editing builds a new engine.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Engine {
+    pub(crate) name: String,
+    pub(crate) description: String,
+    pub(crate) inputs: Vec<InputVariable>,
+    pub(crate) outputs: Vec<OutputVariable>,
+    pub(crate) block: RuleBlock,
+    pub(crate) rules: Vec<Rule>,
+    pub(crate) integration: Integration,
+    in_off: Vec<usize>,
+    out_off: Vec<usize>,
+    segs: Vec<Option<Vec<Segment>>>,
+    out_rules: Vec<Vec<usize>>,
+    pieces_cap: usize,
+}
+
+/// Checks `[A-Za-z_][A-Za-z0-9_]*`.
+pub fn valid_name(s: &str) -> bool {
+    let mut ch = s.chars();
+    matches!(ch.next(), Some(c) if c.is_ascii_alphabetic() || c == '_')
+        && ch.all(|c| c.is_ascii_alphanumeric() || c == '_')
+}
+
+/// Textual rules plus the other parts of an engine, as the FLL importer collects them.
+#[derive(Debug, Clone)]
+pub struct EngineParts {
+    /// Engine name.
+    pub name: String,
+    /// Free-text description.
+    pub description: String,
+    /// Input variables.
+    pub inputs: Vec<InputVariable>,
+    /// Output variables.
+    pub outputs: Vec<OutputVariable>,
+    /// Rule block operators.
+    pub block: RuleBlock,
+    /// Rule texts.
+    pub rules: Vec<String>,
+}
+
+impl Engine {
+    /// Validates and builds an engine from parts with textual rules.
+    pub fn build(parts: EngineParts) -> Result<Engine, EngineError> {
+        let EngineParts {
+            name,
+            description,
+            inputs,
+            outputs,
+            block,
+            rules,
+        } = parts;
+        let names_in: Vec<(&str, &[Term])> = inputs
+            .iter()
+            .map(|v| (v.name.as_str(), v.terms.as_slice()))
+            .collect();
+        let names_out: Vec<(&str, &[Term])> = outputs
+            .iter()
+            .map(|v| (v.name.as_str(), v.terms.as_slice()))
+            .collect();
+        let names = Names {
+            inputs: &names_in,
+            outputs: &names_out,
+        };
+        let mut parsed = Vec::with_capacity(rules.len());
+        for (index, text) in rules.iter().enumerate() {
+            let r = parse_rule(text, &names).map_err(|error| EngineError::Rule { index, error })?;
+            parsed.push(r);
+        }
+        drop(names_in);
+        drop(names_out);
+        Engine::assemble(name, description, inputs, outputs, block, parsed, Integration::Exact)
+    }
+
+    fn assemble(
+        name: String,
+        description: String,
+        inputs: Vec<InputVariable>,
+        outputs: Vec<OutputVariable>,
+        block: RuleBlock,
+        rules: Vec<Rule>,
+        integration: Integration,
+    ) -> Result<Engine, EngineError> {
+        let mut seen: Vec<&str> = Vec::new();
+        let all = inputs
+            .iter()
+            .map(|v| (false, &v.name, v.range, &v.terms))
+            .chain(outputs.iter().map(|v| (true, &v.name, v.range, &v.terms)));
+        let mut counts = [0usize; 2];
+        for (output, vname, range, terms) in all {
+            let index = counts[usize::from(output)];
+            counts[usize::from(output)] += 1;
+            let verr = |message: String| EngineError::Variable {
+                output,
+                index,
+                name: vname.clone(),
+                message,
+            };
+            if !valid_name(vname) {
+                return Err(verr("name must match [A-Za-z_][A-Za-z0-9_]*".into()));
+            }
+            if seen.contains(&vname.as_str()) {
+                return Err(verr("duplicate variable name".into()));
+            }
+            seen.push(vname);
+            if !(range.0.is_finite() && range.1.is_finite() && range.0 < range.1) {
+                return Err(verr(format!(
+                    "range must be finite with minimum < maximum, got {} {}",
+                    range.0, range.1
+                )));
+            }
+            for (ti, t) in terms.iter().enumerate() {
+                let terr = |message: String| EngineError::Term {
+                    output,
+                    index,
+                    term_index: ti,
+                    variable: vname.clone(),
+                    term: t.name.clone(),
+                    message,
+                };
+                if !valid_name(&t.name) {
+                    return Err(terr("name must match [A-Za-z_][A-Za-z0-9_]*".into()));
+                }
+                if terms[..ti].iter().any(|o| o.name == t.name) {
+                    return Err(terr("duplicate term name".into()));
+                }
+                t.shape.validate(range).map_err(terr)?;
+            }
+        }
+        for (index, o) in outputs.iter().enumerate() {
+            let oerr = |message: &str| EngineError::Variable {
+                output: true,
+                index,
+                name: o.name.clone(),
+                message: message.into(),
+            };
+            if o.terms.is_empty() {
+                return Err(oerr("an output needs at least one term"));
+            }
+            match o.defuzzifier {
+                Defuzzifier::WeightedAverage => {
+                    for (ti, t) in o.terms.iter().enumerate() {
+                        if !matches!(t.shape, Shape::Constant { .. }) {
+                            return Err(EngineError::Term {
+                                output: true,
+                                index,
+                                term_index: ti,
+                                variable: o.name.clone(),
+                                term: t.name.clone(),
+                                message: "WeightedAverage outputs need Constant terms".into(),
+                            });
+                        }
+                    }
+                }
+                d => {
+                    if o.aggregation.is_none() {
+                        return Err(oerr("integral defuzzifiers need an aggregation (not none)"));
+                    }
+                    if block.implication.is_none() {
+                        return Err(oerr("integral defuzzifiers need the rule block's implication"));
+                    }
+                    if d.resolution().is_some_and(|r| r == 0) {
+                        return Err(oerr("defuzzifier resolution must be positive"));
+                    }
+                    if o.terms.iter().any(|t| matches!(t.shape, Shape::Constant { .. })) {
+                        return Err(oerr(
+                            "Constant terms are only allowed with WeightedAverage outputs",
+                        ));
+                    }
+                }
+            }
+        }
+        for (index, r) in rules.iter().enumerate() {
+            let (and, or) = r.uses();
+            let bad = if and && block.conjunction.is_none() {
+                Some(("and", "conjunction"))
+            } else if or && block.disjunction.is_none() {
+                Some(("or", "disjunction"))
+            } else {
+                None
+            };
+            if let Some((word, op)) = bad {
+                let column = r.text.find(&format!(" {word} ")).map_or(1, |b| b + 2);
+                return Err(EngineError::Rule {
+                    index,
+                    error: RuleError {
+                        word: word.into(),
+                        column,
+                        message: format!("rule uses '{word}' but the rule block's {op} is none"),
+                    },
+                });
+            }
+        }
+        let mut in_off = Vec::with_capacity(inputs.len());
+        let mut n = 0;
+        for v in &inputs {
+            in_off.push(n);
+            n += v.terms.len();
+        }
+        let mut out_off = Vec::with_capacity(outputs.len());
+        let mut segs = Vec::new();
+        let mut pieces_cap = 0;
+        let mut m = 0;
+        for v in &outputs {
+            out_off.push(m);
+            m += v.terms.len();
+            let mut cap = 0;
+            for t in &v.terms {
+                let s = segments(&t.shape, v.range.0, v.range.1);
+                cap += s.as_ref().map_or(0, Vec::len) * 2 + 2;
+                segs.push(s);
+            }
+            pieces_cap = pieces_cap.max(cap * (v.terms.len() + 1));
+        }
+        let mut out_rules = vec![Vec::new(); outputs.len()];
+        for (ri, r) in rules.iter().enumerate() {
+            for c in &r.consequents {
+                if !out_rules[c.output].contains(&ri) {
+                    out_rules[c.output].push(ri);
+                }
+            }
+        }
+        let mut e = Engine {
+            name,
+            description,
+            inputs,
+            outputs,
+            block,
+            rules,
+            integration,
+            in_off,
+            out_off,
+            segs,
+            out_rules,
+            pieces_cap,
+        };
+        e.rerender();
+        Ok(e)
+    }
+
+    fn rerender(&mut self) {
+        let ni: Vec<(&str, &[Term])> = self
+            .inputs
+            .iter()
+            .map(|v| (v.name.as_str(), v.terms.as_slice()))
+            .collect();
+        let no: Vec<(&str, &[Term])> = self
+            .outputs
+            .iter()
+            .map(|v| (v.name.as_str(), v.terms.as_slice()))
+            .collect();
+        let texts: Vec<String> = self.rules.iter().map(|r| r.render(&ni, &no)).collect();
+        drop(ni);
+        drop(no);
+        for (r, t) in self.rules.iter_mut().zip(texts) {
+            r.text = t;
+        }
+    }
+
+    /// Engine name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+    /// Free-text description (FLL `description:`).
+    pub fn description(&self) -> &str {
+        &self.description
+    }
+    /// Index of the input called `name`.
+    pub fn input_index(&self, name: &str) -> Option<usize> {
+        self.inputs.iter().position(|v| v.name == name)
+    }
+    /// Index of the output called `name`.
+    pub fn output_index(&self, name: &str) -> Option<usize> {
+        self.outputs.iter().position(|v| v.name == name)
+    }
+    /// Inputs in evaluation order.
+    pub fn inputs(&self) -> &[InputVariable] {
+        &self.inputs
+    }
+    /// Outputs in evaluation order.
+    pub fn outputs(&self) -> &[OutputVariable] {
+        &self.outputs
+    }
+    /// The rules.
+    pub fn rules(&self) -> &[Rule] {
+        &self.rules
+    }
+    /// The rule block's operators.
+    pub fn rule_block(&self) -> &RuleBlock {
+        &self.block
+    }
+    /// Exact or sampled integration.
+    pub fn integration(&self) -> Integration {
+        self.integration
+    }
+
+    /// A copy of this engine that integrates as `integration` says (FLL does not store this).
+    pub fn with_integration(&self, integration: Integration) -> Engine {
+        let mut e = self.clone();
+        e.integration = integration;
+        e
+    }
+
+    /// A copy with term `term_idx` of variable `var` (input or output name) replaced.
+    /// Validates the new term against the range; rule texts follow a renamed term.
+    pub fn with_term(&self, var: &str, term_idx: usize, term: Term) -> Result<Engine, EngineError> {
+        let mut inputs = self.inputs.clone();
+        let mut outputs = self.outputs.clone();
+        let slot = if let Some(i) = self.input_index(var) {
+            inputs[i].terms.get_mut(term_idx)
+        } else if let Some(o) = self.output_index(var) {
+            outputs[o].terms.get_mut(term_idx)
+        } else {
+            None
+        };
+        match slot {
+            Some(s) => *s = term,
+            None => return Err(EngineError::NoSuch(format!("{var} term {term_idx}"))),
+        }
+        Engine::assemble(
+            self.name.clone(),
+            self.description.clone(),
+            inputs,
+            outputs,
+            self.block.clone(),
+            self.rules.clone(),
+            self.integration,
+        )
+    }
+
+    /// Buffers sized for this engine; reuse one per thread across `evaluate` calls.
+    pub fn scratch(&self) -> Scratch {
+        let n_memb = self.inputs.iter().map(|v| v.terms.len()).sum();
+        let n_out_terms: usize = self.outputs.iter().map(|v| v.terms.len()).sum();
+        let max_terms = self.outputs.iter().map(|v| v.terms.len()).max().unwrap_or(0);
+        Scratch {
+            memb: vec![0.0; n_memb],
+            nan_input: vec![false; self.inputs.len()],
+            act: vec![0.0; self.rules.len()],
+            term_act: vec![0.0; n_out_terms],
+            wa_num: vec![0.0; self.outputs.len()],
+            wa_den: vec![0.0; self.outputs.len()],
+            outcomes: vec![Outcome::NoRuleFired; self.outputs.len()],
+            exact: ExactBuf {
+                knots: Vec::with_capacity(self.pieces_cap),
+                lines: Vec::with_capacity(max_terms),
+                cursors: Vec::with_capacity(max_terms),
+                active: Vec::with_capacity(max_terms),
+                pieces: Vec::with_capacity(self.pieces_cap),
+            },
+        }
+    }
+
+    fn fit(&self, s: &mut Scratch) {
+        let n_memb: usize = self.inputs.iter().map(|v| v.terms.len()).sum();
+        let n_out_terms: usize = self.outputs.iter().map(|v| v.terms.len()).sum();
+        if s.memb.len() != n_memb
+            || s.act.len() != self.rules.len()
+            || s.term_act.len() != n_out_terms
+            || s.outcomes.len() != self.outputs.len()
+            || s.wa_num.len() != self.outputs.len()
+            || s.wa_den.len() != self.outputs.len()
+            || s.nan_input.len() != self.inputs.len()
+        {
+            *s = self.scratch();
+        }
+    }
+
+    /// Fuzzifies and fires the rules into the scratch (memberships, activations, per-term
+    /// aggregated activations, per-rule weighted sums).
+    fn fire(&self, inputs: &[f64], s: &mut Scratch) {
+        for (i, v) in self.inputs.iter().enumerate() {
+            let mut x = inputs.get(i).copied().unwrap_or(f64::NAN);
+            if v.lock_range && !x.is_nan() {
+                x = x.clamp(v.range.0, v.range.1);
+            }
+            s.nan_input[i] = x.is_nan();
+            let off = self.in_off[i];
+            for (t, term) in v.terms.iter().enumerate() {
+                s.memb[off + t] = term.shape.membership(x);
+            }
+        }
+        let conj = self.block.conjunction.unwrap_or(TNorm::Minimum);
+        let disj = self.block.disjunction.unwrap_or(SNorm::Maximum);
+        for (ri, r) in self.rules.iter().enumerate() {
+            let root = r.nodes.len().saturating_sub(1);
+            let a = r.weight * r.antecedent(root, &s.memb, &self.in_off, &s.nan_input, conj, disj);
+            s.act[ri] = if a > 0.0 { a } else { 0.0 };
+        }
+        s.term_act.iter_mut().for_each(|v| *v = 0.0);
+        s.wa_num.iter_mut().for_each(|v| *v = 0.0);
+        s.wa_den.iter_mut().for_each(|v| *v = 0.0);
+        for (ri, r) in self.rules.iter().enumerate() {
+            let a = s.act[ri];
+            if a <= 0.0 {
+                continue;
+            }
+            for c in &r.consequents {
+                let o = &self.outputs[c.output];
+                let k = self.out_off[c.output] + c.term;
+                let agg = o.aggregation.unwrap_or(SNorm::Maximum);
+                s.term_act[k] = agg.compute(s.term_act[k], a);
+                if let Shape::Constant { value } = o.terms[c.term].shape {
+                    s.wa_num[c.output] += a * value;
+                    s.wa_den[c.output] += a;
+                }
+            }
+        }
+    }
+
+    /// Evaluates the controller: `inputs` in engine input order, `outputs` written in engine
+    /// output order. Allocates nothing once `scratch` fits this engine (a scratch made for
+    /// another engine is resized). Missing inputs count as NaN; extra outputs are untouched.
+    /// Per-output outcomes are in `scratch.outcomes()`.
+    pub fn evaluate(&self, inputs: &[f64], outputs: &mut [f64], scratch: &mut Scratch) {
+        self.fit(scratch);
+        self.fire(inputs, scratch);
+        for o in 0..self.outputs.len() {
+            let (value, outcome) = self.defuzzify(o, scratch);
+            scratch.outcomes[o] = outcome;
+            if let Some(slot) = outputs.get_mut(o) {
+                *slot = value;
+            }
+        }
+    }
+
+    /// Whether output `o` is integrated exactly under the current settings.
+    pub fn is_exact(&self, o: usize) -> bool {
+        let Some(v) = self.outputs.get(o) else {
+            return false;
+        };
+        self.integration == Integration::Exact
+            && v.aggregation == Some(SNorm::Maximum)
+            && v.defuzzifier != Defuzzifier::WeightedAverage
+            && (0..v.terms.len()).all(|t| self.segs[self.out_off[o] + t].is_some())
+    }
+
+    fn defuzzify(&self, o: usize, s: &mut Scratch) -> (f64, Outcome) {
+        let v = &self.outputs[o];
+        let off = self.out_off[o];
+        let n = v.terms.len();
+        let fired = s.term_act[off..off + n].iter().any(|&h| h > 0.0);
+        if !fired {
+            return (v.default, Outcome::NoRuleFired);
+        }
+        let (lo, hi) = v.range;
+        let implication = self.block.implication.unwrap_or(TNorm::Minimum);
+        let result = match v.defuzzifier {
+            Defuzzifier::WeightedAverage => match v.aggregation {
+                None => (s.wa_den[o] > 0.0).then(|| s.wa_num[o] / s.wa_den[o]),
+                Some(_) => {
+                    let (mut num, mut den) = (0.0, 0.0);
+                    for (t, term) in v.terms.iter().enumerate() {
+                        let h = s.term_act[off + t];
+                        if let (true, Shape::Constant { value }) = (h > 0.0, term.shape) {
+                            num += h * value;
+                            den += h;
+                        }
+                    }
+                    (den > 0.0).then(|| num / den)
+                }
+            },
+            d => {
+                s.exact.active.clear();
+                for t in 0..n {
+                    let h = s.term_act[off + t];
+                    if h > 0.0 {
+                        s.exact.active.push((t, h));
+                    }
+                }
+                if self.is_exact(o) {
+                    integrate::envelope(&self.segs[off..off + n], implication, lo, hi, &mut s.exact);
+                    let p = &s.exact.pieces;
+                    match d {
+                        Defuzzifier::Centroid { .. } => integrate::centroid(p),
+                        Defuzzifier::Bisector { .. } => integrate::bisector(p),
+                        _ => integrate::mean_of_maximum(p),
+                    }
+                } else {
+                    let kind = match d {
+                        Defuzzifier::Centroid { .. } => SampledKind::Centroid,
+                        Defuzzifier::Bisector { .. } => SampledKind::Bisector,
+                        _ => SampledKind::MeanOfMaximum,
+                    };
+                    let res = d.resolution().unwrap_or(1000);
+                    let agg = v.aggregation.unwrap_or(SNorm::Maximum);
+                    if agg == SNorm::Maximum {
+                        let active = &s.exact.active;
+                        integrate::sampled(kind, lo, hi, res, |x| {
+                            let mut mu: f64 = 0.0;
+                            for &(t, h) in active {
+                                mu = mu.max(implication.compute(v.terms[t].shape.membership(x), h));
+                            }
+                            mu
+                        })
+                    } else {
+                        let act = &s.act;
+                        integrate::sampled(kind, lo, hi, res, |x| {
+                            self.per_rule_membership(o, act, x)
+                        })
+                    }
+                }
+            }
+        };
+        match result {
+            Some(mut value) => {
+                if v.lock_range {
+                    value = value.clamp(lo, hi);
+                }
+                (value, Outcome::Defuzzified)
+            }
+            None => (v.default, Outcome::EmptySet),
+        }
+    }
+
+    /// Aggregated membership of output `o` at `x`, one contribution per fired rule (as
+    /// fuzzylite does); needed for non-idempotent aggregation such as AlgebraicSum.
+    fn per_rule_membership(&self, o: usize, act: &[f64], x: f64) -> f64 {
+        let v = &self.outputs[o];
+        let agg = v.aggregation.unwrap_or(SNorm::Maximum);
+        let imp = self.block.implication.unwrap_or(TNorm::Minimum);
+        let mut mu = 0.0;
+        for &ri in &self.out_rules[o] {
+            let a = act[ri];
+            if a <= 0.0 {
+                continue;
+            }
+            for c in &self.rules[ri].consequents {
+                if c.output == o {
+                    mu = agg.compute(mu, imp.compute(v.terms[c.term].shape.membership(x), a));
+                }
+            }
+        }
+        mu
+    }
+
+    /// Evaluates once and records everything a tuning panel plots. Allocates (not for loops).
+    pub fn explain(&self, inputs: &[f64]) -> Explanation {
+        let mut s = self.scratch();
+        self.fire(inputs, &mut s);
+        let memberships = self
+            .inputs
+            .iter()
+            .enumerate()
+            .map(|(i, v)| s.memb[self.in_off[i]..self.in_off[i] + v.terms.len()].to_vec())
+            .collect();
+        let activations = s.act.clone();
+        let mut outputs = Vec::with_capacity(self.outputs.len());
+        for o in 0..self.outputs.len() {
+            let (value, outcome) = self.defuzzify(o, &mut s);
+            let v = &self.outputs[o];
+            let off = self.out_off[o];
+            let term_activations = s.term_act[off..off + v.terms.len()].to_vec();
+            let implication = self.block.implication.unwrap_or(TNorm::Minimum);
+            let wa = v.defuzzifier == Defuzzifier::WeightedAverage;
+            let mut contributions = Vec::new();
+            if v.aggregation == Some(SNorm::Maximum) || wa {
+                for (t, &h) in term_activations.iter().enumerate() {
+                    if h > 0.0 {
+                        contributions.push((v.terms[t].shape, h));
+                    }
+                }
+            } else {
+                for &ri in &self.out_rules[o] {
+                    if s.act[ri] > 0.0 {
+                        for c in &self.rules[ri].consequents {
+                            if c.output == o {
+                                contributions.push((v.terms[c.term].shape, s.act[ri]));
+                            }
+                        }
+                    }
+                }
+            }
+            let mut breakpoints = Vec::new();
+            if wa {
+                breakpoints = contributions
+                    .iter()
+                    .filter_map(|(sh, _)| match sh {
+                        Shape::Constant { value } => Some(*value),
+                        _ => None,
+                    })
+                    .collect();
+                breakpoints.sort_by(f64::total_cmp);
+            } else if outcome != Outcome::NoRuleFired {
+                let mut buf = ExactBuf::default();
+                let all_pl = contributions.iter().all(|(sh, _)| sh.pl_points().is_some());
+                if all_pl && v.aggregation == Some(SNorm::Maximum) {
+                    for t in 0..v.terms.len() {
+                        if term_activations[t] > 0.0 {
+                            buf.active.push((t, term_activations[t]));
+                        }
+                    }
+                    integrate::envelope(
+                        &self.segs[off..off + v.terms.len()],
+                        implication,
+                        v.range.0,
+                        v.range.1,
+                        &mut buf,
+                    );
+                    breakpoints.push(v.range.0);
+                    for p in &buf.pieces {
+                        if breakpoints.last().is_some_and(|&b| p.x1 > b) {
+                            breakpoints.push(p.x1);
+                        }
+                    }
+                }
+            }
+            outputs.push(OutputExplanation {
+                value,
+                outcome,
+                term_activations,
+                aggregated: AggregatedSet {
+                    range: v.range,
+                    implication,
+                    aggregation: v.aggregation.unwrap_or(SNorm::Maximum),
+                    singletons: wa,
+                    contributions,
+                    breakpoints,
+                },
+            });
+        }
+        Explanation {
+            memberships,
+            activations,
+            outputs,
+        }
+    }
+}
+
+/// Everything about one evaluation that a tuning panel plots.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Explanation {
+    /// `memberships[input][term]`: fuzzified inputs.
+    pub memberships: Vec<Vec<f64>>,
+    /// Firing strength of each rule (weight included).
+    pub activations: Vec<f64>,
+    /// Per output: value, outcome, activations and the aggregated set.
+    pub outputs: Vec<OutputExplanation>,
+}
+
+/// One output of an explanation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OutputExplanation {
+    /// The value `evaluate` writes.
+    pub value: f64,
+    /// Whether rules fired.
+    pub outcome: Outcome,
+    /// Aggregated activation per output term (the `h_j` of the centre average).
+    pub term_activations: Vec<f64>,
+    /// The aggregated output set.
+    pub aggregated: AggregatedSet,
+}
+
+/// The aggregated output set as a plottable function.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AggregatedSet {
+    range: (f64, f64),
+    implication: TNorm,
+    aggregation: SNorm,
+    singletons: bool,
+    contributions: Vec<(Shape, f64)>,
+    breakpoints: Vec<f64>,
+}
+
+impl AggregatedSet {
+    /// Membership of the aggregated set at `x` (0 outside the output range). For a
+    /// weighted-average output the set is the singletons `h_j` at each term's value.
+    pub fn membership(&self, x: f64) -> f64 {
+        if !(x >= self.range.0 && x <= self.range.1) {
+            return 0.0;
+        }
+        let mut mu = 0.0;
+        for &(shape, h) in &self.contributions {
+            let m = if self.singletons {
+                match shape {
+                    Shape::Constant { value } if value == x => h,
+                    _ => 0.0,
+                }
+            } else {
+                self.implication.compute(shape.membership(x), h)
+            };
+            mu = self.aggregation.compute(mu, m);
+        }
+        mu
+    }
+    /// Sorted x where the set is not linear (exact mode): plotting the membership at these
+    /// points (and their neighbourhoods for jumps) draws it exactly. Empty when sampled.
+    pub fn breakpoints(&self) -> &[f64] {
+        &self.breakpoints
+    }
+    /// The output range.
+    pub fn range(&self) -> (f64, f64) {
+        self.range
+    }
+}

@@ -1,0 +1,459 @@
+//! FLL (fuzzylite language) import and export.
+
+use std::fmt::Write as _;
+
+use super::engine::{
+    Defuzzifier, Engine, EngineError, EngineParts, InputVariable, OutputVariable, RuleBlock,
+};
+use super::ops::{SNorm, TNorm};
+use super::term::{Shape, Term, fmt_num, fmt_params};
+
+/// An FLL import error with the 1-based line it refers to. For rule errors `word` is the
+/// offending word of the rule.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("line {line}: {message}")]
+pub struct FllError {
+    /// 1-based line number.
+    pub line: usize,
+    /// What is wrong (for rules it includes the word and its column).
+    pub message: String,
+    /// The offending word of a rule, when the error is in a rule.
+    pub word: Option<String>,
+}
+
+fn err(line: usize, message: impl Into<String>) -> FllError {
+    FllError {
+        line,
+        message: message.into(),
+        word: None,
+    }
+}
+
+#[derive(Default)]
+struct Lines {
+    inputs: Vec<(usize, Vec<usize>)>,
+    outputs: Vec<(usize, Vec<usize>)>,
+    rules: Vec<usize>,
+    block: usize,
+}
+
+enum Section {
+    None,
+    Engine,
+    Input,
+    Output,
+    Block,
+}
+
+fn parse_num(s: &str, line: usize, what: &str) -> Result<f64, FllError> {
+    s.parse::<f64>()
+        .map_err(|_| err(line, format!("{what}: '{s}' is not a number")))
+}
+
+fn parse_bool(s: &str, line: usize, key: &str) -> Result<bool, FllError> {
+    match s {
+        "true" => Ok(true),
+        "false" => Ok(false),
+        _ => Err(err(line, format!("{key}: expected true or false, got '{s}'"))),
+    }
+}
+
+fn parse_tnorm(s: &str, line: usize, key: &str) -> Result<Option<TNorm>, FllError> {
+    if s == "none" || s.is_empty() {
+        return Ok(None);
+    }
+    TNorm::from_name(s).map(Some).ok_or_else(|| {
+        err(
+            line,
+            format!("{key}: unsupported T-norm '{s}' (supported: Minimum, AlgebraicProduct, none)"),
+        )
+    })
+}
+
+fn parse_snorm(s: &str, line: usize, key: &str) -> Result<Option<SNorm>, FllError> {
+    if s == "none" || s.is_empty() {
+        return Ok(None);
+    }
+    SNorm::from_name(s).map(Some).ok_or_else(|| {
+        err(
+            line,
+            format!("{key}: unsupported S-norm '{s}' (supported: Maximum, AlgebraicSum, none)"),
+        )
+    })
+}
+
+fn parse_defuzzifier(s: &str, line: usize) -> Result<Defuzzifier, FllError> {
+    let mut it = s.split_whitespace();
+    let kind = it.next().unwrap_or("");
+    let arg = it.next();
+    if let Some(extra) = it.next() {
+        return Err(err(line, format!("defuzzifier: unexpected '{extra}'")));
+    }
+    let res = |arg: Option<&str>| -> Result<u32, FllError> {
+        match arg {
+            None => Ok(100),
+            Some(a) => a
+                .parse::<u32>()
+                .ok()
+                .filter(|&r| r > 0)
+                .ok_or_else(|| err(line, format!("defuzzifier: resolution '{a}' must be a positive integer"))),
+        }
+    };
+    match kind {
+        "Centroid" => Ok(Defuzzifier::Centroid { resolution: res(arg)? }),
+        "Bisector" => Ok(Defuzzifier::Bisector { resolution: res(arg)? }),
+        "MeanOfMaximum" => Ok(Defuzzifier::MeanOfMaximum { resolution: res(arg)? }),
+        "WeightedAverage" => match arg {
+            None | Some("Automatic") | Some("TakagiSugeno") => Ok(Defuzzifier::WeightedAverage),
+            Some(t) => Err(err(line, format!("defuzzifier: WeightedAverage type '{t}' is not supported (Constant terms only)"))),
+        },
+        "" | "none" => Err(err(line, "defuzzifier: an output needs a defuzzifier")),
+        k => Err(err(line, format!("defuzzifier: unsupported '{k}' (supported: Centroid, Bisector, MeanOfMaximum, WeightedAverage)"))),
+    }
+}
+
+fn parse_term(v: &str, line: usize) -> Result<Term, FllError> {
+    let mut it = v.split_whitespace();
+    let name = it.next().ok_or_else(|| err(line, "term: missing name"))?;
+    let kind = it
+        .next()
+        .ok_or_else(|| err(line, format!("term '{name}': missing type")))?;
+    let mut p = Vec::new();
+    for w in it {
+        p.push(parse_num(w, line, &format!("term '{name}'"))?);
+    }
+    let shape = Shape::from_kind(kind, &p).map_err(|m| err(line, format!("term '{name}': {m}")))?;
+    Ok(Term::new(name, shape))
+}
+
+fn parse_range(v: &str, line: usize) -> Result<(f64, f64), FllError> {
+    let w: Vec<&str> = v.split_whitespace().collect();
+    if w.len() != 2 {
+        return Err(err(line, format!("range: expected two numbers, got '{v}'")));
+    }
+    Ok((parse_num(w[0], line, "range")?, parse_num(w[1], line, "range")?))
+}
+
+impl Engine {
+    /// Imports an engine from FLL text. Integral defuzzifiers integrate exactly for
+    /// piecewise-linear terms; the written resolution is kept for sampled mode.
+    pub fn from_fll(text: &str) -> Result<Engine, FllError> {
+        let mut name = String::new();
+        let mut description = String::new();
+        let mut inputs: Vec<InputVariable> = Vec::new();
+        let mut outputs: Vec<OutputVariable> = Vec::new();
+        let mut ranges_set: Vec<bool> = Vec::new();
+        let mut defuzz_set: Vec<bool> = Vec::new();
+        let mut out_ranges_set: Vec<bool> = Vec::new();
+        let mut block: Option<RuleBlock> = None;
+        let mut rules: Vec<String> = Vec::new();
+        let mut lines = Lines::default();
+        let mut section = Section::None;
+        let mut saw_engine = false;
+        for (i, raw) in text.lines().enumerate() {
+            let ln = i + 1;
+            let line = raw.split('#').next().unwrap_or("").trim();
+            if line.is_empty() {
+                continue;
+            }
+            let Some((key, value)) = line.split_once(':') else {
+                return Err(err(ln, format!("expected 'key: value', got '{line}'")));
+            };
+            let key = key.trim();
+            let value = value.trim();
+            match key {
+                "Engine" => {
+                    if saw_engine {
+                        return Err(err(ln, "a second Engine is not supported"));
+                    }
+                    saw_engine = true;
+                    name = value.to_string();
+                    section = Section::Engine;
+                    continue;
+                }
+                "InputVariable" => {
+                    inputs.push(InputVariable::new(value, (f64::NAN, f64::NAN), Vec::new()));
+                    ranges_set.push(false);
+                    lines.inputs.push((ln, Vec::new()));
+                    section = Section::Input;
+                    continue;
+                }
+                "OutputVariable" => {
+                    outputs.push(OutputVariable::new(
+                        value,
+                        (f64::NAN, f64::NAN),
+                        Vec::new(),
+                        None,
+                        Defuzzifier::WeightedAverage,
+                    ));
+                    defuzz_set.push(false);
+                    out_ranges_set.push(false);
+                    lines.outputs.push((ln, Vec::new()));
+                    section = Section::Output;
+                    continue;
+                }
+                "RuleBlock" => {
+                    if block.is_some() {
+                        return Err(err(ln, "only one RuleBlock is supported"));
+                    }
+                    block = Some(RuleBlock {
+                        name: value.to_string(),
+                        conjunction: None,
+                        disjunction: None,
+                        implication: None,
+                    });
+                    lines.block = ln;
+                    section = Section::Block;
+                    continue;
+                }
+                _ => {}
+            }
+            match section {
+                Section::None => {
+                    return Err(err(ln, format!("'{key}' before any section (expected 'Engine:')")));
+                }
+                Section::Engine => match key {
+                    "description" => description = value.to_string(),
+                    k => return Err(err(ln, format!("unknown key '{k}' in Engine"))),
+                },
+                Section::Input => {
+                    let last = inputs.len() - 1;
+                    let v = &mut inputs[last];
+                    match key {
+                        "enabled" => {
+                            if !parse_bool(value, ln, key)? {
+                                return Err(err(ln, "disabled variables are not supported"));
+                            }
+                        }
+                        "description" => {}
+                        "range" => {
+                            v.range = parse_range(value, ln)?;
+                            ranges_set[last] = true;
+                        }
+                        "lock-range" => v.lock_range = parse_bool(value, ln, key)?,
+                        "term" => {
+                            v.terms.push(parse_term(value, ln)?);
+                            lines.inputs[last].1.push(ln);
+                        }
+                        k => return Err(err(ln, format!("unknown key '{k}' in InputVariable"))),
+                    }
+                }
+                Section::Output => {
+                    let last = outputs.len() - 1;
+                    let v = &mut outputs[last];
+                    match key {
+                        "enabled" => {
+                            if !parse_bool(value, ln, key)? {
+                                return Err(err(ln, "disabled variables are not supported"));
+                            }
+                        }
+                        "description" => {}
+                        "range" => {
+                            v.range = parse_range(value, ln)?;
+                            out_ranges_set[last] = true;
+                        }
+                        "lock-range" => v.lock_range = parse_bool(value, ln, key)?,
+                        "aggregation" => v.aggregation = parse_snorm(value, ln, key)?,
+                        "defuzzifier" => {
+                            v.defuzzifier = parse_defuzzifier(value, ln)?;
+                            defuzz_set[last] = true;
+                        }
+                        "default" => v.default = parse_num(value, ln, "default")?,
+                        "lock-previous" => {
+                            if parse_bool(value, ln, key)? {
+                                return Err(err(ln, "lock-previous: true is not supported"));
+                            }
+                        }
+                        "term" => {
+                            v.terms.push(parse_term(value, ln)?);
+                            lines.outputs[last].1.push(ln);
+                        }
+                        k => return Err(err(ln, format!("unknown key '{k}' in OutputVariable"))),
+                    }
+                }
+                Section::Block => {
+                    let Some(b) = block.as_mut() else {
+                        return Err(err(ln, "internal: rule block missing"));
+                    };
+                    match key {
+                        "enabled" => {
+                            if !parse_bool(value, ln, key)? {
+                                return Err(err(ln, "a disabled RuleBlock is not supported"));
+                            }
+                        }
+                        "description" => {}
+                        "conjunction" => b.conjunction = parse_tnorm(value, ln, key)?,
+                        "disjunction" => b.disjunction = parse_snorm(value, ln, key)?,
+                        "implication" => b.implication = parse_tnorm(value, ln, key)?,
+                        "activation" => {
+                            if !matches!(value, "General" | "none" | "") {
+                                return Err(err(
+                                    ln,
+                                    format!("activation: '{value}' is not supported (only General)"),
+                                ));
+                            }
+                        }
+                        "rule" => {
+                            // The rule text is the part after the first ':' of the raw line
+                            // (comments removed); columns refer to that text.
+                            rules.push(value.to_string());
+                            lines.rules.push(ln);
+                        }
+                        k => return Err(err(ln, format!("unknown key '{k}' in RuleBlock"))),
+                    }
+                }
+            }
+        }
+        if !saw_engine {
+            return Err(err(1, "missing 'Engine:' line"));
+        }
+        for (i, v) in outputs.iter().enumerate() {
+            if !out_ranges_set[i] {
+                return Err(err(lines.outputs[i].0, format!("output '{}' has no range", v.name)));
+            }
+            if !defuzz_set[i] {
+                return Err(err(lines.outputs[i].0, format!("output '{}' has no defuzzifier", v.name)));
+            }
+        }
+        for (i, v) in inputs.iter().enumerate() {
+            if !ranges_set[i] {
+                return Err(err(lines.inputs[i].0, format!("input '{}' has no range", v.name)));
+            }
+        }
+        if outputs.is_empty() {
+            return Err(err(text.lines().count().max(1), "the engine has no output variable"));
+        }
+        let block = block.unwrap_or(RuleBlock {
+            name: String::new(),
+            conjunction: None,
+            disjunction: None,
+            implication: None,
+        });
+        let parts = EngineParts {
+            name,
+            description,
+            inputs,
+            outputs,
+            block,
+            rules,
+        };
+        Engine::build(parts).map_err(|e| match e {
+            EngineError::Variable {
+                output, index, ref name, ref message,
+            } => {
+                let l = if output { &lines.outputs } else { &lines.inputs };
+                err(l.get(index).map_or(1, |x| x.0), format!("variable '{name}': {message}"))
+            }
+            EngineError::Term {
+                output, index, term_index, ref variable, ref term, ref message,
+            } => {
+                let l = if output { &lines.outputs } else { &lines.inputs };
+                let line = l
+                    .get(index)
+                    .and_then(|x| x.1.get(term_index).copied())
+                    .unwrap_or(1);
+                err(line, format!("term '{term}' of '{variable}': {message}"))
+            }
+            EngineError::Rule { index, error } => FllError {
+                line: lines.rules.get(index).copied().unwrap_or(lines.block),
+                message: format!("rule: {error}"),
+                word: Some(error.word),
+            },
+            other => err(lines.block.max(1), other.to_string()),
+        })
+    }
+
+    /// Output indices whose weighted average fuzzylite 6 computes differently: per-term
+    /// aggregation here, but some consequent term is reached by several rules, and
+    /// fuzzylite 6 sums every rule separately.
+    pub fn fuzzylite6_divergent_outputs(&self) -> Vec<usize> {
+        let mut out = Vec::new();
+        for (o, v) in self.outputs.iter().enumerate() {
+            if v.defuzzifier != Defuzzifier::WeightedAverage || v.aggregation.is_none() {
+                continue;
+            }
+            let mut counts = vec![0usize; v.terms.len()];
+            for r in &self.rules {
+                for c in &r.consequents {
+                    if c.output == o {
+                        counts[c.term] += 1;
+                    }
+                }
+            }
+            if counts.iter().any(|&c| c > 1) {
+                out.push(o);
+            }
+        }
+        out
+    }
+
+    /// Exports to FLL that fuzzylite 6 reads as is. Floats use shortest round-trip form,
+    /// so import(export(e)) == e.
+    pub fn to_fll(&self) -> String {
+        let mut s = String::new();
+        let _ = writeln!(s, "Engine: {}", self.name);
+        if !self.description.is_empty() {
+            let _ = writeln!(s, "  description: {}", self.description);
+        }
+        for v in &self.inputs {
+            let _ = writeln!(s, "InputVariable: {}", v.name);
+            let _ = writeln!(s, "  enabled: true");
+            let _ = writeln!(s, "  range: {} {}", fmt_num(v.range.0), fmt_num(v.range.1));
+            let _ = writeln!(s, "  lock-range: {}", v.lock_range);
+            for t in &v.terms {
+                let _ = writeln!(s, "  term: {t}");
+            }
+        }
+        let divergent = self.fuzzylite6_divergent_outputs();
+        for (o, v) in self.outputs.iter().enumerate() {
+            if divergent.contains(&o) {
+                let _ = writeln!(
+                    s,
+                    "# fuzzynav: '{}' is a per-term weighted average (centre average): each term's\n\
+                     # weight is its aggregated activation. fuzzylite 6 ignores the aggregation and\n\
+                     # weighs every rule separately, so it gives different values for this output.",
+                    v.name
+                );
+            }
+            let _ = writeln!(s, "OutputVariable: {}", v.name);
+            let _ = writeln!(s, "  enabled: true");
+            let _ = writeln!(s, "  range: {} {}", fmt_num(v.range.0), fmt_num(v.range.1));
+            let _ = writeln!(s, "  lock-range: {}", v.lock_range);
+            let _ = writeln!(
+                s,
+                "  aggregation: {}",
+                v.aggregation.map_or("none", SNorm::name)
+            );
+            let d = match v.defuzzifier {
+                Defuzzifier::Centroid { resolution } => format!("Centroid {resolution}"),
+                Defuzzifier::Bisector { resolution } => format!("Bisector {resolution}"),
+                Defuzzifier::MeanOfMaximum { resolution } => format!("MeanOfMaximum {resolution}"),
+                Defuzzifier::WeightedAverage => "WeightedAverage TakagiSugeno".to_string(),
+            };
+            let _ = writeln!(s, "  defuzzifier: {d}");
+            let _ = writeln!(s, "  default: {}", fmt_num(v.default));
+            let _ = writeln!(s, "  lock-previous: false");
+            for t in &v.terms {
+                let _ = writeln!(
+                    s,
+                    "  term: {} {} {}",
+                    t.name,
+                    t.shape.kind(),
+                    fmt_params(&t.shape.params())
+                );
+            }
+        }
+        let b = &self.block;
+        let _ = writeln!(s, "RuleBlock: {}", b.name);
+        let _ = writeln!(s, "  enabled: true");
+        let _ = writeln!(s, "  conjunction: {}", b.conjunction.map_or("none", TNorm::name));
+        let _ = writeln!(s, "  disjunction: {}", b.disjunction.map_or("none", SNorm::name));
+        let _ = writeln!(s, "  implication: {}", b.implication.map_or("none", TNorm::name));
+        let _ = writeln!(s, "  activation: General");
+        for r in &self.rules {
+            let _ = writeln!(s, "  rule: {r}");
+        }
+        s
+    }
+}
+
