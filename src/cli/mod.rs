@@ -3,7 +3,7 @@
 pub mod bench;
 pub mod compare;
 pub mod fis;
-pub mod render;
+// pub mod render; (lands with the renderer)
 pub mod run;
 
 use clap::{Parser, Subcommand};
@@ -24,8 +24,6 @@ pub enum Command {
     Run(run::RunArgs),
     /// Run both methods on scenarios and print a table like the paper's Table 3.
     Compare(compare::CompareArgs),
-    /// Render a scenario's final state to a PNG, headless.
-    Render(render::RenderArgs),
     /// The fuzzy engine on its own: export, evaluate and benchmark FLL files.
     Fis(fis::FisArgs),
     /// Measure sonar reads, steps and whole scenarios per second.
@@ -40,7 +38,6 @@ pub fn dispatch(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Some(Command::Run(args)) => run::run(&args),
         Some(Command::Compare(args)) => compare::run(&args),
-        Some(Command::Render(args)) => render::run(&args),
         Some(Command::Fis(args)) => fis::run(&args),
         Some(Command::Bench(args)) => bench::run(&args),
         None => anyhow::bail!("the window is not built yet; try `fuzzynav run {DEFAULT_SCENARIO}`"),

@@ -208,6 +208,8 @@ impl Scenario {
             max_time: self.max_time_s,
             arrival_radius: self.arrival_radius,
             seed: self.seed,
+            loop_timeout: self.loop_timeout_s,
+            record_trace: true,
         }
     }
 

@@ -4,7 +4,6 @@
 //! the robot has not moved for a while. It escapes shallow traps and loops in deep ones.
 
 use std::collections::VecDeque;
-use std::f64::consts::PI;
 
 use glam::DVec2;
 use rand::{Rng, SeedableRng};
@@ -12,7 +11,8 @@ use rand_pcg::Pcg64Mcg;
 
 use crate::nav::controllers::{BindError, BoundController, Controllers};
 use crate::nav::perception::perceive;
-use crate::sim::{BodyVelocity, Decision, NavInput, NavOverlay, Navigator, Perception, WheelSpeeds};
+use crate::sim::robot::wrap_angle;
+use crate::sim::{BodyVelocity, Decision, NavInput, NavOverlay, Navigator, Perception};
 
 /// Input names the VT generator must declare, in the order we feed them.
 pub const INPUTS: [&str; 4] = ["d_left", "d_front", "d_right", "phi_target_deg"];
@@ -205,9 +205,9 @@ impl Navigator for BaselineNavigator {
         let heading_error = wrap_angle(force.to_angle() - pose.heading);
         let linear = p.max_speed.min(distance_to_vt).min(force.length()) * heading_error.cos().max(0.0);
         let angular = (p.heading_gain * heading_error).clamp(-p.max_turn_rate, p.max_turn_rate);
-        let speeds = BodyVelocity { linear, angular }.wheel_speeds(input.robot);
+        let speeds = BodyVelocity { linear, angular }.wheels_from_body(input.robot);
         self.last_perception = Some(perception);
-        Decision { speeds: scale_to_limit(speeds, input.robot.max_wheel_speed), behaviour: None, behaviour_value: None }
+        Decision { speeds: speeds.scaled_to_limit(input.robot.max_wheel_speed), behaviour: None, behaviour_value: None }
     }
 
     fn overlay(&self) -> NavOverlay {
@@ -219,19 +219,3 @@ impl Navigator for BaselineNavigator {
     }
 }
 
-/// Scales both wheels by the same factor so neither exceeds the limit (keeps the turn radius).
-fn scale_to_limit(speeds: WheelSpeeds, limit: f64) -> WheelSpeeds {
-    let largest = speeds.left.abs().max(speeds.right.abs());
-    if largest > limit && largest > 0.0 {
-        let scale = limit / largest;
-        WheelSpeeds { left: speeds.left * scale, right: speeds.right * scale }
-    } else {
-        speeds
-    }
-}
-
-/// Wraps an angle to (−π, π].
-fn wrap_angle(angle: f64) -> f64 {
-    let wrapped = (angle + PI).rem_euclid(2.0 * PI) - PI;
-    if wrapped <= -PI { wrapped + 2.0 * PI } else { wrapped }
-}

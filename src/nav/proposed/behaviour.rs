@@ -37,9 +37,9 @@ impl BehaviourController {
     /// the behaviour that needs no obstacle information.
     pub fn evaluate(&mut self, perception: &Perception) -> f64 {
         let inputs = [
-            f64::from(perception.n_left),
-            f64::from(perception.n_front),
-            f64::from(perception.n_right),
+            perception.n_left as f64,
+            perception.n_front as f64,
+            perception.n_right as f64,
             perception.phi_target.to_degrees(),
         ];
         let mut output = [0.0];
