@@ -22,7 +22,7 @@ grids = {
     "mamdani_min_max_centroid": [frange(-0.5, 0.125, 45), frange(-3.5, 0.175, 41)],
     "product_sum_bisector_mom": [frange(-12, 0.5, 49), frange(-6, 0.25, 49)],
     "weighted_average": [frange(0, 0.25, 13), frange(0, 0.25, 13), frange(-180, 30, 13)],
-    "bench_4in_2out_25rules": [frange(0, 0.37, 28), frange(0, 0.41, 25), frange(-1, 0.2, 11), frange(0, 1.3, 8)],
+    "bench_4in_2out_25rules": [frange(0, 0.93, 12), frange(0, 1.13, 10), frange(-1, 0.35, 7), frange(0, 1.7, 6)],
 }
 for name, axes in grids.items():
     with open(f"{d}/{name}.in.fld", "w") as f:

@@ -136,5 +136,5 @@ fn parity_weighted_average() {
 
 #[test]
 fn parity_bench_engine() {
-    parity("bench_4in_2out_25rules", 13);
+    parity("bench_4in_2out_25rules", 1);
 }
