@@ -3,7 +3,7 @@
 pub mod bench;
 pub mod compare;
 pub mod fis;
-// pub mod render; (lands with the renderer)
+pub mod render;
 pub mod run;
 
 use clap::{Parser, Subcommand};
