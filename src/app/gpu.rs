@@ -7,6 +7,7 @@ use std::sync::Arc;
 use winit::event_loop::ActiveEventLoop;
 use winit::window::Window;
 
+use super::scene_layer::SceneLayer;
 use super::state::App;
 use super::window::WindowError;
 
@@ -17,7 +18,24 @@ pub struct Gpu {
     queue: wgpu::Queue,
     config: wgpu::SurfaceConfiguration,
     egui: egui_wgpu::Renderer,
+    scene: SceneLayer,
     max_texture_side: usize,
+}
+
+/// MSAA samples of the scene layer: `FUZZYNAV_MSAA` (1 or 4) if set, else 4 on a GPU and 1 on
+/// a software rasteriser (lavapipe spends most of a frame resolving 4x at window size).
+fn scene_samples(adapter: &wgpu::Adapter) -> u32 {
+    let supported = adapter
+        .get_texture_format_features(super::scene_layer::SCENE_FORMAT)
+        .flags
+        .sample_count_supported(4);
+    let wanted = match std::env::var("FUZZYNAV_MSAA").ok().as_deref() {
+        Some("1") => 1,
+        Some("4") => 4,
+        _ if adapter.get_info().device_type == wgpu::DeviceType::Cpu => 1,
+        _ => 4,
+    };
+    if wanted == 4 && supported { 4 } else { 1 }
 }
 
 impl Gpu {
@@ -92,12 +110,14 @@ impl Gpu {
             },
         );
         let max_texture_side = device.limits().max_texture_dimension_2d as usize;
+        let scene = SceneLayer::new(&device, scene_samples(&adapter));
         Ok(Gpu {
             surface,
             device,
             queue,
             config,
             egui,
+            scene,
             max_texture_side,
         })
     }
@@ -148,7 +168,6 @@ impl Gpu {
                 return Ok(());
             }
         };
-        let _ = app;
         let primitives = context.tessellate(std::mem::take(&mut output.shapes), pixels_per_point);
         let screen = egui_wgpu::ScreenDescriptor {
             size_in_pixels: [self.config.width, self.config.height],
@@ -162,6 +181,8 @@ impl Gpu {
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("fuzzynav frame"),
             });
+        self.scene
+            .render(&self.device, &self.queue, &mut encoder, &mut self.egui, app);
         let mut commands = self.egui.update_buffers(
             &self.device,
             &self.queue,

@@ -7,6 +7,7 @@ pub mod camera;
 pub mod editor;
 pub mod live;
 pub mod runner;
+pub mod scene_layer;
 pub mod state;
 pub mod ui;
 

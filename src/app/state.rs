@@ -12,6 +12,7 @@ use crate::scenario::{Scenario, ScenarioError};
 use super::camera::Camera;
 use super::editor::Editor;
 use super::runner::{Runner, Speed};
+use super::scene_layer::{SceneImage, SceneRequest};
 use super::ui::tuning::TuningState;
 
 /// A message in the status area: what just happened, or what went wrong.
@@ -59,7 +60,8 @@ pub struct App {
     built_revision: u64,
     /// The view of the central area.
     pub camera: Camera,
-    /// Set when the camera should fit the arena at the next frame (after opening a file).
+    /// While set, the camera keeps the whole arena in view (after opening a file, or the Fit
+    /// button); panning or zooming clears it.
     pub fit_requested: bool,
     /// The last message.
     pub notice: Option<Notice>,
@@ -79,6 +81,11 @@ pub struct App {
     pub show_telemetry: bool,
     /// Set when Space was held for panning, so its release does not toggle play.
     pub space_pan_used: bool,
+    /// What the scene layer should draw next (set by the scene panel each frame).
+    pub scene_request: Option<SceneRequest>,
+    /// The GPU scene image to show; `None` paints the scene with egui shapes instead (no GPU
+    /// layer, e.g. in plain UI tests).
+    pub scene_image: Option<SceneImage>,
 }
 
 /// Why the window could not start on a scenario.
@@ -126,6 +133,8 @@ impl App {
             show_tuning: true,
             show_telemetry: true,
             space_pan_used: false,
+            scene_request: None,
+            scene_image: None,
         })
     }
 

@@ -190,6 +190,7 @@ impl Shell {
             running.title = title;
         }
         if app.quit_confirmed {
+            eprintln!("DEBUG exit quit_confirmed");
             event_loop.exit();
             return;
         }
@@ -212,6 +213,7 @@ impl ApplicationHandler for Shell {
             }
             Err(error) => {
                 self.error = Some(error);
+                eprintln!("DEBUG exit start error");
                 event_loop.exit();
             }
         }
@@ -226,6 +228,7 @@ impl ApplicationHandler for Shell {
             WindowEvent::CloseRequested => {
                 self.app.request_quit();
                 if self.app.quit_confirmed {
+                    eprintln!("DEBUG exit close");
                     event_loop.exit();
                 } else {
                     running.window.request_redraw();

@@ -153,7 +153,7 @@ pub fn controls_ui(ui: &mut Ui, app: &mut App) {
             app.rebuild();
         }
         let speed = app.runner.speed;
-        egui::ComboBox::from_id_salt("speed")
+        let speed_menu = egui::ComboBox::from_id_salt("speed")
             .selected_text(format!("speed {}", speed.label()))
             .show_ui(ui, |ui| {
                 for preset in Speed::PRESETS {
@@ -165,6 +165,7 @@ pub fn controls_ui(ui: &mut Ui, app: &mut App) {
                     }
                 }
             });
+        let _ = speed_menu.response.accessible_name("speed");
         ui.separator();
         for method in Method::ALL {
             if ui

@@ -7,6 +7,7 @@ use egui::{Color32, Pos2, Rect, Sense, Shape, Stroke, StrokeKind, Ui, Vec2};
 use crate::app::camera::{Camera, Viewport};
 use crate::app::editor::{self, Editor, Handle, Selection, Tool, shapes};
 use crate::app::runner::Run;
+use crate::app::scene_layer::SceneRequest;
 use crate::app::state::App;
 use crate::scenario::{ObstacleSpec, Scenario};
 use crate::sim::{Behaviour, DVec2};
@@ -89,21 +90,42 @@ pub fn scene_ui(ui: &mut Ui, app: &mut App) -> bool {
         let view = View::new(app.camera, rect);
         app.camera
             .fit(view.viewport, arena.min.to_dvec2(), arena.max.to_dvec2());
-        app.fit_requested = false;
     }
+    let pixels_per_point = ui.ctx().pixels_per_point();
+    app.scene_request = Some(SceneRequest {
+        size_px: [
+            (rect.width() * pixels_per_point).round().max(1.0) as u32,
+            (rect.height() * pixels_per_point).round().max(1.0) as u32,
+        ],
+        pixels_per_point,
+    });
 
     let revision = app.editor.revision();
     handle_pointer(ui, &response, rect, app);
     let view = View::new(app.camera, rect);
 
     let painter = ui.painter_at(rect);
-    painter.rect_filled(rect, 0.0, BACKGROUND);
     let pointer_in_world = response.hover_pos().map(|p| view.world(p));
-    draw_scenario(&painter, &view, app.scenario(), app.editor.selection());
-    if let Some(ghost) = &app.runner.ghost {
-        draw_run(&painter, &view, ghost, true);
+    match app.scene_image {
+        Some(image) => {
+            painter.image(
+                image.texture,
+                rect,
+                Rect::from_min_max(Pos2::ZERO, Pos2::new(1.0, 1.0)),
+                Color32::WHITE,
+            );
+            paint_gpu_labels(&painter, rect, pixels_per_point, app);
+            draw_edit_markers(&painter, &view, app.scenario(), app.editor.selection());
+        }
+        None => {
+            painter.rect_filled(rect, 0.0, BACKGROUND);
+            draw_scenario(&painter, &view, app.scenario(), app.editor.selection());
+            if let Some(ghost) = &app.runner.ghost {
+                draw_run(&painter, &view, ghost, true);
+            }
+            draw_run(&painter, &view, &app.runner.primary, false);
+        }
     }
-    draw_run(&painter, &view, &app.runner.primary, false);
     draw_editor_overlay(&painter, &view, &app.editor, pointer_in_world);
     draw_legend(&painter, rect, app);
     app.editor.revision() != revision
@@ -131,6 +153,7 @@ fn handle_pointer(ui: &Ui, response: &egui::Response, rect: Rect, app: &mut App)
         if space {
             app.space_pan_used = true;
         }
+        app.fit_requested = false;
     }
     if response.hovered() {
         let factor = f64::from(zoom) * (f64::from(scroll) * 0.0025).exp();
@@ -142,6 +165,7 @@ fn handle_pointer(ui: &Ui, response: &egui::Response, rect: Rect, app: &mut App)
                 DVec2::new(f64::from(at.x), f64::from(at.y)),
                 factor,
             );
+            app.fit_requested = false;
         }
     }
     let tolerance = PICK_POINTS / app.camera.points_per_metre;
@@ -248,6 +272,80 @@ fn draw_obstacle(
                 }
             }
         }
+    }
+}
+
+/// Grid labels and obstacle names over the GPU image (the renderer leaves text to egui).
+fn paint_gpu_labels(painter: &egui::Painter, rect: Rect, pixels_per_point: f32, app: &App) {
+    let options = crate::render::RenderOptions {
+        builtin_labels: false,
+        legend: false,
+        ..crate::render::RenderOptions::default()
+    };
+    let sim = &app.runner.primary.sim;
+    let overlay = crate::sim::NavOverlay::default();
+    let view = crate::render::SceneView::from_simulation(sim, &overlay, &options);
+    let mut camera = crate::app::scene_layer::render_camera(
+        app,
+        pixels_per_point,
+        [
+            (rect.width() * pixels_per_point) as u32,
+            (rect.height() * pixels_per_point) as u32,
+        ],
+    );
+    camera.viewport_origin = DVec2::new(
+        f64::from(rect.min.x * pixels_per_point),
+        f64::from(rect.min.y * pixels_per_point),
+    );
+    crate::render::labels::paint_labels(painter, &view, &camera, pixels_per_point);
+}
+
+/// What the editor needs on top of the GPU image: the start pose with its heading handle and
+/// the selection outline.
+fn draw_edit_markers(
+    painter: &egui::Painter,
+    view: &View,
+    scenario: &Scenario,
+    selection: Option<Selection>,
+) {
+    let start = scenario.start.position();
+    let start_stroke = if selection == Some(Selection::Start) {
+        Stroke::new(2.5, SELECTED)
+    } else {
+        Stroke::new(1.5, Color32::from_gray(90))
+    };
+    painter.circle_stroke(
+        view.screen(start),
+        view.points(scenario.robot.body_radius),
+        start_stroke,
+    );
+    let tip = editor::heading_handle(scenario);
+    painter.arrow(
+        view.screen(start),
+        view.screen(tip) - view.screen(start),
+        start_stroke,
+    );
+    painter.circle_filled(view.screen(tip), 4.0, start_stroke.color);
+    match selection {
+        Some(Selection::Obstacle(i)) => {
+            if let Some(obstacle) = scenario.obstacles.get(i) {
+                draw_obstacle(
+                    painter,
+                    view,
+                    obstacle,
+                    Color32::TRANSPARENT,
+                    Stroke::new(2.5, SELECTED),
+                );
+            }
+        }
+        Some(Selection::Target) => {
+            painter.circle_stroke(
+                view.screen(scenario.target.to_dvec2()),
+                view.points(scenario.arrival_radius).max(6.0),
+                Stroke::new(2.5, SELECTED),
+            );
+        }
+        _ => {}
     }
 }
 
@@ -456,10 +554,19 @@ fn draw_editor_overlay(
 }
 
 fn draw_legend(painter: &egui::Painter, rect: Rect, app: &App) {
+    let rows = if app.runner.ghost.is_some() { 3.0 } else { 2.0 };
+    painter.rect_filled(
+        Rect::from_min_size(
+            rect.min + Vec2::new(4.0, 4.0),
+            Vec2::new(150.0, 16.0 * rows + 6.0),
+        ),
+        4.0,
+        Color32::from_black_alpha(150),
+    );
     let mut y = rect.min.y + 8.0;
     let x = rect.min.x + 10.0;
     let font = egui::FontId::proportional(12.0);
-    let primary = format!("● {}", app.runner.primary.method);
+    let primary = format!("{} (robot)", app.runner.primary.method);
     painter.text(
         Pos2::new(x, y),
         egui::Align2::LEFT_TOP,
@@ -472,7 +579,7 @@ fn draw_legend(painter: &egui::Painter, rect: Rect, app: &App) {
         painter.text(
             Pos2::new(x, y),
             egui::Align2::LEFT_TOP,
-            format!("● {} (ghost)", ghost.method),
+            format!("{} (ghost)", ghost.method),
             font.clone(),
             GHOST,
         );

@@ -1,0 +1,324 @@
+//! The window's panels driven through egui_kittest, as a user would: buttons clicked, term
+//! vertices dragged, values typed, files opened. Plus headless snapshots of the whole window
+//! (panels + GPU scene) rendered on the software rasteriser.
+
+#![cfg(feature = "window")]
+
+use std::path::{Path, PathBuf};
+
+use egui::{Key, Pos2, Vec2};
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use fuzzynav::app::App;
+use fuzzynav::app::editor::Selection;
+use fuzzynav::app::scene_layer::SceneLayer;
+use fuzzynav::fuzzy::Shape;
+use fuzzynav::nav::{ControllerKind, Method};
+use fuzzynav::scenario::Scenario;
+
+const SCENARIO: &str = "scenarios/complex_field_deep_trap.ron";
+
+fn app() -> App {
+    let path = PathBuf::from(SCENARIO);
+    let scenario = Scenario::load(&path).expect("the default scenario loads");
+    App::new(scenario, Some(path)).expect("the app starts")
+}
+
+fn harness(app: App) -> Harness<'static, App> {
+    Harness::builder()
+        .with_size(Vec2::new(1280.0, 800.0))
+        .with_step_dt(1.0 / 60.0)
+        .build_ui_state(|ui, app: &mut App| app.ui(ui), app)
+}
+
+/// The S term of n_left (Triangle 0 1 3) in the default behaviour controller.
+fn n_left_s(app: &App) -> Shape {
+    let engine = app.controllers.get(ControllerKind::Behaviour);
+    let index = engine.input_index("n_left").expect("n_left exists");
+    engine.inputs()[index].terms()[1].shape
+}
+
+#[test]
+fn pressing_play_advances_the_simulation() {
+    let mut harness = harness(app());
+    harness.run_steps(2);
+    assert_eq!(harness.state().runner.primary.sim.time(), 0.0);
+    harness.get_by_label("Play").click();
+    harness.run_steps(30);
+    let time = harness.state().runner.primary.sim.time();
+    assert!(harness.state().runner.playing);
+    // 29 frames of 1/60 s at 1x: about half a simulated second.
+    assert!(time > 0.3 && time < 0.7, "simulated time {time}");
+    harness.get_by_label("Pause").click();
+    harness.run_steps(2);
+    let paused_at = harness.state().runner.primary.sim.time();
+    harness.run_steps(10);
+    assert_eq!(harness.state().runner.primary.sim.time(), paused_at);
+}
+
+#[test]
+fn switching_the_method_resets_it_with_the_other_navigator() {
+    let mut harness = harness(app());
+    harness.get_by_label("Step").click();
+    harness.run_steps(2);
+    harness.get_by_label("Step").click();
+    harness.run_steps(2);
+    assert!(harness.state().runner.primary.sim.steps() >= 2);
+    assert_eq!(
+        harness.state().runner.primary.sim.navigator().name(),
+        "proposed"
+    );
+
+    harness.get_by_label("baseline").click();
+    harness.run_steps(2);
+    let app = harness.state();
+    assert_eq!(app.method, Method::Baseline);
+    assert_eq!(app.runner.primary.sim.navigator().name(), "baseline");
+    assert_eq!(
+        app.runner.primary.sim.steps(),
+        0,
+        "the run restarts from the start"
+    );
+
+    harness.get_by_label("compare").click();
+    harness.run_steps(2);
+    let ghost = harness
+        .state()
+        .runner
+        .ghost
+        .as_ref()
+        .expect("compare adds a ghost");
+    assert_eq!(ghost.sim.navigator().name(), "proposed");
+}
+
+#[test]
+fn dragging_a_term_vertex_changes_the_controller_definition() {
+    let mut harness = harness(app());
+    harness.run_steps(3);
+    let before = n_left_s(harness.state());
+    assert_eq!(
+        before,
+        Shape::Triangle {
+            a: 0.0,
+            b: 1.0,
+            c: 3.0
+        }
+    );
+    let peak = harness
+        .state()
+        .tuning
+        .vertex_position("n_left", 1, 1)
+        .expect("the S peak of n_left is drawn");
+    let to = peak + Vec2::new(60.0, 0.0);
+    harness.hover_at(peak);
+    harness.step();
+    harness.drag_at(peak);
+    harness.step();
+    for k in 1..=6 {
+        harness.hover_at(peak + Vec2::new(10.0 * k as f32, 0.0));
+        harness.step();
+    }
+    harness.drop_at(to);
+    harness.run_steps(2);
+    let after = n_left_s(harness.state());
+    let Shape::Triangle { a, b, c } = after else {
+        panic!("the term changed kind: {after:?}");
+    };
+    assert_eq!((a, c), (0.0, 3.0), "only the dragged vertex moves");
+    assert!(b > 1.2 && b < 3.0, "the peak follows the pointer, got {b}");
+    assert!(harness.state().tuning.error.is_none());
+}
+
+#[test]
+fn an_invalid_typed_value_is_refused_with_a_message() {
+    let mut harness = harness(app());
+    harness.run_steps(3);
+    let before = n_left_s(harness.state());
+    // Typing after the "1" that is there makes "1x": not a number.
+    harness.get_by_label("n_left S p1").click();
+    harness.run_steps(2);
+    harness.get_by_label("n_left S p1").type_text("x");
+    harness.run_steps(1);
+    harness.key_press(Key::Enter);
+    harness.run_steps(3);
+    assert_eq!(
+        n_left_s(harness.state()),
+        before,
+        "a refused value changes nothing"
+    );
+    let error = harness
+        .state()
+        .tuning
+        .error
+        .clone()
+        .expect("the refusal is kept");
+    assert!(error.contains("not a number"), "message: {error}");
+    harness.get_by_label_contains("refused: '1x' is not a number");
+
+    // "10" is a number but puts the peak beyond the right foot (3): the engine refuses it.
+    harness.get_by_label("n_left S p1").click();
+    harness.run_steps(2);
+    harness.get_by_label("n_left S p1").type_text("0");
+    harness.run_steps(1);
+    harness.key_press(Key::Enter);
+    harness.run_steps(3);
+    assert_eq!(n_left_s(harness.state()), before);
+    let error = harness
+        .state()
+        .tuning
+        .error
+        .clone()
+        .expect("the refusal is kept");
+    assert!(error.contains("ordered"), "message: {error}");
+}
+
+#[test]
+fn a_failed_file_load_leaves_the_scenario_intact() {
+    let dir = std::env::temp_dir().join(format!("fuzzynav-app-ui-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let broken = dir.join("broken.ron");
+    std::fs::write(
+        &broken,
+        "Scenario(\n    name: \"broken\",\n    arena: (min: (0.0, 0.0), max: (12.0, 8.0)),\n    start: (x: 1.0, y: oops),\n)\n",
+    )
+    .expect("write the broken file");
+    let mut harness = harness(app());
+    harness.run_steps(2);
+    let before = harness.state().scenario().clone();
+    harness.state_mut().path_field = broken.display().to_string();
+    harness.run_steps(1);
+    harness.get_by_label("Open").click();
+    harness.run_steps(3);
+    let app = harness.state();
+    assert_eq!(app.scenario(), &before, "the current scenario stays");
+    assert_eq!(app.document.path.as_deref(), Some(Path::new(SCENARIO)));
+    let notice = app.notice.clone().expect("the error is shown");
+    assert!(notice.is_error);
+    assert!(
+        notice.text.contains("broken.ron:4:"),
+        "names the file and line: {}",
+        notice.text
+    );
+    harness.get_by_label_contains("broken.ron:4:");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn ctrl_z_undoes_a_scene_edit_and_the_title_marks_unsaved_changes() {
+    let mut harness = harness(app());
+    harness.run_steps(2);
+    assert!(!harness.state().is_dirty());
+    harness
+        .state_mut()
+        .editor
+        .apply(|s| s.target.y = 3.0)
+        .expect("a valid edit");
+    harness.run_steps(2);
+    assert!(harness.state().title().contains('*'));
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, Key::Z);
+    harness.run_steps(2);
+    assert_eq!(harness.state().scenario().target.y, 4.0);
+    assert!(!harness.state().is_dirty());
+}
+
+// ---------------------------------------------------------------------------------------------
+// Snapshots of the whole window, scene included, on the software rasteriser.
+
+struct Gpu {
+    render_state: egui_wgpu::RenderState,
+    layer: SceneLayer,
+}
+
+fn gpu_harness(app: App) -> (Harness<'static, App>, Gpu) {
+    let render_state = egui_kittest::wgpu::create_render_state(
+        egui_kittest::wgpu::default_wgpu_setup(),
+        egui_wgpu::RendererOptions::PREDICTABLE,
+    );
+    let layer = SceneLayer::new(&render_state.device, 4);
+    let harness = Harness::builder()
+        .with_size(Vec2::new(1280.0, 800.0))
+        .with_step_dt(1.0 / 60.0)
+        .renderer(egui_kittest::wgpu::WgpuTestRenderer::from_render_state(
+            render_state.clone(),
+        ))
+        .build_ui_state(|ui, app: &mut App| app.ui(ui), app);
+    (
+        harness,
+        Gpu {
+            render_state,
+            layer,
+        },
+    )
+}
+
+/// Draws the scene layer the way the window does between the egui pass and egui's paint.
+fn render_scene(harness: &mut Harness<'static, App>, gpu: &mut Gpu) {
+    let rs = &gpu.render_state;
+    let mut encoder = rs
+        .device
+        .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
+    gpu.layer.render(
+        &rs.device,
+        &rs.queue,
+        &mut encoder,
+        &mut rs.renderer.write(),
+        harness.state_mut(),
+    );
+    rs.queue.submit([encoder.finish()]);
+    harness.step();
+    let mut encoder = rs
+        .device
+        .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
+    gpu.layer.render(
+        &rs.device,
+        &rs.queue,
+        &mut encoder,
+        &mut rs.renderer.write(),
+        harness.state_mut(),
+    );
+    rs.queue.submit([encoder.finish()]);
+}
+
+#[test]
+fn snapshot_of_the_window_driving_in_compare_mode() {
+    let mut app = app();
+    app.set_compare(true);
+    // 25 simulated seconds, stepped directly so the picture does not depend on timing.
+    for _ in 0..2500 {
+        app.runner.step_once();
+    }
+    let (mut harness, mut gpu) = gpu_harness(app);
+    harness.run_steps(3);
+    render_scene(&mut harness, &mut gpu);
+    harness.run_steps(2);
+    render_scene(&mut harness, &mut gpu);
+    harness.snapshot("app_window_compare");
+}
+
+#[test]
+fn snapshot_of_the_window_after_an_edit() {
+    let mut app = app();
+    app.editor
+        .apply(|s| {
+            if let Some(fuzzynav::scenario::ObstacleSpec::Rectangle { angle_deg, .. }) =
+                s.obstacles.get_mut(4)
+            {
+                *angle_deg = 30.0;
+            }
+        })
+        .expect("rotating a small box is valid");
+    app.editor.select(Some(Selection::Obstacle(4)));
+    app.sync_simulation();
+    for _ in 0..800 {
+        app.runner.step_once();
+    }
+    app.tuning.kind = ControllerKind::Motion;
+    let (mut harness, mut gpu) = gpu_harness(app);
+    harness.run_steps(3);
+    render_scene(&mut harness, &mut gpu);
+    harness.run_steps(2);
+    render_scene(&mut harness, &mut gpu);
+    harness.hover_at(Pos2::new(600.0, 300.0));
+    harness.step();
+    harness.snapshot("app_window_edit");
+}
