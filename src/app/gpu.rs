@@ -11,6 +11,19 @@ use super::scene_layer::SceneLayer;
 use super::state::App;
 use super::window::WindowError;
 
+/// Where one frame's painting spent its time, for `FUZZYNAV_FRAME_STATS`.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct PaintTimes {
+    /// Waiting for the next surface texture.
+    pub acquire: std::time::Duration,
+    /// egui's tessellation.
+    pub tessellate: std::time::Duration,
+    /// Recording the scene and egui passes.
+    pub encode: std::time::Duration,
+    /// Submitting and presenting.
+    pub submit_present: std::time::Duration,
+}
+
 /// The GPU objects of the window.
 pub struct Gpu {
     surface: wgpu::Surface<'static>,
@@ -19,6 +32,8 @@ pub struct Gpu {
     config: wgpu::SurfaceConfiguration,
     egui: egui_wgpu::Renderer,
     scene: SceneLayer,
+    /// `FUZZYNAV_SCENE=egui` paints the scene with egui shapes instead of the GPU renderer.
+    scene_enabled: bool,
     max_texture_side: usize,
 }
 
@@ -77,11 +92,13 @@ impl Gpu {
             .ok_or_else(|| {
                 WindowError::Setup("the window surface offers no pixel format".to_owned())
             })?;
-        let present_mode = if capabilities
-            .present_modes
-            .contains(&wgpu::PresentMode::Fifo)
-        {
-            wgpu::PresentMode::Fifo
+        let wanted = match std::env::var("FUZZYNAV_PRESENT").ok().as_deref() {
+            Some("immediate") => wgpu::PresentMode::Immediate,
+            Some("mailbox") => wgpu::PresentMode::Mailbox,
+            _ => wgpu::PresentMode::Fifo,
+        };
+        let present_mode = if capabilities.present_modes.contains(&wanted) {
+            wanted
         } else {
             wgpu::PresentMode::AutoVsync
         };
@@ -106,6 +123,9 @@ impl Gpu {
             format,
             egui_wgpu::RendererOptions {
                 msaa_samples: 1,
+                // Dithering costs a noise computation per pixel, which a software rasteriser
+                // feels at window size; banding is not visible in this flat UI.
+                dithering: std::env::var("FUZZYNAV_DITHERING").is_ok_and(|v| v == "1"),
                 ..Default::default()
             },
         );
@@ -118,6 +138,7 @@ impl Gpu {
             config,
             egui,
             scene,
+            scene_enabled: std::env::var("FUZZYNAV_SCENE").map_or(true, |v| v != "egui"),
             max_texture_side,
         })
     }
@@ -145,7 +166,9 @@ impl Gpu {
         mut output: egui::FullOutput,
         pixels_per_point: f32,
         app: &mut App,
-    ) -> Result<(), String> {
+    ) -> Result<PaintTimes, String> {
+        let mut times = PaintTimes::default();
+        let started = std::time::Instant::now();
         // Texture uploads first: a skipped frame must not lose the font atlas.
         for (id, deltas) in &output.textures_delta.set {
             for delta in deltas {
@@ -159,16 +182,20 @@ impl Gpu {
             wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
                 self.surface.configure(&self.device, &self.config);
                 free_textures(&mut self.egui, &mut output.textures_delta);
-                return Ok(());
+                return Ok(times);
             }
             wgpu::CurrentSurfaceTexture::Timeout
             | wgpu::CurrentSurfaceTexture::Occluded
             | wgpu::CurrentSurfaceTexture::Validation => {
                 free_textures(&mut self.egui, &mut output.textures_delta);
-                return Ok(());
+                return Ok(times);
             }
         };
+        let acquired = std::time::Instant::now();
+        times.acquire = acquired.duration_since(started);
         let primitives = context.tessellate(std::mem::take(&mut output.shapes), pixels_per_point);
+        let tessellated = std::time::Instant::now();
+        times.tessellate = tessellated.duration_since(acquired);
         let screen = egui_wgpu::ScreenDescriptor {
             size_in_pixels: [self.config.width, self.config.height],
             pixels_per_point,
@@ -181,8 +208,12 @@ impl Gpu {
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("fuzzynav frame"),
             });
-        self.scene
-            .render(&self.device, &self.queue, &mut encoder, &mut self.egui, app);
+        if self.scene_enabled {
+            self.scene
+                .render(&self.device, &self.queue, &mut encoder, &mut self.egui, app);
+        } else {
+            app.scene_image = None;
+        }
         let mut commands = self.egui.update_buffers(
             &self.device,
             &self.queue,
@@ -212,10 +243,13 @@ impl Gpu {
             self.egui.render(&mut pass, &primitives, &screen);
         }
         commands.push(encoder.finish());
+        let encoded = std::time::Instant::now();
+        times.encode = encoded.duration_since(tessellated);
         self.queue.submit(commands);
         self.queue.present(frame);
         free_textures(&mut self.egui, &mut output.textures_delta);
-        Ok(())
+        times.submit_present = encoded.elapsed();
+        Ok(times)
     }
 }
 

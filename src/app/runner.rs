@@ -202,7 +202,8 @@ impl Runner {
         let wanted = match self.speed {
             Speed::Factor(factor) => {
                 self.accumulator += real_dt.clamp(0.0, MAX_FRAME_DT) * factor;
-                ((self.accumulator / dt).floor() as u64).min(MAX_STEPS_PER_FRAME)
+                // 1e-9 absorbs rounding: 0.05 s of 0.01 s steps is 5 steps, not 4.
+                ((self.accumulator / dt + 1e-9).floor() as u64).min(MAX_STEPS_PER_FRAME)
             }
             Speed::Fastest => MAX_STEPS_PER_FRAME,
         };
@@ -261,5 +262,53 @@ pub fn other_method(method: Method) -> Method {
     match method {
         Method::Proposed => Method::Baseline,
         Method::Baseline => Method::Proposed,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn runner() -> Runner {
+        let scenario = match Scenario::load(std::path::Path::new(
+            "scenarios/complex_field_deep_trap.ron",
+        )) {
+            Ok(s) => s,
+            Err(e) => panic!("default scenario: {e}"),
+        };
+        let controllers = match Controllers::defaults() {
+            Ok(c) => c,
+            Err(e) => panic!("controllers: {e}"),
+        };
+        match Runner::new(&scenario, Method::Proposed, true, &controllers) {
+            Ok(r) => r,
+            Err(e) => panic!("runner: {e}"),
+        }
+    }
+
+    #[test]
+    fn steps_follow_real_time_times_speed_whatever_the_frame_rate() {
+        let mut r = runner();
+        assert_eq!(r.advance(0.05), 0, "paused takes no steps");
+        r.playing = true;
+        // 1x: 0.5 s of frames of 50 ms and of 25 ms both give 50 steps of 10 ms.
+        let coarse: u64 = (0..10).map(|_| r.advance(0.05)).sum();
+        let fine: u64 = (0..20).map(|_| r.advance(0.025)).sum();
+        assert_eq!((coarse, fine), (50, 50));
+        r.speed = Speed::Factor(0.1);
+        let slow: u64 = (0..10).map(|_| r.advance(0.05)).sum();
+        assert_eq!(slow, 5);
+        // Compare mode steps both runs together.
+        let ghost_steps = r.ghost.as_ref().map(|g| g.sim.steps());
+        assert_eq!(ghost_steps, Some(r.primary.sim.steps()));
+        assert_eq!(r.primary.samples.len() as u64, r.primary.sim.steps());
+    }
+
+    #[test]
+    fn a_long_frame_counts_as_at_most_max_frame_dt() {
+        let mut r = runner();
+        r.playing = true;
+        let taken = r.advance(5.0);
+        assert_eq!(taken, (MAX_FRAME_DT / 0.01).round() as u64);
     }
 }

@@ -13,7 +13,7 @@ use winit::event::WindowEvent;
 use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
 use winit::window::{Window, WindowId};
 
-use super::gpu::{self, Gpu};
+use super::gpu::{self, Gpu, PaintTimes};
 use super::state::App;
 
 /// What to do when the window cannot start: the message names the packages to install.
@@ -34,6 +34,8 @@ pub enum WindowError {
 /// Frame timing collected for `FUZZYNAV_FRAME_STATS`.
 struct FrameStats {
     enabled: bool,
+    /// Sums (ms) of: egui pass (UI + stepping), acquire, tessellate, encode, submit + present.
+    phase_sums: [f64; 5],
     intervals_ms: Vec<f64>,
     work_ms: Vec<f64>,
     last_frame: Option<Instant>,
@@ -44,10 +46,24 @@ impl FrameStats {
     fn new() -> FrameStats {
         FrameStats {
             enabled: std::env::var("FUZZYNAV_FRAME_STATS").is_ok_and(|v| v != "0"),
+            phase_sums: [0.0; 5],
             intervals_ms: Vec::new(),
             work_ms: Vec::new(),
             last_frame: None,
             last_report: Instant::now(),
+        }
+    }
+
+    fn phases(&mut self, ui: Duration, times: PaintTimes) {
+        let ms = |d: Duration| d.as_secs_f64() * 1e3;
+        for (sum, d) in self.phase_sums.iter_mut().zip([
+            ui,
+            times.acquire,
+            times.tessellate,
+            times.encode,
+            times.submit_present,
+        ]) {
+            *sum += ms(d);
         }
     }
 
@@ -80,6 +96,13 @@ impl FrameStats {
                 app.runner.steps_per_second(),
                 app.runner.speed.label(),
             );
+            let n = self.work_ms.len().max(1) as f64;
+            let [ui, acquire, tessellate, encode, present] = self.phase_sums.map(|v| v / n);
+            eprintln!(
+                "  per frame: ui+sim {ui:.2} ms, acquire {acquire:.2} ms, tessellate {tessellate:.2} ms, \
+                 encode {encode:.2} ms, submit+present {present:.2} ms"
+            );
+            self.phase_sums = [0.0; 5];
             self.intervals_ms.clear();
             self.work_ms.clear();
             self.last_report = now;
@@ -122,9 +145,13 @@ pub fn run(app: App) -> Result<(), WindowError> {
         ))
     })?;
     event_loop.set_control_flow(ControlFlow::Wait);
+    let context = egui::Context::default();
+    if std::env::var("FUZZYNAV_FEATHERING").is_ok_and(|v| v == "0") {
+        context.tessellation_options_mut(|o| o.feathering = false);
+    }
     let mut shell = Shell {
         app,
-        context: egui::Context::default(),
+        context,
         running: None,
         error: None,
         stats: FrameStats::new(),
@@ -174,15 +201,17 @@ impl Shell {
         let input = running.egui_state.take_egui_input(&running.window);
         let app = &mut self.app;
         let output = self.context.run_ui(input, |ui| app.ui(ui));
+        let ui_done = Instant::now();
         running
             .egui_state
             .handle_platform_output(&running.window, output.platform_output.clone());
         let pixels_per_point = output.pixels_per_point;
-        if let Err(problem) = running
+        match running
             .gpu
             .paint(&self.context, output, pixels_per_point, app)
         {
-            app.report(problem);
+            Ok(times) => self.stats.phases(ui_done.duration_since(started), times),
+            Err(problem) => app.report(problem),
         }
         let title = app.title();
         if title != running.title {
@@ -190,7 +219,6 @@ impl Shell {
             running.title = title;
         }
         if app.quit_confirmed {
-            eprintln!("DEBUG exit quit_confirmed");
             event_loop.exit();
             return;
         }
@@ -213,7 +241,6 @@ impl ApplicationHandler for Shell {
             }
             Err(error) => {
                 self.error = Some(error);
-                eprintln!("DEBUG exit start error");
                 event_loop.exit();
             }
         }
@@ -228,7 +255,6 @@ impl ApplicationHandler for Shell {
             WindowEvent::CloseRequested => {
                 self.app.request_quit();
                 if self.app.quit_confirmed {
-                    eprintln!("DEBUG exit close");
                     event_loop.exit();
                 } else {
                     running.window.request_redraw();

@@ -70,6 +70,13 @@ impl App {
         if ui.ctx().egui_wants_keyboard_input() {
             return;
         }
+        // Keys are global unless a text field is being typed in: a button keeps focus after
+        // a click, and Space must not also activate it.
+        ui.ctx().memory_mut(|m| {
+            if let Some(id) = m.focused() {
+                m.surrender_focus(id);
+            }
+        });
         let (redo, undo, save, open, delete, escape, enter, step) = ui.input_mut(|i| {
             let redo = i.consume_key(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z)
                 || i.consume_key(Modifiers::COMMAND, Key::Y);

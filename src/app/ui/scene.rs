@@ -561,7 +561,7 @@ fn draw_legend(painter: &egui::Painter, rect: Rect, app: &App) {
             Vec2::new(150.0, 16.0 * rows + 6.0),
         ),
         4.0,
-        Color32::from_black_alpha(150),
+        Color32::from_black_alpha(215),
     );
     let mut y = rect.min.y + 8.0;
     let x = rect.min.x + 10.0;
