@@ -305,10 +305,13 @@ fn number_ui(
 ) {
     ui.label(label);
     let mut edited = value;
+    // The unit as a suffix also names the field for screen readers.
+    let unit = if label.contains('°') { "°" } else { " m" };
     let response = ui.add(
         egui::DragValue::new(&mut edited)
             .speed(speed)
-            .max_decimals(3),
+            .max_decimals(3)
+            .suffix(unit),
     );
     if response.changed()
         && edited != value

@@ -35,6 +35,7 @@ pub fn telemetry_ui(ui: &mut Ui, primary: &Run, ghost: Option<&Run>) {
             ui.set_width(width);
             ui.label("wheel speeds ωl, ωr (rad/s)");
             Plot::new("wheel speeds")
+                .include_y(0.0)
                 .width(width)
                 .height(height - 18.0)
                 .legend(Legend::default())
