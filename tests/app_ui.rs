@@ -322,3 +322,31 @@ fn snapshot_of_the_window_after_an_edit() {
     harness.step();
     harness.snapshot("app_window_edit");
 }
+
+/// Not a check: prints what one whole-window frame costs on the software rasteriser without
+/// the X11 present path (`cargo test --test app_ui -- --ignored --nocapture offscreen`).
+#[test]
+#[ignore]
+fn offscreen_frame_cost() {
+    let mut app = app();
+    app.runner.playing = false;
+    for _ in 0..2000 {
+        app.runner.step_once();
+    }
+    let (mut harness, mut gpu) = gpu_harness(app);
+    harness.run_steps(3);
+    render_scene(&mut harness, &mut gpu);
+    let mut times = Vec::new();
+    for _ in 0..12 {
+        let started = std::time::Instant::now();
+        harness.step();
+        render_scene(&mut harness, &mut gpu);
+        let _ = harness.render();
+        times.push(started.elapsed().as_secs_f64() * 1e3);
+    }
+    times.sort_by(f64::total_cmp);
+    println!(
+        "offscreen 1280x800 frame (egui pass + scene + egui paint + readback): median {:.1} ms, max {:.1} ms",
+        times[6], times[11]
+    );
+}

@@ -184,10 +184,11 @@ fn handle_pointer(ui: &Ui, response: &egui::Response, rect: Rect, app: &mut App)
             app.editor.pointer_up(world);
         }
     }
-    if response.double_clicked() && app.editor.tool == Tool::Polygon {
-        if let Err(problem) = app.editor.finish_polygon() {
-            app.report(problem);
-        }
+    if response.double_clicked()
+        && app.editor.tool == Tool::Polygon
+        && let Err(problem) = app.editor.finish_polygon()
+    {
+        app.report(problem);
     }
 }
 
@@ -418,7 +419,7 @@ fn thinned(len: usize) -> impl Iterator<Item = usize> {
     let stride = len.div_ceil(TRAIL_POINTS).max(1);
     (0..len)
         .step_by(stride)
-        .chain((len > 0 && (len - 1) % stride != 0).then(|| len - 1))
+        .chain((len > 0 && !(len - 1).is_multiple_of(stride)).then(|| len - 1))
 }
 
 fn draw_run(painter: &egui::Painter, view: &View, run: &Run, ghost: bool) {
