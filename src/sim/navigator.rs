@@ -95,7 +95,7 @@ pub struct VirtualObstacle {
 }
 
 /// A navigation method. Implementations are deterministic given their construction seed.
-pub trait Navigator: Send {
+pub trait Navigator: Send + std::any::Any {
     /// Short machine name, e.g. "proposed", "baseline", "go-to-goal".
     fn name(&self) -> &str;
     /// Decide the wheel speeds for this step. Must return finite speeds.
@@ -111,6 +111,11 @@ pub trait Navigator: Send {
     fn current_target(&self) -> Option<DVec2> {
         self.overlay().current_target
     }
+    /// The concrete navigator, so the window can reach method-specific state (swap a tuned
+    /// controller in, read the virtual obstacle memory) without the simulation knowing it.
+    fn as_any(&self) -> &dyn std::any::Any;
+    /// Mutable access to the concrete navigator; see [`Navigator::as_any`].
+    fn as_any_mut(&mut self) -> &mut dyn std::any::Any;
     /// How many virtual obstacles the method has built, for the per-step trace. The default goes
     /// through [`Navigator::overlay`]; override it when the overlay is costly to build.
     fn virtual_obstacle_count(&self) -> u32 {

@@ -163,6 +163,22 @@ impl BaselineNavigator {
 }
 
 impl Navigator for BaselineNavigator {
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
+
+    fn as_any_mut(&mut self) -> &mut dyn std::any::Any {
+        self
+    }
+
+    fn current_target(&self) -> Option<DVec2> {
+        self.virtual_target
+    }
+
+    fn virtual_obstacle_count(&self) -> u32 {
+        0
+    }
+
     fn name(&self) -> &str {
         "baseline"
     }

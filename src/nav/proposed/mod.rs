@@ -90,6 +90,22 @@ impl ProposedNavigator {
 }
 
 impl Navigator for ProposedNavigator {
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
+
+    fn as_any_mut(&mut self) -> &mut dyn std::any::Any {
+        self
+    }
+
+    fn current_target(&self) -> Option<DVec2> {
+        self.virtual_obstacles.episode().map(|e| e.goal)
+    }
+
+    fn virtual_obstacle_count(&self) -> u32 {
+        self.virtual_obstacles.active_count() as u32
+    }
+
     fn name(&self) -> &str {
         "proposed"
     }

@@ -28,6 +28,10 @@ pub struct VirtualObstacleParams {
     /// The pending virtual obstacle activates when the robot is this far outside the mouth
     /// line, beyond its body radius.
     pub activation_margin: f64,
+    /// The episode also ends, with the obstacle active, once the robot is this far outside the
+    /// mouth line beyond its body radius: it is "outside of the local minimum" (paper §1), even
+    /// if G, placed in unexplored space, turns out to be hard to reach.
+    pub exit_margin: f64,
     /// Lateral extent of each side's search band (t ≤ this).
     pub side_band: f64,
     /// Points nearer the pocket axis than this belong to neither side.
@@ -55,6 +59,9 @@ pub struct VirtualObstacleParams {
     pub goal_clearance: f64,
     /// Fallback when no mouth is found: G this far back from the robot, away from the target.
     pub fallback_backoff: f64,
+    /// Both arms must reach at least this far outward past the robot (s_tip ≥ this): a flat
+    /// wall with the target behind it also reads as ESP, but it has no mouth to close.
+    pub min_pocket_depth: f64,
     /// At most this many virtual obstacles are kept.
     pub max_virtual_obstacles: usize,
 }
@@ -70,6 +77,7 @@ impl Default for VirtualObstacleParams {
             episode_timeout: 60.0,
             goal_tolerance: 0.3,
             activation_margin: 0.1,
+            exit_margin: 0.5,
             side_band: 2.5,
             axis_gap: 0.1,
             search_depth: 8.0,
@@ -85,6 +93,7 @@ impl Default for VirtualObstacleParams {
             goal_offset_max: 3.0,
             goal_clearance: 0.3,
             fallback_backoff: 2.0,
+            min_pocket_depth: 0.3,
             max_virtual_obstacles: 16,
         }
     }
@@ -119,6 +128,8 @@ pub struct Episode {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum EpisodeEnd {
     ReachedGoal,
+    /// Far enough outside the mouth, with the virtual obstacle active.
+    LeftPocket,
     TimedOut,
 }
 
@@ -139,6 +150,8 @@ pub struct VirtualObstacleAlgorithm {
     intermediate_targets: Vec<DVec2>,
     episodes_started: u32,
     episodes_degraded: u32,
+    /// Triggers for which neither a mouth nor a clear back-off was found.
+    triggers_without_escape: u32,
     /// Scratch for the trigger's side search (kept to avoid allocating per trigger).
     side_scratch: Vec<(f64, f64)>,
 }
@@ -159,6 +172,7 @@ impl VirtualObstacleAlgorithm {
             intermediate_targets: Vec::new(),
             episodes_started: 0,
             episodes_degraded: 0,
+            triggers_without_escape: 0,
             side_scratch: Vec::new(),
         }
     }
@@ -254,8 +268,14 @@ impl VirtualObstacleAlgorithm {
             }
         }
         let episode = self.episode.as_mut()?;
+        let outside_mouth = episode.pending.is_none()
+            && episode.mouth.is_some_and(|mouth| {
+                (position - mouth.a).dot(mouth.outward) >= body_radius + self.params.exit_margin
+            });
         let end = if position.distance(episode.goal) < self.params.goal_tolerance {
             Some(EpisodeEnd::ReachedGoal)
+        } else if outside_mouth {
+            Some(EpisodeEnd::LeftPocket)
         } else if time - episode.started_at > self.params.episode_timeout {
             Some(EpisodeEnd::TimedOut)
         } else {
@@ -307,7 +327,11 @@ impl VirtualObstacleAlgorithm {
             return false;
         }
         self.high_behaviour_steps = 0;
-        let episode = self.plan_episode(position, final_target, time, body_radius);
+        let Some(episode) = self.plan_episode(position, final_target, time, body_radius) else {
+            self.triggers_without_escape += 1;
+            self.cooldown_until = time + self.params.cooldown;
+            return false;
+        };
         self.episodes_started += 1;
         if episode.degraded {
             self.episodes_degraded += 1;
@@ -319,35 +343,36 @@ impl VirtualObstacleAlgorithm {
 
     /// Estimates the mouth of the pocket the robot at `origin` is in, and plans G and the
     /// virtual obstacle (paper-spec §5 step 4).
-    pub fn plan_episode(&mut self, origin: DVec2, final_target: DVec2, time: f64, body_radius: f64) -> Episode {
+    pub fn plan_episode(
+        &mut self,
+        origin: DVec2,
+        final_target: DVec2,
+        time: f64,
+        body_radius: f64,
+    ) -> Option<Episode> {
         let into_pocket = (final_target - origin).normalize_or(DVec2::X);
         let left = into_pocket.perp();
         let left_tip = self.side_tip(origin, into_pocket, left, 1.0);
         let right_tip = self.side_tip(origin, into_pocket, left, -1.0);
-        let fallback = Episode {
-            goal: origin - self.params.fallback_backoff * into_pocket,
-            origin,
-            mouth: None,
-            pending: None,
-            started_at: time,
-            degraded: true,
-        };
         let (Some((s_left, t_left)), Some((s_right, t_right))) = (left_tip, right_tip) else {
-            return fallback;
+            return self.fallback_episode(origin, into_pocket, time, body_radius);
         };
+        if s_left.min(s_right) < self.params.min_pocket_depth {
+            return self.fallback_episode(origin, into_pocket, time, body_radius);
+        }
         let tip = |s: f64, t: f64| origin - s * into_pocket + t * left;
         let a = tip(s_left, t_left);
         let b = tip(s_right, t_right);
         let width = a.distance(b);
         if !(self.params.min_mouth..=self.params.max_mouth).contains(&width) {
-            return fallback;
+            return self.fallback_episode(origin, into_pocket, time, body_radius);
+        }
+        // The robot must lie between the two sides (laterally; the mouth itself may be skewed
+        // when one arm reaches farther out than the other).
+        if !(t_right < 0.0 && 0.0 < t_left) {
+            return self.fallback_episode(origin, into_pocket, time, body_radius);
         }
         let along = (b - a) / width;
-        // The robot must lie between the two sides along the mouth.
-        let projection = (origin - a).dot(along);
-        if projection <= 0.0 || projection >= width {
-            return fallback;
-        }
         let mut outward = along.perp();
         if (origin - a).dot(outward) > 0.0 {
             outward = -outward;
@@ -369,14 +394,46 @@ impl VirtualObstacleAlgorithm {
             offset = (offset + self.params.goal_offset_step).min(self.params.goal_offset_max);
             goal = middle + offset * outward;
         }
-        Episode {
+        Some(Episode {
             goal,
             origin,
             mouth: Some(Mouth { a, b, outward }),
             pending: Some(points),
             started_at: time,
             degraded: false,
-        }
+        })
+    }
+
+    /// paper-spec §5's fallback when no valid mouth is found: back off 2 m away from the target,
+    /// with no virtual obstacle. We only take a back-off whose straight path keeps clear of every
+    /// remembered hit (trying directions fanned out from straight back), and open no episode at
+    /// all when none is clear: a back-off into a remembered wall would only pin the robot there.
+    fn fallback_episode(&self, origin: DVec2, into_pocket: DVec2, time: f64, body_radius: f64) -> Option<Episode> {
+        let clearance = body_radius + self.params.activation_margin;
+        let back = -into_pocket;
+        let fan = [0.0f64, 45.0, -45.0, 90.0, -90.0, 135.0, -135.0];
+        fan.iter().find_map(|&degrees| {
+            let direction = DVec2::from_angle(degrees.to_radians()).rotate(back);
+            let goal = origin + self.params.fallback_backoff * direction;
+            self.path_clear_of_hits(origin, goal, clearance).then_some(Episode {
+                goal,
+                origin,
+                mouth: None,
+                pending: None,
+                started_at: time,
+                degraded: true,
+            })
+        })
+    }
+
+    fn path_clear_of_hits(&self, from: DVec2, to: DVec2, clearance: f64) -> bool {
+        let clearance_squared = clearance * clearance;
+        let segment = to - from;
+        let length_squared = segment.length_squared().max(f64::MIN_POSITIVE);
+        self.hits_in_world.iter().all(|hit| {
+            let along = ((*hit - from).dot(segment) / length_squared).clamp(0.0, 1.0);
+            hit.distance_squared(from + along * segment) >= clearance_squared
+        })
     }
 
     fn clear_of_hits(&self, point: DVec2, clearance: f64) -> bool {
