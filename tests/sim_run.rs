@@ -495,3 +495,11 @@ fn swapping_the_navigator_keeps_the_run_going() {
     assert_eq!(sim.run_to_end(), Outcome::ReachedTarget);
     assert!(sim.trace()[9].pose.position == DVec2::new(2.0, 10.0));
 }
+
+#[test]
+fn simulations_can_move_to_worker_threads() {
+    fn assert_send<T: Send>() {}
+    assert_send::<Simulation>();
+    fn assert_send_sync<T: Send + Sync>() {}
+    assert_send_sync::<fuzzynav::sim::World>();
+}

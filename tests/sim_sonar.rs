@@ -379,11 +379,18 @@ fn distance_to_obstacles_is_zero_inside_and_exact_outside() {
     assert_eq!(world.shape_count(), 6);
 }
 
+/// Whether a point is in a cone's sector, by angles: independent of the wedge maths under test.
+fn in_sector(cone: &Cone, p: DVec2) -> bool {
+    let q = p - cone.apex_in_world;
+    let off_axis = fuzzynav::sim::wrap_angle(q.y.atan2(q.x) - cone.direction).abs();
+    q.length() <= cone.max_range && off_axis <= cone.half_angle
+}
+
 /// Minimum distance over `samples` points of the circle boundary that lie inside the cone.
 fn brute_force_disc(cone: &Cone, center: DVec2, radius: f64, samples: usize) -> f64 {
     (0..samples)
         .map(|k| center + DVec2::from_angle(2.0 * PI * k as f64 / samples as f64) * radius)
-        .filter(|p| cone.contains(*p))
+        .filter(|p| in_sector(&cone, *p))
         .map(|p| p.distance(cone.apex_in_world))
         .fold(f64::INFINITY, f64::min)
 }
@@ -397,7 +404,7 @@ fn brute_force_outline(cone: &Cone, outline: &[DVec2], per_edge: usize) -> f64 {
             let (a, b) = (outline[i], outline[(i + 1) % n]);
             (0..=per_edge).map(move |k| a.lerp(b, k as f64 / per_edge as f64))
         })
-        .filter(|p| cone.contains(*p))
+        .filter(|p| in_sector(&cone, *p))
         .map(|p| p.distance(cone.apex_in_world))
         .fold(f64::INFINITY, f64::min)
 }
@@ -457,8 +464,10 @@ proptest! {
         a in (-3.0..3.0f64, -3.0..3.0f64),
         b in (-3.0..3.0f64, -3.0..3.0f64),
         heading in -PI..PI,
+        half_aperture in 0.02..3.0f64,
     ) {
-        let sonar = ring();
+        // Narrow and wide cones alike (above π/2 the cone is split into two convex halves).
+        let sonar = SonarRing::with_body_radius(SonarParams { half_aperture, ..SonarParams::default() }, 0.2);
         let pose = Pose::new(DVec2::ZERO, heading);
         let (a, b) = (DVec2::new(a.0, a.1), DVec2::new(b.0, b.1));
         let ranges = sonar.read_segments(&[(a, b)], pose);
@@ -467,11 +476,38 @@ proptest! {
             let samples = 20_000;
             let sampled = (0..=samples)
                 .map(|k| a.lerp(b, k as f64 / samples as f64))
-                .filter(|p| cone.contains(*p))
+                .filter(|p| in_sector(&cone, *p))
                 .map(|p| p.distance(cone.apex_in_world))
                 .fold(3.0, f64::min);
             let step = a.distance(b) / samples as f64;
             prop_assert!(*reading <= sampled + 1e-12);
+            prop_assert!(*reading >= sampled - step - 1e-12, "sensor {}: {} vs {}", i + 1, reading, sampled);
+        }
+    }
+
+    /// Any disc, any cone width: the exact reading agrees with dense sampling of its boundary.
+    #[test]
+    fn disc_readings_agree_with_dense_sampling(
+        center in (-3.0..3.0f64, -3.0..3.0f64),
+        radius in 0.01..1.0f64,
+        heading in -PI..PI,
+        half_aperture in 0.02..3.0f64,
+    ) {
+        let sonar = SonarRing::with_body_radius(SonarParams { half_aperture, ..SonarParams::default() }, 0.2);
+        let pose = Pose::new(DVec2::ZERO, heading);
+        let center = DVec2::new(center.0, center.1);
+        let world = world_with(vec![ObstacleShape::Circle { center, radius }]);
+        let readings = sonar.read_exact(&world, pose);
+        for (i, reading) in readings.ranges.iter().enumerate() {
+            let cone = sonar.cone(i, pose);
+            if cone.apex_in_world.distance(center) <= radius {
+                prop_assert_eq!(*reading, 0.0);
+                continue;
+            }
+            let samples = 50_000;
+            let sampled = brute_force_disc(&cone, center, radius, samples).min(3.0);
+            let step = 2.0 * PI * radius / samples as f64;
+            prop_assert!(*reading <= sampled + 1e-12, "sensor {}: {} vs {}", i + 1, reading, sampled);
             prop_assert!(*reading >= sampled - step - 1e-12, "sensor {}: {} vs {}", i + 1, reading, sampled);
         }
     }

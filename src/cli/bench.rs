@@ -31,10 +31,13 @@ pub struct BenchArgs {
 /// One measured rate: `count` units of work in `elapsed`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Measurement {
+    /// What was measured.
     pub name: String,
     /// What one unit is ("ring reads", "steps"), for the printout.
     pub unit: &'static str,
+    /// Units done.
     pub count: u64,
+    /// Wall-clock time they took.
     pub elapsed: Duration,
 }
 

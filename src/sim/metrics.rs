@@ -83,6 +83,7 @@ pub struct StepSample {
     pub displacement: f64,
     /// Clearance of the body disc after the step (m).
     pub clearance: f64,
+    /// The behaviour the navigator reported, if any, to attribute the time to.
     pub behaviour: Option<Behaviour>,
 }
 

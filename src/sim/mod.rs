@@ -1,6 +1,19 @@
 //! The world and the body: obstacles as parry2d shapes, the differential-drive robot, the sonar
 //! ring, collisions, the fixed-step clock and the metrics. Knows nothing of fuzzy logic; the
 //! navigation method plugs in through [`Navigator`].
+//!
+//! ```
+//! use fuzzynav::sim::{Outcome, Simulation, SimulationConfig};
+//! use fuzzynav::sim::reference::GoToGoal;
+//!
+//! // The paper's empty 12×8 m arena, from (1, 4) to (10.5, 4).
+//! let config = SimulationConfig::default();
+//! config.validate().expect("the default config is valid");
+//! let mut sim = Simulation::new(config, Box::new(GoToGoal::default()));
+//! assert_eq!(sim.run_to_end(), Outcome::ReachedTarget);
+//! assert!(sim.metrics().course_length > 9.0);
+//! assert_eq!(sim.trace().len() as u64, sim.steps());
+//! ```
 
 pub mod metrics;
 pub mod navigator;

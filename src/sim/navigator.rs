@@ -52,12 +52,15 @@ impl Behaviour {
 pub struct NavInput<'a> {
     /// Sonar readings of the real world this step (noise included).
     pub readings: &'a SonarReadings,
+    /// The robot pose at the start of this step (true pose, no odometry error).
     pub pose: Pose,
     /// The final target T.
     pub target: DVec2,
     /// Simulation time at the start of this step (s).
     pub time: f64,
+    /// τ, the fixed step (s).
     pub dt: f64,
+    /// The robot constants, for inverse kinematics and speed limits.
     pub robot: &'a RobotParams,
     /// The sonar ring, so a navigator can run a virtual sonar pass over its own shapes.
     pub sonar: &'a SonarRing,
@@ -69,6 +72,7 @@ pub struct NavInput<'a> {
 /// What a navigator decided at one step.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Decision {
+    /// The wheel speeds to apply; clamped to the motor limit by the simulation.
     pub speeds: WheelSpeeds,
     /// The dominant behaviour, if the method has behaviours.
     pub behaviour: Option<Behaviour>,
@@ -90,7 +94,9 @@ pub struct NavOverlay {
 /// One virtual obstacle: a polyline the virtual sonar senses like a wall (never collided with).
 #[derive(Debug, Clone, PartialEq)]
 pub struct VirtualObstacle {
+    /// The polyline's vertices in the world frame (m).
     pub points: Vec<DVec2>,
+    /// Whether the virtual sonar senses it yet (it is pending until the robot leaves the pocket).
     pub active: bool,
 }
 

@@ -27,6 +27,7 @@ pub fn wrap_angle(angle: f64) -> f64 {
 /// Where the robot is: the centre P of the wheel axle and the heading θ (rad, CCW from +x).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Pose {
+    /// P in the world frame (m).
     pub position: DVec2,
     /// θ in radians, kept wrapped to (−π, π].
     pub heading: f64,
@@ -118,7 +119,9 @@ impl WheelSpeeds {
 /// Body-frame velocity: v (m/s) along the heading and w (rad/s) about the vertical.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct BodyVelocity {
+    /// v (m/s), positive forward.
     pub linear: f64,
+    /// w (rad/s), positive counter-clockwise.
     pub angular: f64,
 }
 
@@ -184,7 +187,9 @@ impl Default for RobotParams {
 /// The robot's state in the simulation: its constants and its pose.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Robot {
+    /// The constants (wheel radius, half track, body radius, motor limit).
     pub params: RobotParams,
+    /// Where the robot is now.
     pub pose: Pose,
 }
 

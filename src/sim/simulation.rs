@@ -35,10 +35,15 @@ const MAX_SWEEP_PIECES: usize = 64;
 /// Everything needed to start a run; built from a scenario file. SI units.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SimulationConfig {
+    /// The arena and its walls.
     pub arena: Arena,
+    /// The real obstacles (what collides and what the sonar sees).
     pub obstacles: Vec<Obstacle>,
+    /// The robot constants.
     pub robot: RobotParams,
+    /// The sonar ring.
     pub sonar: SonarParams,
+    /// Where the robot starts.
     pub start: Pose,
     /// The final target T.
     pub target: DVec2,
@@ -173,14 +178,19 @@ impl SimulationConfig {
 pub struct TraceRow {
     /// Time at the end of the step (s).
     pub time: f64,
+    /// The pose at the end of the step (the contact pose if it collided).
     pub pose: Pose,
+    /// The wheel speeds applied (after sanitising and clamping).
     pub speeds: WheelSpeeds,
-    /// v (m/s) and w (rad/s) of this step.
+    /// v (m/s) of this step.
     pub linear: f64,
+    /// w (rad/s) of this step.
     pub angular: f64,
     /// The readings the decision was based on.
     pub ranges: [f64; SONAR_COUNT],
+    /// The dominant behaviour the navigator reported.
     pub behaviour: Option<Behaviour>,
+    /// B_v the navigator reported (dropped if not finite).
     pub behaviour_value: Option<f64>,
     /// The target steered to at this step (the intermediate target G while ESP is active).
     pub current_target: DVec2,
@@ -254,7 +264,7 @@ impl Simulation {
             reason: TimeoutReason::TimeLimit,
         });
         let capacity = if config.record_trace {
-            max_steps.min(1 << 16) as usize
+            max_steps.min(4096) as usize
         } else {
             0
         };

@@ -15,6 +15,7 @@
 
 use glam::DVec2;
 use parry2d::bounding_volume::Aabb;
+use parry2d::query::PointQuery;
 use rand::Rng;
 use rand_distr::{Distribution, Normal};
 
@@ -103,6 +104,7 @@ pub struct Cone {
 pub struct ConeHit {
     /// Distance from the apex (m).
     pub distance: f64,
+    /// The nearest point itself.
     pub point_in_world: DVec2,
 }
 
@@ -247,22 +249,22 @@ impl Cone {
 
     /// The nearest point of a segment inside the sector, if any.
     pub fn nearest_on_segment(&self, a: DVec2, b: DVec2) -> Option<ConeHit> {
-        let (wedges, count) = self.wedges();
-        let hit = wedges[..count]
-            .iter()
-            .map(|w| w.nearest_on_segment(a, b))
-            .fold(None, closer);
-        hit.filter(|h| h.distance <= self.max_range)
+        self.sector().nearest_on_segment(a, b)
     }
 
     /// The nearest point of a solid disc inside the sector, if any (exact, no polygon).
     pub fn nearest_on_disc(&self, center: DVec2, radius: f64) -> Option<ConeHit> {
+        self.sector().nearest_on_disc(center, radius)
+    }
+
+    /// The wedges and range, computed once per cone and reused for every primitive.
+    fn sector(&self) -> Sector {
         let (wedges, count) = self.wedges();
-        let hit = wedges[..count]
-            .iter()
-            .map(|w| w.nearest_on_disc(center, radius))
-            .fold(None, closer);
-        hit.filter(|h| h.distance <= self.max_range)
+        Sector {
+            wedges,
+            count,
+            max_range: self.max_range,
+        }
     }
 
     /// The sector's axis-aligned bounding box (apex, the two rim corners and any axis-extreme
@@ -288,20 +290,27 @@ impl Cone {
 
     /// The exact nearest obstacle point of the real world inside this sector.
     pub fn nearest_in_world(&self, world: &World) -> Option<ConeHit> {
+        let sector = self.sector();
+        let apex = self.apex_in_world;
         let mut best: Option<ConeHit> = None;
         world.for_each_collider_in(&self.aabb(), |collider| {
+            // Nothing in this collider can be nearer than its AABB.
+            if best.is_some_and(|b| collider.aabb.distance_to_local_point(apex, true) >= b.distance)
+            {
+                return;
+            }
             let hit = match &collider.solid {
-                Solid::Circle { center, radius } => self.nearest_on_disc(*center, *radius),
+                Solid::Circle { center, radius } => sector.nearest_on_disc(*center, *radius),
                 Solid::Polygon { vertices } => {
-                    if collider.solid.contains(self.apex_in_world) {
+                    if collider.aabb.contains_local_point(apex) && collider.solid.contains(apex) {
                         Some(ConeHit {
                             distance: 0.0,
-                            point_in_world: self.apex_in_world,
+                            point_in_world: apex,
                         })
                     } else {
                         let n = vertices.len();
                         (0..n)
-                            .map(|i| self.nearest_on_segment(vertices[i], vertices[(i + 1) % n]))
+                            .map(|i| sector.nearest_on_segment(vertices[i], vertices[(i + 1) % n]))
                             .fold(None, closer)
                     }
                 }
@@ -309,6 +318,32 @@ impl Cone {
             best = closer(best, hit);
         });
         best
+    }
+}
+
+/// A cone prepared for queries: its convex wedges and its range.
+#[derive(Debug, Clone, Copy)]
+struct Sector {
+    wedges: [Wedge; 2],
+    count: usize,
+    max_range: f64,
+}
+
+impl Sector {
+    fn nearest_on_segment(&self, a: DVec2, b: DVec2) -> Option<ConeHit> {
+        self.wedges[..self.count]
+            .iter()
+            .map(|w| w.nearest_on_segment(a, b))
+            .fold(None, closer)
+            .filter(|h| h.distance <= self.max_range)
+    }
+
+    fn nearest_on_disc(&self, center: DVec2, radius: f64) -> Option<ConeHit> {
+        self.wedges[..self.count]
+            .iter()
+            .map(|w| w.nearest_on_disc(center, radius))
+            .fold(None, closer)
+            .filter(|h| h.distance <= self.max_range)
     }
 }
 
@@ -370,6 +405,18 @@ impl SonarRing {
     }
 
     /// Exact readings with no noise.
+    ///
+    /// ```
+    /// use fuzzynav::sim::{Arena, DVec2, Obstacle, ObstacleShape, Pose, SonarParams, SonarRing, World};
+    ///
+    /// let arena = Arena { min: DVec2::splat(-10.0), max: DVec2::splat(10.0), wall_thickness: 0.1 };
+    /// let pole = ObstacleShape::Circle { center: DVec2::new(2.0, 0.0), radius: 0.1 };
+    /// let world = World::new(arena, vec![Obstacle::new(pole)]);
+    /// let sonar = SonarRing::with_body_radius(SonarParams::default(), 0.2);
+    /// let readings = sonar.read_exact(&world, Pose::new(DVec2::ZERO, 0.0));
+    /// // Sensor 4 looks ahead from (0.2, 0): the pole's surface is 1.7 m away.
+    /// assert!((readings.ranges[3] - 1.7).abs() < 1e-12);
+    /// ```
     pub fn read_exact(&self, world: &World, pose: Pose) -> SonarReadings {
         self.read_with_hits(world, pose, None::<&mut rand_pcg::Pcg64Mcg>)
             .0
@@ -415,10 +462,10 @@ impl SonarRing {
     /// obstacles): the same exact sector maths, no noise, `max_range` when nothing is seen.
     pub fn read_segments(&self, segments: &[(DVec2, DVec2)], pose: Pose) -> [f64; SONAR_COUNT] {
         std::array::from_fn(|i| {
-            let cone = self.cone(i, pose);
+            let sector = self.cone(i, pose).sector();
             segments
                 .iter()
-                .filter_map(|(a, b)| cone.nearest_on_segment(*a, *b))
+                .filter_map(|(a, b)| sector.nearest_on_segment(*a, *b))
                 .map(|h| h.distance)
                 .fold(self.params.max_range, f64::min)
         })

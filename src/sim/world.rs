@@ -27,8 +27,11 @@ const MIN_WALL_THICKNESS: f64 = 1e-3;
 /// The rectangular arena; its walls lie inside [min, max] with the given thickness.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Arena {
+    /// Lower-left corner of the outer wall faces (m).
     pub min: DVec2,
+    /// Upper-right corner of the outer wall faces (m).
     pub max: DVec2,
+    /// Thickness of the four walls, measured inwards (m).
     pub wall_thickness: f64,
 }
 
@@ -408,7 +411,9 @@ impl ObstacleShape {
 /// One obstacle of the scenario; the optional name (e.g. "OBS1") is shown in the UI.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Obstacle {
+    /// Display name, e.g. "OBS1".
     pub name: Option<String>,
+    /// The geometry, in world coordinates.
     pub shape: ObstacleShape,
 }
 
