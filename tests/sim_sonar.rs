@@ -390,7 +390,7 @@ fn in_sector(cone: &Cone, p: DVec2) -> bool {
 fn brute_force_disc(cone: &Cone, center: DVec2, radius: f64, samples: usize) -> f64 {
     (0..samples)
         .map(|k| center + DVec2::from_angle(2.0 * PI * k as f64 / samples as f64) * radius)
-        .filter(|p| in_sector(&cone, *p))
+        .filter(|p| in_sector(cone, *p))
         .map(|p| p.distance(cone.apex_in_world))
         .fold(f64::INFINITY, f64::min)
 }
@@ -404,7 +404,7 @@ fn brute_force_outline(cone: &Cone, outline: &[DVec2], per_edge: usize) -> f64 {
             let (a, b) = (outline[i], outline[(i + 1) % n]);
             (0..=per_edge).map(move |k| a.lerp(b, k as f64 / per_edge as f64))
         })
-        .filter(|p| in_sector(&cone, *p))
+        .filter(|p| in_sector(cone, *p))
         .map(|p| p.distance(cone.apex_in_world))
         .fold(f64::INFINITY, f64::min)
 }
