@@ -10,8 +10,8 @@ use rand_pcg::Pcg64Mcg;
 
 use crate::sim::reference::GoToGoal;
 use crate::sim::{
-    Arena, DVec2, Navigator, Obstacle, ObstacleShape, Pose, Simulation, SimulationConfig,
-    SonarRing, StepStatus, World,
+    Arena, DVec2, Navigator, Obstacle, ObstacleShape, Outcome, Pose, Simulation, SimulationConfig,
+    SonarRing, StepStatus, TimeoutReason, World,
 };
 
 /// Options of `fuzzynav bench`.
@@ -39,6 +39,8 @@ pub struct Measurement {
     pub count: u64,
     /// Wall-clock time they took.
     pub elapsed: Duration,
+    /// Extra context for the printout (e.g. how the runs ended); empty when none.
+    pub note: String,
 }
 
 impl Measurement {
@@ -70,6 +72,7 @@ pub fn measure(
         unit,
         count,
         elapsed: start.elapsed(),
+        note: String::new(),
     }
 }
 
@@ -93,16 +96,32 @@ pub fn measure_navigator(
         Simulation::new(run, make())
     };
     let mut runs = 0;
+    let mut tally = [0_u64; 4]; // reached, collided, time limit, loop
     let mut sim = build(runs);
-    measure(name, "steps", budget, || {
+    let mut measurement = measure(name, "steps", budget, || {
         for _ in 0..1000 {
-            if let StepStatus::Finished(_) = sim.step() {
+            if let StepStatus::Finished(outcome) = sim.step() {
+                tally[match outcome {
+                    Outcome::ReachedTarget => 0,
+                    Outcome::Collided { .. } => 1,
+                    Outcome::TimedOut {
+                        reason: TimeoutReason::TimeLimit,
+                    } => 2,
+                    Outcome::TimedOut {
+                        reason: TimeoutReason::Loop,
+                    } => 3,
+                }] += 1;
                 runs += 1;
                 sim = build(runs);
             }
         }
         1000
-    })
+    });
+    measurement.note = format!(
+        "{runs} runs ended: {} reached, {} collided, {} time limit, {} loop",
+        tally[0], tally[1], tally[2], tally[3]
+    );
+    measurement
 }
 
 /// A 20×20 m arena with `count` seeded random rectangles, circles and star-shaped (concave)
@@ -217,12 +236,13 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     ));
     for m in &results {
         println!(
-            "{:<36} {:>14.0} {}/s  ({} in {:.2} s)",
+            "{:<36} {:>12.0} {}/s  ({} in {:.2} s) {}",
             m.name,
             m.per_second(),
             m.unit,
             m.count,
-            m.elapsed.as_secs_f64()
+            m.elapsed.as_secs_f64(),
+            m.note
         );
     }
     Ok(())

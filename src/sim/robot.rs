@@ -246,3 +246,27 @@ impl Robot {
         velocity
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn series_and_closed_form_agree_at_the_threshold() {
+        for x in [
+            SERIES_THRESHOLD * 0.999,
+            SERIES_THRESHOLD * 1.001,
+            -SERIES_THRESHOLD * 1.001,
+        ] {
+            let (s, c) = arc_factors(x);
+            assert!((s - x.sin() / x).abs() < 1e-15, "sin(x)/x at {x}");
+            // (1 − cos x)/x through 2 sin²(x/2)/x, which has no cancellation.
+            let half = (x / 2.0).sin();
+            assert!(
+                (c - 2.0 * half * half / x).abs() < 1e-15,
+                "(1 − cos x)/x at {x}"
+            );
+        }
+        assert_eq!(arc_factors(0.0), (1.0, 0.0));
+    }
+}

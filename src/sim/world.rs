@@ -670,3 +670,71 @@ impl World {
         first
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn touching_and_crossing_segments_intersect_parallel_ones_do_not() {
+        let (a, b) = (DVec2::ZERO, DVec2::new(2.0, 0.0));
+        assert!(segments_intersect(
+            a,
+            b,
+            DVec2::new(1.0, -1.0),
+            DVec2::new(1.0, 1.0)
+        ));
+        assert!(segments_intersect(
+            a,
+            b,
+            DVec2::new(1.0, 0.0),
+            DVec2::new(1.0, 1.0)
+        ));
+        assert!(!segments_intersect(
+            a,
+            b,
+            DVec2::new(0.0, 1.0),
+            DVec2::new(2.0, 1.0)
+        ));
+        assert!(!segments_intersect(
+            a,
+            b,
+            DVec2::new(3.0, 0.0),
+            DVec2::new(4.0, 0.0)
+        ));
+        assert!(segments_intersect(
+            a,
+            b,
+            DVec2::new(1.5, 0.0),
+            DVec2::new(4.0, 0.0)
+        ));
+    }
+
+    #[test]
+    fn concave_polygons_contain_their_inside_but_not_their_pocket() {
+        let u = [
+            DVec2::new(0.0, 0.0),
+            DVec2::new(3.0, 0.0),
+            DVec2::new(3.0, 3.0),
+            DVec2::new(0.0, 3.0),
+            DVec2::new(0.0, 2.0),
+            DVec2::new(2.0, 2.0),
+            DVec2::new(2.0, 1.0),
+            DVec2::new(0.0, 1.0),
+        ];
+        assert!(polygon_contains(&u, DVec2::new(2.5, 1.5)));
+        assert!(polygon_contains(&u, DVec2::new(0.5, 0.5)));
+        assert!(
+            !polygon_contains(&u, DVec2::new(1.0, 1.5)),
+            "the pocket is outside"
+        );
+        let shape = ObstacleShape::Polygon {
+            vertices: u.to_vec(),
+        };
+        assert_eq!(shape.validate(), Ok(()));
+        let solid = Solid::Polygon {
+            vertices: u.to_vec(),
+        };
+        assert!((solid.distance(DVec2::new(1.0, 1.5)) - 0.5).abs() < 1e-12);
+    }
+}
