@@ -5,9 +5,7 @@
 use serde::{Deserialize, Serialize};
 
 /// Which navigation method drives the robot.
-#[derive(
-    Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize, clap::ValueEnum,
-)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "snake_case")]
 pub enum Method {
     /// Fuzzy behaviour control with the virtual obstacle algorithm (the paper's method).
