@@ -27,8 +27,11 @@ const MIN_WALL_THICKNESS: f64 = 1e-3;
 /// The rectangular arena; its walls lie inside [min, max] with the given thickness.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Arena {
+    /// Lower-left corner of the outer wall faces (m).
     pub min: DVec2,
+    /// Upper-right corner of the outer wall faces (m).
     pub max: DVec2,
+    /// Thickness of the four walls, measured inwards (m).
     pub wall_thickness: f64,
 }
 
@@ -408,7 +411,9 @@ impl ObstacleShape {
 /// One obstacle of the scenario; the optional name (e.g. "OBS1") is shown in the UI.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Obstacle {
+    /// Display name, e.g. "OBS1".
     pub name: Option<String>,
+    /// The geometry, in world coordinates.
     pub shape: ObstacleShape,
 }
 
@@ -663,5 +668,73 @@ impl World {
             }
         });
         first
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn touching_and_crossing_segments_intersect_parallel_ones_do_not() {
+        let (a, b) = (DVec2::ZERO, DVec2::new(2.0, 0.0));
+        assert!(segments_intersect(
+            a,
+            b,
+            DVec2::new(1.0, -1.0),
+            DVec2::new(1.0, 1.0)
+        ));
+        assert!(segments_intersect(
+            a,
+            b,
+            DVec2::new(1.0, 0.0),
+            DVec2::new(1.0, 1.0)
+        ));
+        assert!(!segments_intersect(
+            a,
+            b,
+            DVec2::new(0.0, 1.0),
+            DVec2::new(2.0, 1.0)
+        ));
+        assert!(!segments_intersect(
+            a,
+            b,
+            DVec2::new(3.0, 0.0),
+            DVec2::new(4.0, 0.0)
+        ));
+        assert!(segments_intersect(
+            a,
+            b,
+            DVec2::new(1.5, 0.0),
+            DVec2::new(4.0, 0.0)
+        ));
+    }
+
+    #[test]
+    fn concave_polygons_contain_their_inside_but_not_their_pocket() {
+        let u = [
+            DVec2::new(0.0, 0.0),
+            DVec2::new(3.0, 0.0),
+            DVec2::new(3.0, 3.0),
+            DVec2::new(0.0, 3.0),
+            DVec2::new(0.0, 2.0),
+            DVec2::new(2.0, 2.0),
+            DVec2::new(2.0, 1.0),
+            DVec2::new(0.0, 1.0),
+        ];
+        assert!(polygon_contains(&u, DVec2::new(2.5, 1.5)));
+        assert!(polygon_contains(&u, DVec2::new(0.5, 0.5)));
+        assert!(
+            !polygon_contains(&u, DVec2::new(1.0, 1.5)),
+            "the pocket is outside"
+        );
+        let shape = ObstacleShape::Polygon {
+            vertices: u.to_vec(),
+        };
+        assert_eq!(shape.validate(), Ok(()));
+        let solid = Solid::Polygon {
+            vertices: u.to_vec(),
+        };
+        assert!((solid.distance(DVec2::new(1.0, 1.5)) - 0.5).abs() < 1e-12);
     }
 }
