@@ -149,7 +149,15 @@ pub(crate) fn from_ron(err: &SpannedError, text: &str, origin: &str) -> Scenario
                 Some(o) => format!("variant of {o}"),
                 None => "variant".to_owned(),
             };
-            format!("unknown {what} `{found}`; expected {}", one_of(expected))
+            let hint = if SCENARIO_FIELDS.contains(&found.as_str()) {
+                format!(" (`{found}` is a scenario field: is a `]` or `)` missing before it?)")
+            } else {
+                String::new()
+            };
+            format!(
+                "unknown {what} `{found}`; expected {}{hint}",
+                one_of(expected)
+            )
         }
         RonError::InvalidValueForType { expected, found } => {
             format!("wrong type: expected {expected}, found {found}")
@@ -173,7 +181,9 @@ pub(crate) fn from_ron(err: &SpannedError, text: &str, origin: &str) -> Scenario
             "expected `)` (missing comma or closing parenthesis?)".to_owned()
         }
         RonError::ExpectedArrayEnd => "expected `]` (missing comma or closing bracket?)".to_owned(),
-        RonError::ExpectedComma => "expected a comma".to_owned(),
+        RonError::ExpectedComma => {
+            "syntax error: expected `,` or a closing bracket here".to_owned()
+        }
         RonError::ExpectedMapColon => "expected `:` after the field name".to_owned(),
         RonError::ExpectedIdentifier => "expected a field name".to_owned(),
         RonError::ExpectedOption => "expected `Some(..)` or `None`".to_owned(),
@@ -193,6 +203,24 @@ pub(crate) fn from_ron(err: &SpannedError, text: &str, origin: &str) -> Scenario
         message,
     })
 }
+
+/// The top-level field names, to recognise a field swallowed by an unclosed bracket.
+const SCENARIO_FIELDS: &[&str] = &[
+    "name",
+    "description",
+    "arena",
+    "start",
+    "target",
+    "obstacles",
+    "robot",
+    "sonar",
+    "method",
+    "seed",
+    "max_time_s",
+    "dt_s",
+    "arrival_radius",
+    "loop_timeout_s",
+];
 
 /// For unknown/missing fields the located path may or may not already end in the field.
 fn ensure_last_field(path: &mut FieldPath, field: &str) {

@@ -580,7 +580,8 @@ impl<'a> Outline<'a> {
     }
 
     /// The path of the innermost element whose text contains `pos`, for naming the field a
-    /// parse error happened in. `pos` just past an element still counts as inside it.
+    /// parse error happened in. A position on a group's closing bracket belongs to the group,
+    /// which is where ron reports a missing field.
     pub fn path_at(&self, pos: LineCol) -> FieldPath {
         let offset = offset_of(self.text, pos);
         let mut path = FieldPath::root();
@@ -593,7 +594,7 @@ impl<'a> Outline<'a> {
                 .iter()
                 .enumerate()
                 .rev()
-                .find(|(_, c)| c.start <= offset && offset <= c.value.end);
+                .find(|(_, c)| c.start <= offset && offset < c.value.end);
             match hit {
                 Some((i, child)) => {
                     path.0.push(match &child.key {

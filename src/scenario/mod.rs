@@ -161,6 +161,7 @@ impl Scenario {
         let config = ron::ser::PrettyConfig::new()
             .struct_names(false)
             .depth_limit(2)
+            .escape_strings(false)
             .indentor("    ")
             .new_line("\n");
         let body = ron::ser::to_string_pretty(self, config)?;

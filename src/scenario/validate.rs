@@ -105,7 +105,8 @@ pub fn issues(s: &Scenario) -> Vec<Issue> {
                 arena_path.field("max"),
                 format!(
                     "must lie above and to the right of arena.min (size {} x {} m)",
-                    size.x, size.y
+                    short(size.x),
+                    short(size.y)
                 ),
             );
             arena_ok = false;
@@ -114,7 +115,9 @@ pub fn issues(s: &Scenario) -> Vec<Issue> {
                 arena_path.field("wall_thickness"),
                 format!(
                     "walls {} m thick leave no free interior in a {} x {} m arena",
-                    a.wall_thickness, size.x, size.y
+                    a.wall_thickness,
+                    short(size.x),
+                    short(size.y)
                 ),
             );
             arena_ok = false;
@@ -245,7 +248,8 @@ fn check_obstacle(c: &mut Checker, path: FieldPath, o: &ObstacleSpec) -> bool {
                     path.field("max"),
                     format!(
                         "must exceed min in both x and y (zero or negative size {} x {} m)",
-                        size.x, size.y
+                        short(size.x),
+                        short(size.y)
                     ),
                 );
                 return false;
@@ -323,7 +327,16 @@ fn check_polygon(c: &mut Checker, path: FieldPath, vertices: &[Coord]) -> bool {
         .iter()
         .fold(0.0f64, |m, p| m.max(p.x.abs()).max(p.y.abs()))
         .max(1.0);
-    if polygon_area(&pts).abs() <= 1e-12 * scale * scale {
+    let tiny = 1e-12 * scale * scale;
+    // All on one line: say so, rather than reporting the fold-backs that follow from it.
+    let far = pts.iter().copied().fold(pts[0], |best, p| {
+        if (p - pts[0]).length_squared() > (best - pts[0]).length_squared() {
+            p
+        } else {
+            best
+        }
+    });
+    if pts.iter().all(|&p| orient(pts[0], far, p).abs() <= tiny) {
         c.push(path, "has zero area (all vertices on one line)");
         return false;
     }
@@ -337,6 +350,10 @@ fn check_polygon(c: &mut Checker, path: FieldPath, vertices: &[Coord]) -> bool {
                 (e2 + 1) % n
             ),
         );
+        return false;
+    }
+    if polygon_area(&pts).abs() <= tiny {
+        c.push(path, "has zero area");
         return false;
     }
     true
@@ -469,6 +486,21 @@ fn polygon_distance(pts: &[DVec2], p: DVec2) -> f64 {
     if inside { -best } else { best }
 }
 
+/// A computed number for a message: at most 6 decimals, trailing zeros trimmed, so that
+/// `3.8 - 3.0` reads `0.8` rather than `0.7999999999999998`.
+fn short(x: f64) -> String {
+    if !x.is_finite() {
+        return x.to_string();
+    }
+    let s = format!("{x:.6}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" {
+        "0".to_owned()
+    } else {
+        s.to_owned()
+    }
+}
+
 fn describe(i: usize, o: &ObstacleSpec) -> String {
     if o.name().is_empty() {
         format!("obstacles[{i}] ({})", o.kind())
@@ -483,7 +515,13 @@ fn check_placement(c: &mut Checker, s: &Scenario) {
     let a = &s.arena;
     let lo = a.min.to_dvec2() + DVec2::splat(a.wall_thickness);
     let hi = a.max.to_dvec2() - DVec2::splat(a.wall_thickness);
-    let interior = format!("[{}, {}] x [{}, {}]", lo.x, hi.x, lo.y, hi.y);
+    let interior = format!(
+        "[{}, {}] x [{}, {}]",
+        short(lo.x),
+        short(hi.x),
+        short(lo.y),
+        short(hi.y)
+    );
     let r = s.robot.body_radius;
     let start = s.start.position();
     let target = s.target.to_dvec2();
