@@ -121,6 +121,16 @@ struct Token {
     end: usize,
 }
 
+/// Advances `chars` to the first character at or after byte `pos`.
+fn end_at(pos: usize, chars: &mut std::iter::Peekable<std::str::CharIndices>) {
+    while let Some(&(i, _)) = chars.peek() {
+        if i >= pos {
+            break;
+        }
+        chars.next();
+    }
+}
+
 /// Splits RON text into the few token kinds the locator needs; strings, chars and comments are
 /// single tokens (comments are dropped) so brackets inside them do not count.
 fn lex(text: &str) -> Vec<Token> {
@@ -129,14 +139,6 @@ fn lex(text: &str) -> Vec<Token> {
     let mut chars = text.char_indices().peekable();
     let peek_at = |i: usize| -> Option<u8> { bytes.get(i).copied() };
     while let Some((start, c)) = chars.next() {
-        let mut end_at = |pos: usize, chars: &mut std::iter::Peekable<std::str::CharIndices>| {
-            while let Some(&(i, _)) = chars.peek() {
-                if i >= pos {
-                    break;
-                }
-                chars.next();
-            }
-        };
         let kind = match c {
             c if c.is_whitespace() => continue,
             '/' if peek_at(start + 1) == Some(b'/') => {
