@@ -195,8 +195,7 @@ impl Scenario {
         })
     }
 
-    /// The run's configuration in SI units (degrees → radians). `loop_timeout_s` is not part
-    /// of [`SimulationConfig`]; whoever builds the simulation reads it from the scenario.
+    /// The run's configuration in SI units (degrees → radians), with the trace recorded.
     pub fn simulation_config(&self) -> SimulationConfig {
         SimulationConfig {
             arena: self.arena.to_arena(),
@@ -209,6 +208,8 @@ impl Scenario {
             max_time: self.max_time_s,
             arrival_radius: self.arrival_radius,
             seed: self.seed,
+            loop_timeout: self.loop_timeout_s,
+            record_trace: true,
         }
     }
 

@@ -8,6 +8,7 @@ use glam::DVec2;
 use super::Scenario;
 use super::locate::FieldPath;
 use super::spec::{Coord, ObstacleSpec};
+use crate::sim::ConfigError;
 use crate::sim::SONAR_COUNT;
 
 /// The longest step the fixed-step loop accepts (s); beyond it the arc integration and the
@@ -224,7 +225,33 @@ pub fn issues(s: &Scenario) -> Vec<Issue> {
         check_placement(&mut c, s);
     }
 
+    // A safety net: whatever passes here must also pass the simulation's own checks, so that
+    // building a run from a valid scenario never fails.
+    if c.issues.is_empty()
+        && let Err(e) = s.simulation_config().validate()
+    {
+        c.push(
+            config_error_path(&e),
+            format!("rejected by the simulation: {e}"),
+        );
+    }
+
     c.issues
+}
+
+/// The scenario field a simulation config error is about.
+fn config_error_path(e: &ConfigError) -> FieldPath {
+    let root = FieldPath::root();
+    match e {
+        ConfigError::Arena(_) => root.field("arena"),
+        ConfigError::Obstacle { index, .. } => root.field("obstacles").index(*index),
+        ConfigError::Blocked { what, .. } | ConfigError::NonFinite { what } => match *what {
+            "target" => root.field("target"),
+            w if w.starts_with("start") => root.field("start"),
+            _ => root,
+        },
+        _ => root,
+    }
 }
 
 /// Checks one obstacle's numbers and shape; true when it is usable for geometry.
@@ -526,7 +553,8 @@ fn check_placement(c: &mut Checker, s: &Scenario) {
     let start = s.start.position();
     let target = s.target.to_dvec2();
 
-    if !(start.x - r >= lo.x && start.x + r <= hi.x && start.y - r >= lo.y && start.y + r <= hi.y) {
+    // Strict, as in the sim: a disc touching a wall or an obstacle is already in contact.
+    if !(start.x - r > lo.x && start.x + r < hi.x && start.y - r > lo.y && start.y + r < hi.y) {
         c.push(
             root.field("start"),
             format!(
@@ -545,7 +573,7 @@ fn check_placement(c: &mut Checker, s: &Scenario) {
         );
     }
     for (i, o) in s.obstacles.iter().enumerate() {
-        if signed_distance(o, start) < r {
+        if signed_distance(o, start) <= r {
             c.push(
                 root.field("start"),
                 format!(
