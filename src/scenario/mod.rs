@@ -105,6 +105,7 @@ impl Scenario {
     /// Parses and validates RON text; `origin` (usually the file name) prefixes every message.
     /// Validation errors carry the line and column of the offending value.
     pub fn from_ron_str(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
+        let text = strip_bom(text);
         let scenario = Scenario::parse_unchecked(text, origin)?;
         if let Some(issue) = scenario.issues().into_iter().next() {
             let position = locate::Outline::new(text).position_of(&issue.path);
@@ -122,6 +123,7 @@ impl Scenario {
     /// [`Scenario::issues`] at once (the editor); anything else should use
     /// [`Scenario::from_ron_str`].
     pub fn parse_unchecked(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
+        let text = strip_bom(text);
         ron::Options::default()
             .from_str::<Scenario>(text)
             .map_err(|e| error::from_ron(&e, text, origin))
@@ -225,6 +227,12 @@ impl Scenario {
             .map(ObstacleSpec::to_obstacle)
             .collect()
     }
+}
+
+/// Editors on some systems start UTF-8 files with a byte-order mark, which ron rejects; it is
+/// not a column for the user either, so positions stay right.
+fn strip_bom(text: &str) -> &str {
+    text.strip_prefix('\u{feff}').unwrap_or(text)
 }
 
 /// Temp file + fsync + rename + directory fsync. On failure the temp file is removed and the
@@ -347,6 +355,26 @@ mod tests {
             let s = Scenario::from_ron_str(&text, "x.ron").unwrap();
             assert_eq!(s.loop_timeout_s, want, "{value}");
         }
+    }
+
+    #[test]
+    fn accepts_a_byte_order_mark_and_implicit_some() {
+        let text = format!("\u{feff}{EXAMPLE}");
+        assert!(Scenario::from_ron_str(&text, "bom.ron").is_ok());
+        let text = format!(
+            "#![enable(implicit_some)]\n{}",
+            EXAMPLE.replace("seed: 7,", "seed: 7, loop_timeout_s: 5.0,")
+        );
+        let s = Scenario::from_ron_str(&text, "some.ron").unwrap();
+        assert_eq!(s.loop_timeout_s, Some(5.0));
+    }
+
+    #[test]
+    fn empty_and_trailing_text_are_located_errors() {
+        let err = Scenario::from_ron_str("", "empty.ron").unwrap_err();
+        assert!(err.to_string().starts_with("empty.ron:1:1: "), "{err}");
+        let err = Scenario::from_ron_str(&format!("{EXAMPLE} x"), "t.ron").unwrap_err();
+        assert!(err.message().contains("after the end"), "{err}");
     }
 
     #[test]
