@@ -101,3 +101,41 @@ fn simulation_config_is_in_si_units() {
     assert_eq!(s.obstacle(1).and_then(|o| o.name), Some("OBS1".to_owned()));
     assert!(s.obstacle(99).is_none());
 }
+
+mod written_text_reads_back {
+    use fuzzynav::scenario::{Coord, ObstacleSpec, Scenario};
+    use proptest::prelude::*;
+
+    fn base() -> Scenario {
+        Scenario::from_ron_str(&super::docs_example(), "docs").expect("valid")
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(256))]
+
+        /// Any strings and any finite numbers survive writing and re-reading unchanged, valid or
+        /// not (so the editor can rely on the text, whatever the user typed).
+        #[test]
+        fn arbitrary_values_round_trip(
+            name in any::<String>(),
+            description in any::<String>(),
+            obstacle_name in any::<String>(),
+            x in prop::num::f64::NORMAL | prop::num::f64::SUBNORMAL | prop::num::f64::ZERO,
+            r in prop::num::f64::NORMAL,
+            seed in any::<u64>(),
+            loop_timeout in prop::option::of(prop::num::f64::NORMAL),
+        ) {
+            let mut s = base();
+            s.name = name;
+            s.description = description;
+            s.seed = seed;
+            s.loop_timeout_s = loop_timeout;
+            s.start.x = x;
+            s.obstacles.push(ObstacleSpec::Circle { name: obstacle_name, center: Coord(x, r), radius: r });
+            let text = s.to_ron_string();
+            let back = Scenario::parse_unchecked(&text, "written.ron");
+            prop_assert!(back.is_ok(), "{:?}\n{}", back.err().map(|e| e.to_string()), text);
+            prop_assert_eq!(back.ok(), Some(s), "{}", text);
+        }
+    }
+}
