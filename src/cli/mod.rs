@@ -1,13 +1,15 @@
-//! Command line.
-//!
-//! TEMPORARY wiring from the sim worktree so that `fuzzynav bench` runs here; the lead's
-//! top-level CLI (with `Cli`, `Command` and `dispatch` of the same names) replaces it.
+//! The command line (clap derive). Each subcommand is a few lines that call the library.
 
 pub mod bench;
+pub mod compare;
+pub mod fis;
+// pub mod render; (lands with the renderer)
+pub mod run;
 
 use clap::{Parser, Subcommand};
 
-/// fuzzynav (sim worktree: only `bench`).
+/// fuzzynav: fuzzy behaviour control + virtual obstacle navigation for a differential-drive
+/// robot, with its baseline, a scenario editor and a GPU visualizer.
 #[derive(Debug, Parser)]
 #[command(name = "fuzzynav", version, about, long_about = None)]
 pub struct Cli {
@@ -15,17 +17,34 @@ pub struct Cli {
     pub command: Option<Command>,
 }
 
-/// The subcommands available in this worktree.
+/// The subcommands; with none, the window opens on the default scenario.
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Measure sonar reads and steps per second.
+    /// Run one scenario headless and print its outcome and metrics.
+    Run(run::RunArgs),
+    /// Run both methods on scenarios and print a table like the paper's Table 3.
+    Compare(compare::CompareArgs),
+    /// The fuzzy engine on its own: export, evaluate and benchmark FLL files.
+    Fis(fis::FisArgs),
+    /// Measure sonar reads, steps and whole scenarios per second.
     Bench(bench::BenchArgs),
 }
+
+/// The scenario opened when none is named.
+pub const DEFAULT_SCENARIO: &str = "scenarios/complex_field_deep_trap.ron";
 
 /// Runs the parsed command line.
 pub fn dispatch(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
+        Some(Command::Run(args)) => run::run(&args),
+        Some(Command::Compare(args)) => compare::run(&args),
+        Some(Command::Fis(args)) => fis::run(&args),
         Some(Command::Bench(args)) => bench::run(&args),
-        None => anyhow::bail!("only `fuzzynav bench` is wired in the sim worktree"),
+        None => anyhow::bail!("the window is not built yet; try `fuzzynav run {DEFAULT_SCENARIO}`"),
     }
+}
+
+/// Formats a float for a table: fixed decimals, or "-" when it is not finite.
+pub(crate) fn fixed(value: f64, decimals: usize) -> String {
+    if value.is_finite() { format!("{value:.decimals$}") } else { "-".to_string() }
 }
