@@ -121,6 +121,16 @@ struct Token {
     end: usize,
 }
 
+/// Advances `chars` to the first character at or after byte `pos`.
+fn end_at(pos: usize, chars: &mut std::iter::Peekable<std::str::CharIndices>) {
+    while let Some(&(i, _)) = chars.peek() {
+        if i >= pos {
+            break;
+        }
+        chars.next();
+    }
+}
+
 /// Splits RON text into the few token kinds the locator needs; strings, chars and comments are
 /// single tokens (comments are dropped) so brackets inside them do not count.
 fn lex(text: &str) -> Vec<Token> {
@@ -129,14 +139,6 @@ fn lex(text: &str) -> Vec<Token> {
     let mut chars = text.char_indices().peekable();
     let peek_at = |i: usize| -> Option<u8> { bytes.get(i).copied() };
     while let Some((start, c)) = chars.next() {
-        let mut end_at = |pos: usize, chars: &mut std::iter::Peekable<std::str::CharIndices>| {
-            while let Some(&(i, _)) = chars.peek() {
-                if i >= pos {
-                    break;
-                }
-                chars.next();
-            }
-        };
         let kind = match c {
             c if c.is_whitespace() => continue,
             '/' if peek_at(start + 1) == Some(b'/') => {
@@ -580,7 +582,8 @@ impl<'a> Outline<'a> {
     }
 
     /// The path of the innermost element whose text contains `pos`, for naming the field a
-    /// parse error happened in. `pos` just past an element still counts as inside it.
+    /// parse error happened in. A position on a group's closing bracket belongs to the group,
+    /// which is where ron reports a missing field.
     pub fn path_at(&self, pos: LineCol) -> FieldPath {
         let offset = offset_of(self.text, pos);
         let mut path = FieldPath::root();
@@ -593,7 +596,7 @@ impl<'a> Outline<'a> {
                 .iter()
                 .enumerate()
                 .rev()
-                .find(|(_, c)| c.start <= offset && offset <= c.value.end);
+                .find(|(_, c)| c.start <= offset && offset < c.value.end);
             match hit {
                 Some((i, child)) => {
                     path.0.push(match &child.key {
