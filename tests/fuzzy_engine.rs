@@ -4,9 +4,7 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
-use fuzzynav::fuzzy::{
-    Defuzzifier, Engine, Integration, Outcome, SNorm, Shape, TNorm, Term,
-};
+use fuzzynav::fuzzy::{Defuzzifier, Engine, Integration, Outcome, SNorm, Shape, TNorm, Term};
 use proptest::prelude::*;
 
 // ---------- allocation counter (per thread) ----------
@@ -38,53 +36,115 @@ fn eq(a: f64, b: f64) {
 // ---------- terms ----------
 #[test]
 fn triangle_membership() {
-    let t = Shape::Triangle { a: 0.0, b: 1.0, c: 3.0 };
-    for (x, m) in [(-1.0, 0.0), (0.0, 0.0), (0.5, 0.5), (1.0, 1.0), (2.0, 0.5), (3.0, 0.0), (4.0, 0.0)] {
+    let t = Shape::Triangle {
+        a: 0.0,
+        b: 1.0,
+        c: 3.0,
+    };
+    for (x, m) in [
+        (-1.0, 0.0),
+        (0.0, 0.0),
+        (0.5, 0.5),
+        (1.0, 1.0),
+        (2.0, 0.5),
+        (3.0, 0.0),
+        (4.0, 0.0),
+    ] {
         eq(t.membership(x), m);
     }
     assert_eq!(t.membership(f64::NAN), 0.0);
-    let shoulder = Shape::Triangle { a: 0.0, b: 0.0, c: 2.0 };
+    let shoulder = Shape::Triangle {
+        a: 0.0,
+        b: 0.0,
+        c: 2.0,
+    };
     eq(shoulder.membership(0.0), 1.0);
     eq(shoulder.membership(1.0), 0.5);
     eq(shoulder.membership(-0.1), 0.0);
-    let open = Shape::Triangle { a: f64::NEG_INFINITY, b: 0.0, c: 1.0 };
+    let open = Shape::Triangle {
+        a: f64::NEG_INFINITY,
+        b: 0.0,
+        c: 1.0,
+    };
     eq(open.membership(-100.0), 1.0);
 }
 
 #[test]
 fn trapezoid_membership_and_shoulders() {
-    let t = Shape::Trapezoid { a: 0.0, b: 1.0, c: 2.0, d: 4.0 };
-    for (x, m) in [(-1.0, 0.0), (0.0, 0.0), (0.5, 0.5), (1.0, 1.0), (1.5, 1.0), (2.0, 1.0), (3.0, 0.5), (4.0, 0.0), (5.0, 0.0)] {
+    let t = Shape::Trapezoid {
+        a: 0.0,
+        b: 1.0,
+        c: 2.0,
+        d: 4.0,
+    };
+    for (x, m) in [
+        (-1.0, 0.0),
+        (0.0, 0.0),
+        (0.5, 0.5),
+        (1.0, 1.0),
+        (1.5, 1.0),
+        (2.0, 1.0),
+        (3.0, 0.5),
+        (4.0, 0.0),
+        (5.0, 0.0),
+    ] {
         eq(t.membership(x), m);
     }
-    let left = Shape::Trapezoid { a: 0.0, b: 0.0, c: 1.0, d: 2.0 };
+    let left = Shape::Trapezoid {
+        a: 0.0,
+        b: 0.0,
+        c: 1.0,
+        d: 2.0,
+    };
     eq(left.membership(0.0), 1.0);
     eq(left.membership(1.5), 0.5);
-    let right = Shape::Trapezoid { a: 1.0, b: 2.0, c: 3.0, d: 3.0 };
+    let right = Shape::Trapezoid {
+        a: 1.0,
+        b: 2.0,
+        c: 3.0,
+        d: 3.0,
+    };
     eq(right.membership(3.0), 1.0);
     eq(right.membership(3.0001), 0.0);
-    let inf = Shape::Trapezoid { a: 1.0, b: 2.0, c: 3.0, d: f64::INFINITY };
+    let inf = Shape::Trapezoid {
+        a: 1.0,
+        b: 2.0,
+        c: 3.0,
+        d: f64::INFINITY,
+    };
     eq(inf.membership(1e9), 1.0);
 }
 
 #[test]
 fn rectangle_gaussian_constant_ramp_membership() {
-    let r = Shape::Rectangle { start: 1.0, end: 2.0 };
+    let r = Shape::Rectangle {
+        start: 1.0,
+        end: 2.0,
+    };
     for (x, m) in [(0.99, 0.0), (1.0, 1.0), (1.5, 1.0), (2.0, 1.0), (2.01, 0.0)] {
         eq(r.membership(x), m);
     }
-    let g = Shape::Gaussian { mean: 1.0, sigma: 2.0 };
+    let g = Shape::Gaussian {
+        mean: 1.0,
+        sigma: 2.0,
+    };
     eq(g.membership(1.0), 1.0);
     eq(g.membership(3.0), (-0.5f64).exp());
     eq(g.membership(-1.0), (-0.5f64).exp());
     let c = Shape::Constant { value: 0.7 };
     eq(c.membership(-5.0), 0.7);
     eq(c.membership(123.0), 0.7);
-    let up = Shape::Ramp { start: 1.0, end: 3.0 };
+    let up = Shape::Ramp {
+        start: 1.0,
+        end: 3.0,
+    };
     for (x, m) in [(0.0, 0.0), (1.0, 0.0), (2.0, 0.5), (3.0, 1.0), (9.0, 1.0)] {
         eq(up.membership(x), m);
     }
-    let down = Shape::Ramp { start: 3.0, end: 1.0 };
+    let down = Shape::Ramp {
+        start: 3.0,
+        end: 1.0,
+    };
     for (x, m) in [(0.0, 1.0), (1.0, 1.0), (2.0, 0.5), (3.0, 0.0), (9.0, 0.0)] {
         eq(down.membership(x), m);
     }
@@ -93,23 +153,98 @@ fn rectangle_gaussian_constant_ramp_membership() {
 #[test]
 fn term_validation() {
     let range = (0.0, 10.0);
-    assert!(Shape::Triangle { a: 0.0, b: 5.0, c: 10.0 }.validate(range).is_ok());
+    assert!(
+        Shape::Triangle {
+            a: 0.0,
+            b: 5.0,
+            c: 10.0
+        }
+        .validate(range)
+        .is_ok()
+    );
     // touching the range at its bound is fine (shoulder beyond the range)
-    assert!(Shape::Triangle { a: -5.0, b: 0.0, c: 5.0 }.validate(range).is_ok());
-    assert!(Shape::Triangle { a: -5.0, b: -2.0, c: 0.0 }.validate(range).is_ok());
-    let e = Shape::Triangle { a: 2.0, b: 1.0, c: 3.0 }.validate(range).unwrap_err();
+    assert!(
+        Shape::Triangle {
+            a: -5.0,
+            b: 0.0,
+            c: 5.0
+        }
+        .validate(range)
+        .is_ok()
+    );
+    assert!(
+        Shape::Triangle {
+            a: -5.0,
+            b: -2.0,
+            c: 0.0
+        }
+        .validate(range)
+        .is_ok()
+    );
+    let e = Shape::Triangle {
+        a: 2.0,
+        b: 1.0,
+        c: 3.0,
+    }
+    .validate(range)
+    .unwrap_err();
     assert!(e.contains("ordered"), "{e}");
-    let e = Shape::Triangle { a: 11.0, b: 12.0, c: 13.0 }.validate(range).unwrap_err();
+    let e = Shape::Triangle {
+        a: 11.0,
+        b: 12.0,
+        c: 13.0,
+    }
+    .validate(range)
+    .unwrap_err();
     assert!(e.contains("outside the range"), "{e}");
-    let e = Shape::Trapezoid { a: 0.0, b: 3.0, c: 2.0, d: 4.0 }.validate(range).unwrap_err();
+    let e = Shape::Trapezoid {
+        a: 0.0,
+        b: 3.0,
+        c: 2.0,
+        d: 4.0,
+    }
+    .validate(range)
+    .unwrap_err();
     assert!(e.contains("ordered"), "{e}");
-    let e = Shape::Gaussian { mean: 5.0, sigma: 0.0 }.validate(range).unwrap_err();
+    let e = Shape::Gaussian {
+        mean: 5.0,
+        sigma: 0.0,
+    }
+    .validate(range)
+    .unwrap_err();
     assert!(e.contains("sigma must be positive"), "{e}");
-    let e = Shape::Gaussian { mean: 5.0, sigma: -1.0 }.validate(range).unwrap_err();
+    let e = Shape::Gaussian {
+        mean: 5.0,
+        sigma: -1.0,
+    }
+    .validate(range)
+    .unwrap_err();
     assert!(e.contains("sigma"), "{e}");
-    assert!(Shape::Rectangle { start: 2.0, end: 1.0 }.validate(range).is_err());
-    assert!(Shape::Ramp { start: 1.0, end: 1.0 }.validate(range).is_err());
-    assert!(Shape::Triangle { a: f64::NAN, b: 1.0, c: 2.0 }.validate(range).is_err());
+    assert!(
+        Shape::Rectangle {
+            start: 2.0,
+            end: 1.0
+        }
+        .validate(range)
+        .is_err()
+    );
+    assert!(
+        Shape::Ramp {
+            start: 1.0,
+            end: 1.0
+        }
+        .validate(range)
+        .is_err()
+    );
+    assert!(
+        Shape::Triangle {
+            a: f64::NAN,
+            b: 1.0,
+            c: 2.0
+        }
+        .validate(range)
+        .is_err()
+    );
 }
 
 // ---------- operators ----------
@@ -124,7 +259,13 @@ fn operators() {
 }
 
 // ---------- helpers: engine with one input per output term, input value = activation ----------
-fn probe_engine(terms: &[(&str, &str)], range: (f64, f64), imp: &str, agg: &str, defuzz: &str) -> Engine {
+fn probe_engine(
+    terms: &[(&str, &str)],
+    range: (f64, f64),
+    imp: &str,
+    agg: &str,
+    defuzz: &str,
+) -> Engine {
     let mut s = String::from("Engine: probe\n");
     for (i, _) in terms.iter().enumerate() {
         s += &format!("InputVariable: a{i}\n  range: 0 1\n  term: one Ramp 0 1\n");
@@ -136,7 +277,9 @@ fn probe_engine(terms: &[(&str, &str)], range: (f64, f64), imp: &str, agg: &str,
     for (name, shape) in terms {
         s += &format!("  term: {name} {shape}\n");
     }
-    s += &format!("RuleBlock:\n  conjunction: Minimum\n  disjunction: Maximum\n  implication: {imp}\n");
+    s += &format!(
+        "RuleBlock:\n  conjunction: Minimum\n  disjunction: Maximum\n  implication: {imp}\n"
+    );
     for (i, (name, _)) in terms.iter().enumerate() {
         s += &format!("  rule: if a{i} is one then out is {name}\n");
     }
@@ -158,15 +301,31 @@ fn centroid_exact_hand_computed() {
     eq(eval1(&e, &[1.0, 0.0]), 1.0);
     // A full (area 1, moment 1) + B clipped at 0.5 (area 0.75, centre 3): 3.25 / 1.75
     eq(eval1(&e, &[1.0, 0.5]), 3.25 / 1.75);
-    let p = probe_engine(&AB, (0.0, 4.0), "AlgebraicProduct", "Maximum", "Centroid 1000");
+    let p = probe_engine(
+        &AB,
+        (0.0, 4.0),
+        "AlgebraicProduct",
+        "Maximum",
+        "Centroid 1000",
+    );
     // B scaled by 0.5: area 0.5, moment 1.5
     eq(eval1(&p, &[1.0, 0.5]), 2.5 / 1.5);
     // overlapping triangles cross at 1.5: symmetric, centroid 1.5
-    let o = probe_engine(&[("A", "Triangle 0 1 2"), ("B", "Triangle 1 2 3")], (0.0, 3.0), "Minimum", "Maximum", "Centroid 10");
+    let o = probe_engine(
+        &[("A", "Triangle 0 1 2"), ("B", "Triangle 1 2 3")],
+        (0.0, 3.0),
+        "Minimum",
+        "Maximum",
+        "Centroid 10",
+    );
     eq(eval1(&o, &[1.0, 1.0]), 1.5);
     let x = o.explain(&[1.0, 1.0]);
     let agg = &x.outputs[0].aggregated;
-    assert!(agg.breakpoints().iter().any(|&b| (b - 1.5).abs() < 1e-12), "{:?}", agg.breakpoints());
+    assert!(
+        agg.breakpoints().iter().any(|&b| (b - 1.5).abs() < 1e-12),
+        "{:?}",
+        agg.breakpoints()
+    );
     eq(agg.membership(1.5), 0.5);
     eq(agg.membership(1.0), 1.0);
 }
@@ -182,19 +341,37 @@ fn bisector_and_mom_exact_hand_computed() {
     // both clipped at 0.5: plateaus [0.5,1.5] and [2.5,3.5]; first plateau wins (as fuzzylite)
     eq(eval1(&m, &[0.5, 0.5]), 1.0);
     eq(eval1(&m, &[0.4, 0.5]), 3.0);
-    let mp = probe_engine(&AB, (0.0, 4.0), "AlgebraicProduct", "Maximum", "MeanOfMaximum 1000");
+    let mp = probe_engine(
+        &AB,
+        (0.0, 4.0),
+        "AlgebraicProduct",
+        "Maximum",
+        "MeanOfMaximum 1000",
+    );
     eq(eval1(&mp, &[0.4, 0.5]), 3.0);
 }
 
 #[test]
 fn sampled_mode_uses_midpoints_of_resolution_intervals() {
     // Rectangle 0 1 on [0, 4] with resolution 4: samples 0.5 1.5 2.5 3.5 -> only 0.5 inside.
-    let e = probe_engine(&[("R", "Rectangle 0 1")], (0.0, 4.0), "Minimum", "Maximum", "Centroid 4")
-        .with_integration(Integration::Sampled);
+    let e = probe_engine(
+        &[("R", "Rectangle 0 1")],
+        (0.0, 4.0),
+        "Minimum",
+        "Maximum",
+        "Centroid 4",
+    )
+    .with_integration(Integration::Sampled);
     eq(eval1(&e, &[1.0]), 0.5);
     let exact = e.with_integration(Integration::Exact);
     eq(eval1(&exact, &[1.0]), 0.5);
-    let tri = probe_engine(&[("T", "Triangle 0 3 4")], (0.0, 4.0), "Minimum", "Maximum", "Centroid 4");
+    let tri = probe_engine(
+        &[("T", "Triangle 0 3 4")],
+        (0.0, 4.0),
+        "Minimum",
+        "Maximum",
+        "Centroid 4",
+    );
     eq(eval1(&tri, &[1.0]), 7.0 / 3.0);
     // samples: 0.5->1/6, 1.5->1/2, 2.5->5/6, 3.5->1/2
     let sampled = tri.with_integration(Integration::Sampled);
@@ -227,13 +404,20 @@ fn weighted_average_per_term_and_per_rule() {
     let per_term = Engine::from_fll(&text("Maximum")).unwrap();
     let per_rule = Engine::from_fll(&text("none")).unwrap();
     // x = 0.75: lo 0.25, hi 0.75 (and 0.375 for the weighted rule)
-    eq(eval1(&per_term, &[0.75]), (0.25 * 2.0 + 0.75 * 8.0) / (0.25 + 0.75));
+    eq(
+        eval1(&per_term, &[0.75]),
+        (0.25 * 2.0 + 0.75 * 8.0) / (0.25 + 0.75),
+    );
     eq(
         eval1(&per_rule, &[0.75]),
         (0.25 * 2.0 + 0.75 * 8.0 + 0.375 * 8.0) / (0.25 + 0.75 + 0.375),
     );
     assert_eq!(per_term.fuzzylite6_divergent_outputs(), vec![0]);
-    assert!(per_term.to_fll().contains("# fuzzynav: 'z' is a per-term weighted average"));
+    assert!(
+        per_term
+            .to_fll()
+            .contains("# fuzzynav: 'z' is a per-term weighted average")
+    );
     assert!(per_rule.fuzzylite6_divergent_outputs().is_empty());
 }
 
@@ -287,7 +471,10 @@ fn rules_parse_precedence_parentheses_not_weights() {
         rule: if a is t or b is t and c is t then z is one\n\
         rule: if (a is t or b is t) and c is not t then z is one with 0.5\n";
     let e = Engine::from_fll(text).unwrap();
-    assert_eq!(e.rules()[0].to_string(), "if a is t or b is t and c is t then z is one");
+    assert_eq!(
+        e.rules()[0].to_string(),
+        "if a is t or b is t and c is t then z is one"
+    );
     assert_eq!(
         e.rules()[1].to_string(),
         "if (a is t or b is t) and c is not t then z is one with 0.5"
@@ -302,9 +489,23 @@ fn rules_parse_precedence_parentheses_not_weights() {
 
 #[test]
 fn evaluate_allocates_nothing() {
-    for name in ["mamdani_min_max_centroid", "product_sum_bisector_mom", "weighted_average", "bench_4in_2out_25rules"] {
-        let text = std::fs::read_to_string(format!("{}/tests/fll/{name}.fll", env!("CARGO_MANIFEST_DIR"))).unwrap();
-        for e in [Engine::from_fll(&text).unwrap(), Engine::from_fll(&text).unwrap().with_integration(Integration::Sampled)] {
+    for name in [
+        "mamdani_min_max_centroid",
+        "product_sum_bisector_mom",
+        "weighted_average",
+        "bench_4in_2out_25rules",
+    ] {
+        let text = std::fs::read_to_string(format!(
+            "{}/tests/fll/{name}.fll",
+            env!("CARGO_MANIFEST_DIR")
+        ))
+        .unwrap();
+        for e in [
+            Engine::from_fll(&text).unwrap(),
+            Engine::from_fll(&text)
+                .unwrap()
+                .with_integration(Integration::Sampled),
+        ] {
             let mut s = e.scratch();
             let n = e.inputs().len();
             let mut x = vec![0.0; n];
@@ -326,26 +527,66 @@ fn evaluate_allocates_nothing() {
 fn with_term_builds_a_new_validated_engine() {
     let e = probe_engine(&AB, (0.0, 4.0), "Minimum", "Maximum", "Centroid 1000");
     let moved = e
-        .with_term("out", 1, Term::new("Bnew", Shape::Triangle { a: 3.0, b: 3.5, c: 4.0 }))
+        .with_term(
+            "out",
+            1,
+            Term::new(
+                "Bnew",
+                Shape::Triangle {
+                    a: 3.0,
+                    b: 3.5,
+                    c: 4.0,
+                },
+            ),
+        )
         .unwrap();
     assert_ne!(moved, e);
     assert_eq!(e.outputs()[0].terms()[1].name, "B");
-    assert_eq!(moved.rules()[1].to_string(), "if a1 is one then out is Bnew");
+    assert_eq!(
+        moved.rules()[1].to_string(),
+        "if a1 is one then out is Bnew"
+    );
     eq(eval1(&moved, &[0.0, 1.0]), 3.5);
-    let bad = e.with_term("out", 0, Term::new("A", Shape::Triangle { a: 2.0, b: 1.0, c: 3.0 }));
+    let bad = e.with_term(
+        "out",
+        0,
+        Term::new(
+            "A",
+            Shape::Triangle {
+                a: 2.0,
+                b: 1.0,
+                c: 3.0,
+            },
+        ),
+    );
     assert!(bad.unwrap_err().to_string().contains("ordered"));
-    assert!(e.with_term("nope", 0, Term::new("A", Shape::Constant { value: 1.0 })).is_err());
-    assert!(e.with_term("out", 9, Term::new("A", Shape::Constant { value: 1.0 })).is_err());
+    assert!(
+        e.with_term("nope", 0, Term::new("A", Shape::Constant { value: 1.0 }))
+            .is_err()
+    );
+    assert!(
+        e.with_term("out", 9, Term::new("A", Shape::Constant { value: 1.0 }))
+            .is_err()
+    );
     // round trip of the edited engine
     assert_eq!(Engine::from_fll(&moved.to_fll()).unwrap(), moved);
 }
 
 #[test]
 fn gaussian_outputs_are_sampled() {
-    let e = probe_engine(&[("G", "Gaussian 2 0.5")], (0.0, 4.0), "Minimum", "Maximum", "Centroid 1000");
+    let e = probe_engine(
+        &[("G", "Gaussian 2 0.5")],
+        (0.0, 4.0),
+        "Minimum",
+        "Maximum",
+        "Centroid 1000",
+    );
     assert!(!e.is_exact(0));
     assert!((eval1(&e, &[1.0]) - 2.0).abs() < 1e-9);
-    assert_eq!(e.outputs()[0].defuzzifier(), Defuzzifier::Centroid { resolution: 1000 });
+    assert_eq!(
+        e.outputs()[0].defuzzifier(),
+        Defuzzifier::Centroid { resolution: 1000 }
+    );
 }
 
 // ---------- malformed FLL and rule text ----------
@@ -379,44 +620,199 @@ fn bad(replace: &str, with: &str) -> fuzzynav::fuzzy::FllError {
 fn malformed_fll_errors_have_lines_and_words() {
     assert!(Engine::from_fll(GOOD).is_ok());
     let cases: Vec<(&str, &str, usize, &str, Option<&str>)> = vec![
-        ("term: hi Triangle 0 1 1", "term: hi Triangle 1 0.5 1", 5, "ordered", None),
-        ("term: hi Triangle 0 1 1", "term: hi Triangle 0 1", 5, "takes 3 parameters", None),
-        ("term: hi Triangle 0 1 1", "term: hi Triangle 0 x 1", 5, "'x' is not a number", None),
-        ("term: hi Triangle 0 1 1", "term: hi Blob 0 1 1", 5, "unsupported term type 'Blob'", None),
-        ("term: hi Triangle 0 1 1", "term: hi Gaussian 0.5 0", 5, "sigma must be positive", None),
-        ("term: hi Triangle 0 1 1", "term: hi Triangle 2 3 4", 5, "outside the range", None),
-        ("term: hi Triangle 0 1 1", "term: lo Triangle 0 1 1", 5, "duplicate term name", None),
-        ("term: hi Triangle 0 1 1", "term: 9hi Triangle 0 1 1", 5, "[A-Za-z_]", None),
-        ("  range: 0 1\n  term: lo", "  range: 1 0\n  term: lo", 2, "minimum < maximum", None),
-        ("defuzzifier: Centroid 100", "defuzzifier: Centroid -5", 9, "positive integer", None),
-        ("defuzzifier: Centroid 100", "defuzzifier: LargestOfMaximum 100", 9, "unsupported 'LargestOfMaximum'", None),
-        ("aggregation: Maximum", "aggregation: EinsteinSum", 8, "unsupported S-norm", None),
-        ("  range: 0 1\n  aggregation", "  rnage: 0 1\n  aggregation", 7, "unknown key 'rnage'", None),
-        ("if x is lo then", "if x is lw then", 15, "unknown term for input 'x'", Some("lw")),
-        ("if x is lo then", "if y is lo then", 15, "unknown input variable", Some("y")),
-        ("if x is lo then", "if x lo then", 15, "expected 'is'", Some("lo")),
-        ("if x is lo then", "if (x is lo then", 15, "expected ')'", Some("then")),
-        ("if x is lo then", "if x is lo or x is hi then", 15, "disjunction is none", Some("or")),
-        ("then z is small", "then z is huge", 15, "unknown term for output 'z'", Some("huge")),
-        ("then z is small", "then z is small with 2", 15, "weight must be a number in [0, 1]", Some("2")),
-        ("then z is small", "then z is small z", 15, "expected 'and', 'with' or end of rule", Some("z")),
-        ("if x is lo then", "if x is very lo then", 15, "hedges other than 'not'", Some("very")),
-        ("if x is lo then", "x is lo then", 15, "expected 'if'", Some("x")),
-        ("if x is lo then", "if z is small then", 15, "output variables cannot appear", Some("z")),
-        ("then z is small", "then", 15, "expected an output variable", Some("")),
+        (
+            "term: hi Triangle 0 1 1",
+            "term: hi Triangle 1 0.5 1",
+            5,
+            "ordered",
+            None,
+        ),
+        (
+            "term: hi Triangle 0 1 1",
+            "term: hi Triangle 0 1",
+            5,
+            "takes 3 parameters",
+            None,
+        ),
+        (
+            "term: hi Triangle 0 1 1",
+            "term: hi Triangle 0 x 1",
+            5,
+            "'x' is not a number",
+            None,
+        ),
+        (
+            "term: hi Triangle 0 1 1",
+            "term: hi Blob 0 1 1",
+            5,
+            "unsupported term type 'Blob'",
+            None,
+        ),
+        (
+            "term: hi Triangle 0 1 1",
+            "term: hi Gaussian 0.5 0",
+            5,
+            "sigma must be positive",
+            None,
+        ),
+        (
+            "term: hi Triangle 0 1 1",
+            "term: hi Triangle 2 3 4",
+            5,
+            "outside the range",
+            None,
+        ),
+        (
+            "term: hi Triangle 0 1 1",
+            "term: lo Triangle 0 1 1",
+            5,
+            "duplicate term name",
+            None,
+        ),
+        (
+            "term: hi Triangle 0 1 1",
+            "term: 9hi Triangle 0 1 1",
+            5,
+            "[A-Za-z_]",
+            None,
+        ),
+        (
+            "  range: 0 1\n  term: lo",
+            "  range: 1 0\n  term: lo",
+            2,
+            "minimum < maximum",
+            None,
+        ),
+        (
+            "defuzzifier: Centroid 100",
+            "defuzzifier: Centroid -5",
+            9,
+            "positive integer",
+            None,
+        ),
+        (
+            "defuzzifier: Centroid 100",
+            "defuzzifier: LargestOfMaximum 100",
+            9,
+            "unsupported 'LargestOfMaximum'",
+            None,
+        ),
+        (
+            "aggregation: Maximum",
+            "aggregation: EinsteinSum",
+            8,
+            "unsupported S-norm",
+            None,
+        ),
+        (
+            "  range: 0 1\n  aggregation",
+            "  rnage: 0 1\n  aggregation",
+            7,
+            "unknown key 'rnage'",
+            None,
+        ),
+        (
+            "if x is lo then",
+            "if x is lw then",
+            15,
+            "unknown term for input 'x'",
+            Some("lw"),
+        ),
+        (
+            "if x is lo then",
+            "if y is lo then",
+            15,
+            "unknown input variable",
+            Some("y"),
+        ),
+        (
+            "if x is lo then",
+            "if x lo then",
+            15,
+            "expected 'is'",
+            Some("lo"),
+        ),
+        (
+            "if x is lo then",
+            "if (x is lo then",
+            15,
+            "expected ')'",
+            Some("then"),
+        ),
+        (
+            "if x is lo then",
+            "if x is lo or x is hi then",
+            15,
+            "disjunction is none",
+            Some("or"),
+        ),
+        (
+            "then z is small",
+            "then z is huge",
+            15,
+            "unknown term for output 'z'",
+            Some("huge"),
+        ),
+        (
+            "then z is small",
+            "then z is small with 2",
+            15,
+            "weight must be a number in [0, 1]",
+            Some("2"),
+        ),
+        (
+            "then z is small",
+            "then z is small z",
+            15,
+            "expected 'and', 'with' or end of rule",
+            Some("z"),
+        ),
+        (
+            "if x is lo then",
+            "if x is very lo then",
+            15,
+            "hedges other than 'not'",
+            Some("very"),
+        ),
+        (
+            "if x is lo then",
+            "x is lo then",
+            15,
+            "expected 'if'",
+            Some("x"),
+        ),
+        (
+            "if x is lo then",
+            "if z is small then",
+            15,
+            "output variables cannot appear",
+            Some("z"),
+        ),
+        (
+            "then z is small",
+            "then",
+            15,
+            "expected an output variable",
+            Some(""),
+        ),
         ("lock-range: false", "lock-range: false", 0, "", None), // placeholder removed below
     ];
     for (from, to, line, msg, word) in cases.into_iter().filter(|c| c.2 != 0) {
         let e = bad(from, to);
         assert_eq!(e.line, line, "{to}: {e}");
         assert!(e.to_string().starts_with(&format!("line {line}: ")), "{e}");
-        assert!(e.message.contains(msg), "{to}: expected '{msg}' in '{}'", e.message);
+        assert!(
+            e.message.contains(msg),
+            "{to}: expected '{msg}' in '{}'",
+            e.message
+        );
         assert_eq!(e.word.as_deref(), word, "{to}: {e}");
     }
     // structural errors
     let e = Engine::from_fll("InputVariable: x\n").unwrap_err();
     assert_eq!(e.line, 1);
-    let e = Engine::from_fll("Engine: e\nInputVariable: x\n  term: a Triangle 0 1 2\n").unwrap_err();
+    let e =
+        Engine::from_fll("Engine: e\nInputVariable: x\n  term: a Triangle 0 1 2\n").unwrap_err();
     assert!(e.message.contains("no range"), "{e}");
     let e = Engine::from_fll("Engine: e\nnonsense\n").unwrap_err();
     assert_eq!((e.line, e.message.contains("key: value")), (2, true));
@@ -427,9 +823,14 @@ fn malformed_fll_errors_have_lines_and_words() {
 #[test]
 fn garbage_never_panics() {
     let samples = [
-        "", "Engine:", "Engine: e\nRuleBlock:\n  rule: if", "Engine: e\nOutputVariable: z\n",
-        "Engine: e\nInputVariable: x\n range: nan nan\n", "Engine: e\nRuleBlock: a\nRuleBlock: b\n",
-        "rule: ((((", "Engine: e\nInputVariable: x\n  range: 0 1\n  term: a Ramp 0 1\nOutputVariable: z\n  range: 0 1\n  defuzzifier: WeightedAverage\n  term: c Constant 1\nRuleBlock:\n  rule: if ((((((((x is a then z is c\n",
+        "",
+        "Engine:",
+        "Engine: e\nRuleBlock:\n  rule: if",
+        "Engine: e\nOutputVariable: z\n",
+        "Engine: e\nInputVariable: x\n range: nan nan\n",
+        "Engine: e\nRuleBlock: a\nRuleBlock: b\n",
+        "rule: ((((",
+        "Engine: e\nInputVariable: x\n  range: 0 1\n  term: a Ramp 0 1\nOutputVariable: z\n  range: 0 1\n  defuzzifier: WeightedAverage\n  term: c Constant 1\nRuleBlock:\n  rule: if ((((((((x is a then z is c\n",
     ];
     for s in samples {
         let _ = Engine::from_fll(s);
@@ -455,7 +856,13 @@ fn pl_shape(kind: u8, lo: f64, hi: f64, p: [f64; 4]) -> String {
     let (b, c) = (b.clamp(a, d), c.clamp(a, d));
     match kind % 4 {
         0 => format!("Triangle {} {} {}", f(a), f(b), f(d.max(a + 1e-3 * w))),
-        1 => format!("Trapezoid {} {} {} {}", f(a), f(b), f(c), f(d.max(a + 1e-3 * w))),
+        1 => format!(
+            "Trapezoid {} {} {} {}",
+            f(a),
+            f(b),
+            f(c),
+            f(d.max(a + 1e-3 * w))
+        ),
         2 => {
             // Jumps sit on the boundaries of the 1e6 midpoint cells, where the midpoint rule
             // is exact for a jump (elsewhere its error is O(dx), not O(dx^2)).
@@ -466,7 +873,11 @@ fn pl_shape(kind: u8, lo: f64, hi: f64, p: [f64; 4]) -> String {
             format!("Rectangle {s} {e}")
         }
         _ => {
-            let (s, e) = if p[0] < 0.5 { (b, c.max(b + 1e-3 * w)) } else { (c.max(b + 1e-3 * w), b) };
+            let (s, e) = if p[0] < 0.5 {
+                (b, c.max(b + 1e-3 * w))
+            } else {
+                (c.max(b + 1e-3 * w), b)
+            };
             format!("Ramp {} {}", f(s), f(e))
         }
     }

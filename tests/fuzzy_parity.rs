@@ -13,7 +13,9 @@ const ENGINES: [&str; 4] = [
 ];
 
 fn path(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/fll").join(name)
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/fll")
+        .join(name)
 }
 
 fn read(name: &str) -> String {
@@ -30,7 +32,10 @@ fn rows(name: &str) -> Vec<Vec<f64>> {
         .filter(|l| !l.trim().is_empty())
         .map(|l| {
             l.split_whitespace()
-                .map(|w| w.parse::<f64>().unwrap_or_else(|_| panic!("{name}: bad number {w}")))
+                .map(|w| {
+                    w.parse::<f64>()
+                        .unwrap_or_else(|_| panic!("{name}: bad number {w}"))
+                })
                 .collect()
         })
         .collect()
@@ -46,7 +51,11 @@ fn bless_exports() {
         if std::env::var_os("FUZZYNAV_BLESS").is_some() {
             std::fs::write(path(&golden), &out).expect("write export");
         } else {
-            assert_eq!(out, read(&golden), "{name}: export changed; rerun the reference script");
+            assert_eq!(
+                out,
+                read(&golden),
+                "{name}: export changed; rerun the reference script"
+            );
         }
     }
 }
@@ -80,7 +89,11 @@ fn parity(name: &str, stride: usize) {
     let sampled = e.with_integration(Integration::Sampled);
     let inputs = rows(&format!("{name}.in.fld"));
     let refs = rows(&format!("{name}.ref.fld"));
-    assert_eq!(inputs.len(), refs.len(), "{name}: grid and reference differ in length");
+    assert_eq!(
+        inputs.len(),
+        refs.len(),
+        "{name}: grid and reference differ in length"
+    );
     let mut s = e.scratch();
     let mut y = vec![0.0; e.outputs().len()];
     let mut ye = vec![0.0; e.outputs().len()];

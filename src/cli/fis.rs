@@ -54,7 +54,8 @@ pub enum FisCommand {
 }
 
 fn load(path: &PathBuf, sampled: bool) -> anyhow::Result<Engine> {
-    let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
     let e = Engine::from_fll(&text).with_context(|| format!("importing {}", path.display()))?;
     Ok(if sampled {
         e.with_integration(crate::fuzzy::Integration::Sampled)
@@ -75,14 +76,17 @@ pub fn run(args: &FisArgs) -> anyhow::Result<()> {
                 (Some(name), _) => {
                     let text = builtin_controller(name)
                         .with_context(|| format!("no built-in controller named '{name}'"))?;
-                    Engine::from_fll(text).with_context(|| format!("built-in controller '{name}'"))?
+                    Engine::from_fll(text)
+                        .with_context(|| format!("built-in controller '{name}'"))?
                 }
                 (None, Some(path)) => load(path, false)?,
                 (None, None) => bail!("give --controller NAME or --input FILE.fll"),
             };
             let fll = engine.to_fll();
             match output {
-                Some(p) => std::fs::write(p, fll).with_context(|| format!("writing {}", p.display()))?,
+                Some(p) => {
+                    std::fs::write(p, fll).with_context(|| format!("writing {}", p.display()))?
+                }
                 None => print!("{fll}"),
             }
             Ok(())
@@ -100,9 +104,9 @@ pub fn run(args: &FisArgs) -> anyhow::Result<()> {
             for h in header.iter() {
                 let h = h.trim();
                 map.push(
-                    engine
-                        .input_index(h)
-                        .with_context(|| format!("CSV column '{h}' is not an input of the engine"))?,
+                    engine.input_index(h).with_context(|| {
+                        format!("CSV column '{h}' is not an input of the engine")
+                    })?,
                 );
             }
             let mut out = std::io::BufWriter::new(std::io::stdout().lock());
@@ -142,7 +146,9 @@ pub fn run(args: &FisArgs) -> anyhow::Result<()> {
             let mut xs = Vec::with_capacity(pool * n_in);
             for _ in 0..pool {
                 for v in engine.inputs() {
-                    state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                    state = state
+                        .wrapping_mul(6364136223846793005)
+                        .wrapping_add(1442695040888963407);
                     let u = (state >> 11) as f64 / (1u64 << 53) as f64;
                     let (lo, hi) = v.range();
                     xs.push(lo + u * (hi - lo));

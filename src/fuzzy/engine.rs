@@ -347,7 +347,15 @@ impl Engine {
         }
         drop(names_in);
         drop(names_out);
-        Engine::assemble(name, description, inputs, outputs, block, parsed, Integration::Exact)
+        Engine::assemble(
+            name,
+            description,
+            inputs,
+            outputs,
+            block,
+            parsed,
+            Integration::Exact,
+        )
     }
 
     fn assemble(
@@ -435,12 +443,17 @@ impl Engine {
                         return Err(oerr("integral defuzzifiers need an aggregation (not none)"));
                     }
                     if block.implication.is_none() {
-                        return Err(oerr("integral defuzzifiers need the rule block's implication"));
+                        return Err(oerr(
+                            "integral defuzzifiers need the rule block's implication",
+                        ));
                     }
                     if d.resolution().is_some_and(|r| r == 0) {
                         return Err(oerr("defuzzifier resolution must be positive"));
                     }
-                    if o.terms.iter().any(|t| matches!(t.shape, Shape::Constant { .. })) {
+                    if o.terms
+                        .iter()
+                        .any(|t| matches!(t.shape, Shape::Constant { .. }))
+                    {
                         return Err(oerr(
                             "Constant terms are only allowed with WeightedAverage outputs",
                         ));
@@ -610,7 +623,12 @@ impl Engine {
     pub fn scratch(&self) -> Scratch {
         let n_memb = self.inputs.iter().map(|v| v.terms.len()).sum();
         let n_out_terms: usize = self.outputs.iter().map(|v| v.terms.len()).sum();
-        let max_terms = self.outputs.iter().map(|v| v.terms.len()).max().unwrap_or(0);
+        let max_terms = self
+            .outputs
+            .iter()
+            .map(|v| v.terms.len())
+            .max()
+            .unwrap_or(0);
         Scratch {
             memb: vec![0.0; n_memb],
             nan_input: vec![false; self.inputs.len()],
@@ -747,7 +765,13 @@ impl Engine {
                     }
                 }
                 if self.is_exact(o) {
-                    integrate::envelope(&self.segs[off..off + n], implication, lo, hi, &mut s.exact);
+                    integrate::envelope(
+                        &self.segs[off..off + n],
+                        implication,
+                        lo,
+                        hi,
+                        &mut s.exact,
+                    );
                     let p = &s.exact.pieces;
                     match d {
                         Defuzzifier::Centroid { .. } => integrate::centroid(p),
@@ -863,9 +887,9 @@ impl Engine {
                 let mut buf = ExactBuf::default();
                 let all_pl = contributions.iter().all(|(sh, _)| sh.pl_points().is_some());
                 if all_pl && v.aggregation == Some(SNorm::Maximum) {
-                    for t in 0..v.terms.len() {
-                        if term_activations[t] > 0.0 {
-                            buf.active.push((t, term_activations[t]));
+                    for (t, &h) in term_activations.iter().enumerate() {
+                        if h > 0.0 {
+                            buf.active.push((t, h));
                         }
                     }
                     integrate::envelope(

@@ -54,7 +54,10 @@ fn parse_bool(s: &str, line: usize, key: &str) -> Result<bool, FllError> {
     match s {
         "true" => Ok(true),
         "false" => Ok(false),
-        _ => Err(err(line, format!("{key}: expected true or false, got '{s}'"))),
+        _ => Err(err(
+            line,
+            format!("{key}: expected true or false, got '{s}'"),
+        )),
     }
 }
 
@@ -92,23 +95,40 @@ fn parse_defuzzifier(s: &str, line: usize) -> Result<Defuzzifier, FllError> {
     let res = |arg: Option<&str>| -> Result<u32, FllError> {
         match arg {
             None => Ok(100),
-            Some(a) => a
-                .parse::<u32>()
-                .ok()
-                .filter(|&r| r > 0)
-                .ok_or_else(|| err(line, format!("defuzzifier: resolution '{a}' must be a positive integer"))),
+            Some(a) => a.parse::<u32>().ok().filter(|&r| r > 0).ok_or_else(|| {
+                err(
+                    line,
+                    format!("defuzzifier: resolution '{a}' must be a positive integer"),
+                )
+            }),
         }
     };
     match kind {
-        "Centroid" => Ok(Defuzzifier::Centroid { resolution: res(arg)? }),
-        "Bisector" => Ok(Defuzzifier::Bisector { resolution: res(arg)? }),
-        "MeanOfMaximum" => Ok(Defuzzifier::MeanOfMaximum { resolution: res(arg)? }),
+        "Centroid" => Ok(Defuzzifier::Centroid {
+            resolution: res(arg)?,
+        }),
+        "Bisector" => Ok(Defuzzifier::Bisector {
+            resolution: res(arg)?,
+        }),
+        "MeanOfMaximum" => Ok(Defuzzifier::MeanOfMaximum {
+            resolution: res(arg)?,
+        }),
         "WeightedAverage" => match arg {
             None | Some("Automatic") | Some("TakagiSugeno") => Ok(Defuzzifier::WeightedAverage),
-            Some(t) => Err(err(line, format!("defuzzifier: WeightedAverage type '{t}' is not supported (Constant terms only)"))),
+            Some(t) => Err(err(
+                line,
+                format!(
+                    "defuzzifier: WeightedAverage type '{t}' is not supported (Constant terms only)"
+                ),
+            )),
         },
         "" | "none" => Err(err(line, "defuzzifier: an output needs a defuzzifier")),
-        k => Err(err(line, format!("defuzzifier: unsupported '{k}' (supported: Centroid, Bisector, MeanOfMaximum, WeightedAverage)"))),
+        k => Err(err(
+            line,
+            format!(
+                "defuzzifier: unsupported '{k}' (supported: Centroid, Bisector, MeanOfMaximum, WeightedAverage)"
+            ),
+        )),
     }
 }
 
@@ -131,7 +151,10 @@ fn parse_range(v: &str, line: usize) -> Result<(f64, f64), FllError> {
     if w.len() != 2 {
         return Err(err(line, format!("range: expected two numbers, got '{v}'")));
     }
-    Ok((parse_num(w[0], line, "range")?, parse_num(w[1], line, "range")?))
+    Ok((
+        parse_num(w[0], line, "range")?,
+        parse_num(w[1], line, "range")?,
+    ))
 }
 
 impl Engine {
@@ -210,7 +233,10 @@ impl Engine {
             }
             match section {
                 Section::None => {
-                    return Err(err(ln, format!("'{key}' before any section (expected 'Engine:')")));
+                    return Err(err(
+                        ln,
+                        format!("'{key}' before any section (expected 'Engine:')"),
+                    ));
                 }
                 Section::Engine => match key {
                     "description" => description = value.to_string(),
@@ -289,7 +315,9 @@ impl Engine {
                             if !matches!(value, "General" | "none" | "") {
                                 return Err(err(
                                     ln,
-                                    format!("activation: '{value}' is not supported (only General)"),
+                                    format!(
+                                        "activation: '{value}' is not supported (only General)"
+                                    ),
                                 ));
                             }
                         }
@@ -309,19 +337,31 @@ impl Engine {
         }
         for (i, v) in outputs.iter().enumerate() {
             if !out_ranges_set[i] {
-                return Err(err(lines.outputs[i].0, format!("output '{}' has no range", v.name)));
+                return Err(err(
+                    lines.outputs[i].0,
+                    format!("output '{}' has no range", v.name),
+                ));
             }
             if !defuzz_set[i] {
-                return Err(err(lines.outputs[i].0, format!("output '{}' has no defuzzifier", v.name)));
+                return Err(err(
+                    lines.outputs[i].0,
+                    format!("output '{}' has no defuzzifier", v.name),
+                ));
             }
         }
         for (i, v) in inputs.iter().enumerate() {
             if !ranges_set[i] {
-                return Err(err(lines.inputs[i].0, format!("input '{}' has no range", v.name)));
+                return Err(err(
+                    lines.inputs[i].0,
+                    format!("input '{}' has no range", v.name),
+                ));
             }
         }
         if outputs.is_empty() {
-            return Err(err(text.lines().count().max(1), "the engine has no output variable"));
+            return Err(err(
+                text.lines().count().max(1),
+                "the engine has no output variable",
+            ));
         }
         let block = block.unwrap_or(RuleBlock {
             name: String::new(),
@@ -339,15 +379,34 @@ impl Engine {
         };
         Engine::build(parts).map_err(|e| match e {
             EngineError::Variable {
-                output, index, ref name, ref message,
+                output,
+                index,
+                ref name,
+                ref message,
             } => {
-                let l = if output { &lines.outputs } else { &lines.inputs };
-                err(l.get(index).map_or(1, |x| x.0), format!("variable '{name}': {message}"))
+                let l = if output {
+                    &lines.outputs
+                } else {
+                    &lines.inputs
+                };
+                err(
+                    l.get(index).map_or(1, |x| x.0),
+                    format!("variable '{name}': {message}"),
+                )
             }
             EngineError::Term {
-                output, index, term_index, ref variable, ref term, ref message,
+                output,
+                index,
+                term_index,
+                ref variable,
+                ref term,
+                ref message,
             } => {
-                let l = if output { &lines.outputs } else { &lines.inputs };
+                let l = if output {
+                    &lines.outputs
+                } else {
+                    &lines.inputs
+                };
                 let line = l
                     .get(index)
                     .and_then(|x| x.1.get(term_index).copied())
@@ -446,9 +505,21 @@ impl Engine {
         let b = &self.block;
         let _ = writeln!(s, "RuleBlock: {}", b.name);
         let _ = writeln!(s, "  enabled: true");
-        let _ = writeln!(s, "  conjunction: {}", b.conjunction.map_or("none", TNorm::name));
-        let _ = writeln!(s, "  disjunction: {}", b.disjunction.map_or("none", SNorm::name));
-        let _ = writeln!(s, "  implication: {}", b.implication.map_or("none", TNorm::name));
+        let _ = writeln!(
+            s,
+            "  conjunction: {}",
+            b.conjunction.map_or("none", TNorm::name)
+        );
+        let _ = writeln!(
+            s,
+            "  disjunction: {}",
+            b.disjunction.map_or("none", SNorm::name)
+        );
+        let _ = writeln!(
+            s,
+            "  implication: {}",
+            b.implication.map_or("none", TNorm::name)
+        );
         let _ = writeln!(s, "  activation: General");
         for r in &self.rules {
             let _ = writeln!(s, "  rule: {r}");
@@ -456,4 +527,3 @@ impl Engine {
         s
     }
 }
-

@@ -52,7 +52,7 @@ pub(crate) fn envelope(
     cursors.resize(active.len(), 0);
     for k in 0..knots.len().saturating_sub(1) {
         let (u, v) = (knots[k], knots[k + 1]);
-        if !(v > u) {
+        if v <= u || v.is_nan() {
             continue;
         }
         let mid = 0.5 * (u + v);
@@ -183,7 +183,11 @@ pub(crate) fn bisector(pieces: &[Segment]) -> Option<f64> {
             // Solve y0 d + k d^2 / 2 = target (stable form).
             let disc = (s.y0 * s.y0 + 2.0 * k * target).max(0.0);
             let denom = s.y0 + disc.sqrt();
-            let d = if denom > 0.0 { 2.0 * target / denom } else { 0.0 };
+            let d = if denom > 0.0 {
+                2.0 * target / denom
+            } else {
+                0.0
+            };
             return Some(s.x0 + d.clamp(0.0, w));
         }
         target -= a;
@@ -194,10 +198,8 @@ pub(crate) fn bisector(pieces: &[Segment]) -> Option<f64> {
 /// Exact mean of maximum: the middle of the first plateau (or point) where the maximum is
 /// reached, as fuzzylite's MeanOfMaximum takes the first maximal plateau.
 pub(crate) fn mean_of_maximum(pieces: &[Segment]) -> Option<f64> {
-    let ymax = pieces
-        .iter()
-        .fold(0.0_f64, |m, s| m.max(s.y0).max(s.y1));
-    if !(ymax > 0.0) {
+    let ymax = pieces.iter().fold(0.0_f64, |m, s| m.max(s.y0).max(s.y1));
+    if ymax <= 0.0 || ymax.is_nan() {
         return None;
     }
     let tol = 1e-12 * ymax;
@@ -302,7 +304,7 @@ pub(crate) fn sampled(
                     same = false;
                 }
             }
-            (ymax > 0.0).then(|| 0.5 * (xl + xs))
+            (ymax > 0.0).then_some(0.5 * (xl + xs))
         }
     }
 }

@@ -304,8 +304,7 @@ impl<'a> Parser<'a, '_> {
                 self.err(t, "'not' goes after 'is' (write 'x is not term')")
             }
             Some(tok) => {
-                let Some(input) = self.names.inputs.iter().position(|(n, _)| *n == tok.word)
-                else {
+                let Some(input) = self.names.inputs.iter().position(|(n, _)| *n == tok.word) else {
                     if self.names.outputs.iter().any(|(n, _)| *n == tok.word) {
                         return self.err(t, "output variables cannot appear in an antecedent");
                     }

@@ -47,6 +47,9 @@ impl Term {
     }
 }
 
+/// `(points, left tail value, right tail value)` of a piecewise-linear shape.
+pub(crate) type PlPoints = (Vec<(f64, f64)>, f64, f64);
+
 impl Shape {
     /// Membership degree of `x`, following fuzzylite 6 formulas but with exact comparisons.
     /// A NaN `x` gives 0 so that a missing input fires no rule.
@@ -81,9 +84,7 @@ impl Shape {
                     } else {
                         ((x - a) / (b - a)).min(1.0)
                     }
-                } else if x <= c {
-                    1.0
-                } else if d == f64::INFINITY {
+                } else if x <= c || d == f64::INFINITY {
                     1.0
                 } else if x < d {
                     (d - x) / (d - c)
@@ -249,9 +250,7 @@ impl Shape {
                 finite(start, "start")?;
                 finite(end, "end")?;
                 if start >= end {
-                    return Err(format!(
-                        "Rectangle needs start < end, got {start} {end}"
-                    ));
+                    return Err(format!("Rectangle needs start < end, got {start} {end}"));
                 }
                 (start, end)
             }
@@ -291,7 +290,7 @@ impl Shape {
 
     /// The piecewise-linear description `(points, left tail, right tail)`, or `None` for a
     /// Gaussian. Two points with the same x encode a jump (left value first).
-    pub(crate) fn pl_points(&self) -> Option<(Vec<(f64, f64)>, f64, f64)> {
+    pub(crate) fn pl_points(&self) -> Option<PlPoints> {
         let mut pts = Vec::new();
         let (lt, rt) = match *self {
             Shape::Triangle { a, b, c } => {
