@@ -906,18 +906,24 @@ proptest! {
         let exact = eval1(&e, &acts);
         let x = e.explain(&acts);
         let agg = &x.outputs[0].aggregated;
+        let bis = eval1(&probe_engine(&refs, (lo, hi), imp, "Maximum", "Bisector 1000"), &acts);
         let n = 1_000_000;
         let dx = width / n as f64;
-        let (mut m, mut a) = (0.0, 0.0);
+        let (mut m, mut a, mut left) = (0.0, 0.0, 0.0);
         for i in 0..n {
             let xi = lo + (i as f64 + 0.5) * dx;
             let y = agg.membership(xi);
             m += y * xi;
             a += y;
+            if xi < bis {
+                left += y;
+            }
         }
         if a > 0.0 {
             let numeric = m / a;
             prop_assert!((exact - numeric).abs() <= 1e-9 * width, "exact {} numeric {} diff {}", exact, numeric, (exact - numeric).abs() / width);
+            // the bisector splits the area in halves (to the resolution of the 1e6 grid)
+            prop_assert!((left / a - 0.5).abs() <= 1e-5, "bisector {} left fraction {}", bis, left / a);
         }
     }
 }

@@ -258,6 +258,7 @@ pub struct Scratch {
     memb: Vec<f64>,
     nan_input: Vec<bool>,
     act: Vec<f64>,
+    node_vals: Vec<f64>,
     term_act: Vec<f64>,
     wa_num: Vec<f64>,
     wa_den: Vec<f64>,
@@ -291,6 +292,8 @@ pub struct Engine {
     segs: Vec<Option<Vec<Segment>>>,
     out_rules: Vec<Vec<usize>>,
     pieces_cap: usize,
+    pl_ok: Vec<bool>,
+    sizes: [usize; 3],
 }
 
 /// Checks `[A-Za-z_][A-Za-z0-9_]*`.
@@ -511,6 +514,15 @@ impl Engine {
                 }
             }
         }
+        let pl_ok = outputs
+            .iter()
+            .enumerate()
+            .map(|(o, v)| {
+                v.aggregation == Some(SNorm::Maximum)
+                    && v.defuzzifier != Defuzzifier::WeightedAverage
+                    && (0..v.terms.len()).all(|t| segs[out_off[o] + t].is_some())
+            })
+            .collect();
         let mut e = Engine {
             name,
             description,
@@ -524,7 +536,14 @@ impl Engine {
             segs,
             out_rules,
             pieces_cap,
+            pl_ok,
+            sizes: [0; 3],
         };
+        e.sizes = [
+            e.inputs.iter().map(|v| v.terms.len()).sum(),
+            e.outputs.iter().map(|v| v.terms.len()).sum(),
+            e.rules.iter().map(|r| r.nodes.len()).max().unwrap_or(0),
+        ];
         e.rerender();
         Ok(e)
     }
@@ -633,6 +652,7 @@ impl Engine {
             memb: vec![0.0; n_memb],
             nan_input: vec![false; self.inputs.len()],
             act: vec![0.0; self.rules.len()],
+            node_vals: vec![0.0; self.rules.iter().map(|r| r.nodes.len()).max().unwrap_or(0)],
             term_act: vec![0.0; n_out_terms],
             wa_num: vec![0.0; self.outputs.len()],
             wa_den: vec![0.0; self.outputs.len()],
@@ -648,8 +668,7 @@ impl Engine {
     }
 
     fn fit(&self, s: &mut Scratch) {
-        let n_memb: usize = self.inputs.iter().map(|v| v.terms.len()).sum();
-        let n_out_terms: usize = self.outputs.iter().map(|v| v.terms.len()).sum();
+        let [n_memb, n_out_terms, max_nodes] = self.sizes;
         if s.memb.len() != n_memb
             || s.act.len() != self.rules.len()
             || s.term_act.len() != n_out_terms
@@ -657,6 +676,7 @@ impl Engine {
             || s.wa_num.len() != self.outputs.len()
             || s.wa_den.len() != self.outputs.len()
             || s.nan_input.len() != self.inputs.len()
+            || s.node_vals.len() < max_nodes
         {
             *s = self.scratch();
         }
@@ -679,8 +699,15 @@ impl Engine {
         let conj = self.block.conjunction.unwrap_or(TNorm::Minimum);
         let disj = self.block.disjunction.unwrap_or(SNorm::Maximum);
         for (ri, r) in self.rules.iter().enumerate() {
-            let root = r.nodes.len().saturating_sub(1);
-            let a = r.weight * r.antecedent(root, &s.memb, &self.in_off, &s.nan_input, conj, disj);
+            let a = r.weight
+                * r.antecedent(
+                    &mut s.node_vals,
+                    &s.memb,
+                    &self.in_off,
+                    &s.nan_input,
+                    conj,
+                    disj,
+                );
             s.act[ri] = if a > 0.0 { a } else { 0.0 };
         }
         s.term_act.iter_mut().for_each(|v| *v = 0.0);
@@ -722,13 +749,7 @@ impl Engine {
 
     /// Whether output `o` is integrated exactly under the current settings.
     pub fn is_exact(&self, o: usize) -> bool {
-        let Some(v) = self.outputs.get(o) else {
-            return false;
-        };
-        self.integration == Integration::Exact
-            && v.aggregation == Some(SNorm::Maximum)
-            && v.defuzzifier != Defuzzifier::WeightedAverage
-            && (0..v.terms.len()).all(|t| self.segs[self.out_off[o] + t].is_some())
+        self.integration == Integration::Exact && self.pl_ok.get(o).copied().unwrap_or(false)
     }
 
     fn defuzzify(&self, o: usize, s: &mut Scratch) -> (f64, Outcome) {
@@ -901,9 +922,14 @@ impl Engine {
                     );
                     breakpoints.push(v.range.0);
                     for p in &buf.pieces {
-                        if breakpoints.last().is_some_and(|&b| p.x1 > b) {
-                            breakpoints.push(p.x1);
+                        for x in [p.x0, p.x1] {
+                            if breakpoints.last().is_some_and(|&b| x > b) {
+                                breakpoints.push(x);
+                            }
                         }
+                    }
+                    if breakpoints.last().is_some_and(|&b| v.range.1 > b) {
+                        breakpoints.push(v.range.1);
                     }
                 }
             }

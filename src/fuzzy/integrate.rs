@@ -14,7 +14,8 @@ pub(crate) struct ExactBuf {
     pub pieces: Vec<Segment>,
 }
 
-/// Builds the upper envelope of `implication(term_j, h_j)` over `[lo, hi]` into `buf.pieces`.
+/// Builds the upper envelope of `implication(term_j, h_j)` over `[lo, hi]` into `buf.pieces`
+/// (pieces where the set is zero are left out).
 /// `buf.active` holds `(term index, h_j)` and `segs[term]` the term's segments on `[lo, hi]`.
 pub(crate) fn envelope(
     segs: &[Option<Vec<Segment>>],
@@ -70,7 +71,10 @@ pub(crate) fn envelope(
                 TNorm::Minimum => (yu.min(h), yv.min(h)),
                 TNorm::AlgebraicProduct => (yu * h, yv * h),
             };
-            lines.push((yu, yv));
+            // Lines that are zero on the whole interval never raise the envelope.
+            if yu > 0.0 || yv > 0.0 {
+                lines.push((yu, yv));
+            }
         }
         upper_envelope(lines, u, v, pieces);
     }

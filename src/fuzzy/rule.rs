@@ -72,39 +72,44 @@ impl Rule {
         (and, or)
     }
 
-    /// Evaluates the antecedent given the flat membership table.
+    /// Evaluates the antecedent given the flat membership table. The arena is in postfix
+    /// order (children before parents), so one forward pass over `vals` suffices.
     #[inline]
     pub(crate) fn antecedent(
         &self,
-        idx: usize,
+        vals: &mut [f64],
         memb: &[f64],
         offsets: &[usize],
         nan_input: &[bool],
         conj: super::TNorm,
         disj: super::SNorm,
     ) -> f64 {
-        match self.nodes[idx] {
-            Node::Is {
-                input,
-                term,
-                negated,
-            } => {
-                let m = memb[offsets[input] + term];
-                if negated {
-                    if nan_input[input] { 0.0 } else { 1.0 - m }
-                } else {
-                    m
+        let mut last = 0.0;
+        for (i, n) in self.nodes.iter().enumerate() {
+            let v = match *n {
+                Node::Is {
+                    input,
+                    term,
+                    negated,
+                } => {
+                    let m = memb[offsets[input] + term];
+                    if !negated {
+                        m
+                    } else if nan_input[input] {
+                        0.0
+                    } else {
+                        1.0 - m
+                    }
                 }
+                Node::And(l, r) => conj.compute(vals[l], vals[r]),
+                Node::Or(l, r) => disj.compute(vals[l], vals[r]),
+            };
+            if let Some(slot) = vals.get_mut(i) {
+                *slot = v;
             }
-            Node::And(l, r) => conj.compute(
-                self.antecedent(l, memb, offsets, nan_input, conj, disj),
-                self.antecedent(r, memb, offsets, nan_input, conj, disj),
-            ),
-            Node::Or(l, r) => disj.compute(
-                self.antecedent(l, memb, offsets, nan_input, conj, disj),
-                self.antecedent(r, memb, offsets, nan_input, conj, disj),
-            ),
+            last = v;
         }
+        last
     }
 
     /// Recomputes the canonical text from variable and term names.
