@@ -97,41 +97,9 @@ pub fn run(args: &FisArgs) -> anyhow::Result<()> {
             sampled,
         } => {
             let engine = load(fll, *sampled)?;
-            let mut rdr = csv::Reader::from_path(inputs)
+            let file = std::fs::File::open(inputs)
                 .with_context(|| format!("reading {}", inputs.display()))?;
-            let header = rdr.headers()?.clone();
-            let mut map = Vec::with_capacity(header.len());
-            for h in header.iter() {
-                let h = h.trim();
-                map.push(
-                    engine.input_index(h).with_context(|| {
-                        format!("CSV column '{h}' is not an input of the engine")
-                    })?,
-                );
-            }
-            let mut out = std::io::BufWriter::new(std::io::stdout().lock());
-            use std::io::Write as _;
-            let names: Vec<&str> = engine.outputs().iter().map(|o| o.name()).collect();
-            writeln!(out, "{}", names.join(","))?;
-            let mut x = vec![f64::NAN; engine.inputs().len()];
-            let mut y = vec![f64::NAN; engine.outputs().len()];
-            let mut scratch = engine.scratch();
-            for (row, rec) in rdr.records().enumerate() {
-                let rec = rec.with_context(|| format!("CSV row {}", row + 2))?;
-                x.iter_mut().for_each(|v| *v = f64::NAN);
-                for (col, field) in rec.iter().enumerate() {
-                    let Some(&i) = map.get(col) else {
-                        bail!("CSV row {}: more fields than header columns", row + 2)
-                    };
-                    x[i] = field.trim().parse::<f64>().with_context(|| {
-                        format!("CSV row {}: '{}' is not a number", row + 2, field)
-                    })?;
-                }
-                engine.evaluate(&x, &mut y, &mut scratch);
-                let cells: Vec<String> = y.iter().map(|v| format!("{v}")).collect();
-                writeln!(out, "{}", cells.join(","))?;
-            }
-            Ok(())
+            eval_csv(&engine, file, std::io::stdout().lock())
         }
         FisCommand::Bench {
             fll,
@@ -181,5 +149,109 @@ pub fn run(args: &FisArgs) -> anyhow::Result<()> {
             );
             Ok(())
         }
+    }
+}
+
+/// Evaluates `engine` on a CSV (header of input names, any order; missing inputs are NaN)
+/// and writes a CSV of outputs (header of output names, Rust `{}` floats). Separate from
+/// `run` so it can be tested and reused.
+pub fn eval_csv(
+    engine: &Engine,
+    input: impl std::io::Read,
+    out: impl std::io::Write,
+) -> anyhow::Result<()> {
+    use std::io::Write as _;
+    let mut rdr = csv::Reader::from_reader(input);
+    let header = rdr.headers()?.clone();
+    let mut map = Vec::with_capacity(header.len());
+    for h in header.iter() {
+        let h = h.trim();
+        map.push(
+            engine
+                .input_index(h)
+                .with_context(|| format!("CSV column '{h}' is not an input of the engine"))?,
+        );
+    }
+    let mut out = std::io::BufWriter::new(out);
+    let names: Vec<&str> = engine.outputs().iter().map(|o| o.name()).collect();
+    writeln!(out, "{}", names.join(","))?;
+    let mut x = vec![f64::NAN; engine.inputs().len()];
+    let mut y = vec![f64::NAN; engine.outputs().len()];
+    let mut scratch = engine.scratch();
+    for (row, rec) in rdr.records().enumerate() {
+        let rec = rec.with_context(|| format!("CSV row {}", row + 2))?;
+        x.iter_mut().for_each(|v| *v = f64::NAN);
+        for (col, field) in rec.iter().enumerate() {
+            let Some(&i) = map.get(col) else {
+                bail!("CSV row {}: more fields than header columns", row + 2)
+            };
+            x[i] = field
+                .trim()
+                .parse::<f64>()
+                .with_context(|| format!("CSV row {}: '{}' is not a number", row + 2, field))?;
+        }
+        engine.evaluate(&x, &mut y, &mut scratch);
+        let cells: Vec<String> = y.iter().map(|v| format!("{v}")).collect();
+        writeln!(out, "{}", cells.join(","))?;
+    }
+    out.flush()?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const FLL: &str = "Engine: t
+InputVariable: x
+  range: 0 1
+  term: lo Ramp 1 0
+  term: hi Ramp 0 1
+OutputVariable: z
+  range: 0 10
+  aggregation: Maximum
+  defuzzifier: WeightedAverage
+  term: L Constant 2
+  term: H Constant 8
+RuleBlock:
+  rule: if x is lo then z is L
+  rule: if x is hi then z is H
+";
+
+    #[test]
+    fn eval_csv_prints_header_and_rows() {
+        let e = Engine::from_fll(FLL).unwrap();
+        let mut out = Vec::new();
+        eval_csv(&e, "x\n0.25\n1\n".as_bytes(), &mut out).unwrap();
+        assert_eq!(String::from_utf8(out).unwrap(), "z\n3.5\n8\n");
+        let err = eval_csv(&e, "y\n1\n".as_bytes(), Vec::new()).unwrap_err();
+        assert!(err.to_string().contains("'y' is not an input"));
+    }
+
+    #[test]
+    fn export_round_trips_a_file() {
+        let dir = std::env::temp_dir().join(format!("fuzzynav-fis-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let (a, b) = (dir.join("a.fll"), dir.join("b.fll"));
+        std::fs::write(&a, FLL).unwrap();
+        let args = FisArgs {
+            command: FisCommand::Export {
+                controller: None,
+                input: Some(a),
+                output: Some(b.clone()),
+            },
+        };
+        run(&args).unwrap();
+        let back = Engine::from_fll(&std::fs::read_to_string(&b).unwrap()).unwrap();
+        assert_eq!(back, Engine::from_fll(FLL).unwrap());
+        let missing = FisArgs {
+            command: FisCommand::Export {
+                controller: Some("behaviour".into()),
+                input: None,
+                output: None,
+            },
+        };
+        assert!(run(&missing).is_err());
+        let _ = std::fs::remove_dir_all(dir);
     }
 }
