@@ -927,3 +927,33 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 2000, .. ProptestConfig::default() })]
+    /// Random edits of a valid file never panic the importer, and whatever imports evaluates
+    /// (and explains) without panicking on arbitrary inputs, NaN included.
+    #[test]
+    fn mutated_fll_never_panics(
+        edits in prop::collection::vec((0usize..400, prop::sample::select(vec![
+            "", " ", "(", ")", "and", "or", "not", "is", "x", "z", "lo", "0", "-1", "nan", "inf",
+            "1e308", ":", "\n", "Triangle", "Constant", "with", "then", "#",
+        ])), 1..6),
+        xs in prop::collection::vec(prop::num::f64::ANY, 0..3),
+    ) {
+        let mut text = GOOD.to_string();
+        for (pos, s) in edits {
+            let mut p = pos.min(text.len());
+            while !text.is_char_boundary(p) { p -= 1; }
+            let end = (p + 2).min(text.len());
+            let end = if text.is_char_boundary(end) { end } else { p };
+            text.replace_range(p..end, s);
+        }
+        if let Ok(e) = Engine::from_fll(&text) {
+            let mut s = e.scratch();
+            let mut y = vec![0.0; e.outputs().len()];
+            e.evaluate(&xs, &mut y, &mut s);
+            let _ = e.explain(&xs);
+            prop_assert_eq!(Engine::from_fll(&e.to_fll()).ok(), Some(e.clone()));
+        }
+    }
+}
