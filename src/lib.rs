@@ -7,6 +7,7 @@
 
 pub mod cli;
 pub mod experiment;
+pub mod files;
 pub mod fuzzy;
 pub mod nav;
 pub mod render;

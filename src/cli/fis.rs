@@ -5,7 +5,8 @@ use std::time::Instant;
 
 use anyhow::{Context, bail};
 
-use crate::fuzzy::{Engine, builtin_controller};
+use crate::fuzzy::Engine;
+use crate::nav::ControllerKind;
 
 /// Arguments of `fuzzynav fis`: tools for FLL controllers.
 #[derive(Debug, clap::Args)]
@@ -20,9 +21,9 @@ pub struct FisArgs {
 pub enum FisCommand {
     /// Write a controller as FLL (a built-in one, or re-export an FLL file).
     Export {
-        /// Built-in controller name (behaviour, motion).
-        #[arg(long, conflicts_with = "input", required_unless_present = "input")]
-        controller: Option<String>,
+        /// Built-in controller (the embedded default definition).
+        #[arg(long, value_enum, conflicts_with = "input", required_unless_present = "input")]
+        controller: Option<ControllerKind>,
         /// FLL file to import and re-export.
         #[arg(long)]
         input: Option<PathBuf>,
@@ -73,20 +74,15 @@ pub fn run(args: &FisArgs) -> anyhow::Result<()> {
             output,
         } => {
             let engine = match (controller, input) {
-                (Some(name), _) => {
-                    let text = builtin_controller(name)
-                        .with_context(|| format!("no built-in controller named '{name}'"))?;
-                    Engine::from_fll(text)
-                        .with_context(|| format!("built-in controller '{name}'"))?
-                }
+                (Some(kind), _) => Engine::from_fll(kind.default_fll())
+                    .with_context(|| format!("built-in controller '{}'", kind.name()))?,
                 (None, Some(path)) => load(path, false)?,
                 (None, None) => bail!("give --controller NAME or --input FILE.fll"),
             };
             let fll = engine.to_fll();
             match output {
-                Some(p) => {
-                    std::fs::write(p, fll).with_context(|| format!("writing {}", p.display()))?
-                }
+                Some(p) => crate::files::write_atomically(p, fll.as_bytes())
+                    .with_context(|| format!("writing {}", p.display()))?,
                 None => print!("{fll}"),
             }
             Ok(())
@@ -244,14 +240,16 @@ RuleBlock:
         run(&args).unwrap();
         let back = Engine::from_fll(&std::fs::read_to_string(&b).unwrap()).unwrap();
         assert_eq!(back, Engine::from_fll(FLL).unwrap());
-        let missing = FisArgs {
+        let builtin = FisArgs {
             command: FisCommand::Export {
-                controller: Some("behaviour".into()),
+                controller: Some(ControllerKind::Behaviour),
                 input: None,
-                output: None,
+                output: Some(b.clone()),
             },
         };
-        assert!(run(&missing).is_err());
+        run(&builtin).unwrap();
+        let exported = Engine::from_fll(&std::fs::read_to_string(&b).unwrap()).unwrap();
+        assert_eq!(exported, Engine::from_fll(crate::nav::controllers::BEHAVIOUR_FLL).unwrap());
         let _ = std::fs::remove_dir_all(dir);
     }
 }

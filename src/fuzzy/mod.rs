@@ -6,7 +6,6 @@
 //! activations and the aggregated output set for plotting. Centroid, bisector and mean of
 //! maximum are integrated exactly for piecewise-linear terms. See `docs/fuzzy-engine.md`.
 
-pub mod builtin;
 mod engine;
 mod fll;
 mod integrate;
@@ -14,7 +13,6 @@ mod ops;
 mod rule;
 mod term;
 
-pub use builtin::builtin_controller;
 pub use engine::{
     AggregatedSet, Defuzzifier, Engine, EngineError, EngineParts, Explanation, InputVariable,
     Integration, Outcome, OutputExplanation, OutputVariable, RuleBlock, Scratch, valid_name,

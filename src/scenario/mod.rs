@@ -12,8 +12,7 @@ mod spec;
 mod validate;
 
 use std::fs;
-use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
@@ -190,7 +189,7 @@ impl Scenario {
             action: "cannot serialise",
             source: std::io::Error::other(e.to_string()),
         })?;
-        write_atomically(path, text.as_bytes()).map_err(|(action, source)| ScenarioError::Io {
+        crate::files::write_atomically(path, text.as_bytes()).map_err(|crate::files::WriteError { action, source }| ScenarioError::Io {
             origin,
             action,
             source,
@@ -235,47 +234,6 @@ fn strip_bom(text: &str) -> &str {
     text.strip_prefix('\u{feff}').unwrap_or(text)
 }
 
-/// Temp file + fsync + rename + directory fsync. On failure the temp file is removed and the
-/// target is untouched.
-fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), (&'static str, std::io::Error)> {
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let file_name = path.file_name().ok_or_else(|| {
-        (
-            "cannot write",
-            std::io::Error::other("the path names no file"),
-        )
-    })?;
-    let mut tmp_name = std::ffi::OsString::from(".");
-    tmp_name.push(file_name);
-    tmp_name.push(format!(".tmp-{}", std::process::id()));
-    let tmp = dir.join(tmp_name);
-
-    let result = (|| {
-        let mut f = fs::OpenOptions::new()
-            .write(true)
-            .create(true)
-            .truncate(true)
-            .open(&tmp)
-            .map_err(|e| ("cannot create a temporary file", e))?;
-        f.write_all(bytes).map_err(|e| ("cannot write", e))?;
-        f.sync_all().map_err(|e| ("cannot sync", e))?;
-        drop(f);
-        fs::rename(&tmp, path).map_err(|e| ("cannot replace", e))?;
-        Ok(())
-    })();
-    if result.is_err() {
-        let _ = fs::remove_file(&tmp);
-        return result;
-    }
-    // Make the rename itself durable; not all platforms can open a directory, so best effort.
-    if let Ok(d) = fs::File::open(&dir) {
-        let _ = d.sync_all();
-    }
-    Ok(())
-}
 
 #[cfg(test)]
 mod tests {
