@@ -59,6 +59,12 @@ pub struct VirtualObstacleParams {
     pub goal_clearance: f64,
     /// Fallback when no mouth is found: G this far back from the robot, away from the target.
     pub fallback_backoff: f64,
+    /// The pocket must be closed toward the target: some remembered hit lies within this
+    /// distance ahead of the robot (toward T) and within `bottom_half_width` of the axis. A
+    /// narrow passage with the target beyond also reads as ESP, but it has no bottom and needs
+    /// no escape.
+    pub bottom_search_depth: f64,
+    pub bottom_half_width: f64,
     /// Both arms must reach at least this far outward past the robot (s_tip ≥ this): a flat
     /// wall with the target behind it also reads as ESP, but it has no mouth to close.
     pub min_pocket_depth: f64,
@@ -94,6 +100,8 @@ impl Default for VirtualObstacleParams {
             goal_clearance: 0.3,
             fallback_backoff: 2.0,
             min_pocket_depth: 0.3,
+            bottom_search_depth: 1.5,
+            bottom_half_width: 0.5,
             max_virtual_obstacles: 16,
         }
     }
@@ -352,6 +360,9 @@ impl VirtualObstacleAlgorithm {
     ) -> Option<Episode> {
         let into_pocket = (final_target - origin).normalize_or(DVec2::X);
         let left = into_pocket.perp();
+        if !self.has_bottom(origin, into_pocket, left) {
+            return None;
+        }
         let left_tip = self.side_tip(origin, into_pocket, left, 1.0);
         let right_tip = self.side_tip(origin, into_pocket, left, -1.0);
         let (Some((s_left, t_left)), Some((s_right, t_right))) = (left_tip, right_tip) else {
@@ -433,6 +444,16 @@ impl VirtualObstacleAlgorithm {
         self.hits_in_world.iter().all(|hit| {
             let along = ((*hit - from).dot(segment) / length_squared).clamp(0.0, 1.0);
             hit.distance_squared(from + along * segment) >= clearance_squared
+        })
+    }
+
+    /// Whether a remembered hit closes the way from `origin` toward the target.
+    fn has_bottom(&self, origin: DVec2, into_pocket: DVec2, left: DVec2) -> bool {
+        let p = self.params;
+        self.hits_in_world.iter().any(|hit| {
+            let relative = *hit - origin;
+            let ahead = relative.dot(into_pocket);
+            ahead >= 0.0 && ahead <= p.bottom_search_depth && relative.dot(left).abs() <= p.bottom_half_width
         })
     }
 
