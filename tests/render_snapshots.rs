@@ -456,7 +456,15 @@ fn uploads_follow_what_changed_and_draw_calls_stay_constant() {
     assert!(first.world_rebuilt && first.overlay_rebuilt);
     assert!(first.draw_calls <= 6, "{first:?}");
 
-    // Fifty more trail rows: no static re-upload, and only the new segments are uploaded.
+    // The same view again: only the per-frame layer (robot, cones, trail tail) is uploaded.
+    let Ok((_, steady)) = r.render(&view, &camera, size) else {
+        panic!("render failed")
+    };
+    assert!(!steady.world_rebuilt && !steady.overlay_rebuilt && steady.trail_segments_added == 0);
+    assert!(steady.bytes_uploaded < first.bytes_uploaded, "{steady:?}");
+
+    // Fifty more trail rows: no static re-upload; at most the new segments (136 B each: 4
+    // vertices and 6 indices) on top of the per-frame layer.
     view.trail = &scene.trail;
     let Ok((_, second)) = r.render(&view, &camera, size) else {
         panic!("render failed")
@@ -465,10 +473,13 @@ fn uploads_follow_what_changed_and_draw_calls_stay_constant() {
         !second.world_rebuilt && !second.overlay_rebuilt,
         "{second:?}"
     );
-    assert!(second.trail_segments_added > 0 && second.trail_segments_added <= 50);
+    // (New rows on a straight leg may only extend the open tail: no finished segment yet.)
+    assert!(second.trail_segments_added <= 50, "{second:?}");
+    let segment_bytes = 4 * 28 + 6 * 4;
     assert!(
-        second.bytes_uploaded < first.bytes_uploaded / 4,
-        "{first:?} vs {second:?}"
+        second.bytes_uploaded
+            <= steady.bytes_uploaded + (second.trail_segments_added + 1) * segment_bytes,
+        "{steady:?} vs {second:?}"
     );
 
     // Zoom and pan do not re-tessellate anything.

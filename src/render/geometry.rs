@@ -361,7 +361,7 @@ pub fn trail_segment(
 ) -> Option<([Vertex; 4], [u32; 6])> {
     let along = to - from;
     let length = along.length();
-    if !(length > 1e-9) {
+    if length.is_nan() || length <= 1e-9 {
         return None;
     }
     let d = (along / length).as_vec2();

@@ -10,6 +10,7 @@
 //! navigator overlay (virtual obstacles, intermediate targets; keyed by content), the robot and
 //! targets, then text with egui.
 
+pub mod bench;
 pub mod camera;
 pub mod geometry;
 pub mod headless;
@@ -19,6 +20,7 @@ pub mod pipeline;
 pub mod renderer;
 pub mod scene;
 pub mod snapshot;
+pub mod trail;
 pub mod view;
 
 use std::path::{Path, PathBuf};

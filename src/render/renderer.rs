@@ -9,12 +9,9 @@ use super::labels::paint_labels;
 use super::palette::{self, Rgba};
 use super::pipeline::{Globals, GrowableBuffer, ScenePipeline};
 use super::scene;
+use super::trail::{TrailSegment, TrailSimplifier};
 use super::view::SceneView;
 use crate::sim::{Behaviour, TraceRow};
-
-/// Trail points closer than this to the last drawn one are merged (m), unless the behaviour
-/// changes. 5 mm is far below a pixel's worth of chord error on any robot path.
-pub const TRAIL_MIN_SEGMENT_M: f64 = 0.005;
 
 /// What one frame cost, so "upload proportional to what changed" can be checked and shown.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -99,15 +96,17 @@ impl CachedLayer {
     }
 }
 
-/// An append-only trail on the GPU: new rows become new segments; only they are uploaded.
+/// An append-only trail on the GPU: new rows go through the simplifier, and only the segments
+/// it finishes are uploaded. The open tail is drawn with the dynamic layer.
 struct TrailLayer {
     layer: CachedLayer,
     vertex_count: u32,
     rows_done: usize,
     first_row: Option<DVec2>,
     last_row: Option<DVec2>,
-    last_drawn: Option<(DVec2, Option<Behaviour>)>,
+    simplifier: TrailSimplifier,
     segments: u64,
+    finished: Vec<TrailSegment>,
     new_vertices: Vec<Vertex>,
     new_indices: Vec<u32>,
 }
@@ -120,8 +119,9 @@ impl TrailLayer {
             rows_done: 0,
             first_row: None,
             last_row: None,
-            last_drawn: None,
+            simplifier: TrailSimplifier::new(),
             segments: 0,
+            finished: Vec::new(),
             new_vertices: Vec::new(),
             new_indices: Vec::new(),
         }
@@ -135,7 +135,7 @@ impl TrailLayer {
         self.rows_done = 0;
         self.first_row = None;
         self.last_row = None;
-        self.last_drawn = None;
+        self.simplifier = TrailSimplifier::new();
         self.segments = 0;
     }
 
@@ -149,7 +149,7 @@ impl TrailLayer {
             && self.last_row == trail.get(self.rows_done - 1).map(|r| r.pose.position)
     }
 
-    /// Appends the rows not yet uploaded; returns (bytes uploaded, segments added).
+    /// Appends the rows not yet seen; returns (bytes uploaded, segments added).
     fn update(
         &mut self,
         device: &wgpu::Device,
@@ -162,33 +162,30 @@ impl TrailLayer {
         if !self.continues(trail) {
             self.reset();
         }
-        self.new_vertices.clear();
-        self.new_indices.clear();
-        let before = self.segments;
+        self.finished.clear();
         for row in &trail[self.rows_done..] {
-            let p = row.pose.position;
-            let behaviour = row.behaviour;
-            match self.last_drawn {
-                None => self.last_drawn = Some((p, behaviour)),
-                Some((from, last_behaviour)) => {
-                    let far_enough = (p - from).length() >= TRAIL_MIN_SEGMENT_M;
-                    if far_enough || behaviour != last_behaviour {
-                        let base = self.vertex_count + self.new_vertices.len() as u32;
-                        if let Some((v, i)) =
-                            trail_segment(from, p, width_px, color(behaviour), base)
-                        {
-                            self.new_vertices.extend_from_slice(&v);
-                            self.new_indices.extend_from_slice(&i);
-                            self.segments += 1;
-                        }
-                        self.last_drawn = Some((p, behaviour));
-                    }
-                }
-            }
+            self.simplifier
+                .push(row.pose.position, row.behaviour, &mut self.finished);
         }
         self.rows_done = trail.len();
         self.first_row = trail.first().map(|r| r.pose.position);
         self.last_row = trail.last().map(|r| r.pose.position);
+        self.new_vertices.clear();
+        self.new_indices.clear();
+        for segment in &self.finished {
+            let base = self.vertex_count + self.new_vertices.len() as u32;
+            if let Some((v, i)) = trail_segment(
+                segment.from,
+                segment.to,
+                width_px,
+                color(segment.behaviour),
+                base,
+            ) {
+                self.new_vertices.extend_from_slice(&v);
+                self.new_indices.extend_from_slice(&i);
+                self.segments += 1;
+            }
+        }
         let bytes = self.layer.vertices.append(
             device,
             queue,
@@ -202,7 +199,20 @@ impl TrailLayer {
         );
         self.vertex_count += self.new_vertices.len() as u32;
         self.layer.index_count += self.new_indices.len() as u32;
-        (bytes, self.segments - before)
+        (bytes, self.finished.len() as u64)
+    }
+
+    /// Adds the open tail (last finished point to the newest point) to a per-frame mesh.
+    fn add_tail(&self, mesh: &mut Mesh, width_px: f32, color: fn(Option<Behaviour>) -> Rgba) {
+        if let Some(tail) = self.simplifier.tail() {
+            let base = mesh.buffers.vertices.len() as u32;
+            if let Some((v, i)) =
+                trail_segment(tail.from, tail.to, width_px, color(tail.behaviour), base)
+            {
+                mesh.buffers.vertices.extend_from_slice(&v);
+                mesh.buffers.indices.extend_from_slice(&i);
+            }
+        }
     }
 }
 
@@ -404,18 +414,27 @@ impl SceneRenderer {
         stats.trail_segments = self.trail.segments;
         stats.trail_segments_added = added;
         let ghost_trail: &[TraceRow] = view.ghost.map(|g| g.trail).unwrap_or(&[]);
+        let ghost_width = (width * 0.8).max(1.0);
         let (bytes, _) = self.ghost_trail.update(
             device,
             queue,
             encoder,
             ghost_trail,
-            (width * 0.8).max(1.0),
+            ghost_width,
             palette::ghost_behaviour_color,
         );
         stats.bytes_uploaded += bytes;
 
-        // The dynamic layer: cones first, then robot and targets, in one buffer pair.
+        // The dynamic layer: trail tails and cones first, then robot and targets, in one buffer
+        // pair.
         self.scratch.clear();
+        self.ghost_trail.add_tail(
+            &mut self.scratch,
+            ghost_width,
+            palette::ghost_behaviour_color,
+        );
+        self.trail
+            .add_tail(&mut self.scratch, width, palette::behaviour_color);
         scene::build_cones(&mut self.scratch, view);
         self.top_scratch.clear();
         scene::build_top(&mut self.top_scratch, view);

@@ -196,7 +196,7 @@ pub fn build_cones(mesh: &mut Mesh, view: &SceneView<'_>) {
     let ring = SonarRing::with_body_radius(*sonar, view.robot.body_radius);
     for (cone, range) in ring.cones(view.pose).iter().zip(ranges) {
         let range = range.clamp(0.0, cone.max_range);
-        if !(range > 0.0) {
+        if range.is_nan() || range <= 0.0 {
             continue;
         }
         let (apex, direction) = (cone.apex_in_world, cone.direction);
