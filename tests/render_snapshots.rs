@@ -394,6 +394,44 @@ fn odd_sizes_read_back_without_skew() {
     snapshot("odd_size_501x301", &scene.view(), (501, 301));
 }
 
+#[test]
+fn display_switches_turn_off_grid_cones_legend_and_names() {
+    let mut scene = HandMade::new();
+    scene.options = RenderOptions { grid: false, cones: false, legend: false, obstacle_names: false, ..RenderOptions::default() };
+    snapshot("options_off", &scene.view(), (640, 400));
+}
+
+#[test]
+fn without_msaa_the_scene_still_renders() {
+    let scene = HandMade::new();
+    let view = scene.view();
+    let Ok(mut r) = HeadlessRenderer::new(HeadlessOptions { software: true, no_msaa: true }) else {
+        panic!("no software adapter")
+    };
+    assert_eq!(r.sample_count(), 1);
+    let camera = default_camera(&view, (320, 200));
+    let Ok((image, stats)) = r.render(&view, &camera, (320, 200)) else { panic!("render failed") };
+    let (msaa, _) = render(&view, None, (320, 200));
+    let (comparison, _) = snap::compare(&msaa, &image);
+    // Only edges differ.
+    assert!(comparison.differing_pixels < comparison.total_pixels / 10, "{comparison:?}");
+    assert!(stats.draw_calls <= 6);
+}
+
+#[test]
+fn render_simulation_png_writes_the_requested_size() {
+    let sim = paper_a_simulation(1.0);
+    let dir = std::env::temp_dir().join(format!("fuzzynav-render-{}", std::process::id()));
+    let _ = std::fs::create_dir_all(&dir);
+    let path = dir.join("sim.png");
+    if let Err(error) = fuzzynav::render::render_simulation_png(&sim, (400, 300), &path) {
+        panic!("{error}");
+    }
+    let Ok(image) = image::open(&path) else { panic!("no PNG at {}", path.display()) };
+    assert_eq!((image.width(), image.height()), (400, 300));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 // ---------------------------------------------------------------- simulated scenes
 
 fn paper_a_simulation(seconds: f64) -> Simulation {

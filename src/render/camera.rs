@@ -11,6 +11,20 @@ use glam::DVec2;
 pub const ZOOM_LIMITS: (f64, f64) = (1.0, 100_000.0);
 
 /// A pan-and-zoom view of the world onto a rectangular viewport.
+///
+/// ```
+/// use fuzzynav::render::Camera;
+/// use glam::DVec2;
+///
+/// // The paper's 12x8 m arena on a 1280x800 image with 20 px free on each side.
+/// let mut camera = Camera::fit(DVec2::ZERO, DVec2::new(12.0, 8.0), DVec2::new(1280.0, 800.0), 20.0);
+/// let corner = camera.screen_from_world(DVec2::new(0.0, 8.0)); // top-left of the arena
+/// assert!((corner.y - 20.0).abs() < 1e-9);
+/// // Zooming at a pixel keeps the world point under it in place.
+/// let under_cursor = camera.world_from_screen(DVec2::new(400.0, 300.0));
+/// camera.zoom_at(DVec2::new(400.0, 300.0), 2.0);
+/// assert!((camera.world_from_screen(DVec2::new(400.0, 300.0)) - under_cursor).length() < 1e-9);
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Camera {
     /// The world point shown at the centre of the viewport (m).

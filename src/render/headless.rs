@@ -109,11 +109,11 @@ impl HeadlessRenderer {
                 slot.get_or_insert_with(|| error.to_string());
             }
         }));
-        let msaa = adapter
-            .get_texture_format_features(HEADLESS_FORMAT)
-            .flags
-            .sample_count_supported(4);
-        let sample_count = if msaa && !options.no_msaa { 4 } else { 1 };
+        let sample_count = if options.no_msaa {
+            1
+        } else {
+            super::renderer::supported_sample_count(&adapter, HEADLESS_FORMAT)
+        };
         let renderer = SceneRenderer::new(&device, HEADLESS_FORMAT, sample_count);
         Ok(Self {
             device,

@@ -9,6 +9,24 @@
 //! compare-mode ghost trail and the trail (append-only GPU buffers), the sonar cones, the
 //! navigator overlay (virtual obstacles, intermediate targets; keyed by content), the robot and
 //! targets, then text with egui.
+//!
+//! In a window (the surface is just another target):
+//! ```ignore
+//! let samples = render::supported_sample_count(&adapter, surface_format);
+//! let mut scene = render::SceneRenderer::new(&device, surface_format, samples);
+//! let msaa = render::create_msaa_texture(&device, surface_format, size, samples); // on resize
+//! // each frame:
+//! let surface_view = frame.texture.create_view(&Default::default());
+//! let msaa_view = msaa.as_ref().map(|t| t.create_view(&Default::default()));
+//! let target = match &msaa_view {
+//!     Some(color) => RenderTarget { color, resolve: Some(&surface_view), size, clear: true },
+//!     None => RenderTarget { color: &surface_view, resolve: None, size, clear: true },
+//! };
+//! let stats = scene.draw(&device, &queue, &mut encoder, &target, &view, &camera);
+//! ```
+//! Set `camera.viewport_origin`/`viewport_size` to draw into the scene area only; set
+//! `RenderOptions::builtin_labels = false` and call [`labels::paint_labels`] from the window's
+//! own egui pass to share its context.
 
 pub mod bench;
 pub mod camera;
@@ -29,7 +47,9 @@ use glam::DVec2;
 
 pub use camera::Camera;
 pub use headless::{HeadlessOptions, HeadlessRenderer, save_png};
-pub use renderer::{FrameStats, RenderTarget, SceneRenderer};
+pub use renderer::{
+    FrameStats, RenderTarget, SceneRenderer, create_msaa_texture, supported_sample_count,
+};
 pub use view::{GhostView, RenderOptions, SceneView, trail_from_points};
 
 use crate::sim::{NavOverlay, Simulation};

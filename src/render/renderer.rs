@@ -44,6 +44,34 @@ pub struct RenderTarget<'a> {
     pub clear: bool,
 }
 
+/// The multisampled colour texture a window needs to draw with a renderer made with
+/// `sample_count > 1`: draw into its view and resolve into the surface texture. Recreate it when
+/// the surface is resized. `None` when `sample_count` is 1 (draw straight into the surface).
+pub fn create_msaa_texture(
+    device: &wgpu::Device,
+    format: wgpu::TextureFormat,
+    size: (u32, u32),
+    sample_count: u32,
+) -> Option<wgpu::Texture> {
+    (sample_count > 1).then(|| {
+        device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("fuzzynav msaa target"),
+            size: wgpu::Extent3d { width: size.0.max(1), height: size.1.max(1), depth_or_array_layers: 1 },
+            mip_level_count: 1,
+            sample_count,
+            dimension: wgpu::TextureDimension::D2,
+            format,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+            view_formats: &[],
+        })
+    })
+}
+
+/// The largest MSAA sample count up to 4 that `adapter` supports for `format`: 4 or 1.
+pub fn supported_sample_count(adapter: &wgpu::Adapter, format: wgpu::TextureFormat) -> u32 {
+    if adapter.get_texture_format_features(format).flags.sample_count_supported(4) { 4 } else { 1 }
+}
+
 /// A layer uploaded once and again only when its content key changes.
 struct CachedLayer {
     vertices: GrowableBuffer,
