@@ -27,6 +27,10 @@ pub struct RenderArgs {
     /// Run until the simulation ends (the default when --time-s is not given).
     #[arg(long)]
     pub until_end: bool,
+    /// Use the software rasterizer (lavapipe/llvmpipe) for a reproducible image; the same as
+    /// FUZZYNAV_SOFTWARE_RENDER=1.
+    #[arg(long)]
+    pub software: bool,
 }
 
 /// Parses "1280x800" (also "1280X800") into (width, height).
@@ -66,7 +70,9 @@ pub fn advance(sim: &mut Simulation, time_s: Option<f64>) {
 pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     let mut sim = build_simulation(args)?;
     advance(&mut sim, args.time_s);
-    crate::render::render_simulation_png(&sim, args.size, &args.output)
+    let mut options = crate::render::HeadlessOptions::from_env();
+    options.software |= args.software;
+    crate::render::render_simulation_png_with(&sim, args.size, &args.output, options)
         .with_context(|| format!("rendering {}", args.output.display()))?;
     Ok(())
 }

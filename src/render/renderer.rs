@@ -56,7 +56,11 @@ pub fn create_msaa_texture(
     (sample_count > 1).then(|| {
         device.create_texture(&wgpu::TextureDescriptor {
             label: Some("fuzzynav msaa target"),
-            size: wgpu::Extent3d { width: size.0.max(1), height: size.1.max(1), depth_or_array_layers: 1 },
+            size: wgpu::Extent3d {
+                width: size.0.max(1),
+                height: size.1.max(1),
+                depth_or_array_layers: 1,
+            },
             mip_level_count: 1,
             sample_count,
             dimension: wgpu::TextureDimension::D2,
@@ -69,7 +73,15 @@ pub fn create_msaa_texture(
 
 /// The largest MSAA sample count up to 4 that `adapter` supports for `format`: 4 or 1.
 pub fn supported_sample_count(adapter: &wgpu::Adapter, format: wgpu::TextureFormat) -> u32 {
-    if adapter.get_texture_format_features(format).flags.sample_count_supported(4) { 4 } else { 1 }
+    if adapter
+        .get_texture_format_features(format)
+        .flags
+        .sample_count_supported(4)
+    {
+        4
+    } else {
+        1
+    }
 }
 
 /// A layer uploaded once and again only when its content key changes.
