@@ -299,3 +299,56 @@ pub fn build_top(mesh: &mut Mesh, view: &SceneView<'_>) {
         heading,
     );
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::render::view::RenderOptions;
+    use crate::sim::{Arena, NavOverlay, SonarParams};
+
+    #[test]
+    fn sensor_one_is_drawn_on_the_robots_left() {
+        let options = RenderOptions::default();
+        let overlay = NavOverlay::default();
+        let pose = Pose::new(DVec2::new(5.0, 4.0), 0.0); // heading +x: left is +y
+        let sonar = SonarParams::default();
+        let mut ranges = [sonar.max_range; 7];
+        ranges[0] = 0.5; // only sensor 1 senses something
+        let view = SceneView {
+            arena: Arena {
+                min: DVec2::ZERO,
+                max: DVec2::new(12.0, 8.0),
+                wall_thickness: 0.1,
+            },
+            obstacles: &[],
+            robot: RobotParams::default(),
+            pose,
+            sonar,
+            ranges: Some(ranges),
+            trail: &[],
+            target: DVec2::new(10.0, 4.0),
+            overlay: &overlay,
+            ghost: None,
+            options: &options,
+            edit_generation: 0,
+            time_s: None,
+        };
+        let mut mesh = Mesh::new();
+        build_cones(&mut mesh, &view);
+        let sensing = palette::CONE_SENSING.0;
+        let sensing_vertices: Vec<_> = mesh
+            .buffers
+            .vertices
+            .iter()
+            .filter(|v| v.color.0[..3] == sensing[..3])
+            .collect();
+        assert!(!sensing_vertices.is_empty());
+        assert!(sensing_vertices.iter().all(|v| v.position[1] > 4.0 + 0.19));
+        // The sensing fan is 0.5 m long, from the body edge.
+        assert!(
+            sensing_vertices
+                .iter()
+                .all(|v| v.position[1] < 4.0 + 0.2 + 0.5 + 1e-3)
+        );
+    }
+}
