@@ -27,6 +27,7 @@ pub fn wrap_angle(angle: f64) -> f64 {
 /// Where the robot is: the centre P of the wheel axle and the heading θ (rad, CCW from +x).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Pose {
+    /// P in the world frame (m).
     pub position: DVec2,
     /// θ in radians, kept wrapped to (−π, π].
     pub heading: f64,
@@ -118,7 +119,9 @@ impl WheelSpeeds {
 /// Body-frame velocity: v (m/s) along the heading and w (rad/s) about the vertical.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct BodyVelocity {
+    /// v (m/s), positive forward.
     pub linear: f64,
+    /// w (rad/s), positive counter-clockwise.
     pub angular: f64,
 }
 
@@ -184,7 +187,9 @@ impl Default for RobotParams {
 /// The robot's state in the simulation: its constants and its pose.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Robot {
+    /// The constants (wheel radius, half track, body radius, motor limit).
     pub params: RobotParams,
+    /// Where the robot is now.
     pub pose: Pose,
 }
 
@@ -239,5 +244,29 @@ impl Robot {
         self.pose = integrate_pose(self.pose, velocity, dt);
         debug_assert!(self.pose.position.is_finite() && self.pose.heading.is_finite());
         velocity
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn series_and_closed_form_agree_at_the_threshold() {
+        for x in [
+            SERIES_THRESHOLD * 0.999,
+            SERIES_THRESHOLD * 1.001,
+            -SERIES_THRESHOLD * 1.001,
+        ] {
+            let (s, c) = arc_factors(x);
+            assert!((s - x.sin() / x).abs() < 1e-15, "sin(x)/x at {x}");
+            // (1 − cos x)/x through 2 sin²(x/2)/x, which has no cancellation.
+            let half = (x / 2.0).sin();
+            assert!(
+                (c - 2.0 * half * half / x).abs() < 1e-15,
+                "(1 − cos x)/x at {x}"
+            );
+        }
+        assert_eq!(arc_factors(0.0), (1.0, 0.0));
     }
 }
