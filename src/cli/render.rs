@@ -77,18 +77,12 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// LEAD: wire the scenario here once `scenario` and `Scenario::build` land:
-/// ```ignore
-/// let scenario = crate::scenario::Scenario::load(&args.scenario)
-///     .with_context(|| format!("loading {}", args.scenario.display()))?;
-/// Ok(scenario.build(args.method))
-/// ```
+/// Loads the scenario and builds its simulation with the requested method.
 fn build_simulation(args: &RenderArgs) -> anyhow::Result<Simulation> {
-    anyhow::bail!(
-        "cannot load {} with --method {:?}: the scenario loader is not wired into `fuzzynav render` yet",
-        args.scenario.display(),
-        args.method
-    )
+    let scenario = crate::scenario::Scenario::load(&args.scenario)?;
+    let controllers =
+        crate::nav::Controllers::defaults().context("the embedded controllers")?;
+    Ok(crate::experiment::build_simulation(&scenario, args.method, None, &controllers)?)
 }
 
 #[cfg(test)]
