@@ -48,7 +48,7 @@ impl Default for SonarParams {
             mounting_angles: [90.0, 60.0, 30.0, 0.0, -30.0, -60.0, -90.0].map(|a| a * deg),
             half_aperture: 15.0 * deg,
             max_range: 3.0,
-            detection_threshold: 1.2,
+            detection_threshold: 1.0,
             noise_std: 0.0,
         }
     }

@@ -16,7 +16,10 @@ pub use virtual_obstacle::{Episode, Mouth, VirtualObstacleAlgorithm, VirtualObst
 use crate::fuzzy::Engine;
 use crate::nav::controllers::{BindError, Controllers};
 use crate::nav::perception::perceive;
-use crate::sim::{Behaviour, Decision, NavInput, NavOverlay, Navigator, Perception};
+use crate::sim::robot::wrap_angle;
+use crate::sim::{
+    Behaviour, Decision, NavInput, NavOverlay, Navigator, Perception, Pose, SonarReadings, SonarRing,
+};
 
 /// Fuzzy behaviour control + virtual obstacle navigation (the proposed method).
 #[derive(Debug, Clone)]
@@ -127,8 +130,10 @@ impl Navigator for ProposedNavigator {
         // 3. The open episode.
         self.virtual_obstacles.update_episode(pose.position, input.time, body_radius);
         // 4. The trigger, on the previous step's behaviour value.
+        let way_ahead = reading_toward(&readings, input.sonar, pose, input.target);
         self.virtual_obstacles.consider_trigger(
             self.previous_behaviour_value,
+            way_ahead,
             pose.position,
             input.target,
             input.time,
@@ -162,4 +167,17 @@ impl Navigator for ProposedNavigator {
     fn escapes(&self) -> u32 {
         self.virtual_obstacles.episode_counts().0
     }
+}
+
+/// The reading of the sonar whose axis points closest to `target`.
+fn reading_toward(readings: &SonarReadings, sonar: &SonarRing, pose: Pose, target: DVec2) -> f64 {
+    let bearing = (target - pose.position).to_angle();
+    let mut best = (f64::INFINITY, sonar.params().max_range);
+    for (i, &range) in readings.ranges.iter().enumerate() {
+        let off_axis = wrap_angle(sonar.cone(i, pose).direction - bearing).abs();
+        if off_axis < best.0 {
+            best = (off_axis, range);
+        }
+    }
+    best.1
 }

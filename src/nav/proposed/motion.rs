@@ -19,6 +19,10 @@ pub const OUTPUTS: [&str; 2] = ["omega_left", "omega_right"];
 const TR_RELEASE: f64 = 0.5;
 /// A side is nearer than the other only by more than this margin (m).
 const SIDE_MARGIN: f64 = 0.05;
+/// While μ_OA(B_v) is at least this, the side follows the nearer obstacle...
+const OA_FOLLOW: f64 = 0.5;
+/// ... once it is nearer by more than this margin (m).
+const OA_SWITCH_MARGIN: f64 = 0.15;
 /// Below this |φ_it| the heading error does not choose a side (rad).
 const PHI_DEADBAND: f64 = 5.0 * std::f64::consts::PI / 180.0;
 
@@ -46,6 +50,9 @@ pub struct MotionController {
     bound: BoundController,
     /// The motion engine's TR term on its behaviour input, for the latch.
     target_reaching_term: crate::fuzzy::Term,
+    /// The motion engine's OA term on its behaviour input: while avoiding, the side follows the
+    /// nearer obstacle.
+    obstacle_avoiding_term: crate::fuzzy::Term,
     side: Side,
     previous_mu_tr: f64,
 }
@@ -58,16 +65,24 @@ impl MotionController {
             engine: engine.name().to_string(),
             name: INPUTS[0].to_string(),
         })?;
-        let target_reaching_term = engine.inputs()[behaviour_index]
-            .terms()
-            .iter()
-            .find(|term| term.name == "TR")
-            .cloned()
-            .ok_or_else(|| BindError::MissingInput {
-                engine: engine.name().to_string(),
-                name: "behaviour (term TR)".to_string(),
-            })?;
-        Ok(Self { bound, target_reaching_term, side: Side::ObstacleRight, previous_mu_tr: 1.0 })
+        let term = |name: &str| {
+            engine.inputs()[behaviour_index]
+                .terms()
+                .iter()
+                .find(|term| term.name == name)
+                .cloned()
+                .ok_or_else(|| BindError::MissingInput {
+                    engine: engine.name().to_string(),
+                    name: format!("behaviour (term {name})"),
+                })
+        };
+        Ok(Self {
+            bound,
+            target_reaching_term: term("TR")?,
+            obstacle_avoiding_term: term("OA")?,
+            side: Side::ObstacleRight,
+            previous_mu_tr: 1.0,
+        })
     }
 
     /// The bound definition.
@@ -84,7 +99,20 @@ impl MotionController {
     pub fn evaluate(&mut self, behaviour_value: f64, perception: &Perception) -> WheelSpeeds {
         let mu_tr = self.target_reaching_term.shape.membership(behaviour_value);
         if mu_tr < TR_RELEASE && self.previous_mu_tr >= TR_RELEASE {
-            self.side = choose_side(perception, self.side);
+            self.side = choose_side(perception, self.side, SIDE_MARGIN);
+        } else if self.obstacle_avoiding_term.shape.membership(behaviour_value) >= OA_FOLLOW {
+            // While avoiding, an obstacle clearly nearer on the other side takes over: turning
+            // toward it because the side was latched at an earlier obstacle is what sent the
+            // robot back the way it came in clutter (a proposal beyond paper-spec §4).
+            self.side = match self.side {
+                Side::ObstacleRight if perception.d_left < perception.d_right - OA_SWITCH_MARGIN => {
+                    Side::ObstacleLeft
+                }
+                Side::ObstacleLeft if perception.d_right < perception.d_left - OA_SWITCH_MARGIN => {
+                    Side::ObstacleRight
+                }
+                side => side,
+            };
         }
         self.previous_mu_tr = mu_tr;
 
@@ -107,10 +135,10 @@ impl MotionController {
 
 /// paper-spec §4: the nearer side is the obstacle side; with both sides alike the heading error
 /// decides (avoid by turning toward the target); otherwise keep the previous side.
-fn choose_side(perception: &Perception, previous: Side) -> Side {
-    if perception.d_right < perception.d_left - SIDE_MARGIN {
+fn choose_side(perception: &Perception, previous: Side, margin: f64) -> Side {
+    if perception.d_right < perception.d_left - margin {
         Side::ObstacleRight
-    } else if perception.d_left < perception.d_right - SIDE_MARGIN {
+    } else if perception.d_left < perception.d_right - margin {
         Side::ObstacleLeft
     } else if perception.phi_target.abs() > PHI_DEADBAND {
         if perception.phi_target > 0.0 { Side::ObstacleRight } else { Side::ObstacleLeft }

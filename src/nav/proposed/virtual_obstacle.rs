@@ -57,14 +57,18 @@ pub struct VirtualObstacleParams {
     pub goal_offset_step: f64,
     pub goal_offset_max: f64,
     pub goal_clearance: f64,
-    /// Fallback when no mouth is found: G this far back from the robot, away from the target.
+    /// paper-spec §5's fallback when no valid mouth is found: G `fallback_backoff` back from
+    /// the robot, away from the target, with no virtual obstacle. Off by default: in our runs
+    /// every trigger without a valid mouth was a false alarm (a gap between two obstacles or a
+    /// flat wall with the target behind it), and backing off only made the robot come back to
+    /// it again and again; without an episode the ESP motion rules carry it on.
+    pub fallback: bool,
     pub fallback_backoff: f64,
-    /// The pocket must be closed toward the target: some remembered hit lies within this
-    /// distance ahead of the robot (toward T) and within `bottom_half_width` of the axis. A
-    /// narrow passage with the target beyond also reads as ESP, but it has no bottom and needs
-    /// no escape.
+    /// The pocket must be closed toward the target: the sonar aimed closest to the target
+    /// reads at most this (m). A narrow passage or a gap between two obstacles with the target
+    /// beyond also reads as ESP (every group counts obstacles), but the way ahead is open and
+    /// there is nothing to escape from.
     pub bottom_search_depth: f64,
-    pub bottom_half_width: f64,
     /// Both arms must reach at least this far outward past the robot (s_tip ≥ this): a flat
     /// wall with the target behind it also reads as ESP, but it has no mouth to close.
     pub min_pocket_depth: f64,
@@ -98,10 +102,10 @@ impl Default for VirtualObstacleParams {
             goal_offset_step: 0.25,
             goal_offset_max: 3.0,
             goal_clearance: 0.3,
+            fallback: false,
             fallback_backoff: 2.0,
             min_pocket_depth: 0.3,
             bottom_search_depth: 1.5,
-            bottom_half_width: 0.5,
             max_virtual_obstacles: 16,
         }
     }
@@ -313,11 +317,13 @@ impl VirtualObstacleAlgorithm {
     }
 
     /// Step 4: count steps with a high B_v (the previous step's value) and, when the count is
-    /// reached outside an episode and its cooldown, start an episode. Returns whether one
-    /// started.
+    /// reached outside an episode and its cooldown, start an episode. `way_ahead` is the reading
+    /// of the sonar aimed closest to the target (the pocket's bottom, if any). Returns whether
+    /// one started.
     pub fn consider_trigger(
         &mut self,
         previous_behaviour_value: f64,
+        way_ahead: f64,
         position: DVec2,
         final_target: DVec2,
         time: f64,
@@ -335,6 +341,11 @@ impl VirtualObstacleAlgorithm {
             return false;
         }
         self.high_behaviour_steps = 0;
+        if way_ahead > self.params.bottom_search_depth {
+            self.triggers_without_escape += 1;
+            self.cooldown_until = time + self.params.cooldown;
+            return false;
+        }
         let Some(episode) = self.plan_episode(position, final_target, time, body_radius) else {
             self.triggers_without_escape += 1;
             self.cooldown_until = time + self.params.cooldown;
@@ -360,9 +371,6 @@ impl VirtualObstacleAlgorithm {
     ) -> Option<Episode> {
         let into_pocket = (final_target - origin).normalize_or(DVec2::X);
         let left = into_pocket.perp();
-        if !self.has_bottom(origin, into_pocket, left) {
-            return None;
-        }
         let left_tip = self.side_tip(origin, into_pocket, left, 1.0);
         let right_tip = self.side_tip(origin, into_pocket, left, -1.0);
         let (Some((s_left, t_left)), Some((s_right, t_right))) = (left_tip, right_tip) else {
@@ -420,6 +428,9 @@ impl VirtualObstacleAlgorithm {
     /// remembered hit (trying directions fanned out from straight back), and open no episode at
     /// all when none is clear: a back-off into a remembered wall would only pin the robot there.
     fn fallback_episode(&self, origin: DVec2, into_pocket: DVec2, time: f64, body_radius: f64) -> Option<Episode> {
+        if !self.params.fallback {
+            return None;
+        }
         let clearance = body_radius + self.params.activation_margin;
         let back = -into_pocket;
         let fan = [0.0f64, 45.0, -45.0, 90.0, -90.0, 135.0, -135.0];
@@ -444,16 +455,6 @@ impl VirtualObstacleAlgorithm {
         self.hits_in_world.iter().all(|hit| {
             let along = ((*hit - from).dot(segment) / length_squared).clamp(0.0, 1.0);
             hit.distance_squared(from + along * segment) >= clearance_squared
-        })
-    }
-
-    /// Whether a remembered hit closes the way from `origin` toward the target.
-    fn has_bottom(&self, origin: DVec2, into_pocket: DVec2, left: DVec2) -> bool {
-        let p = self.params;
-        self.hits_in_world.iter().any(|hit| {
-            let relative = *hit - origin;
-            let ahead = relative.dot(into_pocket);
-            ahead >= 0.0 && ahead <= p.bottom_search_depth && relative.dot(left).abs() <= p.bottom_half_width
         })
     }
 
