@@ -5,6 +5,7 @@
 //! [`sim`] (world, robot, sonar, metrics), [`nav`] (the navigation methods), [`scenario`]
 //! (RON files), [`render`] (wgpu), `app` (window) and [`cli`]. See ARCHITECTURE.md.
 
+pub mod batch;
 pub mod cli;
 pub mod experiment;
 pub mod fuzzy;
