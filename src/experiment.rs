@@ -41,6 +41,12 @@ pub struct RunSummary {
     pub time_per_behaviour_s: [f64; 4],
     /// Wall-clock time of the run (s); the only non-deterministic field.
     pub wall_time_s: f64,
+    /// L_optimal (m): the shortest-path reference from the start to the arrival circle
+    /// (`batch::shortest_path`); filled by `batch`, `None` elsewhere or when none was found.
+    pub optimal_length_m: Option<f64>,
+    /// Path efficiency L_optimal / Lt, about (0, 1] (1 = the shortest possible course), for runs
+    /// that reached the target; filled by `batch`, `None` otherwise.
+    pub path_efficiency: Option<f64>,
 }
 
 impl RunSummary {
@@ -84,7 +90,23 @@ impl RunSummary {
             virtual_obstacles: overlay.virtual_obstacles.iter().filter(|vo| vo.active).count(),
             time_per_behaviour_s: Behaviour::ALL.map(|b| metrics.time_in(b)),
             wall_time_s,
+            optimal_length_m: None,
+            path_efficiency: None,
         }
+    }
+
+    /// Records the shortest-path reference `optimal_length_m` and, for a run that reached the
+    /// target with a positive Lt, the path efficiency L_optimal / Lt. Not capped: the reference
+    /// is an upper bound within its stated arc error, so a near-perfect course may show a value
+    /// a fraction of a percent above 1.
+    pub fn set_optimal_length(&mut self, optimal_length_m: Option<f64>) {
+        self.optimal_length_m = optimal_length_m;
+        self.path_efficiency = match optimal_length_m {
+            Some(optimal) if self.reached() && self.course_length_m > 0.0 => {
+                Some(optimal / self.course_length_m)
+            }
+            _ => None,
+        };
     }
 
     /// Whether the robot reached the target.

@@ -5,10 +5,16 @@
 
 pub mod generate;
 pub mod jitter;
+pub mod output;
+pub mod runner;
 pub mod shortest_path;
+pub mod throughput;
 
 pub use generate::{GenerateError, GeneratorParams, generate};
 pub use jitter::{Jitter, Jittered};
+pub use output::{CSV_COLUMNS, SummaryRow, summarize, summary_table, write_csv, write_json_lines};
+pub use runner::{BatchConfig, BatchReport, BatchScenario, collect_scenarios, run_batch};
 pub use shortest_path::{
     ReferenceOptions, ShortestPath, optimal_length, scenario_shortest_path, shortest_path,
 };
+pub use throughput::{Throughput, scenario_throughput, throughput_table};

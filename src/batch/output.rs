@@ -1,0 +1,245 @@
+//! What a batch writes: one CSV row and one JSON Lines object per run, and the summary table
+//! per scenario and method. The CSV columns are fixed and documented in `docs/batch.md`; the
+//! JSON objects are the full [`RunSummary`] serialised by serde (one object per line).
+
+use std::collections::BTreeMap;
+use std::io::Write;
+
+use crate::experiment::RunSummary;
+use crate::nav::Method;
+
+/// The CSV header, in column order. Units are in the names; empty cells mean "not available"
+/// (e.g. no path efficiency for a run that did not reach the target).
+pub const CSV_COLUMNS: [&str; 17] = [
+    "scenario",
+    "method",
+    "seed",
+    "outcome",
+    "reason",
+    "lt_m",
+    "dc_s",
+    "ro_rad_s",
+    "n_steps",
+    "min_clearance_m",
+    "escapes",
+    "virtual_obstacles",
+    "wall_time_s",
+    "optimal_length_m",
+    "path_efficiency",
+    "path_length_m",
+    "total_turning_rad",
+];
+
+fn cell(value: f64) -> String {
+    if value.is_finite() {
+        format!("{value}")
+    } else {
+        String::new()
+    }
+}
+
+fn optional(value: Option<f64>) -> String {
+    value.map(cell).unwrap_or_default()
+}
+
+/// Writes the header and one row per run.
+pub fn write_csv(rows: &[RunSummary], out: impl Write) -> csv::Result<()> {
+    let mut writer = csv::Writer::from_writer(out);
+    writer.write_record(CSV_COLUMNS)?;
+    for r in rows {
+        writer.write_record([
+            r.scenario.clone(),
+            r.method.name().to_string(),
+            r.seed.to_string(),
+            r.outcome.to_string(),
+            r.reason.clone().unwrap_or_default(),
+            cell(r.course_length_m),
+            cell(r.course_duration_s),
+            cell(r.rate_of_oscillations_rad_s),
+            r.steps.to_string(),
+            cell(r.min_clearance_m),
+            r.escapes.to_string(),
+            r.virtual_obstacles.to_string(),
+            cell(r.wall_time_s),
+            optional(r.optimal_length_m),
+            optional(r.path_efficiency),
+            cell(r.path_length_m),
+            cell(r.total_turning_rad),
+        ])?;
+    }
+    writer.flush()?;
+    Ok(())
+}
+
+/// Writes one JSON object per line (JSON Lines), each a whole [`RunSummary`].
+pub fn write_json_lines(rows: &[RunSummary], mut out: impl Write) -> std::io::Result<()> {
+    for r in rows {
+        serde_json::to_writer(&mut out, r)?;
+        out.write_all(b"\n")?;
+    }
+    out.flush()
+}
+
+/// The summary of one scenario with one method.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SummaryRow {
+    pub scenario: String,
+    pub method: Method,
+    pub runs: usize,
+    pub reached: usize,
+    pub collided: usize,
+    pub timed_out: usize,
+    /// Medians over the runs that reached the target (`None` when none did).
+    pub median_lt_m: Option<f64>,
+    pub median_dc_s: Option<f64>,
+    pub median_ro_rad_s: Option<f64>,
+    pub median_efficiency: Option<f64>,
+}
+
+impl SummaryRow {
+    /// Reached / runs, on [0, 1].
+    pub fn success_rate(&self) -> f64 {
+        if self.runs == 0 {
+            0.0
+        } else {
+            self.reached as f64 / self.runs as f64
+        }
+    }
+}
+
+/// The median of finite values (mean of the middle two for an even count).
+pub fn median(mut values: Vec<f64>) -> Option<f64> {
+    values.retain(|v| v.is_finite());
+    if values.is_empty() {
+        return None;
+    }
+    values.sort_by(f64::total_cmp);
+    let n = values.len();
+    Some(if n % 2 == 1 {
+        values[n / 2]
+    } else {
+        (values[n / 2 - 1] + values[n / 2]) / 2.0
+    })
+}
+
+/// Groups the rows by scenario (in first-seen order) and method (in [`Method::ALL`] order).
+pub fn summarize(rows: &[RunSummary]) -> Vec<SummaryRow> {
+    let mut order: Vec<&str> = Vec::new();
+    let mut groups: BTreeMap<(usize, usize), Vec<&RunSummary>> = BTreeMap::new();
+    for r in rows {
+        let scenario = match order.iter().position(|s| *s == r.scenario) {
+            Some(i) => i,
+            None => {
+                order.push(&r.scenario);
+                order.len() - 1
+            }
+        };
+        let method = Method::ALL
+            .iter()
+            .position(|m| *m == r.method)
+            .unwrap_or(Method::ALL.len());
+        groups.entry((scenario, method)).or_default().push(r);
+    }
+    groups
+        .into_iter()
+        .map(|((scenario, _), runs)| {
+            let reached: Vec<&&RunSummary> = runs.iter().filter(|r| r.reached()).collect();
+            let med = |f: fn(&RunSummary) -> f64| median(reached.iter().map(|r| f(r)).collect());
+            SummaryRow {
+                scenario: order[scenario].to_string(),
+                method: runs[0].method,
+                runs: runs.len(),
+                reached: reached.len(),
+                collided: runs.iter().filter(|r| r.outcome == "collided").count(),
+                timed_out: runs.iter().filter(|r| r.outcome == "timed_out").count(),
+                median_lt_m: med(|r| r.course_length_m),
+                median_dc_s: med(|r| r.course_duration_s),
+                median_ro_rad_s: med(|r| r.rate_of_oscillations_rad_s),
+                median_efficiency: median(
+                    reached.iter().filter_map(|r| r.path_efficiency).collect(),
+                ),
+            }
+        })
+        .collect()
+}
+
+/// The summary as an aligned text table.
+pub fn summary_table(summary: &[SummaryRow]) -> String {
+    let fmt = |v: Option<f64>, decimals: usize| match v {
+        Some(v) => format!("{v:.decimals$}"),
+        None => "-".to_string(),
+    };
+    let header = [
+        "scenario",
+        "method",
+        "runs",
+        "reached",
+        "success",
+        "collided",
+        "timed out",
+        "med Lt (m)",
+        "med Dc (s)",
+        "med Ro (rad/s)",
+        "med Lopt/Lt",
+    ];
+    let body: Vec<[String; 11]> = summary
+        .iter()
+        .map(|s| {
+            [
+                s.scenario.clone(),
+                s.method.name().to_string(),
+                s.runs.to_string(),
+                s.reached.to_string(),
+                format!("{:.1} %", 100.0 * s.success_rate()),
+                s.collided.to_string(),
+                s.timed_out.to_string(),
+                fmt(s.median_lt_m, 2),
+                fmt(s.median_dc_s, 2),
+                fmt(s.median_ro_rad_s, 3),
+                fmt(s.median_efficiency, 3),
+            ]
+        })
+        .collect();
+    let mut widths = header.map(|h| h.chars().count());
+    for row in &body {
+        for (w, cell) in widths.iter_mut().zip(row) {
+            *w = (*w).max(cell.chars().count());
+        }
+    }
+    let line = |cells: &[String]| {
+        let mut text = String::new();
+        for (i, (cell, width)) in cells.iter().zip(widths).enumerate() {
+            let pad = width - cell.chars().count();
+            if i < 2 {
+                text.push_str(cell);
+                text.push_str(&" ".repeat(pad));
+            } else {
+                text.push_str(&" ".repeat(pad));
+                text.push_str(cell);
+            }
+            text.push_str("  ");
+        }
+        text.trim_end().to_string() + "\n"
+    };
+    let mut table = line(&header.map(String::from));
+    let total: usize = widths.iter().sum::<usize>() + 2 * (widths.len() - 1);
+    table.push_str(&"-".repeat(total));
+    table.push('\n');
+    for row in &body {
+        table.push_str(&line(row));
+    }
+    table
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn medians() {
+        assert_eq!(median(vec![]), None);
+        assert_eq!(median(vec![3.0, 1.0, 2.0]), Some(2.0));
+        assert_eq!(median(vec![4.0, 1.0, 2.0, 3.0]), Some(2.5));
+        assert_eq!(median(vec![f64::NAN, 1.0]), Some(1.0));
+    }
+}

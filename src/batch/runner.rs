@@ -1,0 +1,332 @@
+//! Running scenarios × methods × seeds in parallel: the layouts are drawn first (one per
+//! scenario and seed, shared by every method), then every run goes to a rayon pool, and the
+//! rows come back in a fixed order (scenario, method, seed) whatever the thread count.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::Context;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rayon::prelude::*;
+
+use super::jitter::{Jitter, Jittered};
+use super::shortest_path::optimal_length;
+use crate::experiment::{RunSummary, build_simulation};
+use crate::nav::{Controllers, Method};
+use crate::scenario::Scenario;
+
+/// One scenario of a batch: its label in the tables and files, and the loaded definition.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BatchScenario {
+    /// The `scenario` column: the scenario's name, made unique within the batch.
+    pub label: String,
+    /// Where it was read from, if from a file.
+    pub source: Option<PathBuf>,
+    pub scenario: Scenario,
+}
+
+/// What to run; see `docs/batch.md`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BatchConfig {
+    /// Methods, in the order the rows list them.
+    pub methods: Vec<Method>,
+    /// Run seeds (half-open range): each seeds the simulation (sonar noise), the navigator and
+    /// the layout's jitter.
+    pub seeds: std::ops::Range<u64>,
+    /// Per-run randomisation.
+    pub jitter: Jitter,
+    /// Worker threads; `None` = one per core.
+    pub threads: Option<usize>,
+    /// Draw a progress bar on stderr (only when stderr is a terminal).
+    pub progress: bool,
+    /// Compute the shortest-path reference (L_optimal and path efficiency) for every layout.
+    pub reference: bool,
+}
+
+impl Default for BatchConfig {
+    /// Both methods, seeds 0..10, no jitter, all cores, progress bar, reference on.
+    fn default() -> Self {
+        Self {
+            methods: Method::ALL.to_vec(),
+            seeds: 0..10,
+            jitter: Jitter::default(),
+            threads: None,
+            progress: true,
+            reference: true,
+        }
+    }
+}
+
+/// A (scenario, seed) whose jittered layout never passed the checks, so its runs were skipped.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SkippedLayout {
+    pub scenario: String,
+    pub seed: u64,
+    /// Draws tried.
+    pub draws: u32,
+}
+
+/// Everything a batch produced.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BatchReport {
+    /// One row per run, ordered by scenario, method, seed.
+    pub rows: Vec<RunSummary>,
+    /// Layouts skipped after `max_draws` failed draws.
+    pub skipped: Vec<SkippedLayout>,
+    /// Runs that could not be built (a controller lacking a variable), with the reason.
+    pub errors: Vec<String>,
+    /// Worker threads used.
+    pub threads: usize,
+    /// Wall-clock time of the whole batch (s), layouts and reference included.
+    pub wall_time_s: f64,
+}
+
+impl BatchReport {
+    /// Runs finished per wall-clock second.
+    pub fn runs_per_second(&self) -> f64 {
+        if self.wall_time_s > 0.0 {
+            self.rows.len() as f64 / self.wall_time_s
+        } else {
+            0.0
+        }
+    }
+
+    /// Simulation steps taken over all runs.
+    pub fn total_steps(&self) -> u64 {
+        self.rows.iter().map(|r| r.steps).sum()
+    }
+
+    /// Steps per wall-clock second over the whole batch (all threads together).
+    pub fn steps_per_second(&self) -> f64 {
+        if self.wall_time_s > 0.0 {
+            self.total_steps() as f64 / self.wall_time_s
+        } else {
+            0.0
+        }
+    }
+}
+
+/// Loads scenario files and every `*.ron` file under the given folders (recursively, sorted by
+/// path), in the order given. Labels are the scenario names; a repeated name gets its file stem
+/// appended so every label is unique.
+pub fn collect_scenarios(paths: &[PathBuf]) -> anyhow::Result<Vec<BatchScenario>> {
+    let mut files = Vec::new();
+    for path in paths {
+        if path.is_dir() {
+            let mut found = Vec::new();
+            find_ron_files(path, &mut found)
+                .with_context(|| format!("listing {}", path.display()))?;
+            found.sort();
+            anyhow::ensure!(!found.is_empty(), "no .ron files under {}", path.display());
+            files.extend(found);
+        } else {
+            files.push(path.clone());
+        }
+    }
+    let mut scenarios = Vec::with_capacity(files.len());
+    for file in files {
+        let scenario = Scenario::load(&file)?;
+        scenarios.push(BatchScenario {
+            label: scenario.name.clone(),
+            source: Some(file),
+            scenario,
+        });
+    }
+    make_labels_unique(&mut scenarios);
+    Ok(scenarios)
+}
+
+fn find_ron_files(dir: &Path, out: &mut Vec<PathBuf>) -> std::io::Result<()> {
+    for entry in std::fs::read_dir(dir)? {
+        let path = entry?.path();
+        if path.is_dir() {
+            find_ron_files(&path, out)?;
+        } else if path.extension().is_some_and(|e| e == "ron") {
+            out.push(path);
+        }
+    }
+    Ok(())
+}
+
+/// Appends the file stem (or a counter) to labels that occur more than once.
+pub fn make_labels_unique(scenarios: &mut [BatchScenario]) {
+    for i in 0..scenarios.len() {
+        let repeated = scenarios
+            .iter()
+            .enumerate()
+            .any(|(j, other)| j != i && other.scenario.name == scenarios[i].scenario.name);
+        if repeated {
+            let suffix = scenarios[i]
+                .source
+                .as_deref()
+                .and_then(Path::file_stem)
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| i.to_string());
+            scenarios[i].label = format!("{} ({suffix})", scenarios[i].scenario.name);
+        }
+    }
+}
+
+/// One layout to run: a scenario index, a seed, the (possibly jittered) scenario and its
+/// reference length.
+struct Layout {
+    scenario: usize,
+    seed: u64,
+    definition: Scenario,
+    optimal: Option<f64>,
+}
+
+/// Runs every combination of `scenarios` × `config.methods` × `config.seeds` on a rayon pool
+/// of `config.threads` threads. Fails only on an unusable configuration (bad jitter, no
+/// threads); per-run problems are reported in the [`BatchReport`].
+pub fn run_batch(
+    scenarios: &[BatchScenario],
+    config: &BatchConfig,
+    controllers: &Controllers,
+) -> anyhow::Result<BatchReport> {
+    config.jitter.validate()?;
+    anyhow::ensure!(!config.methods.is_empty(), "no methods to run");
+    anyhow::ensure!(config.threads != Some(0), "--threads must be at least 1");
+    let mut builder = rayon::ThreadPoolBuilder::new();
+    if let Some(threads) = config.threads {
+        builder = builder.num_threads(threads);
+    }
+    let pool = builder.build().context("starting the worker threads")?;
+    let started = Instant::now();
+    let report = pool.install(|| run_in_pool(scenarios, config, controllers));
+    Ok(BatchReport {
+        threads: pool.current_num_threads(),
+        wall_time_s: started.elapsed().as_secs_f64(),
+        ..report
+    })
+}
+
+fn run_in_pool(
+    scenarios: &[BatchScenario],
+    config: &BatchConfig,
+    controllers: &Controllers,
+) -> BatchReport {
+    let jitter = &config.jitter;
+    // The reference of each scenario as written: whether it is reachable decides whether a
+    // jittered layout must be (a jitter that closes the only passage is drawn again).
+    let base_optimal: Vec<Option<f64>> = scenarios
+        .par_iter()
+        .map(|s| {
+            config
+                .reference
+                .then(|| optimal_length(&s.scenario))
+                .flatten()
+        })
+        .collect();
+    let pairs: Vec<(usize, u64)> = (0..scenarios.len())
+        .flat_map(|i| config.seeds.clone().map(move |seed| (i, seed)))
+        .collect();
+    let drawn: Vec<Result<Layout, SkippedLayout>> = pairs
+        .par_iter()
+        .map(|&(index, seed)| {
+            let base = &scenarios[index];
+            let must_reach = config.reference && base_optimal[index].is_some();
+            let mut optimal = base_optimal[index];
+            let result = jitter.apply(&base.scenario, seed, |candidate| {
+                if !(config.reference && jitter.moves_anything()) {
+                    return true;
+                }
+                optimal = optimal_length(candidate);
+                optimal.is_some() || !must_reach
+            });
+            match result {
+                Jittered::Layout { scenario, .. } => Ok(Layout {
+                    scenario: index,
+                    seed,
+                    definition: *scenario,
+                    optimal,
+                }),
+                Jittered::Skipped { draws } => Err(SkippedLayout {
+                    scenario: base.label.clone(),
+                    seed,
+                    draws,
+                }),
+            }
+        })
+        .collect();
+    let mut layouts = Vec::with_capacity(drawn.len());
+    let mut skipped = Vec::new();
+    for item in drawn {
+        match item {
+            Ok(layout) => layouts.push(layout),
+            Err(skip) => skipped.push(skip),
+        }
+    }
+
+    // Jobs in the order of the rows: scenario, then method, then seed.
+    let mut jobs: Vec<(&Layout, Method)> = Vec::with_capacity(layouts.len() * config.methods.len());
+    for index in 0..scenarios.len() {
+        for &method in &config.methods {
+            jobs.extend(
+                layouts
+                    .iter()
+                    .filter(|l| l.scenario == index)
+                    .map(|l| (l, method)),
+            );
+        }
+    }
+    let progress = progress_bar(config.progress, jobs.len() as u64);
+    let results: Vec<Result<RunSummary, String>> = jobs
+        .par_iter()
+        .map(|&(layout, method)| {
+            let label = &scenarios[layout.scenario].label;
+            let row = run_one(label, layout, method, controllers);
+            progress.inc(1);
+            row
+        })
+        .collect();
+    progress.finish_and_clear();
+    let mut rows = Vec::with_capacity(results.len());
+    let mut errors = Vec::new();
+    for result in results {
+        match result {
+            Ok(row) => rows.push(row),
+            Err(error) => errors.push(error),
+        }
+    }
+    BatchReport {
+        rows,
+        skipped,
+        errors,
+        threads: 0,
+        wall_time_s: 0.0,
+    }
+}
+
+/// One run with the trace off (a batch only keeps the summary).
+fn run_one(
+    label: &str,
+    layout: &Layout,
+    method: Method,
+    controllers: &Controllers,
+) -> Result<RunSummary, String> {
+    let started = Instant::now();
+    let mut sim = build_simulation(&layout.definition, method, Some(layout.seed), controllers)
+        .map_err(|e| format!("{label} / {method} / seed {}: {e}", layout.seed))?;
+    sim.set_record_trace(false);
+    sim.run_to_end();
+    let wall = started.elapsed().as_secs_f64();
+    let mut row = RunSummary::from_simulation(label, method, layout.seed, &sim, wall);
+    row.set_optimal_length(layout.optimal);
+    Ok(row)
+}
+
+/// A bar on stderr when asked for and stderr is a terminal; a hidden one otherwise.
+fn progress_bar(wanted: bool, total: u64) -> ProgressBar {
+    use std::io::IsTerminal;
+    if !(wanted && std::io::stderr().is_terminal()) {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr());
+    if let Ok(style) =
+        ProgressStyle::with_template("{bar:40} {pos}/{len} runs  {per_sec}  eta {eta}")
+    {
+        bar.set_style(style);
+    }
+    bar
+}

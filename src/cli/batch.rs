@@ -1,0 +1,171 @@
+//! `fuzzynav batch PATHS...`: every scenario × method × seed in parallel, with optional
+//! randomisation; one CSV row and one JSON Lines object per run, and a summary table.
+
+use std::fs::File;
+use std::io::BufWriter;
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+
+use anyhow::Context;
+
+use crate::batch::jitter::{DEFAULT_MAX_DRAWS, Jitter};
+use crate::batch::output::{summarize, summary_table, write_csv, write_json_lines};
+use crate::batch::runner::{BatchConfig, collect_scenarios, run_batch};
+use crate::nav::{Controllers, Method};
+
+/// Arguments of `fuzzynav batch`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct BatchArgs {
+    /// Scenario files and/or folders (every `*.ron` below a folder, recursively).
+    #[arg(required = true)]
+    pub paths: Vec<PathBuf>,
+    /// Methods to run, comma-separated.
+    #[arg(
+        long,
+        value_enum,
+        value_delimiter = ',',
+        default_value = "proposed,baseline"
+    )]
+    pub methods: Vec<Method>,
+    /// Run seeds: `A..B` (B excluded), `A..=B`, or one seed.
+    #[arg(long, value_parser = parse_seeds, default_value = "0..10")]
+    pub seeds: Range<u64>,
+    /// Move the start by up to this much (m, uniform in a disc), per run.
+    #[arg(long, default_value_t = 0.0, value_name = "M")]
+    pub start_jitter: f64,
+    /// Move the target by up to this much (m), per run.
+    #[arg(long, default_value_t = 0.0, value_name = "M")]
+    pub target_jitter: f64,
+    /// Translate each obstacle by up to this much (m), per run.
+    #[arg(long, default_value_t = 0.0, value_name = "M")]
+    pub obstacle_jitter: f64,
+    /// Sonar range noise standard deviation (m); overrides the scenarios' own.
+    #[arg(long, value_name = "M")]
+    pub sonar_noise: Option<f64>,
+    /// Draws of a jittered layout before it is skipped.
+    #[arg(long, default_value_t = DEFAULT_MAX_DRAWS)]
+    pub max_draws: u32,
+    /// Worker threads (default: one per core).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// CSV output, one row per run.
+    #[arg(long, default_value = "out/batch.csv", value_name = "FILE")]
+    pub csv: PathBuf,
+    /// JSON Lines output, one object per run.
+    #[arg(long, default_value = "out/batch.jsonl", value_name = "FILE")]
+    pub json: PathBuf,
+    /// Skip the shortest-path reference (no L_optimal / path efficiency).
+    #[arg(long)]
+    pub no_reference: bool,
+    /// Never draw the progress bar.
+    #[arg(long)]
+    pub no_progress: bool,
+}
+
+/// Parses `A..B`, `A..=B` or `N` into a half-open range of seeds.
+pub fn parse_seeds(text: &str) -> Result<Range<u64>, String> {
+    let number = |s: &str| {
+        s.trim()
+            .parse::<u64>()
+            .map_err(|e| format!("'{s}' is not a seed: {e}"))
+    };
+    let range = if let Some((a, b)) = text.split_once("..=") {
+        let end = number(b)?
+            .checked_add(1)
+            .ok_or_else(|| "the last seed is too large".to_string())?;
+        number(a)?..end
+    } else if let Some((a, b)) = text.split_once("..") {
+        number(a)?..number(b)?
+    } else {
+        let seed = number(text)?;
+        seed..seed.saturating_add(1)
+    };
+    if range.is_empty() {
+        return Err(format!("the seed range '{text}' is empty"));
+    }
+    Ok(range)
+}
+
+/// Creates the parent folder of an output file.
+fn create_parent(path: &Path) -> anyhow::Result<()> {
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    }
+    Ok(())
+}
+
+/// Runs the subcommand.
+pub fn run(args: &BatchArgs) -> anyhow::Result<()> {
+    let scenarios = collect_scenarios(&args.paths)?;
+    let controllers = Controllers::defaults().context("the embedded controllers")?;
+    let config = BatchConfig {
+        methods: args.methods.clone(),
+        seeds: args.seeds.clone(),
+        jitter: Jitter {
+            start_m: args.start_jitter,
+            target_m: args.target_jitter,
+            obstacle_m: args.obstacle_jitter,
+            sonar_noise_std_m: args.sonar_noise,
+            max_draws: args.max_draws,
+        },
+        threads: args.threads,
+        progress: !args.no_progress,
+        reference: !args.no_reference,
+    };
+    let report = run_batch(&scenarios, &config, &controllers)?;
+
+    create_parent(&args.csv)?;
+    let csv =
+        File::create(&args.csv).with_context(|| format!("creating {}", args.csv.display()))?;
+    write_csv(&report.rows, BufWriter::new(csv))
+        .with_context(|| format!("writing {}", args.csv.display()))?;
+    create_parent(&args.json)?;
+    let json =
+        File::create(&args.json).with_context(|| format!("creating {}", args.json.display()))?;
+    write_json_lines(&report.rows, BufWriter::new(json))
+        .with_context(|| format!("writing {}", args.json.display()))?;
+
+    print!("{}", summary_table(&summarize(&report.rows)));
+    println!(
+        "{} runs in {:.2} s on {} threads: {:.1} runs/s, {:.0} steps/s; rows in {} and {}",
+        report.rows.len(),
+        report.wall_time_s,
+        report.threads,
+        report.runs_per_second(),
+        report.steps_per_second(),
+        args.csv.display(),
+        args.json.display()
+    );
+    if !report.skipped.is_empty() {
+        println!(
+            "skipped {} layouts (scenario, seed) whose jitter failed validation or closed the \
+             way {} times in a row",
+            report.skipped.len(),
+            args.max_draws
+        );
+    }
+    for error in &report.errors {
+        eprintln!("error: {error}");
+    }
+    anyhow::ensure!(
+        report.errors.is_empty(),
+        "{} runs could not be built",
+        report.errors.len()
+    );
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn seed_ranges() {
+        assert_eq!(parse_seeds("0..100"), Ok(0..100));
+        assert_eq!(parse_seeds("3..=5"), Ok(3..6));
+        assert_eq!(parse_seeds("7"), Ok(7..8));
+        assert!(parse_seeds("5..5").is_err());
+        assert!(parse_seeds("a..3").is_err());
+        assert!(parse_seeds("0..=18446744073709551615").is_err());
+    }
+}

@@ -1,0 +1,83 @@
+//! `fuzzynav generate`: seeded random arenas with convex and concave obstacles, start and
+//! target reachable, written as RON scenario files for `fuzzynav batch`.
+
+use std::path::PathBuf;
+
+use anyhow::Context;
+use rayon::prelude::*;
+
+use crate::batch::generate::{GeneratorParams, generate};
+
+/// Arguments of `fuzzynav generate`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct GenerateArgs {
+    /// How many scenarios to write.
+    #[arg(long, default_value_t = 10)]
+    pub count: u64,
+    /// Seed of the first scenario; the others take the next seeds.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Rectangles, circles and convex polygons per arena.
+    #[arg(long, default_value_t = 6)]
+    pub convex: usize,
+    /// U and L shapes per arena.
+    #[arg(long, default_value_t = 2)]
+    pub concave: usize,
+    /// Arena width (m).
+    #[arg(long, default_value_t = 12.0)]
+    pub width: f64,
+    /// Arena height (m).
+    #[arg(long, default_value_t = 8.0)]
+    pub height: f64,
+    /// Extra clearance (m) beyond the body radius that the reachability check demands.
+    #[arg(long, default_value_t = 0.1, value_name = "M")]
+    pub margin: f64,
+    /// Time limit written to each scenario (s).
+    #[arg(long, default_value_t = 300.0)]
+    pub max_time: f64,
+    /// Output folder; files are named `generated_SEED.ron`.
+    #[arg(long, default_value = "out/generated")]
+    pub out: PathBuf,
+}
+
+/// Runs the subcommand (in parallel over seeds; files are written atomically).
+pub fn run(args: &GenerateArgs) -> anyhow::Result<()> {
+    let params = GeneratorParams {
+        arena_size: glam::DVec2::new(args.width, args.height),
+        convex: args.convex,
+        concave: args.concave,
+        reachability_margin: args.margin,
+        max_time_s: args.max_time,
+        ..GeneratorParams::default()
+    };
+    params.validate()?;
+    let last = args
+        .seed
+        .checked_add(args.count)
+        .context("the seed range overflows")?;
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("creating {}", args.out.display()))?;
+    let results: Vec<anyhow::Result<()>> = (args.seed..last)
+        .into_par_iter()
+        .map(|seed| {
+            let scenario = generate(&params, seed)?;
+            let path = args.out.join(format!("generated_{seed:06}.ron"));
+            scenario.save(&path)?;
+            Ok(())
+        })
+        .collect();
+    let failures: Vec<String> = results
+        .into_iter()
+        .filter_map(|r| r.err().map(|e| format!("{e:#}")))
+        .collect();
+    for failure in &failures {
+        eprintln!("error: {failure}");
+    }
+    println!(
+        "wrote {} scenarios to {}",
+        args.count - failures.len() as u64,
+        args.out.display()
+    );
+    anyhow::ensure!(failures.is_empty(), "{} seeds failed", failures.len());
+    Ok(())
+}
