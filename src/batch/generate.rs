@@ -42,6 +42,9 @@ pub struct GeneratorParams {
     /// Probability that a U shape opens towards the start (a trap on the way) rather than in a
     /// random direction.
     pub trap_bias: f64,
+    /// Probability that an obstacle is centred near the start–target segment (middle half of
+    /// it, up to 1 m to either side) rather than anywhere, so most layouts block the direct way.
+    pub path_bias: f64,
     /// Whole layouts drawn before giving up on a seed.
     pub max_attempts: u32,
     /// The scenario's time limit (s).
@@ -56,7 +59,8 @@ pub struct GeneratorParams {
 
 impl Default for GeneratorParams {
     /// 12 × 8 m, walls 0.1 m, 6 convex + 2 concave, start–target ≥ 6 m, margin 0.1 m, keep-clear
-    /// 0.6 m, half the U shapes facing the start, 200 attempts, 300 s, loop timeout 60 s.
+    /// 0.6 m, half the U shapes facing the start, half the obstacles near the direct path, 200
+    /// attempts, 300 s, loop timeout 60 s.
     fn default() -> Self {
         Self {
             arena_size: DVec2::new(12.0, 8.0),
@@ -67,6 +71,7 @@ impl Default for GeneratorParams {
             reachability_margin: 0.1,
             keep_clear: 0.6,
             trap_bias: 0.5,
+            path_bias: 0.5,
             max_attempts: 200,
             max_time_s: 300.0,
             loop_timeout_s: Some(60.0),
@@ -115,8 +120,8 @@ impl GeneratorParams {
         if self.min_start_target_distance > interior.length() * 0.9 {
             return bad("the start-target distance does not fit in the arena");
         }
-        if !(0.0..=1.0).contains(&self.trap_bias) {
-            return bad("trap_bias must be within [0, 1]");
+        if !(0.0..=1.0).contains(&self.trap_bias) || !(0.0..=1.0).contains(&self.path_bias) {
+            return bad("trap_bias and path_bias must be within [0, 1]");
         }
         if self.max_attempts == 0 {
             return bad("max_attempts must be at least 1");
@@ -206,7 +211,13 @@ fn draw_layout(params: &GeneratorParams, seed: u64, rng: &mut Pcg64Mcg) -> Optio
     for concave in kinds {
         let mut done = false;
         for _ in 0..60 {
-            let center = random_point(rng, 0.2);
+            let center = if rng.random_bool(params.path_bias) {
+                let along = start.lerp(target, rng.random_range(0.25..0.75));
+                let side = (target - start).normalize_or_zero().perp();
+                along + side * rng.random_range(-1.0..1.0)
+            } else {
+                random_point(rng, 0.2)
+            };
             let candidate = if concave {
                 concave_shape(rng, center, start, params.trap_bias, r)
             } else {
