@@ -128,13 +128,19 @@ pub fn measure(
 
 /// The measurements as an aligned text table.
 pub fn throughput_table(rows: &[Throughput]) -> String {
+    let width = rows
+        .iter()
+        .map(|r| r.scenario.chars().count())
+        .chain(std::iter::once("scenario".len()))
+        .max()
+        .unwrap_or(8);
     let mut text = format!(
-        "{:<28} {:<9} {:<10} {:>5} {:>9} {:>13} {:>9}\n",
+        "{:<width$}  {:<9} {:<10} {:>5} {:>9} {:>13} {:>9}\n",
         "scenario", "method", "outcome", "runs", "steps/run", "steps/s/core", "sim s/s"
     );
     for r in rows {
         text.push_str(&format!(
-            "{:<28} {:<9} {:<10} {:>5} {:>9} {:>13.0} {:>9.0}\n",
+            "{:<width$}  {:<9} {:<10} {:>5} {:>9} {:>13.0} {:>9.0}\n",
             r.scenario,
             r.method.name(),
             r.outcome,
