@@ -200,3 +200,25 @@ fn folders_are_collected_sorted_and_bad_input_is_refused() {
     };
     assert!(run_batch(&all, &bad, &Controllers::defaults().unwrap()).is_err());
 }
+
+#[test]
+fn throughput_reports_steps_and_realtime_factor() {
+    use fuzzynav::batch::throughput::{
+        ThroughputOptions, scenario_throughput_with, throughput_table,
+    };
+    let options = ThroughputOptions {
+        methods: vec![Method::Proposed, Method::Baseline],
+        min_wall: std::time::Duration::ZERO,
+    };
+    let rows = scenario_throughput_with(&["scenarios/simple_field.ron"], &options).unwrap();
+    assert_eq!(rows.len(), 2);
+    for r in &rows {
+        assert_eq!(r.runs, 1);
+        assert!(r.steps > 100 && r.steps_per_second() > 0.0);
+        // τ = 0.01 s: simulated time is N τ.
+        assert!((r.sim_time_s - r.steps as f64 * 0.01).abs() < 1e-6);
+        assert!(r.realtime_factor() > 1.0, "{r:?}");
+    }
+    assert_eq!(throughput_table(&rows).lines().count(), 3);
+    assert!(scenario_throughput_with(&["no/such.ron"], &options).is_err());
+}
