@@ -199,6 +199,16 @@ fn folders_are_collected_sorted_and_bad_input_is_refused() {
         ..BatchConfig::default()
     };
     assert!(run_batch(&all, &bad, &Controllers::defaults().unwrap()).is_err());
+    let huge = BatchConfig {
+        seeds: 0..u64::MAX,
+        ..BatchConfig::default()
+    };
+    assert!(run_batch(&all, &huge, &Controllers::defaults().unwrap()).is_err());
+    let no_threads = BatchConfig {
+        threads: Some(0),
+        ..BatchConfig::default()
+    };
+    assert!(run_batch(&all, &no_threads, &Controllers::defaults().unwrap()).is_err());
 }
 
 #[test]

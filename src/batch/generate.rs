@@ -20,6 +20,9 @@ use crate::scenario::{
     Scenario, SonarSpec, StartSpec,
 };
 
+/// Largest body radius (m) the obstacle size ranges are made for (U shapes must let it in).
+pub const MAX_BODY_RADIUS: f64 = 0.6;
+
 /// What kind of layouts to draw; SI units. The defaults give the paper's 12 × 8 m arena with
 /// six convex and two concave obstacles.
 #[derive(Debug, Clone, PartialEq)]
@@ -106,6 +109,10 @@ impl GeneratorParams {
         }
         if !(self.wall_thickness.is_finite() && self.wall_thickness > 0.0) {
             return bad("the wall thickness must be finite and positive");
+        }
+        let r = self.robot.body_radius;
+        if !(r.is_finite() && r > 0.0 && r <= MAX_BODY_RADIUS) {
+            return bad("the robot's body radius must be in (0, 0.6] m for generated layouts");
         }
         let interior = self.arena_size - DVec2::splat(2.0 * self.wall_thickness);
         if interior.min_element() < 4.0 * self.robot.body_radius + 1.0 {
@@ -395,7 +402,8 @@ fn concave_shape(
     if rng.random_bool(0.6) {
         // U: outer box [0, depth] × [−width/2, width/2], opening towards +x in its own frame.
         let inner_min = 2.0 * body_radius + 0.4;
-        let width = rng.random_range((inner_min + 2.0 * thickness).max(1.4)..2.6);
+        let narrowest = (inner_min + 2.0 * thickness).max(1.4);
+        let width = rng.random_range(narrowest..narrowest.max(2.6) + 0.1);
         let depth = rng.random_range(1.0..2.2);
         let (h, t, d) = (width / 2.0, thickness, depth);
         let local = [
@@ -486,5 +494,42 @@ mod tests {
             generate(&crowded, 0),
             Err(GenerateError::Exhausted { .. })
         ));
+        for radius in [f64::NAN, -0.1, 0.0, 5.0] {
+            let params = GeneratorParams {
+                robot: RobotSpec {
+                    body_radius: radius,
+                    ..RobotSpec::default()
+                },
+                ..GeneratorParams::default()
+            };
+            assert!(matches!(
+                generate(&params, 0),
+                Err(GenerateError::InvalidParams(_))
+            ));
+        }
+        for bias in [f64::NAN, 1.5] {
+            let params = GeneratorParams {
+                path_bias: bias,
+                ..GeneratorParams::default()
+            };
+            assert!(generate(&params, 0).is_err());
+        }
+    }
+
+    #[test]
+    fn the_largest_robot_still_gets_layouts() {
+        let params = GeneratorParams {
+            robot: RobotSpec {
+                body_radius: MAX_BODY_RADIUS,
+                ..RobotSpec::default()
+            },
+            convex: 3,
+            concave: 1,
+            ..GeneratorParams::default()
+        };
+        for seed in 0..5 {
+            let s = generate(&params, seed).unwrap();
+            assert!(s.validate().is_ok());
+        }
     }
 }

@@ -15,6 +15,9 @@ use crate::experiment::{RunSummary, build_simulation};
 use crate::nav::{Controllers, Method};
 use crate::scenario::Scenario;
 
+/// The most runs one batch accepts (its rows are kept in memory: about 0.5 KB each).
+pub const MAX_RUNS: u64 = 10_000_000;
+
 /// One scenario of a batch: its label in the tables and files, and the loaded definition.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BatchScenario {
@@ -187,6 +190,13 @@ pub fn run_batch(
     config.jitter.validate()?;
     anyhow::ensure!(!config.methods.is_empty(), "no methods to run");
     anyhow::ensure!(config.threads != Some(0), "--threads must be at least 1");
+    let runs = (config.seeds.end.saturating_sub(config.seeds.start) as u128)
+        * scenarios.len() as u128
+        * config.methods.len() as u128;
+    anyhow::ensure!(
+        runs <= MAX_RUNS as u128,
+        "{runs} runs asked for; at most {MAX_RUNS} in one batch"
+    );
     let mut builder = rayon::ThreadPoolBuilder::new();
     if let Some(threads) = config.threads {
         builder = builder.num_threads(threads);
