@@ -8,6 +8,7 @@
 pub mod batch;
 pub mod cli;
 pub mod experiment;
+pub mod files;
 pub mod fuzzy;
 pub mod nav;
 pub mod render;
