@@ -1,7 +1,8 @@
 //! Many runs at once: scenarios × methods × seeds in parallel with optional per-run
-//! randomisation ([`jitter`](mod@jitter)), the random scenario generator ([`generate`](mod@generate)), the shortest-path
-//! reference every run is compared with ([`shortest_path`](mod@shortest_path)), and the throughput figures of
-//! `fuzzynav bench`. See `docs/batch.md`.
+//! randomisation ([`jitter`](mod@jitter)), the random scenario generator
+//! ([`generate`](mod@generate)), the shortest-path reference every run is compared with
+//! ([`shortest_path`](mod@shortest_path)), and the throughput figures of `fuzzynav bench`.
+//! See `docs/batch.md`.
 
 pub mod generate;
 pub mod jitter;
