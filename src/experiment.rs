@@ -51,7 +51,13 @@ pub struct RunSummary {
 
 impl RunSummary {
     /// Summarises a finished (or stopped) simulation.
-    pub fn from_simulation(scenario: &str, method: Method, seed: u64, sim: &Simulation, wall_time_s: f64) -> Self {
+    pub fn from_simulation(
+        scenario: &str,
+        method: Method,
+        seed: u64,
+        sim: &Simulation,
+        wall_time_s: f64,
+    ) -> Self {
         let metrics: &Metrics = sim.metrics();
         let (outcome, reason) = match sim.outcome() {
             Some(Outcome::ReachedTarget) => ("reached", None),
@@ -87,7 +93,11 @@ impl RunSummary {
             steps: metrics.steps,
             min_clearance_m: metrics.min_clearance,
             escapes: sim.navigator().escapes(),
-            virtual_obstacles: overlay.virtual_obstacles.iter().filter(|vo| vo.active).count(),
+            virtual_obstacles: overlay
+                .virtual_obstacles
+                .iter()
+                .filter(|vo| vo.active)
+                .count(),
             time_per_behaviour_s: Behaviour::ALL.map(|b| metrics.time_in(b)),
             wall_time_s,
             optimal_length_m: None,
@@ -144,5 +154,8 @@ pub fn run_scenario(
     sim.run_to_end();
     let wall = started.elapsed().as_secs_f64();
     let seed = seed.unwrap_or(scenario.seed);
-    Ok((RunSummary::from_simulation(&scenario.name, method, seed, &sim, wall), sim))
+    Ok((
+        RunSummary::from_simulation(&scenario.name, method, seed, &sim, wall),
+        sim,
+    ))
 }

@@ -29,7 +29,10 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
         _ => PathBuf::from("."),
     };
     let file_name = path.file_name().ok_or_else(|| {
-        WriteError::new("cannot write", std::io::Error::other("the path names no file"))
+        WriteError::new(
+            "cannot write",
+            std::io::Error::other("the path names no file"),
+        )
     })?;
     let mut tmp_name = std::ffi::OsString::from(".");
     tmp_name.push(file_name);
@@ -43,8 +46,10 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
             .truncate(true)
             .open(&tmp)
             .map_err(|e| WriteError::new("cannot create a temporary file", e))?;
-        f.write_all(bytes).map_err(|e| WriteError::new("cannot write", e))?;
-        f.sync_all().map_err(|e| WriteError::new("cannot sync", e))?;
+        f.write_all(bytes)
+            .map_err(|e| WriteError::new("cannot write", e))?;
+        f.sync_all()
+            .map_err(|e| WriteError::new("cannot sync", e))?;
         drop(f);
         fs::rename(&tmp, path).map_err(|e| WriteError::new("cannot replace", e))?;
         Ok(())

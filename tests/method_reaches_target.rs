@@ -8,10 +8,14 @@ use fuzzynav::nav::{Controllers, Method};
 use fuzzynav::scenario::Scenario;
 
 fn run(name: &str, method: Method) -> fuzzynav::experiment::RunSummary {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios").join(name);
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenarios")
+        .join(name);
     let scenario = Scenario::load(&path).unwrap_or_else(|e| panic!("{e}"));
     let controllers = Controllers::defaults().expect("embedded controllers parse");
-    run_scenario(&scenario, method, None, &controllers).expect("controllers bind").0
+    run_scenario(&scenario, method, None, &controllers)
+        .expect("controllers bind")
+        .0
 }
 
 fn assert_reaches(name: &str) {
@@ -87,9 +91,16 @@ fn every_bundled_scenario_has_a_reach_test() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
     let this_file = include_str!("method_reaches_target.rs");
     for entry in std::fs::read_dir(dir).expect("scenarios/ exists") {
-        let name = entry.expect("readable entry").file_name().to_string_lossy().to_string();
+        let name = entry
+            .expect("readable entry")
+            .file_name()
+            .to_string_lossy()
+            .to_string();
         if name.ends_with(".ron") {
-            assert!(this_file.contains(&format!("assert_reaches(\"{name}\")")), "no reach test for {name}");
+            assert!(
+                this_file.contains(&format!("assert_reaches(\"{name}\")")),
+                "no reach test for {name}"
+            );
         }
     }
 }

@@ -397,7 +397,13 @@ fn odd_sizes_read_back_without_skew() {
 #[test]
 fn display_switches_turn_off_grid_cones_legend_and_names() {
     let mut scene = HandMade::new();
-    scene.options = RenderOptions { grid: false, cones: false, legend: false, obstacle_names: false, ..RenderOptions::default() };
+    scene.options = RenderOptions {
+        grid: false,
+        cones: false,
+        legend: false,
+        obstacle_names: false,
+        ..RenderOptions::default()
+    };
     snapshot("options_off", &scene.view(), (640, 400));
 }
 
@@ -405,16 +411,24 @@ fn display_switches_turn_off_grid_cones_legend_and_names() {
 fn without_msaa_the_scene_still_renders() {
     let scene = HandMade::new();
     let view = scene.view();
-    let Ok(mut r) = HeadlessRenderer::new(HeadlessOptions { software: true, no_msaa: true }) else {
+    let Ok(mut r) = HeadlessRenderer::new(HeadlessOptions {
+        software: true,
+        no_msaa: true,
+    }) else {
         panic!("no software adapter")
     };
     assert_eq!(r.sample_count(), 1);
     let camera = default_camera(&view, (320, 200));
-    let Ok((image, stats)) = r.render(&view, &camera, (320, 200)) else { panic!("render failed") };
+    let Ok((image, stats)) = r.render(&view, &camera, (320, 200)) else {
+        panic!("render failed")
+    };
     let (msaa, _) = render(&view, None, (320, 200));
     let (comparison, _) = snap::compare(&msaa, &image);
     // Only edges differ.
-    assert!(comparison.differing_pixels < comparison.total_pixels / 10, "{comparison:?}");
+    assert!(
+        comparison.differing_pixels < comparison.total_pixels / 10,
+        "{comparison:?}"
+    );
     assert!(stats.draw_calls <= 6);
 }
 
@@ -427,7 +441,9 @@ fn render_simulation_png_writes_the_requested_size() {
     if let Err(error) = fuzzynav::render::render_simulation_png(&sim, (400, 300), &path) {
         panic!("{error}");
     }
-    let Ok(image) = image::open(&path) else { panic!("no PNG at {}", path.display()) };
+    let Ok(image) = image::open(&path) else {
+        panic!("no PNG at {}", path.display())
+    };
     assert_eq!((image.width(), image.height()), (400, 300));
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -70,7 +70,7 @@ const CASES: &[Expect] = &[
     e("wrong_sonar_count.ron", Invalid, "sonar.mounting_angles_deg", 14, 34, "must list exactly 7 angles"),
     e("dt_zero.ron", Invalid, "dt_s", 16, 11, "must be in (0, 0.1] s, got 0"),
     e("dt_too_large.ron", Invalid, "dt_s", 16, 11, "must be in (0, 0.1] s, got 0.5"),
-    e("threshold_above_range.ron", Invalid, "sonar.detection_threshold", 14, 12, "must not exceed sonar.max_range (1 m), got 1.2"),
+    e("threshold_above_range.ron", Invalid, "sonar.detection_threshold", 14, 12, "must not exceed sonar.max_range (1 m), got 1.1"),
     e("empty_name.ron", Invalid, "name", 3, 11, "must not be empty"),
 ];
 

@@ -26,6 +26,14 @@ impl Scripted {
 }
 
 impl Navigator for Scripted {
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
+
+    fn as_any_mut(&mut self) -> &mut dyn std::any::Any {
+        self
+    }
+
     fn name(&self) -> &str {
         "scripted"
     }
@@ -444,6 +452,14 @@ fn the_default_time_limit_is_exactly_n_steps() {
 struct Broken;
 
 impl Navigator for Broken {
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
+
+    fn as_any_mut(&mut self) -> &mut dyn std::any::Any {
+        self
+    }
+
     fn name(&self) -> &str {
         "broken"
     }

@@ -21,7 +21,9 @@ fn golden_dir() -> PathBuf {
 }
 
 fn sampled_trace(scenario_file: &str, method: Method) -> String {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios").join(scenario_file);
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenarios")
+        .join(scenario_file);
     let scenario = Scenario::load(&path).unwrap_or_else(|e| panic!("{e}"));
     let controllers = Controllers::defaults().expect("embedded controllers parse");
     let (_, sim) = run_scenario(&scenario, method, None, &controllers).expect("controllers bind");
@@ -49,7 +51,11 @@ fn sampled_trace(scenario_file: &str, method: Method) -> String {
 fn parse(text: &str) -> Vec<Vec<f64>> {
     text.lines()
         .skip(1)
-        .map(|line| line.split(',').map(|v| v.parse::<f64>().expect("numeric golden")).collect())
+        .map(|line| {
+            line.split(',')
+                .map(|v| v.parse::<f64>().expect("numeric golden"))
+                .collect()
+        })
         .collect()
 }
 
@@ -66,22 +72,39 @@ fn check(scenario_file: &str, method: Method) {
         let new_path = golden_path.with_extension("new.csv");
         std::fs::create_dir_all(golden_dir()).expect("create golden dir");
         std::fs::write(&new_path, &actual).expect("write new trace");
-        panic!("missing golden {}; wrote {} (UPDATE_GOLDENS=1 blesses)", golden_path.display(), new_path.display());
+        panic!(
+            "missing golden {}; wrote {} (UPDATE_GOLDENS=1 blesses)",
+            golden_path.display(),
+            new_path.display()
+        );
     };
     let (expected_rows, actual_rows) = (parse(&expected), parse(&actual));
     let mismatch = if expected_rows.len() != actual_rows.len() {
-        Some(format!("{} sampled rows, golden has {}", actual_rows.len(), expected_rows.len()))
+        Some(format!(
+            "{} sampled rows, golden has {}",
+            actual_rows.len(),
+            expected_rows.len()
+        ))
     } else {
         expected_rows.iter().zip(&actual_rows).find_map(|(e, a)| {
-            e.iter().zip(a).position(|(x, y)| !((x - y).abs() <= TOLERANCE || (x.is_nan() && y.is_nan()))).map(
-                |column| format!("step {}: column {column} is {} , golden {}", a[0], a[column], e[column]),
-            )
+            e.iter()
+                .zip(a)
+                .position(|(x, y)| !((x - y).abs() <= TOLERANCE || (x.is_nan() && y.is_nan())))
+                .map(|column| {
+                    format!(
+                        "step {}: column {column} is {} , golden {}",
+                        a[0], a[column], e[column]
+                    )
+                })
         })
     };
     if let Some(message) = mismatch {
         let new_path = golden_path.with_extension("new.csv");
         std::fs::write(&new_path, &actual).expect("write new trace");
-        panic!("{name}: trajectory differs from its golden: {message}; actual in {}", new_path.display());
+        panic!(
+            "{name}: trajectory differs from its golden: {message}; actual in {}",
+            new_path.display()
+        );
     }
 }
 

@@ -53,7 +53,19 @@ pub fn run(args: &CompareArgs) -> anyhow::Result<()> {
         println!("{}", serde_json::to_string_pretty(&summaries)?);
     } else if args.csv {
         let mut writer = csv::Writer::from_writer(std::io::stdout());
-        writer.write_record(["scenario", "method", "seed", "outcome", "reason", "Lt_m", "Dc_s", "Ro_rad_s", "N", "escapes", "virtual_obstacles"])?;
+        writer.write_record([
+            "scenario",
+            "method",
+            "seed",
+            "outcome",
+            "reason",
+            "Lt_m",
+            "Dc_s",
+            "Ro_rad_s",
+            "N",
+            "escapes",
+            "virtual_obstacles",
+        ])?;
         for s in &summaries {
             writer.write_record([
                 s.scenario.clone(),
@@ -78,9 +90,15 @@ pub fn run(args: &CompareArgs) -> anyhow::Result<()> {
 }
 
 /// Runs every scenario with both methods (in parallel), in scenario then method order.
-pub fn compare(scenarios: &[Scenario], seed: Option<u64>, controllers: &Controllers) -> anyhow::Result<Vec<RunSummary>> {
-    let jobs: Vec<(&Scenario, Method)> =
-        scenarios.iter().flat_map(|s| Method::ALL.into_iter().map(move |m| (s, m))).collect();
+pub fn compare(
+    scenarios: &[Scenario],
+    seed: Option<u64>,
+    controllers: &Controllers,
+) -> anyhow::Result<Vec<RunSummary>> {
+    let jobs: Vec<(&Scenario, Method)> = scenarios
+        .iter()
+        .flat_map(|s| Method::ALL.into_iter().map(move |m| (s, m)))
+        .collect();
     jobs.par_iter()
         .map(|(scenario, method)| {
             run_scenario(scenario, *method, seed, controllers)
@@ -93,7 +111,12 @@ pub fn compare(scenarios: &[Scenario], seed: Option<u64>, controllers: &Controll
 /// The Table 3 layout: one row per scenario and method.
 pub fn comparison_table(summaries: &[RunSummary]) -> String {
     use super::fixed;
-    let name_width = summaries.iter().map(|s| s.scenario.len()).max().unwrap_or(8).max(8);
+    let name_width = summaries
+        .iter()
+        .map(|s| s.scenario.len())
+        .max()
+        .unwrap_or(8)
+        .max(8);
     let mut out = format!(
         "{:<name_width$}  {:<8}  {:<18}  {:>8}  {:>8}  {:>10}  {:>6}  {:>7}\n",
         "scenario", "method", "outcome", "Lt (m)", "Dc (s)", "Ro (rad/s)", "N", "escapes"

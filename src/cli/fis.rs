@@ -22,7 +22,12 @@ pub enum FisCommand {
     /// Write a controller as FLL (a built-in one, or re-export an FLL file).
     Export {
         /// Built-in controller (the embedded default definition).
-        #[arg(long, value_enum, conflicts_with = "input", required_unless_present = "input")]
+        #[arg(
+            long,
+            value_enum,
+            conflicts_with = "input",
+            required_unless_present = "input"
+        )]
         controller: Option<ControllerKind>,
         /// FLL file to import and re-export.
         #[arg(long)]
@@ -249,7 +254,10 @@ RuleBlock:
         };
         run(&builtin).unwrap();
         let exported = Engine::from_fll(&std::fs::read_to_string(&b).unwrap()).unwrap();
-        assert_eq!(exported, Engine::from_fll(crate::nav::controllers::BEHAVIOUR_FLL).unwrap());
+        assert_eq!(
+            exported,
+            Engine::from_fll(crate::nav::controllers::BEHAVIOUR_FLL).unwrap()
+        );
         let _ = std::fs::remove_dir_all(dir);
     }
 }

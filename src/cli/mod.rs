@@ -1,8 +1,10 @@
 //! The command line (clap derive). Each subcommand is a few lines that call the library.
 
+pub mod batch;
 pub mod bench;
 pub mod compare;
 pub mod fis;
+pub mod generate;
 pub mod render;
 pub mod run;
 
@@ -28,6 +30,10 @@ pub enum Command {
     Render(render::RenderArgs),
     /// The fuzzy engine on its own: export, evaluate and benchmark FLL files.
     Fis(fis::FisArgs),
+    /// Many scenarios x methods x seeds in parallel, with optional randomisation; CSV/JSON out.
+    Batch(batch::BatchArgs),
+    /// Write random, reachable scenarios for batch runs.
+    Generate(generate::GenerateArgs),
     /// Measure sonar reads, steps and whole scenarios per second.
     Bench(bench::BenchArgs),
 }
@@ -42,6 +48,8 @@ pub fn dispatch(cli: Cli) -> anyhow::Result<()> {
         Some(Command::Compare(args)) => compare::run(&args),
         Some(Command::Render(args)) => render::run(&args),
         Some(Command::Fis(args)) => fis::run(&args),
+        Some(Command::Batch(args)) => batch::run(&args),
+        Some(Command::Generate(args)) => generate::run(&args),
         Some(Command::Bench(args)) => bench::run(&args),
         None => anyhow::bail!("the window is not built yet; try `fuzzynav run {DEFAULT_SCENARIO}`"),
     }
@@ -49,5 +57,9 @@ pub fn dispatch(cli: Cli) -> anyhow::Result<()> {
 
 /// Formats a float for a table: fixed decimals, or "-" when it is not finite.
 pub(crate) fn fixed(value: f64, decimals: usize) -> String {
-    if value.is_finite() { format!("{value:.decimals$}") } else { "-".to_string() }
+    if value.is_finite() {
+        format!("{value:.decimals$}")
+    } else {
+        "-".to_string()
+    }
 }

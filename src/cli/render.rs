@@ -80,9 +80,13 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
 /// Loads the scenario and builds its simulation with the requested method.
 fn build_simulation(args: &RenderArgs) -> anyhow::Result<Simulation> {
     let scenario = crate::scenario::Scenario::load(&args.scenario)?;
-    let controllers =
-        crate::nav::Controllers::defaults().context("the embedded controllers")?;
-    Ok(crate::experiment::build_simulation(&scenario, args.method, None, &controllers)?)
+    let controllers = crate::nav::Controllers::defaults().context("the embedded controllers")?;
+    Ok(crate::experiment::build_simulation(
+        &scenario,
+        args.method,
+        None,
+        &controllers,
+    )?)
 }
 
 #[cfg(test)]

@@ -36,7 +36,8 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     let method = args.method.unwrap_or(scenario.method);
     let (summary, sim) = run_scenario(&scenario, method, args.seed, &controllers)?;
     if let Some(path) = &args.trace {
-        write_trace(&sim, path).with_context(|| format!("writing the trace to {}", path.display()))?;
+        write_trace(&sim, path)
+            .with_context(|| format!("writing the trace to {}", path.display()))?;
     }
     if args.json {
         println!("{}", serde_json::to_string_pretty(&summary)?);
@@ -49,38 +50,94 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
 /// The human-readable metrics table of one run.
 pub fn summary_table(summary: &RunSummary, path: &Path) -> String {
     use super::fixed;
-    let outcome = match (&summary.outcome[..], &summary.reason) {
+    let outcome = match (summary.outcome, &summary.reason) {
         ("reached", _) => "reached the target".to_string(),
         ("collided", Some(what)) => format!("collided with {what}"),
         ("timed_out", Some(reason)) => format!("timed out ({})", reason.replace('_', " ")),
         (other, _) => other.to_string(),
     };
     let mut rows: Vec<(String, String, &str)> = vec![
-        ("scenario".into(), format!("{} ({})", summary.scenario, path.display()), ""),
-        ("method".into(), format!("{} (seed {})", summary.method, summary.seed), ""),
+        (
+            "scenario".into(),
+            format!("{} ({})", summary.scenario, path.display()),
+            "",
+        ),
+        (
+            "method".into(),
+            format!("{} (seed {})", summary.method, summary.seed),
+            "",
+        ),
         ("outcome".into(), outcome, ""),
-        ("Lt".into(), format!("{} m", fixed(summary.course_length_m, 3)), "course length, sum |v| tau"),
-        ("path".into(), format!("{} m", fixed(summary.path_length_m, 3)), "geometric length of the trail"),
-        ("Dc".into(), format!("{} s", fixed(summary.course_duration_s, 2)), "course duration, N tau"),
-        ("Ro".into(), format!("{} rad/s", fixed(summary.rate_of_oscillations_rad_s, 4)), "rate of oscillations, mean |w|"),
-        ("turning".into(), format!("{} rad", fixed(summary.total_turning_rad, 3)), "sum |w| tau"),
-        ("turning/Lt".into(), format!("{} rad/m", fixed(summary.turning_per_metre_rad_m, 4)), ""),
-        ("N".into(), summary.steps.to_string(), "steps at tau = 0.01 s"),
-        ("clearance".into(), format!("{} m", fixed(summary.min_clearance_m, 3)), "smallest gap body to obstacle"),
-        ("escapes".into(), summary.escapes.to_string(), "ESP episodes / random VT escapes"),
-        ("VOs".into(), summary.virtual_obstacles.to_string(), "virtual obstacles built"),
+        (
+            "Lt".into(),
+            format!("{} m", fixed(summary.course_length_m, 3)),
+            "course length, sum |v| tau",
+        ),
+        (
+            "path".into(),
+            format!("{} m", fixed(summary.path_length_m, 3)),
+            "geometric length of the trail",
+        ),
+        (
+            "Dc".into(),
+            format!("{} s", fixed(summary.course_duration_s, 2)),
+            "course duration, N tau",
+        ),
+        (
+            "Ro".into(),
+            format!("{} rad/s", fixed(summary.rate_of_oscillations_rad_s, 4)),
+            "rate of oscillations, mean |w|",
+        ),
+        (
+            "turning".into(),
+            format!("{} rad", fixed(summary.total_turning_rad, 3)),
+            "sum |w| tau",
+        ),
+        (
+            "turning/Lt".into(),
+            format!("{} rad/m", fixed(summary.turning_per_metre_rad_m, 4)),
+            "",
+        ),
+        (
+            "N".into(),
+            summary.steps.to_string(),
+            "steps at tau = 0.01 s",
+        ),
+        (
+            "clearance".into(),
+            format!("{} m", fixed(summary.min_clearance_m, 3)),
+            "smallest gap body to obstacle",
+        ),
+        (
+            "escapes".into(),
+            summary.escapes.to_string(),
+            "ESP episodes / random VT escapes",
+        ),
+        (
+            "VOs".into(),
+            summary.virtual_obstacles.to_string(),
+            "virtual obstacles built",
+        ),
     ];
     if summary.time_per_behaviour_s.iter().any(|t| *t > 0.0) {
         for behaviour in Behaviour::ALL {
             rows.push((
                 format!("time {}", behaviour.abbreviation()),
-                format!("{} s", fixed(summary.time_per_behaviour_s[behaviour.index()], 2)),
+                format!(
+                    "{} s",
+                    fixed(summary.time_per_behaviour_s[behaviour.index()], 2)
+                ),
                 "",
             ));
         }
     }
     let width = rows.iter().map(|(k, _, _)| k.len()).max().unwrap_or(0);
-    let value_width = rows.iter().map(|(_, v, _)| v.len()).max().unwrap_or(0).min(40);
+    let value_width = rows
+        .iter()
+        .map(|(_, v, _)| v.len())
+        .max()
+        .unwrap_or(0)
+        .min(40);
     let mut out = String::new();
     for (key, value, note) in rows {
         let line = format!("{key:<width$}  {value:<value_width$}  {note}");
@@ -94,16 +151,29 @@ pub fn summary_table(summary: &RunSummary, path: &Path) -> String {
 pub fn write_trace(sim: &Simulation, path: &Path) -> anyhow::Result<()> {
     let mut writer = csv::Writer::from_path(path)?;
     let mut header: Vec<String> = [
-        "t_s", "x_m", "y_m", "heading_rad", "omega_left_rad_s", "omega_right_rad_s", "v_m_s", "w_rad_s",
+        "t_s",
+        "x_m",
+        "y_m",
+        "heading_rad",
+        "omega_left_rad_s",
+        "omega_right_rad_s",
+        "v_m_s",
+        "w_rad_s",
     ]
     .iter()
     .map(|s| s.to_string())
     .collect();
     header.extend((1..=SONAR_COUNT).map(|i| format!("d{i}_m")));
     header.extend(
-        ["behaviour", "behaviour_value", "target_x_m", "target_y_m", "virtual_obstacles"]
-            .iter()
-            .map(|s| s.to_string()),
+        [
+            "behaviour",
+            "behaviour_value",
+            "target_x_m",
+            "target_y_m",
+            "virtual_obstacles",
+        ]
+        .iter()
+        .map(|s| s.to_string()),
     );
     writer.write_record(&header)?;
     let mut record: Vec<String> = Vec::with_capacity(header.len());
@@ -122,7 +192,10 @@ pub fn write_trace(sim: &Simulation, path: &Path) -> anyhow::Result<()> {
             record.push(value.to_string());
         }
         record.extend(row.ranges.iter().map(|d| d.to_string()));
-        record.push(row.behaviour.map_or(String::new(), |b| b.abbreviation().to_string()));
+        record.push(
+            row.behaviour
+                .map_or(String::new(), |b| b.abbreviation().to_string()),
+        );
         record.push(row.behaviour_value.map_or(String::new(), |v| v.to_string()));
         record.push(row.current_target.x.to_string());
         record.push(row.current_target.y.to_string());

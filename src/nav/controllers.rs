@@ -22,8 +22,11 @@ pub enum ControllerKind {
 
 impl ControllerKind {
     /// All controllers, in the order the panels list them.
-    pub const ALL: [ControllerKind; 3] =
-        [ControllerKind::Behaviour, ControllerKind::Motion, ControllerKind::VirtualTargets];
+    pub const ALL: [ControllerKind; 3] = [
+        ControllerKind::Behaviour,
+        ControllerKind::Motion,
+        ControllerKind::VirtualTargets,
+    ];
 
     /// The embedded default definition.
     pub fn default_fll(self) -> &'static str {
@@ -90,8 +93,14 @@ pub enum BindError {
     MissingInput { engine: String, name: String },
     #[error("controller '{engine}' has no output variable named '{name}'")]
     MissingOutput { engine: String, name: String },
-    #[error("controller '{engine}' has {found} input variables; the navigator feeds exactly {expected}")]
-    InputCount { engine: String, expected: usize, found: usize },
+    #[error(
+        "controller '{engine}' has {found} input variables; the navigator feeds exactly {expected}"
+    )]
+    InputCount {
+        engine: String,
+        expected: usize,
+        found: usize,
+    },
 }
 
 /// An engine bound to the variable names a navigator feeds and reads, with its scratch, so a
@@ -122,19 +131,23 @@ impl BoundController {
         let input_slots = inputs
             .iter()
             .map(|name| {
-                engine.input_index(name).ok_or_else(|| BindError::MissingInput {
-                    engine: engine_name.clone(),
-                    name: (*name).to_string(),
-                })
+                engine
+                    .input_index(name)
+                    .ok_or_else(|| BindError::MissingInput {
+                        engine: engine_name.clone(),
+                        name: (*name).to_string(),
+                    })
             })
             .collect::<Result<Vec<_>, _>>()?;
         let output_slots = outputs
             .iter()
             .map(|name| {
-                engine.output_index(name).ok_or_else(|| BindError::MissingOutput {
-                    engine: engine_name.clone(),
-                    name: (*name).to_string(),
-                })
+                engine
+                    .output_index(name)
+                    .ok_or_else(|| BindError::MissingOutput {
+                        engine: engine_name.clone(),
+                        name: (*name).to_string(),
+                    })
             })
             .collect::<Result<Vec<_>, _>>()?;
         Ok(BoundController {
@@ -158,7 +171,11 @@ impl BoundController {
         for (&slot, &value) in self.input_slots.iter().zip(inputs) {
             self.engine_inputs[slot] = value;
         }
-        self.engine.evaluate(&self.engine_inputs, &mut self.engine_outputs, &mut self.scratch);
+        self.engine.evaluate(
+            &self.engine_inputs,
+            &mut self.engine_outputs,
+            &mut self.scratch,
+        );
         for (out, &slot) in outputs.iter_mut().zip(&self.output_slots) {
             *out = self.engine_outputs[slot];
         }

@@ -20,5 +20,10 @@ pub fn perceive(
     detection_threshold: f64,
 ) -> Perception {
     let d_it = pose.position.distance(current_target);
-    Perception::new(readings, sensing_threshold(detection_threshold, d_it), pose, current_target)
+    Perception::new(
+        readings,
+        sensing_threshold(detection_threshold, d_it),
+        pose,
+        current_target,
+    )
 }

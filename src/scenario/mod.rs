@@ -189,11 +189,13 @@ impl Scenario {
             action: "cannot serialise",
             source: std::io::Error::other(e.to_string()),
         })?;
-        crate::files::write_atomically(path, text.as_bytes()).map_err(|crate::files::WriteError { action, source }| ScenarioError::Io {
-            origin,
-            action,
-            source,
-        })
+        crate::files::write_atomically(path, text.as_bytes()).map_err(
+            |crate::files::WriteError { action, source }| ScenarioError::Io {
+                origin,
+                action,
+                source,
+            },
+        )
     }
 
     /// The run's configuration in SI units (degrees → radians), with the trace recorded.
@@ -233,7 +235,6 @@ impl Scenario {
 fn strip_bom(text: &str) -> &str {
     text.strip_prefix('\u{feff}').unwrap_or(text)
 }
-
 
 #[cfg(test)]
 mod tests {

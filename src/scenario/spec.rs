@@ -293,7 +293,7 @@ impl Default for SonarSpec {
             mounting_angles_deg: vec![90.0, 60.0, 30.0, 0.0, -30.0, -60.0, -90.0],
             half_aperture_deg: 15.0,
             max_range: 3.0,
-            detection_threshold: 1.0,
+            detection_threshold: 1.1,
             noise_std: 0.0,
         }
     }

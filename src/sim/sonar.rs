@@ -41,14 +41,15 @@ pub struct SonarParams {
 }
 
 impl Default for SonarParams {
-    /// paper-spec §2: +90, +60, +30, 0, −30, −60, −90°, half-angle 15°, 3 m, d_th = 1.2 m.
+    /// paper-spec §2: +90, +60, +30, 0, −30, −60, −90°, half-angle 15°, 3 m; d_th = 1.1 m, tuned
+    /// down from the spec's 1.2 m (see docs/method.md).
     fn default() -> Self {
         let deg = std::f64::consts::PI / 180.0;
         Self {
             mounting_angles: [90.0, 60.0, 30.0, 0.0, -30.0, -60.0, -90.0].map(|a| a * deg),
             half_aperture: 15.0 * deg,
             max_range: 3.0,
-            detection_threshold: 1.0,
+            detection_threshold: 1.1,
             noise_std: 0.0,
         }
     }

@@ -88,10 +88,18 @@ impl BaselineNavigator {
     }
 
     /// A baseline navigator with explicit constants.
-    pub fn with_params(controllers: &Controllers, seed: u64, params: BaselineParams) -> Result<Self, BindError> {
+    pub fn with_params(
+        controllers: &Controllers,
+        seed: u64,
+        params: BaselineParams,
+    ) -> Result<Self, BindError> {
         Ok(Self {
             params,
-            generator: BoundController::bind(controllers.virtual_targets.clone(), &INPUTS, &OUTPUTS)?,
+            generator: BoundController::bind(
+                controllers.virtual_targets.clone(),
+                &INPUTS,
+                &OUTPUTS,
+            )?,
             // Decorrelate from the simulation's own noise stream, which uses the same seed.
             rng: Pcg64Mcg::seed_from_u64(seed ^ 0x9e37_79b9_7f4a_7c15),
             virtual_target: None,
@@ -105,7 +113,10 @@ impl BaselineNavigator {
     }
 
     /// Swaps the VT generator's definition; the run goes on.
-    pub fn set_generator_engine(&mut self, engine: std::sync::Arc<crate::fuzzy::Engine>) -> Result<(), BindError> {
+    pub fn set_generator_engine(
+        &mut self,
+        engine: std::sync::Arc<crate::fuzzy::Engine>,
+    ) -> Result<(), BindError> {
         self.generator = BoundController::bind(engine, &INPUTS, &OUTPUTS)?;
         Ok(())
     }
@@ -144,12 +155,22 @@ impl BaselineNavigator {
         ];
         let mut outputs = [0.0; 2];
         self.generator.evaluate(&inputs, &mut outputs);
-        let mut beta = if outputs[0].is_finite() { outputs[0].to_radians() } else { 0.0 };
-        let mut rho = if outputs[1].is_finite() { outputs[1].max(0.0) } else { 0.3 };
+        let mut beta = if outputs[0].is_finite() {
+            outputs[0].to_radians()
+        } else {
+            0.0
+        };
+        let mut rho = if outputs[1].is_finite() {
+            outputs[1].max(0.0)
+        } else {
+            0.3
+        };
         self.hold = self.params.renew_period;
         if self.trapped(input.time, input.pose.position) {
             rho += self.rng.random_range(0.0..self.params.max_extra_distance);
-            beta += self.rng.random_range(-self.params.max_extra_angle..self.params.max_extra_angle);
+            beta += self
+                .rng
+                .random_range(-self.params.max_extra_angle..self.params.max_extra_angle);
             self.hold = self.params.escape_hold;
             self.escapes += 1;
         }
@@ -187,13 +208,21 @@ impl Navigator for BaselineNavigator {
         let p = self.params;
         let pose = input.pose;
         let position = pose.position;
-        while self.history.front().is_some_and(|&(then, _)| input.time - then > p.trap_window) {
+        while self
+            .history
+            .front()
+            .is_some_and(|&(then, _)| input.time - then > p.trap_window)
+        {
             self.history.pop_front();
         }
         self.history.push_back((input.time, position));
 
-        let perception =
-            perceive(input.readings, pose, input.target, input.sonar.params().detection_threshold);
+        let perception = perceive(
+            input.readings,
+            pose,
+            input.target,
+            input.sonar.params().detection_threshold,
+        );
         let renew = match self.virtual_target {
             None => true,
             Some(vt) => {
@@ -214,24 +243,33 @@ impl Navigator for BaselineNavigator {
         for (i, &range) in input.readings.ranges.iter().enumerate() {
             if range < p.repulsion_range {
                 let direction = DVec2::from_angle(input.sonar.cone(i, pose).direction);
-                let push = p.repulsion_gain * (1.0 / range.max(p.repulsion_floor) - 1.0 / p.repulsion_range);
+                let push = p.repulsion_gain
+                    * (1.0 / range.max(p.repulsion_floor) - 1.0 / p.repulsion_range);
                 force -= push * direction;
             }
         }
         let heading_error = wrap_angle(force.to_angle() - pose.heading);
-        let linear = p.max_speed.min(distance_to_vt).min(force.length()) * heading_error.cos().max(0.0);
+        let linear =
+            p.max_speed.min(distance_to_vt).min(force.length()) * heading_error.cos().max(0.0);
         let angular = (p.heading_gain * heading_error).clamp(-p.max_turn_rate, p.max_turn_rate);
         let speeds = BodyVelocity { linear, angular }.wheels_from_body(input.robot);
         self.last_perception = Some(perception);
-        Decision { speeds: speeds.scaled_to_limit(input.robot.max_wheel_speed), behaviour: None, behaviour_value: None }
+        Decision {
+            speeds: speeds.scaled_to_limit(input.robot.max_wheel_speed),
+            behaviour: None,
+            behaviour_value: None,
+        }
     }
 
     fn overlay(&self) -> NavOverlay {
-        NavOverlay { current_target: self.virtual_target, intermediate_targets: Vec::new(), virtual_obstacles: Vec::new() }
+        NavOverlay {
+            current_target: self.virtual_target,
+            intermediate_targets: Vec::new(),
+            virtual_obstacles: Vec::new(),
+        }
     }
 
     fn escapes(&self) -> u32 {
         self.escapes
     }
 }
-

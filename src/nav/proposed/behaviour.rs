@@ -24,7 +24,9 @@ pub struct BehaviourController {
 impl BehaviourController {
     /// Binds a behaviour engine (the embedded default or a tuned one).
     pub fn new(engine: Arc<Engine>) -> Result<Self, BindError> {
-        Ok(Self { bound: BoundController::bind(engine, &INPUTS, &[OUTPUT])? })
+        Ok(Self {
+            bound: BoundController::bind(engine, &INPUTS, &[OUTPUT])?,
+        })
     }
 
     /// The bound definition.
@@ -44,7 +46,11 @@ impl BehaviourController {
         ];
         let mut output = [0.0];
         self.bound.evaluate(&inputs, &mut output);
-        if output[0].is_finite() { output[0].clamp(0.0, 1.0) } else { 0.0 }
+        if output[0].is_finite() {
+            output[0].clamp(0.0, 1.0)
+        } else {
+            0.0
+        }
     }
 }
 

@@ -18,7 +18,8 @@ use crate::nav::controllers::{BindError, Controllers};
 use crate::nav::perception::perceive;
 use crate::sim::robot::wrap_angle;
 use crate::sim::{
-    Behaviour, Decision, NavInput, NavOverlay, Navigator, Perception, Pose, SonarReadings, SonarRing,
+    Behaviour, Decision, NavInput, NavOverlay, Navigator, Perception, Pose, SonarReadings,
+    SonarRing,
 };
 
 /// Fuzzy behaviour control + virtual obstacle navigation (the proposed method).
@@ -41,7 +42,10 @@ impl ProposedNavigator {
     }
 
     /// A navigator with explicit virtual obstacle constants.
-    pub fn with_params(controllers: &Controllers, params: VirtualObstacleParams) -> Result<Self, BindError> {
+    pub fn with_params(
+        controllers: &Controllers,
+        params: VirtualObstacleParams,
+    ) -> Result<Self, BindError> {
         Ok(Self {
             behaviour: BehaviourController::new(controllers.behaviour.clone())?,
             motion: MotionController::new(controllers.motion.clone())?,
@@ -126,9 +130,11 @@ impl Navigator for ProposedNavigator {
             }
         }
         // 2. Memory of hits.
-        self.virtual_obstacles.remember(pose, &readings, input.sonar);
+        self.virtual_obstacles
+            .remember(pose, &readings, input.sonar);
         // 3. The open episode.
-        self.virtual_obstacles.update_episode(pose.position, input.time, body_radius);
+        self.virtual_obstacles
+            .update_episode(pose.position, input.time, body_radius);
         // 4. The trigger, on the previous step's behaviour value.
         let way_ahead = reading_toward(&readings, input.sonar, pose, input.target);
         self.virtual_obstacles.consider_trigger(
@@ -141,8 +147,12 @@ impl Navigator for ProposedNavigator {
         );
         // 5. Controllers on the current target.
         let current_target = self.virtual_obstacles.current_target(input.target);
-        let perception =
-            perceive(&readings, pose, current_target, input.sonar.params().detection_threshold);
+        let perception = perceive(
+            &readings,
+            pose,
+            current_target,
+            input.sonar.params().detection_threshold,
+        );
         let behaviour_value = self.behaviour.evaluate(&perception);
         let speeds = self.motion.evaluate(behaviour_value, &perception);
         self.previous_behaviour_value = behaviour_value;
@@ -153,7 +163,11 @@ impl Navigator for ProposedNavigator {
         } else {
             dominant_behaviour(behaviour_value)
         };
-        Decision { speeds, behaviour: Some(behaviour), behaviour_value: Some(behaviour_value) }
+        Decision {
+            speeds,
+            behaviour: Some(behaviour),
+            behaviour_value: Some(behaviour_value),
+        }
     }
 
     fn overlay(&self) -> NavOverlay {

@@ -61,10 +61,13 @@ impl MotionController {
     /// Binds a motion engine; it must have a `TR` term on its `behaviour` input.
     pub fn new(engine: Arc<Engine>) -> Result<Self, BindError> {
         let bound = BoundController::bind(engine.clone(), &INPUTS, &OUTPUTS)?;
-        let behaviour_index = engine.input_index(INPUTS[0]).ok_or_else(|| BindError::MissingInput {
-            engine: engine.name().to_string(),
-            name: INPUTS[0].to_string(),
-        })?;
+        let behaviour_index =
+            engine
+                .input_index(INPUTS[0])
+                .ok_or_else(|| BindError::MissingInput {
+                    engine: engine.name().to_string(),
+                    name: INPUTS[0].to_string(),
+                })?;
         let term = |name: &str| {
             engine.inputs()[behaviour_index]
                 .terms()
@@ -100,12 +103,19 @@ impl MotionController {
         let mu_tr = self.target_reaching_term.shape.membership(behaviour_value);
         if mu_tr < TR_RELEASE && self.previous_mu_tr >= TR_RELEASE {
             self.side = choose_side(perception, self.side, SIDE_MARGIN);
-        } else if self.obstacle_avoiding_term.shape.membership(behaviour_value) >= OA_FOLLOW {
+        } else if self
+            .obstacle_avoiding_term
+            .shape
+            .membership(behaviour_value)
+            >= OA_FOLLOW
+        {
             // While avoiding, an obstacle clearly nearer on the other side takes over: turning
             // toward it because the side was latched at an earlier obstacle is what sent the
             // robot back the way it came in clutter (a proposal beyond paper-spec §4).
             self.side = match self.side {
-                Side::ObstacleRight if perception.d_left < perception.d_right - OA_SWITCH_MARGIN => {
+                Side::ObstacleRight
+                    if perception.d_left < perception.d_right - OA_SWITCH_MARGIN =>
+                {
                     Side::ObstacleLeft
                 }
                 Side::ObstacleLeft if perception.d_right < perception.d_left - OA_SWITCH_MARGIN => {
@@ -127,8 +137,14 @@ impl MotionController {
         self.bound.evaluate(&inputs, &mut outputs);
         let [first, second] = outputs.map(|w| if w.is_finite() { w } else { 0.0 });
         match self.side {
-            Side::ObstacleRight => WheelSpeeds { left: first, right: second },
-            Side::ObstacleLeft => WheelSpeeds { left: second, right: first },
+            Side::ObstacleRight => WheelSpeeds {
+                left: first,
+                right: second,
+            },
+            Side::ObstacleLeft => WheelSpeeds {
+                left: second,
+                right: first,
+            },
         }
     }
 }
@@ -141,7 +157,11 @@ fn choose_side(perception: &Perception, previous: Side, margin: f64) -> Side {
     } else if perception.d_left < perception.d_right - margin {
         Side::ObstacleLeft
     } else if perception.phi_target.abs() > PHI_DEADBAND {
-        if perception.phi_target > 0.0 { Side::ObstacleRight } else { Side::ObstacleLeft }
+        if perception.phi_target > 0.0 {
+            Side::ObstacleRight
+        } else {
+            Side::ObstacleLeft
+        }
     } else {
         previous
     }

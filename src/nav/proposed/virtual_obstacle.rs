@@ -203,7 +203,10 @@ impl VirtualObstacleAlgorithm {
     pub fn obstacles(&self) -> Vec<VirtualObstacle> {
         let mut all = self.obstacles.clone();
         if let Some(points) = self.episode.as_ref().and_then(|e| e.pending.clone()) {
-            all.push(VirtualObstacle { points, active: false });
+            all.push(VirtualObstacle {
+                points,
+                active: false,
+            });
         }
         all
     }
@@ -252,8 +255,7 @@ impl VirtualObstacleAlgorithm {
         for (i, &range) in readings.ranges.iter().enumerate() {
             if range < max_range {
                 let cone = sonar.cone(i, pose);
-                let hit_in_world =
-                    cone.apex_in_world + range * DVec2::from_angle(cone.direction);
+                let hit_in_world = cone.apex_in_world + range * DVec2::from_angle(cone.direction);
                 self.store_hit(hit_in_world);
             }
         }
@@ -270,7 +272,12 @@ impl VirtualObstacleAlgorithm {
 
     /// Step 3: activate the pending obstacle once the robot is outside the mouth, end the
     /// episode at G, abort it after the timeout.
-    pub fn update_episode(&mut self, position: DVec2, time: f64, body_radius: f64) -> Option<EpisodeEnd> {
+    pub fn update_episode(
+        &mut self,
+        position: DVec2,
+        time: f64,
+        body_radius: f64,
+    ) -> Option<EpisodeEnd> {
         let episode = self.episode.as_mut()?;
         if let (Some(mouth), true) = (episode.mouth, episode.pending.is_some()) {
             let outside = (position - mouth.a).dot(mouth.outward);
@@ -295,10 +302,8 @@ impl VirtualObstacleAlgorithm {
         };
         if let Some(end) = end {
             let pending = episode.pending.take();
-            if end == EpisodeEnd::ReachedGoal {
-                if let Some(points) = pending {
-                    self.activate(points);
-                }
+            if let (EpisodeEnd::ReachedGoal, Some(points)) = (end, pending) {
+                self.activate(points);
             }
             self.episode = None;
             self.cooldown_until = time + self.params.cooldown;
@@ -313,7 +318,10 @@ impl VirtualObstacleAlgorithm {
         for pair in points.windows(2) {
             self.active_segments.push((pair[0], pair[1]));
         }
-        self.obstacles.push(VirtualObstacle { points, active: true });
+        self.obstacles.push(VirtualObstacle {
+            points,
+            active: true,
+        });
     }
 
     /// Step 4: count steps with a high B_v (the previous step's value) and, when the count is
@@ -427,7 +435,13 @@ impl VirtualObstacleAlgorithm {
     /// with no virtual obstacle. We only take a back-off whose straight path keeps clear of every
     /// remembered hit (trying directions fanned out from straight back), and open no episode at
     /// all when none is clear: a back-off into a remembered wall would only pin the robot there.
-    fn fallback_episode(&self, origin: DVec2, into_pocket: DVec2, time: f64, body_radius: f64) -> Option<Episode> {
+    fn fallback_episode(
+        &self,
+        origin: DVec2,
+        into_pocket: DVec2,
+        time: f64,
+        body_radius: f64,
+    ) -> Option<Episode> {
         if !self.params.fallback {
             return None;
         }
@@ -437,14 +451,15 @@ impl VirtualObstacleAlgorithm {
         fan.iter().find_map(|&degrees| {
             let direction = DVec2::from_angle(degrees.to_radians()).rotate(back);
             let goal = origin + self.params.fallback_backoff * direction;
-            self.path_clear_of_hits(origin, goal, clearance).then_some(Episode {
-                goal,
-                origin,
-                mouth: None,
-                pending: None,
-                started_at: time,
-                degraded: true,
-            })
+            self.path_clear_of_hits(origin, goal, clearance)
+                .then_some(Episode {
+                    goal,
+                    origin,
+                    mouth: None,
+                    pending: None,
+                    started_at: time,
+                    degraded: true,
+                })
         })
     }
 
@@ -460,19 +475,30 @@ impl VirtualObstacleAlgorithm {
 
     fn clear_of_hits(&self, point: DVec2, clearance: f64) -> bool {
         let clearance_squared = clearance * clearance;
-        self.hits_in_world.iter().all(|hit| hit.distance_squared(point) >= clearance_squared)
+        self.hits_in_world
+            .iter()
+            .all(|hit| hit.distance_squared(point) >= clearance_squared)
     }
 
     /// One side's arm tip as (s_tip, t_tip): s outward from the robot along −u, t toward the
     /// side (`side_sign` +1 left, −1 right). None when the side has no arm beside the robot.
-    fn side_tip(&mut self, origin: DVec2, into_pocket: DVec2, left: DVec2, side_sign: f64) -> Option<(f64, f64)> {
+    fn side_tip(
+        &mut self,
+        origin: DVec2,
+        into_pocket: DVec2,
+        left: DVec2,
+        side_sign: f64,
+    ) -> Option<(f64, f64)> {
         let p = self.params;
         self.side_scratch.clear();
         for hit in &self.hits_in_world {
             let relative = *hit - origin;
             let s = -relative.dot(into_pocket);
             let t = relative.dot(left) * side_sign;
-            if t > p.axis_gap && t <= p.side_band && (-p.search_inward..=p.search_depth).contains(&s) {
+            if t > p.axis_gap
+                && t <= p.side_band
+                && (-p.search_inward..=p.search_depth).contains(&s)
+            {
                 self.side_scratch.push((s, t));
             }
         }
