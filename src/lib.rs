@@ -7,8 +7,10 @@
 
 #[cfg(feature = "window")]
 pub mod app;
+pub mod batch;
 pub mod cli;
 pub mod experiment;
+pub mod files;
 pub mod fuzzy;
 pub mod nav;
 pub mod render;

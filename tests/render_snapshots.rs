@@ -394,6 +394,60 @@ fn odd_sizes_read_back_without_skew() {
     snapshot("odd_size_501x301", &scene.view(), (501, 301));
 }
 
+#[test]
+fn display_switches_turn_off_grid_cones_legend_and_names() {
+    let mut scene = HandMade::new();
+    scene.options = RenderOptions {
+        grid: false,
+        cones: false,
+        legend: false,
+        obstacle_names: false,
+        ..RenderOptions::default()
+    };
+    snapshot("options_off", &scene.view(), (640, 400));
+}
+
+#[test]
+fn without_msaa_the_scene_still_renders() {
+    let scene = HandMade::new();
+    let view = scene.view();
+    let Ok(mut r) = HeadlessRenderer::new(HeadlessOptions {
+        software: true,
+        no_msaa: true,
+    }) else {
+        panic!("no software adapter")
+    };
+    assert_eq!(r.sample_count(), 1);
+    let camera = default_camera(&view, (320, 200));
+    let Ok((image, stats)) = r.render(&view, &camera, (320, 200)) else {
+        panic!("render failed")
+    };
+    let (msaa, _) = render(&view, None, (320, 200));
+    let (comparison, _) = snap::compare(&msaa, &image);
+    // Only edges differ.
+    assert!(
+        comparison.differing_pixels < comparison.total_pixels / 10,
+        "{comparison:?}"
+    );
+    assert!(stats.draw_calls <= 6);
+}
+
+#[test]
+fn render_simulation_png_writes_the_requested_size() {
+    let sim = paper_a_simulation(1.0);
+    let dir = std::env::temp_dir().join(format!("fuzzynav-render-{}", std::process::id()));
+    let _ = std::fs::create_dir_all(&dir);
+    let path = dir.join("sim.png");
+    if let Err(error) = fuzzynav::render::render_simulation_png(&sim, (400, 300), &path) {
+        panic!("{error}");
+    }
+    let Ok(image) = image::open(&path) else {
+        panic!("no PNG at {}", path.display())
+    };
+    assert_eq!((image.width(), image.height()), (400, 300));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 // ---------------------------------------------------------------- simulated scenes
 
 fn paper_a_simulation(seconds: f64) -> Simulation {
@@ -456,7 +510,15 @@ fn uploads_follow_what_changed_and_draw_calls_stay_constant() {
     assert!(first.world_rebuilt && first.overlay_rebuilt);
     assert!(first.draw_calls <= 6, "{first:?}");
 
-    // Fifty more trail rows: no static re-upload, and only the new segments are uploaded.
+    // The same view again: only the per-frame layer (robot, cones, trail tail) is uploaded.
+    let Ok((_, steady)) = r.render(&view, &camera, size) else {
+        panic!("render failed")
+    };
+    assert!(!steady.world_rebuilt && !steady.overlay_rebuilt && steady.trail_segments_added == 0);
+    assert!(steady.bytes_uploaded < first.bytes_uploaded, "{steady:?}");
+
+    // Fifty more trail rows: no static re-upload; at most the new segments (136 B each: 4
+    // vertices and 6 indices) on top of the per-frame layer.
     view.trail = &scene.trail;
     let Ok((_, second)) = r.render(&view, &camera, size) else {
         panic!("render failed")
@@ -465,10 +527,13 @@ fn uploads_follow_what_changed_and_draw_calls_stay_constant() {
         !second.world_rebuilt && !second.overlay_rebuilt,
         "{second:?}"
     );
-    assert!(second.trail_segments_added > 0 && second.trail_segments_added <= 50);
+    // (New rows on a straight leg may only extend the open tail: no finished segment yet.)
+    assert!(second.trail_segments_added <= 50, "{second:?}");
+    let segment_bytes = 4 * 28 + 6 * 4;
     assert!(
-        second.bytes_uploaded < first.bytes_uploaded / 4,
-        "{first:?} vs {second:?}"
+        second.bytes_uploaded
+            <= steady.bytes_uploaded + (second.trail_segments_added + 1) * segment_bytes,
+        "{steady:?} vs {second:?}"
     );
 
     // Zoom and pan do not re-tessellate anything.

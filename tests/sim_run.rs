@@ -26,6 +26,14 @@ impl Scripted {
 }
 
 impl Navigator for Scripted {
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
+
+    fn as_any_mut(&mut self) -> &mut dyn std::any::Any {
+        self
+    }
+
     fn name(&self) -> &str {
         "scripted"
     }
@@ -444,6 +452,14 @@ fn the_default_time_limit_is_exactly_n_steps() {
 struct Broken;
 
 impl Navigator for Broken {
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
+
+    fn as_any_mut(&mut self) -> &mut dyn std::any::Any {
+        self
+    }
+
     fn name(&self) -> &str {
         "broken"
     }
@@ -494,4 +510,12 @@ fn swapping_the_navigator_keeps_the_run_going() {
     assert_eq!(sim.navigator().name(), "go-to-goal");
     assert_eq!(sim.run_to_end(), Outcome::ReachedTarget);
     assert!(sim.trace()[9].pose.position == DVec2::new(2.0, 10.0));
+}
+
+#[test]
+fn simulations_can_move_to_worker_threads() {
+    fn assert_send<T: Send>() {}
+    assert_send::<Simulation>();
+    fn assert_send_sync<T: Send + Sync>() {}
+    assert_send_sync::<fuzzynav::sim::World>();
 }

@@ -258,6 +258,7 @@ pub struct Scratch {
     memb: Vec<f64>,
     nan_input: Vec<bool>,
     act: Vec<f64>,
+    node_vals: Vec<f64>,
     term_act: Vec<f64>,
     wa_num: Vec<f64>,
     wa_den: Vec<f64>,
@@ -291,6 +292,8 @@ pub struct Engine {
     segs: Vec<Option<Vec<Segment>>>,
     out_rules: Vec<Vec<usize>>,
     pieces_cap: usize,
+    pl_ok: Vec<bool>,
+    sizes: [usize; 3],
 }
 
 /// Checks `[A-Za-z_][A-Za-z0-9_]*`.
@@ -347,7 +350,15 @@ impl Engine {
         }
         drop(names_in);
         drop(names_out);
-        Engine::assemble(name, description, inputs, outputs, block, parsed, Integration::Exact)
+        Engine::assemble(
+            name,
+            description,
+            inputs,
+            outputs,
+            block,
+            parsed,
+            Integration::Exact,
+        )
     }
 
     fn assemble(
@@ -435,12 +446,17 @@ impl Engine {
                         return Err(oerr("integral defuzzifiers need an aggregation (not none)"));
                     }
                     if block.implication.is_none() {
-                        return Err(oerr("integral defuzzifiers need the rule block's implication"));
+                        return Err(oerr(
+                            "integral defuzzifiers need the rule block's implication",
+                        ));
                     }
                     if d.resolution().is_some_and(|r| r == 0) {
                         return Err(oerr("defuzzifier resolution must be positive"));
                     }
-                    if o.terms.iter().any(|t| matches!(t.shape, Shape::Constant { .. })) {
+                    if o.terms
+                        .iter()
+                        .any(|t| matches!(t.shape, Shape::Constant { .. }))
+                    {
                         return Err(oerr(
                             "Constant terms are only allowed with WeightedAverage outputs",
                         ));
@@ -498,6 +514,15 @@ impl Engine {
                 }
             }
         }
+        let pl_ok = outputs
+            .iter()
+            .enumerate()
+            .map(|(o, v)| {
+                v.aggregation == Some(SNorm::Maximum)
+                    && v.defuzzifier != Defuzzifier::WeightedAverage
+                    && (0..v.terms.len()).all(|t| segs[out_off[o] + t].is_some())
+            })
+            .collect();
         let mut e = Engine {
             name,
             description,
@@ -511,7 +536,14 @@ impl Engine {
             segs,
             out_rules,
             pieces_cap,
+            pl_ok,
+            sizes: [0; 3],
         };
+        e.sizes = [
+            e.inputs.iter().map(|v| v.terms.len()).sum(),
+            e.outputs.iter().map(|v| v.terms.len()).sum(),
+            e.rules.iter().map(|r| r.nodes.len()).max().unwrap_or(0),
+        ];
         e.rerender();
         Ok(e)
     }
@@ -610,11 +642,17 @@ impl Engine {
     pub fn scratch(&self) -> Scratch {
         let n_memb = self.inputs.iter().map(|v| v.terms.len()).sum();
         let n_out_terms: usize = self.outputs.iter().map(|v| v.terms.len()).sum();
-        let max_terms = self.outputs.iter().map(|v| v.terms.len()).max().unwrap_or(0);
+        let max_terms = self
+            .outputs
+            .iter()
+            .map(|v| v.terms.len())
+            .max()
+            .unwrap_or(0);
         Scratch {
             memb: vec![0.0; n_memb],
             nan_input: vec![false; self.inputs.len()],
             act: vec![0.0; self.rules.len()],
+            node_vals: vec![0.0; self.rules.iter().map(|r| r.nodes.len()).max().unwrap_or(0)],
             term_act: vec![0.0; n_out_terms],
             wa_num: vec![0.0; self.outputs.len()],
             wa_den: vec![0.0; self.outputs.len()],
@@ -630,8 +668,7 @@ impl Engine {
     }
 
     fn fit(&self, s: &mut Scratch) {
-        let n_memb: usize = self.inputs.iter().map(|v| v.terms.len()).sum();
-        let n_out_terms: usize = self.outputs.iter().map(|v| v.terms.len()).sum();
+        let [n_memb, n_out_terms, max_nodes] = self.sizes;
         if s.memb.len() != n_memb
             || s.act.len() != self.rules.len()
             || s.term_act.len() != n_out_terms
@@ -639,6 +676,7 @@ impl Engine {
             || s.wa_num.len() != self.outputs.len()
             || s.wa_den.len() != self.outputs.len()
             || s.nan_input.len() != self.inputs.len()
+            || s.node_vals.len() < max_nodes
         {
             *s = self.scratch();
         }
@@ -661,8 +699,15 @@ impl Engine {
         let conj = self.block.conjunction.unwrap_or(TNorm::Minimum);
         let disj = self.block.disjunction.unwrap_or(SNorm::Maximum);
         for (ri, r) in self.rules.iter().enumerate() {
-            let root = r.nodes.len().saturating_sub(1);
-            let a = r.weight * r.antecedent(root, &s.memb, &self.in_off, &s.nan_input, conj, disj);
+            let a = r.weight
+                * r.antecedent(
+                    &mut s.node_vals,
+                    &s.memb,
+                    &self.in_off,
+                    &s.nan_input,
+                    conj,
+                    disj,
+                );
             s.act[ri] = if a > 0.0 { a } else { 0.0 };
         }
         s.term_act.iter_mut().for_each(|v| *v = 0.0);
@@ -704,13 +749,7 @@ impl Engine {
 
     /// Whether output `o` is integrated exactly under the current settings.
     pub fn is_exact(&self, o: usize) -> bool {
-        let Some(v) = self.outputs.get(o) else {
-            return false;
-        };
-        self.integration == Integration::Exact
-            && v.aggregation == Some(SNorm::Maximum)
-            && v.defuzzifier != Defuzzifier::WeightedAverage
-            && (0..v.terms.len()).all(|t| self.segs[self.out_off[o] + t].is_some())
+        self.integration == Integration::Exact && self.pl_ok.get(o).copied().unwrap_or(false)
     }
 
     fn defuzzify(&self, o: usize, s: &mut Scratch) -> (f64, Outcome) {
@@ -747,7 +786,13 @@ impl Engine {
                     }
                 }
                 if self.is_exact(o) {
-                    integrate::envelope(&self.segs[off..off + n], implication, lo, hi, &mut s.exact);
+                    integrate::envelope(
+                        &self.segs[off..off + n],
+                        implication,
+                        lo,
+                        hi,
+                        &mut s.exact,
+                    );
                     let p = &s.exact.pieces;
                     match d {
                         Defuzzifier::Centroid { .. } => integrate::centroid(p),
@@ -863,9 +908,9 @@ impl Engine {
                 let mut buf = ExactBuf::default();
                 let all_pl = contributions.iter().all(|(sh, _)| sh.pl_points().is_some());
                 if all_pl && v.aggregation == Some(SNorm::Maximum) {
-                    for t in 0..v.terms.len() {
-                        if term_activations[t] > 0.0 {
-                            buf.active.push((t, term_activations[t]));
+                    for (t, &h) in term_activations.iter().enumerate() {
+                        if h > 0.0 {
+                            buf.active.push((t, h));
                         }
                     }
                     integrate::envelope(
@@ -877,9 +922,14 @@ impl Engine {
                     );
                     breakpoints.push(v.range.0);
                     for p in &buf.pieces {
-                        if breakpoints.last().is_some_and(|&b| p.x1 > b) {
-                            breakpoints.push(p.x1);
+                        for x in [p.x0, p.x1] {
+                            if breakpoints.last().is_some_and(|&b| x > b) {
+                                breakpoints.push(x);
+                            }
                         }
+                    }
+                    if breakpoints.last().is_some_and(|&b| v.range.1 > b) {
+                        breakpoints.push(v.range.1);
                     }
                 }
             }

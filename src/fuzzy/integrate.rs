@@ -14,7 +14,8 @@ pub(crate) struct ExactBuf {
     pub pieces: Vec<Segment>,
 }
 
-/// Builds the upper envelope of `implication(term_j, h_j)` over `[lo, hi]` into `buf.pieces`.
+/// Builds the upper envelope of `implication(term_j, h_j)` over `[lo, hi]` into `buf.pieces`
+/// (pieces where the set is zero are left out).
 /// `buf.active` holds `(term index, h_j)` and `segs[term]` the term's segments on `[lo, hi]`.
 pub(crate) fn envelope(
     segs: &[Option<Vec<Segment>>],
@@ -52,7 +53,7 @@ pub(crate) fn envelope(
     cursors.resize(active.len(), 0);
     for k in 0..knots.len().saturating_sub(1) {
         let (u, v) = (knots[k], knots[k + 1]);
-        if !(v > u) {
+        if v <= u || v.is_nan() {
             continue;
         }
         let mid = 0.5 * (u + v);
@@ -70,7 +71,10 @@ pub(crate) fn envelope(
                 TNorm::Minimum => (yu.min(h), yv.min(h)),
                 TNorm::AlgebraicProduct => (yu * h, yv * h),
             };
-            lines.push((yu, yv));
+            // Lines that are zero on the whole interval never raise the envelope.
+            if yu > 0.0 || yv > 0.0 {
+                lines.push((yu, yv));
+            }
         }
         upper_envelope(lines, u, v, pieces);
     }
@@ -183,7 +187,11 @@ pub(crate) fn bisector(pieces: &[Segment]) -> Option<f64> {
             // Solve y0 d + k d^2 / 2 = target (stable form).
             let disc = (s.y0 * s.y0 + 2.0 * k * target).max(0.0);
             let denom = s.y0 + disc.sqrt();
-            let d = if denom > 0.0 { 2.0 * target / denom } else { 0.0 };
+            let d = if denom > 0.0 {
+                2.0 * target / denom
+            } else {
+                0.0
+            };
             return Some(s.x0 + d.clamp(0.0, w));
         }
         target -= a;
@@ -194,10 +202,8 @@ pub(crate) fn bisector(pieces: &[Segment]) -> Option<f64> {
 /// Exact mean of maximum: the middle of the first plateau (or point) where the maximum is
 /// reached, as fuzzylite's MeanOfMaximum takes the first maximal plateau.
 pub(crate) fn mean_of_maximum(pieces: &[Segment]) -> Option<f64> {
-    let ymax = pieces
-        .iter()
-        .fold(0.0_f64, |m, s| m.max(s.y0).max(s.y1));
-    if !(ymax > 0.0) {
+    let ymax = pieces.iter().fold(0.0_f64, |m, s| m.max(s.y0).max(s.y1));
+    if ymax <= 0.0 || ymax.is_nan() {
         return None;
     }
     let tol = 1e-12 * ymax;
@@ -302,7 +308,7 @@ pub(crate) fn sampled(
                     same = false;
                 }
             }
-            (ymax > 0.0).then(|| 0.5 * (xl + xs))
+            (ymax > 0.0).then_some(0.5 * (xl + xs))
         }
     }
 }

@@ -9,7 +9,26 @@
 //! compare-mode ghost trail and the trail (append-only GPU buffers), the sonar cones, the
 //! navigator overlay (virtual obstacles, intermediate targets; keyed by content), the robot and
 //! targets, then text with egui.
+//!
+//! In a window (the surface is just another target):
+//! ```ignore
+//! let samples = render::supported_sample_count(&adapter, surface_format);
+//! let mut scene = render::SceneRenderer::new(&device, surface_format, samples);
+//! let msaa = render::create_msaa_texture(&device, surface_format, size, samples); // on resize
+//! // each frame:
+//! let surface_view = frame.texture.create_view(&Default::default());
+//! let msaa_view = msaa.as_ref().map(|t| t.create_view(&Default::default()));
+//! let target = match &msaa_view {
+//!     Some(color) => RenderTarget { color, resolve: Some(&surface_view), size, clear: true },
+//!     None => RenderTarget { color: &surface_view, resolve: None, size, clear: true },
+//! };
+//! let stats = scene.draw(&device, &queue, &mut encoder, &target, &view, &camera);
+//! ```
+//! Set `camera.viewport_origin`/`viewport_size` to draw into the scene area only; set
+//! `RenderOptions::builtin_labels = false` and call [`labels::paint_labels`] from the window's
+//! own egui pass to share its context.
 
+pub mod bench;
 pub mod camera;
 pub mod geometry;
 pub mod headless;
@@ -19,6 +38,7 @@ pub mod pipeline;
 pub mod renderer;
 pub mod scene;
 pub mod snapshot;
+pub mod trail;
 pub mod view;
 
 use std::path::{Path, PathBuf};
@@ -27,7 +47,9 @@ use glam::DVec2;
 
 pub use camera::Camera;
 pub use headless::{HeadlessOptions, HeadlessRenderer, save_png};
-pub use renderer::{FrameStats, RenderTarget, SceneRenderer};
+pub use renderer::{
+    FrameStats, RenderTarget, SceneRenderer, create_msaa_texture, supported_sample_count,
+};
 pub use view::{GhostView, RenderOptions, SceneView, trail_from_points};
 
 use crate::sim::{NavOverlay, Simulation};
@@ -110,9 +132,19 @@ pub fn render_simulation_png(
     size: (u32, u32),
     path: &Path,
 ) -> Result<(), RenderError> {
+    render_simulation_png_with(sim, size, path, HeadlessOptions::from_env())
+}
+
+/// [`render_simulation_png`] on an explicitly chosen adapter (e.g. `--software`).
+pub fn render_simulation_png_with(
+    sim: &Simulation,
+    size: (u32, u32),
+    path: &Path,
+    adapter: HeadlessOptions,
+) -> Result<(), RenderError> {
     let options = RenderOptions::default();
     let overlay = sim.navigator_overlay();
     let view = SceneView::from_simulation(sim, &overlay, &options);
-    let mut renderer = HeadlessRenderer::new(HeadlessOptions::from_env())?;
+    let mut renderer = HeadlessRenderer::new(adapter)?;
     save_png(&mut renderer, &view, size, path)
 }

@@ -12,8 +12,7 @@ mod spec;
 mod validate;
 
 use std::fs;
-use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
@@ -105,6 +104,7 @@ impl Scenario {
     /// Parses and validates RON text; `origin` (usually the file name) prefixes every message.
     /// Validation errors carry the line and column of the offending value.
     pub fn from_ron_str(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
+        let text = strip_bom(text);
         let scenario = Scenario::parse_unchecked(text, origin)?;
         if let Some(issue) = scenario.issues().into_iter().next() {
             let position = locate::Outline::new(text).position_of(&issue.path);
@@ -122,6 +122,7 @@ impl Scenario {
     /// [`Scenario::issues`] at once (the editor); anything else should use
     /// [`Scenario::from_ron_str`].
     pub fn parse_unchecked(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
+        let text = strip_bom(text);
         ron::Options::default()
             .from_str::<Scenario>(text)
             .map_err(|e| error::from_ron(&e, text, origin))
@@ -161,6 +162,7 @@ impl Scenario {
         let config = ron::ser::PrettyConfig::new()
             .struct_names(false)
             .depth_limit(2)
+            .escape_strings(false)
             .indentor("    ")
             .new_line("\n");
         let body = ron::ser::to_string_pretty(self, config)?;
@@ -187,15 +189,16 @@ impl Scenario {
             action: "cannot serialise",
             source: std::io::Error::other(e.to_string()),
         })?;
-        write_atomically(path, text.as_bytes()).map_err(|(action, source)| ScenarioError::Io {
-            origin,
-            action,
-            source,
-        })
+        crate::files::write_atomically(path, text.as_bytes()).map_err(
+            |crate::files::WriteError { action, source }| ScenarioError::Io {
+                origin,
+                action,
+                source,
+            },
+        )
     }
 
-    /// The run's configuration in SI units (degrees → radians). `loop_timeout_s` is not part
-    /// of [`SimulationConfig`]; whoever builds the simulation reads it from the scenario.
+    /// The run's configuration in SI units (degrees → radians), with the trace recorded.
     pub fn simulation_config(&self) -> SimulationConfig {
         SimulationConfig {
             arena: self.arena.to_arena(),
@@ -227,46 +230,10 @@ impl Scenario {
     }
 }
 
-/// Temp file + fsync + rename + directory fsync. On failure the temp file is removed and the
-/// target is untouched.
-fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), (&'static str, std::io::Error)> {
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let file_name = path.file_name().ok_or_else(|| {
-        (
-            "cannot write",
-            std::io::Error::other("the path names no file"),
-        )
-    })?;
-    let mut tmp_name = std::ffi::OsString::from(".");
-    tmp_name.push(file_name);
-    tmp_name.push(format!(".tmp-{}", std::process::id()));
-    let tmp = dir.join(tmp_name);
-
-    let result = (|| {
-        let mut f = fs::OpenOptions::new()
-            .write(true)
-            .create(true)
-            .truncate(true)
-            .open(&tmp)
-            .map_err(|e| ("cannot create a temporary file", e))?;
-        f.write_all(bytes).map_err(|e| ("cannot write", e))?;
-        f.sync_all().map_err(|e| ("cannot sync", e))?;
-        drop(f);
-        fs::rename(&tmp, path).map_err(|e| ("cannot replace", e))?;
-        Ok(())
-    })();
-    if result.is_err() {
-        let _ = fs::remove_file(&tmp);
-        return result;
-    }
-    // Make the rename itself durable; not all platforms can open a directory, so best effort.
-    if let Ok(d) = fs::File::open(&dir) {
-        let _ = d.sync_all();
-    }
-    Ok(())
+/// Editors on some systems start UTF-8 files with a byte-order mark, which ron rejects; it is
+/// not a column for the user either, so positions stay right.
+fn strip_bom(text: &str) -> &str {
+    text.strip_prefix('\u{feff}').unwrap_or(text)
 }
 
 #[cfg(test)]
@@ -347,6 +314,26 @@ mod tests {
             let s = Scenario::from_ron_str(&text, "x.ron").unwrap();
             assert_eq!(s.loop_timeout_s, want, "{value}");
         }
+    }
+
+    #[test]
+    fn accepts_a_byte_order_mark_and_implicit_some() {
+        let text = format!("\u{feff}{EXAMPLE}");
+        assert!(Scenario::from_ron_str(&text, "bom.ron").is_ok());
+        let text = format!(
+            "#![enable(implicit_some)]\n{}",
+            EXAMPLE.replace("seed: 7,", "seed: 7, loop_timeout_s: 5.0,")
+        );
+        let s = Scenario::from_ron_str(&text, "some.ron").unwrap();
+        assert_eq!(s.loop_timeout_s, Some(5.0));
+    }
+
+    #[test]
+    fn empty_and_trailing_text_are_located_errors() {
+        let err = Scenario::from_ron_str("", "empty.ron").unwrap_err();
+        assert!(err.to_string().starts_with("empty.ron:1:1: "), "{err}");
+        let err = Scenario::from_ron_str(&format!("{EXAMPLE} x"), "t.ron").unwrap_err();
+        assert!(err.message().contains("after the end"), "{err}");
     }
 
     #[test]

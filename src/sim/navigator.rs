@@ -52,12 +52,15 @@ impl Behaviour {
 pub struct NavInput<'a> {
     /// Sonar readings of the real world this step (noise included).
     pub readings: &'a SonarReadings,
+    /// The robot pose at the start of this step (true pose, no odometry error).
     pub pose: Pose,
     /// The final target T.
     pub target: DVec2,
     /// Simulation time at the start of this step (s).
     pub time: f64,
+    /// τ, the fixed step (s).
     pub dt: f64,
+    /// The robot constants, for inverse kinematics and speed limits.
     pub robot: &'a RobotParams,
     /// The sonar ring, so a navigator can run a virtual sonar pass over its own shapes.
     pub sonar: &'a SonarRing,
@@ -69,6 +72,7 @@ pub struct NavInput<'a> {
 /// What a navigator decided at one step.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Decision {
+    /// The wheel speeds to apply; clamped to the motor limit by the simulation.
     pub speeds: WheelSpeeds,
     /// The dominant behaviour, if the method has behaviours.
     pub behaviour: Option<Behaviour>,
@@ -90,12 +94,14 @@ pub struct NavOverlay {
 /// One virtual obstacle: a polyline the virtual sonar senses like a wall (never collided with).
 #[derive(Debug, Clone, PartialEq)]
 pub struct VirtualObstacle {
+    /// The polyline's vertices in the world frame (m).
     pub points: Vec<DVec2>,
+    /// Whether the virtual sonar senses it yet (it is pending until the robot leaves the pocket).
     pub active: bool,
 }
 
 /// A navigation method. Implementations are deterministic given their construction seed.
-pub trait Navigator: Send {
+pub trait Navigator: Send + std::any::Any {
     /// Short machine name, e.g. "proposed", "baseline", "go-to-goal".
     fn name(&self) -> &str;
     /// Decide the wheel speeds for this step. Must return finite speeds.
@@ -111,6 +117,11 @@ pub trait Navigator: Send {
     fn current_target(&self) -> Option<DVec2> {
         self.overlay().current_target
     }
+    /// The concrete navigator, so the window can reach method-specific state (swap a tuned
+    /// controller in, read the virtual obstacle memory) without the simulation knowing it.
+    fn as_any(&self) -> &dyn std::any::Any;
+    /// Mutable access to the concrete navigator; see [`Navigator::as_any`].
+    fn as_any_mut(&mut self) -> &mut dyn std::any::Any;
     /// How many virtual obstacles the method has built, for the per-step trace. The default goes
     /// through [`Navigator::overlay`]; override it when the overlay is costly to build.
     fn virtual_obstacle_count(&self) -> u32 {

@@ -16,7 +16,11 @@ pub use virtual_obstacle::{Episode, Mouth, VirtualObstacleAlgorithm, VirtualObst
 use crate::fuzzy::Engine;
 use crate::nav::controllers::{BindError, Controllers};
 use crate::nav::perception::perceive;
-use crate::sim::{Behaviour, Decision, NavInput, NavOverlay, Navigator, Perception};
+use crate::sim::robot::wrap_angle;
+use crate::sim::{
+    Behaviour, Decision, NavInput, NavOverlay, Navigator, Perception, Pose, SonarReadings,
+    SonarRing,
+};
 
 /// Fuzzy behaviour control + virtual obstacle navigation (the proposed method).
 #[derive(Debug, Clone)]
@@ -38,7 +42,10 @@ impl ProposedNavigator {
     }
 
     /// A navigator with explicit virtual obstacle constants.
-    pub fn with_params(controllers: &Controllers, params: VirtualObstacleParams) -> Result<Self, BindError> {
+    pub fn with_params(
+        controllers: &Controllers,
+        params: VirtualObstacleParams,
+    ) -> Result<Self, BindError> {
         Ok(Self {
             behaviour: BehaviourController::new(controllers.behaviour.clone())?,
             motion: MotionController::new(controllers.motion.clone())?,
@@ -90,6 +97,22 @@ impl ProposedNavigator {
 }
 
 impl Navigator for ProposedNavigator {
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
+
+    fn as_any_mut(&mut self) -> &mut dyn std::any::Any {
+        self
+    }
+
+    fn current_target(&self) -> Option<DVec2> {
+        self.virtual_obstacles.episode().map(|e| e.goal)
+    }
+
+    fn virtual_obstacle_count(&self) -> u32 {
+        self.virtual_obstacles.active_count() as u32
+    }
+
     fn name(&self) -> &str {
         "proposed"
     }
@@ -107,12 +130,16 @@ impl Navigator for ProposedNavigator {
             }
         }
         // 2. Memory of hits.
-        self.virtual_obstacles.remember(pose, &readings, input.sonar);
+        self.virtual_obstacles
+            .remember(pose, &readings, input.sonar);
         // 3. The open episode.
-        self.virtual_obstacles.update_episode(pose.position, input.time, body_radius);
+        self.virtual_obstacles
+            .update_episode(pose.position, input.time, body_radius);
         // 4. The trigger, on the previous step's behaviour value.
+        let way_ahead = reading_toward(&readings, input.sonar, pose, input.target);
         self.virtual_obstacles.consider_trigger(
             self.previous_behaviour_value,
+            way_ahead,
             pose.position,
             input.target,
             input.time,
@@ -120,8 +147,12 @@ impl Navigator for ProposedNavigator {
         );
         // 5. Controllers on the current target.
         let current_target = self.virtual_obstacles.current_target(input.target);
-        let perception =
-            perceive(&readings, pose, current_target, input.sonar.params().detection_threshold);
+        let perception = perceive(
+            &readings,
+            pose,
+            current_target,
+            input.sonar.params().detection_threshold,
+        );
         let behaviour_value = self.behaviour.evaluate(&perception);
         let speeds = self.motion.evaluate(behaviour_value, &perception);
         self.previous_behaviour_value = behaviour_value;
@@ -132,7 +163,11 @@ impl Navigator for ProposedNavigator {
         } else {
             dominant_behaviour(behaviour_value)
         };
-        Decision { speeds, behaviour: Some(behaviour), behaviour_value: Some(behaviour_value) }
+        Decision {
+            speeds,
+            behaviour: Some(behaviour),
+            behaviour_value: Some(behaviour_value),
+        }
     }
 
     fn overlay(&self) -> NavOverlay {
@@ -146,4 +181,17 @@ impl Navigator for ProposedNavigator {
     fn escapes(&self) -> u32 {
         self.virtual_obstacles.episode_counts().0
     }
+}
+
+/// The reading of the sonar whose axis points closest to `target`.
+fn reading_toward(readings: &SonarReadings, sonar: &SonarRing, pose: Pose, target: DVec2) -> f64 {
+    let bearing = (target - pose.position).to_angle();
+    let mut best = (f64::INFINITY, sonar.params().max_range);
+    for (i, &range) in readings.ranges.iter().enumerate() {
+        let off_axis = wrap_angle(sonar.cone(i, pose).direction - bearing).abs();
+        if off_axis < best.0 {
+            best = (off_axis, range);
+        }
+    }
+    best.1
 }

@@ -1,0 +1,21 @@
+//! Many runs at once: scenarios × methods × seeds in parallel with optional per-run
+//! randomisation ([`jitter`](mod@jitter)), the random scenario generator
+//! ([`generate`](mod@generate)), the shortest-path reference every run is compared with
+//! ([`shortest_path`](mod@shortest_path)), and the throughput figures of `fuzzynav bench`.
+//! See `docs/batch.md`.
+
+pub mod generate;
+pub mod jitter;
+pub mod output;
+pub mod runner;
+pub mod shortest_path;
+pub mod throughput;
+
+pub use generate::{GenerateError, GeneratorParams, generate};
+pub use jitter::{Jitter, Jittered};
+pub use output::{CSV_COLUMNS, SummaryRow, summarize, summary_table, write_csv, write_json_lines};
+pub use runner::{BatchConfig, BatchReport, BatchScenario, collect_scenarios, run_batch};
+pub use shortest_path::{
+    ReferenceOptions, ShortestPath, optimal_length, scenario_shortest_path, shortest_path,
+};
+pub use throughput::{Throughput, scenario_throughput, throughput_table};
