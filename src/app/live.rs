@@ -1,11 +1,10 @@
 //! A navigator the window can retune while it runs.
 //!
-//! The simulation owns its navigator as a `Box<dyn Navigator>`, which cannot be downcast, so
-//! the window cannot reach `ProposedNavigator::set_behaviour_engine` through it. Instead the
-//! window builds this wrapper, keeps the other end of its [`LiveLink`], and posts edited
-//! engines there; the wrapper swaps them in at the start of its next decision (the run goes
-//! on with the same memory). After each decision it publishes the inputs each controller saw,
-//! for the tuning panel's live explanation.
+//! The window does not reach into the simulation to swap engines: it builds this wrapper,
+//! keeps the other end of its [`LiveLink`], and posts edited engines there; the wrapper swaps
+//! them in at the start of its next decision (the run goes on with the same memory, and a
+//! swap made while paused needs no access to the simulation). After each decision it
+//! publishes the inputs each controller saw, for the tuning panel's live explanation.
 
 use std::sync::{Arc, Mutex, MutexGuard, PoisonError};
 
@@ -231,6 +230,22 @@ impl Navigator for LiveNavigator {
         match &self.inner {
             Inner::Proposed(nav) => nav.virtual_obstacle_count(),
             Inner::Baseline(nav) => nav.virtual_obstacle_count(),
+        }
+    }
+
+    /// The wrapped navigator, so a downcast to `ProposedNavigator` or `BaselineNavigator`
+    /// works as it does without the wrapper.
+    fn as_any(&self) -> &dyn std::any::Any {
+        match &self.inner {
+            Inner::Proposed(nav) => nav.as_ref(),
+            Inner::Baseline(nav) => nav.as_ref(),
+        }
+    }
+
+    fn as_any_mut(&mut self) -> &mut dyn std::any::Any {
+        match &mut self.inner {
+            Inner::Proposed(nav) => nav.as_mut(),
+            Inner::Baseline(nav) => nav.as_mut(),
         }
     }
 }

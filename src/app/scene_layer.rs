@@ -107,14 +107,14 @@ impl SceneLayer {
             Some(id) => egui_renderer.update_egui_texture_from_wgpu_texture(
                 device,
                 &resolved,
-                wgpu::FilterMode::Linear,
+                wgpu::FilterMode::Nearest,
                 id,
             ),
             None => {
                 self.texture = Some(egui_renderer.register_native_texture(
                     device,
                     &resolved,
-                    wgpu::FilterMode::Linear,
+                    wgpu::FilterMode::Nearest,
                 ));
             }
         }
