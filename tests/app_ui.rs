@@ -350,3 +350,95 @@ fn offscreen_frame_cost() {
         times[6], times[11]
     );
 }
+
+#[test]
+fn dragging_the_target_in_the_scene_moves_it_in_metres() {
+    let mut harness = harness(app());
+    harness.run_steps(3);
+    let app = harness.state();
+    let rect = app.scene_rect.expect("the scene was laid out");
+    let view = fuzzynav::app::ui::scene::View::new(app.camera, rect);
+    let from = view.screen(app.scenario().target.to_dvec2());
+    let to = view.screen(fuzzynav::sim::DVec2::new(10.4, 3.2));
+    harness.hover_at(from);
+    harness.step();
+    harness.drag_at(from);
+    harness.step();
+    for k in 1..=5 {
+        harness.hover_at(from + (to - from) * (k as f32 / 5.0));
+        harness.step();
+    }
+    harness.drop_at(to);
+    harness.run_steps(2);
+    // The panels may settle by a few points while dragging; the target must end under the
+    // pointer as the final frame maps it.
+    let app = harness.state();
+    let view = fuzzynav::app::ui::scene::View::new(
+        app.camera,
+        app.scene_rect.expect("the scene was laid out"),
+    );
+    let under_pointer = view.world(to);
+    let target = app.scenario().target.to_dvec2();
+    assert!(
+        target.distance(under_pointer) < 0.03,
+        "target at {target}, pointer over {under_pointer}"
+    );
+    assert!(
+        target.distance(fuzzynav::sim::DVec2::new(10.4, 3.2)) < 0.5,
+        "target at {target}"
+    );
+    assert!(harness.state().is_dirty());
+    assert_eq!(harness.state().editor.selection(), Some(Selection::Target));
+}
+
+#[test]
+fn opening_with_unsaved_changes_asks_first_and_save_as_writes_the_file() {
+    let dir = std::env::temp_dir().join(format!("fuzzynav-app-save-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let copy = dir.join("edited.ron");
+    let mut harness = harness(app());
+    harness.run_steps(2);
+    harness
+        .state_mut()
+        .editor
+        .apply(|s| s.target.y = 3.0)
+        .expect("a valid edit");
+    harness.run_steps(1);
+
+    // Another bundled scenario: the prompt appears and nothing is lost yet.
+    harness.get_by_label("u_trap").click();
+    harness.run_steps(2);
+    assert!(harness.state().pending.is_some());
+    assert_eq!(harness.state().scenario().target.y, 3.0);
+    harness.get_by_label("Cancel").click();
+    harness.run_steps(2);
+    assert!(harness.state().pending.is_none());
+    assert_eq!(harness.state().scenario().target.y, 3.0);
+
+    // Save As to a new file: written atomically, loads back equal, no longer dirty.
+    harness.state_mut().path_field = copy.display().to_string();
+    harness.run_steps(1);
+    harness.get_by_label("Save As").click();
+    harness.run_steps(2);
+    let saved = Scenario::load(&copy).expect("the saved file loads");
+    assert_eq!(&saved, harness.state().scenario());
+    assert!(!harness.state().is_dirty());
+
+    // Clean now: opening another file needs no prompt.
+    harness.get_by_label("u_trap").click();
+    harness.run_steps(2);
+    assert!(harness.state().pending.is_none());
+    assert!(harness.state().scenario().name.to_lowercase().contains("u"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Regression: the telemetry plots were sized from the panel's available height, so the panel
+/// shrank a little every frame and the scene (and the world under the pointer) drifted.
+#[test]
+fn the_layout_is_stable_from_frame_to_frame() {
+    let mut harness = harness(app());
+    harness.run_steps(4);
+    let first = harness.state().scene_rect;
+    harness.run_steps(10);
+    assert_eq!(harness.state().scene_rect, first);
+}

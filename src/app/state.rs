@@ -83,6 +83,9 @@ pub struct App {
     pub space_pan_used: bool,
     /// What the scene layer should draw next (set by the scene panel each frame).
     pub scene_request: Option<SceneRequest>,
+    /// Where the scene was laid out last frame (egui points), to map world points to the
+    /// screen outside the panel (tests, tooltips).
+    pub scene_rect: Option<egui::Rect>,
     /// The GPU scene image to show; `None` paints the scene with egui shapes instead (no GPU
     /// layer, e.g. in plain UI tests).
     pub scene_image: Option<SceneImage>,
@@ -134,6 +137,7 @@ impl App {
             show_telemetry: true,
             space_pan_used: false,
             scene_request: None,
+            scene_rect: None,
             scene_image: None,
         })
     }

@@ -29,9 +29,11 @@ impl App {
         egui::Panel::top("controls").show(ui, |ui| controls_ui(ui, self));
         egui::Panel::bottom("status").show(ui, |ui| status_ui(ui, self));
         if self.show_telemetry {
+            // A fixed height: plots sized from the available height would shrink a resizable
+            // panel a little every frame.
             egui::Panel::bottom("telemetry")
-                .resizable(true)
-                .default_size(180.0)
+                .resizable(false)
+                .exact_size(170.0)
                 .show(ui, |ui| {
                     telemetry::telemetry_ui(ui, &self.runner.primary, self.runner.ghost.as_ref())
                 });

@@ -91,6 +91,7 @@ pub fn scene_ui(ui: &mut Ui, app: &mut App) -> bool {
         app.camera
             .fit(view.viewport, arena.min.to_dvec2(), arena.max.to_dvec2());
     }
+    app.scene_rect = Some(rect);
     let pixels_per_point = ui.ctx().pixels_per_point();
     app.scene_request = Some(SceneRequest {
         size_px: [
