@@ -22,6 +22,9 @@ pub struct PaintTimes {
     pub encode: std::time::Duration,
     /// Submitting and presenting.
     pub submit_present: std::time::Duration,
+    /// egui's clipped primitives (draw calls) and vertices this frame.
+    pub primitives: usize,
+    pub vertices: usize,
 }
 
 /// The GPU objects of the window.
@@ -194,6 +197,14 @@ impl Gpu {
         let acquired = std::time::Instant::now();
         times.acquire = acquired.duration_since(started);
         let primitives = context.tessellate(std::mem::take(&mut output.shapes), pixels_per_point);
+        times.primitives = primitives.len();
+        times.vertices = primitives
+            .iter()
+            .map(|p| match &p.primitive {
+                egui::epaint::Primitive::Mesh(m) => m.vertices.len(),
+                _ => 0,
+            })
+            .sum();
         let tessellated = std::time::Instant::now();
         times.tessellate = tessellated.duration_since(acquired);
         let screen = egui_wgpu::ScreenDescriptor {

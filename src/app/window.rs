@@ -36,6 +36,8 @@ struct FrameStats {
     enabled: bool,
     /// Sums (ms) of: egui pass (UI + stepping), acquire, tessellate, encode, submit + present.
     phase_sums: [f64; 5],
+    /// egui draw calls and vertices of the last frame.
+    last_counts: (usize, usize),
     intervals_ms: Vec<f64>,
     work_ms: Vec<f64>,
     last_frame: Option<Instant>,
@@ -47,6 +49,7 @@ impl FrameStats {
         FrameStats {
             enabled: std::env::var("FUZZYNAV_FRAME_STATS").is_ok_and(|v| v != "0"),
             phase_sums: [0.0; 5],
+            last_counts: (0, 0),
             intervals_ms: Vec::new(),
             work_ms: Vec::new(),
             last_frame: None,
@@ -55,6 +58,7 @@ impl FrameStats {
     }
 
     fn phases(&mut self, ui: Duration, times: PaintTimes) {
+        self.last_counts = (times.primitives, times.vertices);
         let ms = |d: Duration| d.as_secs_f64() * 1e3;
         for (sum, d) in self.phase_sums.iter_mut().zip([
             ui,
@@ -100,7 +104,8 @@ impl FrameStats {
             let [ui, acquire, tessellate, encode, present] = self.phase_sums.map(|v| v / n);
             eprintln!(
                 "  per frame: ui+sim {ui:.2} ms, acquire {acquire:.2} ms, tessellate {tessellate:.2} ms, \
-                 encode {encode:.2} ms, submit+present {present:.2} ms"
+                 encode {encode:.2} ms, submit+present {present:.2} ms; egui draw calls {}, vertices {}",
+                self.last_counts.0, self.last_counts.1,
             );
             self.phase_sums = [0.0; 5];
             self.intervals_ms.clear();

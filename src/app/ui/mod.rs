@@ -17,6 +17,13 @@ use crate::sim::{Behaviour, Outcome, TimeoutReason};
 
 const ERROR: Color32 = Color32::from_rgb(255, 110, 110);
 
+/// Whether plots draw grid lines: off unless `FUZZYNAV_GRID=1`. The grid roughly doubles
+/// what a plot costs a software rasteriser (lavapipe), where the window's frame time goes.
+pub fn plot_grid() -> bool {
+    static GRID: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *GRID.get_or_init(|| std::env::var("FUZZYNAV_GRID").is_ok_and(|v| v == "1"))
+}
+
 impl App {
     /// One frame of the whole window: advances the simulation by the frame's time, handles
     /// shortcuts, then draws every panel.

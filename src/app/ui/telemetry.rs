@@ -6,8 +6,9 @@ use egui_plot::{Legend, Line, Plot, PlotPoints};
 
 use crate::app::runner::{Run, Sample};
 
-/// At most this many points per plotted line; longer histories are thinned evenly.
-const PLOT_POINTS: usize = 800;
+/// At most this many points per plotted line; longer histories are thinned evenly. A plot is
+/// a few hundred pixels wide, and every segment costs triangles a software rasteriser feels.
+const PLOT_POINTS: usize = 240;
 
 fn series(samples: &[Sample], value: impl Fn(&Sample) -> Option<f64>) -> PlotPoints<'static> {
     let stride = samples.len().div_ceil(PLOT_POINTS).max(1);
@@ -35,6 +36,7 @@ pub fn telemetry_ui(ui: &mut Ui, primary: &Run, ghost: Option<&Run>) {
             ui.set_width(width);
             ui.label("wheel speeds ωl, ωr (rad/s)");
             Plot::new("wheel speeds")
+                .show_grid(super::plot_grid())
                 .include_y(0.0)
                 .width(width)
                 .height(height - 18.0)
@@ -55,6 +57,7 @@ pub fn telemetry_ui(ui: &mut Ui, primary: &Run, ghost: Option<&Run>) {
             ui.set_width(width);
             ui.label("behaviour value Bv (TR 0, WF ⅓, OA ⅔, ESP 1)");
             Plot::new("behaviour value")
+                .show_grid(super::plot_grid())
                 .width(width)
                 .height(height - 18.0)
                 .include_y(0.0)
@@ -71,6 +74,7 @@ pub fn telemetry_ui(ui: &mut Ui, primary: &Run, ghost: Option<&Run>) {
             ui.set_width(width);
             ui.label("running Lt (m), Dc (s), Ro (rad/s)");
             Plot::new("metrics")
+                .show_grid(super::plot_grid())
                 .width(width)
                 .height(height - 18.0)
                 .legend(Legend::default())

@@ -305,6 +305,7 @@ fn variable_ui(
     let press_origin = ui.input(|i| i.pointer.press_origin());
     let margin = ((hi - lo) * 0.02).max(1e-9);
     let plot = Plot::new(("term plot", view.name))
+        .show_grid(super::plot_grid())
         .height(96.0)
         .allow_drag(false)
         .allow_zoom(false)
@@ -370,7 +371,9 @@ fn variable_ui(
     let (positions, pointer_x) = response.inner;
     let plot_response = response.response;
     // Draw the vertex handles on top.
-    let painter = ui.painter_at(plot_response.rect);
+    // The panel's painter, not one clipped to the plot: every extra clip rectangle is an
+    // extra draw call, which a software rasteriser pays for across the whole frame.
+    let painter = ui.painter();
     for (key, at) in &positions {
         let active = dragging.as_ref() == Some(key);
         let colour = TERM_COLOURS[key.term % TERM_COLOURS.len()];
