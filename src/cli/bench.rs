@@ -26,6 +26,9 @@ pub struct BenchArgs {
     /// Seed of the generated scene.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// Skip the whole-scenario throughput of the paper's four scenarios.
+    #[arg(long)]
+    pub no_scenarios: bool,
 }
 
 /// One measured rate: `count` units of work in `elapsed`.
@@ -234,6 +237,22 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         &endpoints,
         || Box::new(GoToGoal::default()),
     ));
+    let controllers = crate::nav::Controllers::defaults()?;
+    for method in crate::nav::Method::ALL {
+        let name = format!("step, {method}");
+        // Binding can only fail for a broken controller definition; check it once here.
+        crate::nav::build_navigator(method, &controllers, args.seed)?;
+        results.push(measure_navigator(
+            &name,
+            budget,
+            &config,
+            &endpoints,
+            || {
+                crate::nav::build_navigator(method, &controllers, args.seed)
+                    .expect("the same controllers bound a moment ago")
+            },
+        ));
+    }
     for m in &results {
         println!(
             "{:<36} {:>12.0} {}/s  ({} in {:.2} s) {}",
@@ -244,6 +263,10 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
             m.elapsed.as_secs_f64(),
             m.note
         );
+    }
+    if !args.no_scenarios {
+        println!("\nthe paper's scenarios, one core:");
+        crate::batch::scenario_throughput(&crate::cli::compare::PAPER_SCENARIOS)?;
     }
     Ok(())
 }
