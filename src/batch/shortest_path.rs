@@ -232,43 +232,11 @@ struct Blocker {
     solid: ObstacleShape,
 }
 
-/// The parry2d shape of an obstacle and its pose in the world (the same shapes the simulation
-/// builds: cuboids, balls and closed polylines).
+/// The parry2d shape of an obstacle and its pose in the world: the simulation's own shapes;
+/// `None` for an invalid obstacle (the simulation builds no shape for it either).
 fn parry_shape(shape: &ObstacleShape) -> Option<(SharedShape, ParryPose)> {
     shape.validate().ok()?;
-    Some(match shape {
-        ObstacleShape::Rectangle {
-            center,
-            half_extents,
-            angle,
-        } => (
-            SharedShape::cuboid(half_extents.x, half_extents.y),
-            ParryPose::new(*center, *angle),
-        ),
-        ObstacleShape::Circle { center, radius } => (
-            SharedShape::ball(*radius),
-            ParryPose::from_translation(*center),
-        ),
-        ObstacleShape::Wall {
-            from,
-            to,
-            thickness,
-        } => {
-            let d = *to - *from;
-            (
-                SharedShape::cuboid(d.length() / 2.0, thickness / 2.0),
-                ParryPose::new((*from + *to) / 2.0, d.y.atan2(d.x)),
-            )
-        }
-        ObstacleShape::Polygon { vertices } => {
-            let n = vertices.len() as u32;
-            let indices = (0..n).map(|i| [i, (i + 1) % n]).collect();
-            (
-                SharedShape::polyline(vertices.clone(), Some(indices)),
-                ParryPose::IDENTITY,
-            )
-        }
-    })
+    Some(shape.parry_shape())
 }
 
 /// A search entry of A*: a node and its f = g + h, ordered so the heap pops the smallest.

@@ -371,7 +371,9 @@ impl ObstacleShape {
 
     /// The parry2d shape and its pose in the world: Cuboid, Ball, or (for polygons, convex or
     /// not) the closed boundary Polyline, completed by a point-in-polygon test in the queries.
-    fn parry_shape(&self) -> (SharedShape, ParryPose) {
+    /// Public so that every other user of obstacle geometry (the shortest-path reference) works
+    /// on exactly the shapes the simulation senses and collides with.
+    pub fn parry_shape(&self) -> (SharedShape, ParryPose) {
         match self {
             ObstacleShape::Rectangle {
                 center,
