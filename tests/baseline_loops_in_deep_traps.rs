@@ -43,7 +43,10 @@ fn assert_baseline_trapped(name: &str) {
             !summary.reached()
         })
         .collect();
-    println!("{name}: baseline still trapped at {} s for seeds {trapped:?}", scenario.max_time_s);
+    println!(
+        "{name}: baseline still trapped at {} s for seeds {trapped:?}",
+        scenario.max_time_s
+    );
     assert!(
         trapped.len() >= 6,
         "{name}: baseline trapped for only {} of {SEEDS} seeds ({trapped:?})",
