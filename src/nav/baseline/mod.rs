@@ -242,7 +242,8 @@ impl Navigator for BaselineNavigator {
         let mut force = to_vt.normalize_or_zero() * distance_to_vt.min(1.0);
         for (i, &range) in input.readings.ranges.iter().enumerate() {
             if range < p.repulsion_range {
-                let direction = DVec2::from_angle(input.sonar.cone(i, pose).direction);
+                let direction =
+                    DVec2::from_angle(pose.heading + input.sonar.params().mounting_angles[i]);
                 let push = p.repulsion_gain
                     * (1.0 / range.max(p.repulsion_floor) - 1.0 / p.repulsion_range);
                 force -= push * direction;

@@ -185,10 +185,11 @@ impl Navigator for ProposedNavigator {
 
 /// The reading of the sonar whose axis points closest to `target`.
 fn reading_toward(readings: &SonarReadings, sonar: &SonarRing, pose: Pose, target: DVec2) -> f64 {
-    let bearing = (target - pose.position).to_angle();
+    let bearing_in_robot = wrap_angle((target - pose.position).to_angle() - pose.heading);
+    let mounting = &sonar.params().mounting_angles;
     let mut best = (f64::INFINITY, sonar.params().max_range);
-    for (i, &range) in readings.ranges.iter().enumerate() {
-        let off_axis = wrap_angle(sonar.cone(i, pose).direction - bearing).abs();
+    for (&angle, &range) in mounting.iter().zip(&readings.ranges) {
+        let off_axis = wrap_angle(angle - bearing_in_robot).abs();
         if off_axis < best.0 {
             best = (off_axis, range);
         }
