@@ -5,6 +5,8 @@ pub mod bench;
 pub mod compare;
 pub mod fis;
 pub mod generate;
+#[cfg(feature = "window")]
+pub mod gui;
 pub mod render;
 pub mod run;
 
@@ -22,6 +24,9 @@ pub struct Cli {
 /// The subcommands; with none, the window opens on the default scenario.
 #[derive(Debug, Subcommand)]
 pub enum Command {
+    /// Open the window on a scenario (the default one when none is named).
+    #[cfg(feature = "window")]
+    Gui(gui::GuiArgs),
     /// Run one scenario headless and print its outcome and metrics.
     Run(run::RunArgs),
     /// Run both methods on scenarios and print a table like the paper's Table 3.
@@ -51,7 +56,14 @@ pub fn dispatch(cli: Cli) -> anyhow::Result<()> {
         Some(Command::Batch(args)) => batch::run(&args),
         Some(Command::Generate(args)) => generate::run(&args),
         Some(Command::Bench(args)) => bench::run(&args),
-        None => anyhow::bail!("the window is not built yet; try `fuzzynav run {DEFAULT_SCENARIO}`"),
+        #[cfg(feature = "window")]
+        Some(Command::Gui(args)) => gui::run(args),
+        #[cfg(feature = "window")]
+        None => gui::run(gui::GuiArgs::default()),
+        #[cfg(not(feature = "window"))]
+        None => anyhow::bail!(
+            "this build has no window (built without the `window` feature); try `fuzzynav run {DEFAULT_SCENARIO}`"
+        ),
     }
 }
 
