@@ -274,3 +274,56 @@ impl Navigator for BaselineNavigator {
         self.escapes
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::{Pose, SimulationConfig, SonarReadings, SonarRing, World};
+
+    /// Drives `decide` with the robot pinned in place (as if blocked) for `seconds`.
+    fn pinned_escapes(seed: u64, seconds: f64) -> (u32, Vec<DVec2>) {
+        let config = SimulationConfig::default();
+        let controllers = Controllers::defaults().expect("embedded controllers parse");
+        let mut navigator = BaselineNavigator::new(&controllers, seed).expect("binds");
+        let world = World::new(config.arena, Vec::new());
+        let sonar = SonarRing::with_body_radius(config.sonar, config.robot.body_radius);
+        let pose = Pose::new(DVec2::new(4.0, 4.0), 0.0);
+        let readings = SonarReadings::new([3.0; 7]);
+        let mut targets = Vec::new();
+        let steps = (seconds / config.dt) as u64;
+        for step in 0..steps {
+            let input = NavInput {
+                readings: &readings,
+                pose,
+                target: config.target,
+                time: step as f64 * config.dt,
+                dt: config.dt,
+                robot: &config.robot,
+                sonar: &sonar,
+                world: &world,
+            };
+            let decision = navigator.decide(&input);
+            assert!(decision.speeds.is_finite());
+            if let Some(vt) = navigator.virtual_target() {
+                if targets.last() != Some(&vt) {
+                    targets.push(vt);
+                }
+            }
+        }
+        (navigator.escapes(), targets)
+    }
+
+    #[test]
+    fn a_robot_that_does_not_move_gets_random_escapes_after_the_trap_window() {
+        let (escapes, _) = pinned_escapes(1, 4.9);
+        assert_eq!(escapes, 0, "no escape before 5 s without displacement");
+        let (escapes, _) = pinned_escapes(1, 12.0);
+        assert!(escapes >= 2, "escapes {escapes}");
+    }
+
+    #[test]
+    fn the_escape_is_seeded() {
+        assert_eq!(pinned_escapes(3, 12.0), pinned_escapes(3, 12.0));
+        assert_ne!(pinned_escapes(3, 12.0).1, pinned_escapes(4, 12.0).1);
+    }
+}

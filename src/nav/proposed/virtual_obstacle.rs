@@ -525,3 +525,130 @@ impl VirtualObstacleAlgorithm {
         Some((s_tip, median * side_sign))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Fills the memory with hits along a U 2 m wide inside, mouth at x = 2, bottom at x = 7,
+    /// opening toward −x: the shape of `scenarios/u_trap.ron`.
+    fn u_trap_memory(algorithm: &mut VirtualObstacleAlgorithm) {
+        let mut x = 2.0;
+        while x <= 7.0 {
+            algorithm.store_hit(DVec2::new(x, 5.0));
+            algorithm.store_hit(DVec2::new(x, 3.0));
+            x += 0.05;
+        }
+        let mut y = 3.0;
+        while y <= 5.0 {
+            algorithm.store_hit(DVec2::new(7.0, y));
+            y += 0.05;
+        }
+    }
+
+    #[test]
+    fn a_u_trap_gets_its_mouth_closed_and_a_goal_outside() {
+        let mut algorithm = VirtualObstacleAlgorithm::new(VirtualObstacleParams::default());
+        u_trap_memory(&mut algorithm);
+        let robot = DVec2::new(6.3, 4.0);
+        let target = DVec2::new(10.0, 4.0);
+        let episode = algorithm
+            .plan_episode(robot, target, 0.0, 0.2)
+            .expect("a real pocket");
+        assert!(!episode.degraded);
+        let mouth = episode.mouth.expect("a mouth");
+        // The arm tips are the arms' open ends, 2 m apart.
+        assert!(
+            (mouth.a - DVec2::new(2.0, 5.0)).length() < 0.1,
+            "A = {}",
+            mouth.a
+        );
+        assert!(
+            (mouth.b - DVec2::new(2.0, 3.0)).length() < 0.1,
+            "B = {}",
+            mouth.b
+        );
+        assert!((mouth.outward - DVec2::NEG_X).length() < 1e-6);
+        // G lies outside the mouth, at least the required clearance from every hit.
+        assert!(episode.goal.x < 2.0 - 0.9, "G = {}", episode.goal);
+        assert!((episode.goal.y - 4.0).abs() < 0.1);
+        // The pending obstacle spans the mouth, extended, with flaps into the pocket.
+        let points = episode.pending.expect("a pending obstacle");
+        assert_eq!(points.len(), 4);
+        assert!(points[1].y > 5.1 && points[2].y < 2.9, "{points:?}");
+        assert!(
+            points[0].x > points[1].x && points[3].x > points[2].x,
+            "flaps point inward"
+        );
+    }
+
+    #[test]
+    fn a_flat_wall_is_no_pocket() {
+        let mut algorithm = VirtualObstacleAlgorithm::new(VirtualObstacleParams::default());
+        let mut y = 2.0;
+        while y <= 6.0 {
+            algorithm.store_hit(DVec2::new(7.0, y));
+            y += 0.05;
+        }
+        let episode = algorithm.plan_episode(DVec2::new(6.4, 4.0), DVec2::new(10.0, 4.0), 0.0, 0.2);
+        assert_eq!(
+            episode, None,
+            "no arms reach past the robot, and no back-off by default"
+        );
+    }
+
+    #[test]
+    fn an_open_way_ahead_starts_no_episode() {
+        let mut algorithm = VirtualObstacleAlgorithm::new(VirtualObstacleParams::default());
+        u_trap_memory(&mut algorithm);
+        let (robot, target) = (DVec2::new(6.3, 4.0), DVec2::new(10.0, 4.0));
+        for step in 0..10 {
+            // B_v high, but the sonar toward the target reads 3 m: a gap, not a bottom.
+            assert!(!algorithm.consider_trigger(1.0, 3.0, robot, target, step as f64 * 0.01, 0.2));
+        }
+        assert!(algorithm.episode().is_none());
+    }
+
+    #[test]
+    fn the_trigger_waits_for_five_high_steps_then_the_episode_ends_outside_the_mouth() {
+        let mut algorithm = VirtualObstacleAlgorithm::new(VirtualObstacleParams::default());
+        u_trap_memory(&mut algorithm);
+        let (robot, target) = (DVec2::new(6.3, 4.0), DVec2::new(10.0, 4.0));
+        for step in 0..4 {
+            assert!(!algorithm.consider_trigger(0.9, 0.6, robot, target, step as f64 * 0.01, 0.2));
+        }
+        assert!(algorithm.consider_trigger(0.9, 0.6, robot, target, 0.04, 0.2));
+        assert_eq!(
+            algorithm.current_target(target),
+            algorithm.episode().map(|e| e.goal).unwrap_or(target)
+        );
+        assert!(
+            algorithm.active_segments().is_empty(),
+            "pending until the robot is out"
+        );
+        // Just outside the mouth: the obstacle activates, the episode stays open.
+        assert_eq!(
+            algorithm.update_episode(DVec2::new(1.65, 4.0), 10.0, 0.2),
+            None
+        );
+        assert_eq!(algorithm.active_count(), 1);
+        assert_eq!(algorithm.active_segments().len(), 3);
+        // Farther out: the robot has left the local minimum.
+        assert_eq!(
+            algorithm.update_episode(DVec2::new(1.25, 4.3), 11.0, 0.2),
+            Some(EpisodeEnd::LeftPocket)
+        );
+        assert_eq!(algorithm.current_target(target), target);
+        // The cooldown keeps a new trigger off for 2 s.
+        for step in 0..6 {
+            assert!(!algorithm.consider_trigger(
+                0.9,
+                0.6,
+                robot,
+                target,
+                11.0 + step as f64 * 0.01,
+                0.2
+            ));
+        }
+    }
+}
