@@ -304,10 +304,10 @@ mod tests {
             };
             let decision = navigator.decide(&input);
             assert!(decision.speeds.is_finite());
-            if let Some(vt) = navigator.virtual_target() {
-                if targets.last() != Some(&vt) {
-                    targets.push(vt);
-                }
+            if let Some(vt) = navigator.virtual_target()
+                && targets.last() != Some(&vt)
+            {
+                targets.push(vt);
             }
         }
         (navigator.escapes(), targets)
