@@ -77,7 +77,6 @@ impl RunSummary {
             ),
             None => ("running", None),
         };
-        let overlay = sim.navigator_overlay();
         RunSummary {
             scenario: scenario.to_string(),
             method,
@@ -93,11 +92,7 @@ impl RunSummary {
             steps: metrics.steps,
             min_clearance_m: metrics.min_clearance,
             escapes: sim.navigator().escapes(),
-            virtual_obstacles: overlay
-                .virtual_obstacles
-                .iter()
-                .filter(|vo| vo.active)
-                .count(),
+            virtual_obstacles: sim.navigator().virtual_obstacle_count() as usize,
             time_per_behaviour_s: Behaviour::ALL.map(|b| metrics.time_in(b)),
             wall_time_s,
             optimal_length_m: None,

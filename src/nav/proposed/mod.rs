@@ -28,11 +28,11 @@ pub struct ProposedNavigator {
     behaviour: BehaviourController,
     motion: MotionController,
     virtual_obstacles: VirtualObstacleAlgorithm,
-    /// B_v of the previous step (the trigger looks one step back, paper-spec §5).
+    /// B_v of the previous step (the trigger looks one step back, paper-spec §5); also what
+    /// the panels show as the last behaviour value.
     previous_behaviour_value: f64,
     /// The last perception (relative to the current target), for the panels.
     last_perception: Option<Perception>,
-    last_behaviour_value: f64,
 }
 
 impl ProposedNavigator {
@@ -52,7 +52,6 @@ impl ProposedNavigator {
             virtual_obstacles: VirtualObstacleAlgorithm::new(params),
             previous_behaviour_value: 0.0,
             last_perception: None,
-            last_behaviour_value: 0.0,
         })
     }
 
@@ -82,7 +81,7 @@ impl ProposedNavigator {
 
     /// The behaviour value of the last step.
     pub fn last_behaviour_value(&self) -> f64 {
-        self.last_behaviour_value
+        self.previous_behaviour_value
     }
 
     /// The latched side of the motion controller.
@@ -156,7 +155,6 @@ impl Navigator for ProposedNavigator {
         let behaviour_value = self.behaviour.evaluate(&perception);
         let speeds = self.motion.evaluate(behaviour_value, &perception);
         self.previous_behaviour_value = behaviour_value;
-        self.last_behaviour_value = behaviour_value;
         self.last_perception = Some(perception);
         let behaviour = if self.virtual_obstacles.episode().is_some() {
             Behaviour::EmergencyPreventing
