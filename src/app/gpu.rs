@@ -86,13 +86,11 @@ impl Gpu {
         }))
         .map_err(|e| WindowError::Setup(format!("cannot open the GPU device: {e}")))?;
         let capabilities = surface.get_capabilities(&adapter);
-        let format = capabilities
-            .formats
-            .iter()
-            .copied()
-            .find(|f| f.is_srgb())
-            .or_else(|| capabilities.formats.first().copied())
-            .ok_or_else(|| {
+        // egui blends in gamma space and prefers a plain (non-sRGB) framebuffer; on a
+        // software rasteriser that also saves an sRGB decode and encode per blended pixel,
+        // which was most of a frame's time on lavapipe.
+        let format =
+            egui_wgpu::preferred_framebuffer_format(&capabilities.formats).map_err(|_| {
                 WindowError::Setup("the window surface offers no pixel format".to_owned())
             })?;
         let wanted = match std::env::var("FUZZYNAV_PRESENT").ok().as_deref() {
@@ -241,7 +239,7 @@ impl Gpu {
                         depth_slice: None,
                         resolve_target: None,
                         ops: wgpu::Operations {
-                            load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                            load: wgpu::LoadOp::Clear(self.clear_colour(context)),
                             store: wgpu::StoreOp::Store,
                         },
                     })],
@@ -261,6 +259,25 @@ impl Gpu {
         free_textures(&mut self.egui, &mut output.textures_delta);
         times.submit_present = encoded.elapsed();
         Ok(times)
+    }
+}
+
+impl Gpu {
+    /// The panels' background in the framebuffer's encoding: the panels leave their fill to
+    /// this clear (see `App::panels_on_cleared_frame`).
+    fn clear_colour(&self, context: &egui::Context) -> wgpu::Color {
+        let fill = context.global_style().visuals.panel_fill;
+        let [r, g, b, a] = if self.config.format.is_srgb() {
+            egui::Rgba::from(fill).to_array()
+        } else {
+            fill.to_normalized_gamma_f32()
+        };
+        wgpu::Color {
+            r: f64::from(r),
+            g: f64::from(g),
+            b: f64::from(b),
+            a: f64::from(a),
+        }
     }
 }
 

@@ -11,8 +11,14 @@ use crate::render::{Camera as RenderCamera, GhostView, RenderOptions, SceneRende
 
 use super::state::App;
 
-/// The texture format of the scene image (what egui's own textures use).
+/// The format the scene renderer draws in: sRGB, so it blends in linear light exactly as
+/// `fuzzynav render` does for its PNGs.
 pub const SCENE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+
+/// The storage format of the scene image, which egui samples. egui expects texels that are
+/// already gamma-encoded (its own textures are plain `Rgba8Unorm`): sampling the sRGB view
+/// would decode them once more and darken the scene against the headless PNGs.
+const SCENE_STORAGE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 
 /// The scene image egui shows, as last rendered.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -26,6 +32,7 @@ pub struct SceneImage {
 struct Targets {
     size: [u32; 2],
     multisampled: Option<wgpu::TextureView>,
+    /// The sRGB view the renderer draws (or resolves) into.
     resolved: wgpu::TextureView,
 }
 
@@ -76,19 +83,21 @@ impl SceneLayer {
             height: size[1],
             depth_or_array_layers: 1,
         };
-        let resolved = device
-            .create_texture(&wgpu::TextureDescriptor {
-                label: Some("fuzzynav scene image"),
-                size: extent,
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format: SCENE_FORMAT,
-                usage: wgpu::TextureUsages::RENDER_ATTACHMENT
-                    | wgpu::TextureUsages::TEXTURE_BINDING,
-                view_formats: &[],
-            })
-            .create_view(&wgpu::TextureViewDescriptor::default());
+        let image = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("fuzzynav scene image"),
+            size: extent,
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: SCENE_STORAGE_FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+            view_formats: &[SCENE_FORMAT],
+        });
+        let resolved = image.create_view(&wgpu::TextureViewDescriptor {
+            format: Some(SCENE_FORMAT),
+            ..Default::default()
+        });
+        let sampled = image.create_view(&wgpu::TextureViewDescriptor::default());
         let multisampled = (self.sample_count > 1).then(|| {
             device
                 .create_texture(&wgpu::TextureDescriptor {
@@ -106,14 +115,14 @@ impl SceneLayer {
         match self.texture {
             Some(id) => egui_renderer.update_egui_texture_from_wgpu_texture(
                 device,
-                &resolved,
+                &sampled,
                 wgpu::FilterMode::Nearest,
                 id,
             ),
             None => {
                 self.texture = Some(egui_renderer.register_native_texture(
                     device,
-                    &resolved,
+                    &sampled,
                     wgpu::FilterMode::Nearest,
                 ));
             }

@@ -89,6 +89,10 @@ pub struct App {
     /// The GPU scene image to show; `None` paints the scene with egui shapes instead (no GPU
     /// layer, e.g. in plain UI tests).
     pub scene_image: Option<SceneImage>,
+    /// Set by the window, whose painter clears each frame with the panel colour: the panels
+    /// then skip their own background fill, which on a software rasteriser saves shading
+    /// every pixel of the window once more per frame.
+    pub panels_on_cleared_frame: bool,
 }
 
 /// Why the window could not start on a scenario.
@@ -139,6 +143,7 @@ impl App {
             scene_request: None,
             scene_rect: None,
             scene_image: None,
+            panels_on_cleared_frame: false,
         })
     }
 

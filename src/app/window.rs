@@ -142,7 +142,8 @@ struct Shell {
 }
 
 /// Opens the window on `app` and runs until it is closed.
-pub fn run(app: App) -> Result<(), WindowError> {
+pub fn run(mut app: App) -> Result<(), WindowError> {
+    app.panels_on_cleared_frame = true;
     let event_loop = EventLoop::new().map_err(|e| {
         WindowError::Setup(format!(
             "cannot open a window ({e}); is DISPLAY set? Headless machines can use \

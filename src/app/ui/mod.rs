@@ -33,19 +33,26 @@ impl App {
         self.runner.advance(f64::from(dt));
         self.shortcuts(ui);
 
-        egui::Panel::top("controls").show(ui, |ui| controls_ui(ui, self));
-        egui::Panel::bottom("status").show(ui, |ui| status_ui(ui, self));
+        let frame = self.panel_frame(ui);
+        egui::Panel::top("controls")
+            .frame(frame)
+            .show(ui, |ui| controls_ui(ui, self));
+        egui::Panel::bottom("status")
+            .frame(frame)
+            .show(ui, |ui| status_ui(ui, self));
         if self.show_telemetry {
             // A fixed height: plots sized from the available height would shrink a resizable
             // panel a little every frame.
             egui::Panel::bottom("telemetry")
                 .resizable(false)
                 .exact_size(170.0)
+                .frame(frame)
                 .show(ui, |ui| {
                     telemetry::telemetry_ui(ui, &self.runner.primary, self.runner.ghost.as_ref())
                 });
         }
         egui::Panel::left("files")
+            .frame(frame)
             .resizable(true)
             .default_size(230.0)
             .show(ui, |ui| {
@@ -59,6 +66,7 @@ impl App {
             });
         if self.show_tuning {
             egui::Panel::right("tuning")
+                .frame(frame)
                 .resizable(true)
                 .default_size(340.0)
                 .show(ui, |ui| {
@@ -72,6 +80,17 @@ impl App {
         self.sync_simulation();
         if self.runner.playing {
             ui.ctx().request_repaint();
+        }
+    }
+
+    /// The frame of the side, top and bottom panels: egui's own, without its fill when the
+    /// window has already cleared to that colour.
+    fn panel_frame(&self, ui: &Ui) -> egui::Frame {
+        let frame = egui::Frame::side_top_panel(ui.style());
+        if self.panels_on_cleared_frame {
+            frame.fill(Color32::TRANSPARENT)
+        } else {
+            frame
         }
     }
 
