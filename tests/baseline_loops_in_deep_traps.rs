@@ -143,11 +143,8 @@ fn proposed_oscillates_less_where_both_complete() {
 }
 
 /// Paper Table 3's other claim: the proposed course is shorter than the baseline's, or within
-/// 10 %, wherever both complete. Not reproduced yet in the complex field (18.6 m against the
-/// baseline's 13.4 m: the proposed robot dithers in front of OBS2 before going round it), so
-/// the claim is kept here, visible and failing, rather than dropped; see README.md.
+/// 10 %, wherever both complete (the simple and the complex field).
 #[test]
-#[ignore = "not reproduced in complex_field (Lt 18.6 m vs 13.4 m); run with --ignored"]
 fn proposed_course_is_not_longer_where_both_complete() {
     for (name, proposed, baseline) in both_complete() {
         assert!(

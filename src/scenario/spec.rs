@@ -280,7 +280,8 @@ pub struct SonarSpec {
     pub half_aperture_deg: f64,
     /// d_max (m): a reading with nothing in range; default 3.
     pub max_range: f64,
-    /// d_th (m): a sensor "senses an obstacle" at or below this; default 1.2.
+    /// d_th (m): a sensor "senses an obstacle" at or below this; default 1.1 (see
+    /// docs/method.md for why not the spec's 1.2).
     pub detection_threshold: f64,
     /// Std-dev of additive Gaussian range noise (m); 0 = none (default).
     pub noise_std: f64,

@@ -477,6 +477,9 @@ impl SonarRing {
 /// obstacle, the group counts and minima, and the target's bearing and distance.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Perception {
+    /// d_1..d_7 behind the counts and minima: which side is open is something only the
+    /// individual readings tell.
+    pub ranges: [f64; SONAR_COUNT],
     /// Sensor i senses an obstacle: d_i ≤ threshold.
     pub senses: [bool; SONAR_COUNT],
     /// n_L: sensing sensors among 1–3 (indices 0..=2).
@@ -498,6 +501,17 @@ pub struct Perception {
 }
 
 impl Perception {
+    /// The same perception with `senses` replaced (e.g. held by a hysteresis band) and the
+    /// counts n_L, n_F, n_R recomputed from them.
+    pub fn with_senses(mut self, senses: [bool; SONAR_COUNT]) -> Self {
+        let count = |first: usize, last: usize| senses[first..=last].iter().filter(|s| **s).count();
+        self.senses = senses;
+        self.n_left = count(0, 2);
+        self.n_front = count(2, 4);
+        self.n_right = count(4, 6);
+        self
+    }
+
     /// Computes Eq. (4)–(5); `threshold` is d_th or whatever cap the method applies
     /// (e.g. min(d_th, d_it)).
     pub fn new(readings: &SonarReadings, threshold: f64, pose: Pose, target: DVec2) -> Self {
@@ -506,6 +520,7 @@ impl Perception {
         let to_target = target - pose.position;
         let bearing = to_target.y.atan2(to_target.x);
         Self {
+            ranges: readings.ranges,
             senses,
             n_left: count(0, 2),
             n_front: count(2, 4),

@@ -15,12 +15,18 @@ pub use virtual_obstacle::{Episode, Mouth, VirtualObstacleAlgorithm, VirtualObst
 
 use crate::fuzzy::Engine;
 use crate::nav::controllers::{BindError, Controllers};
-use crate::nav::perception::perceive;
+use crate::nav::perception::perceive_with_hysteresis;
 use crate::sim::robot::wrap_angle;
 use crate::sim::{
     Behaviour, Decision, NavInput, NavOverlay, Navigator, Perception, Pose, SonarReadings,
     SonarRing,
 };
+
+/// How far (m) past the sensing threshold a sensor that sensed an obstacle keeps sensing it,
+/// so a reading hovering at d_th does not toggle the behaviour every step (see
+/// [`perceive_with_hysteresis`]). 0.1 m: 0.05 left some toggling in the complex field's deep
+/// trap; 0.2 m made the robot hug the deep U's arm longer.
+pub const SENSING_HYSTERESIS: f64 = 0.1;
 
 /// Fuzzy behaviour control + virtual obstacle navigation (the proposed method).
 #[derive(Debug, Clone)]
@@ -63,9 +69,9 @@ impl ProposedNavigator {
 
     /// Swaps the motion controller's definition, keeping the latched side.
     pub fn set_motion_engine(&mut self, engine: Arc<Engine>) -> Result<(), BindError> {
-        let side = self.motion.side();
-        self.motion = MotionController::new(engine)?;
-        self.motion.restore_side(side);
+        let mut motion = MotionController::new(engine)?;
+        motion.take_latch_from(&self.motion);
+        self.motion = motion;
         Ok(())
     }
 
@@ -146,11 +152,16 @@ impl Navigator for ProposedNavigator {
         );
         // 5. Controllers on the current target.
         let current_target = self.virtual_obstacles.current_target(input.target);
-        let perception = perceive(
+        let previous_senses = self
+            .last_perception
+            .map_or([false; crate::sim::SONAR_COUNT], |p| p.senses);
+        let perception = perceive_with_hysteresis(
             &readings,
             pose,
             current_target,
             input.sonar.params().detection_threshold,
+            &previous_senses,
+            SENSING_HYSTERESIS,
         );
         let behaviour_value = self.behaviour.evaluate(&perception);
         let speeds = self.motion.evaluate(behaviour_value, &perception);

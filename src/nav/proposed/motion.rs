@@ -19,6 +19,11 @@ pub const OUTPUTS: [&str; 2] = ["omega_left", "omega_right"];
 const TR_RELEASE: f64 = 0.5;
 /// A side is nearer than the other only by more than this margin (m).
 const SIDE_MARGIN: f64 = 0.05;
+/// A side reading below this (m) is close: the robot turns away from it whatever the rest
+/// of the ring shows.
+const CLOSE_SIDE: f64 = 0.6;
+/// One side is more open than the other when its readings sum to this much more (m).
+const OPEN_MARGIN: f64 = 0.5;
 /// While μ_OA(B_v) is at least this, the side follows the nearer obstacle...
 const OA_FOLLOW: f64 = 0.5;
 /// ... once it is nearer by more than this margin (m).
@@ -55,6 +60,7 @@ pub struct MotionController {
     obstacle_avoiding_term: crate::fuzzy::Term,
     side: Side,
     previous_mu_tr: f64,
+    previous_mu_oa: f64,
 }
 
 impl MotionController {
@@ -85,6 +91,7 @@ impl MotionController {
             obstacle_avoiding_term: term("OA")?,
             side: Side::ObstacleRight,
             previous_mu_tr: 1.0,
+            previous_mu_oa: 0.0,
         })
     }
 
@@ -101,30 +108,43 @@ impl MotionController {
     /// Wheel speeds for B_v and a perception relative to the current target.
     pub fn evaluate(&mut self, behaviour_value: f64, perception: &Perception) -> WheelSpeeds {
         let mu_tr = self.target_reaching_term.shape.membership(behaviour_value);
-        if mu_tr < TR_RELEASE && self.previous_mu_tr >= TR_RELEASE {
-            self.side = choose_side(perception, self.side, SIDE_MARGIN);
-        } else if self
+        let mu_oa = self
             .obstacle_avoiding_term
             .shape
-            .membership(behaviour_value)
-            >= OA_FOLLOW
-        {
+            .membership(behaviour_value);
+        // The side is chosen afresh when target reaching lets go (paper-spec §4) and, beyond
+        // the spec, each time obstacle avoiding sets in: a new obstacle ahead is a new choice,
+        // and the side latched at the previous one sent the robot the long way round the next
+        // (north of the last block in the complex field).
+        let oa_onset = mu_oa >= OA_FOLLOW && self.previous_mu_oa < OA_FOLLOW;
+        if (mu_tr < TR_RELEASE && self.previous_mu_tr >= TR_RELEASE) || oa_onset {
+            self.side = choose_side(perception, self.side, SIDE_MARGIN);
+        } else if mu_oa >= OA_FOLLOW {
             // While avoiding, an obstacle clearly nearer on the other side takes over: turning
             // toward it because the side was latched at an earlier obstacle is what sent the
             // robot back the way it came in clutter (a proposal beyond paper-spec §4).
+            // Unless that obstacle is still some way off on the more open side: then it is the
+            // end of the obstacle being avoided, and turning away from it would go the long way.
+            let (open_left, open_right) = openness(perception);
+            let (d_left, d_right) = (perception.d_left, perception.d_right);
             self.side = match self.side {
                 Side::ObstacleRight
-                    if perception.d_left < perception.d_right - OA_SWITCH_MARGIN =>
+                    if d_left < d_right - OA_SWITCH_MARGIN
+                        && (d_left < CLOSE_SIDE || open_left <= open_right) =>
                 {
                     Side::ObstacleLeft
                 }
-                Side::ObstacleLeft if perception.d_right < perception.d_left - OA_SWITCH_MARGIN => {
+                Side::ObstacleLeft
+                    if d_right < d_left - OA_SWITCH_MARGIN
+                        && (d_right < CLOSE_SIDE || open_right <= open_left) =>
+                {
                     Side::ObstacleRight
                 }
                 side => side,
             };
         }
         self.previous_mu_tr = mu_tr;
+        self.previous_mu_oa = mu_oa;
 
         let sigma = self.side.sign();
         let inputs = [
@@ -149,12 +169,27 @@ impl MotionController {
     }
 }
 
-/// paper-spec §4: the nearer side is the obstacle side; with both sides alike the heading error
-/// decides (avoid by turning toward the target); otherwise keep the previous side.
+/// paper-spec §4 chooses the nearer side as the obstacle side, with the heading error as the
+/// tie-break. We keep that when an obstacle is close on one side (turning away from it is what
+/// keeps the robot safe), but when neither side is close the sum of each side's readings
+/// decides: the robot turns toward the side that is more open. Facing a bar end-on, the nearer
+/// side is often the bar's short end, and turning away from it sent the robot along the bar's
+/// whole length and back in the complex field (a proposal beyond the spec).
 fn choose_side(perception: &Perception, previous: Side, margin: f64) -> Side {
-    if perception.d_right < perception.d_left - margin {
+    let (d_left, d_right) = (perception.d_left, perception.d_right);
+    let close = d_left.min(d_right) < CLOSE_SIDE;
+    let (open_left, open_right) = openness(perception);
+    if close && d_right < d_left - margin {
         Side::ObstacleRight
-    } else if perception.d_left < perception.d_right - margin {
+    } else if close && d_left < d_right - margin {
+        Side::ObstacleLeft
+    } else if open_left > open_right + OPEN_MARGIN {
+        Side::ObstacleRight
+    } else if open_right > open_left + OPEN_MARGIN {
+        Side::ObstacleLeft
+    } else if d_right < d_left - margin {
+        Side::ObstacleRight
+    } else if d_left < d_right - margin {
         Side::ObstacleLeft
     } else if perception.phi_target.abs() > PHI_DEADBAND {
         if perception.phi_target > 0.0 {
@@ -167,9 +202,98 @@ fn choose_side(perception: &Perception, previous: Side, margin: f64) -> Side {
     }
 }
 
+/// The summed readings of the left group (sensors 1–3) and the right group (5–7): how much
+/// free space each side has in sonar range.
+fn openness(perception: &Perception) -> (f64, f64) {
+    let sum =
+        |range: std::ops::RangeInclusive<usize>| -> f64 { perception.ranges[range].iter().sum() };
+    (sum(0..=2), sum(4..=6))
+}
+
 impl MotionController {
-    /// Carries the latched side over to a re-bound controller (live tuning).
-    pub fn restore_side(&mut self, side: Side) {
-        self.side = side;
+    /// Carries the latch (side, and the memberships its onsets are measured against) over
+    /// from the controller this one replaces (live tuning), so a re-bound controller does not
+    /// re-choose the side mid-manoeuvre.
+    pub fn take_latch_from(&mut self, previous: &MotionController) {
+        self.side = previous.side;
+        self.previous_mu_tr = previous.previous_mu_tr;
+        self.previous_mu_oa = previous.previous_mu_oa;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::DVec2;
+
+    use super::*;
+    use crate::sim::{Pose, SonarReadings};
+
+    /// The perception at the origin, heading east, with the target at `target_deg` from the
+    /// heading, 5 m away.
+    fn perception(ranges: [f64; 7], target_deg: f64) -> Perception {
+        let target = 5.0 * DVec2::from_angle(target_deg.to_radians());
+        Perception::new(
+            &SonarReadings::new(ranges),
+            1.1,
+            Pose::new(DVec2::ZERO, 0.0),
+            target,
+        )
+    }
+
+    #[test]
+    fn a_close_obstacle_is_turned_away_from_whatever_is_open() {
+        // Sensor 3 (left front) at 0.5 m; the right side has more obstacles, but farther.
+        let p = perception([3.0, 3.0, 0.5, 1.0, 1.0, 1.2, 1.2], 0.0);
+        assert_eq!(
+            choose_side(&p, Side::ObstacleRight, SIDE_MARGIN),
+            Side::ObstacleLeft
+        );
+    }
+
+    #[test]
+    fn a_bar_end_on_is_passed_on_its_open_side() {
+        // The complex field in front of OBS2: the bar's top end is nearest on the left (sensor
+        // 3), but the left is open beyond it and the bar runs on along the right.
+        let p = perception([2.87, 2.75, 1.10, 1.10, 1.32, 2.34, 2.34], 0.0);
+        assert!(
+            p.d_left < p.d_right - SIDE_MARGIN,
+            "the spec rule would pick the left"
+        );
+        // Obstacle right: turn left, over the bar's short end.
+        assert_eq!(
+            choose_side(&p, Side::ObstacleLeft, SIDE_MARGIN),
+            Side::ObstacleRight
+        );
+    }
+
+    #[test]
+    fn alike_sides_fall_back_to_the_nearer_side_then_the_heading_error() {
+        let nearer_right = perception([2.0, 2.0, 2.0, 1.0, 1.8, 2.0, 2.0], 0.0);
+        assert_eq!(
+            choose_side(&nearer_right, Side::ObstacleLeft, SIDE_MARGIN),
+            Side::ObstacleRight
+        );
+        let symmetric = [2.0, 2.0, 2.0, 1.0, 2.0, 2.0, 2.0];
+        // Target to the left (φ > 0): obstacle taken as on the right, avoid by turning left.
+        let left = perception(symmetric, 30.0);
+        assert_eq!(
+            choose_side(&left, Side::ObstacleLeft, SIDE_MARGIN),
+            Side::ObstacleRight
+        );
+        let right = perception(symmetric, -30.0);
+        assert_eq!(
+            choose_side(&right, Side::ObstacleRight, SIDE_MARGIN),
+            Side::ObstacleLeft
+        );
+        // Straight ahead: keep the previous side.
+        let ahead = perception(symmetric, 0.0);
+        assert_eq!(
+            choose_side(&ahead, Side::ObstacleLeft, SIDE_MARGIN),
+            Side::ObstacleLeft
+        );
+        assert_eq!(
+            choose_side(&ahead, Side::ObstacleRight, SIDE_MARGIN),
+            Side::ObstacleRight
+        );
     }
 }
