@@ -221,6 +221,91 @@ fn ctrl_z_undoes_a_scene_edit_and_the_title_marks_unsaved_changes() {
     assert!(!harness.state().is_dirty());
 }
 
+/// A file as the window integration hands it to egui.
+#[derive(Debug)]
+struct Dropped(PathBuf);
+
+impl egui::DroppedFile for Dropped {
+    fn path(&self) -> &Path {
+        &self.0
+    }
+
+    fn bytes(&self) -> Result<Vec<u8>, String> {
+        std::fs::read(&self.0).map_err(|e| e.to_string())
+    }
+}
+
+fn drop_file(harness: &mut Harness<'static, App>, path: &Path) {
+    harness
+        .input_mut()
+        .dropped_files
+        .push(std::sync::Arc::new(Dropped(path.to_path_buf())));
+    harness.run_steps(3);
+}
+
+#[test]
+fn dropping_a_ron_file_opens_it_and_anything_else_is_refused() {
+    let mut harness = harness(app());
+    harness.run_steps(2);
+    drop_file(&mut harness, Path::new("scenarios/u_trap.ron"));
+    assert_eq!(
+        harness.state().document.path.as_deref(),
+        Some(Path::new("scenarios/u_trap.ron"))
+    );
+    assert_eq!(harness.state().scenario().name, "U trap");
+    let before = harness.state().scenario().clone();
+    drop_file(&mut harness, Path::new("README.md"));
+    assert_eq!(harness.state().scenario(), &before, "the scenario stays");
+    let notice = harness
+        .state()
+        .notice
+        .clone()
+        .expect("the refusal is shown");
+    assert!(notice.is_error && notice.text.contains("README.md is not a .ron scenario"));
+    // With unsaved changes, a drop asks first instead of discarding them.
+    harness
+        .state_mut()
+        .editor
+        .apply(|s| s.target.y = 3.0)
+        .expect("a valid edit");
+    harness.run_steps(2);
+    drop_file(&mut harness, Path::new("scenarios/simple_field.ron"));
+    assert_eq!(harness.state().scenario().target.y, 3.0, "nothing lost yet");
+    assert!(harness.state().pending.is_some(), "the prompt is up");
+}
+
+#[test]
+fn dragging_an_inspector_value_is_one_undo_step() {
+    let mut harness = harness(app());
+    harness.state_mut().editor.select(Some(Selection::Target));
+    harness.run_steps(3);
+    let before = harness.state().scenario().target.x;
+    let field = harness.get_by_label("x (m)").rect().center();
+    harness.hover_at(field);
+    harness.step();
+    harness.drag_at(field);
+    harness.step();
+    for k in 1..=8 {
+        harness.hover_at(field + Vec2::new(4.0 * k as f32, 0.0));
+        harness.step();
+    }
+    harness.drop_at(field + Vec2::new(32.0, 0.0));
+    harness.run_steps(2);
+    let after = harness.state().scenario().target.x;
+    assert!(
+        after > before,
+        "the drag moved the target: {before} -> {after}"
+    );
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, Key::Z);
+    harness.run_steps(2);
+    assert_eq!(
+        harness.state().scenario().target.x,
+        before,
+        "one Ctrl+Z undoes the whole drag"
+    );
+    assert!(!harness.state().editor.can_undo());
+}
+
 // ---------------------------------------------------------------------------------------------
 // Snapshots of the whole window, scene included, on the software rasteriser.
 

@@ -270,15 +270,6 @@ impl ApplicationHandler for Shell {
                 running.gpu.resize([size.width, size.height]);
                 running.window.request_redraw();
             }
-            WindowEvent::DroppedFile(path) => {
-                if path.extension().is_some_and(|e| e == "ron") {
-                    self.app.request_open(path);
-                } else {
-                    self.app
-                        .report(format!("{} is not a .ron scenario", path.display()));
-                }
-                running.window.request_redraw();
-            }
             WindowEvent::RedrawRequested => self.frame(event_loop),
             _ => {
                 if response.repaint {

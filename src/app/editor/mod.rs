@@ -155,6 +155,9 @@ pub struct Editor {
     polygon_draft: Vec<DVec2>,
     error: Option<String>,
     revision: u64,
+    /// The edit group still open: further edits in it join its undo step (see
+    /// [`Editor::apply_in_group`]).
+    open_group: Option<u64>,
 }
 
 impl Editor {
@@ -170,6 +173,7 @@ impl Editor {
             polygon_draft: Vec::new(),
             error: None,
             revision: 0,
+            open_group: None,
         }
     }
 
@@ -228,6 +232,7 @@ impl Editor {
 
     /// Replaces the document (a file was opened): history, selection and drafts are dropped.
     pub fn replace_scenario(&mut self, scenario: Scenario) {
+        self.open_group = None;
         self.scenario = scenario;
         self.history.clear();
         self.selection = None;
@@ -241,10 +246,42 @@ impl Editor {
     /// leaves the scenario unchanged and returns the first problem. For typed values in the
     /// inspector and any edit that is not a drag.
     pub fn apply(&mut self, edit: impl FnOnce(&mut Scenario)) -> Result<(), String> {
+        self.open_group = None;
+        self.apply_recorded(edit, true).map(|_| ())
+    }
+
+    /// As [`Editor::apply`], but the edits of one `group` (e.g. one inspector field while it
+    /// is dragged or typed in) make a single undo step until [`Editor::end_group`]: dragging a
+    /// value changes it every frame and typing changes it every keystroke, and Ctrl+Z must
+    /// undo the whole change, not its last frame.
+    pub fn apply_in_group(
+        &mut self,
+        group: u64,
+        edit: impl FnOnce(&mut Scenario),
+    ) -> Result<(), String> {
+        let record = self.open_group != Some(group);
+        if self.apply_recorded(edit, record)? {
+            self.open_group = Some(group);
+        }
+        Ok(())
+    }
+
+    /// Closes the open edit group: the next edit is a new undo step.
+    pub fn end_group(&mut self) {
+        self.open_group = None;
+    }
+
+    /// Applies `edit` when valid, recording the state before it when `record`; returns
+    /// whether anything changed.
+    fn apply_recorded(
+        &mut self,
+        edit: impl FnOnce(&mut Scenario),
+        record: bool,
+    ) -> Result<bool, String> {
         let mut candidate = self.scenario.clone();
         edit(&mut candidate);
         if candidate == self.scenario {
-            return Ok(());
+            return Ok(false);
         }
         match first_issue(&candidate) {
             Some(problem) => {
@@ -253,10 +290,12 @@ impl Editor {
             }
             None => {
                 let before = std::mem::replace(&mut self.scenario, candidate);
-                self.history.record(before);
+                if record {
+                    self.history.record(before);
+                }
                 self.error = None;
                 self.revision += 1;
-                Ok(())
+                Ok(true)
             }
         }
     }
@@ -347,6 +386,7 @@ impl Editor {
     /// (or clears the selection); the shape tools start creating; the polygon tool adds a
     /// corner or closes the polygon on its first corner.
     pub fn pointer_down(&mut self, point: DVec2, tolerance: f64) {
+        self.open_group = None;
         self.drag = None;
         match self.tool {
             Tool::Select => {
@@ -466,6 +506,7 @@ impl Editor {
 
     /// Abandons the drag or the polygon draft (Escape); a half-done move is rolled back.
     pub fn cancel(&mut self) {
+        self.open_group = None;
         if let Some(drag) = self.drag.take()
             && matches!(drag.kind, DragKind::Move(_))
             && drag.before != self.scenario
@@ -815,6 +856,50 @@ mod tests {
         assert!(editor.can_redo());
         assert!(editor.apply(|s| s.target.y = 3.0).is_ok());
         assert!(!editor.can_redo());
+    }
+
+    #[test]
+    fn edits_in_one_group_are_one_undo_step_until_the_group_ends() {
+        let mut editor = Editor::new(scenario());
+        // A value dragged over three frames, then a second drag of the same field.
+        for x in [10.5, 10.0, 9.5] {
+            assert!(editor.apply_in_group(7, |s| s.target.x = x).is_ok());
+        }
+        editor.end_group();
+        assert!(editor.apply_in_group(7, |s| s.target.x = 9.0).is_ok());
+        assert!(editor.undo());
+        assert_eq!(
+            editor.scenario().target.x,
+            9.5,
+            "the second drag is its own step"
+        );
+        assert!(editor.undo());
+        assert_eq!(
+            editor.scenario().target.x,
+            11.0,
+            "the first drag is one step"
+        );
+        assert!(!editor.can_undo());
+    }
+
+    #[test]
+    fn another_field_or_an_undo_starts_a_new_step() {
+        let mut editor = Editor::new(scenario());
+        assert!(editor.apply_in_group(1, |s| s.target.x = 10.0).is_ok());
+        assert!(editor.apply_in_group(2, |s| s.target.y = 3.0).is_ok());
+        assert!(editor.undo());
+        assert_eq!(editor.scenario().target.y, 4.0);
+        assert_eq!(editor.scenario().target.x, 10.0);
+        // Typing on in field 1 after the undo must be undoable on its own.
+        assert!(editor.apply_in_group(1, |s| s.target.x = 9.0).is_ok());
+        assert!(editor.undo());
+        assert_eq!(editor.scenario().target.x, 10.0);
+        // A refused value leaves the group as it was and records nothing.
+        assert!(editor.apply_in_group(1, |s| s.target.x = f64::NAN).is_err());
+        assert_eq!(editor.scenario().target.x, 10.0);
+        assert!(editor.undo());
+        assert_eq!(editor.scenario().target.x, 11.0);
+        assert!(!editor.can_undo());
     }
 
     #[test]

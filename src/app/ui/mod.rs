@@ -76,6 +76,7 @@ impl App {
         egui::CentralPanel::no_frame().show(ui, |ui| {
             scene::scene_ui(ui, self);
         });
+        dropped_files_ui(ui, self);
         pending_ui(ui, self);
         self.sync_simulation();
         if self.runner.playing {
@@ -331,21 +332,28 @@ fn number_ui(
     speed: f64,
     set: impl FnOnce(&mut crate::scenario::Scenario, f64),
 ) {
-    ui.label(label);
+    let label_response = ui.label(label);
     let mut edited = value;
-    // The unit as a suffix also names the field for screen readers.
     let unit = if label.contains('°') { "°" } else { " m" };
-    let response = ui.add(
-        egui::DragValue::new(&mut edited)
-            .speed(speed)
-            .max_decimals(3)
-            .suffix(unit),
-    );
+    let response = ui
+        .add(
+            egui::DragValue::new(&mut edited)
+                .speed(speed)
+                .max_decimals(3)
+                .suffix(unit),
+        )
+        // Screen readers (and tests) find the field by its label.
+        .labelled_by(label_response.id);
+    // One drag, or one spell of typing, is one undo step.
+    let group = response.id.value();
     if response.changed()
         && edited != value
-        && let Err(problem) = app.editor.apply(|s| set(s, edited))
+        && let Err(problem) = app.editor.apply_in_group(group, |s| set(s, edited))
     {
         app.report(format!("refused: {problem}"));
+    }
+    if response.drag_stopped() || response.lost_focus() {
+        app.editor.end_group();
     }
     ui.end_row();
 }
@@ -498,6 +506,44 @@ pub fn outcome_text(outcome: Outcome) -> String {
         Outcome::TimedOut {
             reason: TimeoutReason::Loop,
         } => "timed out (loop)".to_owned(),
+    }
+}
+
+/// Files dragged over the window: a hint while they hover, and the first dropped `.ron`
+/// opened (through the unsaved-changes prompt). egui-winit delivers the operating system's
+/// drops as egui input, so this is the same code under a test harness.
+fn dropped_files_ui(ui: &mut Ui, app: &mut App) {
+    let (hovering, dropped) = ui.input(|i| {
+        let dropped: Vec<_> = i
+            .raw
+            .dropped_files
+            .iter()
+            .map(|f| f.path().to_path_buf())
+            .collect();
+        (!i.raw.hovered_files.is_empty(), dropped)
+    });
+    if hovering {
+        let screen = ui.ctx().content_rect();
+        let painter = ui.ctx().layer_painter(egui::LayerId::new(
+            egui::Order::Foreground,
+            egui::Id::unique("drop hint"),
+        ));
+        painter.rect_filled(screen, 0.0, Color32::from_black_alpha(160));
+        painter.text(
+            screen.center(),
+            egui::Align2::CENTER_CENTER,
+            "drop a .ron scenario to open it",
+            egui::FontId::proportional(24.0),
+            Color32::WHITE,
+        );
+    }
+    let Some(first) = dropped.first() else {
+        return;
+    };
+    if first.extension().is_some_and(|e| e == "ron") {
+        app.request_open(first.clone());
+    } else {
+        app.report(format!("{} is not a .ron scenario", first.display()));
     }
 }
 
