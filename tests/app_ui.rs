@@ -31,6 +31,20 @@ fn harness(app: App) -> Harness<'static, App> {
         .build_ui_state(|ui, app: &mut App| app.ui(ui), app)
 }
 
+/// Presses at `from`, moves by `by` in `steps` frames, releases: a mouse drag as egui sees it.
+fn drag_along(harness: &mut Harness<'static, App>, from: Pos2, by: Vec2, steps: u32) {
+    harness.hover_at(from);
+    harness.step();
+    harness.drag_at(from);
+    harness.step();
+    for k in 1..=steps {
+        harness.hover_at(from + by * (k as f32 / steps as f32));
+        harness.step();
+    }
+    harness.drop_at(from + by);
+    harness.run_steps(2);
+}
+
 /// The S term of n_left (Triangle 0 1 3) in the default behaviour controller.
 fn n_left_s(app: &App) -> Shape {
     let engine = app.controllers.get(ControllerKind::Behaviour);
@@ -109,17 +123,7 @@ fn dragging_a_term_vertex_changes_the_controller_definition() {
         .tuning
         .vertex_position("n_left", 1, 1)
         .expect("the S peak of n_left is drawn");
-    let to = peak + Vec2::new(60.0, 0.0);
-    harness.hover_at(peak);
-    harness.step();
-    harness.drag_at(peak);
-    harness.step();
-    for k in 1..=6 {
-        harness.hover_at(peak + Vec2::new(10.0 * k as f32, 0.0));
-        harness.step();
-    }
-    harness.drop_at(to);
-    harness.run_steps(2);
+    drag_along(&mut harness, peak, Vec2::new(60.0, 0.0), 6);
     let after = n_left_s(harness.state());
     let Shape::Triangle { a, b, c } = after else {
         panic!("the term changed kind: {after:?}");
@@ -281,16 +285,7 @@ fn dragging_an_inspector_value_is_one_undo_step() {
     harness.run_steps(3);
     let before = harness.state().scenario().target.x;
     let field = harness.get_by_label("x (m)").rect().center();
-    harness.hover_at(field);
-    harness.step();
-    harness.drag_at(field);
-    harness.step();
-    for k in 1..=8 {
-        harness.hover_at(field + Vec2::new(4.0 * k as f32, 0.0));
-        harness.step();
-    }
-    harness.drop_at(field + Vec2::new(32.0, 0.0));
-    harness.run_steps(2);
+    drag_along(&mut harness, field, Vec2::new(32.0, 0.0), 8);
     let after = harness.state().scenario().target.x;
     assert!(
         after > before,
@@ -445,16 +440,7 @@ fn dragging_the_target_in_the_scene_moves_it_in_metres() {
     let view = fuzzynav::app::ui::scene::View::new(app.camera, rect);
     let from = view.screen(app.scenario().target.to_dvec2());
     let to = view.screen(fuzzynav::sim::DVec2::new(10.4, 3.2));
-    harness.hover_at(from);
-    harness.step();
-    harness.drag_at(from);
-    harness.step();
-    for k in 1..=5 {
-        harness.hover_at(from + (to - from) * (k as f32 / 5.0));
-        harness.step();
-    }
-    harness.drop_at(to);
-    harness.run_steps(2);
+    drag_along(&mut harness, from, to - from, 5);
     // The panels may settle by a few points while dragging; the target must end under the
     // pointer as the final frame maps it.
     let app = harness.state();

@@ -38,8 +38,7 @@ pub fn run(args: GuiArgs) -> anyhow::Result<()> {
     let path = args
         .scenario
         .unwrap_or_else(|| PathBuf::from(super::DEFAULT_SCENARIO));
-    let scenario = Scenario::load(&path)
-        .with_context(|| format!("cannot open the window on {}", path.display()))?;
+    let scenario = Scenario::load(&path).context("cannot open the window")?;
     let mut app = App::new(scenario, Some(path)).context("cannot start the simulation")?;
     app.runner.speed = if args.speed > 0.0 && args.speed.is_finite() {
         Speed::Factor(args.speed)

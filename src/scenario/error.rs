@@ -58,15 +58,15 @@ pub enum ScenarioError {
     #[error("{0}")]
     Invalid(Diagnostic),
     /// The file could not be read or written.
-    #[error("{origin}: {action}: {source}")]
+    #[error("{origin}: {action}: {cause}")]
     Io {
         /// The path involved.
         origin: String,
         /// What was being done ("cannot read", "cannot write", …).
         action: &'static str,
-        /// The OS error.
-        #[source]
-        source: std::io::Error,
+        /// The OS error. Part of the message rather than a `source`, so error chains
+        /// (`anyhow`'s `{:#}`) do not print it twice.
+        cause: std::io::Error,
     },
 }
 
@@ -103,7 +103,7 @@ impl ScenarioError {
     pub fn message(&self) -> String {
         match self {
             ScenarioError::Syntax(d) | ScenarioError::Invalid(d) => d.message.clone(),
-            ScenarioError::Io { action, source, .. } => format!("{action}: {source}"),
+            ScenarioError::Io { action, cause, .. } => format!("{action}: {cause}"),
         }
     }
 }

@@ -93,10 +93,10 @@ impl Scenario {
     /// Reads, parses and validates a scenario file; errors name the file as given.
     pub fn load(path: &Path) -> Result<Scenario, ScenarioError> {
         let origin = path.display().to_string();
-        let text = fs::read_to_string(path).map_err(|source| ScenarioError::Io {
+        let text = fs::read_to_string(path).map_err(|cause| ScenarioError::Io {
             origin: origin.clone(),
             action: "cannot read",
-            source,
+            cause,
         })?;
         Scenario::from_ron_str(&text, &origin)
     }
@@ -187,13 +187,13 @@ impl Scenario {
         let text = self.try_to_ron_string().map_err(|e| ScenarioError::Io {
             origin: origin.clone(),
             action: "cannot serialise",
-            source: std::io::Error::other(e.to_string()),
+            cause: std::io::Error::other(e.to_string()),
         })?;
         crate::files::write_atomically(path, text.as_bytes()).map_err(
             |crate::files::WriteError { action, source }| ScenarioError::Io {
                 origin,
                 action,
-                source,
+                cause: source,
             },
         )
     }
