@@ -19,6 +19,9 @@ use fuzzynav::scenario::Scenario;
 const SCENARIO: &str = "scenarios/complex_field_deep_trap.ron";
 
 fn app() -> App {
+    // As the window on a software rasteriser (which the snapshots are rendered on): no plot
+    // grids. Every test starts here, so the process-wide choice is the same for all.
+    fuzzynav::app::ui::choose_plot_grid(true);
     let path = PathBuf::from(SCENARIO);
     let scenario = Scenario::load(&path).expect("the default scenario loads");
     App::new(scenario, Some(path)).expect("the app starts")

@@ -130,6 +130,7 @@ impl Gpu {
                 ..Default::default()
             },
         );
+        crate::app::ui::choose_plot_grid(adapter.get_info().device_type == wgpu::DeviceType::Cpu);
         let max_texture_side = device.limits().max_texture_dimension_2d as usize;
         let scene = SceneLayer::new(&device, scene_samples(&adapter));
         Ok(Gpu {

@@ -17,11 +17,27 @@ use crate::sim::{Behaviour, Outcome, TimeoutReason};
 
 const ERROR: Color32 = Color32::from_rgb(255, 110, 110);
 
-/// Whether plots draw grid lines: off unless `FUZZYNAV_GRID=1`. The grid roughly doubles
-/// what a plot costs a software rasteriser (lavapipe), where the window's frame time goes.
+static PLOT_GRID: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+
+/// Whether plots draw grid lines: `FUZZYNAV_GRID=1|0` if set, else what the window chose at
+/// start-up (see [`choose_plot_grid`]), else on. The grid roughly doubles what a plot costs a
+/// software rasteriser (lavapipe), where the window's frame time goes.
 pub fn plot_grid() -> bool {
-    static GRID: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
-    *GRID.get_or_init(|| std::env::var("FUZZYNAV_GRID").is_ok_and(|v| v == "1"))
+    *PLOT_GRID.get_or_init(|| grid_from_env().unwrap_or(true))
+}
+
+/// Called once by the window when it knows its adapter: grids on a GPU, none on a software
+/// rasteriser, unless `FUZZYNAV_GRID` says otherwise. Later calls change nothing.
+pub fn choose_plot_grid(software_rasteriser: bool) {
+    let _ = PLOT_GRID.set(grid_from_env().unwrap_or(!software_rasteriser));
+}
+
+fn grid_from_env() -> Option<bool> {
+    match std::env::var("FUZZYNAV_GRID").ok().as_deref() {
+        Some("1") => Some(true),
+        Some("0") => Some(false),
+        _ => None,
+    }
 }
 
 impl App {
