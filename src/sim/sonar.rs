@@ -515,21 +515,20 @@ impl Perception {
     /// Computes Eq. (4)–(5); `threshold` is d_th or whatever cap the method applies
     /// (e.g. min(d_th, d_it)).
     pub fn new(readings: &SonarReadings, threshold: f64, pose: Pose, target: DVec2) -> Self {
-        let senses = readings.ranges.map(|d| d <= threshold);
-        let count = |first: usize, last: usize| senses[first..=last].iter().filter(|s| **s).count();
         let to_target = target - pose.position;
         let bearing = to_target.y.atan2(to_target.x);
         Self {
             ranges: readings.ranges,
-            senses,
-            n_left: count(0, 2),
-            n_front: count(2, 4),
-            n_right: count(4, 6),
+            senses: [false; SONAR_COUNT],
+            n_left: 0,
+            n_front: 0,
+            n_right: 0,
             d_left: readings.min_of(0, 2),
             d_front: readings.min_of(2, 4),
             d_right: readings.min_of(4, 6),
             phi_target: wrap_angle(bearing - pose.heading),
             d_target: to_target.length(),
         }
+        .with_senses(readings.ranges.map(|d| d <= threshold))
     }
 }
