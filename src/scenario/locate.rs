@@ -139,7 +139,8 @@ fn lex(text: &str) -> Vec<Token> {
     let mut chars = text.char_indices().peekable();
     let peek_at = |i: usize| -> Option<u8> { bytes.get(i).copied() };
     while let Some((start, c)) = chars.next() {
-        let kind = match c {
+        // Each arm gives the token's kind and end; comments and whitespace give none.
+        let (kind, end) = match c {
             c if c.is_whitespace() => continue,
             '/' if peek_at(start + 1) == Some(b'/') => {
                 let end = text[start..].find('\n').map_or(text.len(), |i| start + i);
@@ -147,106 +148,40 @@ fn lex(text: &str) -> Vec<Token> {
                 continue;
             }
             '/' if peek_at(start + 1) == Some(b'*') => {
-                let end = block_comment_end(bytes, start);
-                end_at(end, &mut chars);
+                end_at(block_comment_end(bytes, start), &mut chars);
                 continue;
             }
-            '(' | '[' | '{' => Tok::Open(c),
-            ')' | ']' | '}' => Tok::Close,
-            ',' => Tok::Comma,
-            ':' => Tok::Colon,
-            '"' => {
-                let end = string_end(bytes, start + 1);
-                end_at(end, &mut chars);
-                tokens.push(Token {
-                    kind: Tok::Atom,
-                    start,
-                    end,
-                });
-                continue;
-            }
-            '\'' => {
-                let end = char_end(bytes, start + 1);
-                end_at(end, &mut chars);
-                tokens.push(Token {
-                    kind: Tok::Atom,
-                    start,
-                    end,
-                });
-                continue;
-            }
+            '(' | '[' | '{' => (Tok::Open(c), start + 1),
+            ')' | ']' | '}' => (Tok::Close, start + 1),
+            ',' => (Tok::Comma, start + 1),
+            ':' => (Tok::Colon, start + 1),
+            '"' => (Tok::Atom, string_end(bytes, start + 1)),
+            '\'' => (Tok::Atom, char_end(bytes, start + 1)),
+            // Byte string/char: lex the rest as if the `b` were not there.
             'b' if matches!(peek_at(start + 1), Some(b'"' | b'\'' | b'r')) => {
-                // Byte string/char: lex the rest as if the `b` were not there.
-                let end = match peek_at(start + 1) {
-                    Some(b'"') => Some(string_end(bytes, start + 2)),
-                    Some(b'\'') => Some(char_end(bytes, start + 2)),
-                    _ => raw_string_end(bytes, start + 1),
-                };
-                if let Some(end) = end {
-                    end_at(end, &mut chars);
-                    tokens.push(Token {
-                        kind: Tok::Atom,
-                        start,
-                        end,
-                    });
-                    continue;
+                match peek_at(start + 1) {
+                    Some(b'"') => (Tok::Atom, string_end(bytes, start + 2)),
+                    Some(b'\'') => (Tok::Atom, char_end(bytes, start + 2)),
+                    _ => raw_string_end(bytes, start + 1).map_or_else(
+                        || (Tok::Ident, ident_end(text, start)),
+                        |end| (Tok::Atom, end),
+                    ),
                 }
-                let end = ident_end(text, start);
-                end_at(end, &mut chars);
-                tokens.push(Token {
-                    kind: Tok::Ident,
-                    start,
-                    end,
-                });
-                continue;
             }
-            'r' if matches!(peek_at(start + 1), Some(b'"' | b'#')) => {
-                if let Some(end) = raw_string_end(bytes, start) {
-                    end_at(end, &mut chars);
-                    tokens.push(Token {
-                        kind: Tok::Atom,
-                        start,
-                        end,
-                    });
-                    continue;
-                }
-                // A raw identifier `r#name`.
-                let end = ident_end(text, (start + 2).min(text.len()));
-                end_at(end, &mut chars);
-                tokens.push(Token {
-                    kind: Tok::Ident,
-                    start,
-                    end,
-                });
-                continue;
-            }
-            c if c.is_alphabetic() || c == '_' => {
-                let end = ident_end(text, start);
-                end_at(end, &mut chars);
-                tokens.push(Token {
-                    kind: Tok::Ident,
-                    start,
-                    end,
-                });
-                continue;
-            }
+            // A raw string, or else a raw identifier `r#name`.
+            'r' if matches!(peek_at(start + 1), Some(b'"' | b'#')) => raw_string_end(bytes, start)
+                .map_or_else(
+                    || (Tok::Ident, ident_end(text, (start + 2).min(text.len()))),
+                    |end| (Tok::Atom, end),
+                ),
+            c if c.is_alphabetic() || c == '_' => (Tok::Ident, ident_end(text, start)),
             c if c.is_ascii_digit() || c == '+' || c == '-' || c == '.' => {
-                let end = number_end(bytes, start);
-                end_at(end, &mut chars);
-                tokens.push(Token {
-                    kind: Tok::Atom,
-                    start,
-                    end,
-                });
-                continue;
+                (Tok::Atom, number_end(bytes, start))
             }
-            other => Tok::Other(other),
+            other => (Tok::Other(other), start + other.len_utf8()),
         };
-        tokens.push(Token {
-            kind,
-            start,
-            end: start + c.len_utf8(),
-        });
+        end_at(end, &mut chars);
+        tokens.push(Token { kind, start, end });
     }
     tokens
 }
