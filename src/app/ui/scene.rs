@@ -302,6 +302,27 @@ fn paint_gpu_labels(painter: &egui::Painter, rect: Rect, pixels_per_point: f32, 
     crate::render::labels::paint_labels(painter, &view, &camera, pixels_per_point);
 }
 
+/// The start pose: a hollow disc with the heading arrow whose tip is the heading handle,
+/// drawn in `colour` unless selected (dark over the GPU image, light on egui's own floor).
+fn draw_start_pose(
+    painter: &egui::Painter,
+    view: &View,
+    scenario: &Scenario,
+    selection: Option<Selection>,
+    colour: Color32,
+) {
+    let start = view.screen(scenario.start.position());
+    let stroke = if selection == Some(Selection::Start) {
+        Stroke::new(2.5, SELECTED)
+    } else {
+        Stroke::new(1.5, colour)
+    };
+    painter.circle_stroke(start, view.points(scenario.robot.body_radius), stroke);
+    let tip = view.screen(editor::heading_handle(scenario));
+    painter.arrow(start, tip - start, stroke);
+    painter.circle_filled(tip, 4.0, stroke.color);
+}
+
 /// What the editor needs on top of the GPU image: the start pose with its heading handle and
 /// the selection outline.
 fn draw_edit_markers(
@@ -310,24 +331,7 @@ fn draw_edit_markers(
     scenario: &Scenario,
     selection: Option<Selection>,
 ) {
-    let start = scenario.start.position();
-    let start_stroke = if selection == Some(Selection::Start) {
-        Stroke::new(2.5, SELECTED)
-    } else {
-        Stroke::new(1.5, Color32::from_gray(90))
-    };
-    painter.circle_stroke(
-        view.screen(start),
-        view.points(scenario.robot.body_radius),
-        start_stroke,
-    );
-    let tip = editor::heading_handle(scenario);
-    painter.arrow(
-        view.screen(start),
-        view.screen(tip) - view.screen(start),
-        start_stroke,
-    );
-    painter.circle_filled(view.screen(tip), 4.0, start_stroke.color);
+    draw_start_pose(painter, view, scenario, selection, Color32::from_gray(90));
     match selection {
         Some(Selection::Obstacle(i)) => {
             if let Some(obstacle) = scenario.obstacles.get(i) {
@@ -382,25 +386,7 @@ fn draw_scenario(
             );
         }
     }
-    // Start pose: a hollow disc with the heading arrow whose tip is the heading handle.
-    let start = scenario.start.position();
-    let start_stroke = if selection == Some(Selection::Start) {
-        Stroke::new(2.5, SELECTED)
-    } else {
-        Stroke::new(1.5, Color32::from_gray(210))
-    };
-    painter.circle_stroke(
-        view.screen(start),
-        view.points(scenario.robot.body_radius),
-        start_stroke,
-    );
-    let tip = editor::heading_handle(scenario);
-    painter.arrow(
-        view.screen(start),
-        view.screen(tip) - view.screen(start),
-        start_stroke,
-    );
-    painter.circle_filled(view.screen(tip), 4.0, start_stroke.color);
+    draw_start_pose(painter, view, scenario, selection, Color32::from_gray(210));
     // Target: a ring and the arrival radius.
     let target = scenario.target.to_dvec2();
     let target_stroke = if selection == Some(Selection::Target) {

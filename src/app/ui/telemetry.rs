@@ -26,6 +26,16 @@ fn series(samples: &[Sample], value: impl Fn(&Sample) -> Option<f64>) -> PlotPoi
     PlotPoints::new(points)
 }
 
+/// One plot of the telemetry strip at the strip's size (less its title line), with the grid
+/// as the window chose and the mouse wheel not panning it.
+fn strip_plot(id: &'static str, width: f32, height: f32) -> Plot<'static> {
+    Plot::new(id)
+        .show_grid(super::plot_grid())
+        .width(width)
+        .height(height - 18.0)
+        .allow_scroll(false)
+}
+
 /// Three plots side by side for the primary run (and the ghost's metrics in compare mode).
 pub fn telemetry_ui(ui: &mut Ui, primary: &Run, ghost: Option<&Run>) {
     let width = (ui.available_width() / 3.0 - 8.0).max(120.0);
@@ -35,13 +45,9 @@ pub fn telemetry_ui(ui: &mut Ui, primary: &Run, ghost: Option<&Run>) {
         ui.vertical(|ui| {
             ui.set_width(width);
             ui.label("wheel speeds ωl, ωr (rad/s)");
-            Plot::new("wheel speeds")
-                .show_grid(super::plot_grid())
+            strip_plot("wheel speeds", width, height)
                 .include_y(0.0)
-                .width(width)
-                .height(height - 18.0)
                 .legend(Legend::default())
-                .allow_scroll(false)
                 .show(ui, |plot_ui| {
                     plot_ui.line(
                         Line::new("ωl", series(samples, |s| Some(s.omega_left)))
@@ -56,13 +62,9 @@ pub fn telemetry_ui(ui: &mut Ui, primary: &Run, ghost: Option<&Run>) {
         ui.vertical(|ui| {
             ui.set_width(width);
             ui.label("behaviour value Bv (TR 0, WF ⅓, OA ⅔, ESP 1)");
-            Plot::new("behaviour value")
-                .show_grid(super::plot_grid())
-                .width(width)
-                .height(height - 18.0)
+            strip_plot("behaviour value", width, height)
                 .include_y(0.0)
                 .include_y(1.0)
-                .allow_scroll(false)
                 .show(ui, |plot_ui| {
                     plot_ui.line(
                         Line::new("Bv", series(samples, |s| s.behaviour_value))
@@ -73,12 +75,8 @@ pub fn telemetry_ui(ui: &mut Ui, primary: &Run, ghost: Option<&Run>) {
         ui.vertical(|ui| {
             ui.set_width(width);
             ui.label("running Lt (m), Dc (s), Ro (rad/s)");
-            Plot::new("metrics")
-                .show_grid(super::plot_grid())
-                .width(width)
-                .height(height - 18.0)
+            strip_plot("metrics", width, height)
                 .legend(Legend::default())
-                .allow_scroll(false)
                 .show(ui, |plot_ui| {
                     plot_ui.line(
                         Line::new("Lt", series(samples, |s| Some(s.course_length)))
