@@ -334,21 +334,17 @@ fn gpu_harness(app: App) -> (Harness<'static, App>, Gpu) {
     )
 }
 
-/// Draws the scene layer the way the window does between the egui pass and egui's paint.
+/// Draws the scene layer the way the window does between the egui pass and egui's paint:
+/// twice, with a frame between (the first pass gives the image its size and texture, the
+/// frame lays it out, the second draws it as the snapshot will show it).
 fn render_scene(harness: &mut Harness<'static, App>, gpu: &mut Gpu) {
-    let rs = &gpu.render_state;
-    let mut encoder = rs
-        .device
-        .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
-    gpu.layer.render(
-        &rs.device,
-        &rs.queue,
-        &mut encoder,
-        &mut rs.renderer.write(),
-        harness.state_mut(),
-    );
-    rs.queue.submit([encoder.finish()]);
+    render_layer(harness, gpu);
     harness.step();
+    render_layer(harness, gpu);
+}
+
+fn render_layer(harness: &mut Harness<'static, App>, gpu: &mut Gpu) {
+    let rs = &gpu.render_state;
     let mut encoder = rs
         .device
         .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
