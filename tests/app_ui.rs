@@ -21,7 +21,7 @@ const SCENARIO: &str = "scenarios/complex_field_deep_trap.ron";
 fn app() -> App {
     // As the window on a software rasteriser (which the snapshots are rendered on): no plot
     // grids. Every test starts here, so the process-wide choice is the same for all.
-    fuzzynav::app::ui::choose_plot_grid(true);
+    fuzzynav::app::ui::choose_lean_plots(true);
     let path = PathBuf::from(SCENARIO);
     let scenario = Scenario::load(&path).expect("the default scenario loads");
     App::new(scenario, Some(path)).expect("the app starts")
@@ -317,7 +317,7 @@ fn gpu_harness(app: App) -> (Harness<'static, App>, Gpu) {
         egui_kittest::wgpu::default_wgpu_setup(),
         egui_wgpu::RendererOptions::PREDICTABLE,
     );
-    let layer = SceneLayer::new(&render_state.device, 4);
+    let layer = SceneLayer::new(&render_state.adapter, &render_state.device, 4);
     let harness = Harness::builder()
         .with_size(Vec2::new(1280.0, 800.0))
         .with_step_dt(1.0 / 60.0)

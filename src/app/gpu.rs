@@ -40,11 +40,12 @@ pub struct Gpu {
     max_texture_side: usize,
 }
 
-/// MSAA samples of the scene layer: `FUZZYNAV_MSAA` (1 or 4) if set, else 4 on a GPU and 1 on
-/// a software rasteriser (lavapipe spends most of a frame resolving 4x at window size).
-fn scene_samples(adapter: &wgpu::Adapter) -> u32 {
+/// MSAA samples of a scene layer drawing in `format`: `FUZZYNAV_MSAA` (1 or 4) if set, else 4
+/// on a GPU and 1 on a software rasteriser (lavapipe spends most of a frame resolving 4x at
+/// window size).
+fn scene_samples(adapter: &wgpu::Adapter, format: wgpu::TextureFormat) -> u32 {
     let supported = adapter
-        .get_texture_format_features(super::scene_layer::SCENE_FORMAT)
+        .get_texture_format_features(format)
         .flags
         .sample_count_supported(4);
     let wanted = match std::env::var("FUZZYNAV_MSAA").ok().as_deref() {
@@ -103,8 +104,16 @@ impl Gpu {
         } else {
             wgpu::PresentMode::AutoVsync
         };
+        // The scene is copied into the framebuffer where the surface allows it (see
+        // `scene_layer`); otherwise egui shows it as an image.
+        let copy_into_surface = capabilities.usages.contains(wgpu::TextureUsages::COPY_DST)
+            && std::env::var("FUZZYNAV_SCENE").map_or(true, |v| v != "image");
         let config = wgpu::SurfaceConfiguration {
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+            usage: if copy_into_surface {
+                wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_DST
+            } else {
+                wgpu::TextureUsages::RENDER_ATTACHMENT
+            },
             format,
             width: size[0].max(1),
             height: size[1].max(1),
@@ -130,9 +139,15 @@ impl Gpu {
                 ..Default::default()
             },
         );
-        crate::app::ui::choose_plot_grid(adapter.get_info().device_type == wgpu::DeviceType::Cpu);
+        crate::app::ui::choose_lean_plots(adapter.get_info().device_type == wgpu::DeviceType::Cpu);
         let max_texture_side = device.limits().max_texture_dimension_2d as usize;
-        let scene = SceneLayer::new(&device, scene_samples(&adapter));
+        let scene = if copy_into_surface {
+            let samples = scene_samples(&adapter, format.add_srgb_suffix());
+            SceneLayer::composited(&adapter, &device, samples, format)
+        } else {
+            let samples = scene_samples(&adapter, super::scene_layer::SCENE_FORMAT);
+            SceneLayer::new(&adapter, &device, samples)
+        };
         Ok(Gpu {
             surface,
             device,
@@ -231,25 +246,17 @@ impl Gpu {
             &primitives,
             &screen,
         );
+        let clear = wgpu::LoadOp::Clear(self.clear_colour(context));
+        let egui_load = if self.scene.is_composited() && app.scene_image.is_some() {
+            // Clear, put the scene in, then let egui paint over both.
+            drop(begin_pass(&mut encoder, &view, "clear", clear));
+            self.scene.composite(&mut encoder, &frame.texture);
+            wgpu::LoadOp::Load
+        } else {
+            clear
+        };
         {
-            let mut pass = encoder
-                .begin_render_pass(&wgpu::RenderPassDescriptor {
-                    label: Some("egui"),
-                    color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                        view: &view,
-                        depth_slice: None,
-                        resolve_target: None,
-                        ops: wgpu::Operations {
-                            load: wgpu::LoadOp::Clear(self.clear_colour(context)),
-                            store: wgpu::StoreOp::Store,
-                        },
-                    })],
-                    depth_stencil_attachment: None,
-                    timestamp_writes: None,
-                    occlusion_query_set: None,
-                    multiview_mask: None,
-                })
-                .forget_lifetime();
+            let mut pass = begin_pass(&mut encoder, &view, "egui", egui_load).forget_lifetime();
             self.egui.render(&mut pass, &primitives, &screen);
         }
         commands.push(encoder.finish());
@@ -280,6 +287,31 @@ impl Gpu {
             a: f64::from(a),
         }
     }
+}
+
+/// A render pass on `view` that starts with `load` and keeps what it draws.
+fn begin_pass<'e>(
+    encoder: &'e mut wgpu::CommandEncoder,
+    view: &wgpu::TextureView,
+    label: &str,
+    load: wgpu::LoadOp<wgpu::Color>,
+) -> wgpu::RenderPass<'e> {
+    encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some(label),
+        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+            view,
+            depth_slice: None,
+            resolve_target: None,
+            ops: wgpu::Operations {
+                load,
+                store: wgpu::StoreOp::Store,
+            },
+        })],
+        depth_stencil_attachment: None,
+        timestamp_writes: None,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    })
 }
 
 fn free_textures(renderer: &mut egui_wgpu::Renderer, delta: &mut egui::TexturesDelta) {

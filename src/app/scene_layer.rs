@@ -1,59 +1,115 @@
 //! The scene in the central area, drawn by the project's wgpu [`SceneRenderer`] into an
-//! offscreen texture that egui shows as an image. The same renderer draws `fuzzynav render`'s
-//! PNGs, so the window shows what the headless renderer writes. The editor's handles and the
-//! start pose are painted over it by egui (see `ui::scene`).
+//! offscreen texture. The same renderer draws `fuzzynav render`'s PNGs, so the window shows
+//! what the headless renderer writes. The editor's handles and the start pose are painted over
+//! it by egui (see `ui::scene`).
 //!
-//! Each frame: the egui pass shows the texture and records the scene rectangle; then
-//! [`SceneLayer::render`] redraws the texture at that size from the simulation, before egui's
-//! own render pass samples it.
+//! Each frame: the egui pass lays out the panels and records the scene rectangle; then
+//! [`SceneLayer::render`] redraws the texture at that size from the simulation. The texture
+//! reaches the screen one of two ways:
+//! - *as an egui image* ([`SceneLayer::new`], used by the UI tests' renderer): egui samples
+//!   it like any texture;
+//! - *copied into the framebuffer* ([`SceneLayer::composited`], used by the window): a texture
+//!   copy puts it under egui's pass, and egui leaves that rectangle unpainted. On a software
+//!   rasteriser egui's fragment shader is most of a frame's cost and the scene is the
+//!   largest thing it would shade (about 45 % of the window's egui pixels); a copy is a
+//!   memcpy.
 
 use crate::render::{Camera as RenderCamera, GhostView, RenderOptions, SceneRenderer, SceneView};
 
 use super::state::App;
 
-/// The format the scene renderer draws in: sRGB, so it blends in linear light exactly as
-/// `fuzzynav render` does for its PNGs.
+/// The format the scene renderer draws in for the egui-image mode: sRGB, so it blends in
+/// linear light exactly as `fuzzynav render` does for its PNGs.
 pub const SCENE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
 
-/// The storage format of the scene image, which egui samples. egui expects texels that are
-/// already gamma-encoded (its own textures are plain `Rgba8Unorm`): sampling the sRGB view
-/// would decode them once more and darken the scene against the headless PNGs.
+/// The storage format of the scene image egui samples. egui expects texels that are already
+/// gamma-encoded (its own textures are plain `Rgba8Unorm`): sampling the sRGB view would
+/// decode them once more and darken the scene against the headless PNGs.
 const SCENE_STORAGE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 
-/// The scene image egui shows, as last rendered.
+/// How the last rendered scene reaches the screen.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SceneImage {
-    /// The egui id of the texture.
-    pub texture: egui::TextureId,
-    /// Its size in pixels.
-    pub size_px: [u32; 2],
+pub enum SceneImage {
+    /// egui shows this texture as an image.
+    Texture {
+        /// The egui id of the texture.
+        texture: egui::TextureId,
+        /// Its size in pixels.
+        size_px: [u32; 2],
+    },
+    /// The frame copies the scene into the framebuffer before egui paints; egui must leave
+    /// the scene rectangle unpainted (apart from its overlays).
+    Composited,
 }
 
 struct Targets {
     size: [u32; 2],
+    /// The texture egui samples or the frame copies from, in the storage format.
+    image: wgpu::Texture,
     multisampled: Option<wgpu::TextureView>,
-    /// The sRGB view the renderer draws (or resolves) into.
+    /// The sRGB view the renderer draws (or resolves) into: a view of `image`, or of
+    /// `drawn` where the device cannot reinterpret `image` as sRGB.
     resolved: wgpu::TextureView,
+    /// A separate sRGB texture, copied byte for byte into `image` after each render, on
+    /// devices without sRGB view formats (GL).
+    drawn: Option<wgpu::Texture>,
 }
 
 /// The renderer, its offscreen texture and the egui registration of that texture.
 pub struct SceneLayer {
     renderer: SceneRenderer,
     sample_count: u32,
+    /// The texture's storage format; the renderer draws through its sRGB variant.
+    storage_format: wgpu::TextureFormat,
+    /// The device can view a texture of `storage_format` as sRGB.
+    srgb_views: bool,
+    /// Copied into the framebuffer rather than shown by egui.
+    composited: bool,
     targets: Option<Targets>,
     texture: Option<egui::TextureId>,
+    /// Where the last render goes in the framebuffer (pixels), in the composited mode.
+    origin_px: [u32; 2],
     options: RenderOptions,
 }
 
 impl SceneLayer {
-    /// A layer drawing with `sample_count` MSAA samples (1 turns MSAA off).
-    pub fn new(device: &wgpu::Device, sample_count: u32) -> SceneLayer {
+    /// A layer that egui shows as an image, drawing with `sample_count` MSAA samples (1
+    /// turns MSAA off).
+    pub fn new(adapter: &wgpu::Adapter, device: &wgpu::Device, sample_count: u32) -> SceneLayer {
+        SceneLayer::with_mode(adapter, device, sample_count, SCENE_STORAGE_FORMAT, false)
+    }
+
+    /// A layer copied into a framebuffer of `framebuffer_format` (which must allow
+    /// `COPY_DST`) by [`SceneLayer::composite`].
+    pub fn composited(
+        adapter: &wgpu::Adapter,
+        device: &wgpu::Device,
+        sample_count: u32,
+        framebuffer_format: wgpu::TextureFormat,
+    ) -> SceneLayer {
+        SceneLayer::with_mode(adapter, device, sample_count, framebuffer_format, true)
+    }
+
+    fn with_mode(
+        adapter: &wgpu::Adapter,
+        device: &wgpu::Device,
+        sample_count: u32,
+        storage_format: wgpu::TextureFormat,
+        composited: bool,
+    ) -> SceneLayer {
         let sample_count = sample_count.max(1);
         SceneLayer {
-            renderer: SceneRenderer::new(device, SCENE_FORMAT, sample_count),
+            renderer: SceneRenderer::new(device, storage_format.add_srgb_suffix(), sample_count),
             sample_count,
+            storage_format,
+            srgb_views: adapter
+                .get_downlevel_capabilities()
+                .flags
+                .contains(wgpu::DownlevelFlags::VIEW_FORMATS),
+            composited,
             targets: None,
             texture: None,
+            origin_px: [0, 0],
             options: RenderOptions {
                 // The legend and labels are painted by egui over the image (crisper text,
                 // and the window's own legend shows the methods).
@@ -62,6 +118,11 @@ impl SceneLayer {
                 ..RenderOptions::default()
             },
         }
+    }
+
+    /// Whether [`SceneLayer::composite`] puts the scene on screen (rather than egui).
+    pub fn is_composited(&self) -> bool {
+        self.composited
     }
 
     /// The display options (grid, cones, names) the scene is drawn with.
@@ -78,59 +139,84 @@ impl SceneLayer {
         if self.targets.as_ref().is_some_and(|t| t.size == size) {
             return;
         }
-        let extent = wgpu::Extent3d {
-            width: size[0],
-            height: size[1],
-            depth_or_array_layers: 1,
+        let srgb = self.storage_format.add_srgb_suffix();
+        let texture = |label, format, sample_count, usage, view_formats| {
+            device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size: wgpu::Extent3d {
+                    width: size[0],
+                    height: size[1],
+                    depth_or_array_layers: 1,
+                },
+                mip_level_count: 1,
+                sample_count,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage,
+                view_formats,
+            })
         };
-        let image = device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("fuzzynav scene image"),
-            size: extent,
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: SCENE_STORAGE_FORMAT,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
-            view_formats: &[SCENE_FORMAT],
+        let srgb_view: &[wgpu::TextureFormat] = if self.srgb_views { &[srgb] } else { &[] };
+        let image = texture(
+            "fuzzynav scene image",
+            self.storage_format,
+            1,
+            wgpu::TextureUsages::RENDER_ATTACHMENT
+                | wgpu::TextureUsages::TEXTURE_BINDING
+                | wgpu::TextureUsages::COPY_SRC
+                | wgpu::TextureUsages::COPY_DST,
+            srgb_view,
+        );
+        let drawn = (!self.srgb_views).then(|| {
+            texture(
+                "fuzzynav scene drawn",
+                srgb,
+                1,
+                wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+                &[],
+            )
         });
-        let resolved = image.create_view(&wgpu::TextureViewDescriptor {
-            format: Some(SCENE_FORMAT),
-            ..Default::default()
-        });
-        let sampled = image.create_view(&wgpu::TextureViewDescriptor::default());
+        let resolved = drawn
+            .as_ref()
+            .unwrap_or(&image)
+            .create_view(&wgpu::TextureViewDescriptor {
+                format: Some(srgb),
+                ..Default::default()
+            });
         let multisampled = (self.sample_count > 1).then(|| {
-            device
-                .create_texture(&wgpu::TextureDescriptor {
-                    label: Some("fuzzynav scene msaa"),
-                    size: extent,
-                    mip_level_count: 1,
-                    sample_count: self.sample_count,
-                    dimension: wgpu::TextureDimension::D2,
-                    format: SCENE_FORMAT,
-                    usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
-                    view_formats: &[],
-                })
-                .create_view(&wgpu::TextureViewDescriptor::default())
+            texture(
+                "fuzzynav scene msaa",
+                srgb,
+                self.sample_count,
+                wgpu::TextureUsages::RENDER_ATTACHMENT,
+                &[],
+            )
+            .create_view(&wgpu::TextureViewDescriptor::default())
         });
-        match self.texture {
-            Some(id) => egui_renderer.update_egui_texture_from_wgpu_texture(
-                device,
-                &sampled,
-                wgpu::FilterMode::Nearest,
-                id,
-            ),
-            None => {
-                self.texture = Some(egui_renderer.register_native_texture(
+        if !self.composited {
+            let sampled = image.create_view(&wgpu::TextureViewDescriptor::default());
+            match self.texture {
+                Some(id) => egui_renderer.update_egui_texture_from_wgpu_texture(
                     device,
                     &sampled,
                     wgpu::FilterMode::Nearest,
-                ));
+                    id,
+                ),
+                None => {
+                    self.texture = Some(egui_renderer.register_native_texture(
+                        device,
+                        &sampled,
+                        wgpu::FilterMode::Nearest,
+                    ));
+                }
             }
         }
         self.targets = Some(Targets {
             size,
+            image,
             multisampled,
             resolved,
+            drawn,
         });
     }
 
@@ -153,9 +239,18 @@ impl SceneLayer {
             request.size_px[1].clamp(1, limit),
         ];
         self.ensure_targets(device, egui_renderer, size);
-        let (Some(targets), Some(texture)) = (&self.targets, self.texture) else {
+        let Some(targets) = &self.targets else {
             return;
         };
+        let image = match self.texture {
+            _ if self.composited => SceneImage::Composited,
+            Some(texture) => SceneImage::Texture {
+                texture,
+                size_px: size,
+            },
+            None => return,
+        };
+        self.origin_px = request.origin_px;
         let primary = &app.runner.primary.sim;
         let overlay = primary.navigator_overlay();
         let mut view = SceneView::from_simulation(primary, &overlay, &self.options);
@@ -175,10 +270,45 @@ impl SceneLayer {
         };
         self.renderer
             .draw(device, queue, encoder, &target, &view, &camera);
-        app.scene_image = Some(SceneImage {
-            texture,
-            size_px: size,
-        });
+        if let Some(drawn) = &targets.drawn {
+            // Formats that differ only in sRGB-ness copy their bytes unchanged.
+            encoder.copy_texture_to_texture(
+                drawn.as_image_copy(),
+                targets.image.as_image_copy(),
+                targets.image.size(),
+            );
+        }
+        app.scene_image = Some(image);
+    }
+
+    /// Copies the last render into `framebuffer` (a texture of the storage format with
+    /// `COPY_DST`) at the scene rectangle, cut to the framebuffer's edges. Call it after the
+    /// framebuffer is cleared and before egui paints over it. Does nothing in the egui-image
+    /// mode.
+    pub fn composite(&self, encoder: &mut wgpu::CommandEncoder, framebuffer: &wgpu::Texture) {
+        let Some(targets) = self.targets.as_ref().filter(|_| self.composited) else {
+            return;
+        };
+        let [x, y] = self.origin_px;
+        let width = targets.size[0].min(framebuffer.width().saturating_sub(x));
+        let height = targets.size[1].min(framebuffer.height().saturating_sub(y));
+        if width == 0 || height == 0 {
+            return;
+        }
+        encoder.copy_texture_to_texture(
+            targets.image.as_image_copy(),
+            wgpu::TexelCopyTextureInfo {
+                texture: framebuffer,
+                mip_level: 0,
+                origin: wgpu::Origin3d { x, y, z: 0 },
+                aspect: wgpu::TextureAspect::All,
+            },
+            wgpu::Extent3d {
+                width,
+                height,
+                depth_or_array_layers: 1,
+            },
+        );
     }
 }
 
@@ -195,6 +325,8 @@ pub fn render_camera(app: &App, pixels_per_point: f32, size: [u32; 2]) -> Render
 /// What the egui pass asks the scene layer to draw next.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SceneRequest {
+    /// Top-left corner of the scene rectangle in framebuffer pixels.
+    pub origin_px: [u32; 2],
     /// Size of the scene rectangle in pixels.
     pub size_px: [u32; 2],
     /// Pixels per egui point.

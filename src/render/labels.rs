@@ -58,20 +58,44 @@ pub fn paint_labels(
                 if !obstacle.shape.contains_point(center) {
                     continue;
                 }
-                let at = to_pos(camera.screen_from_world(center), pixels_per_point);
-                painter.text(
-                    at,
-                    Align2::CENTER_CENTER,
-                    name,
-                    font.clone(),
-                    Color32::WHITE,
-                );
+                let galley = painter.layout_no_wrap(name.clone(), font.clone(), Color32::WHITE);
+                let (low, high) = screen_bounds(&obstacle.shape, camera);
+                let room = (high - low) / f64::from(pixels_per_point);
+                let size = galley.size();
+                if f64::from(size.x) + 4.0 <= room.x && f64::from(size.y) <= room.y {
+                    let at = to_pos(camera.screen_from_world(center), pixels_per_point);
+                    painter.galley(at - size * 0.5, galley, Color32::WHITE);
+                } else {
+                    // Too narrow for its name (a thin bar, a small block): the name sits
+                    // above it, in the floor's label colour, instead of spilling over its
+                    // edges in white on white.
+                    let at = DVec2::new((low.x + high.x) * 0.5, low.y - 2.0);
+                    painter.text(
+                        to_pos(at, pixels_per_point),
+                        Align2::CENTER_BOTTOM,
+                        name,
+                        font.clone(),
+                        palette::LABEL_TEXT.to_egui(),
+                    );
+                }
             }
         }
     }
     if options.legend {
         paint_legend(painter, view, camera, pixels_per_point);
     }
+}
+
+/// The screen-space (pixel) bounding box of `shape`: top-left and bottom-right corners.
+fn screen_bounds(shape: &crate::sim::ObstacleShape, camera: &Camera) -> (DVec2, DVec2) {
+    shape
+        .outline(16)
+        .into_iter()
+        .map(|p| camera.screen_from_world(p))
+        .fold(
+            (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
+            |(low, high), p| (low.min(p), high.max(p)),
+        )
 }
 
 fn paint_grid_labels(

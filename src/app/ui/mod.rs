@@ -17,26 +17,47 @@ use crate::sim::{Behaviour, Outcome, TimeoutReason};
 
 const ERROR: Color32 = Color32::from_rgb(255, 110, 110);
 
-static PLOT_GRID: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+static LEAN_PLOTS: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
 
-/// Whether plots draw grid lines: `FUZZYNAV_GRID=1|0` if set, else what the window chose at
-/// start-up (see [`choose_plot_grid`]), else on. The grid roughly doubles what a plot costs a
-/// software rasteriser (lavapipe), where the window's frame time goes.
-pub fn plot_grid() -> bool {
-    *PLOT_GRID.get_or_init(|| grid_from_env().unwrap_or(true))
+/// Whether plots are drawn lean (no grid lines, no background fill, only a thin frame):
+/// `FUZZYNAV_LEAN_PLOTS=1|0` if set, else what the window chose at start-up (see
+/// [`choose_lean_plots`]), else not. Every pixel egui shades costs a software rasteriser
+/// (lavapipe) dearly, and the plots' backgrounds alone were a third of the window's egui
+/// pixels; the grid roughly doubled what a plot's lines cost.
+pub fn lean_plots() -> bool {
+    *LEAN_PLOTS.get_or_init(|| lean_plots_from_env().unwrap_or(false))
 }
 
-/// Called once by the window when it knows its adapter: grids on a GPU, none on a software
-/// rasteriser, unless `FUZZYNAV_GRID` says otherwise. Later calls change nothing.
-pub fn choose_plot_grid(software_rasteriser: bool) {
-    let _ = PLOT_GRID.set(grid_from_env().unwrap_or(!software_rasteriser));
+/// Called once by the window when it knows its adapter: full plots on a GPU, lean ones on a
+/// software rasteriser, unless `FUZZYNAV_LEAN_PLOTS` says otherwise. Later calls change
+/// nothing.
+pub fn choose_lean_plots(software_rasteriser: bool) {
+    let _ = LEAN_PLOTS.set(lean_plots_from_env().unwrap_or(software_rasteriser));
 }
 
-fn grid_from_env() -> Option<bool> {
-    match std::env::var("FUZZYNAV_GRID").ok().as_deref() {
+fn lean_plots_from_env() -> Option<bool> {
+    match std::env::var("FUZZYNAV_LEAN_PLOTS").ok().as_deref() {
         Some("1") => Some(true),
         Some("0") => Some(false),
         _ => None,
+    }
+}
+
+/// `plot` in the window's plot style (see [`lean_plots`]).
+pub fn styled_plot(plot: egui_plot::Plot<'_>) -> egui_plot::Plot<'_> {
+    let full = !lean_plots();
+    plot.show_grid(full).show_background(full)
+}
+
+/// Draws the thin frame a lean plot has in place of its background, once it is shown.
+pub fn frame_lean_plot<R>(ui: &Ui, response: &egui_plot::PlotResponse<R>) {
+    if lean_plots() {
+        ui.painter().rect_stroke(
+            *response.transform.frame(),
+            2,
+            ui.visuals().widgets.noninteractive.bg_stroke,
+            egui::StrokeKind::Inside,
+        );
     }
 }
 

@@ -7,7 +7,7 @@ use egui::{Color32, Pos2, Rect, Sense, Shape, Stroke, StrokeKind, Ui, Vec2};
 use crate::app::camera::{Camera, Viewport};
 use crate::app::editor::{self, Editor, Handle, Selection, Tool, shapes};
 use crate::app::runner::Run;
-use crate::app::scene_layer::SceneRequest;
+use crate::app::scene_layer::{SceneImage, SceneRequest};
 use crate::app::state::App;
 use crate::scenario::{ObstacleSpec, Scenario};
 use crate::sim::{Behaviour, DVec2};
@@ -94,6 +94,10 @@ pub fn scene_ui(ui: &mut Ui, app: &mut App) -> bool {
     app.scene_rect = Some(rect);
     let pixels_per_point = ui.ctx().pixels_per_point();
     app.scene_request = Some(SceneRequest {
+        origin_px: [
+            (rect.min.x * pixels_per_point).round().max(0.0) as u32,
+            (rect.min.y * pixels_per_point).round().max(0.0) as u32,
+        ],
         size_px: [
             (rect.width() * pixels_per_point).round().max(1.0) as u32,
             (rect.height() * pixels_per_point).round().max(1.0) as u32,
@@ -109,12 +113,14 @@ pub fn scene_ui(ui: &mut Ui, app: &mut App) -> bool {
     let pointer_in_world = response.hover_pos().map(|p| view.world(p));
     match app.scene_image {
         Some(image) => {
-            painter.image(
-                image.texture,
-                rect,
-                Rect::from_min_max(Pos2::ZERO, Pos2::new(1.0, 1.0)),
-                Color32::WHITE,
-            );
+            if let SceneImage::Texture { texture, .. } = image {
+                painter.image(
+                    texture,
+                    rect,
+                    Rect::from_min_max(Pos2::ZERO, Pos2::new(1.0, 1.0)),
+                    Color32::WHITE,
+                );
+            }
             paint_gpu_labels(&painter, rect, pixels_per_point, app);
             draw_edit_markers(&painter, &view, app.scenario(), app.editor.selection());
         }

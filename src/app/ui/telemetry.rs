@@ -2,7 +2,7 @@
 //! Dc and Ro (the paper's metrics).
 
 use egui::{Color32, Ui};
-use egui_plot::{Legend, Line, Plot, PlotPoints};
+use egui_plot::{Legend, Line, Plot, PlotPoints, PlotUi};
 
 use crate::app::runner::{Run, Sample};
 
@@ -26,14 +26,29 @@ fn series(samples: &[Sample], value: impl Fn(&Sample) -> Option<f64>) -> PlotPoi
     PlotPoints::new(points)
 }
 
-/// One plot of the telemetry strip at the strip's size (less its title line), with the grid
-/// as the window chose and the mouse wheel not panning it.
+/// One plot of the telemetry strip at the strip's size (less its title line), in the
+/// window's plot style and with the mouse wheel not panning it.
 fn strip_plot(id: &'static str, width: f32, height: f32) -> Plot<'static> {
-    Plot::new(id)
-        .show_grid(super::plot_grid())
+    super::styled_plot(Plot::new(id))
         .width(width)
         .height(height - 18.0)
         .allow_scroll(false)
+}
+
+/// One column of the strip: its title above `plot` showing `lines`.
+fn strip_column<'a>(
+    ui: &mut Ui,
+    width: f32,
+    title: &str,
+    plot: Plot<'a>,
+    lines: impl FnOnce(&mut PlotUi<'a>) + 'a,
+) {
+    ui.vertical(|ui| {
+        ui.set_width(width);
+        ui.label(title);
+        let response = plot.show(ui, lines);
+        super::frame_lean_plot(ui, &response);
+    });
 }
 
 /// Three plots side by side for the primary run (and the ghost's metrics in compare mode).
@@ -42,64 +57,66 @@ pub fn telemetry_ui(ui: &mut Ui, primary: &Run, ghost: Option<&Run>) {
     let height = (ui.available_height() - 4.0).max(80.0);
     let samples = &primary.samples;
     ui.horizontal(|ui| {
-        ui.vertical(|ui| {
-            ui.set_width(width);
-            ui.label("wheel speeds ωl, ωr (rad/s)");
+        strip_column(
+            ui,
+            width,
+            "wheel speeds ωl, ωr (rad/s)",
             strip_plot("wheel speeds", width, height)
                 .include_y(0.0)
-                .legend(Legend::default())
-                .show(ui, |plot_ui| {
-                    plot_ui.line(
-                        Line::new("ωl", series(samples, |s| Some(s.omega_left)))
-                            .color(Color32::from_rgb(100, 170, 255)),
-                    );
-                    plot_ui.line(
-                        Line::new("ωr", series(samples, |s| Some(s.omega_right)))
-                            .color(Color32::from_rgb(255, 170, 70)),
-                    );
-                });
-        });
-        ui.vertical(|ui| {
-            ui.set_width(width);
-            ui.label("behaviour value Bv (TR 0, WF ⅓, OA ⅔, ESP 1)");
+                .legend(Legend::default()),
+            |plot_ui| {
+                plot_ui.line(
+                    Line::new("ωl", series(samples, |s| Some(s.omega_left)))
+                        .color(Color32::from_rgb(100, 170, 255)),
+                );
+                plot_ui.line(
+                    Line::new("ωr", series(samples, |s| Some(s.omega_right)))
+                        .color(Color32::from_rgb(255, 170, 70)),
+                );
+            },
+        );
+        strip_column(
+            ui,
+            width,
+            "behaviour value Bv (TR 0, WF ⅓, OA ⅔, ESP 1)",
             strip_plot("behaviour value", width, height)
                 .include_y(0.0)
-                .include_y(1.0)
-                .show(ui, |plot_ui| {
+                .include_y(1.0),
+            |plot_ui| {
+                plot_ui.line(
+                    Line::new("Bv", series(samples, |s| s.behaviour_value))
+                        .color(Color32::from_rgb(235, 90, 110)),
+                );
+            },
+        );
+        strip_column(
+            ui,
+            width,
+            "running Lt (m), Dc (s), Ro (rad/s)",
+            strip_plot("metrics", width, height).legend(Legend::default()),
+            |plot_ui| {
+                plot_ui.line(
+                    Line::new("Lt", series(samples, |s| Some(s.course_length)))
+                        .color(Color32::from_rgb(120, 220, 130)),
+                );
+                plot_ui.line(
+                    Line::new("Dc", series(samples, |s| Some(s.course_duration)))
+                        .color(Color32::from_rgb(190, 140, 255)),
+                );
+                plot_ui.line(
+                    Line::new("Ro", series(samples, |s| Some(s.rate_of_oscillations)))
+                        .color(Color32::from_rgb(230, 220, 90)),
+                );
+                if let Some(ghost) = ghost {
                     plot_ui.line(
-                        Line::new("Bv", series(samples, |s| s.behaviour_value))
-                            .color(Color32::from_rgb(235, 90, 110)),
+                        Line::new(
+                            format!("Lt {}", ghost.method),
+                            series(&ghost.samples, |s| Some(s.course_length)),
+                        )
+                        .color(Color32::from_rgb(150, 90, 20)),
                     );
-                });
-        });
-        ui.vertical(|ui| {
-            ui.set_width(width);
-            ui.label("running Lt (m), Dc (s), Ro (rad/s)");
-            strip_plot("metrics", width, height)
-                .legend(Legend::default())
-                .show(ui, |plot_ui| {
-                    plot_ui.line(
-                        Line::new("Lt", series(samples, |s| Some(s.course_length)))
-                            .color(Color32::from_rgb(120, 220, 130)),
-                    );
-                    plot_ui.line(
-                        Line::new("Dc", series(samples, |s| Some(s.course_duration)))
-                            .color(Color32::from_rgb(190, 140, 255)),
-                    );
-                    plot_ui.line(
-                        Line::new("Ro", series(samples, |s| Some(s.rate_of_oscillations)))
-                            .color(Color32::from_rgb(230, 220, 90)),
-                    );
-                    if let Some(ghost) = ghost {
-                        plot_ui.line(
-                            Line::new(
-                                format!("Lt {}", ghost.method),
-                                series(&ghost.samples, |s| Some(s.course_length)),
-                            )
-                            .color(Color32::from_rgb(150, 90, 20)),
-                        );
-                    }
-                });
-        });
+                }
+            },
+        );
     });
 }

@@ -304,8 +304,7 @@ fn variable_ui(
 
     let press_origin = ui.input(|i| i.pointer.press_origin());
     let margin = ((hi - lo) * 0.02).max(1e-9);
-    let plot = Plot::new(("term plot", view.name))
-        .show_grid(super::plot_grid())
+    let plot = super::styled_plot(Plot::new(("term plot", view.name)))
         .height(96.0)
         .allow_drag(false)
         .allow_zoom(false)
@@ -368,6 +367,7 @@ fn variable_ui(
         let pointer = plot_ui.pointer_coordinate().map(|p| p.x);
         (positions, pointer)
     });
+    super::frame_lean_plot(ui, &response);
     let (positions, pointer_x) = response.inner;
     let plot_response = response.response;
     // Draw the vertex handles on top.
