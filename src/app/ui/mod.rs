@@ -210,6 +210,9 @@ impl App {
 /// The control bar: simulation controls, method and compare, editor tools, undo/redo.
 pub fn controls_ui(ui: &mut Ui, app: &mut App) {
     ui.horizontal_wrapped(|ui| {
+        // A little tighter than egui's default, so that the whole bar fits on one line at
+        // 1280 px; narrower windows wrap it.
+        ui.spacing_mut().item_spacing.x = 6.0;
         let play_label = if app.runner.playing { "Pause" } else { "Play" };
         if ui.button(play_label).on_hover_text("Space").clicked() {
             app.toggle_play();
