@@ -2,7 +2,7 @@
 //! Dc and Ro (the paper's metrics).
 
 use egui::{Color32, Ui};
-use egui_plot::{Legend, Line, Plot, PlotPoints, PlotUi};
+use egui_plot::{GridInput, GridMark, Legend, Line, Plot, PlotPoints, PlotUi, uniform_grid_spacer};
 
 use crate::app::runner::{Run, Sample};
 
@@ -26,13 +26,61 @@ fn series(samples: &[Sample], value: impl Fn(&Sample) -> Option<f64>) -> PlotPoi
     PlotPoints::new(points)
 }
 
+/// The time a strip spans until the run outgrows it, so that a fresh run's plots start at
+/// t = 0 and fill from the left instead of centring an empty axis on zero.
+const STRIP_MIN_SPAN_S: f64 = 10.0;
+
 /// One plot of the telemetry strip at the strip's size (less its title line), in the
-/// window's plot style and with the mouse wheel not panning it.
+/// window's plot style, with 1-2-5 tick steps and the mouse wheel not panning it.
 fn strip_plot(id: &'static str, width: f32, height: f32) -> Plot<'static> {
     super::styled_plot(Plot::new(id))
+        .include_x(0.0)
+        .include_x(STRIP_MIN_SPAN_S)
+        .x_grid_spacer(uniform_grid_spacer(nice_steps))
+        .y_grid_spacer(uniform_grid_spacer(nice_steps))
+        .x_axis_formatter(|mark, _| tick_label(mark))
+        .y_axis_formatter(|mark, _| tick_label(mark))
         .width(width)
         .height(height - 18.0)
         .allow_scroll(false)
+}
+
+/// Three nested tick steps, the coarsest the smallest 1, 2 or 5 × 10^k at least 64 points
+/// apart (the plot's 8-point minimum grid spacing times eight), so that a labelled step
+/// exists at every scale; each finer step divides the coarser one, so that no two labels
+/// crowd each other. egui_plot's default steps are powers of ten, and its x labels need 60
+/// points: a run of 82 s across 390 points showed no time label but "0".
+fn nice_steps(input: GridInput) -> [f64; 3] {
+    let coarse = nice_at_least(input.base_step_size * 8.0);
+    let decade = 10f64.powf(coarse.log10().floor());
+    // 1 and 2 halve, 5 divides by five: 0.5 would not divide 0.2 or 2.
+    let middle = if (coarse / decade).round() == 5.0 {
+        coarse / 5.0
+    } else {
+        coarse / 2.0
+    };
+    [coarse / 10.0, middle, coarse]
+}
+
+/// A tick's value with as many decimals as its step needs: egui_plot's default rounds the
+/// step's logarithm, which prints a 0.5 step's "0.5" as "0".
+fn tick_label(mark: GridMark) -> String {
+    let decimals = (-mark.step_size.log10().floor()).clamp(0.0, 9.0) as usize;
+    format!("{:.*}", decimals, mark.value)
+}
+
+/// The smallest 1, 2, 5 × 10^k not below `value` (> 0).
+fn nice_at_least(value: f64) -> f64 {
+    if !(value > 0.0 && value.is_finite()) {
+        return 1.0;
+    }
+    let decade = 10f64.powf(value.log10().floor());
+    let mantissa = value / decade;
+    let step = [1.0, 2.0, 5.0]
+        .into_iter()
+        .find(|m| mantissa <= m * (1.0 + 1e-9))
+        .unwrap_or(10.0);
+    step * decade
 }
 
 /// One column of the strip: its title above `plot` showing `lines`.
@@ -93,7 +141,9 @@ pub fn telemetry_ui(ui: &mut Ui, primary: &Run, ghost: Option<&Run>) {
             ui,
             width,
             "running Lt (m), Dc (s), Ro (rad/s)",
-            strip_plot("metrics", width, height).legend(Legend::default()),
+            strip_plot("metrics", width, height)
+                .include_y(0.0)
+                .legend(Legend::default()),
             |plot_ui| {
                 plot_ui.line(
                     Line::new("Lt", series(samples, |s| Some(s.course_length)))
@@ -119,4 +169,58 @@ pub fn telemetry_ui(ui: &mut Ui, primary: &Run, ghost: Option<&Run>) {
             },
         );
     });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn input(base_step_size: f64) -> GridInput {
+        GridInput {
+            bounds: (0.0, 100.0),
+            base_step_size,
+        }
+    }
+
+    #[test]
+    fn the_coarse_step_is_the_next_nice_value_and_the_finer_ones_divide_it() {
+        // 82 s across 390 points: 8 points are 1.68 s, so the labelled step is 20 s
+        // (93 points apart).
+        assert_eq!(nice_steps(input(82.0 / 390.0 * 8.0)), [2.0, 10.0, 20.0]);
+        assert_eq!(nice_steps(input(0.1)), [0.1, 0.5, 1.0]);
+        assert_eq!(nice_steps(input(0.0625)), [0.05, 0.1, 0.5]);
+        assert_eq!(nice_steps(input(12.5)), [10.0, 50.0, 100.0]);
+        for base in [1e-3, 0.017, 0.3, 1.0, 4.2, 77.0, 1234.0] {
+            let [fine, middle, coarse] = nice_steps(input(base));
+            assert!(coarse >= base * 8.0 * (1.0 - 1e-9), "{base}: {coarse}");
+            for (small, big) in [(fine, middle), (middle, coarse)] {
+                let ratio = big / small;
+                assert!(
+                    (ratio - ratio.round()).abs() < 1e-9,
+                    "{base}: {small} does not divide {big}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn tick_labels_carry_the_decimals_of_their_step() {
+        let label = |value, step_size| tick_label(GridMark { value, step_size });
+        assert_eq!(label(0.5, 0.5), "0.5");
+        assert_eq!(label(0.30000000000000004, 0.1), "0.3");
+        assert_eq!(label(40.0, 20.0), "40");
+        assert_eq!(label(-5.0, 5.0), "-5");
+        assert_eq!(label(0.05, 0.05), "0.05");
+        assert_eq!(label(1.0, 1.0), "1");
+    }
+
+    #[test]
+    fn exact_ladder_values_are_kept() {
+        assert_eq!(nice_at_least(2.0), 2.0);
+        assert_eq!(nice_at_least(5.0), 5.0);
+        assert_eq!(nice_at_least(100.0), 100.0);
+        assert_eq!(nice_at_least(5.01), 10.0);
+        assert_eq!(nice_at_least(0.0), 1.0);
+        assert_eq!(nice_at_least(f64::NAN), 1.0);
+    }
 }
