@@ -402,6 +402,169 @@ fn snapshot_of_the_window_after_an_edit() {
     harness.snapshot("app_window_edit");
 }
 
+/// Reads a whole `Rgba8Unorm` texture back to the CPU.
+fn read_back(rs: &egui_wgpu::RenderState, texture: &wgpu::Texture) -> image::RgbaImage {
+    let (width, height) = (texture.width(), texture.height());
+    let padded = (width * 4).div_ceil(256) * 256;
+    let buffer = rs.device.create_buffer(&wgpu::BufferDescriptor {
+        label: None,
+        size: u64::from(padded * height),
+        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+        mapped_at_creation: false,
+    });
+    let mut encoder = rs
+        .device
+        .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
+    encoder.copy_texture_to_buffer(
+        texture.as_image_copy(),
+        wgpu::TexelCopyBufferInfo {
+            buffer: &buffer,
+            layout: wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(padded),
+                rows_per_image: Some(height),
+            },
+        },
+        texture.size(),
+    );
+    rs.queue.submit([encoder.finish()]);
+    buffer
+        .slice(..)
+        .map_async(wgpu::MapMode::Read, |r| r.expect("mapping"));
+    rs.device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .expect("the copy finishes");
+    let mapped = buffer.slice(..).get_mapped_range().expect("mapped");
+    let mut pixels = Vec::with_capacity((width * height * 4) as usize);
+    for row in mapped.chunks(padded as usize) {
+        pixels.extend_from_slice(&row[..(width * 4) as usize]);
+    }
+    image::RgbaImage::from_raw(width, height, pixels).expect("size")
+}
+
+/// The window's path: the scene is copied into the framebuffer, and egui paints the labels
+/// and handles over it where the egui pass put the scene. The copy must land exactly there,
+/// leave the rest of the frame alone, and keep the renderer's colours.
+#[test]
+fn the_composited_scene_lands_where_egui_laid_it_out() {
+    let (mut harness, gpu) = gpu_harness(app());
+    harness.run_steps(3);
+    let rs = &gpu.render_state;
+    let mut layer =
+        SceneLayer::composited(&rs.adapter, &rs.device, 1, wgpu::TextureFormat::Rgba8Unorm);
+    assert!(layer.is_composited());
+    let framebuffer = rs.device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("test framebuffer"),
+        size: wgpu::Extent3d {
+            width: 1280,
+            height: 800,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: wgpu::TextureFormat::Rgba8Unorm,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+            | wgpu::TextureUsages::COPY_DST
+            | wgpu::TextureUsages::COPY_SRC,
+        view_formats: &[],
+    });
+    let mut encoder = rs
+        .device
+        .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
+    {
+        // A sentinel colour where the panels would be.
+        let view = framebuffer.create_view(&wgpu::TextureViewDescriptor::default());
+        let _ = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: None,
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: &view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: None,
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+    }
+    layer.render(
+        &rs.device,
+        &rs.queue,
+        &mut encoder,
+        &mut rs.renderer.write(),
+        harness.state_mut(),
+    );
+    layer.composite(&mut encoder, &framebuffer);
+    rs.queue.submit([encoder.finish()]);
+    let frame = read_back(rs, &framebuffer);
+
+    let app = harness.state();
+    assert_eq!(
+        app.scene_image,
+        Some(fuzzynav::app::scene_layer::SceneImage::Composited),
+        "the scene panel is told to leave its rectangle to the copy"
+    );
+    let request = app.scene_request.expect("the scene was laid out");
+    let [x0, y0] = request.origin_px;
+    let [w, h] = request.size_px;
+    assert!(
+        x0 > 0 && y0 > 0 && x0 + w < 1280 && y0 + h < 800,
+        "the scene sits among panels"
+    );
+    let sentinel = image::Rgba([0, 0, 0, 255]);
+    for (x, y) in [
+        (x0 - 1, y0 + h / 2),
+        (x0 + w / 2, y0 - 1),
+        (x0 + w, y0 + h / 2),
+        (x0 + w / 2, y0 + h),
+    ] {
+        assert_eq!(
+            *frame.get_pixel(x, y),
+            sentinel,
+            "({x}, {y}) outside the scene is left alone"
+        );
+    }
+    for (x, y) in [
+        (x0, y0),
+        (x0 + w - 1, y0),
+        (x0, y0 + h - 1),
+        (x0 + w - 1, y0 + h - 1),
+    ] {
+        assert_ne!(
+            *frame.get_pixel(x, y),
+            sentinel,
+            "({x}, {y}) inside the scene is drawn"
+        );
+    }
+
+    // The target's bullseye, where egui's own mapping puts it: a TARGET-coloured centre
+    // with white 6 px either side, so the copy is aligned to a pixel or two.
+    let view = fuzzynav::app::ui::scene::View::new(app.camera, app.scene_rect.expect("laid out"));
+    let ppp = request.pixels_per_point;
+    let at = view.screen(app.scenario().target.to_dvec2());
+    let (tx, ty) = ((at.x * ppp).round() as u32, (at.y * ppp).round() as u32);
+    let close = |p: &image::Rgba<u8>, rgb: [u8; 3]| {
+        p.0[..3].iter().zip(rgb).all(|(a, b)| a.abs_diff(b) <= 3)
+    };
+    assert!(
+        close(frame.get_pixel(tx, ty), [0xd8, 0x1b, 0x60]),
+        "target centre: {:?}",
+        frame.get_pixel(tx, ty)
+    );
+    for dx in [-6i32, 6] {
+        let p = frame.get_pixel((tx as i32 + dx) as u32, ty);
+        assert!(
+            close(p, [0xff, 0xff, 0xff]),
+            "{dx} px beside the target: {p:?}"
+        );
+    }
+}
+
 /// Not a check: prints what one whole-window frame costs on the software rasteriser without
 /// the X11 present path (`cargo test --test app_ui -- --ignored --nocapture offscreen`).
 #[test]
