@@ -475,22 +475,13 @@ fn the_composited_scene_lands_where_egui_laid_it_out() {
     {
         // A sentinel colour where the panels would be.
         let view = framebuffer.create_view(&wgpu::TextureViewDescriptor::default());
-        let _ = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: None,
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: &view,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                    store: wgpu::StoreOp::Store,
-                },
-            })],
-            depth_stencil_attachment: None,
-            timestamp_writes: None,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
+        let _ = fuzzynav::render::pipeline::colour_pass(
+            &mut encoder,
+            "sentinel",
+            &view,
+            None,
+            wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+        );
     }
     layer.render(
         &rs.device,

@@ -10,6 +10,7 @@ use winit::window::Window;
 use super::scene_layer::SceneLayer;
 use super::state::App;
 use super::window::WindowError;
+use crate::render::pipeline::colour_pass;
 
 /// Where one frame's painting spent its time, for `FUZZYNAV_FRAME_STATS`.
 #[derive(Debug, Clone, Copy, Default)]
@@ -249,14 +250,15 @@ impl Gpu {
         let clear = wgpu::LoadOp::Clear(self.clear_colour(context));
         let egui_load = if self.scene.is_composited() && app.scene_image.is_some() {
             // Clear, put the scene in, then let egui paint over both.
-            drop(begin_pass(&mut encoder, &view, "clear", clear));
+            drop(colour_pass(&mut encoder, "clear", &view, None, clear));
             self.scene.composite(&mut encoder, &frame.texture);
             wgpu::LoadOp::Load
         } else {
             clear
         };
         {
-            let mut pass = begin_pass(&mut encoder, &view, "egui", egui_load).forget_lifetime();
+            let mut pass =
+                colour_pass(&mut encoder, "egui", &view, None, egui_load).forget_lifetime();
             self.egui.render(&mut pass, &primitives, &screen);
         }
         commands.push(encoder.finish());
@@ -287,31 +289,6 @@ impl Gpu {
             a: f64::from(a),
         }
     }
-}
-
-/// A render pass on `view` that starts with `load` and keeps what it draws.
-fn begin_pass<'e>(
-    encoder: &'e mut wgpu::CommandEncoder,
-    view: &wgpu::TextureView,
-    label: &str,
-    load: wgpu::LoadOp<wgpu::Color>,
-) -> wgpu::RenderPass<'e> {
-    encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-        label: Some(label),
-        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-            view,
-            depth_slice: None,
-            resolve_target: None,
-            ops: wgpu::Operations {
-                load,
-                store: wgpu::StoreOp::Store,
-            },
-        })],
-        depth_stencil_attachment: None,
-        timestamp_writes: None,
-        occlusion_query_set: None,
-        multiview_mask: None,
-    })
 }
 
 fn free_textures(renderer: &mut egui_wgpu::Renderer, delta: &mut egui::TexturesDelta) {

@@ -11,6 +11,34 @@ pub const DASH_ON_PX: f32 = 9.0;
 /// Period of the dash pattern in pixels.
 pub const DASH_PERIOD_PX: f32 = 15.0;
 
+/// A render pass on one colour attachment (optionally resolved) that starts with `load` and
+/// keeps what it draws: the only kind of pass the scene, the window and its tests record,
+/// and wgpu's descriptor is long enough to be worth writing once.
+pub fn colour_pass<'e>(
+    encoder: &'e mut wgpu::CommandEncoder,
+    label: &str,
+    view: &wgpu::TextureView,
+    resolve_target: Option<&wgpu::TextureView>,
+    load: wgpu::LoadOp<wgpu::Color>,
+) -> wgpu::RenderPass<'e> {
+    encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some(label),
+        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+            view,
+            depth_slice: None,
+            resolve_target,
+            ops: wgpu::Operations {
+                load,
+                store: wgpu::StoreOp::Store,
+            },
+        })],
+        depth_stencil_attachment: None,
+        timestamp_writes: None,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    })
+}
+
 /// The uniform block of `scene.wgsl` (`Globals`); declared once per side, size asserted.
 #[derive(Debug, Clone, Copy, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
 #[repr(C)]

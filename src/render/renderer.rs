@@ -512,24 +512,14 @@ impl SceneRenderer {
         } else {
             wgpu::LoadOp::Load
         };
-        let mut pass = encoder
-            .begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("fuzzynav scene"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: target.color,
-                    depth_slice: None,
-                    resolve_target: target.resolve,
-                    ops: wgpu::Operations {
-                        load,
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: None,
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            })
-            .forget_lifetime();
+        let mut pass = super::pipeline::colour_pass(
+            encoder,
+            "fuzzynav scene",
+            target.color,
+            target.resolve,
+            load,
+        )
+        .forget_lifetime();
         let (w, h) = (target.size.0.max(1) as f32, target.size.1.max(1) as f32);
         let origin = camera
             .viewport_origin
