@@ -106,8 +106,10 @@ impl Gpu {
             wgpu::PresentMode::AutoVsync
         };
         // The scene is copied into the framebuffer where the surface allows it (see
-        // `scene_layer`); otherwise egui shows it as an image.
+        // `scene_layer`) and its format has an sRGB form for the renderer to draw through;
+        // otherwise egui shows it as an image.
         let copy_into_surface = capabilities.usages.contains(wgpu::TextureUsages::COPY_DST)
+            && format.add_srgb_suffix().is_srgb()
             && std::env::var("FUZZYNAV_SCENE").map_or(true, |v| v != "image");
         let config = wgpu::SurfaceConfiguration {
             usage: if copy_into_surface {
