@@ -12,6 +12,7 @@ use egui_kittest::kittest::Queryable;
 use fuzzynav::app::App;
 use fuzzynav::app::editor::Selection;
 use fuzzynav::app::scene_layer::SceneLayer;
+use fuzzynav::app::ui::file_dialog::{FileBrowser, Purpose};
 use fuzzynav::fuzzy::Shape;
 use fuzzynav::nav::{ControllerKind, Method};
 use fuzzynav::scenario::Scenario;
@@ -194,7 +195,10 @@ fn a_failed_file_load_leaves_the_scenario_intact() {
     let before = harness.state().scenario().clone();
     harness.state_mut().path_field = broken.display().to_string();
     harness.run_steps(1);
-    harness.get_by_label("Open").click();
+    // Typed into the path field and confirmed with Enter.
+    harness.get_by_label("path").click();
+    harness.run_steps(1);
+    harness.key_press(Key::Enter);
     harness.run_steps(3);
     let app = harness.state();
     assert_eq!(app.scenario(), &before, "the current scenario stays");
@@ -207,6 +211,125 @@ fn a_failed_file_load_leaves_the_scenario_intact() {
         notice.text
     );
     harness.get_by_label_contains("broken.ron:4:");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn ctrl_o_browses_the_bundled_scenarios_and_opens_one() {
+    let mut harness = harness(app());
+    harness.run_steps(2);
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, Key::O);
+    harness.run_steps(2);
+    let browser = harness
+        .state()
+        .file_browser
+        .as_ref()
+        .expect("Ctrl+O opens the browser");
+    assert_eq!(browser.purpose(), Purpose::Open);
+    // It starts in the current file's folder, which lists the bundled scenarios.
+    harness.get_by_label("🗋 u_trap.ron").click();
+    harness.run_steps(1);
+    harness.get_by_label("Open").click();
+    harness.run_steps(3);
+    let app = harness.state();
+    assert!(app.file_browser.is_none(), "the browser closes");
+    assert_eq!(
+        app.document.path.as_deref(),
+        Some(Path::new("scenarios/u_trap.ron"))
+    );
+    assert_eq!(
+        app.scenario(),
+        &Scenario::load(Path::new("scenarios/u_trap.ron")).expect("loads")
+    );
+}
+
+/// Confirms a Save As browser's proposed file name with Enter in its file field.
+fn save_as_in(harness: &mut Harness<'static, App>, dir: &Path, file_name: &str) {
+    harness.state_mut().file_browser = Some(FileBrowser::new(Purpose::SaveAs, dir, file_name));
+    harness.run_steps(2);
+    // egui reports a text field's value on the field and on its text run.
+    harness
+        .get_all_by_value(file_name)
+        .next()
+        .expect("the file field holds the proposed name")
+        .click();
+    harness.run_steps(1);
+    harness.key_press(Key::Enter);
+    harness.run_steps(3);
+}
+
+#[test]
+fn save_as_adds_the_extension_and_asks_before_replacing_another_file() {
+    let dir = std::env::temp_dir().join(format!("fuzzynav-save-as-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let mut harness = harness(app());
+    harness.run_steps(2);
+
+    // The button opens a Save As browser proposing the current file's name.
+    harness.get_by_label("Save As…").click();
+    harness.run_steps(2);
+    let browser = harness
+        .state()
+        .file_browser
+        .as_ref()
+        .expect("the browser opens");
+    assert_eq!(browser.purpose(), Purpose::SaveAs);
+    assert!(
+        harness
+            .query_all_by_value("complex_field_deep_trap.ron")
+            .next()
+            .is_some(),
+        "the current file's name is proposed"
+    );
+
+    // A name without an extension is saved as .ron, and becomes the document's file.
+    save_as_in(&mut harness, &dir, "copy");
+    let copy = dir.join("copy.ron");
+    assert_eq!(
+        harness.state().document.path.as_deref(),
+        Some(copy.as_path())
+    );
+    assert_eq!(
+        &Scenario::load(&copy).expect("the copy loads"),
+        harness.state().scenario()
+    );
+
+    // Another existing file is only replaced after asking; Cancel keeps it as it was.
+    let other = dir.join("other.ron");
+    std::fs::write(&other, "not a scenario").expect("write");
+    save_as_in(&mut harness, &dir, "other.ron");
+    assert_eq!(
+        harness.state().replace_prompt.as_deref(),
+        Some(other.as_path())
+    );
+    harness.get_by_label_contains("already exists");
+    harness.get_by_label("Cancel").click();
+    harness.run_steps(2);
+    assert_eq!(
+        std::fs::read_to_string(&other).expect("read"),
+        "not a scenario"
+    );
+    assert_eq!(
+        harness.state().document.path.as_deref(),
+        Some(copy.as_path())
+    );
+
+    save_as_in(&mut harness, &dir, "other.ron");
+    harness.get_by_label("Replace").click();
+    harness.run_steps(2);
+    assert_eq!(
+        harness.state().document.path.as_deref(),
+        Some(other.as_path())
+    );
+    assert_eq!(
+        &Scenario::load(&other).expect("replaced by the scenario"),
+        harness.state().scenario()
+    );
+
+    // Saving over the document's own file needs no question.
+    save_as_in(&mut harness, &dir, "other.ron");
+    assert!(harness.state().replace_prompt.is_none());
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -640,10 +763,11 @@ fn opening_with_unsaved_changes_asks_first_and_save_as_writes_the_file() {
     assert_eq!(harness.state().scenario().target.y, 3.0);
 
     // Save As to a new file: written atomically, loads back equal, no longer dirty.
-    harness.state_mut().path_field = copy.display().to_string();
-    harness.run_steps(1);
-    harness.get_by_label("Save As").click();
-    harness.run_steps(2);
+    let name = copy
+        .file_name()
+        .and_then(|n| n.to_str())
+        .expect("a file name");
+    save_as_in(&mut harness, &dir, name);
     let saved = Scenario::load(&copy).expect("the saved file loads");
     assert_eq!(&saved, harness.state().scenario());
     assert!(!harness.state().is_dirty());

@@ -69,6 +69,10 @@ pub struct App {
     pub pending: Option<PendingAction>,
     /// The path field of the files panel.
     pub path_field: String,
+    /// The Open or Save As dialog, while one is open.
+    pub file_browser: Option<super::ui::file_dialog::FileBrowser>,
+    /// A Save As target that exists and waits for "replace it?".
+    pub replace_prompt: Option<PathBuf>,
     /// The bundled scenarios (`scenarios/*.ron`), listed in the files panel.
     pub bundled: Vec<PathBuf>,
     /// The fuzzy tuning panel's own state.
@@ -134,6 +138,8 @@ impl App {
             notice: None,
             pending: None,
             path_field,
+            file_browser: None,
+            replace_prompt: None,
             bundled: bundled_scenarios(Path::new("scenarios")),
             tuning: TuningState::default(),
             quit_confirmed: false,

@@ -2,6 +2,7 @@
 //! files panel and inspector, the tuning panel, the telemetry plots, the status line and the
 //! scene. Each panel is a `*_ui` function taking the state it edits.
 
+pub mod file_dialog;
 pub mod scene;
 pub mod telemetry;
 pub mod tuning;
@@ -114,6 +115,7 @@ impl App {
             scene::scene_ui(ui, self);
         });
         dropped_files_ui(ui, self);
+        file_dialog::file_browser_ui(ui.ctx(), self);
         pending_ui(ui, self);
         self.sync_simulation();
         if self.runner.playing {
@@ -175,7 +177,7 @@ impl App {
             self.save();
         }
         if open {
-            self.open_path_field();
+            self.browse(file_dialog::Purpose::Open);
         }
         if delete && let Err(problem) = self.editor.delete_selected() {
             self.report(problem);
@@ -329,19 +331,18 @@ pub fn files_ui(ui: &mut Ui, app: &mut App) {
         }
     });
     ui.horizontal(|ui| {
-        if ui.button("Open").on_hover_text("Ctrl+O").clicked() {
-            app.open_path_field();
+        if ui
+            .button("Open…")
+            .on_hover_text("browse for a scenario (Ctrl+O); or type a path above and press Enter")
+            .clicked()
+        {
+            app.browse(file_dialog::Purpose::Open);
         }
         if ui.button("Save").on_hover_text("Ctrl+S").clicked() {
             app.save();
         }
-        if ui
-            .button("Save As")
-            .on_hover_text("save to the path in the field")
-            .clicked()
-        {
-            let path = std::path::PathBuf::from(app.path_field.trim());
-            app.save_as(&path);
+        if ui.button("Save As…").clicked() {
+            app.browse(file_dialog::Purpose::SaveAs);
         }
     });
     if !app.bundled.is_empty() {
