@@ -245,7 +245,12 @@ fn ctrl_o_browses_the_bundled_scenarios_and_opens_one() {
 
 /// Confirms a Save As browser's proposed file name with Enter in its file field.
 fn save_as_in(harness: &mut Harness<'static, App>, dir: &Path, file_name: &str) {
-    harness.state_mut().file_browser = Some(FileBrowser::new(Purpose::SaveAs, dir, file_name));
+    save_in(harness, Purpose::SaveAs, dir, file_name);
+}
+
+/// Confirms a save dialog for `purpose`, started in `dir`, with `file_name` in its file field.
+fn save_in(harness: &mut Harness<'static, App>, purpose: Purpose, dir: &Path, file_name: &str) {
+    harness.state_mut().file_browser = Some(FileBrowser::new(purpose, dir, file_name));
     harness.run_steps(2);
     // egui reports a text field's value on the field and on its text run.
     harness
@@ -300,8 +305,8 @@ fn save_as_adds_the_extension_and_asks_before_replacing_another_file() {
     std::fs::write(&other, "not a scenario").expect("write");
     save_as_in(&mut harness, &dir, "other.ron");
     assert_eq!(
-        harness.state().replace_prompt.as_deref(),
-        Some(other.as_path())
+        harness.state().replace_prompt,
+        Some((Purpose::SaveAs, other.clone()))
     );
     harness.get_by_label_contains("already exists");
     harness.get_by_label("Cancel").click();
@@ -330,6 +335,79 @@ fn save_as_adds_the_extension_and_asks_before_replacing_another_file() {
     // Saving over the document's own file needs no question.
     save_as_in(&mut harness, &dir, "other.ron");
     assert!(harness.state().replace_prompt.is_none());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_controller_exports_and_imports_as_fll_through_the_dialogs() {
+    let dir = std::env::temp_dir().join(format!("fuzzynav-fll-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let mut harness = harness(app());
+    harness.run_steps(2);
+
+    // The button opens an export dialog proposing the controller's name.
+    harness.get_by_label("Export FLL…").click();
+    harness.run_steps(2);
+    let browser = harness
+        .state()
+        .file_browser
+        .as_ref()
+        .expect("the dialog opens");
+    assert_eq!(
+        browser.purpose(),
+        Purpose::ExportFll(ControllerKind::Behaviour)
+    );
+    harness.state_mut().file_browser = None;
+
+    // Export (".fll" added), then edit the file outside and import it back.
+    save_in(
+        &mut harness,
+        Purpose::ExportFll(ControllerKind::Behaviour),
+        &dir,
+        "tuned",
+    );
+    let file = dir.join("tuned.fll");
+    let exported = std::fs::read_to_string(&file).expect("exported");
+    assert_eq!(
+        exported,
+        harness
+            .state()
+            .controllers
+            .get(ControllerKind::Behaviour)
+            .to_fll()
+    );
+    let edited = exported.replacen(
+        "term: S Triangle 0 1 3",
+        "term: S Triangle 0 1.5 3",
+        1,
+    );
+    assert_ne!(edited, exported, "the n_left S term is in the export");
+    std::fs::write(&file, edited).expect("edit");
+
+    harness.get_by_label("Import FLL…").click();
+    harness.run_steps(2);
+    assert_eq!(
+        harness
+            .state()
+            .file_browser
+            .as_ref()
+            .map(FileBrowser::purpose),
+        Some(Purpose::ImportFll(ControllerKind::Behaviour))
+    );
+    // It starts where the last FLL file went, and lists it.
+    harness.get_by_label("🗋 tuned.fll").click();
+    harness.run_steps(1);
+    harness.get_by_label("Open").click();
+    harness.run_steps(3);
+    assert_eq!(
+        n_left_s(harness.state()),
+        Shape::Triangle {
+            a: 0.0,
+            b: 1.5,
+            c: 3.0
+        }
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 

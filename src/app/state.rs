@@ -71,8 +71,8 @@ pub struct App {
     pub path_field: String,
     /// The Open or Save As dialog, while one is open.
     pub file_browser: Option<super::ui::file_dialog::FileBrowser>,
-    /// A Save As target that exists and waits for "replace it?".
-    pub replace_prompt: Option<PathBuf>,
+    /// A save's target that exists and waits for "replace it?", with what the save is for.
+    pub replace_prompt: Option<(super::ui::file_dialog::Purpose, PathBuf)>,
     /// The bundled scenarios (`scenarios/*.ron`), listed in the files panel.
     pub bundled: Vec<PathBuf>,
     /// The fuzzy tuning panel's own state.

@@ -8,6 +8,7 @@ use std::path::Path;
 use egui::{Color32, Pos2, Ui};
 use egui_plot::{Line, Plot, PlotPoints, VLine};
 
+use super::file_dialog::Purpose;
 use crate::app::state::App;
 use crate::fuzzy::{Engine, Explanation, Shape, Term, fmt_num};
 use crate::nav::{ControllerKind, Controllers, Method};
@@ -42,8 +43,8 @@ pub struct TuningState {
     /// Where each draggable vertex was drawn last frame (screen points), so tests and the
     /// pointer can find it.
     pub vertices: Vec<(ParamKey, Pos2)>,
-    /// The FLL path field for export and import.
-    pub fll_path: String,
+    /// The FLL file last imported or exported, where the next FLL dialog starts.
+    pub fll_path: Option<std::path::PathBuf>,
 }
 
 impl Default for TuningState {
@@ -55,7 +56,7 @@ impl Default for TuningState {
             dragging: None,
             error: None,
             vertices: Vec::new(),
-            fll_path: String::new(),
+            fll_path: None,
         }
     }
 }
@@ -121,7 +122,7 @@ pub fn tuning_ui(ui: &mut Ui, app: &mut App) -> bool {
             ui.colored_label(Color32::from_rgb(255, 200, 80), "tuned");
         }
     });
-    changed |= fll_files_ui(ui, app, kind);
+    fll_files_ui(ui, app, kind);
     if let Some(error) = &app.tuning.error {
         ui.colored_label(
             Color32::from_rgb(255, 110, 110),
@@ -541,43 +542,41 @@ fn rules_ui(ui: &mut Ui, engine: &Engine, explanation: Option<&Explanation>) {
         });
 }
 
-/// Export and import of the shown controller as FLL.
-fn fll_files_ui(ui: &mut Ui, app: &mut App, kind: ControllerKind) -> bool {
-    let mut changed = false;
+/// Export and import of the shown controller as FLL, through the file dialogs.
+fn fll_files_ui(ui: &mut Ui, app: &mut App, kind: ControllerKind) {
     ui.horizontal(|ui| {
-        let label = ui.label("FLL file");
-        ui.add(
-            egui::TextEdit::singleline(&mut app.tuning.fll_path)
-                .desired_width(150.0)
-                .hint_text(format!("{}.fll", kind.name())),
-        )
-        .labelled_by(label.id);
-    });
-    ui.horizontal(|ui| {
-        let path_text = if app.tuning.fll_path.trim().is_empty() {
-            format!("{}.fll", kind.name())
-        } else {
-            app.tuning.fll_path.trim().to_owned()
-        };
-        if ui.button("Export FLL").clicked() {
-            let text = app.controllers.get(kind).to_fll();
-            match write_atomically(Path::new(&path_text), text.as_bytes()) {
-                Ok(()) => app.inform(format!("exported {path_text}")),
-                Err(e) => app.report(format!("cannot export {path_text}: {e}")),
-            }
+        if ui.button("Export FLL…").clicked() {
+            app.browse(Purpose::ExportFll(kind));
         }
-        if ui.button("Import FLL").clicked() {
-            match import_fll(Path::new(&path_text), kind, &app.controllers) {
-                Ok(engine) => {
-                    app.set_controller(kind, engine);
-                    app.inform(format!("imported {path_text}"));
-                    changed = true;
-                }
-                Err(e) => app.report(format!("cannot import {path_text}: {e}")),
-            }
+        if ui.button("Import FLL…").clicked() {
+            app.browse(Purpose::ImportFll(kind));
         }
     });
-    changed
+}
+
+/// Writes the `kind` controller to `path` as FLL, atomically.
+pub fn export_fll_file(app: &mut App, kind: ControllerKind, path: &Path) {
+    let text = app.controllers.get(kind).to_fll();
+    match write_atomically(path, text.as_bytes()) {
+        Ok(()) => {
+            app.inform(format!("exported {}", path.display()));
+            app.tuning.fll_path = Some(path.to_path_buf());
+        }
+        Err(e) => app.report(format!("cannot export {}: {e}", path.display())),
+    }
+}
+
+/// Replaces the `kind` controller with the FLL file at `path`, if it parses and the
+/// navigators can drive it; otherwise says why and keeps the current one.
+pub fn import_fll_file(app: &mut App, kind: ControllerKind, path: &Path) {
+    match import_fll(path, kind, &app.controllers) {
+        Ok(engine) => {
+            app.set_controller(kind, engine);
+            app.inform(format!("imported {}", path.display()));
+            app.tuning.fll_path = Some(path.to_path_buf());
+        }
+        Err(e) => app.report(format!("cannot import {}: {e}", path.display())),
+    }
 }
 
 /// Reads an FLL file and checks that the navigators can drive it before it is used.
