@@ -377,11 +377,7 @@ fn a_controller_exports_and_imports_as_fll_through_the_dialogs() {
             .get(ControllerKind::Behaviour)
             .to_fll()
     );
-    let edited = exported.replacen(
-        "term: S Triangle 0 1 3",
-        "term: S Triangle 0 1.5 3",
-        1,
-    );
+    let edited = exported.replacen("term: S Triangle 0 1 3", "term: S Triangle 0 1.5 3", 1);
     assert_ne!(edited, exported, "the n_left S term is in the export");
     std::fs::write(&file, edited).expect("edit");
 
