@@ -408,6 +408,24 @@ fn a_controller_exports_and_imports_as_fll_through_the_dialogs() {
 }
 
 #[test]
+fn saving_a_scenario_without_a_file_asks_where() {
+    let scenario = Scenario::load(Path::new(SCENARIO)).expect("loads");
+    let mut harness = harness(App::new(scenario, None).expect("the app starts"));
+    harness.run_steps(2);
+    harness.get_by_label("Save").click();
+    harness.run_steps(2);
+    assert_eq!(
+        harness
+            .state()
+            .file_browser
+            .as_ref()
+            .map(FileBrowser::purpose),
+        Some(Purpose::SaveAs)
+    );
+    harness.get_by_label_contains("Save scenario as");
+}
+
+#[test]
 fn ctrl_z_undoes_a_scene_edit_and_the_title_marks_unsaved_changes() {
     let mut harness = harness(app());
     harness.run_steps(2);

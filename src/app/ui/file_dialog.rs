@@ -137,6 +137,16 @@ impl App {
         self.file_browser = Some(FileBrowser::new(purpose, &directory, &file_name));
     }
 
+    /// Save (Ctrl+S): to the document's file, or through the Save As dialog when the
+    /// scenario has no file yet.
+    pub fn save_or_browse(&mut self) {
+        if self.document.path.is_some() {
+            self.save();
+        } else {
+            self.browse(Purpose::SaveAs);
+        }
+    }
+
     /// Does what a dialog was opened for with the path chosen in it.
     fn carry_out(&mut self, purpose: Purpose, path: &Path) {
         match purpose {

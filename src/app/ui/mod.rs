@@ -174,7 +174,7 @@ impl App {
             self.editor.undo();
         }
         if save {
-            self.save();
+            self.save_or_browse();
         }
         if open {
             self.browse(file_dialog::Purpose::Open);
@@ -339,7 +339,7 @@ pub fn files_ui(ui: &mut Ui, app: &mut App) {
             app.browse(file_dialog::Purpose::Open);
         }
         if ui.button("Save").on_hover_text("Ctrl+S").clicked() {
-            app.save();
+            app.save_or_browse();
         }
         if ui.button("Save As…").clicked() {
             app.browse(file_dialog::Purpose::SaveAs);
