@@ -873,10 +873,12 @@ fn pl_shape(kind: u8, lo: f64, hi: f64, p: [f64; 4]) -> String {
             format!("Rectangle {s} {e}")
         }
         _ => {
+            // A ramp's support runs from its start to infinity in the direction it rises, so
+            // a rising one must start at or below `hi` and a falling one at or above `lo`.
             let (s, e) = if p[0] < 0.5 {
-                (b, c.max(b + 1e-3 * w))
+                (b.min(hi), c.max(b + 1e-3 * w))
             } else {
-                (c.max(b + 1e-3 * w), b)
+                (c.max(b + 1e-3 * w).max(lo), b)
             };
             format!("Ramp {} {}", f(s), f(e))
         }
