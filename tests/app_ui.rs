@@ -617,46 +617,6 @@ fn snapshot_of_the_window_after_an_edit() {
     harness.snapshot("app_window_edit");
 }
 
-/// Reads a whole `Rgba8Unorm` texture back to the CPU.
-fn read_back(rs: &egui_wgpu::RenderState, texture: &wgpu::Texture) -> image::RgbaImage {
-    let (width, height) = (texture.width(), texture.height());
-    let padded = (width * 4).div_ceil(256) * 256;
-    let buffer = rs.device.create_buffer(&wgpu::BufferDescriptor {
-        label: None,
-        size: u64::from(padded * height),
-        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-        mapped_at_creation: false,
-    });
-    let mut encoder = rs
-        .device
-        .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
-    encoder.copy_texture_to_buffer(
-        texture.as_image_copy(),
-        wgpu::TexelCopyBufferInfo {
-            buffer: &buffer,
-            layout: wgpu::TexelCopyBufferLayout {
-                offset: 0,
-                bytes_per_row: Some(padded),
-                rows_per_image: Some(height),
-            },
-        },
-        texture.size(),
-    );
-    rs.queue.submit([encoder.finish()]);
-    buffer
-        .slice(..)
-        .map_async(wgpu::MapMode::Read, |r| r.expect("mapping"));
-    rs.device
-        .poll(wgpu::PollType::wait_indefinitely())
-        .expect("the copy finishes");
-    let mapped = buffer.slice(..).get_mapped_range().expect("mapped");
-    let mut pixels = Vec::with_capacity((width * height * 4) as usize);
-    for row in mapped.chunks(padded as usize) {
-        pixels.extend_from_slice(&row[..(width * 4) as usize]);
-    }
-    image::RgbaImage::from_raw(width, height, pixels).expect("size")
-}
-
 /// The window's path: the scene is copied into the framebuffer, and egui paints the labels
 /// and handles over it where the egui pass put the scene. The copy must land exactly there,
 /// leave the rest of the frame alone, and keep the renderer's colours.
@@ -706,8 +666,9 @@ fn the_composited_scene_lands_where_egui_laid_it_out() {
         harness.state_mut(),
     );
     layer.composite(&mut encoder, &framebuffer);
-    rs.queue.submit([encoder.finish()]);
-    let frame = read_back(rs, &framebuffer);
+    let frame = fuzzynav::render::headless::Readback::new(&rs.device, (1280, 800))
+        .read(&rs.device, &rs.queue, encoder, &framebuffer)
+        .expect("the frame reads back");
 
     let app = harness.state();
     assert_eq!(

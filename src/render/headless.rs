@@ -46,8 +46,94 @@ struct Target {
     size: (u32, u32),
     resolve: wgpu::Texture,
     multisampled: Option<wgpu::Texture>,
-    readback: wgpu::Buffer,
+    readback: Readback,
+}
+
+/// A mappable buffer that brings a 4-byte-per-texel texture of one size back to the CPU: the
+/// headless renderer keeps one per target size, and the window's tests read a framebuffer
+/// through one.
+pub struct Readback {
+    buffer: wgpu::Buffer,
+    /// Rows are padded to wgpu's copy alignment (256 bytes).
     padded_bytes_per_row: u32,
+    size: (u32, u32),
+}
+
+impl Readback {
+    /// A buffer for textures of `size` (width, height) pixels.
+    pub fn new(device: &wgpu::Device, size: (u32, u32)) -> Readback {
+        let padded_bytes_per_row =
+            (size.0 * 4).next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
+        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("fuzzynav readback"),
+            size: u64::from(padded_bytes_per_row) * u64::from(size.1),
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        Readback {
+            buffer,
+            padded_bytes_per_row,
+            size,
+        }
+    }
+
+    /// Appends a copy of `texture` (of this readback's size) to `encoder`, submits it with the
+    /// work already recorded there, waits for the GPU and returns the pixels without the row
+    /// padding.
+    pub fn read(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        mut encoder: wgpu::CommandEncoder,
+        texture: &wgpu::Texture,
+    ) -> Result<image::RgbaImage, RenderError> {
+        let (width, height) = self.size;
+        encoder.copy_texture_to_buffer(
+            texture.as_image_copy(),
+            wgpu::TexelCopyBufferInfo {
+                buffer: &self.buffer,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(self.padded_bytes_per_row),
+                    rows_per_image: Some(height),
+                },
+            },
+            wgpu::Extent3d {
+                width,
+                height,
+                depth_or_array_layers: 1,
+            },
+        );
+        queue.submit([encoder.finish()]);
+        let slice = self.buffer.slice(..);
+        let (sender, receiver) = std::sync::mpsc::channel();
+        slice.map_async(wgpu::MapMode::Read, move |result| {
+            let _ = sender.send(result);
+        });
+        device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map_err(|error| RenderError::Gpu(error.to_string()))?;
+        receiver
+            .recv()
+            .map_err(|error| RenderError::Readback(error.to_string()))?
+            .map_err(|error| RenderError::Readback(error.to_string()))?;
+        let mut pixels = Vec::with_capacity((width * height * 4) as usize);
+        {
+            let mapped = slice
+                .get_mapped_range()
+                .map_err(|error| RenderError::Readback(error.to_string()))?;
+            let row_bytes = (width * 4) as usize;
+            for row in mapped
+                .chunks(self.padded_bytes_per_row as usize)
+                .take(height as usize)
+            {
+                pixels.extend_from_slice(&row[..row_bytes]);
+            }
+        }
+        self.buffer.unmap();
+        image::RgbaImage::from_raw(width, height, pixels)
+            .ok_or_else(|| RenderError::Readback("pixel buffer has the wrong size".into()))
+    }
 }
 
 /// A GPU device with no surface and a [`SceneRenderer`] drawing into an offscreen texture.
@@ -164,20 +250,11 @@ impl HeadlessRenderer {
         );
         let multisampled = (self.sample_count > 1)
             .then(|| texture(self.sample_count, wgpu::TextureUsages::RENDER_ATTACHMENT));
-        let padded_bytes_per_row =
-            (size.0 * 4).next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
-        let readback = self.device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("fuzzynav readback"),
-            size: u64::from(padded_bytes_per_row) * u64::from(size.1),
-            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-            mapped_at_creation: false,
-        });
         self.target = Some(Target {
             size,
             resolve,
             multisampled,
-            readback,
-            padded_bytes_per_row,
+            readback: Readback::new(&self.device, size),
         });
     }
 
@@ -234,59 +311,12 @@ impl HeadlessRenderer {
             view,
             camera,
         );
-        encoder.copy_texture_to_buffer(
-            wgpu::TexelCopyTextureInfo {
-                texture: &target.resolve,
-                mip_level: 0,
-                origin: wgpu::Origin3d::ZERO,
-                aspect: wgpu::TextureAspect::All,
-            },
-            wgpu::TexelCopyBufferInfo {
-                buffer: &target.readback,
-                layout: wgpu::TexelCopyBufferLayout {
-                    offset: 0,
-                    bytes_per_row: Some(target.padded_bytes_per_row),
-                    rows_per_image: Some(size.1),
-                },
-            },
-            wgpu::Extent3d {
-                width: size.0,
-                height: size.1,
-                depth_or_array_layers: 1,
-            },
-        );
-        self.queue.submit([encoder.finish()]);
-        let slice = target.readback.slice(..);
-        let (sender, receiver) = std::sync::mpsc::channel();
-        slice.map_async(wgpu::MapMode::Read, move |result| {
-            let _ = sender.send(result);
-        });
-        self.device
-            .poll(wgpu::PollType::wait_indefinitely())
-            .map_err(|error| RenderError::Gpu(error.to_string()))?;
-        receiver
-            .recv()
-            .map_err(|error| RenderError::Readback(error.to_string()))?
-            .map_err(|error| RenderError::Readback(error.to_string()))?;
-        let mut pixels = Vec::with_capacity((size.0 * size.1 * 4) as usize);
-        {
-            let mapped = slice
-                .get_mapped_range()
-                .map_err(|error| RenderError::Readback(error.to_string()))?;
-            let row_bytes = (size.0 * 4) as usize;
-            for row in mapped
-                .chunks(target.padded_bytes_per_row as usize)
-                .take(size.1 as usize)
-            {
-                pixels.extend_from_slice(&row[..row_bytes]);
-            }
-        }
-        target.readback.unmap();
+        let image = target
+            .readback
+            .read(&self.device, &self.queue, encoder, &target.resolve)?;
         if let Some(error) = self.gpu_error.lock().ok().and_then(|mut slot| slot.take()) {
             return Err(RenderError::Gpu(error));
         }
-        let image = image::RgbaImage::from_raw(size.0, size.1, pixels)
-            .ok_or_else(|| RenderError::Readback("pixel buffer has the wrong size".into()))?;
         Ok((image, stats))
     }
 
