@@ -7,7 +7,7 @@ use std::sync::Arc;
 use winit::event_loop::ActiveEventLoop;
 use winit::window::Window;
 
-use super::scene_layer::SceneLayer;
+use super::scene_layer::{SceneImage, SceneLayer};
 use super::state::App;
 use super::window::WindowError;
 use crate::render::pipeline::colour_pass;
@@ -250,7 +250,7 @@ impl Gpu {
             &screen,
         );
         let clear = wgpu::LoadOp::Clear(self.clear_colour(context));
-        let egui_load = if self.scene.is_composited() && app.scene_image.is_some() {
+        let egui_load = if app.scene_image == Some(SceneImage::Composited) {
             // Clear, put the scene in, then let egui paint over both.
             drop(colour_pass(&mut encoder, "clear", &view, None, clear));
             self.scene.composite(&mut encoder, &frame.texture);

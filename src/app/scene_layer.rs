@@ -30,13 +30,8 @@ const SCENE_STORAGE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unor
 /// How the last rendered scene reaches the screen.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum SceneImage {
-    /// egui shows this texture as an image.
-    Texture {
-        /// The egui id of the texture.
-        texture: egui::TextureId,
-        /// Its size in pixels.
-        size_px: [u32; 2],
-    },
+    /// egui shows this texture (its egui id) as an image.
+    Texture(egui::TextureId),
     /// The frame copies the scene into the framebuffer before egui paints; egui must leave
     /// the scene rectangle unpainted (apart from its overlays).
     Composited,
@@ -244,10 +239,7 @@ impl SceneLayer {
         };
         let image = match self.texture {
             _ if self.composited => SceneImage::Composited,
-            Some(texture) => SceneImage::Texture {
-                texture,
-                size_px: size,
-            },
+            Some(texture) => SceneImage::Texture(texture),
             None => return,
         };
         self.origin_px = request.origin_px;

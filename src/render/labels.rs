@@ -58,7 +58,10 @@ pub fn paint_labels(
                 if !obstacle.shape.contains_point(center) {
                     continue;
                 }
-                let galley = painter.layout_no_wrap(name.clone(), font.clone(), Color32::WHITE);
+                // Laid out once with a placeholder colour, painted in white inside the shape
+                // or in the floor's label colour above it.
+                let galley =
+                    painter.layout_no_wrap(name.clone(), font.clone(), Color32::PLACEHOLDER);
                 let (low, high) = screen_bounds(&obstacle.shape, camera);
                 let room = (high - low) / f64::from(pixels_per_point);
                 let size = galley.size();
@@ -67,14 +70,14 @@ pub fn paint_labels(
                     painter.galley(at - size * 0.5, galley, Color32::WHITE);
                 } else {
                     // Too narrow for its name (a thin bar, a small block): the name sits
-                    // above it, in the floor's label colour, instead of spilling over its
-                    // edges in white on white.
-                    let at = DVec2::new((low.x + high.x) * 0.5, low.y - 2.0);
-                    painter.text(
-                        to_pos(at, pixels_per_point),
-                        Align2::CENTER_BOTTOM,
-                        name,
-                        font.clone(),
+                    // above it instead of spilling over its edges in white on white.
+                    let at = to_pos(
+                        DVec2::new((low.x + high.x) * 0.5, low.y - 2.0),
+                        pixels_per_point,
+                    );
+                    painter.galley(
+                        at - vec2(size.x * 0.5, size.y),
+                        galley,
                         palette::LABEL_TEXT.to_egui(),
                     );
                 }

@@ -112,13 +112,12 @@ impl App {
     /// (else of the bundled scenarios, else the working directory), FLL files where the last
     /// one was imported or exported (else the same).
     pub fn browse(&mut self, purpose: Purpose) {
-        let current = self.document.path.clone();
-        let last_fll = self.tuning.fll_path.clone();
+        let current = self.document.path.as_deref();
         let near = match purpose {
             Purpose::ImportFll(_) | Purpose::ExportFll(_) => {
-                last_fll.as_deref().or(current.as_deref())
+                self.tuning.fll_path.as_deref().or(current)
             }
-            Purpose::Open | Purpose::SaveAs => current.as_deref(),
+            Purpose::Open | Purpose::SaveAs => current,
         };
         let directory = near
             .and_then(Path::parent)
@@ -129,7 +128,7 @@ impl App {
             .unwrap_or_default();
         let file_name = match purpose {
             Purpose::ExportFll(kind) => format!("{}.fll", kind.name()),
-            _ => current.as_deref().and_then(Path::file_name).map_or_else(
+            _ => current.and_then(Path::file_name).map_or_else(
                 || "scenario.ron".to_owned(),
                 |n| n.to_string_lossy().into_owned(),
             ),

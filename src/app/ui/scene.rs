@@ -113,7 +113,7 @@ pub fn scene_ui(ui: &mut Ui, app: &mut App) -> bool {
     let pointer_in_world = response.hover_pos().map(|p| view.world(p));
     match app.scene_image {
         Some(image) => {
-            if let SceneImage::Texture { texture, .. } = image {
+            if let SceneImage::Texture(texture) = image {
                 painter.image(
                     texture,
                     rect,
