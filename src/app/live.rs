@@ -107,6 +107,7 @@ impl LiveNavigator {
     ) -> Result<(LiveNavigator, LinkHandle), BindError> {
         let inner = match method {
             Method::Proposed => Inner::Proposed(Box::new(ProposedNavigator::new(controllers)?)),
+            Method::Paper => Inner::Proposed(Box::new(ProposedNavigator::paper(controllers)?)),
             Method::Baseline => {
                 Inner::Baseline(Box::new(BaselineNavigator::new(controllers, seed)?))
             }

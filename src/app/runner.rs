@@ -260,7 +260,7 @@ impl Runner {
 /// The method a compare run puts next to `method`.
 pub fn other_method(method: Method) -> Method {
     match method {
-        Method::Proposed => Method::Baseline,
+        Method::Proposed | Method::Paper => Method::Baseline,
         Method::Baseline => Method::Proposed,
     }
 }

@@ -4,7 +4,9 @@
 
 pub mod baseline;
 pub mod controllers;
+pub mod memory;
 pub mod perception;
+pub mod planner;
 pub mod proposed;
 
 use serde::{Deserialize, Serialize};
@@ -26,17 +28,24 @@ pub enum Method {
     Proposed,
     /// The fuzzy virtual-targets method with random escape (the paper's reference [18]).
     Baseline,
+    /// The proposed method as the paper describes it: no memory-guided intermediate targets
+    /// and no emergency layer. README's reproduction table is measured with it.
+    Paper,
 }
 
 impl Method {
-    /// Both methods, in the order tables list them.
+    /// The default comparison, in the order tables list them.
     pub const ALL: [Method; 2] = [Method::Proposed, Method::Baseline];
+
+    /// Every method, in the order tables list them.
+    pub const EVERY: [Method; 3] = [Method::Proposed, Method::Baseline, Method::Paper];
 
     /// The lower-case name used in files, tables and on the command line.
     pub fn name(self) -> &'static str {
         match self {
             Method::Proposed => "proposed",
             Method::Baseline => "baseline",
+            Method::Paper => "paper",
         }
     }
 }
@@ -58,5 +67,6 @@ pub fn build_navigator(
     Ok(match method {
         Method::Proposed => Box::new(ProposedNavigator::new(controllers)?),
         Method::Baseline => Box::new(BaselineNavigator::new(controllers, seed)?),
+        Method::Paper => Box::new(ProposedNavigator::paper(controllers)?),
     })
 }

@@ -50,6 +50,51 @@ pub fn perceive_with_hysteresis(
     perception.with_senses(senses)
 }
 
+/// How far along the way to the current target the corridor must be clear (m); nearer
+/// targets need only be clear up to them.
+pub const OPEN_WAY_LENGTH: f64 = 0.8;
+/// Clearance the corridor keeps beyond the body radius (m).
+pub const OPEN_WAY_MARGIN: f64 = 0.05;
+
+/// Whether the way to the current target is open for the body: the target's bearing lies in
+/// the sonars' field, and the disc translated toward it by min(d_it, 0.8 m) keeps its radius
+/// plus 5 cm from every point the readings allow an obstacle at. A robot following a wall
+/// with the target beside it then *leaves* the wall, as Bug2 and TangentBug leave a boundary;
+/// without this the paper's wall following drives straight past a doorway, because the wall
+/// keeps n_R (or n_L) above zero until the doorway is behind (a proposal beyond paper-spec §3).
+pub fn way_open_toward_target(
+    perception: &Perception,
+    sonar: &crate::sim::SonarRing,
+    body_radius: f64,
+) -> bool {
+    let params = sonar.params();
+    let field = params
+        .mounting_angles
+        .iter()
+        .map(|a| a.abs())
+        .fold(0.0, f64::max)
+        + params.half_aperture;
+    if perception.phi_target.abs() > field {
+        return false;
+    }
+    let direction = DVec2::from_angle(perception.phi_target);
+    let length = perception.d_target.min(OPEN_WAY_LENGTH);
+    let clearance = body_radius + OPEN_WAY_MARGIN;
+    let origin = Pose::new(DVec2::ZERO, 0.0);
+    perception.ranges.iter().enumerate().all(|(i, &range)| {
+        if range >= params.max_range {
+            return true;
+        }
+        let cone = sonar.cone(i, origin);
+        [-1.0, -0.5, 0.0, 0.5, 1.0].iter().all(|k| {
+            let point = cone.apex_in_world
+                + range * DVec2::from_angle(cone.direction + k * params.half_aperture);
+            let along = point.dot(direction).clamp(0.0, length);
+            point.distance(direction * along) >= clearance
+        })
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -245,7 +245,7 @@ pub fn controls_ui(ui: &mut Ui, app: &mut App) {
             });
         let _ = speed_menu.response.accessible_name("speed");
         ui.separator();
-        for method in Method::ALL {
+        for method in Method::EVERY {
             if ui
                 .selectable_label(app.method == method, method.name())
                 .clicked()

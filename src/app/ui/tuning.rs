@@ -77,7 +77,7 @@ pub fn used_by(kind: ControllerKind, method: Method) -> bool {
         (kind, method),
         (
             ControllerKind::Behaviour | ControllerKind::Motion,
-            Method::Proposed
+            Method::Proposed | Method::Paper
         ) | (ControllerKind::VirtualTargets, Method::Baseline)
     )
 }

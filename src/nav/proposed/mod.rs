@@ -2,7 +2,9 @@
 //! virtual obstacle algorithm behind the emergency situation preventing behaviour.
 
 pub mod behaviour;
+pub mod guidance;
 pub mod motion;
+pub mod safety;
 pub mod virtual_obstacle;
 
 use std::sync::Arc;
@@ -11,11 +13,13 @@ use glam::DVec2;
 
 pub use behaviour::{BehaviourController, dominant_behaviour};
 pub use motion::{MotionController, Side};
+pub use guidance::{Guidance, GuidanceParams, Heading};
+pub use safety::SafetyParams;
 pub use virtual_obstacle::{Episode, Mouth, VirtualObstacleAlgorithm, VirtualObstacleParams};
 
 use crate::fuzzy::Engine;
 use crate::nav::controllers::{BindError, Controllers};
-use crate::nav::perception::perceive_with_hysteresis;
+use crate::nav::perception::{perceive_with_hysteresis, way_open_toward_target};
 use crate::sim::robot::wrap_angle;
 use crate::sim::{
     Behaviour, Decision, NavInput, NavOverlay, Navigator, Perception, Pose, SonarReadings,
@@ -28,12 +32,58 @@ use crate::sim::{
 /// trap; 0.2 m made the robot hug the deep U's arm longer.
 pub const SENSING_HYSTERESIS: f64 = 0.1;
 
+/// Which parts of the method run: the paper's own (behaviour and motion controllers, virtual
+/// obstacle algorithm) always; the memory-guided intermediate targets and the emergency layer
+/// only in the default configuration (docs/method.md says why each was added).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ProposedConfig {
+    pub virtual_obstacles: VirtualObstacleParams,
+    /// Intermediate targets from a route through the remembered readings; `None` in the
+    /// paper's variant.
+    pub guidance: Option<GuidanceParams>,
+    /// The layer that keeps the body off what the sonars see; `None` in the paper's variant.
+    pub safety: Option<SafetyParams>,
+    /// Leave a wall once the way to the current target opens
+    /// ([`crate::nav::perception::way_open_toward_target`]); off in the paper's variant.
+    pub leave_when_open: bool,
+}
+
+impl ProposedConfig {
+    /// The paper's method as the specification reconstructs it (with the departures
+    /// docs/method.md lists): what README's reproduction table was measured with.
+    pub fn paper() -> Self {
+        Self {
+            virtual_obstacles: VirtualObstacleParams::default(),
+            guidance: None,
+            safety: None,
+            leave_when_open: false,
+        }
+    }
+}
+
+impl Default for ProposedConfig {
+    /// The paper's method with memory-guided intermediate targets and the emergency layer.
+    fn default() -> Self {
+        Self {
+            virtual_obstacles: VirtualObstacleParams::default(),
+            guidance: Some(GuidanceParams::default()),
+            safety: Some(SafetyParams::default()),
+            leave_when_open: true,
+        }
+    }
+}
+
 /// Fuzzy behaviour control + virtual obstacle navigation (the proposed method).
 #[derive(Debug, Clone)]
 pub struct ProposedNavigator {
     behaviour: BehaviourController,
     motion: MotionController,
     virtual_obstacles: VirtualObstacleAlgorithm,
+    guidance: Option<Guidance>,
+    safety: Option<SafetyParams>,
+    leave_when_open: bool,
+    /// The target the controllers steered to at the last step.
+    steering_target: Option<DVec2>,
     /// B_v of the previous step (the trigger looks one step back, paper-spec §5); also what
     /// the panels show as the last behaviour value.
     previous_behaviour_value: f64,
@@ -42,20 +92,40 @@ pub struct ProposedNavigator {
 }
 
 impl ProposedNavigator {
-    /// A navigator with the given controller definitions and the default VO constants.
+    /// A navigator with the given controller definitions in the default configuration.
     pub fn new(controllers: &Controllers) -> Result<Self, BindError> {
-        Self::with_params(controllers, VirtualObstacleParams::default())
+        Self::with_config(controllers, ProposedConfig::default())
     }
 
-    /// A navigator with explicit virtual obstacle constants.
+    /// The paper's variant ([`ProposedConfig::paper`]).
+    pub fn paper(controllers: &Controllers) -> Result<Self, BindError> {
+        Self::with_config(controllers, ProposedConfig::paper())
+    }
+
+    /// The paper's variant with explicit virtual obstacle constants.
     pub fn with_params(
         controllers: &Controllers,
         params: VirtualObstacleParams,
     ) -> Result<Self, BindError> {
+        Self::with_config(
+            controllers,
+            ProposedConfig {
+                virtual_obstacles: params,
+                ..ProposedConfig::paper()
+            },
+        )
+    }
+
+    /// A navigator with an explicit configuration.
+    pub fn with_config(controllers: &Controllers, config: ProposedConfig) -> Result<Self, BindError> {
         Ok(Self {
             behaviour: BehaviourController::new(controllers.behaviour.clone())?,
             motion: MotionController::new(controllers.motion.clone())?,
-            virtual_obstacles: VirtualObstacleAlgorithm::new(params),
+            virtual_obstacles: VirtualObstacleAlgorithm::new(config.virtual_obstacles),
+            guidance: config.guidance.map(Guidance::new),
+            safety: config.safety,
+            leave_when_open: config.leave_when_open,
+            steering_target: None,
             previous_behaviour_value: 0.0,
             last_perception: None,
         })
@@ -97,7 +167,13 @@ impl ProposedNavigator {
 
     /// The current target given the final one.
     pub fn current_target(&self, final_target: DVec2) -> DVec2 {
-        self.virtual_obstacles.current_target(final_target)
+        self.steering_target
+            .unwrap_or_else(|| self.virtual_obstacles.current_target(final_target))
+    }
+
+    /// The guidance layer (memory and route), when it runs.
+    pub fn guidance(&self) -> Option<&Guidance> {
+        self.guidance.as_ref()
     }
 }
 
@@ -111,7 +187,7 @@ impl Navigator for ProposedNavigator {
     }
 
     fn current_target(&self) -> Option<DVec2> {
-        self.virtual_obstacles.episode().map(|e| e.goal)
+        self.steering_target
     }
 
     fn virtual_obstacle_count(&self) -> u32 {
@@ -138,8 +214,12 @@ impl Navigator for ProposedNavigator {
         self.virtual_obstacles
             .remember(pose, &readings, input.sonar);
         // 3. The open episode.
+        let active_before = self.virtual_obstacles.active_count();
         self.virtual_obstacles
             .update_episode(pose.position, input.time, body_radius);
+        if self.virtual_obstacles.active_count() > active_before {
+            self.admit_virtual_obstacle(pose.position, input.target);
+        }
         // 4. The trigger, on the previous step's behaviour value.
         let way_ahead = reading_toward(&readings, input.sonar, pose, input.target);
         self.virtual_obstacles.consider_trigger(
@@ -150,8 +230,18 @@ impl Navigator for ProposedNavigator {
             input.time,
             body_radius,
         );
-        // 5. Controllers on the current target.
-        let current_target = self.virtual_obstacles.current_target(input.target);
+        // 5. Controllers on the current target: G during an episode, otherwise the target;
+        //    with guidance, a point along the route to it when memory closes the straight way.
+        let goal = self.virtual_obstacles.current_target(input.target);
+        let current_target = match self.guidance.as_mut() {
+            Some(guidance) => match guidance.update(pose, input.time, goal, &readings, input.sonar)
+            {
+                Heading::Route(point) => point,
+                Heading::Direct | Heading::NoRoute => goal,
+            },
+            None => goal,
+        };
+        self.steering_target = (current_target != input.target).then_some(current_target);
         let previous_senses = self
             .last_perception
             .map_or([false; crate::sim::SONAR_COUNT], |p| p.senses);
@@ -163,8 +253,26 @@ impl Navigator for ProposedNavigator {
             &previous_senses,
             SENSING_HYSTERESIS,
         );
+        let perception = if self.leave_when_open
+            && way_open_toward_target(&perception, input.sonar, body_radius)
+        {
+            perception.with_senses([false; crate::sim::SONAR_COUNT])
+        } else {
+            perception
+        };
         let behaviour_value = self.behaviour.evaluate(&perception);
-        let speeds = self.motion.evaluate(behaviour_value, &perception);
+        let mut speeds = self.motion.evaluate(behaviour_value, &perception);
+        if let Some(safety) = &self.safety {
+            speeds = safety::limit(
+                safety,
+                speeds,
+                &readings,
+                input.sonar,
+                input.robot,
+                self.guidance.as_ref().and_then(Guidance::memory),
+                pose,
+            );
+        }
         self.previous_behaviour_value = behaviour_value;
         self.last_perception = Some(perception);
         let behaviour = if self.virtual_obstacles.episode().is_some() {
@@ -181,7 +289,7 @@ impl Navigator for ProposedNavigator {
 
     fn overlay(&self) -> NavOverlay {
         NavOverlay {
-            current_target: self.virtual_obstacles.episode().map(|e| e.goal),
+            current_target: self.steering_target,
             intermediate_targets: self.virtual_obstacles.intermediate_targets().to_vec(),
             virtual_obstacles: self.virtual_obstacles.obstacles(),
         }
@@ -189,6 +297,34 @@ impl Navigator for ProposedNavigator {
 
     fn escapes(&self) -> u32 {
         self.virtual_obstacles.episode_counts().0
+    }
+}
+
+impl ProposedNavigator {
+    /// With guidance, a virtual obstacle just activated is written into memory, unless it would
+    /// close the last way to the target there: then it is not the mouth of a trap but the
+    /// only way on (a hook whose mouth was misjudged), and it is discarded.
+    fn admit_virtual_obstacle(&mut self, position: DVec2, target: DVec2) {
+        let Some(guidance) = self.guidance.as_mut() else {
+            return;
+        };
+        let Some(points) = self
+            .virtual_obstacles
+            .obstacles()
+            .into_iter()
+            .filter(|o| o.active)
+            .last()
+            .map(|o| o.points)
+        else {
+            return;
+        };
+        let mut trial = guidance.clone();
+        trial.remember_virtual_obstacle(&points);
+        if trial.can_reach(position, target) {
+            *guidance = trial;
+        } else {
+            self.virtual_obstacles.discard_last();
+        }
     }
 }
 

@@ -311,6 +311,16 @@ impl VirtualObstacleAlgorithm {
         end
     }
 
+    /// Removes the most recently activated virtual obstacle: the guidance layer found that it
+    /// closes the last way to the target, so it cannot be the mouth of a trap.
+    pub fn discard_last(&mut self) -> Option<VirtualObstacle> {
+        let removed = self.obstacles.pop()?;
+        let segments = removed.points.len().saturating_sub(1);
+        let keep = self.active_segments.len().saturating_sub(segments);
+        self.active_segments.truncate(keep);
+        Some(removed)
+    }
+
     fn activate(&mut self, points: Vec<DVec2>) {
         if self.obstacles.len() >= self.params.max_virtual_obstacles {
             return;

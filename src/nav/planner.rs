@@ -1,0 +1,251 @@
+//! Routes through what the robot remembers: A* over the evidence grid, with every cell the
+//! robot has not seen taken as free (the free-space assumption of D* and TangentBug). The
+//! route is only ever a source of *intermediate targets* for the fuzzy controllers; it never
+//! drives the wheels. Because a dead end, once seen, is remembered, a route never leads back
+//! into it: the robot leaves a trap by the way it came in, whatever the trap's shape.
+
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
+use glam::DVec2;
+
+use super::memory::{Cell, OccupancyMemory};
+
+/// The constants of the search.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlannerParams {
+    /// Extra cost per metre for each unit of proximity (see `MemoryParams::soft_radius`): at
+    /// 0.03, a cell next to a wall (proximity ≈ 20–30) costs about twice a free one, so routes
+    /// run through the middle of gaps without detours around every pole.
+    pub proximity_cost: f64,
+    /// Extra cost (m) of entering a cell within the hard radius of an obstacle but not on it:
+    /// allowed, so that a robot already there can leave and a passage the grid rounds shut is
+    /// still tried, but only when nothing else is open.
+    pub hard_cost: f64,
+    /// At most this many cells are expanded per search.
+    pub max_expansions: usize,
+}
+
+impl Default for PlannerParams {
+    fn default() -> Self {
+        Self {
+            proximity_cost: 0.03,
+            hard_cost: 6.0,
+            max_expansions: 60_000,
+        }
+    }
+}
+
+/// A route from the robot to the target, as world points (cell centres), start first.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Route {
+    pub points: Vec<DVec2>,
+    /// The grid revision it was planned on.
+    pub revision: u64,
+    /// Its cost (m, proximity included).
+    pub cost: f64,
+}
+
+/// A* search state, kept between searches so nothing is allocated per plan.
+#[derive(Debug, Clone, Default)]
+pub struct Planner {
+    params: PlannerParams,
+    cost: Vec<f64>,
+    parent: Vec<u32>,
+    visit: Vec<u32>,
+    closed: Vec<u32>,
+    generation: u32,
+    heap: BinaryHeap<Reverse<(u64, u32)>>,
+}
+
+const NEIGHBOURS: [(i32, i32, f64); 8] = [
+    (1, 0, 1.0),
+    (-1, 0, 1.0),
+    (0, 1, 1.0),
+    (0, -1, 1.0),
+    (1, 1, std::f64::consts::SQRT_2),
+    (1, -1, std::f64::consts::SQRT_2),
+    (-1, 1, std::f64::consts::SQRT_2),
+    (-1, -1, std::f64::consts::SQRT_2),
+];
+
+impl Planner {
+    /// A planner with the given constants.
+    pub fn new(params: PlannerParams) -> Self {
+        Self {
+            params,
+            ..Self::default()
+        }
+    }
+
+    /// The constants in use.
+    pub fn params(&self) -> &PlannerParams {
+        &self.params
+    }
+
+    /// The cheapest route from `from` to `to` through cells not known occupied, or `None` when
+    /// the memory closes every way (or the search budget ran out).
+    pub fn plan(&mut self, memory: &OccupancyMemory, from: DVec2, to: DVec2) -> Option<Route> {
+        let (width, height) = memory.size();
+        let count = (width * height) as usize;
+        if self.cost.len() != count {
+            self.cost = vec![0.0; count];
+            self.parent = vec![0; count];
+            self.visit = vec![0; count];
+            self.closed = vec![0; count];
+            self.generation = 0;
+        }
+        self.generation = self.generation.wrapping_add(1);
+        if self.generation == 0 {
+            self.visit.fill(0);
+            self.closed.fill(0);
+            self.generation = 1;
+        }
+        let start = memory.cell_of(from);
+        let goal = memory.cell_of(to);
+        if !memory.contains(start) || !memory.contains(goal) {
+            return None;
+        }
+        let index = |c: Cell| (c.1 * width + c.0) as u32;
+        let cell_of = |i: u32| ((i as i32) % width, (i as i32) / width);
+        let cell_size = memory.params().cell;
+        let heuristic = |c: Cell| {
+            let (dx, dy) = (f64::from(c.0 - goal.0), f64::from(c.1 - goal.1));
+            (dx * dx + dy * dy).sqrt() * cell_size
+        };
+        let key = |f: f64| (f * 1e6) as u64;
+        let generation = self.generation;
+        self.heap.clear();
+        let s = index(start);
+        self.cost[s as usize] = 0.0;
+        self.parent[s as usize] = s;
+        self.visit[s as usize] = generation;
+        self.heap.push(Reverse((key(heuristic(start)), s)));
+        let goal_index = index(goal);
+        let mut expansions = 0;
+        while let Some(Reverse((_, current))) = self.heap.pop() {
+            let ci = current as usize;
+            if self.closed[ci] == generation {
+                continue;
+            }
+            self.closed[ci] = generation;
+            if current == goal_index {
+                return Some(self.route(memory, s, goal_index, &cell_of, from, to));
+            }
+            expansions += 1;
+            if expansions > self.params.max_expansions {
+                return None;
+            }
+            let c = cell_of(current);
+            let current_blocked = memory.is_blocked(c);
+            for (dx, dy, length) in NEIGHBOURS {
+                let n = (c.0 + dx, c.1 + dy);
+                if !memory.contains(n) || (memory.is_occupied(n) && n != goal) {
+                    continue;
+                }
+                // No corner cutting past an occupied cell.
+                if dx != 0
+                    && dy != 0
+                    && (memory.is_occupied((c.0 + dx, c.1)) || memory.is_occupied((c.0, c.1 + dy)))
+                {
+                    continue;
+                }
+                let ni = index(n);
+                if self.closed[ni as usize] == generation {
+                    continue;
+                }
+                let metres = length * cell_size;
+                let mut step = metres
+                    * (1.0 + self.params.proximity_cost * f64::from(memory.proximity(n)));
+                if memory.is_blocked(n) && !current_blocked {
+                    step += self.params.hard_cost;
+                }
+                let candidate = self.cost[ci] + step;
+                let seen = self.visit[ni as usize] == generation;
+                if !seen || candidate < self.cost[ni as usize] {
+                    self.visit[ni as usize] = generation;
+                    self.cost[ni as usize] = candidate;
+                    self.parent[ni as usize] = current;
+                    self.heap
+                        .push(Reverse((key(candidate + heuristic(n)), ni)));
+                }
+            }
+        }
+        None
+    }
+
+    fn route(
+        &self,
+        memory: &OccupancyMemory,
+        start: u32,
+        goal: u32,
+        cell_of: &impl Fn(u32) -> Cell,
+        from: DVec2,
+        to: DVec2,
+    ) -> Route {
+        let mut cells = vec![goal];
+        let mut at = goal;
+        while at != start {
+            at = self.parent[at as usize];
+            cells.push(at);
+        }
+        cells.reverse();
+        let mut points: Vec<DVec2> = cells
+            .iter()
+            .map(|&i| memory.center_of(cell_of(i)))
+            .collect();
+        points[0] = from;
+        if let Some(last) = points.last_mut() {
+            *last = to;
+        }
+        Route {
+            points,
+            revision: memory.revision(),
+            cost: self.cost[goal as usize],
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::nav::memory::MemoryParams;
+
+    #[test]
+    fn a_route_goes_round_a_remembered_wall() {
+        let mut memory = OccupancyMemory::new(
+            MemoryParams::default(),
+            DVec2::ZERO,
+            DVec2::new(6.0, 0.0),
+        );
+        for k in -15..=15 {
+            memory.mark_occupied(DVec2::new(3.0, 0.1 * f64::from(k)));
+        }
+        let mut planner = Planner::new(PlannerParams::default());
+        let route = planner
+            .plan(&memory, DVec2::ZERO, DVec2::new(6.0, 0.0))
+            .expect("a way round");
+        let widest = route.points.iter().map(|p| p.y.abs()).fold(0.0, f64::max);
+        assert!(widest > 1.5, "the route passes the wall's end: {widest}");
+        for pair in route.points.windows(2) {
+            assert!(!memory.is_occupied(memory.cell_of(pair[1])));
+        }
+    }
+
+    #[test]
+    fn a_closed_box_has_no_route() {
+        let mut memory = OccupancyMemory::new(
+            MemoryParams::default(),
+            DVec2::ZERO,
+            DVec2::new(6.0, 0.0),
+        );
+        for k in 0..=40 {
+            let t = f64::from(k) / 40.0 * std::f64::consts::TAU;
+            for r in [1.0, 1.1] {
+                memory.mark_occupied(DVec2::new(6.0, 0.0) + r * DVec2::from_angle(t));
+            }
+        }
+        let mut planner = Planner::new(PlannerParams::default());
+        assert!(planner.plan(&memory, DVec2::ZERO, DVec2::new(6.0, 0.0)).is_none());
+    }
+}

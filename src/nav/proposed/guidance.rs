@@ -1,0 +1,255 @@
+//! Intermediate targets from memory: while the straight way to the target is open as far as
+//! the robot remembers, the fuzzy controllers steer to the target itself, exactly as in the
+//! paper. Once a remembered obstacle closes it, a route is planned through the memory and the
+//! controllers steer to a point a short way along it, which keeps moving ahead as the robot
+//! follows. This is the paper's intermediate target, found from the whole hit memory rather
+//! than from the mouth of one pocket, so wide, nested and hooked traps, dead-end corridors and
+//! walls with a doorway off the straight line are left the way a person would leave them.
+
+use glam::DVec2;
+
+use crate::nav::memory::{MemoryParams, OccupancyMemory};
+use crate::nav::planner::{Planner, PlannerParams, Route};
+use crate::sim::{Pose, SonarReadings, SonarRing};
+
+/// The constants of the guidance layer (m, s).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GuidanceParams {
+    pub memory: MemoryParams,
+    pub planner: PlannerParams,
+    /// The intermediate target lies at most this far along the route. Short enough that the
+    /// sensing cap min(d_th, d_it) keeps the sides of a doorway from counting as obstacles
+    /// before the robot is in it; long enough to smooth the grid's staircase.
+    pub lookahead: f64,
+    /// Nearer than this to the lookahead point, the route is followed to its next point.
+    pub min_lookahead: f64,
+    /// A route is planned again at most this often (s) unless memory closed it.
+    pub replan_period: f64,
+    /// A robot this far from its route has left it: plan again.
+    pub off_route: f64,
+    /// The target is steered to directly only while the straight way to it keeps off every
+    /// remembered obstacle by about 0.3 m (proximity at most this; past the first 0.5 m,
+    /// which the robot's own surroundings decide). Nearer passes go by the route, which runs
+    /// through the middle of a doorway rather than at its edge.
+    pub direct_max_proximity: u16,
+}
+
+impl Default for GuidanceParams {
+    fn default() -> Self {
+        Self {
+            memory: MemoryParams::default(),
+            planner: PlannerParams::default(),
+            lookahead: 1.2,
+            min_lookahead: 0.5,
+            replan_period: 1.0,
+            off_route: 0.8,
+            direct_max_proximity: 12,
+        }
+    }
+}
+
+/// Where the guidance layer sends the robot now.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Heading {
+    /// The way to the final target is open in memory.
+    Direct,
+    /// Following a planned route; the point is the intermediate target.
+    Route(DVec2),
+    /// Memory closes every way (or the robot left the grid): steer to the target and let the
+    /// reactive behaviours work, as the paper's robot would.
+    NoRoute,
+}
+
+/// The memory, the planner and the route being followed.
+#[derive(Debug, Clone)]
+pub struct Guidance {
+    params: GuidanceParams,
+    memory: Option<OccupancyMemory>,
+    planner: Planner,
+    route: Option<Route>,
+    /// Index of the route point nearest the robot at the last check.
+    progress: usize,
+    planned_at: f64,
+    heading: Heading,
+    plans: u32,
+}
+
+impl Guidance {
+    /// A guidance layer with nothing remembered yet.
+    pub fn new(params: GuidanceParams) -> Self {
+        Self {
+            params,
+            memory: None,
+            planner: Planner::new(params.planner),
+            route: None,
+            progress: 0,
+            planned_at: f64::NEG_INFINITY,
+            heading: Heading::Direct,
+            plans: 0,
+        }
+    }
+
+    /// The memory grid, once the first reading arrived.
+    pub fn memory(&self) -> Option<&OccupancyMemory> {
+        self.memory.as_ref()
+    }
+
+    /// The route being followed, if any.
+    pub fn route(&self) -> Option<&Route> {
+        match self.heading {
+            Heading::Route(_) => self.route.as_ref(),
+            _ => None,
+        }
+    }
+
+    /// What the layer decided at the last step.
+    pub fn heading(&self) -> Heading {
+        self.heading
+    }
+
+    /// Routes planned so far.
+    pub fn plans(&self) -> u32 {
+        self.plans
+    }
+
+    /// Marks a virtual obstacle's polyline in memory, so routes respect it like a wall.
+    pub fn remember_virtual_obstacle(&mut self, points: &[DVec2]) {
+        let Some(memory) = self.memory.as_mut() else {
+            return;
+        };
+        let step = 0.5 * memory.params().cell;
+        for pair in points.windows(2) {
+            let samples = (pair[0].distance(pair[1]) / step).ceil().max(1.0) as usize;
+            for s in 0..=samples {
+                memory.mark_occupied(pair[0].lerp(pair[1], s as f64 / samples as f64));
+            }
+        }
+    }
+
+    /// Whether memory leaves any way from `from` to `to`.
+    pub fn can_reach(&mut self, from: DVec2, to: DVec2) -> bool {
+        match self.memory.as_ref() {
+            Some(memory) => self.planner.plan(memory, from, to).is_some(),
+            None => true,
+        }
+    }
+
+    /// Folds this step's readings into memory and decides where to steer.
+    pub fn update(
+        &mut self,
+        pose: Pose,
+        time: f64,
+        target: DVec2,
+        readings: &SonarReadings,
+        sonar: &SonarRing,
+    ) -> Heading {
+        let memory = self
+            .memory
+            .get_or_insert_with(|| OccupancyMemory::new(self.params.memory, pose.position, target));
+        let observed = memory.observe(pose, time, readings, sonar);
+        if !observed {
+            // Between scans only the lookahead point moves on.
+            if let (Heading::Route(_), Some(route)) = (self.heading, self.route.as_ref()) {
+                self.heading = Heading::Route(lookahead_point(
+                    memory,
+                    route,
+                    &mut self.progress,
+                    pose.position,
+                    &self.params,
+                ));
+            }
+            return self.heading;
+        }
+        let position = pose.position;
+        if !memory.contains(memory.cell_of(position)) {
+            self.heading = Heading::NoRoute;
+            return self.heading;
+        }
+        if memory.segment_open(position, target, self.params.direct_max_proximity) {
+            self.route = None;
+            self.heading = Heading::Direct;
+            return self.heading;
+        }
+        let keep = self.route.as_ref().is_some_and(|route| {
+            route.points.last().is_some_and(|end| end.distance(target) < 0.05)
+                && time - self.planned_at < self.params.replan_period
+                && (route.revision == memory.revision()
+                    || route_still_open(memory, route, self.progress))
+                && distance_to_route(route, self.progress, position) < self.params.off_route
+        });
+        if !keep {
+            self.planned_at = time;
+            self.plans += 1;
+            self.route = self.planner.plan(memory, position, target);
+            self.progress = 0;
+        }
+        self.heading = match self.route.as_ref() {
+            Some(route) => Heading::Route(lookahead_point(
+                memory,
+                route,
+                &mut self.progress,
+                position,
+                &self.params,
+            )),
+            None => Heading::NoRoute,
+        };
+        self.heading
+    }
+}
+
+/// Whether no point of the route ahead of `from` has become occupied.
+fn route_still_open(memory: &OccupancyMemory, route: &Route, from: usize) -> bool {
+    route.points[from.min(route.points.len() - 1)..]
+        .iter()
+        .all(|&p| !memory.is_occupied(memory.cell_of(p)))
+}
+
+fn distance_to_route(route: &Route, progress: usize, position: DVec2) -> f64 {
+    route.points[progress.min(route.points.len() - 1)..]
+        .iter()
+        .take(12)
+        .map(|p| p.distance(position))
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// The farthest route point within the lookahead that the robot could drive to in a straight
+/// line, as far as it remembers.
+fn lookahead_point(
+    memory: &OccupancyMemory,
+    route: &Route,
+    progress: &mut usize,
+    position: DVec2,
+    params: &GuidanceParams,
+) -> DVec2 {
+    let points = &route.points;
+    let last = points.len() - 1;
+    // Advance the progress marker to the nearest point among the next few.
+    let window = (*progress..=(*progress + 15).min(last))
+        .min_by(|&a, &b| {
+            points[a]
+                .distance_squared(position)
+                .total_cmp(&points[b].distance_squared(position))
+        })
+        .unwrap_or(*progress);
+    *progress = window.max(*progress);
+    // The farthest point within the lookahead with no remembered obstacle on the way, but at
+    // least the first point past the minimum lookahead (whatever lies between), so the target
+    // never sits on top of the robot: the motion rules for a near target only creep.
+    let mut chosen = None;
+    for &point in &points[*progress..] {
+        let d = point.distance(position);
+        if d < params.min_lookahead {
+            continue;
+        }
+        if d > params.lookahead {
+            chosen = chosen.or(Some(point));
+            break;
+        }
+        if chosen.is_some() && !memory.sight_clear(position, point) {
+            break;
+        }
+        chosen = Some(point);
+    }
+    let chosen = chosen.unwrap_or(points[last]);
+    chosen
+}

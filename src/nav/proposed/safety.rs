@@ -1,0 +1,224 @@
+//! The emergency layer under the fuzzy controllers: it never lets the body touch what the
+//! sonars see. The motion controller's rules keep the robot off walls in the situations they
+//! were written for; in a doorway, among poles or at a corner passing the edge of a cone they
+//! can still drive it into an obstacle. This layer predicts the disc's path for a short horizon
+//! under the commanded wheel speeds and, if any point the readings allow an obstacle to be at
+//! comes within the body radius plus a margin, slows the forward speed, down to turning on the
+//! spot (a disc turning in place sweeps nothing). Backing up, which the sonars cannot see, is
+//! allowed only where memory knows the way behind is clear.
+
+use glam::DVec2;
+
+use crate::nav::memory::OccupancyMemory;
+use crate::sim::{Pose, RobotParams, SonarReadings, SonarRing, WheelSpeeds};
+
+/// The constants of the emergency layer (m, s).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SafetyParams {
+    /// How far ahead in time the disc's path is checked.
+    pub horizon: f64,
+    /// Clearance kept beyond the body radius (covers sonar noise of a few centimetres).
+    pub margin: f64,
+    /// When the forward speed had to go, the robot turns at least this fast (rad/s) toward
+    /// the more open side, so it never stands still.
+    pub min_turn: f64,
+}
+
+impl Default for SafetyParams {
+    fn default() -> Self {
+        Self {
+            horizon: 0.5,
+            margin: 0.05,
+            min_turn: 1.2,
+        }
+    }
+}
+
+/// Angular samples of each cone's arc at its reading (fractions of the half aperture).
+const ARC_SAMPLES: [f64; 5] = [-1.0, -0.5, 0.0, 0.5, 1.0];
+/// Points in time along the horizon (fractions of it).
+const TIME_SAMPLES: [f64; 5] = [0.2, 0.4, 0.6, 0.8, 1.0];
+/// Forward speed fractions tried at the commanded turn, fastest first.
+const SPEED_FRACTIONS: [f64; 2] = [0.6, 0.3];
+
+/// Limits `speeds` so the predicted disc keeps clear of every point the readings allow.
+/// Returns the speeds unchanged when nothing is near.
+pub fn limit(
+    params: &SafetyParams,
+    speeds: WheelSpeeds,
+    readings: &SonarReadings,
+    sonar: &SonarRing,
+    robot: &RobotParams,
+    memory: Option<&OccupancyMemory>,
+    pose: Pose,
+) -> WheelSpeeds {
+    let r = robot.wheel_radius;
+    let l = robot.half_track;
+    let v = 0.5 * r * (speeds.left + speeds.right);
+    let w = 0.5 * r * (speeds.right - speeds.left) / l;
+    let reach = robot.body_radius + params.margin + v.abs() * params.horizon;
+    if v < 0.0 {
+        // Backing up: only into space memory has seen free.
+        let behind = pose.position - pose.direction() * (robot.body_radius + 0.1 + v.abs());
+        let clear = memory.is_some_and(|m| m.segment_clear(pose.position, behind));
+        return if clear {
+            speeds
+        } else {
+            from_body(0.0, turn_or(w, params.min_turn, readings), robot)
+        };
+    }
+    let near = readings
+        .ranges
+        .iter()
+        .any(|&range| range + sonar.body_radius() < reach);
+    if !near || v == 0.0 {
+        return speeds;
+    }
+    let obstacle_points = candidate_points(readings, sonar, reach);
+    let clearance = robot.body_radius + params.margin;
+    let clear = |v: f64, w: f64| path_clear(&obstacle_points, v, w, params.horizon, clearance);
+    if clear(v, w) {
+        return speeds;
+    }
+    for fraction in SPEED_FRACTIONS {
+        if clear(v * fraction, w) {
+            return from_body(v * fraction, w, robot);
+        }
+    }
+    // Slowing alone does not free the way: turn away from the nearest point the readings allow
+    // an obstacle at, as little as works, and creep on.
+    let away = nearest_side(&obstacle_points);
+    let w_max = robot.max_angular_speed();
+    for turn in TURN_FRACTIONS {
+        for fraction in [0.6, 0.3] {
+            let (v_try, w_try) = (v * fraction, away * turn * w_max);
+            if clear(v_try, w_try) {
+                return from_body(v_try, w_try, robot);
+            }
+        }
+    }
+    let w = if w.abs() >= params.min_turn && w.signum() == away {
+        w
+    } else {
+        away * params.min_turn.max(w.abs())
+    };
+    from_body(0.0, w, robot)
+}
+
+/// Turn rates tried when turning away (fractions of the fastest spin).
+const TURN_FRACTIONS: [f64; 3] = [0.25, 0.5, 1.0];
+
+/// +1 (turn left) when the nearest candidate point is on the right, −1 otherwise.
+fn nearest_side(points: &[DVec2]) -> f64 {
+    let nearest = points
+        .iter()
+        .min_by(|a, b| a.length_squared().total_cmp(&b.length_squared()));
+    match nearest {
+        Some(p) if p.y > 0.0 => -1.0,
+        _ => 1.0,
+    }
+}
+
+/// The body velocity back to wheel speeds.
+fn from_body(v: f64, w: f64, robot: &RobotParams) -> WheelSpeeds {
+    let r = robot.wheel_radius;
+    let l = robot.half_track;
+    WheelSpeeds {
+        left: (v - w * l) / r,
+        right: (v + w * l) / r,
+    }
+}
+
+/// The commanded turn, sped up to `min_turn` when it is too slow to free the robot (toward the
+/// more open side when there was no turn at all).
+fn turn_or(w: f64, min_turn: f64, readings: &SonarReadings) -> f64 {
+    if w.abs() >= min_turn {
+        return w;
+    }
+    let left: f64 = readings.ranges[..3].iter().sum();
+    let right: f64 = readings.ranges[4..].iter().sum();
+    if w != 0.0 {
+        min_turn * w.signum()
+    } else if left >= right {
+        min_turn
+    } else {
+        -min_turn
+    }
+}
+
+/// Points on each near cone's arc at its reading, in the robot frame (x ahead, y left).
+fn candidate_points(readings: &SonarReadings, sonar: &SonarRing, reach: f64) -> Vec<DVec2> {
+    let params = sonar.params();
+    let mut points = Vec::with_capacity(readings.ranges.len() * ARC_SAMPLES.len());
+    for (i, &range) in readings.ranges.iter().enumerate() {
+        if range >= params.max_range || range + sonar.body_radius() >= reach + 0.3 {
+            continue;
+        }
+        let cone = sonar.cone(i, Pose::new(DVec2::ZERO, 0.0));
+        for k in ARC_SAMPLES {
+            let angle = cone.direction + k * params.half_aperture;
+            points.push(cone.apex_in_world + range * DVec2::from_angle(angle));
+        }
+    }
+    points
+}
+
+/// Whether the disc following (v, w) from the origin keeps `clearance` from every point.
+fn path_clear(points: &[DVec2], v: f64, w: f64, horizon: f64, clearance: f64) -> bool {
+    TIME_SAMPLES.iter().all(|&fraction| {
+        let t = fraction * horizon;
+        let heading = w * t;
+        let centre = if w.abs() < 1e-9 {
+            DVec2::new(v * t, 0.0)
+        } else {
+            DVec2::new(v / w * heading.sin(), v / w * (1.0 - heading.cos()))
+        };
+        points
+            .iter()
+            .all(|p| p.distance_squared(centre) >= clearance * clearance)
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::SonarParams;
+
+    #[test]
+    fn a_wall_just_ahead_stops_the_forward_motion_but_not_the_turn() {
+        let sonar = SonarRing::with_body_radius(SonarParams::default(), 0.2);
+        let robot = RobotParams::default();
+        let readings = SonarReadings::new([3.0, 3.0, 3.0, 0.08, 3.0, 3.0, 3.0]);
+        let fast = WheelSpeeds::new(9.0, 9.0);
+        let out = limit(
+            &SafetyParams::default(),
+            fast,
+            &readings,
+            &sonar,
+            &robot,
+            None,
+            Pose::new(DVec2::ZERO, 0.0),
+        );
+        let v = 0.5 * robot.wheel_radius * (out.left + out.right);
+        assert!(v.abs() < 1e-9, "forward speed {v}");
+        assert!((out.right - out.left).abs() > 1.0, "it turns: {out:?}");
+    }
+
+    #[test]
+    fn open_space_changes_nothing() {
+        let sonar = SonarRing::with_body_radius(SonarParams::default(), 0.2);
+        let robot = RobotParams::default();
+        let readings = SonarReadings::new([3.0; 7]);
+        let speeds = WheelSpeeds::new(9.0, 7.0);
+        let out = limit(
+            &SafetyParams::default(),
+            speeds,
+            &readings,
+            &sonar,
+            &robot,
+            None,
+            Pose::new(DVec2::ZERO, 0.0),
+        );
+        assert_eq!(out, speeds);
+    }
+}
