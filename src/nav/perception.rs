@@ -67,6 +67,20 @@ pub fn way_open_toward_target(
     sonar: &crate::sim::SonarRing,
     body_radius: f64,
 ) -> bool {
+    way_open_with_memory(perception, sonar, body_radius, None)
+}
+
+/// [`way_open_toward_target`], with the arcs of the cones that do not face the target
+/// replaced by what memory knows, when there is a memory. A sonar cannot tell where on its
+/// 30° arc an echo came from, so the arc test alone calls a doorway closed whenever a door post
+/// sits at the edge of a neighbouring cone; memory, built from many poses, knows where the
+/// post is. The cone facing the target must still read past the corridor.
+pub fn way_open_with_memory(
+    perception: &Perception,
+    sonar: &crate::sim::SonarRing,
+    body_radius: f64,
+    memory: Option<(&crate::nav::memory::OccupancyMemory, Pose)>,
+) -> bool {
     let params = sonar.params();
     let field = params
         .mounting_angles
@@ -79,6 +93,14 @@ pub fn way_open_toward_target(
     }
     let direction = DVec2::from_angle(perception.phi_target);
     let length = perception.d_target.min(OPEN_WAY_LENGTH);
+    if let Some((memory, pose)) = memory {
+        let facing_clear = (0..perception.ranges.len()).all(|i| {
+            let off = crate::sim::robot::wrap_angle(params.mounting_angles[i] - perception.phi_target);
+            off.abs() > params.half_aperture || perception.ranges[i] >= length
+        });
+        let end = pose.world_from_robot(direction * length);
+        return facing_clear && memory.segment_clear(pose.position, end);
+    }
     let clearance = body_radius + OPEN_WAY_MARGIN;
     let origin = Pose::new(DVec2::ZERO, 0.0);
     perception.ranges.iter().enumerate().all(|(i, &range)| {

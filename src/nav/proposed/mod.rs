@@ -19,7 +19,7 @@ pub use virtual_obstacle::{Episode, Mouth, VirtualObstacleAlgorithm, VirtualObst
 
 use crate::fuzzy::Engine;
 use crate::nav::controllers::{BindError, Controllers};
-use crate::nav::perception::{perceive_with_hysteresis, way_open_toward_target};
+use crate::nav::perception::{perceive_with_hysteresis, way_open_with_memory};
 use crate::sim::robot::wrap_angle;
 use crate::sim::{
     Behaviour, Decision, NavInput, NavOverlay, Navigator, Perception, Pose, SonarReadings,
@@ -254,7 +254,15 @@ impl Navigator for ProposedNavigator {
             SENSING_HYSTERESIS,
         );
         let perception = if self.leave_when_open
-            && way_open_toward_target(&perception, input.sonar, body_radius)
+            && way_open_with_memory(
+                &perception,
+                input.sonar,
+                body_radius,
+                self.guidance
+                    .as_ref()
+                    .and_then(Guidance::memory)
+                    .map(|memory| (memory, pose)),
+            )
         {
             perception.with_senses([false; crate::sim::SONAR_COUNT])
         } else {
