@@ -109,32 +109,32 @@ fn check(scenario_file: &str, method: Method) {
 }
 
 #[test]
-fn simple_field_proposed() {
-    check("simple_field.ron", Method::Proposed);
+fn simple_field_paper() {
+    check("simple_field.ron", Method::Paper);
 }
 #[test]
 fn simple_field_baseline() {
     check("simple_field.ron", Method::Baseline);
 }
 #[test]
-fn deep_u_trap_proposed() {
-    check("deep_u_trap.ron", Method::Proposed);
+fn deep_u_trap_paper() {
+    check("deep_u_trap.ron", Method::Paper);
 }
 #[test]
 fn deep_u_trap_baseline() {
     check("deep_u_trap.ron", Method::Baseline);
 }
 #[test]
-fn complex_field_proposed() {
-    check("complex_field.ron", Method::Proposed);
+fn complex_field_paper() {
+    check("complex_field.ron", Method::Paper);
 }
 #[test]
 fn complex_field_baseline() {
     check("complex_field.ron", Method::Baseline);
 }
 #[test]
-fn complex_field_deep_trap_proposed() {
-    check("complex_field_deep_trap.ron", Method::Proposed);
+fn complex_field_deep_trap_paper() {
+    check("complex_field_deep_trap.ron", Method::Paper);
 }
 #[test]
 fn complex_field_deep_trap_baseline() {

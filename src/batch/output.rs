@@ -122,7 +122,7 @@ pub fn median(mut values: Vec<f64>) -> Option<f64> {
     })
 }
 
-/// Groups the rows by scenario (in first-seen order) and method (in [`Method::ALL`] order).
+/// Groups the rows by scenario (in first-seen order) and method (in [`Method::EVERY`] order).
 pub fn summarize(rows: &[RunSummary]) -> Vec<SummaryRow> {
     let mut order: Vec<&str> = Vec::new();
     let mut groups: BTreeMap<(usize, usize), Vec<&RunSummary>> = BTreeMap::new();
@@ -134,10 +134,10 @@ pub fn summarize(rows: &[RunSummary]) -> Vec<SummaryRow> {
                 order.len() - 1
             }
         };
-        let method = Method::ALL
+        let method = Method::EVERY
             .iter()
             .position(|m| *m == r.method)
-            .unwrap_or(Method::ALL.len());
+            .unwrap_or(Method::EVERY.len());
         groups.entry((scenario, method)).or_default().push(r);
     }
     groups

@@ -238,7 +238,7 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         || Box::new(GoToGoal::default()),
     ));
     let controllers = crate::nav::Controllers::defaults()?;
-    for method in crate::nav::Method::ALL {
+    for method in crate::nav::Method::EVERY {
         let name = format!("step, {method}");
         // Binding can only fail for a broken controller definition; check it once here.
         crate::nav::build_navigator(method, &controllers, args.seed)?;

@@ -32,6 +32,14 @@ pub struct CompareArgs {
     /// Print CSV rows.
     #[arg(long)]
     pub csv: bool,
+    /// Methods to run, comma-separated; `paper,baseline` reproduces README's table.
+    #[arg(
+        long,
+        value_enum,
+        value_delimiter = ',',
+        default_value = "proposed,baseline"
+    )]
+    pub methods: Vec<Method>,
 }
 
 /// Runs the subcommand.
@@ -47,7 +55,7 @@ pub fn run(args: &CompareArgs) -> anyhow::Result<()> {
         .collect::<anyhow::Result<Vec<_>>>()?;
     let controllers = Controllers::defaults().context("the embedded controllers")?;
     let started = std::time::Instant::now();
-    let summaries = compare(&scenarios, args.seed, &controllers)?;
+    let summaries = compare(&scenarios, &args.methods, args.seed, &controllers)?;
     let elapsed = started.elapsed().as_secs_f64();
     if args.json {
         println!("{}", serde_json::to_string_pretty(&summaries)?);
@@ -89,15 +97,16 @@ pub fn run(args: &CompareArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Runs every scenario with both methods (in parallel), in scenario then method order.
+/// Runs every scenario with every method (in parallel), in scenario then method order.
 pub fn compare(
     scenarios: &[Scenario],
+    methods: &[Method],
     seed: Option<u64>,
     controllers: &Controllers,
 ) -> anyhow::Result<Vec<RunSummary>> {
     let jobs: Vec<(&Scenario, Method)> = scenarios
         .iter()
-        .flat_map(|s| Method::ALL.into_iter().map(move |m| (s, m)))
+        .flat_map(|s| methods.iter().map(move |&m| (s, m)))
         .collect();
     jobs.par_iter()
         .map(|(scenario, method)| {

@@ -253,6 +253,19 @@ impl OccupancyMemory {
                 self.carve_ray(cone.apex_in_world, DVec2::from_angle(angle), free_to);
             }
         }
+        // The body stands where it stands: its own footprint is free.
+        let reach = (sonar.body_radius() / self.params.cell).ceil() as i32;
+        let centre = self.cell_of(pose.position);
+        for dy in -reach..=reach {
+            for dx in -reach..=reach {
+                let cell = (centre.0 + dx, centre.1 + dy);
+                if self.center_of(cell).distance(pose.position) <= sonar.body_radius() {
+                    if let Some(i) = self.index(cell) {
+                        self.set_evidence(cell, i, -self.params.evidence_floor);
+                    }
+                }
+            }
+        }
         for (i, &range) in readings.ranges.iter().enumerate() {
             if !range.is_finite() || range >= max_range - self.params.max_range_slack {
                 continue;
@@ -314,7 +327,11 @@ impl OccupancyMemory {
         let weight = (self.params.hit_weight * 2.0 / count as f32).min(self.params.hit_weight);
         for &cell in &cells[..count] {
             if let Some(i) = self.index(cell) {
-                let value = (self.evidence[i] + weight).min(self.params.evidence_cap);
+                // A cell some cone has already looked through is free: the echo came from
+                // another part of the arc. Only a fraction of the weight goes there, so a
+                // cell wrongly cleared by noise still fills up when it keeps echoing.
+                let share = if self.evidence[i] < 0.0 { 0.25 } else { 1.0 };
+                let value = (self.evidence[i] + share * weight).min(self.params.evidence_cap);
                 self.set_evidence(cell, i, value);
             }
         }
