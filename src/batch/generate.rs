@@ -156,10 +156,10 @@ fn coord(p: DVec2) -> Coord {
 }
 
 /// An obstacle being placed: its file form and the circle that bounds it (for spacing).
-struct Placed {
-    spec: ObstacleSpec,
+pub(crate) struct Placed {
+    pub(crate) spec: ObstacleSpec,
     center: DVec2,
-    bound: f64,
+    pub(crate) bound: f64,
 }
 
 /// Draws one layout for `seed`; deterministic. Returns a scenario that passes
@@ -320,7 +320,7 @@ fn place(points: &[DVec2], center: DVec2, angle: f64) -> Vec<Coord> {
 }
 
 /// A rectangle, a circle or a convex polygon of random size around `center`.
-fn convex_shape(rng: &mut Pcg64Mcg, center: DVec2) -> Placed {
+pub(crate) fn convex_shape(rng: &mut Pcg64Mcg, center: DVec2) -> Placed {
     match rng.random_range(0..3u32) {
         0 => {
             let half = DVec2::new(rng.random_range(0.15..0.75), rng.random_range(0.15..0.75));

@@ -1,9 +1,10 @@
 //! Many runs at once: scenarios × methods × seeds in parallel with optional per-run
 //! randomisation ([`jitter`](mod@jitter)), the random scenario generator
-//! ([`generate`](mod@generate)), the shortest-path reference every run is compared with
+//! ([`generate`](mod@generate)) and its navigation families ([`families`]), the shortest-path reference every run is compared with
 //! ([`shortest_path`](mod@shortest_path)), and the throughput figures of `fuzzynav bench`.
 //! See `docs/batch.md`.
 
+pub mod families;
 pub mod generate;
 pub mod jitter;
 pub mod output;
@@ -11,6 +12,7 @@ pub mod runner;
 pub mod shortest_path;
 pub mod throughput;
 
+pub use families::{Family, generate_family};
 pub use generate::{GenerateError, GeneratorParams, generate};
 pub use jitter::{Jitter, Jittered};
 pub use output::{CSV_COLUMNS, SummaryRow, summarize, summary_table, write_csv, write_json_lines};

@@ -1,32 +1,37 @@
-//! `fuzzynav generate`: seeded random arenas with convex and concave obstacles, start and
-//! target reachable, written as RON scenario files for `fuzzynav batch`.
+//! `fuzzynav generate`: seeded layouts of a navigation family (random clutter by default,
+//! or U traps, spirals, doorways, ...), start and target reachable, written as RON scenario
+//! files for `fuzzynav batch`.
 
 use std::path::PathBuf;
 
 use anyhow::Context;
 use rayon::prelude::*;
 
-use crate::batch::generate::{GeneratorParams, generate};
+use crate::batch::families::{Family, generate_family};
+use crate::batch::generate::GeneratorParams;
 
 /// Arguments of `fuzzynav generate`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct GenerateArgs {
+    /// The kind of layout; `clutter` is the original random generator.
+    #[arg(long, value_enum, default_value_t = Family::Clutter)]
+    pub family: Family,
     /// How many scenarios to write.
     #[arg(long, default_value_t = 10)]
     pub count: u64,
     /// Seed of the first scenario; the others take the next seeds.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
-    /// Rectangles, circles and convex polygons per arena.
+    /// Rectangles, circles and convex polygons per arena (`clutter` only).
     #[arg(long, default_value_t = 6)]
     pub convex: usize,
-    /// U and L shapes per arena.
+    /// U and L shapes per arena (`clutter` only).
     #[arg(long, default_value_t = 2)]
     pub concave: usize,
-    /// Arena width (m).
+    /// Arena width (m; `clutter` only, the other families have their own arenas).
     #[arg(long, default_value_t = 12.0)]
     pub width: f64,
-    /// Arena height (m).
+    /// Arena height (m; `clutter` only).
     #[arg(long, default_value_t = 8.0)]
     pub height: f64,
     /// Extra clearance (m) beyond the body radius that the reachability check demands.
@@ -35,7 +40,7 @@ pub struct GenerateArgs {
     /// Time limit written to each scenario (s).
     #[arg(long, default_value_t = 300.0)]
     pub max_time: f64,
-    /// Output folder; files are named `generated_SEED.ron`.
+    /// Output folder; files are named `FAMILY_SEED.ron` (`generated_SEED.ron` for clutter).
     #[arg(long, default_value = "out/generated")]
     pub out: PathBuf,
 }
@@ -60,8 +65,9 @@ pub fn run(args: &GenerateArgs) -> anyhow::Result<()> {
     let results: Vec<anyhow::Result<()>> = (args.seed..last)
         .into_par_iter()
         .map(|seed| {
-            let scenario = generate(&params, seed)?;
-            let path = args.out.join(format!("generated_{seed:06}.ron"));
+            let scenario = generate_family(args.family, &params, seed)?;
+            let prefix = args.family.file_prefix();
+            let path = args.out.join(format!("{prefix}_{seed:06}.ron"));
             scenario.save(&path)?;
             Ok(())
         })

@@ -1,0 +1,297 @@
+//! Navigation families: seeded layouts built around one kind of difficulty (a U trap, nested
+//! traps, spirals, combs, dead-end corridors, doorways, corners, pole fields, a mix), so a
+//! suite can tell *which* situations a method fails in rather than one success rate over
+//! random clutter. `clutter` is today's random generator ([`super::generate`]) unchanged.
+//!
+//! Every layout is a pure function of the family, the parameters and the seed (PCG64 seeded
+//! from both), rounded to the millimetre before it is checked, valid by
+//! [`Scenario::validate`], and reachable for the body disc plus the reachability margin by the
+//! shortest-path reference; a failed draw is drawn again up to `max_attempts` times. Ranges
+//! are in `docs/batch.md`.
+
+mod comb;
+mod corner;
+mod dead_end;
+mod doorway;
+mod geometry;
+mod mixed;
+mod nested_u;
+mod poles;
+mod spiral;
+mod u_trap;
+
+use glam::DVec2;
+use rand::SeedableRng;
+use rand_pcg::Pcg64Mcg;
+
+use self::geometry::{Piece, mm};
+use super::generate::{GenerateError, GeneratorParams, generate};
+use super::shortest_path::{ReferenceOptions, scenario_shortest_path};
+use crate::nav::Method;
+use crate::scenario::{
+    ArenaSpec, Coord, DEFAULT_ARRIVAL_RADIUS, DEFAULT_DT_S, PointSpec, Scenario, StartSpec,
+    signed_distance,
+};
+
+/// The kinds of layout `fuzzynav generate --family` and `fuzzynav suite` draw.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, clap::ValueEnum)]
+pub enum Family {
+    /// Random convex and concave obstacles (the original generator).
+    Clutter,
+    /// One U trap between the start and the target.
+    UTrap,
+    /// A U inside a wider U.
+    NestedU,
+    /// Spirals and hooked U shapes (J / G).
+    Spiral,
+    /// A long wall with pockets facing the start.
+    Comb,
+    /// Closed corridors pointing at the target, possibly branching.
+    DeadEnd,
+    /// A wall across the arena with doorways.
+    Doorway,
+    /// L and V corners with the apex towards the target.
+    Corner,
+    /// A corridor filled with small round poles.
+    Poles,
+    /// Two or three of the above in one larger arena.
+    Mixed,
+}
+
+impl Family {
+    /// Every family, in the order tables and charts list them.
+    pub const ALL: [Family; 10] = [
+        Family::Clutter,
+        Family::UTrap,
+        Family::NestedU,
+        Family::Spiral,
+        Family::Comb,
+        Family::DeadEnd,
+        Family::Doorway,
+        Family::Corner,
+        Family::Poles,
+        Family::Mixed,
+    ];
+
+    /// The kebab-case name used on the command line, in file names and in tables.
+    pub fn name(self) -> &'static str {
+        match self {
+            Family::Clutter => "clutter",
+            Family::UTrap => "u-trap",
+            Family::NestedU => "nested-u",
+            Family::Spiral => "spiral",
+            Family::Comb => "comb",
+            Family::DeadEnd => "dead-end",
+            Family::Doorway => "doorway",
+            Family::Corner => "corner",
+            Family::Poles => "poles",
+            Family::Mixed => "mixed",
+        }
+    }
+
+    /// The file-name prefix of `generate`: `clutter` keeps the original `generated`.
+    pub fn file_prefix(self) -> &'static str {
+        match self {
+            Family::Clutter => "generated",
+            other => other.name(),
+        }
+    }
+
+    /// The scenario name of the layout drawn for `seed`; unique per family and seed, so batch
+    /// labels (and the jitter seeded from them) tell layouts apart.
+    pub fn scenario_name(self, seed: u64) -> String {
+        format!("{} {seed}", self.file_prefix())
+    }
+
+    /// Mixed into the seed so that two families never share a random stream.
+    fn salt(self) -> u64 {
+        let index = Family::ALL.iter().position(|f| *f == self).unwrap_or(0) as u64;
+        0x6661_6d69_6c79_0000 ^ (index.wrapping_mul(0x9e37_79b9_7f4a_7c15))
+    }
+
+    /// One attempt of this family (not clutter), in arena coordinates.
+    fn draw(self, rng: &mut Pcg64Mcg, body_radius: f64) -> Option<Layout> {
+        match self {
+            Family::Clutter => None,
+            Family::UTrap => u_trap::draw(rng, body_radius),
+            Family::NestedU => nested_u::draw(rng, body_radius),
+            Family::Spiral => spiral::draw(rng, body_radius),
+            Family::Comb => comb::draw(rng, body_radius),
+            Family::DeadEnd => dead_end::draw(rng, body_radius),
+            Family::Doorway => doorway::draw(rng, body_radius),
+            Family::Corner => corner::draw(rng, body_radius),
+            Family::Poles => poles::draw(rng, body_radius),
+            Family::Mixed => mixed::draw(rng, body_radius),
+        }
+    }
+
+    /// Extra reachability clearance of this family (m, beyond the parameters' margin): the pole
+    /// field must leave a way whose gaps are at least two body diameters.
+    fn extra_margin(self, body_radius: f64) -> f64 {
+        match self {
+            Family::Poles => body_radius,
+            _ => 0.0,
+        }
+    }
+}
+
+impl std::fmt::Display for Family {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// A drawn layout before it becomes a scenario: the arena's size (its lower-left corner is the
+/// origin) and everything in it.
+#[derive(Debug, Clone, PartialEq)]
+struct Layout {
+    arena: DVec2,
+    piece: Piece,
+    /// Obstacles already in file form (the clutter of `mixed`).
+    extra: Vec<crate::scenario::ObstacleSpec>,
+}
+
+/// Arena walls of every family (m).
+const WALL_THICKNESS: f64 = 0.1;
+
+/// No obstacle starts closer than this to the start beyond the body radius (m), so the robot
+/// is never born touching a wall.
+const START_CLEARANCE: f64 = 0.2;
+
+/// The free interior of an arena of `size`.
+fn interior(size: DVec2) -> (DVec2, DVec2) {
+    (
+        DVec2::splat(WALL_THICKNESS),
+        size - DVec2::splat(WALL_THICKNESS),
+    )
+}
+
+/// Rotates a piece by a random angle and moves it to a random place in an arena of `size`
+/// with `margin` (m) between its obstacles and the arena walls, so there is always a way
+/// around it; `None` when it does not fit.
+fn place_in_arena(
+    mut piece: Piece,
+    size: DVec2,
+    margin: f64,
+    body_radius: f64,
+    rng: &mut Pcg64Mcg,
+) -> Option<Layout> {
+    piece.rotate(geometry::uniform(rng, 0.0, std::f64::consts::TAU));
+    let (lo, hi) = interior(size);
+    piece
+        .fit_into(lo, hi, margin, body_radius + 0.4, rng)
+        .then_some(Layout {
+            arena: size,
+            piece,
+            extra: Vec::new(),
+        })
+}
+
+/// Draws the layout of `family` for `seed`; deterministic. `params` supplies the robot, the
+/// sonar, the reachability margin, the attempts and the timing; its arena size and obstacle
+/// counts are used by `clutter` only (each other family has its own arena).
+pub fn generate_family(
+    family: Family,
+    params: &GeneratorParams,
+    seed: u64,
+) -> Result<Scenario, GenerateError> {
+    if family == Family::Clutter {
+        return generate(params, seed);
+    }
+    params.validate()?;
+    let mut rng = Pcg64Mcg::seed_from_u64(seed ^ family.salt());
+    let r = params.robot.body_radius;
+    let reference = ReferenceOptions {
+        margin: params.reachability_margin + family.extra_margin(r),
+        ..ReferenceOptions::default()
+    };
+    for _ in 0..params.max_attempts {
+        let Some(layout) = family.draw(&mut rng, r) else {
+            continue;
+        };
+        let scenario = to_scenario(family, params, seed, layout);
+        let start = scenario.start.position();
+        let start_clear = scenario
+            .obstacles
+            .iter()
+            .all(|o| signed_distance(o, start) >= r + START_CLEARANCE);
+        if start_clear
+            && scenario.validate().is_ok()
+            && scenario_shortest_path(&scenario, &reference).is_some()
+        {
+            return Ok(scenario);
+        }
+    }
+    Err(GenerateError::Exhausted {
+        seed,
+        attempts: params.max_attempts,
+    })
+}
+
+/// The scenario of a layout: millimetre-rounded, heading towards the target.
+fn to_scenario(family: Family, params: &GeneratorParams, seed: u64, layout: Layout) -> Scenario {
+    let Layout {
+        arena,
+        piece,
+        extra,
+    } = layout;
+    let start = DVec2::new(mm(piece.start.x), mm(piece.start.y));
+    let target = DVec2::new(mm(piece.target.x), mm(piece.target.y));
+    let heading = (target - start).to_angle().to_degrees();
+    Scenario {
+        name: family.scenario_name(seed),
+        description: format!("fuzzynav generate --family {family}: seed {seed}"),
+        arena: ArenaSpec {
+            min: Coord(0.0, 0.0),
+            max: geometry::coord(arena),
+            wall_thickness: WALL_THICKNESS,
+        },
+        start: StartSpec {
+            x: start.x,
+            y: start.y,
+            heading_deg: mm(heading),
+        },
+        target: PointSpec {
+            x: target.x,
+            y: target.y,
+        },
+        obstacles: piece
+            .shapes
+            .iter()
+            .map(|s| s.to_spec())
+            .chain(extra)
+            .collect(),
+        robot: params.robot,
+        sonar: params.sonar.clone(),
+        method: Method::default(),
+        seed,
+        max_time_s: params.max_time_s,
+        dt_s: DEFAULT_DT_S,
+        arrival_radius: DEFAULT_ARRIVAL_RADIUS,
+        loop_timeout_s: params.loop_timeout_s,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_are_the_clap_names() {
+        use clap::ValueEnum;
+        for family in Family::ALL {
+            let value = family.to_possible_value().map(|v| v.get_name().to_string());
+            assert_eq!(value.as_deref(), Some(family.name()));
+        }
+        assert_eq!(Family::value_variants().len(), Family::ALL.len());
+    }
+
+    #[test]
+    fn clutter_is_the_original_generator() {
+        let params = GeneratorParams::default();
+        assert_eq!(
+            generate_family(Family::Clutter, &params, 5),
+            generate(&params, 5)
+        );
+    }
+}
