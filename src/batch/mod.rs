@@ -4,12 +4,14 @@
 //! ([`shortest_path`](mod@shortest_path)), and the throughput figures of `fuzzynav bench`.
 //! See `docs/batch.md`.
 
+pub mod chart;
 pub mod families;
 pub mod generate;
 pub mod jitter;
 pub mod output;
 pub mod runner;
 pub mod shortest_path;
+pub mod suite;
 pub mod throughput;
 
 pub use families::{Family, generate_family};
@@ -20,4 +22,5 @@ pub use runner::{BatchConfig, BatchReport, BatchScenario, collect_scenarios, run
 pub use shortest_path::{
     ReferenceOptions, ShortestPath, optimal_length, scenario_shortest_path, shortest_path,
 };
+pub use suite::{SuiteConfig, SuiteReport, SuiteRun, run_suite, suite_table, summarize_suite};
 pub use throughput::{Throughput, scenario_throughput, throughput_table};

@@ -47,28 +47,34 @@ pub fn write_csv(rows: &[RunSummary], out: impl Write) -> csv::Result<()> {
     let mut writer = csv::Writer::from_writer(out);
     writer.write_record(CSV_COLUMNS)?;
     for r in rows {
-        writer.write_record([
-            r.scenario.clone(),
-            r.method.name().to_string(),
-            r.seed.to_string(),
-            r.outcome.to_string(),
-            r.reason.clone().unwrap_or_default(),
-            cell(r.course_length_m),
-            cell(r.course_duration_s),
-            cell(r.rate_of_oscillations_rad_s),
-            r.steps.to_string(),
-            cell(r.min_clearance_m),
-            r.escapes.to_string(),
-            r.virtual_obstacles.to_string(),
-            cell(r.wall_time_s),
-            optional(r.optimal_length_m),
-            optional(r.path_efficiency),
-            cell(r.path_length_m),
-            cell(r.total_turning_rad),
-        ])?;
+        writer.write_record(csv_record(r))?;
     }
     writer.flush()?;
     Ok(())
+}
+
+/// One run's cells in [`CSV_COLUMNS`] order, shared by `batch` and `suite` (which adds its
+/// `family` column in front).
+pub fn csv_record(r: &RunSummary) -> [String; 17] {
+    [
+        r.scenario.clone(),
+        r.method.name().to_string(),
+        r.seed.to_string(),
+        r.outcome.to_string(),
+        r.reason.clone().unwrap_or_default(),
+        cell(r.course_length_m),
+        cell(r.course_duration_s),
+        cell(r.rate_of_oscillations_rad_s),
+        r.steps.to_string(),
+        cell(r.min_clearance_m),
+        r.escapes.to_string(),
+        r.virtual_obstacles.to_string(),
+        cell(r.wall_time_s),
+        optional(r.optimal_length_m),
+        optional(r.path_efficiency),
+        cell(r.path_length_m),
+        cell(r.total_turning_rad),
+    ]
 }
 
 /// Writes one JSON object per line (JSON Lines), each a whole [`RunSummary`].

@@ -216,7 +216,6 @@ fn run_in_pool(
     config: &BatchConfig,
     controllers: &Controllers,
 ) -> BatchReport {
-    let jitter = &config.jitter;
     // The reference of each scenario as written: whether it is reachable decides whether a
     // jittered layout must be (a jitter that closes the only passage is drawn again).
     let base_optimal: Vec<Option<f64>> = scenarios
@@ -235,23 +234,14 @@ fn run_in_pool(
         .par_iter()
         .map(|&(index, seed)| {
             let base = &scenarios[index];
-            let must_reach = config.reference && base_optimal[index].is_some();
-            let mut optimal = base_optimal[index];
-            let result = jitter.apply(&base.scenario, seed, |candidate| {
-                if !(config.reference && jitter.moves_anything()) {
-                    return true;
-                }
-                optimal = optimal_length(candidate);
-                optimal.is_some() || !must_reach
-            });
-            match result {
-                Jittered::Layout { scenario, .. } => Ok(Layout {
+            match run_layout(&base.scenario, base_optimal[index], seed, config) {
+                Ok((definition, optimal)) => Ok(Layout {
                     scenario: index,
                     seed,
-                    definition: *scenario,
+                    definition,
                     optimal,
                 }),
-                Jittered::Skipped { draws } => Err(SkippedLayout {
+                Err(draws) => Err(SkippedLayout {
                     scenario: base.label.clone(),
                     seed,
                     draws,
@@ -305,6 +295,33 @@ fn run_in_pool(
         errors,
         threads: 0,
         wall_time_s: 0.0,
+    }
+}
+
+/// The layout every method of `config` drives for (`base`, `seed`), and its reference length:
+/// `base` jittered for the seed (drawn again while it fails validation, or while it closes the
+/// way when `base` as written has one, i.e. `base_optimal` is `Some`). `Err(draws)` when every
+/// draw failed. Public so that a caller (the suite's failure renders) can rebuild the exact
+/// layout of a run from its seed.
+pub fn run_layout(
+    base: &Scenario,
+    base_optimal: Option<f64>,
+    seed: u64,
+    config: &BatchConfig,
+) -> Result<(Scenario, Option<f64>), u32> {
+    let jitter = &config.jitter;
+    let must_reach = config.reference && base_optimal.is_some();
+    let mut optimal = base_optimal;
+    let result = jitter.apply(base, seed, |candidate| {
+        if !(config.reference && jitter.moves_anything()) {
+            return true;
+        }
+        optimal = optimal_length(candidate);
+        optimal.is_some() || !must_reach
+    });
+    match result {
+        Jittered::Layout { scenario, .. } => Ok((*scenario, optimal)),
+        Jittered::Skipped { draws } => Err(draws),
     }
 }
 

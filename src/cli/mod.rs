@@ -9,6 +9,7 @@ pub mod generate;
 pub mod gui;
 pub mod render;
 pub mod run;
+pub mod suite;
 
 use clap::{Parser, Subcommand};
 
@@ -37,8 +38,10 @@ pub enum Command {
     Fis(fis::FisArgs),
     /// Many scenarios x methods x seeds in parallel, with optional randomisation; CSV/JSON out.
     Batch(batch::BatchArgs),
-    /// Write random, reachable scenarios for batch runs.
+    /// Write random, reachable scenarios (of a navigation family) for batch runs.
     Generate(generate::GenerateArgs),
+    /// Every navigation family x layouts x seeds x methods: a table per family, CSV, chart.
+    Suite(suite::SuiteArgs),
     /// Measure sonar reads, steps and whole scenarios per second.
     Bench(bench::BenchArgs),
 }
@@ -55,6 +58,7 @@ pub fn dispatch(cli: Cli) -> anyhow::Result<()> {
         Some(Command::Fis(args)) => fis::run(&args),
         Some(Command::Batch(args)) => batch::run(&args),
         Some(Command::Generate(args)) => generate::run(&args),
+        Some(Command::Suite(args)) => suite::run(&args),
         Some(Command::Bench(args)) => bench::run(&args),
         #[cfg(feature = "window")]
         Some(Command::Gui(args)) => gui::run(args),

@@ -1,0 +1,174 @@
+//! The suite's bar chart: success rate per family, one bar per method, as a PNG. Drawn with
+//! plotters' bitmap backend into an RGB buffer that `image` (already a dependency) encodes, so
+//! plotters brings no second `image` version; text is rasterised by ab_glyph from egui's
+//! bundled Ubuntu-Light font (`epaint_default_fonts`, already built for the window), so no
+//! system font or font file is needed.
+
+use std::path::Path;
+
+use image::ImageEncoder;
+use plotters::prelude::*;
+
+use super::families::Family;
+use super::suite::SuiteSummaryRow;
+use crate::nav::Method;
+
+/// The chart's size in pixels.
+pub const CHART_SIZE: (u32, u32) = (1400, 700);
+
+/// The font family name the chart registers its font under.
+const FONT: &str = "sans-serif";
+
+/// Bar colours of the methods, in order (repeating for more methods).
+const COLOURS: [RGBColor; 6] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+];
+
+/// Why the chart was not written.
+#[derive(Debug, thiserror::Error)]
+pub enum ChartError {
+    /// Nothing to draw.
+    #[error("the chart needs at least one family and one method")]
+    Empty,
+    /// The embedded font could not be read.
+    #[error("the chart font could not be loaded")]
+    Font,
+    /// Plotters failed while drawing.
+    #[error("drawing the chart: {0}")]
+    Draw(String),
+    /// PNG encoding failed.
+    #[error("encoding the chart: {0}")]
+    Encode(#[from] image::ImageError),
+    /// The file could not be written.
+    #[error(transparent)]
+    Write(#[from] crate::files::WriteError),
+}
+
+fn draw_error(error: impl std::fmt::Display) -> ChartError {
+    ChartError::Draw(error.to_string())
+}
+
+/// Success rate (%) of `method` on `family` from the summary rows, `None` without runs.
+fn success(rows: &[SuiteSummaryRow], family: Family, method: Method) -> Option<f64> {
+    rows.iter()
+        .find(|r| r.family == Some(family) && r.method == method)
+        .map(|r| 100.0 * r.success_rate())
+}
+
+/// Draws the chart of `rows` (from `summarize_suite`) for `families` × `methods` and returns
+/// the RGB pixels, row-major, [`CHART_SIZE`].
+pub fn success_chart_pixels(
+    rows: &[SuiteSummaryRow],
+    families: &[Family],
+    methods: &[Method],
+) -> Result<Vec<u8>, ChartError> {
+    if families.is_empty() || methods.is_empty() {
+        return Err(ChartError::Empty);
+    }
+    plotters::style::register_font(FONT, FontStyle::Normal, epaint_default_fonts::UBUNTU_LIGHT)
+        .map_err(|_| ChartError::Font)?;
+    let (width, height) = CHART_SIZE;
+    let mut pixels = vec![255u8; width as usize * height as usize * 3];
+    {
+        let backend = BitMapBackend::<plotters::backend::RGBPixel>::with_buffer_and_format(
+            &mut pixels,
+            CHART_SIZE,
+        )
+        .map_err(draw_error)?;
+        let root = backend.into_drawing_area();
+        root.fill(&WHITE).map_err(draw_error)?;
+        // x in thousandths of a family slot: integer coordinates take a label formatter with
+        // key points, f64 ones do not in plotters 0.3.
+        let slot = |x: f64| (x * 1000.0).round() as i32;
+        let count = families.len() as i32 * 1000;
+        let centres: Vec<i32> = (0..families.len()).map(|i| slot(i as f64 + 0.5)).collect();
+        let mut chart = ChartBuilder::on(&root)
+            .caption("Success rate per navigation family", (FONT, 30).into_font())
+            .margin(20)
+            .x_label_area_size(60)
+            .y_label_area_size(70)
+            .build_cartesian_2d((0..count).with_key_points(centres), 0.0f64..105.0f64)
+            .map_err(draw_error)?;
+        let name = |x: &i32| {
+            let index = (x / 1000) as usize;
+            families
+                .get(index)
+                .map_or(String::new(), |f| f.name().to_string())
+        };
+        chart
+            .configure_mesh()
+            .disable_x_mesh()
+            .x_label_formatter(&name)
+            .y_label_formatter(&|y| format!("{y:.0}"))
+            .x_desc("family")
+            .y_desc("success rate (%)")
+            .axis_desc_style((FONT, 22))
+            .label_style((FONT, 18))
+            .draw()
+            .map_err(draw_error)?;
+        let group = 0.8;
+        let bar = group / methods.len() as f64;
+        for (m, &method) in methods.iter().enumerate() {
+            let colour = COLOURS[m % COLOURS.len()];
+            let bars: Vec<(f64, f64)> = families
+                .iter()
+                .enumerate()
+                .filter_map(|(i, &family)| {
+                    success(rows, family, method).map(|s| (i as f64 + 0.1 + m as f64 * bar, s))
+                })
+                .collect();
+            chart
+                .draw_series(bars.iter().map(|&(x, s)| {
+                    Rectangle::new([(slot(x), 0.0), (slot(x + bar * 0.92), s)], colour.filled())
+                }))
+                .map_err(draw_error)?
+                .label(method.name())
+                .legend(move |(x, y)| {
+                    Rectangle::new([(x, y - 7), (x + 18, y + 7)], colour.filled())
+                });
+            chart
+                .draw_series(bars.iter().map(|&(x, s)| {
+                    Text::new(
+                        format!("{s:.0}"),
+                        (slot(x + bar * 0.2), s + 3.5),
+                        (FONT, 14).into_font(),
+                    )
+                }))
+                .map_err(draw_error)?;
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .background_style(WHITE.mix(0.9))
+            .border_style(BLACK)
+            .label_font((FONT, 18))
+            .draw()
+            .map_err(draw_error)?;
+        root.present().map_err(draw_error)?;
+    }
+    Ok(pixels)
+}
+
+/// Writes the chart as a PNG at `path` (atomically).
+pub fn write_success_chart(
+    rows: &[SuiteSummaryRow],
+    families: &[Family],
+    methods: &[Method],
+    path: &Path,
+) -> Result<(), ChartError> {
+    let pixels = success_chart_pixels(rows, families, methods)?;
+    let mut png = Vec::new();
+    image::codecs::png::PngEncoder::new(&mut png).write_image(
+        &pixels,
+        CHART_SIZE.0,
+        CHART_SIZE.1,
+        image::ExtendedColorType::Rgb8,
+    )?;
+    crate::files::write_atomically(path, &png)?;
+    Ok(())
+}

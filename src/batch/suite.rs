@@ -1,0 +1,488 @@
+//! The navigation suite: families × layouts × seeds × methods. Each family's layouts are drawn
+//! once (layout seeds `base..base + layouts`), then every layout runs with every method and run
+//! seed through [`run_batch`] (the same pool, jitter and reference as `fuzzynav batch`), so the
+//! methods drive exactly the same jittered layouts (a paired comparison) and the rows come out
+//! in a fixed order (family, layout seed, method, run seed) whatever the thread count. The
+//! summary says per family where a method fails: collisions, loops, time limits.
+
+use std::collections::HashMap;
+use std::io::Write;
+use std::time::Instant;
+
+use rayon::prelude::*;
+
+use super::families::{Family, generate_family};
+use super::generate::{GenerateError, GeneratorParams};
+use super::output::{CSV_COLUMNS, csv_record};
+use super::runner::{BatchConfig, BatchReport, BatchScenario, run_batch, run_layout};
+use super::shortest_path::optimal_length;
+use crate::experiment::RunSummary;
+use crate::nav::{Controllers, Method};
+use crate::scenario::Scenario;
+
+/// What a suite runs; see `docs/batch.md`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SuiteConfig {
+    /// Families, in the order the tables list them.
+    pub families: Vec<Family>,
+    /// Layouts per family.
+    pub layouts: u64,
+    /// The first layout seed; family layouts use `layout_seed..layout_seed + layouts`.
+    pub layout_seed: u64,
+    /// Robot, sonar, margins and timing of the generated layouts (arena and obstacle counts
+    /// matter for `clutter` only).
+    pub generator: GeneratorParams,
+    /// Methods, run seeds, jitter, threads, progress and reference of the runs.
+    pub batch: BatchConfig,
+}
+
+/// Why a suite could not run.
+#[derive(Debug, thiserror::Error)]
+pub enum SuiteError {
+    /// The configuration cannot produce a suite (no family, no layout, bad generator
+    /// parameters, seeds overflowing).
+    #[error("invalid suite: {0}")]
+    Invalid(String),
+    /// The batch refused its configuration (bad jitter, no methods, no threads).
+    #[error("{0:#}")]
+    Batch(anyhow::Error),
+    /// No layout of any family could be generated.
+    #[error("no layout could be generated")]
+    NoLayouts,
+}
+
+/// One generated layout of the suite.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SuiteLayout {
+    pub family: Family,
+    /// The seed it was generated from.
+    pub seed: u64,
+    /// The layout as generated (before any run's jitter).
+    pub scenario: Scenario,
+}
+
+/// One run of the suite: the batch row with the family and layout it belongs to.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SuiteRun {
+    pub family: Family,
+    pub layout_seed: u64,
+    pub summary: RunSummary,
+}
+
+/// Everything a suite produced.
+#[derive(Debug, Clone)]
+pub struct SuiteReport {
+    /// The layouts drawn, by family then seed.
+    pub layouts: Vec<SuiteLayout>,
+    /// Layout seeds the generator gave up on, with the reason.
+    pub generation_failures: Vec<(Family, u64, GenerateError)>,
+    /// Wall-clock time of the layout generation (s).
+    pub generation_s: f64,
+    /// One row per run, ordered by family, layout seed, method, run seed.
+    pub runs: Vec<SuiteRun>,
+    /// The batch's own report (its rows moved to `runs`): skipped jitter draws, build errors,
+    /// threads, wall time.
+    pub batch: BatchReport,
+}
+
+impl SuiteConfig {
+    /// Checks what the batch does not: families, layout count and seeds.
+    pub fn validate(&self) -> Result<(), SuiteError> {
+        if self.families.is_empty() {
+            return Err(SuiteError::Invalid("no families to run".into()));
+        }
+        if self.layouts == 0 {
+            return Err(SuiteError::Invalid("at least one layout per family".into()));
+        }
+        if self.layout_seed.checked_add(self.layouts).is_none() {
+            return Err(SuiteError::Invalid("the layout seeds overflow".into()));
+        }
+        self.generator
+            .validate()
+            .map_err(|e| SuiteError::Invalid(e.to_string()))
+    }
+
+    /// The layout seeds of every family.
+    pub fn layout_seeds(&self) -> std::ops::Range<u64> {
+        self.layout_seed..self.layout_seed.saturating_add(self.layouts)
+    }
+}
+
+/// Generates every family's layouts in parallel (on the current rayon pool), in a fixed order;
+/// the seeds the generator gave up on are returned apart.
+pub fn generate_layouts(
+    config: &SuiteConfig,
+) -> (Vec<SuiteLayout>, Vec<(Family, u64, GenerateError)>) {
+    let jobs: Vec<(Family, u64)> = config
+        .families
+        .iter()
+        .flat_map(|&family| config.layout_seeds().map(move |seed| (family, seed)))
+        .collect();
+    let drawn: Vec<Result<SuiteLayout, (Family, u64, GenerateError)>> = jobs
+        .par_iter()
+        .map(|&(family, seed)| {
+            generate_family(family, &config.generator, seed)
+                .map(|scenario| SuiteLayout {
+                    family,
+                    seed,
+                    scenario,
+                })
+                .map_err(|e| (family, seed, e))
+        })
+        .collect();
+    let mut layouts = Vec::with_capacity(drawn.len());
+    let mut failures = Vec::new();
+    for item in drawn {
+        match item {
+            Ok(layout) => layouts.push(layout),
+            Err(failure) => failures.push(failure),
+        }
+    }
+    (layouts, failures)
+}
+
+/// Runs the whole suite. Fails only on an unusable configuration; per-layout and per-run
+/// problems are in the report.
+pub fn run_suite(
+    config: &SuiteConfig,
+    controllers: &Controllers,
+) -> Result<SuiteReport, SuiteError> {
+    config.validate()?;
+    let mut builder = rayon::ThreadPoolBuilder::new();
+    if let Some(threads) = config.batch.threads {
+        builder = builder.num_threads(threads.max(1));
+    }
+    let pool = builder
+        .build()
+        .map_err(|e| SuiteError::Invalid(format!("starting the worker threads: {e}")))?;
+    let started = Instant::now();
+    let (layouts, generation_failures) = pool.install(|| generate_layouts(config));
+    let generation_s = started.elapsed().as_secs_f64();
+    drop(pool);
+    if layouts.is_empty() {
+        return Err(SuiteError::NoLayouts);
+    }
+    let scenarios: Vec<BatchScenario> = layouts
+        .iter()
+        .map(|layout| BatchScenario {
+            label: layout.scenario.name.clone(),
+            source: None,
+            scenario: layout.scenario.clone(),
+        })
+        .collect();
+    let mut batch = run_batch(&scenarios, &config.batch, controllers).map_err(SuiteError::Batch)?;
+    let index: HashMap<&str, &SuiteLayout> = layouts
+        .iter()
+        .map(|layout| (layout.scenario.name.as_str(), layout))
+        .collect();
+    let runs = std::mem::take(&mut batch.rows)
+        .into_iter()
+        .filter_map(|summary| {
+            let layout = index.get(summary.scenario.as_str())?;
+            Some(SuiteRun {
+                family: layout.family,
+                layout_seed: layout.seed,
+                summary,
+            })
+        })
+        .collect();
+    Ok(SuiteReport {
+        layouts,
+        generation_failures,
+        generation_s,
+        runs,
+        batch,
+    })
+}
+
+/// The exact scenario of one run, ready for `fuzzynav run FILE`: the layout jittered as the
+/// batch jittered it for the run's seed, with the run's method and seed written in. `None`
+/// when that jitter was skipped (then the run never happened).
+pub fn run_scenario_file(
+    layout: &SuiteLayout,
+    method: Method,
+    seed: u64,
+    batch: &BatchConfig,
+) -> Option<Scenario> {
+    let base_optimal = batch
+        .reference
+        .then(|| optimal_length(&layout.scenario))
+        .flatten();
+    let (mut scenario, _) = run_layout(&layout.scenario, base_optimal, seed, batch).ok()?;
+    scenario.method = method;
+    scenario.seed = seed;
+    Some(scenario)
+}
+
+/// The file stem of a run's failure files: `FAMILY_LAYOUTSEED_METHOD_SEED`.
+pub fn run_file_stem(run: &SuiteRun) -> String {
+    format!(
+        "{}_{}_{}_{}",
+        run.family, run.layout_seed, run.summary.method, run.summary.seed
+    )
+}
+
+/// The header of the suite CSV: `family`, then the batch columns.
+pub fn suite_csv_columns() -> Vec<&'static str> {
+    std::iter::once("family")
+        .chain(CSV_COLUMNS.iter().copied())
+        .collect()
+}
+
+/// Writes the header and one row per run: the family, then the batch CSV cells.
+pub fn write_suite_csv(runs: &[SuiteRun], out: impl Write) -> csv::Result<()> {
+    let mut writer = csv::Writer::from_writer(out);
+    writer.write_record(suite_csv_columns())?;
+    for run in runs {
+        let cells = csv_record(&run.summary);
+        writer.write_record(std::iter::once(run.family.name().to_string()).chain(cells))?;
+    }
+    writer.flush()?;
+    Ok(())
+}
+
+/// The summary of one family (or of all, `family: None`) with one method.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SuiteSummaryRow {
+    /// `None` for the overall row of the method.
+    pub family: Option<Family>,
+    pub method: Method,
+    pub runs: usize,
+    pub reached: usize,
+    pub collided: usize,
+    /// Timed out because the loop detector fired.
+    pub loops: usize,
+    /// Timed out at the time limit.
+    pub time_limits: usize,
+    /// Means over the runs that reached the target (`None` when none did).
+    pub mean_efficiency: Option<f64>,
+    pub mean_ro_rad_s: Option<f64>,
+    pub mean_lt_m: Option<f64>,
+}
+
+impl SuiteSummaryRow {
+    /// Reached / runs on [0, 1]; 0 for no runs.
+    pub fn success_rate(&self) -> f64 {
+        if self.runs == 0 {
+            0.0
+        } else {
+            self.reached as f64 / self.runs as f64
+        }
+    }
+
+    fn of<'a>(
+        family: Option<Family>,
+        method: Method,
+        runs: impl Iterator<Item = &'a RunSummary>,
+    ) -> Self {
+        let runs: Vec<&RunSummary> = runs.collect();
+        let reached: Vec<&RunSummary> = runs.iter().copied().filter(|r| r.reached()).collect();
+        let mean = |values: Vec<f64>| {
+            let finite: Vec<f64> = values.into_iter().filter(|v| v.is_finite()).collect();
+            (!finite.is_empty()).then(|| finite.iter().sum::<f64>() / finite.len() as f64)
+        };
+        let timed_out = |reason: &str| {
+            runs.iter()
+                .filter(|r| r.outcome == "timed_out" && r.reason.as_deref() == Some(reason))
+                .count()
+        };
+        SuiteSummaryRow {
+            family,
+            method,
+            runs: runs.len(),
+            reached: reached.len(),
+            collided: runs.iter().filter(|r| r.outcome == "collided").count(),
+            loops: timed_out("loop"),
+            time_limits: timed_out("time_limit"),
+            mean_efficiency: mean(reached.iter().filter_map(|r| r.path_efficiency).collect()),
+            mean_ro_rad_s: mean(
+                reached
+                    .iter()
+                    .map(|r| r.rate_of_oscillations_rad_s)
+                    .collect(),
+            ),
+            mean_lt_m: mean(reached.iter().map(|r| r.course_length_m).collect()),
+        }
+    }
+}
+
+/// One row per family × method (families and methods in the given order, empty groups left
+/// out), then one overall row per method.
+pub fn summarize_suite(
+    runs: &[SuiteRun],
+    families: &[Family],
+    methods: &[Method],
+) -> Vec<SuiteSummaryRow> {
+    let mut rows = Vec::new();
+    for &family in families {
+        for &method in methods {
+            let group = runs
+                .iter()
+                .filter(|r| r.family == family && r.summary.method == method);
+            let row = SuiteSummaryRow::of(Some(family), method, group.map(|r| &r.summary));
+            if row.runs > 0 {
+                rows.push(row);
+            }
+        }
+    }
+    for &method in methods {
+        let group = runs.iter().filter(|r| r.summary.method == method);
+        rows.push(SuiteSummaryRow::of(None, method, group.map(|r| &r.summary)));
+    }
+    rows
+}
+
+/// The summary as an aligned text table (`all` in the family column for the overall rows).
+pub fn suite_table(rows: &[SuiteSummaryRow]) -> String {
+    let fmt = |v: Option<f64>, decimals: usize| match v {
+        Some(v) => format!("{v:.decimals$}"),
+        None => "-".to_string(),
+    };
+    let header = [
+        "family",
+        "method",
+        "runs",
+        "success",
+        "collided",
+        "loops",
+        "time limit",
+        "mean Lopt/Lt",
+        "mean Ro (rad/s)",
+        "mean Lt (m)",
+    ];
+    let body: Vec<[String; 10]> = rows
+        .iter()
+        .map(|s| {
+            [
+                s.family.map_or("all", Family::name).to_string(),
+                s.method.name().to_string(),
+                s.runs.to_string(),
+                format!("{:.1} %", 100.0 * s.success_rate()),
+                s.collided.to_string(),
+                s.loops.to_string(),
+                s.time_limits.to_string(),
+                fmt(s.mean_efficiency, 3),
+                fmt(s.mean_ro_rad_s, 3),
+                fmt(s.mean_lt_m, 2),
+            ]
+        })
+        .collect();
+    let mut widths = header.map(|h| h.chars().count());
+    for row in &body {
+        for (w, cell) in widths.iter_mut().zip(row) {
+            *w = (*w).max(cell.chars().count());
+        }
+    }
+    let line = |cells: &[String]| {
+        let mut text = String::new();
+        for (i, (cell, width)) in cells.iter().zip(widths).enumerate() {
+            let pad = " ".repeat(width - cell.chars().count());
+            if i < 2 {
+                text.push_str(cell);
+                text.push_str(&pad);
+            } else {
+                text.push_str(&pad);
+                text.push_str(cell);
+            }
+            text.push_str("  ");
+        }
+        text.trim_end().to_string() + "\n"
+    };
+    let rule = "-".repeat(widths.iter().sum::<usize>() + 2 * (widths.len() - 1)) + "\n";
+    let mut table = line(&header.map(String::from));
+    table.push_str(&rule);
+    for (i, row) in body.iter().enumerate() {
+        if rows[i].family.is_none() && i > 0 && rows[i - 1].family.is_some() {
+            table.push_str(&rule);
+        }
+        table.push_str(&line(row));
+    }
+    table
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run(
+        family: Family,
+        method: Method,
+        outcome: &'static str,
+        reason: Option<&str>,
+    ) -> SuiteRun {
+        let mut summary = RunSummary {
+            scenario: format!("{family} 1"),
+            method,
+            seed: 0,
+            outcome,
+            reason: reason.map(String::from),
+            course_length_m: 10.0,
+            path_length_m: 10.0,
+            course_duration_s: 30.0,
+            rate_of_oscillations_rad_s: 0.2,
+            total_turning_rad: 3.0,
+            turning_per_metre_rad_m: 0.3,
+            steps: 3000,
+            min_clearance_m: 0.3,
+            escapes: 0,
+            virtual_obstacles: 0,
+            time_per_behaviour_s: [0.0; 4],
+            wall_time_s: 0.0,
+            optimal_length_m: None,
+            path_efficiency: None,
+        };
+        summary.set_optimal_length(Some(8.0));
+        SuiteRun {
+            family,
+            layout_seed: 1,
+            summary,
+        }
+    }
+
+    #[test]
+    fn summary_counts_outcomes_per_family_and_overall() {
+        let runs = vec![
+            run(Family::UTrap, Method::Proposed, "reached", None),
+            run(Family::UTrap, Method::Proposed, "timed_out", Some("loop")),
+            run(
+                Family::UTrap,
+                Method::Baseline,
+                "collided",
+                Some("obstacle 1"),
+            ),
+            run(
+                Family::Comb,
+                Method::Proposed,
+                "timed_out",
+                Some("time_limit"),
+            ),
+        ];
+        let rows = summarize_suite(
+            &runs,
+            &[Family::UTrap, Family::Comb],
+            &[Method::Proposed, Method::Baseline],
+        );
+        // u-trap × 2 methods, comb × proposed (baseline has no runs there), 2 overall rows.
+        assert_eq!(rows.len(), 5);
+        assert_eq!((rows[0].runs, rows[0].reached, rows[0].loops), (2, 1, 1));
+        assert_eq!(rows[0].mean_efficiency, Some(0.8));
+        assert_eq!(rows[1].collided, 1);
+        assert_eq!(rows[2].time_limits, 1);
+        assert_eq!(rows[3].family, None);
+        assert_eq!(rows[3].runs, 3);
+        assert!((rows[3].success_rate() - 1.0 / 3.0).abs() < 1e-12);
+        let table = suite_table(&rows);
+        assert!(table.contains("u-trap") && table.contains("all"));
+        let mut csv = Vec::new();
+        write_suite_csv(&runs, &mut csv).unwrap();
+        let text = String::from_utf8(csv).unwrap();
+        assert!(text.starts_with("family,scenario,method,seed,outcome"));
+        assert_eq!(text.lines().count(), 5);
+        assert!(
+            text.lines()
+                .nth(1)
+                .unwrap()
+                .starts_with("u-trap,u-trap 1,proposed,0,reached")
+        );
+    }
+}

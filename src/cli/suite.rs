@@ -1,0 +1,265 @@
+//! `fuzzynav suite`: every navigation family × layouts × seeds × methods in parallel, a table
+//! per family and method, and on request a CSV, a success-rate chart, the generated layouts and
+//! a PNG + RON of every failing run. Writes no file that was not asked for.
+
+use std::collections::HashMap;
+use std::fs::File;
+use std::io::BufWriter;
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+
+use anyhow::Context;
+
+use super::batch::parse_seeds;
+use super::render::parse_size;
+use crate::batch::chart::write_success_chart;
+use crate::batch::families::Family;
+use crate::batch::generate::GeneratorParams;
+use crate::batch::jitter::{DEFAULT_MAX_DRAWS, Jitter};
+use crate::batch::runner::BatchConfig;
+use crate::batch::suite::{
+    SuiteConfig, SuiteLayout, SuiteReport, run_file_stem, run_scenario_file, run_suite,
+    suite_table, summarize_suite, write_suite_csv,
+};
+use crate::experiment::{RunSummary, build_simulation};
+use crate::nav::{Controllers, Method};
+
+/// Arguments of `fuzzynav suite`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct SuiteArgs {
+    /// Families to run, comma-separated (default: all).
+    #[arg(long, value_enum, value_delimiter = ',')]
+    pub families: Vec<Family>,
+    /// Layouts per family.
+    #[arg(long, default_value_t = 200)]
+    pub layouts: u64,
+    /// First layout seed: the layouts of every family use seeds BASE..BASE+layouts.
+    #[arg(long, default_value_t = 1000, value_name = "BASE")]
+    pub layout_seed: u64,
+    /// Run seeds per layout: `A..B` (B excluded), `A..=B`, or one seed.
+    #[arg(long, value_parser = parse_seeds, default_value = "0..2")]
+    pub seeds: Range<u64>,
+    /// Methods to run, comma-separated.
+    #[arg(
+        long,
+        value_enum,
+        value_delimiter = ',',
+        default_value = "proposed,baseline"
+    )]
+    pub methods: Vec<Method>,
+    /// Sonar range noise standard deviation (m).
+    #[arg(long, default_value_t = 0.02, value_name = "M")]
+    pub sonar_noise: f64,
+    /// Move the start by up to this much (m, uniform in a disc), per run.
+    #[arg(long, default_value_t = 0.2, value_name = "M")]
+    pub start_jitter: f64,
+    /// Move the target by up to this much (m), per run.
+    #[arg(long, default_value_t = 0.2, value_name = "M")]
+    pub target_jitter: f64,
+    /// Translate each obstacle by up to this much (m), per run.
+    #[arg(long, default_value_t = 0.0, value_name = "M")]
+    pub obstacle_jitter: f64,
+    /// Draws of a jittered layout before it is skipped.
+    #[arg(long, default_value_t = DEFAULT_MAX_DRAWS)]
+    pub max_draws: u32,
+    /// Time limit of every run (s).
+    #[arg(long, default_value_t = 300.0)]
+    pub max_time: f64,
+    /// Worker threads (default: one per core).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// CSV output, one row per run (the batch columns with `family` in front).
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+    /// Bar chart (PNG) of the success rate per family, one bar per method.
+    #[arg(long, value_name = "FILE.png")]
+    pub chart: Option<PathBuf>,
+    /// For every run that failed: `FAMILY_LAYOUTSEED_METHOD_SEED.png` (its final state) and
+    /// `.ron` (its jittered scenario, method and seed, for `fuzzynav run`) in this folder.
+    #[arg(long, value_name = "DIR")]
+    pub render_failures: Option<PathBuf>,
+    /// Size of the failure renders, WIDTHxHEIGHT.
+    #[arg(long, default_value = "1280x800", value_parser = parse_size)]
+    pub render_size: (u32, u32),
+    /// Render the failures with the software rasterizer (as `fuzzynav render --software`).
+    #[arg(long)]
+    pub software: bool,
+    /// Write the generated layouts (before jitter) as `FAMILY_SEED.ron` to this folder.
+    #[arg(long, value_name = "DIR")]
+    pub save_layouts: Option<PathBuf>,
+    /// Never draw the progress bar.
+    #[arg(long)]
+    pub no_progress: bool,
+}
+
+impl SuiteArgs {
+    /// The library configuration of these arguments.
+    pub fn config(&self) -> SuiteConfig {
+        let families = if self.families.is_empty() {
+            Family::ALL.to_vec()
+        } else {
+            self.families.clone()
+        };
+        SuiteConfig {
+            families,
+            layouts: self.layouts,
+            layout_seed: self.layout_seed,
+            generator: GeneratorParams {
+                max_time_s: self.max_time,
+                ..GeneratorParams::default()
+            },
+            batch: BatchConfig {
+                methods: self.methods.clone(),
+                seeds: self.seeds.clone(),
+                jitter: Jitter {
+                    start_m: self.start_jitter,
+                    target_m: self.target_jitter,
+                    obstacle_m: self.obstacle_jitter,
+                    sonar_noise_std_m: Some(self.sonar_noise),
+                    max_draws: self.max_draws,
+                },
+                threads: self.threads,
+                progress: !self.no_progress,
+                reference: true,
+            },
+        }
+    }
+}
+
+/// Creates the parent folder of an output file.
+fn create_parent(path: &Path) -> anyhow::Result<()> {
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    }
+    Ok(())
+}
+
+/// Runs the subcommand.
+pub fn run(args: &SuiteArgs) -> anyhow::Result<()> {
+    let config = args.config();
+    let controllers = Controllers::defaults().context("the embedded controllers")?;
+    let report = run_suite(&config, &controllers)?;
+    let summary = summarize_suite(&report.runs, &config.families, &config.batch.methods);
+    print!("{}", suite_table(&summary));
+    println!(
+        "{} runs ({} families x {} layouts x {} seeds x {} methods) in {:.1} s on {} threads \
+         ({:.1} runs/s); layouts generated in {:.2} s",
+        report.runs.len(),
+        config.families.len(),
+        config.layouts,
+        config.batch.seeds.end - config.batch.seeds.start,
+        config.batch.methods.len(),
+        report.batch.wall_time_s,
+        report.batch.threads,
+        report.runs.len() as f64 / report.batch.wall_time_s.max(1e-9),
+        report.generation_s,
+    );
+    for (family, seed, error) in &report.generation_failures {
+        eprintln!("warning: {family} layout {seed} not generated: {error}");
+    }
+    if !report.batch.skipped.is_empty() {
+        println!(
+            "skipped {} (layout, seed) pairs whose jitter failed validation or closed the way {} \
+             times in a row",
+            report.batch.skipped.len(),
+            config.batch.jitter.max_draws
+        );
+    }
+    if let Some(path) = &args.csv {
+        create_parent(path)?;
+        let file = File::create(path).with_context(|| format!("creating {}", path.display()))?;
+        write_suite_csv(&report.runs, BufWriter::new(file))
+            .with_context(|| format!("writing {}", path.display()))?;
+        println!("rows in {}", path.display());
+    }
+    if let Some(path) = &args.chart {
+        create_parent(path)?;
+        write_success_chart(&summary, &config.families, &config.batch.methods, path)
+            .with_context(|| format!("writing {}", path.display()))?;
+        println!("chart in {}", path.display());
+    }
+    if let Some(dir) = &args.save_layouts {
+        save_layouts(&report.layouts, dir)?;
+        println!("{} layouts in {}", report.layouts.len(), dir.display());
+    }
+    if let Some(dir) = &args.render_failures {
+        let count = render_failures(&report, &config, &controllers, dir, args)?;
+        println!("{count} failing runs rendered to {}", dir.display());
+    }
+    for error in &report.batch.errors {
+        eprintln!("error: {error}");
+    }
+    anyhow::ensure!(
+        report.batch.errors.is_empty(),
+        "{} runs could not be built",
+        report.batch.errors.len()
+    );
+    Ok(())
+}
+
+/// Writes every generated layout as `FAMILY_SEED.ron`.
+fn save_layouts(layouts: &[SuiteLayout], dir: &Path) -> anyhow::Result<()> {
+    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    for layout in layouts {
+        let name = format!("{}_{:06}.ron", layout.family.file_prefix(), layout.seed);
+        layout.scenario.save(&dir.join(name))?;
+    }
+    Ok(())
+}
+
+/// Reruns every failing run with its trace on (the same layout, method and seed, so the same
+/// course), saves its scenario and renders its final state; one renderer for all of them.
+fn render_failures(
+    report: &SuiteReport,
+    config: &SuiteConfig,
+    controllers: &Controllers,
+    dir: &Path,
+    args: &SuiteArgs,
+) -> anyhow::Result<usize> {
+    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    let layouts: HashMap<(Family, u64), &SuiteLayout> = report
+        .layouts
+        .iter()
+        .map(|layout| ((layout.family, layout.seed), layout))
+        .collect();
+    let mut renderer = None;
+    let mut count = 0;
+    for run in report.runs.iter().filter(|r| !r.summary.reached()) {
+        let Some(layout) = layouts.get(&(run.family, run.layout_seed)) else {
+            continue;
+        };
+        let (method, seed) = (run.summary.method, run.summary.seed);
+        let Some(scenario) = run_scenario_file(layout, method, seed, &config.batch) else {
+            continue;
+        };
+        let stem = run_file_stem(run);
+        scenario.save(&dir.join(format!("{stem}.ron")))?;
+        let mut sim = build_simulation(&scenario, method, None, controllers)?;
+        sim.run_to_end();
+        let again = RunSummary::from_simulation(&run.summary.scenario, method, seed, &sim, 0.0);
+        if again.outcome != run.summary.outcome {
+            eprintln!(
+                "warning: {stem}: the rerun ended {} where the suite's run ended {}",
+                again.outcome, run.summary.outcome
+            );
+        }
+        if renderer.is_none() {
+            let mut options = crate::render::HeadlessOptions::from_env();
+            options.software |= args.software;
+            renderer = Some(
+                crate::render::HeadlessRenderer::new(options)
+                    .context("starting the headless renderer")?,
+            );
+        }
+        if let Some(renderer) = renderer.as_mut() {
+            let overlay = sim.navigator_overlay();
+            let options = crate::render::RenderOptions::default();
+            let view = crate::render::SceneView::from_simulation(&sim, &overlay, &options);
+            let path = dir.join(format!("{stem}.png"));
+            crate::render::save_png(renderer, &view, args.render_size, &path)
+                .with_context(|| format!("rendering {}", path.display()))?;
+        }
+        count += 1;
+    }
+    Ok(count)
+}
