@@ -1,0 +1,155 @@
+//! The reduced navigation suite in `cargo test`: every family, 20 layouts, one seed, sonar
+//! noise 0.02 m and 0.2 m start/target jitter, driven by the proposed method, must stay above a
+//! per-family success floor without a single collision; and every family's generator must be
+//! deterministic and give valid, reachable layouts that differ from the other families'.
+
+use fuzzynav::batch::families::{Family, generate_family};
+use fuzzynav::batch::generate::GeneratorParams;
+use fuzzynav::batch::jitter::Jitter;
+use fuzzynav::batch::runner::BatchConfig;
+use fuzzynav::batch::shortest_path::{ReferenceOptions, scenario_shortest_path};
+use fuzzynav::batch::suite::{SuiteConfig, run_suite, suite_table, summarize_suite};
+use fuzzynav::nav::{Controllers, Method};
+use fuzzynav::scenario::Scenario;
+
+/// Success floor (fraction of runs that reach the target) of the proposed method per family on
+/// this test's suite. Each is 5 percentage points (one run of 20) below what the method
+/// achieved when the floors were set (2026-12-15, value in the comment; the same in debug and
+/// release builds); the engineer changing the navigation method will raise them as it improves.
+const FLOORS: &[(Family, f64)] = &[
+    (Family::Clutter, 0.80), // measured 0.85
+    (Family::UTrap, 0.70),   // measured 0.75
+    (Family::NestedU, 0.65), // measured 0.70
+    (Family::Spiral, 0.35),  // measured 0.40
+    (Family::Comb, 0.45),    // measured 0.50
+    (Family::DeadEnd, 0.60), // measured 0.65
+    (Family::Doorway, 0.45), // measured 0.50
+    (Family::Corner, 0.90),  // measured 0.95
+    (Family::Poles, 0.45),   // measured 0.50
+    (Family::Mixed, 0.25),   // measured 0.30
+];
+
+/// Layouts per family and the first layout seed (the same as `fuzzynav suite`'s default).
+const LAYOUTS: u64 = 20;
+const LAYOUT_SEED: u64 = 1000;
+
+fn suite_config(families: Vec<Family>, methods: Vec<Method>, layouts: u64) -> SuiteConfig {
+    SuiteConfig {
+        families,
+        layouts,
+        layout_seed: LAYOUT_SEED,
+        generator: GeneratorParams::default(),
+        batch: BatchConfig {
+            methods,
+            seeds: 0..1,
+            jitter: Jitter {
+                start_m: 0.2,
+                target_m: 0.2,
+                sonar_noise_std_m: Some(0.02),
+                ..Jitter::default()
+            },
+            threads: None,
+            progress: false,
+            reference: true,
+        },
+    }
+}
+
+#[test]
+fn every_family_meets_its_floor_without_collisions() {
+    let families: Vec<Family> = FLOORS.iter().map(|(f, _)| *f).collect();
+    assert_eq!(families.len(), Family::ALL.len(), "a family has no floor");
+    let config = suite_config(families.clone(), vec![Method::Proposed], LAYOUTS);
+    let controllers = Controllers::defaults().unwrap();
+    let report = run_suite(&config, &controllers).unwrap();
+    assert!(
+        report.generation_failures.is_empty(),
+        "{:?}",
+        report.generation_failures
+    );
+    assert!(report.batch.errors.is_empty(), "{:?}", report.batch.errors);
+    let rows = summarize_suite(&report.runs, &families, &[Method::Proposed]);
+    let table = suite_table(&rows);
+    println!("{table}");
+    for &(family, floor) in FLOORS {
+        let row = rows
+            .iter()
+            .find(|r| r.family == Some(family))
+            .unwrap_or_else(|| panic!("{family}: no runs\n{table}"));
+        assert_eq!(row.runs as u64, LAYOUTS, "{family}: runs skipped\n{table}");
+        assert_eq!(row.collided, 0, "{family}: collisions\n{table}");
+        assert!(
+            row.success_rate() >= floor,
+            "{family}: success {:.2} below the floor {floor}\n{table}",
+            row.success_rate()
+        );
+    }
+}
+
+#[test]
+fn generators_are_deterministic_valid_reachable_and_distinct() {
+    let params = GeneratorParams::default();
+    let reference = ReferenceOptions {
+        margin: params.reachability_margin,
+        ..ReferenceOptions::default()
+    };
+    for seed in 0..5 {
+        let layouts: Vec<Scenario> = Family::ALL
+            .iter()
+            .map(|&family| {
+                let a = generate_family(family, &params, seed).unwrap();
+                let b = generate_family(family, &params, seed).unwrap();
+                assert_eq!(a, b, "{family} seed {seed} is not deterministic");
+                assert!(
+                    a.validate().is_ok(),
+                    "{family} seed {seed}: {:?}",
+                    a.issues()
+                );
+                assert!(
+                    scenario_shortest_path(&a, &reference).is_some(),
+                    "{family} seed {seed} is unreachable"
+                );
+                let text = a.to_ron_string();
+                assert_eq!(Scenario::from_ron_str(&text, "family.ron").unwrap(), a);
+                a
+            })
+            .collect();
+        for (i, a) in layouts.iter().enumerate() {
+            for b in &layouts[i + 1..] {
+                assert_ne!(a.obstacles, b.obstacles, "{} and {} agree", a.name, b.name);
+            }
+        }
+    }
+    let a = generate_family(Family::UTrap, &params, 1).unwrap();
+    assert_ne!(a, generate_family(Family::UTrap, &params, 2).unwrap());
+}
+
+#[test]
+fn rows_and_layouts_do_not_depend_on_threads_or_method() {
+    let families = vec![Family::UTrap, Family::Doorway];
+    let methods = vec![Method::Proposed, Method::Baseline];
+    let run = |threads| {
+        let mut config = suite_config(families.clone(), methods.clone(), 3);
+        config.batch.threads = Some(threads);
+        let report = run_suite(&config, &Controllers::defaults().unwrap()).unwrap();
+        report
+            .runs
+            .into_iter()
+            .map(|mut r| {
+                r.summary.wall_time_s = 0.0;
+                r
+            })
+            .collect::<Vec<_>>()
+    };
+    let (one, two) = (run(1), run(2));
+    assert_eq!(one, two);
+    assert_eq!(one.len(), 2 * 3 * 2);
+    // Paired: both methods ran the same layouts, with the same reference length.
+    let by_method = |method| {
+        one.iter()
+            .filter(|r| r.summary.method == method)
+            .map(|r| (r.family, r.layout_seed, r.summary.optimal_length_m))
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(by_method(Method::Proposed), by_method(Method::Baseline));
+}
