@@ -25,7 +25,7 @@ const FLOORS: &[(Family, f64)] = &[
     (Family::DeadEnd, 0.60), // measured 0.65
     (Family::Doorway, 0.45), // measured 0.50
     (Family::Corner, 0.90),  // measured 0.95
-    (Family::Poles, 0.45),   // measured 0.50
+    (Family::Poles, 0.40),   // measured 0.45
     (Family::Mixed, 0.25),   // measured 0.30
 ];
 

@@ -1,8 +1,9 @@
 //! `poles`: a corridor 3–6 m wide between two walls that span the arena, filled with small
 //! round poles; the start is at one end, the target at the other. The poles come from a
 //! cellular automaton on 0.15 m cells (random fill 40–47 %, 2–4 smoothing steps of the
-//! 4-5 rule), each connected blob becoming one pole at its centroid (radius 0.07–0.3 m from its
-//! area), thinned so that no two poles are closer than 0.5 m; 8–150 poles. The layout must be
+//! 4-5 rule); each connected blob becomes poles of radius 0.07–0.3 m (from its area): one at its
+//! centroid, then one on each of its cells that keeps 0.5 m from every pole so far (a small
+//! blob gives one pole, a large one a cluster); 8–150 poles. The layout must be
 //! reachable for a disc twice the body's size, so there is always a way with gaps of at least
 //! two body diameters. Tests dense, noisy sonar returns and narrow gaps.
 
@@ -78,8 +79,8 @@ impl Grid {
         }
     }
 
-    /// The 8-connected blobs, as (centroid in cell units, cell count), in scan order.
-    fn blobs(&self) -> Vec<(DVec2, usize)> {
+    /// The 8-connected blobs, each as its cells (column, row) in flood order, in scan order.
+    fn blobs(&self) -> Vec<Vec<DVec2>> {
         let mut seen = vec![false; self.cells.len()];
         let mut blobs = Vec::new();
         for start in 0..self.cells.len() {
@@ -88,11 +89,10 @@ impl Grid {
             }
             seen[start] = true;
             let mut stack = vec![start];
-            let (mut sum, mut count) = (DVec2::ZERO, 0usize);
+            let mut cells = Vec::new();
             while let Some(index) = stack.pop() {
                 let (column, row) = (index % self.columns, index / self.columns);
-                sum += DVec2::new(column as f64, row as f64);
-                count += 1;
+                cells.push(DVec2::new(column as f64, row as f64));
                 for dr in -1..=1isize {
                     for dc in -1..=1isize {
                         let (c, r) = (column as isize + dc, row as isize + dr);
@@ -106,7 +106,7 @@ impl Grid {
                     }
                 }
             }
-            blobs.push((sum / count as f64, count));
+            blobs.push(cells);
         }
         blobs
     }
@@ -137,15 +137,20 @@ pub(super) fn draw(rng: &mut Pcg64Mcg, body_radius: f64) -> Option<Layout> {
         grid = grid.smooth();
     }
     let mut poles: Vec<(DVec2, f64)> = Vec::new();
-    for (cell, count) in grid.blobs() {
-        let area = count as f64 * CELL * CELL;
+    for cells in grid.blobs() {
+        let area = cells.len() as f64 * CELL * CELL;
         let radius = (0.6 * (area / std::f64::consts::PI).sqrt()).clamp(0.07, 0.3);
-        let center = field_lo + (cell + DVec2::splat(0.5)) * CELL;
-        let apart = poles
-            .iter()
-            .all(|(c, r)| c.distance(center) - r - radius >= MIN_GAP);
-        if apart {
-            poles.push((center, radius));
+        let centroid = cells.iter().copied().sum::<DVec2>() / cells.len() as f64;
+        // The centroid first, then every cell of the blob, each kept when it is apart from
+        // the poles kept so far: a small blob becomes one pole, a large one a cluster.
+        for cell in std::iter::once(centroid).chain(cells) {
+            let center = field_lo + (cell + DVec2::splat(0.5)) * CELL;
+            let apart = poles
+                .iter()
+                .all(|(c, r)| c.distance(center) - r - radius >= MIN_GAP);
+            if apart {
+                poles.push((center, radius));
+            }
         }
     }
     if !(MIN_POLES..=MAX_POLES).contains(&poles.len()) {
