@@ -202,6 +202,11 @@ impl OccupancyMemory {
             .is_some_and(|i| self.occupied[i] || self.hard[i] > 0)
     }
 
+    /// Whether no reading has ever told anything about the cell.
+    pub fn is_unknown(&self, cell: Cell) -> bool {
+        self.index(cell).is_none_or(|i| self.evidence[i] == 0.0)
+    }
+
     /// The proximity cost of a cell (0 far from every remembered obstacle).
     pub fn proximity(&self, cell: Cell) -> u16 {
         self.index(cell).map_or(0, |i| self.soft[i])

@@ -24,6 +24,11 @@ pub struct PlannerParams {
     pub hard_cost: f64,
     /// At most this many cells are expanded per search.
     pub max_expansions: usize,
+    /// Cost factor of a cell no reading has covered yet. Above 1, a route prefers the way
+    /// the robot has seen open to an equally short guess through unseen space, so it probes
+    /// fewer pockets on the way along a comb or a wall of dead ends; the heuristic stays
+    /// admissible because seen cells still cost 1.
+    pub unknown_cost: f64,
 }
 
 impl Default for PlannerParams {
@@ -32,6 +37,7 @@ impl Default for PlannerParams {
             proximity_cost: 0.03,
             hard_cost: 6.0,
             max_expansions: 60_000,
+            unknown_cost: 1.3,
         }
     }
 }
@@ -155,8 +161,13 @@ impl Planner {
                     continue;
                 }
                 let metres = length * cell_size;
+                let unknown = if memory.is_unknown(n) {
+                    self.params.unknown_cost
+                } else {
+                    1.0
+                };
                 let mut step = metres
-                    * (1.0 + self.params.proximity_cost * f64::from(memory.proximity(n)));
+                    * (unknown + self.params.proximity_cost * f64::from(memory.proximity(n)));
                 if memory.is_blocked(n) && !current_blocked {
                     step += self.params.hard_cost;
                 }

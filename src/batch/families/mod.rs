@@ -265,11 +265,19 @@ fn to_scenario(family: Family, params: &GeneratorParams, seed: u64, layout: Layo
         sonar: params.sonar.clone(),
         method: Method::default(),
         seed,
-        max_time_s: params.max_time_s,
+        max_time_s: params.max_time_s * time_scale(arena),
         dt_s: DEFAULT_DT_S,
         arrival_radius: DEFAULT_ARRIVAL_RADIUS,
-        loop_timeout_s: params.loop_timeout_s,
+        loop_timeout_s: params.loop_timeout_s.map(|t| t * time_scale(arena)),
     }
+}
+
+/// The generator's time limits are made for the paper's 12 × 8 m arena; a family's larger
+/// arena gets them scaled by its diagonal, so that the loop window still catches a robot
+/// going round in circles but not one exploring an 8 m dead end and coming back out.
+fn time_scale(arena: DVec2) -> f64 {
+    let paper = DVec2::new(12.0, 8.0).length();
+    (arena.length() / paper).max(1.0)
 }
 
 #[cfg(test)]
