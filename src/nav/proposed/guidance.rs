@@ -27,6 +27,9 @@ pub struct GuidanceParams {
     pub replan_period: f64,
     /// A robot this far from its route has left it: plan again.
     pub off_route: f64,
+    /// A route planned anew replaces the one being followed only when it costs less than
+    /// this share of what is left of the old one.
+    pub switch_factor: f64,
     /// The target is steered to directly only while the straight way to it keeps off every
     /// remembered obstacle by about 0.3 m (proximity at most this; past the first 0.5 m,
     /// which the robot's own surroundings decide). Nearer passes go by the route, which runs
@@ -43,6 +46,7 @@ impl Default for GuidanceParams {
             min_lookahead: 0.5,
             replan_period: 1.0,
             off_route: 0.8,
+            switch_factor: 0.8,
             direct_max_proximity: 12,
         }
     }
@@ -126,11 +130,12 @@ impl Guidance {
         }
     }
 
-    /// Whether memory leaves any way from `from` to `to`.
-    pub fn can_reach(&mut self, from: DVec2, to: DVec2) -> bool {
+    /// The cost of the cheapest way memory leaves from `from` to `to`: `None` when there is
+    /// none, `Some(0)` before the first reading.
+    pub fn route_cost(&mut self, from: DVec2, to: DVec2) -> Option<f64> {
         match self.memory.as_ref() {
-            Some(memory) => self.planner.plan(memory, from, to).is_some(),
-            None => true,
+            Some(memory) => self.planner.plan(memory, from, to).map(|route| route.cost),
+            None => Some(0.0),
         }
     }
 
@@ -170,18 +175,33 @@ impl Guidance {
             self.heading = Heading::Direct;
             return self.heading;
         }
-        let keep = self.route.as_ref().is_some_and(|route| {
+        let usable = self.route.as_ref().is_some_and(|route| {
             route.points.last().is_some_and(|end| end.distance(target) < 0.05)
-                && time - self.planned_at < self.params.replan_period
                 && (route.revision == memory.revision()
                     || route_still_open(memory, route, self.progress))
                 && distance_to_route(route, self.progress, position) < self.params.off_route
         });
-        if !keep {
+        if !usable {
             self.planned_at = time;
             self.plans += 1;
             self.route = self.planner.plan(memory, position, target);
             self.progress = 0;
+        } else if time - self.planned_at >= self.params.replan_period {
+            // Memory has grown since: look for a better way, but only switch to one that is
+            // clearly cheaper than what is left of this one, so the echo noise of a pole
+            // field does not flip the robot between two ways round every second.
+            self.planned_at = time;
+            if let (Some(current), Some(candidate)) = (
+                self.route.as_ref(),
+                self.planner.plan(memory, position, target),
+            ) {
+                let remaining = remaining_cost(memory, self.planner.params(), current, self.progress, position);
+                if candidate.cost < self.params.switch_factor * remaining {
+                    self.plans += 1;
+                    self.route = Some(candidate);
+                    self.progress = 0;
+                }
+            }
         }
         self.heading = match self.route.as_ref() {
             Some(route) => Heading::Route(lookahead_point(
@@ -195,6 +215,34 @@ impl Guidance {
         };
         self.heading
     }
+}
+
+/// What is left of a route from the robot on, priced as the planner prices a step now.
+fn remaining_cost(
+    memory: &OccupancyMemory,
+    params: &PlannerParams,
+    route: &Route,
+    progress: usize,
+    position: DVec2,
+) -> f64 {
+    let from = progress.min(route.points.len() - 1);
+    let mut previous = position;
+    let mut cost = 0.0;
+    for &point in &route.points[from..] {
+        let cell = memory.cell_of(point);
+        let unknown = if memory.is_unknown(cell) {
+            params.unknown_cost
+        } else {
+            1.0
+        };
+        cost += previous.distance(point)
+            * (unknown + params.proximity_cost * f64::from(memory.proximity(cell)));
+        if memory.is_blocked(cell) {
+            cost += params.hard_cost;
+        }
+        previous = point;
+    }
+    cost
 }
 
 /// Whether no point of the route ahead of `from` has become occupied.

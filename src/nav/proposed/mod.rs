@@ -73,6 +73,11 @@ impl Default for ProposedConfig {
     }
 }
 
+/// A virtual obstacle may lengthen the remembered way to the target by at most this factor...
+const VO_DETOUR_FACTOR: f64 = 1.2;
+/// ... plus this much (m).
+const VO_DETOUR_SLACK: f64 = 1.0;
+
 /// Fuzzy behaviour control + virtual obstacle navigation (the proposed method).
 #[derive(Debug, Clone)]
 pub struct ProposedNavigator {
@@ -309,9 +314,11 @@ impl Navigator for ProposedNavigator {
 }
 
 impl ProposedNavigator {
-    /// With guidance, a virtual obstacle just activated is written into memory, unless it would
-    /// close the last way to the target there: then it is not the mouth of a trap but the
-    /// only way on (a hook whose mouth was misjudged), and it is discarded.
+    /// With guidance, a virtual obstacle just activated is written into memory, unless it
+    /// makes the way to the target there markedly longer: a virtual obstacle across the real
+    /// mouth of a trap closes only what memory already knows is a dead end, so the cheapest
+    /// route hardly changes; one that lengthens it closes a way on (a hook or a comb whose
+    /// mouth was misjudged), and it is discarded.
     fn admit_virtual_obstacle(&mut self, position: DVec2, target: DVec2) {
         let Some(guidance) = self.guidance.as_mut() else {
             return;
@@ -326,9 +333,13 @@ impl ProposedNavigator {
         else {
             return;
         };
+        let Some(before) = guidance.route_cost(position, target) else {
+            return;
+        };
         let mut trial = guidance.clone();
         trial.remember_virtual_obstacle(&points);
-        if trial.can_reach(position, target) {
+        let after = trial.route_cost(position, target);
+        if after.is_some_and(|after| after <= VO_DETOUR_FACTOR * before + VO_DETOUR_SLACK) {
             *guidance = trial;
         } else {
             self.virtual_obstacles.discard_last();
