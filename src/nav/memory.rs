@@ -342,6 +342,19 @@ impl OccupancyMemory {
         }
     }
 
+    /// The evidence of the cell holding `point`, if it is in the grid (to restore it later).
+    pub fn evidence_at(&self, point: DVec2) -> Option<f32> {
+        self.index(self.cell_of(point)).map(|i| self.evidence[i])
+    }
+
+    /// Sets the evidence of the cell holding `point` (undoing a [`Self::mark_occupied`]).
+    pub fn restore_evidence(&mut self, point: DVec2, value: f32) {
+        let cell = self.cell_of(point);
+        if let Some(i) = self.index(cell) {
+            self.set_evidence(cell, i, value);
+        }
+    }
+
     /// Marks a cell occupied outright (a virtual obstacle, which the robot built itself).
     pub fn mark_occupied(&mut self, point: DVec2) {
         let cell = self.cell_of(point);

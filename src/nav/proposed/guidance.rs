@@ -27,6 +27,14 @@ pub struct GuidanceParams {
     pub replan_period: f64,
     /// A robot this far from its route has left it: plan again.
     pub off_route: f64,
+    /// A robot that has stayed within `stuck_radius` of one point for `stuck_time` (s) while
+    /// the way on looked open cannot pass where memory says it can (a gap too tight for the
+    /// sonar-guided body, a doorway approached at a bad angle): the tightest point of the way
+    /// ahead, within `stuck_lookahead`, is closed with a virtual obstacle `closure_width` wide.
+    pub stuck_radius: f64,
+    pub stuck_time: f64,
+    pub stuck_lookahead: f64,
+    pub closure_width: f64,
     /// A route planned anew replaces the one being followed only when it costs less than
     /// this share of what is left of the old one.
     pub switch_factor: f64,
@@ -47,6 +55,10 @@ impl Default for GuidanceParams {
             replan_period: 1.0,
             off_route: 0.8,
             switch_factor: 0.8,
+            stuck_radius: 1.0,
+            stuck_time: 15.0,
+            stuck_lookahead: 3.0,
+            closure_width: 1.0,
             direct_max_proximity: 12,
         }
     }
@@ -76,6 +88,19 @@ pub struct Guidance {
     planned_at: f64,
     heading: Heading,
     plans: u32,
+    /// Where and when the robot last left the stuck radius.
+    anchor: Option<(DVec2, f64)>,
+    /// Passages closed because the robot could not pass them: the segment, and the evidence
+    /// its cells had before, so they can be reopened when memory closes every other way.
+    closures: Vec<Closure>,
+}
+
+/// A passage memory called open that the robot failed to pass, closed by the guidance layer.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Closure {
+    /// The closing segment across the way (m, world frame).
+    pub segment: [DVec2; 2],
+    restore: Vec<(DVec2, f32)>,
 }
 
 impl Guidance {
@@ -90,6 +115,8 @@ impl Guidance {
             planned_at: f64::NEG_INFINITY,
             heading: Heading::Direct,
             plans: 0,
+            anchor: None,
+            closures: Vec::new(),
         }
     }
 
@@ -114,6 +141,89 @@ impl Guidance {
     /// Routes planned so far.
     pub fn plans(&self) -> u32 {
         self.plans
+    }
+
+    /// The passages closed so far because the robot could not pass them.
+    pub fn closures(&self) -> &[Closure] {
+        &self.closures
+    }
+
+    /// Closes the tightest point of `way` (points ahead of the robot, nearest first) within
+    /// the stuck lookahead; false when nothing on it is near a remembered obstacle.
+    fn close_bottleneck(&mut self, position: DVec2, way: &[DVec2]) -> bool {
+        let Some(memory) = self.memory.as_mut() else {
+            return false;
+        };
+        let mut tightest: Option<(u16, usize)> = None;
+        for (k, &point) in way.iter().enumerate() {
+            if point.distance(position) > self.params.stuck_lookahead {
+                break;
+            }
+            let proximity = memory.proximity(memory.cell_of(point));
+            if proximity > 0 && tightest.is_none_or(|(best, _)| proximity > best) {
+                tightest = Some((proximity, k));
+            }
+        }
+        let Some((_, k)) = tightest else {
+            return false;
+        };
+        let before = way[k.saturating_sub(1)];
+        let after = way[(k + 1).min(way.len() - 1)];
+        let along = (after - before).normalize_or(DVec2::X);
+        let half = 0.5 * self.params.closure_width * along.perp();
+        let segment = [way[k] - half, way[k] + half];
+        let step = 0.5 * memory.params().cell;
+        let samples = (self.params.closure_width / step).ceil() as usize;
+        let mut restore = Vec::with_capacity(samples + 1);
+        for s in 0..=samples {
+            let point = segment[0].lerp(segment[1], s as f64 / samples as f64);
+            if let Some(value) = memory.evidence_at(point) {
+                restore.push((point, value));
+            }
+            memory.mark_occupied(point);
+        }
+        self.closures.push(Closure { segment, restore });
+        true
+    }
+
+    /// Reopens every closed passage (memory closed every other way).
+    fn reopen_all(&mut self) {
+        let Some(memory) = self.memory.as_mut() else {
+            return;
+        };
+        for closure in self.closures.drain(..).rev() {
+            for &(point, value) in closure.restore.iter().rev() {
+                memory.restore_evidence(point, value);
+            }
+        }
+    }
+
+    /// The stuck rule (see [`GuidanceParams::stuck_time`]); true when it closed a passage.
+    fn check_stuck(&mut self, position: DVec2, time: f64, target: DVec2) -> bool {
+        let Some((anchor, since)) = self.anchor else {
+            self.anchor = Some((position, time));
+            return false;
+        };
+        if anchor.distance(position) > self.params.stuck_radius {
+            self.anchor = Some((position, time));
+            return false;
+        }
+        if time - since < self.params.stuck_time {
+            return false;
+        }
+        self.anchor = Some((position, time));
+        let way: Vec<DVec2> = match (self.heading, self.route.as_ref()) {
+            (Heading::Route(_), Some(route)) => {
+                route.points[self.progress.min(route.points.len() - 1)..].to_vec()
+            }
+            _ => {
+                let samples = (position.distance(target) / 0.1).ceil().max(1.0) as usize;
+                (0..=samples)
+                    .map(|s| position.lerp(target, s as f64 / samples as f64))
+                    .collect()
+            }
+        };
+        self.close_bottleneck(position, &way)
     }
 
     /// Marks a virtual obstacle's polyline in memory, so routes respect it like a wall.
@@ -170,6 +280,12 @@ impl Guidance {
             self.heading = Heading::NoRoute;
             return self.heading;
         }
+        if self.check_stuck(position, time, target) {
+            self.route = None;
+        }
+        let Some(memory) = self.memory.as_ref() else {
+            return self.heading;
+        };
         if memory.segment_open(position, target, self.params.direct_max_proximity) {
             self.route = None;
             self.heading = Heading::Direct;
@@ -185,6 +301,12 @@ impl Guidance {
             self.planned_at = time;
             self.plans += 1;
             self.route = self.planner.plan(memory, position, target);
+            if self.route.is_none() && !self.closures.is_empty() {
+                self.reopen_all();
+                if let Some(memory) = self.memory.as_ref() {
+                    self.route = self.planner.plan(memory, position, target);
+                }
+            }
             self.progress = 0;
         } else if time - self.planned_at >= self.params.replan_period {
             // Memory has grown since: look for a better way, but only switch to one that is
@@ -203,6 +325,9 @@ impl Guidance {
                 }
             }
         }
+        let Some(memory) = self.memory.as_ref() else {
+            return self.heading;
+        };
         self.heading = match self.route.as_ref() {
             Some(route) => Heading::Route(lookahead_point(
                 memory,
