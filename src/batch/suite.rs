@@ -54,6 +54,7 @@ pub enum SuiteError {
 /// One generated layout of the suite.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SuiteLayout {
+    /// The family that drew it.
     pub family: Family,
     /// The seed it was generated from.
     pub seed: u64,
@@ -64,8 +65,11 @@ pub struct SuiteLayout {
 /// One run of the suite: the batch row with the family and layout it belongs to.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SuiteRun {
+    /// The family of the layout.
     pub family: Family,
+    /// The seed the layout was generated from.
     pub layout_seed: u64,
+    /// The batch row (its `scenario` is the layout's name, `FAMILY SEED`).
     pub summary: RunSummary,
 }
 
@@ -93,6 +97,9 @@ impl SuiteConfig {
         }
         if self.layouts == 0 {
             return Err(SuiteError::Invalid("at least one layout per family".into()));
+        }
+        if self.batch.threads == Some(0) {
+            return Err(SuiteError::Invalid("--threads must be at least 1".into()));
         }
         if self.layout_seed.checked_add(self.layouts).is_none() {
             return Err(SuiteError::Invalid("the layout seeds overflow".into()));
@@ -150,7 +157,7 @@ pub fn run_suite(
     config.validate()?;
     let mut builder = rayon::ThreadPoolBuilder::new();
     if let Some(threads) = config.batch.threads {
-        builder = builder.num_threads(threads.max(1));
+        builder = builder.num_threads(threads);
     }
     let pool = builder
         .build()
@@ -246,17 +253,24 @@ pub fn write_suite_csv(runs: &[SuiteRun], out: impl Write) -> csv::Result<()> {
 pub struct SuiteSummaryRow {
     /// `None` for the overall row of the method.
     pub family: Option<Family>,
+    /// The method of these runs.
     pub method: Method,
+    /// Runs in the group.
     pub runs: usize,
+    /// Runs that reached the target.
     pub reached: usize,
+    /// Runs that ended in a collision.
     pub collided: usize,
     /// Timed out because the loop detector fired.
     pub loops: usize,
     /// Timed out at the time limit.
     pub time_limits: usize,
-    /// Means over the runs that reached the target (`None` when none did).
+    /// Mean path efficiency L_optimal / Lt over the runs that reached the target (`None`
+    /// when none did).
     pub mean_efficiency: Option<f64>,
+    /// Mean Ro (rad/s) over the runs that reached the target.
     pub mean_ro_rad_s: Option<f64>,
+    /// Mean Lt (m) over the runs that reached the target.
     pub mean_lt_m: Option<f64>,
 }
 
