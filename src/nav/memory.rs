@@ -202,6 +202,13 @@ impl OccupancyMemory {
             .is_some_and(|i| self.occupied[i] || self.hard[i] > 0)
     }
 
+    /// Whether some cone has looked through the cell more often than echoes put something
+    /// there: an echo cannot have come from it.
+    pub fn is_seen_free(&self, point: DVec2) -> bool {
+        self.index(self.cell_of(point))
+            .is_some_and(|i| self.evidence[i] < 0.0)
+    }
+
     /// Whether no reading has ever told anything about the cell.
     pub fn is_unknown(&self, cell: Cell) -> bool {
         self.index(cell).is_none_or(|i| self.evidence[i] == 0.0)

@@ -73,6 +73,15 @@ impl Default for ProposedConfig {
     }
 }
 
+/// With wall leaving on, a current target farther off the heading than this (rad), behind
+/// the sonar field, is turned to on the spot: the counts are cleared so the behaviour
+/// controller chooses target reaching, whose rules for a target behind spin the robot. A disc
+/// turning in place sweeps nothing, and in a corridor as narrow as 1 m the obstacle-avoiding
+/// rules otherwise swung the robot left and right without ever completing the turn...
+const TURN_AROUND_START: f64 = 105.0 * std::f64::consts::PI / 180.0;
+/// ... until the target is this close to the heading (rad).
+const TURN_AROUND_END: f64 = 30.0 * std::f64::consts::PI / 180.0;
+
 /// A virtual obstacle may lengthen the remembered way to the target by at most this factor...
 const VO_DETOUR_FACTOR: f64 = 1.2;
 /// ... plus this much (m).
@@ -87,6 +96,8 @@ pub struct ProposedNavigator {
     guidance: Option<Guidance>,
     safety: Option<SafetyParams>,
     leave_when_open: bool,
+    /// Turning on the spot toward a target behind (see [`TURN_AROUND_START`]).
+    turning_around: bool,
     /// The target the controllers steered to at the last step.
     steering_target: Option<DVec2>,
     /// B_v of the previous step (the trigger looks one step back, paper-spec §5); also what
@@ -130,6 +141,7 @@ impl ProposedNavigator {
             guidance: config.guidance.map(Guidance::new),
             safety: config.safety,
             leave_when_open: config.leave_when_open,
+            turning_around: false,
             steering_target: None,
             previous_behaviour_value: 0.0,
             last_perception: None,
@@ -258,8 +270,17 @@ impl Navigator for ProposedNavigator {
             &previous_senses,
             SENSING_HYSTERESIS,
         );
+        if self.leave_when_open {
+            let phi = perception.phi_target.abs();
+            if phi > TURN_AROUND_START {
+                self.turning_around = true;
+            } else if phi < TURN_AROUND_END {
+                self.turning_around = false;
+            }
+        }
         let perception = if self.leave_when_open
-            && way_open_with_memory(
+            && (self.turning_around
+                || way_open_with_memory(
                 &perception,
                 input.sonar,
                 body_radius,
@@ -267,7 +288,7 @@ impl Navigator for ProposedNavigator {
                     .as_ref()
                     .and_then(Guidance::memory)
                     .map(|memory| (memory, pose)),
-            )
+                ))
         {
             perception.with_senses([false; crate::sim::SONAR_COUNT])
         } else {

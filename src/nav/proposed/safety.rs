@@ -74,9 +74,10 @@ pub fn limit(
     if !near || v == 0.0 {
         return speeds;
     }
-    let obstacle_points = candidate_points(readings, sonar, reach);
+    let (points, count) = candidate_points(readings, sonar, reach, memory.map(|m| (m, pose)));
+    let obstacle_points = &points[..count];
     let clearance = robot.body_radius + params.margin;
-    let clear = |v: f64, w: f64| path_clear(&obstacle_points, v, w, params.horizon, clearance);
+    let clear = |v: f64, w: f64| path_clear(obstacle_points, v, w, params.horizon, clearance);
     if clear(v, w) {
         return speeds;
     }
@@ -87,7 +88,7 @@ pub fn limit(
     }
     // Slowing alone does not free the way: turn away from the nearest point the readings allow
     // an obstacle at, as little as works, and creep on.
-    let away = nearest_side(&obstacle_points);
+    let away = nearest_side(obstacle_points);
     let w_max = robot.max_angular_speed();
     for turn in TURN_FRACTIONS {
         for fraction in [0.6, 0.3] {
@@ -146,21 +147,48 @@ fn turn_or(w: f64, min_turn: f64, readings: &SonarReadings) -> f64 {
     }
 }
 
-/// Points on each near cone's arc at its reading, in the robot frame (x ahead, y left).
-fn candidate_points(readings: &SonarReadings, sonar: &SonarRing, reach: f64) -> Vec<DVec2> {
+/// At most this many candidate points (every arc sample of every cone).
+const MAX_POINTS: usize = crate::sim::SONAR_COUNT * ARC_SAMPLES.len();
+
+/// Points on each near cone's arc at its reading, in the robot frame (x ahead, y left). A
+/// sonar does not tell where on its arc the echo came from, so every sample counts, except
+/// those memory has seen through: in a 1 m corridor the samples of the ±30° cones nearest the
+/// axis otherwise stood in the corridor's middle, and the robot crawled at a tenth of its
+/// speed. When memory rules out a whole arc (it disagrees with the reading), all of it counts.
+fn candidate_points(
+    readings: &SonarReadings,
+    sonar: &SonarRing,
+    reach: f64,
+    memory: Option<(&OccupancyMemory, Pose)>,
+) -> ([DVec2; MAX_POINTS], usize) {
     let params = sonar.params();
-    let mut points = Vec::with_capacity(readings.ranges.len() * ARC_SAMPLES.len());
+    let mut points = [DVec2::ZERO; MAX_POINTS];
+    let mut count = 0;
     for (i, &range) in readings.ranges.iter().enumerate() {
         if range >= params.max_range || range + sonar.body_radius() >= reach + 0.3 {
             continue;
         }
         let cone = sonar.cone(i, Pose::new(DVec2::ZERO, 0.0));
+        let first = count;
         for k in ARC_SAMPLES {
             let angle = cone.direction + k * params.half_aperture;
-            points.push(cone.apex_in_world + range * DVec2::from_angle(angle));
+            let point = cone.apex_in_world + range * DVec2::from_angle(angle);
+            let seen_through =
+                memory.is_some_and(|(m, pose)| m.is_seen_free(pose.world_from_robot(point)));
+            if !seen_through {
+                points[count] = point;
+                count += 1;
+            }
+        }
+        if count == first {
+            for k in ARC_SAMPLES {
+                let angle = cone.direction + k * params.half_aperture;
+                points[count] = cone.apex_in_world + range * DVec2::from_angle(angle);
+                count += 1;
+            }
         }
     }
-    points
+    (points, count)
 }
 
 /// Whether the disc following (v, w) from the origin keeps `clearance` from every point.
