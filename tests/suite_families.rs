@@ -13,20 +13,22 @@ use fuzzynav::nav::{Controllers, Method};
 use fuzzynav::scenario::Scenario;
 
 /// Success floor (fraction of runs that reach the target) of the proposed method per family on
-/// this test's suite. Each is 5 percentage points (one run of 20) below what the method
-/// achieved when the floors were set (2026-12-15, value in the comment; the same in debug and
-/// release builds); the engineer changing the navigation method will raise them as it improves.
+/// this test's suite: one run of 20 below what the default method achieved when the floors
+/// were last raised (2026-12-15, with the memory-guided intermediate targets; the measured
+/// value is in the comment, the same in debug and release builds). docs/method.md has the
+/// full suite; the target is 97 % in every family, which nested-u, spiral and comb do
+/// not reach yet.
 const FLOORS: &[(Family, f64)] = &[
-    (Family::Clutter, 0.80), // measured 0.85
-    (Family::UTrap, 0.70),   // measured 0.75
-    (Family::NestedU, 0.65), // measured 0.70
-    (Family::Spiral, 0.35),  // measured 0.40
-    (Family::Comb, 0.45),    // measured 0.50
-    (Family::DeadEnd, 0.60), // measured 0.65
-    (Family::Doorway, 0.45), // measured 0.50
-    (Family::Corner, 0.90),  // measured 0.95
-    (Family::Poles, 0.40),   // measured 0.45
-    (Family::Mixed, 0.25),   // measured 0.30
+    (Family::Clutter, 0.95), // measured 1.00
+    (Family::UTrap, 0.95),   // measured 1.00
+    (Family::NestedU, 0.80), // measured 0.85
+    (Family::Spiral, 0.80),  // measured 0.85
+    (Family::Comb, 0.85),    // measured 0.90
+    (Family::DeadEnd, 0.90), // measured 0.95
+    (Family::Doorway, 0.95), // measured 1.00
+    (Family::Corner, 0.95),  // measured 1.00
+    (Family::Poles, 0.90),   // measured 0.95
+    (Family::Mixed, 0.90),   // measured 0.95
 ];
 
 /// Layouts per family and the first layout seed (the same as `fuzzynav suite`'s default).

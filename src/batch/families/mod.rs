@@ -209,16 +209,17 @@ pub fn generate_family(
         let Some(layout) = family.draw(&mut rng, r) else {
             continue;
         };
-        let scenario = to_scenario(family, params, seed, layout);
+        let mut scenario = to_scenario(family, params, seed, layout);
         let start = scenario.start.position();
         let start_clear = scenario
             .obstacles
             .iter()
             .all(|o| signed_distance(o, start) >= r + START_CLEARANCE);
-        if start_clear
-            && scenario.validate().is_ok()
-            && scenario_shortest_path(&scenario, &reference).is_some()
-        {
+        if !(start_clear && scenario.validate().is_ok()) {
+            continue;
+        }
+        if let Some(path) = scenario_shortest_path(&scenario, &reference) {
+            fit_time_limits(&mut scenario, path.length);
             return Ok(scenario);
         }
     }
@@ -270,6 +271,19 @@ fn to_scenario(family: Family, params: &GeneratorParams, seed: u64, layout: Layo
         arrival_radius: DEFAULT_ARRIVAL_RADIUS,
         loop_timeout_s: params.loop_timeout_s.map(|t| t * time_scale(arena)),
     }
+}
+
+/// A robot driving the shortest path at this speed (m/s) is taken as making steady progress;
+/// about the fuzzy controllers' wall-following speed.
+const NOMINAL_SPEED: f64 = 0.35;
+
+/// Raises the time limits of a layout whose shortest path is long: on a way out of a spiral
+/// the robot gets no closer to the target for most of the way, so a loop window shorter than
+/// 1.5 × L*/v would call even the shortest course a loop (the time limit gets 4 × L*/v).
+fn fit_time_limits(scenario: &mut Scenario, shortest: f64) {
+    let course = shortest / NOMINAL_SPEED;
+    scenario.loop_timeout_s = scenario.loop_timeout_s.map(|t| mm(t.max(1.5 * course)));
+    scenario.max_time_s = mm(scenario.max_time_s.max(4.0 * course));
 }
 
 /// The generator's time limits are made for the paper's 12 × 8 m arena; a family's larger
