@@ -477,8 +477,8 @@ mod tests {
             wall_thickness: 0.1,
         };
         let wall = ObstacleShape::Rectangle {
-            min: DVec2::new(2.0, -2.0),
-            max: DVec2::new(2.2, 2.0),
+            center: DVec2::new(2.1, 0.0),
+            half_extents: DVec2::new(0.1, 2.0),
             angle: 0.0,
         };
         World::new(arena, vec![Obstacle::new(wall)])

@@ -232,7 +232,8 @@ pub fn controls_ui(ui: &mut Ui, app: &mut App) {
         }
         let speed = app.runner.speed;
         let speed_menu = egui::ComboBox::from_id_salt("speed")
-            .selected_text(format!("speed {}", speed.label()))
+            .width(52.0)
+            .selected_text(speed.label())
             .show_ui(ui, |ui| {
                 for preset in Speed::PRESETS {
                     if ui
@@ -243,7 +244,12 @@ pub fn controls_ui(ui: &mut Ui, app: &mut App) {
                     }
                 }
             });
-        let _ = speed_menu.response.accessible_name("speed");
+        // The label is only the factor ("1x"): with the paper's variant as a third method the
+        // bar no longer fitted one line at 1280 px.
+        let _ = speed_menu
+            .response
+            .on_hover_text("simulation speed")
+            .accessible_name("speed");
         ui.separator();
         for method in Method::EVERY {
             if ui
