@@ -260,8 +260,8 @@ impl OccupancyMemory {
                 continue;
             }
             for k in 0..RAYS_PER_CONE {
-                let angle = cone.direction - half
-                    + 2.0 * half * k as f64 / (RAYS_PER_CONE - 1) as f64;
+                let angle =
+                    cone.direction - half + 2.0 * half * k as f64 / (RAYS_PER_CONE - 1) as f64;
                 self.carve_ray(cone.apex_in_world, DVec2::from_angle(angle), free_to);
             }
         }
@@ -271,10 +271,10 @@ impl OccupancyMemory {
         for dy in -reach..=reach {
             for dx in -reach..=reach {
                 let cell = (centre.0 + dx, centre.1 + dy);
-                if self.center_of(cell).distance(pose.position) <= sonar.body_radius() {
-                    if let Some(i) = self.index(cell) {
-                        self.set_evidence(cell, i, -self.params.evidence_floor);
-                    }
+                if self.center_of(cell).distance(pose.position) <= sonar.body_radius()
+                    && let Some(i) = self.index(cell)
+                {
+                    self.set_evidence(cell, i, -self.params.evidence_floor);
                 }
             }
         }
@@ -311,7 +311,8 @@ impl OccupancyMemory {
                 continue;
             }
             self.stamp[i] = self.scan;
-            let value = (self.evidence[i] - self.params.free_weight).max(-self.params.evidence_floor);
+            let value =
+                (self.evidence[i] - self.params.free_weight).max(-self.params.evidence_floor);
             self.set_evidence(cell, i, value);
         }
     }
@@ -414,9 +415,8 @@ impl OccupancyMemory {
         let length = from.distance(to);
         let step = 0.5 * self.params.cell;
         let samples = (length / step).ceil().max(1.0) as usize;
-        (1..samples).all(|s| {
-            !self.is_occupied(self.cell_of(from.lerp(to, s as f64 / samples as f64)))
-        })
+        (1..samples)
+            .all(|s| !self.is_occupied(self.cell_of(from.lerp(to, s as f64 / samples as f64))))
     }
 
     /// Whether the straight segment between two points keeps well off every remembered
@@ -448,7 +448,14 @@ impl OccupancyMemory {
         let samples = (length / step).ceil() as usize;
         let mut leaving_start = true;
         for s in 0..=samples {
-            let point = from.lerp(to, if samples == 0 { 1.0 } else { s as f64 / samples as f64 });
+            let point = from.lerp(
+                to,
+                if samples == 0 {
+                    1.0
+                } else {
+                    s as f64 / samples as f64
+                },
+            );
             let cell = self.cell_of(point);
             let blocked = self.is_blocked(cell) && !(self.is_occupied(cell) && s == samples);
             if leaving_start {

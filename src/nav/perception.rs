@@ -95,7 +95,8 @@ pub fn way_open_with_memory(
     let length = perception.d_target.min(OPEN_WAY_LENGTH);
     if let Some((memory, pose)) = memory {
         let facing_clear = (0..perception.ranges.len()).all(|i| {
-            let off = crate::sim::robot::wrap_angle(params.mounting_angles[i] - perception.phi_target);
+            let off =
+                crate::sim::robot::wrap_angle(params.mounting_angles[i] - perception.phi_target);
             off.abs() > params.half_aperture || perception.ranges[i] >= length
         });
         let end = pose.world_from_robot(direction * length);

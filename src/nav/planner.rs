@@ -177,8 +177,7 @@ impl Planner {
                     self.visit[ni as usize] = generation;
                     self.cost[ni as usize] = candidate;
                     self.parent[ni as usize] = current;
-                    self.heap
-                        .push(Reverse((key(candidate + heuristic(n)), ni)));
+                    self.heap.push(Reverse((key(candidate + heuristic(n)), ni)));
                 }
             }
         }
@@ -224,11 +223,8 @@ mod tests {
 
     #[test]
     fn a_route_goes_round_a_remembered_wall() {
-        let mut memory = OccupancyMemory::new(
-            MemoryParams::default(),
-            DVec2::ZERO,
-            DVec2::new(6.0, 0.0),
-        );
+        let mut memory =
+            OccupancyMemory::new(MemoryParams::default(), DVec2::ZERO, DVec2::new(6.0, 0.0));
         for k in -15..=15 {
             memory.mark_occupied(DVec2::new(3.0, 0.1 * f64::from(k)));
         }
@@ -245,11 +241,8 @@ mod tests {
 
     #[test]
     fn a_closed_box_has_no_route() {
-        let mut memory = OccupancyMemory::new(
-            MemoryParams::default(),
-            DVec2::ZERO,
-            DVec2::new(6.0, 0.0),
-        );
+        let mut memory =
+            OccupancyMemory::new(MemoryParams::default(), DVec2::ZERO, DVec2::new(6.0, 0.0));
         for k in 0..=40 {
             let t = f64::from(k) / 40.0 * std::f64::consts::TAU;
             for r in [1.0, 1.1] {
@@ -257,6 +250,10 @@ mod tests {
             }
         }
         let mut planner = Planner::new(PlannerParams::default());
-        assert!(planner.plan(&memory, DVec2::ZERO, DVec2::new(6.0, 0.0)).is_none());
+        assert!(
+            planner
+                .plan(&memory, DVec2::ZERO, DVec2::new(6.0, 0.0))
+                .is_none()
+        );
     }
 }

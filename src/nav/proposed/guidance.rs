@@ -292,7 +292,10 @@ impl Guidance {
             return self.heading;
         }
         let usable = self.route.as_ref().is_some_and(|route| {
-            route.points.last().is_some_and(|end| end.distance(target) < 0.05)
+            route
+                .points
+                .last()
+                .is_some_and(|end| end.distance(target) < 0.05)
                 && (route.revision == memory.revision()
                     || route_still_open(memory, route, self.progress))
                 && distance_to_route(route, self.progress, position) < self.params.off_route
@@ -317,7 +320,13 @@ impl Guidance {
                 self.route.as_ref(),
                 self.planner.plan(memory, position, target),
             ) {
-                let remaining = remaining_cost(memory, self.planner.params(), current, self.progress, position);
+                let remaining = remaining_cost(
+                    memory,
+                    self.planner.params(),
+                    current,
+                    self.progress,
+                    position,
+                );
                 if candidate.cost < self.params.switch_factor * remaining {
                     self.plans += 1;
                     self.route = Some(candidate);
@@ -423,6 +432,5 @@ fn lookahead_point(
         }
         chosen = Some(point);
     }
-    let chosen = chosen.unwrap_or(points[last]);
-    chosen
+    chosen.unwrap_or(points[last])
 }

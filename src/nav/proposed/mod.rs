@@ -12,8 +12,8 @@ use std::sync::Arc;
 use glam::DVec2;
 
 pub use behaviour::{BehaviourController, dominant_behaviour};
-pub use motion::{MotionController, Side};
 pub use guidance::{Guidance, GuidanceParams, Heading};
+pub use motion::{MotionController, Side};
 pub use safety::SafetyParams;
 pub use virtual_obstacle::{Episode, Mouth, VirtualObstacleAlgorithm, VirtualObstacleParams};
 
@@ -133,7 +133,10 @@ impl ProposedNavigator {
     }
 
     /// A navigator with an explicit configuration.
-    pub fn with_config(controllers: &Controllers, config: ProposedConfig) -> Result<Self, BindError> {
+    pub fn with_config(
+        controllers: &Controllers,
+        config: ProposedConfig,
+    ) -> Result<Self, BindError> {
         Ok(Self {
             behaviour: BehaviourController::new(controllers.behaviour.clone())?,
             motion: MotionController::new(controllers.motion.clone())?,
@@ -281,15 +284,14 @@ impl Navigator for ProposedNavigator {
         let perception = if self.leave_when_open
             && (self.turning_around
                 || way_open_with_memory(
-                &perception,
-                input.sonar,
-                body_radius,
-                self.guidance
-                    .as_ref()
-                    .and_then(Guidance::memory)
-                    .map(|memory| (memory, pose)),
-                ))
-        {
+                    &perception,
+                    input.sonar,
+                    body_radius,
+                    self.guidance
+                        .as_ref()
+                        .and_then(Guidance::memory)
+                        .map(|memory| (memory, pose)),
+                )) {
             perception.with_senses([false; crate::sim::SONAR_COUNT])
         } else {
             perception
@@ -348,8 +350,7 @@ impl ProposedNavigator {
             .virtual_obstacles
             .obstacles()
             .into_iter()
-            .filter(|o| o.active)
-            .last()
+            .rfind(|o| o.active)
             .map(|o| o.points)
         else {
             return;
