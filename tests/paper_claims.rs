@@ -73,7 +73,11 @@ fn outcome_text(summary: &RunSummary) -> String {
         ("reached", _) => "reached".to_string(),
         ("timed_out", Some(reason)) => format!(
             "timed out ({})",
-            if reason == "loop" { "loop" } else { "time limit" }
+            if reason == "loop" {
+                "loop"
+            } else {
+                "time limit"
+            }
         ),
         (other, _) => other.to_string(),
     }
@@ -103,7 +107,10 @@ fn check_table(marker: &str, first_method: Method) {
                 row.ro.clone(),
                 row.n.clone(),
             );
-            assert_eq!(actual, expected, "{file} with {method}: README says otherwise");
+            assert_eq!(
+                actual, expected,
+                "{file} with {method}: README says otherwise"
+            );
         }
     }
 }
@@ -115,7 +122,10 @@ fn the_paper_variant_reproduces_readmes_table_exactly() {
 
 #[test]
 fn the_default_method_matches_its_readme_table() {
-    check_table("### The default method on the same environments", Method::Proposed);
+    check_table(
+        "### The default method on the same environments",
+        Method::Proposed,
+    );
 }
 
 #[test]
@@ -123,8 +133,14 @@ fn the_default_method_keeps_every_claim_of_the_paper() {
     for file in PAPER_SCENARIOS {
         let proposed = run(file, Method::Proposed);
         let baseline = run(file, Method::Baseline);
-        assert!(proposed.reached(), "{file}: the default method did not arrive");
-        assert!(proposed.min_clearance_m > 0.0, "{file}: touched an obstacle");
+        assert!(
+            proposed.reached(),
+            "{file}: the default method did not arrive"
+        );
+        assert!(
+            proposed.min_clearance_m > 0.0,
+            "{file}: touched an obstacle"
+        );
         if baseline.reached() {
             assert!(
                 proposed.course_length_m < baseline.course_length_m,

@@ -87,12 +87,14 @@ pub fn success_chart_pixels(
         let slot = |x: f64| (x * 1000.0).round() as i32;
         let count = families.len() as i32 * 1000;
         let centres: Vec<i32> = (0..families.len()).map(|i| slot(i as f64 + 0.5)).collect();
+        // Room above the 100 % bars for the legend, so it never hides a bar.
+        const Y_TOP: f64 = 122.0;
         let mut chart = ChartBuilder::on(&root)
             .caption("Success rate per navigation family", (FONT, 30).into_font())
             .margin(20)
             .x_label_area_size(60)
             .y_label_area_size(70)
-            .build_cartesian_2d((0..count).with_key_points(centres), 0.0f64..105.0f64)
+            .build_cartesian_2d((0..count).with_key_points(centres), 0.0f64..Y_TOP)
             .map_err(draw_error)?;
         let name = |x: &i32| {
             let index = (x / 1000) as usize;
@@ -104,7 +106,14 @@ pub fn success_chart_pixels(
             .configure_mesh()
             .disable_x_mesh()
             .x_label_formatter(&name)
-            .y_label_formatter(&|y| format!("{y:.0}"))
+            .y_label_formatter(&|y| {
+                // The band above 100 % holds the legend, clear of the bars; it has no ticks.
+                if *y <= 100.0 {
+                    format!("{y:.0}")
+                } else {
+                    String::new()
+                }
+            })
             .x_desc("family")
             .y_desc("success rate (%)")
             .axis_desc_style((FONT, 22))
