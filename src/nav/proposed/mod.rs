@@ -82,6 +82,11 @@ const TURN_AROUND_START: f64 = 105.0 * std::f64::consts::PI / 180.0;
 /// ... until the target is this close to the heading (rad).
 const TURN_AROUND_END: f64 = 30.0 * std::f64::consts::PI / 180.0;
 
+/// The remembered way to G may be at most this factor of the straight distance...
+const G_DETOUR_FACTOR: f64 = 2.0;
+/// ... plus this much (m).
+const G_DETOUR_SLACK: f64 = 2.0;
+
 /// A virtual obstacle may lengthen the remembered way to the target by at most this factor...
 const VO_DETOUR_FACTOR: f64 = 1.2;
 /// ... plus this much (m).
@@ -242,7 +247,7 @@ impl Navigator for ProposedNavigator {
         }
         // 4. The trigger, on the previous step's behaviour value.
         let way_ahead = reading_toward(&readings, input.sonar, pose, input.target);
-        self.virtual_obstacles.consider_trigger(
+        let started = self.virtual_obstacles.consider_trigger(
             self.previous_behaviour_value,
             way_ahead,
             pose.position,
@@ -250,6 +255,9 @@ impl Navigator for ProposedNavigator {
             input.time,
             body_radius,
         );
+        if started {
+            self.check_goal_reachable(pose.position, input.time);
+        }
         // 5. Controllers on the current target: G during an episode, otherwise the target;
         //    with guidance, a point along the route to it when memory closes the straight way.
         let goal = self.virtual_obstacles.current_target(input.target);
@@ -337,6 +345,26 @@ impl Navigator for ProposedNavigator {
 }
 
 impl ProposedNavigator {
+    /// With guidance, an episode whose G memory puts far round a wall is abandoned: G is meant
+    /// to lie just outside the pocket's mouth, so a remembered way to it much longer than the
+    /// straight line means the mouth was misjudged (in a dead-end corridor with two arms, G
+    /// landed behind one arm and the robot drove out round its far end to reach it).
+    fn check_goal_reachable(&mut self, position: DVec2, time: f64) {
+        let (Some(guidance), Some(goal)) = (
+            self.guidance.as_mut(),
+            self.virtual_obstacles.episode().map(|e| e.goal),
+        ) else {
+            return;
+        };
+        let straight = position.distance(goal);
+        let reachable = guidance
+            .route_cost(position, goal)
+            .is_some_and(|cost| cost <= G_DETOUR_FACTOR * straight + G_DETOUR_SLACK);
+        if !reachable {
+            self.virtual_obstacles.abandon_episode(time);
+        }
+    }
+
     /// With guidance, a virtual obstacle just activated is written into memory, unless it
     /// makes the way to the target there markedly longer: a virtual obstacle across the real
     /// mouth of a trap closes only what memory already knows is a dead end, so the cheapest

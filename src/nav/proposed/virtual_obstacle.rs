@@ -311,6 +311,14 @@ impl VirtualObstacleAlgorithm {
         end
     }
 
+    /// Ends the open episode without building its virtual obstacle (the guidance layer found
+    /// that G lies far round a wall, so the mouth was misjudged); the cooldown starts.
+    pub fn abandon_episode(&mut self, time: f64) {
+        if self.episode.take().is_some() {
+            self.cooldown_until = time + self.params.cooldown;
+        }
+    }
+
     /// Removes the most recently activated virtual obstacle: the guidance layer found that it
     /// closes the last way to the target, so it cannot be the mouth of a trap.
     pub fn discard_last(&mut self) -> Option<VirtualObstacle> {
