@@ -305,7 +305,24 @@ impl Navigator for ProposedNavigator {
             perception
         };
         let behaviour_value = self.behaviour.evaluate(&perception);
-        let mut speeds = self.motion.evaluate(behaviour_value, &perception);
+        let motion_perception = match &self.safety {
+            Some(safety) => {
+                let mut clearance = perception;
+                clearance.d_front = safety::free_travel_ahead(
+                    &readings,
+                    input.sonar,
+                    body_radius,
+                    safety.margin,
+                    self.guidance
+                        .as_ref()
+                        .and_then(Guidance::memory)
+                        .map(|memory| (memory, pose)),
+                );
+                clearance
+            }
+            None => perception,
+        };
+        let mut speeds = self.motion.evaluate(behaviour_value, &motion_perception);
         if let Some(safety) = &self.safety {
             speeds = safety::limit(
                 safety,

@@ -147,6 +147,30 @@ fn turn_or(w: f64, min_turn: f64, readings: &SonarReadings) -> f64 {
     }
 }
 
+/// How far the body can drive straight ahead before it comes within `margin` of a point the
+/// readings allow an obstacle at (memory's seen-through cells excluded, as in [`limit`]),
+/// capped at the sonar range. The paper's d_F is the least reading of sensors 3–5, whose ±30°
+/// cones see the side walls of a corridor: in a 1.5 m corridor d_F read "near" with nothing
+/// ahead, and the motion rules for target reaching spun or crept (44 % of the steps of a
+/// dead-end run below 0.2 m/s). This is the clearance those rules mean.
+pub fn free_travel_ahead(
+    readings: &SonarReadings,
+    sonar: &SonarRing,
+    body_radius: f64,
+    margin: f64,
+    memory: Option<(&OccupancyMemory, Pose)>,
+) -> f64 {
+    let max_range = sonar.params().max_range;
+    let (points, count) = candidate_points(readings, sonar, f64::INFINITY, memory);
+    let half_width = body_radius + margin;
+    points[..count]
+        .iter()
+        .filter(|p| p.x > 0.0 && p.y.abs() < half_width)
+        .map(|p| p.x - (half_width * half_width - p.y * p.y).sqrt())
+        .fold(max_range, f64::min)
+        .max(0.0)
+}
+
 /// At most this many candidate points (every arc sample of every cone).
 const MAX_POINTS: usize = crate::sim::SONAR_COUNT * ARC_SAMPLES.len();
 
