@@ -13,6 +13,7 @@
 
 use glam::DVec2;
 
+use super::ring::{RAYS_PER_CONE, RingFrame};
 use crate::sim::{Pose, SonarReadings, SonarRing};
 
 /// The constants of the grid (m, rad).
@@ -97,13 +98,12 @@ pub struct OccupancyMemory {
     hard_offsets: Vec<Cell>,
     soft_offsets: Vec<(Cell, u16)>,
     last_update: Option<(Pose, f64)>,
+    /// The ring's geometry, taken from the first ring observed.
+    frame: Option<RingFrame>,
     /// Bumped whenever a cell turns occupied or free, so a route knows when to re-check.
     revision: u64,
     occupied_count: usize,
 }
-
-/// Angular samples per cone when carving free space and spreading an echo.
-const RAYS_PER_CONE: usize = 7;
 
 impl OccupancyMemory {
     /// A grid covering the start–target box plus the margin.
@@ -145,6 +145,7 @@ impl OccupancyMemory {
             hard_offsets,
             soft_offsets,
             last_update: None,
+            frame: None,
             revision: 0,
             occupied_count: 0,
         }
@@ -173,7 +174,7 @@ impl OccupancyMemory {
     /// The cell holding a world point (possibly outside the grid).
     pub fn cell_of(&self, point: DVec2) -> Cell {
         let local = (point - self.origin) / self.params.cell;
-        (local.x.floor() as i32, local.y.floor() as i32)
+        (fast_floor(local.x), fast_floor(local.y))
     }
 
     /// The centre of a cell in the world frame.
@@ -245,33 +246,31 @@ impl OccupancyMemory {
             return false;
         }
         self.last_update = Some((pose, time));
-        let sonar_params = sonar.params();
-        let max_range = sonar_params.max_range;
-        let half = sonar_params.half_aperture;
+        let frame = *self.frame.get_or_insert_with(|| RingFrame::new(sonar));
+        let max_range = frame.max_range;
+        let rotation = pose.direction();
+        let apex = |i: usize| pose.position + rotation.rotate(frame.apex[i]);
         // Free space first, so this scan's echoes win over this scan's free sightings.
         self.next_scan();
         for (i, &range) in readings.ranges.iter().enumerate() {
             if !range.is_finite() {
                 continue;
             }
-            let cone = sonar.cone(i, pose);
             let free_to = (range - self.params.free_clearance).min(max_range);
             if free_to <= 0.0 {
                 continue;
             }
             for k in 0..RAYS_PER_CONE {
-                let angle =
-                    cone.direction - half + 2.0 * half * k as f64 / (RAYS_PER_CONE - 1) as f64;
-                self.carve_ray(cone.apex_in_world, DVec2::from_angle(angle), free_to);
+                self.carve_ray(apex(i), rotation.rotate(frame.rays[i][k]), free_to);
             }
         }
         // The body stands where it stands: its own footprint is free.
-        let reach = (sonar.body_radius() / self.params.cell).ceil() as i32;
+        let reach = (frame.body_radius / self.params.cell).ceil() as i32;
         let centre = self.cell_of(pose.position);
         for dy in -reach..=reach {
             for dx in -reach..=reach {
                 let cell = (centre.0 + dx, centre.1 + dy);
-                if self.center_of(cell).distance(pose.position) <= sonar.body_radius()
+                if self.center_of(cell).distance(pose.position) <= frame.body_radius
                     && let Some(i) = self.index(cell)
                 {
                     self.set_evidence(cell, i, -self.params.evidence_floor);
@@ -282,12 +281,12 @@ impl OccupancyMemory {
             if !range.is_finite() || range >= max_range - self.params.max_range_slack {
                 continue;
             }
-            let cone = sonar.cone(i, pose);
             // The echo's surface is a boundary; half a cell beyond it is inside the obstacle,
             // so the evidence lands in the obstacle's own cells, not in the free cell in front
             // of it that later grazing cones rightly clear.
             let depth = range + self.params.echo_depth;
-            self.spread_echo(cone.apex_in_world, cone.direction, half, depth);
+            let edge = rotation.rotate(frame.edge[i]);
+            self.spread_echo(apex(i), edge, frame.half_aperture, depth);
         }
         true
     }
@@ -301,7 +300,7 @@ impl OccupancyMemory {
     }
 
     fn carve_ray(&mut self, from: DVec2, direction: DVec2, length: f64) {
-        let step = 0.5 * self.params.cell;
+        let step = 0.75 * self.params.cell;
         let samples = (length / step).floor() as usize;
         for s in 0..=samples {
             let point = from + direction * (s as f64 * step).min(length);
@@ -318,15 +317,17 @@ impl OccupancyMemory {
     }
 
     /// Spreads one echo over the cells of its arc.
-    fn spread_echo(&mut self, apex: DVec2, direction: f64, half: f64, range: f64) {
+    fn spread_echo(&mut self, apex: DVec2, edge: DVec2, half: f64, range: f64) {
         self.next_scan();
         let arc = 2.0 * half * range;
         let samples = ((arc / (0.5 * self.params.cell)).ceil() as usize).max(1);
+        let step = DVec2::from_angle(2.0 * half / samples as f64);
+        let mut direction = edge;
         let mut cells: [Cell; 64] = [(0, 0); 64];
         let mut count = 0;
-        for s in 0..=samples {
-            let angle = direction - half + 2.0 * half * s as f64 / samples as f64;
-            let cell = self.cell_of(apex + range * DVec2::from_angle(angle));
+        for _ in 0..=samples {
+            let cell = self.cell_of(apex + range * direction);
+            direction = step.rotate(direction);
             let Some(i) = self.index(cell) else { continue };
             if self.stamp[i] != self.scan && count < cells.len() {
                 self.stamp[i] = self.scan;
@@ -469,6 +470,17 @@ impl OccupancyMemory {
             }
         }
         None
+    }
+}
+
+/// `floor` without the libm call (x86-64 without SSE4.1 has no rounding instruction); the
+/// grid's coordinates always fit an i32.
+fn fast_floor(x: f64) -> i32 {
+    let truncated = x as i32;
+    if f64::from(truncated) > x {
+        truncated - 1
+    } else {
+        truncated
     }
 }
 

@@ -8,6 +8,7 @@ pub mod memory;
 pub mod perception;
 pub mod planner;
 pub mod proposed;
+pub mod ring;
 
 use serde::{Deserialize, Serialize};
 

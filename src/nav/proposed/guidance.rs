@@ -64,6 +64,9 @@ impl Default for GuidanceParams {
     }
 }
 
+/// Between scans the lookahead point is searched for again once the robot moved this far (m).
+const LOOKAHEAD_MOVE: f64 = 0.03;
+
 /// Where the guidance layer sends the robot now.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Heading {
@@ -88,6 +91,11 @@ pub struct Guidance {
     planned_at: f64,
     heading: Heading,
     plans: u32,
+    /// The memory revision the route was last planned or checked against: with nothing new
+    /// remembered, the periodic search for a better route is skipped.
+    checked_revision: u64,
+    /// Where the lookahead point was last searched for.
+    lookahead_from: Option<DVec2>,
     /// Where and when the robot last left the stuck radius.
     anchor: Option<(DVec2, f64)>,
     /// Passages closed because the robot could not pass them: the segment, and the evidence
@@ -115,6 +123,8 @@ impl Guidance {
             planned_at: f64::NEG_INFINITY,
             heading: Heading::Direct,
             plans: 0,
+            checked_revision: u64::MAX,
+            lookahead_from: None,
             anchor: None,
             closures: Vec::new(),
         }
@@ -263,8 +273,15 @@ impl Guidance {
             .get_or_insert_with(|| OccupancyMemory::new(self.params.memory, pose.position, target));
         let observed = memory.observe(pose, time, readings, sonar);
         if !observed {
-            // Between scans only the lookahead point moves on.
-            if let (Heading::Route(_), Some(route)) = (self.heading, self.route.as_ref()) {
+            // Between scans only the lookahead point moves on, once the robot has moved a
+            // little (it is a line-of-sight search along the route).
+            let moved = self
+                .lookahead_from
+                .is_none_or(|from| from.distance(pose.position) >= LOOKAHEAD_MOVE);
+            if let (Heading::Route(_), Some(route), true) =
+                (self.heading, self.route.as_ref(), moved)
+            {
+                self.lookahead_from = Some(pose.position);
                 self.heading = Heading::Route(lookahead_point(
                     memory,
                     route,
@@ -302,6 +319,7 @@ impl Guidance {
         });
         if !usable {
             self.planned_at = time;
+            self.checked_revision = memory.revision();
             self.plans += 1;
             self.route = self.planner.plan(memory, position, target);
             if self.route.is_none() && !self.closures.is_empty() {
@@ -311,7 +329,10 @@ impl Guidance {
                 }
             }
             self.progress = 0;
-        } else if time - self.planned_at >= self.params.replan_period {
+        } else if time - self.planned_at >= self.params.replan_period
+            && memory.revision() != self.checked_revision
+        {
+            self.checked_revision = memory.revision();
             // Memory has grown since: look for a better way, but only switch to one that is
             // clearly cheaper than what is left of this one, so the echo noise of a pole
             // field does not flip the robot between two ways round every second.

@@ -20,6 +20,7 @@ pub use virtual_obstacle::{Episode, Mouth, VirtualObstacleAlgorithm, VirtualObst
 use crate::fuzzy::Engine;
 use crate::nav::controllers::{BindError, Controllers};
 use crate::nav::perception::{perceive_with_hysteresis, way_open_with_memory};
+use crate::nav::ring::RingFrame;
 use crate::sim::robot::wrap_angle;
 use crate::sim::{
     Behaviour, Decision, NavInput, NavOverlay, Navigator, Perception, Pose, SonarReadings,
@@ -103,6 +104,8 @@ pub struct ProposedNavigator {
     leave_when_open: bool,
     /// Turning on the spot toward a target behind (see [`TURN_AROUND_START`]).
     turning_around: bool,
+    /// The sonar ring's geometry, from the first step's ring.
+    ring: Option<RingFrame>,
     /// The target the controllers steered to at the last step.
     steering_target: Option<DVec2>,
     /// B_v of the previous step (the trigger looks one step back, paper-spec §5); also what
@@ -150,6 +153,7 @@ impl ProposedNavigator {
             safety: config.safety,
             leave_when_open: config.leave_when_open,
             turning_around: false,
+            ring: None,
             steering_target: None,
             previous_behaviour_value: 0.0,
             last_perception: None,
@@ -305,12 +309,13 @@ impl Navigator for ProposedNavigator {
             perception
         };
         let behaviour_value = self.behaviour.evaluate(&perception);
+        let ring = &*self.ring.get_or_insert_with(|| RingFrame::new(input.sonar));
         let motion_perception = match &self.safety {
             Some(safety) => {
                 let mut clearance = perception;
                 clearance.d_front = safety::free_travel_ahead(
                     &readings,
-                    input.sonar,
+                    ring,
                     body_radius,
                     safety.margin,
                     self.guidance
@@ -328,7 +333,7 @@ impl Navigator for ProposedNavigator {
                 safety,
                 speeds,
                 &readings,
-                input.sonar,
+                ring,
                 input.robot,
                 self.guidance.as_ref().and_then(Guidance::memory),
                 pose,

@@ -10,7 +10,8 @@
 use glam::DVec2;
 
 use crate::nav::memory::OccupancyMemory;
-use crate::sim::{Pose, RobotParams, SonarReadings, SonarRing, WheelSpeeds};
+use crate::nav::ring::{ARC_FRACTIONS, RingFrame};
+use crate::sim::{Pose, RobotParams, SonarReadings, WheelSpeeds};
 
 /// The constants of the emergency layer (m, s).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -35,7 +36,7 @@ impl Default for SafetyParams {
 }
 
 /// Angular samples of each cone's arc at its reading (fractions of the half aperture).
-const ARC_SAMPLES: [f64; 5] = [-1.0, -0.5, 0.0, 0.5, 1.0];
+const ARC_SAMPLES: [f64; 5] = ARC_FRACTIONS;
 /// Points in time along the horizon (fractions of it).
 const TIME_SAMPLES: [f64; 5] = [0.2, 0.4, 0.6, 0.8, 1.0];
 /// Forward speed fractions tried at the commanded turn, fastest first.
@@ -47,7 +48,7 @@ pub fn limit(
     params: &SafetyParams,
     speeds: WheelSpeeds,
     readings: &SonarReadings,
-    sonar: &SonarRing,
+    frame: &RingFrame,
     robot: &RobotParams,
     memory: Option<&OccupancyMemory>,
     pose: Pose,
@@ -67,17 +68,25 @@ pub fn limit(
             from_body(0.0, turn_or(w, params.min_turn, readings), robot)
         };
     }
+    if v == 0.0 {
+        return speeds;
+    }
     let near = readings
         .ranges
         .iter()
-        .any(|&range| range + sonar.body_radius() < reach);
-    if !near || v == 0.0 {
+        .any(|&range| range + frame.body_radius < reach);
+    let remembered = |v: f64, w: f64| {
+        memory.is_some_and(|m| hits_memory(m, pose, v, w, params.horizon, robot.body_radius))
+    };
+    if !near && !remembered(v, w) {
         return speeds;
     }
-    let (points, count) = candidate_points(readings, sonar, reach, memory.map(|m| (m, pose)));
+    let (points, count) = candidate_points(readings, frame, reach, memory.map(|m| (m, pose)));
     let obstacle_points = &points[..count];
     let clearance = robot.body_radius + params.margin;
-    let clear = |v: f64, w: f64| path_clear(obstacle_points, v, w, params.horizon, clearance);
+    let clear = |v: f64, w: f64| {
+        path_clear(obstacle_points, v, w, params.horizon, clearance) && !remembered(v, w)
+    };
     if clear(v, w) {
         return speeds;
     }
@@ -155,20 +164,38 @@ fn turn_or(w: f64, min_turn: f64, readings: &SonarReadings) -> f64 {
 /// dead-end run below 0.2 m/s). This is the clearance those rules mean.
 pub fn free_travel_ahead(
     readings: &SonarReadings,
-    sonar: &SonarRing,
+    frame: &RingFrame,
     body_radius: f64,
     margin: f64,
     memory: Option<(&OccupancyMemory, Pose)>,
 ) -> f64 {
-    let max_range = sonar.params().max_range;
-    let (points, count) = candidate_points(readings, sonar, f64::INFINITY, memory);
     let half_width = body_radius + margin;
-    points[..count]
-        .iter()
-        .filter(|p| p.x > 0.0 && p.y.abs() < half_width)
-        .map(|p| p.x - (half_width * half_width - p.y * p.y).sqrt())
-        .fold(max_range, f64::min)
-        .max(0.0)
+    let memory = memory.map(|(m, pose)| (m, pose.position, pose.direction()));
+    let mut travel = frame.max_range;
+    for (i, &range) in readings.ranges.iter().enumerate() {
+        if range >= frame.max_range {
+            continue;
+        }
+        let points = frame.arc[i].map(|direction| frame.apex[i] + range * direction);
+        let in_the_way = |p: &DVec2| p.x > 0.0 && p.y.abs() < half_width;
+        if !points.iter().any(in_the_way) {
+            continue;
+        }
+        // As in `candidate_points`: samples memory has seen through do not count, unless
+        // memory rules out the whole arc.
+        let seen: [bool; ARC_SAMPLES.len()] = points.map(|p| {
+            memory.is_some_and(|(m, position, rotation)| {
+                m.is_seen_free(position + rotation.rotate(p))
+            })
+        });
+        let all_seen = seen.iter().all(|&s| s);
+        for (p, seen_through) in points.iter().zip(seen) {
+            if in_the_way(p) && (all_seen || !seen_through) {
+                travel = travel.min(p.x - (half_width * half_width - p.y * p.y).sqrt());
+            }
+        }
+    }
+    travel.max(0.0)
 }
 
 /// At most this many candidate points (every arc sample of every cone).
@@ -181,38 +208,83 @@ const MAX_POINTS: usize = crate::sim::SONAR_COUNT * ARC_SAMPLES.len();
 /// speed. When memory rules out a whole arc (it disagrees with the reading), all of it counts.
 fn candidate_points(
     readings: &SonarReadings,
-    sonar: &SonarRing,
+    frame: &RingFrame,
     reach: f64,
     memory: Option<(&OccupancyMemory, Pose)>,
 ) -> ([DVec2; MAX_POINTS], usize) {
-    let params = sonar.params();
     let mut points = [DVec2::ZERO; MAX_POINTS];
     let mut count = 0;
+    let memory = memory.map(|(m, pose)| (m, pose.position, pose.direction()));
     for (i, &range) in readings.ranges.iter().enumerate() {
-        if range >= params.max_range || range + sonar.body_radius() >= reach + 0.3 {
+        if range >= frame.max_range || range + frame.body_radius >= reach + 0.3 {
             continue;
         }
-        let cone = sonar.cone(i, Pose::new(DVec2::ZERO, 0.0));
         let first = count;
-        for k in ARC_SAMPLES {
-            let angle = cone.direction + k * params.half_aperture;
-            let point = cone.apex_in_world + range * DVec2::from_angle(angle);
-            let seen_through =
-                memory.is_some_and(|(m, pose)| m.is_seen_free(pose.world_from_robot(point)));
+        for direction in frame.arc[i] {
+            let point = frame.apex[i] + range * direction;
+            let seen_through = memory.is_some_and(|(m, position, rotation)| {
+                m.is_seen_free(position + rotation.rotate(point))
+            });
             if !seen_through {
                 points[count] = point;
                 count += 1;
             }
         }
         if count == first {
-            for k in ARC_SAMPLES {
-                let angle = cone.direction + k * params.half_aperture;
-                points[count] = cone.apex_in_world + range * DVec2::from_angle(angle);
+            for direction in frame.arc[i] {
+                points[count] = frame.apex[i] + range * direction;
                 count += 1;
             }
         }
     }
     (points, count)
+}
+
+/// Directions of the body's leading edge checked against memory, as unit vectors in the
+/// robot frame: 0, ±0.3 and ±0.6 rad from the heading.
+const LEADING_EDGE: [DVec2; 5] = [
+    DVec2::new(0.825_335_614_909_678, -0.564_642_473_395_035),
+    DVec2::new(0.955_336_489_125_606, -0.295_520_206_661_340),
+    DVec2::new(1.0, 0.0),
+    DVec2::new(0.955_336_489_125_606, 0.295_520_206_661_340),
+    DVec2::new(0.825_335_614_909_678, 0.564_642_473_395_035),
+];
+/// How far beyond the body radius the leading edge is checked against memory (m).
+const MEMORY_MARGIN: f64 = 0.03;
+
+/// Whether the body's leading edge, following (v, w) from `pose`, enters a cell memory holds
+/// occupied. Adjacent cones, 30° apart with their apexes on the body's edge, leave a strip
+/// about 0.1 m wide between their parallel edges that neither sees: a thin wall's end lying
+/// along it is invisible to the readings (the only collision of the 50-obstacle bench scene),
+/// but memory may have seen it from another pose.
+fn hits_memory(
+    memory: &OccupancyMemory,
+    pose: Pose,
+    v: f64,
+    w: f64,
+    horizon: f64,
+    body_radius: f64,
+) -> bool {
+    let rotation = pose.direction();
+    let reach = body_radius + MEMORY_MARGIN;
+    let dt = horizon / TIME_SAMPLES.len() as f64;
+    let step = DVec2::from_angle(w * dt);
+    let mut turned = DVec2::X;
+    (1..=TIME_SAMPLES.len()).any(|k| {
+        turned = step.rotate(turned);
+        let t = k as f64 * dt;
+        let centre = if w.abs() < 1e-9 {
+            DVec2::new(v * t, 0.0)
+        } else {
+            DVec2::new(v / w * turned.y, v / w * (1.0 - turned.x))
+        };
+        let centre = pose.position + rotation.rotate(centre);
+        let heading = rotation.rotate(turned);
+        LEADING_EDGE.iter().any(|&edge| {
+            let point = centre + reach * heading.rotate(edge);
+            memory.is_occupied(memory.cell_of(point))
+        })
+    })
 }
 
 /// Whether the disc following (v, w) from the origin keeps `clearance` from every point.
@@ -234,7 +306,7 @@ fn path_clear(points: &[DVec2], v: f64, w: f64, horizon: f64, clearance: f64) ->
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::SonarParams;
+    use crate::sim::{SonarParams, SonarRing};
 
     #[test]
     fn a_wall_just_ahead_stops_the_forward_motion_but_not_the_turn() {
@@ -246,7 +318,7 @@ mod tests {
             &SafetyParams::default(),
             fast,
             &readings,
-            &sonar,
+            &RingFrame::new(&sonar),
             &robot,
             None,
             Pose::new(DVec2::ZERO, 0.0),
@@ -266,7 +338,7 @@ mod tests {
             &SafetyParams::default(),
             speeds,
             &readings,
-            &sonar,
+            &RingFrame::new(&sonar),
             &robot,
             None,
             Pose::new(DVec2::ZERO, 0.0),
