@@ -8,10 +8,11 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 
+use super::MethodsArg;
 use crate::batch::jitter::{DEFAULT_MAX_DRAWS, Jitter};
 use crate::batch::output::{summarize, summary_table, write_csv, write_json_lines};
 use crate::batch::runner::{BatchConfig, collect_scenarios, run_batch};
-use crate::nav::{Controllers, Method};
+use crate::nav::Controllers;
 
 /// Arguments of `fuzzynav batch`.
 #[derive(Debug, Clone, clap::Args)]
@@ -19,14 +20,8 @@ pub struct BatchArgs {
     /// Scenario files and/or folders (every `*.ron` below a folder, recursively).
     #[arg(required = true)]
     pub paths: Vec<PathBuf>,
-    /// Methods to run, comma-separated.
-    #[arg(
-        long,
-        value_enum,
-        value_delimiter = ',',
-        default_value = "proposed,baseline"
-    )]
-    pub methods: Vec<Method>,
+    #[command(flatten)]
+    pub methods: MethodsArg,
     /// Run seeds: `A..B` (B excluded), `A..=B`, or one seed.
     #[arg(long, value_parser = parse_seeds, default_value = "0..10")]
     pub seeds: Range<u64>,
@@ -99,7 +94,7 @@ pub fn run(args: &BatchArgs) -> anyhow::Result<()> {
     let scenarios = collect_scenarios(&args.paths)?;
     let controllers = Controllers::defaults().context("the embedded controllers")?;
     let config = BatchConfig {
-        methods: args.methods.clone(),
+        methods: args.methods.list.clone(),
         seeds: args.seeds.clone(),
         jitter: Jitter {
             start_m: args.start_jitter,

@@ -6,6 +6,7 @@ use std::path::PathBuf;
 use anyhow::Context;
 use rayon::prelude::*;
 
+use super::MethodsArg;
 use crate::experiment::{RunSummary, run_scenario};
 use crate::nav::{Controllers, Method};
 use crate::scenario::Scenario;
@@ -32,14 +33,8 @@ pub struct CompareArgs {
     /// Print CSV rows.
     #[arg(long)]
     pub csv: bool,
-    /// Methods to run, comma-separated; `paper,baseline` reproduces README's table.
-    #[arg(
-        long,
-        value_enum,
-        value_delimiter = ',',
-        default_value = "proposed,baseline"
-    )]
-    pub methods: Vec<Method>,
+    #[command(flatten)]
+    pub methods: MethodsArg,
 }
 
 /// Runs the subcommand.
@@ -55,7 +50,7 @@ pub fn run(args: &CompareArgs) -> anyhow::Result<()> {
         .collect::<anyhow::Result<Vec<_>>>()?;
     let controllers = Controllers::defaults().context("the embedded controllers")?;
     let started = std::time::Instant::now();
-    let summaries = compare(&scenarios, &args.methods, args.seed, &controllers)?;
+    let summaries = compare(&scenarios, &args.methods.list, args.seed, &controllers)?;
     let elapsed = started.elapsed().as_secs_f64();
     if args.json {
         println!("{}", serde_json::to_string_pretty(&summaries)?);

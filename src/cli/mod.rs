@@ -71,6 +71,21 @@ pub fn dispatch(cli: Cli) -> anyhow::Result<()> {
     }
 }
 
+/// `--methods`, shared by `compare`, `batch` and `suite`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct MethodsArg {
+    /// Methods to run, comma-separated (`paper` is the paper's variant of `proposed`;
+    /// `compare --methods paper,baseline` reproduces README's table).
+    #[arg(
+        long = "methods",
+        value_name = "METHODS",
+        value_enum,
+        value_delimiter = ',',
+        default_value = "proposed,baseline"
+    )]
+    pub list: Vec<crate::nav::Method>,
+}
+
 /// Formats a float for a table: fixed decimals, or "-" when it is not finite.
 pub(crate) fn fixed(value: f64, decimals: usize) -> String {
     if value.is_finite() {

@@ -10,6 +10,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 
+use super::MethodsArg;
 use super::batch::parse_seeds;
 use super::render::parse_size;
 use crate::batch::chart::write_success_chart;
@@ -22,7 +23,7 @@ use crate::batch::suite::{
     suite_table, summarize_suite, write_suite_csv,
 };
 use crate::experiment::{RunSummary, build_simulation};
-use crate::nav::{Controllers, Method};
+use crate::nav::Controllers;
 
 /// Arguments of `fuzzynav suite`.
 #[derive(Debug, Clone, clap::Args)]
@@ -39,14 +40,8 @@ pub struct SuiteArgs {
     /// Run seeds per layout: `A..B` (B excluded), `A..=B`, or one seed.
     #[arg(long, value_parser = parse_seeds, default_value = "0..2")]
     pub seeds: Range<u64>,
-    /// Methods to run, comma-separated.
-    #[arg(
-        long,
-        value_enum,
-        value_delimiter = ',',
-        default_value = "proposed,baseline"
-    )]
-    pub methods: Vec<Method>,
+    #[command(flatten)]
+    pub methods: MethodsArg,
     /// Sonar range noise standard deviation (m).
     #[arg(long, default_value_t = 0.02, value_name = "M")]
     pub sonar_noise: f64,
@@ -109,7 +104,7 @@ impl SuiteArgs {
                 ..GeneratorParams::default()
             },
             batch: BatchConfig {
-                methods: self.methods.clone(),
+                methods: self.methods.list.clone(),
                 seeds: self.seeds.clone(),
                 jitter: Jitter {
                     start_m: self.start_jitter,

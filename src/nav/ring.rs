@@ -23,6 +23,9 @@ pub struct RingFrame {
     pub arc: [[DVec2; ARC_FRACTIONS.len()]; SONAR_COUNT],
     /// The carving rays' directions, evenly across the cone.
     pub rays: [[DVec2; RAYS_PER_CONE]; SONAR_COUNT],
+    /// The unseen strip between cones `i` and `i + 1`: where it starts (midway between their
+    /// apexes) and its direction (the cones' shared edge direction).
+    pub strip: [(DVec2, DVec2); SONAR_COUNT - 1],
     pub half_aperture: f64,
     pub max_range: f64,
     pub body_radius: f64,
@@ -44,6 +47,12 @@ impl RingFrame {
                     let t = k as f64 / (RAYS_PER_CONE - 1) as f64;
                     DVec2::from_angle(c.direction - half + 2.0 * half * t)
                 })
+            }),
+            strip: std::array::from_fn(|i| {
+                let (a, b) = (cones[i], cones[i + 1]);
+                let start = 0.5 * (a.apex_in_world + b.apex_in_world);
+                let direction = DVec2::from_angle(0.5 * (a.direction + b.direction));
+                (start, direction)
             }),
             half_aperture: half,
             max_range: params.max_range,

@@ -74,7 +74,7 @@ pub fn limit(
     let near = readings
         .ranges
         .iter()
-        .any(|&range| range + frame.body_radius < reach);
+        .any(|&range| range + frame.body_radius < reach + NEAR_SLACK);
     let remembered = |v: f64, w: f64| {
         memory.is_some_and(|m| hits_memory(m, pose, v, w, params.horizon, robot.body_radius))
     };
@@ -183,11 +183,7 @@ pub fn free_travel_ahead(
         }
         // As in `candidate_points`: samples memory has seen through do not count, unless
         // memory rules out the whole arc.
-        let seen: [bool; ARC_SAMPLES.len()] = points.map(|p| {
-            memory.is_some_and(|(m, position, rotation)| {
-                m.is_seen_free(position + rotation.rotate(p))
-            })
-        });
+        let seen: [bool; ARC_SAMPLES.len()] = points.map(|p| seen_through(memory, p, body_radius));
         let all_seen = seen.iter().all(|&s| s);
         for (p, seen_through) in points.iter().zip(seen) {
             if in_the_way(p) && (all_seen || !seen_through) {
@@ -198,8 +194,30 @@ pub fn free_travel_ahead(
     travel.max(0.0)
 }
 
+/// Whether memory has seen through the cell of `point` (robot frame). Never for points
+/// within a cell and a half of the body's edge: the cells the body stands on are cleared every
+/// scan, and they reach beyond its edge, so they cannot vouch for the space right next to it.
+fn seen_through(
+    memory: Option<(&OccupancyMemory, DVec2, DVec2)>,
+    point: DVec2,
+    body_radius: f64,
+) -> bool {
+    memory.is_some_and(|(m, position, rotation)| {
+        point.length() > body_radius + 1.5 * m.params().cell
+            && m.is_seen_free(position + rotation.rotate(point))
+    })
+}
+
+/// How deep into a strip between two cones an obstacle is assumed, as a share of the nearer
+/// neighbouring echo.
+const STRIP_DEPTH: f64 = 1.0;
+
+/// A reading is looked at closely when it is within this of the reach (m): the points on an
+/// arc's edge and in the strips between cones lie nearer the body than the reading itself.
+const NEAR_SLACK: f64 = 0.1;
+
 /// At most this many candidate points (every arc sample of every cone).
-const MAX_POINTS: usize = crate::sim::SONAR_COUNT * ARC_SAMPLES.len();
+const MAX_POINTS: usize = crate::sim::SONAR_COUNT * ARC_SAMPLES.len() + crate::sim::SONAR_COUNT;
 
 /// Points on each near cone's arc at its reading, in the robot frame (x ahead, y left). A
 /// sonar does not tell where on its arc the echo came from, so every sample counts, except
@@ -222,10 +240,7 @@ fn candidate_points(
         let first = count;
         for direction in frame.arc[i] {
             let point = frame.apex[i] + range * direction;
-            let seen_through = memory.is_some_and(|(m, position, rotation)| {
-                m.is_seen_free(position + rotation.rotate(point))
-            });
-            if !seen_through {
+            if !seen_through(memory, point, frame.body_radius) {
                 points[count] = point;
                 count += 1;
             }
@@ -237,17 +252,40 @@ fn candidate_points(
             }
         }
     }
+    // The strips between adjacent cones: each cone's apex sits on the body's edge, so the
+    // edges of neighbouring cones are parallel, about 0.1 m apart, and nothing between them
+    // is ever read. Something there is taken to be at half the nearer neighbour's echo: a wall
+    // running on from one cone into the next would be as near as the echo, and a corner
+    // poking into the strip nearer still (wall ends and corners lying in the strips touched
+    // the body in the 50-obstacle bench scene).
+    for i in 0..frame.strip.len() {
+        let range = readings.ranges[i].min(readings.ranges[i + 1]);
+        if range >= frame.max_range || range + frame.body_radius >= reach + 0.3 {
+            continue;
+        }
+        let point = frame.strip[i].0 + STRIP_DEPTH * range * frame.strip[i].1;
+        if !seen_through(memory, point, frame.body_radius) {
+            points[count] = point;
+            count += 1;
+        }
+    }
     (points, count)
 }
 
 /// Directions of the body's leading edge checked against memory, as unit vectors in the
-/// robot frame: 0, ±0.3 and ±0.6 rad from the heading.
-const LEADING_EDGE: [DVec2; 5] = [
-    DVec2::new(0.825_335_614_909_678, -0.564_642_473_395_035),
-    DVec2::new(0.955_336_489_125_606, -0.295_520_206_661_340),
-    DVec2::new(1.0, 0.0),
-    DVec2::new(0.955_336_489_125_606, 0.295_520_206_661_340),
-    DVec2::new(0.825_335_614_909_678, 0.564_642_473_395_035),
+/// robot frame: 0, ±0.3, ±0.6, ±0.9 and ±1.3 rad from the heading (the last two cover the
+/// strips between the ±30°/±60° and ±60°/±90° cones; only their leading half counts, see
+/// [`hits_memory`]).
+const LEADING_EDGE: [DVec2; 9] = [
+    DVec2::new(0.267498828624587, -0.963558185417193),
+    DVec2::new(0.621609968270664, -0.783326909627483),
+    DVec2::new(0.825335614909678, -0.564642473395035),
+    DVec2::new(0.955336489125606, -0.295520206661340),
+    DVec2::new(1.000000000000000, 0.000000000000000),
+    DVec2::new(0.955336489125606, 0.295520206661340),
+    DVec2::new(0.825335614909678, 0.564642473395035),
+    DVec2::new(0.621609968270664, 0.783326909627483),
+    DVec2::new(0.267498828624587, 0.963558185417193),
 ];
 /// How far beyond the body radius the leading edge is checked against memory (m).
 const MEMORY_MARGIN: f64 = 0.03;
@@ -281,6 +319,9 @@ fn hits_memory(
         let centre = pose.position + rotation.rotate(centre);
         let heading = rotation.rotate(turned);
         LEADING_EDGE.iter().any(|&edge| {
+            // The side of the edge hardly moves toward what is beside it: there the body
+            // itself, not a margin beyond it, must stay out of occupied cells.
+            let reach = if edge.x > 0.5 { reach } else { body_radius };
             let point = centre + reach * heading.rotate(edge);
             memory.is_occupied(memory.cell_of(point))
         })
