@@ -303,6 +303,10 @@ fn hits_memory(
     horizon: f64,
     body_radius: f64,
 ) -> bool {
+    // No occupied cell within the proximity radius (0.7 m): nothing to reach in the horizon.
+    if memory.proximity(memory.cell_of(pose.position)) == 0 {
+        return false;
+    }
     let rotation = pose.direction();
     let reach = body_radius + MEMORY_MARGIN;
     let dt = horizon / TIME_SAMPLES.len() as f64;
