@@ -42,6 +42,20 @@ impl Default for PlannerParams {
     }
 }
 
+impl PlannerParams {
+    /// What a metre through `cell` costs: 1, or `unknown_cost` for a cell no reading has
+    /// covered, plus the proximity term. The search and the re-pricing of a route being
+    /// followed (`guidance`) both use it, so the two compare like with like.
+    pub fn cost_per_metre(&self, memory: &OccupancyMemory, cell: Cell) -> f64 {
+        let unknown = if memory.is_unknown(cell) {
+            self.unknown_cost
+        } else {
+            1.0
+        };
+        unknown + self.proximity_cost * f64::from(memory.proximity(cell))
+    }
+}
+
 /// A route from the robot to the target, as world points (cell centres), start first.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Route {
@@ -160,14 +174,7 @@ impl Planner {
                 if self.closed[ni as usize] == generation {
                     continue;
                 }
-                let metres = length * cell_size;
-                let unknown = if memory.is_unknown(n) {
-                    self.params.unknown_cost
-                } else {
-                    1.0
-                };
-                let mut step = metres
-                    * (unknown + self.params.proximity_cost * f64::from(memory.proximity(n)));
+                let mut step = length * cell_size * self.params.cost_per_metre(memory, n);
                 if memory.is_blocked(n) && !current_blocked {
                     step += self.params.hard_cost;
                 }

@@ -385,13 +385,7 @@ fn remaining_cost(
     let mut cost = 0.0;
     for &point in &route.points[from..] {
         let cell = memory.cell_of(point);
-        let unknown = if memory.is_unknown(cell) {
-            params.unknown_cost
-        } else {
-            1.0
-        };
-        cost += previous.distance(point)
-            * (unknown + params.proximity_cost * f64::from(memory.proximity(cell)));
+        cost += previous.distance(point) * params.cost_per_metre(memory, cell);
         if memory.is_blocked(cell) {
             cost += params.hard_cost;
         }

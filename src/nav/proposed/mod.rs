@@ -196,8 +196,7 @@ impl ProposedNavigator {
 
     /// The current target given the final one.
     pub fn current_target(&self, final_target: DVec2) -> DVec2 {
-        self.steering_target
-            .unwrap_or_else(|| self.virtual_obstacles.current_target(final_target))
+        self.steering_target.unwrap_or(final_target)
     }
 
     /// The guidance layer (memory and route), when it runs.
@@ -293,16 +292,14 @@ impl Navigator for ProposedNavigator {
                 self.turning_around = false;
             }
         }
+        let memory = self.guidance.as_ref().and_then(Guidance::memory);
         let perception = if self.leave_when_open
             && (self.turning_around
                 || way_open_with_memory(
                     &perception,
                     input.sonar,
                     body_radius,
-                    self.guidance
-                        .as_ref()
-                        .and_then(Guidance::memory)
-                        .map(|memory| (memory, pose)),
+                    memory.map(|memory| (memory, pose)),
                 )) {
             perception.with_senses([false; crate::sim::SONAR_COUNT])
         } else {
@@ -318,10 +315,7 @@ impl Navigator for ProposedNavigator {
                     ring,
                     body_radius,
                     safety.margin,
-                    self.guidance
-                        .as_ref()
-                        .and_then(Guidance::memory)
-                        .map(|memory| (memory, pose)),
+                    memory.map(|memory| (memory, pose)),
                 );
                 clearance
             }
@@ -329,15 +323,7 @@ impl Navigator for ProposedNavigator {
         };
         let mut speeds = self.motion.evaluate(behaviour_value, &motion_perception);
         if let Some(safety) = &self.safety {
-            speeds = safety::limit(
-                safety,
-                speeds,
-                &readings,
-                ring,
-                input.robot,
-                self.guidance.as_ref().and_then(Guidance::memory),
-                pose,
-            );
+            speeds = safety::limit(safety, speeds, &readings, ring, input.robot, memory, pose);
         }
         self.previous_behaviour_value = behaviour_value;
         self.last_perception = Some(perception);
@@ -398,10 +384,8 @@ impl ProposedNavigator {
         };
         let Some(points) = self
             .virtual_obstacles
-            .obstacles()
-            .into_iter()
-            .rfind(|o| o.active)
-            .map(|o| o.points)
+            .last_active()
+            .map(|o| o.points.clone())
         else {
             return;
         };

@@ -181,12 +181,8 @@ pub fn free_travel_ahead(
         if !points.iter().any(in_the_way) {
             continue;
         }
-        // As in `candidate_points`: samples memory has seen through do not count, unless
-        // memory rules out the whole arc.
-        let seen: [bool; ARC_SAMPLES.len()] = points.map(|p| seen_through(memory, p, body_radius));
-        let all_seen = seen.iter().all(|&s| s);
-        for (p, seen_through) in points.iter().zip(seen) {
-            if in_the_way(p) && (all_seen || !seen_through) {
+        for (p, counts) in points.iter().zip(counted(&points, memory, body_radius)) {
+            if counts && in_the_way(p) {
                 travel = travel.min(p.x - (half_width * half_width - p.y * p.y).sqrt());
             }
         }
@@ -208,9 +204,21 @@ fn seen_through(
     })
 }
 
-/// How deep into a strip between two cones an obstacle is assumed, as a share of the nearer
-/// neighbouring echo.
-const STRIP_DEPTH: f64 = 1.0;
+/// Which of a cone's arc samples count as places the echo may have come from: all but those
+/// memory has seen through, unless memory rules out the whole arc (it then disagrees with
+/// the reading, and the reading wins).
+fn counted(
+    points: &[DVec2; ARC_SAMPLES.len()],
+    memory: Option<(&OccupancyMemory, DVec2, DVec2)>,
+    body_radius: f64,
+) -> [bool; ARC_SAMPLES.len()] {
+    let seen = points.map(|p| seen_through(memory, p, body_radius));
+    if seen.iter().all(|&s| s) {
+        [true; ARC_SAMPLES.len()]
+    } else {
+        seen.map(|s| !s)
+    }
+}
 
 /// A reading is looked at closely when it is within this of the reach (m): the points on an
 /// arc's edge and in the strips between cones lie nearer the body than the reading itself.
@@ -237,33 +245,28 @@ fn candidate_points(
         if range >= frame.max_range || range + frame.body_radius >= reach + 0.3 {
             continue;
         }
-        let first = count;
-        for direction in frame.arc[i] {
-            let point = frame.apex[i] + range * direction;
-            if !seen_through(memory, point, frame.body_radius) {
+        let arc = frame.arc[i].map(|direction| frame.apex[i] + range * direction);
+        for (point, counts) in arc
+            .into_iter()
+            .zip(counted(&arc, memory, frame.body_radius))
+        {
+            if counts {
                 points[count] = point;
-                count += 1;
-            }
-        }
-        if count == first {
-            for direction in frame.arc[i] {
-                points[count] = frame.apex[i] + range * direction;
                 count += 1;
             }
         }
     }
     // The strips between adjacent cones: each cone's apex sits on the body's edge, so the
     // edges of neighbouring cones are parallel, about 0.1 m apart, and nothing between them
-    // is ever read. Something there is taken to be at half the nearer neighbour's echo: a wall
-    // running on from one cone into the next would be as near as the echo, and a corner
-    // poking into the strip nearer still (wall ends and corners lying in the strips touched
-    // the body in the 50-obstacle bench scene).
+    // is ever read. Something there is taken to be as near as the nearer neighbour's echo, as
+    // a wall running on from one cone into the next would be (a wall's end lying in a strip
+    // touched the body in the 50-obstacle bench scene).
     for i in 0..frame.strip.len() {
         let range = readings.ranges[i].min(readings.ranges[i + 1]);
         if range >= frame.max_range || range + frame.body_radius >= reach + 0.3 {
             continue;
         }
-        let point = frame.strip[i].0 + STRIP_DEPTH * range * frame.strip[i].1;
+        let point = frame.strip[i].0 + range * frame.strip[i].1;
         if !seen_through(memory, point, frame.body_radius) {
             points[count] = point;
             count += 1;
@@ -274,8 +277,8 @@ fn candidate_points(
 
 /// Directions of the body's leading edge checked against memory, as unit vectors in the
 /// robot frame: 0, ±0.3, ±0.6, ±0.9 and ±1.3 rad from the heading (the last two cover the
-/// strips between the ±30°/±60° and ±60°/±90° cones; only their leading half counts, see
-/// [`hits_memory`]).
+/// strips between the ±30°/±60° and ±60°/±90° cones, and are checked at the body radius
+/// itself, see [`hits_memory`]).
 const LEADING_EDGE: [DVec2; 9] = [
     DVec2::new(0.267498828624587, -0.963558185417193),
     DVec2::new(0.621609968270664, -0.783326909627483),

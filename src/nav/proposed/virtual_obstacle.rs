@@ -211,6 +211,11 @@ impl VirtualObstacleAlgorithm {
         all
     }
 
+    /// The virtual obstacle activated last, if any.
+    pub fn last_active(&self) -> Option<&VirtualObstacle> {
+        self.obstacles.last()
+    }
+
     /// Number of active virtual obstacles.
     pub fn active_count(&self) -> usize {
         self.obstacles.len()
