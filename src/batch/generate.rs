@@ -147,11 +147,12 @@ impl GeneratorParams {
 }
 
 /// Rounds to the millimetre, the resolution of generated files.
-fn mm(value: f64) -> f64 {
+pub(crate) fn mm(value: f64) -> f64 {
     (value * 1000.0).round() / 1000.0
 }
 
-fn coord(p: DVec2) -> Coord {
+/// A point rounded to the millimetre, as the file stores it.
+pub(crate) fn coord(p: DVec2) -> Coord {
     Coord(mm(p.x), mm(p.y))
 }
 
@@ -250,17 +251,43 @@ fn draw_layout(params: &GeneratorParams, seed: u64, rng: &mut Pcg64Mcg) -> Optio
         }
     }
 
-    let heading = (target - start).to_angle().to_degrees();
     Some(Scenario {
         name: format!("generated {seed}"),
         description: format!(
             "fuzzynav generate: seed {seed}, {} convex and {} concave obstacles",
             params.convex, params.concave
         ),
+        ..layout_scenario(
+            params,
+            seed,
+            (params.arena_size, params.wall_thickness),
+            start,
+            target,
+            placed.into_iter().map(|p| p.spec).collect(),
+        )
+    })
+}
+
+/// A generated layout as a scenario: an arena from the origin to `arena` (size, wall
+/// thickness), the start heading towards the target (both already millimetre-rounded), the
+/// robot, sonar and time limits of `params`; name and description empty. The random
+/// generator and every navigation family build their files through it.
+pub(crate) fn layout_scenario(
+    params: &GeneratorParams,
+    seed: u64,
+    (arena, wall_thickness): (DVec2, f64),
+    start: DVec2,
+    target: DVec2,
+    obstacles: Vec<ObstacleSpec>,
+) -> Scenario {
+    let heading = (target - start).to_angle().to_degrees();
+    Scenario {
+        name: String::new(),
+        description: String::new(),
         arena: ArenaSpec {
             min: Coord(0.0, 0.0),
-            max: coord(params.arena_size),
-            wall_thickness: params.wall_thickness,
+            max: coord(arena),
+            wall_thickness,
         },
         start: StartSpec {
             x: start.x,
@@ -271,7 +298,7 @@ fn draw_layout(params: &GeneratorParams, seed: u64, rng: &mut Pcg64Mcg) -> Optio
             x: target.x,
             y: target.y,
         },
-        obstacles: placed.into_iter().map(|p| p.spec).collect(),
+        obstacles,
         robot: params.robot,
         sonar: params.sonar.clone(),
         method: Method::default(),
@@ -280,7 +307,7 @@ fn draw_layout(params: &GeneratorParams, seed: u64, rng: &mut Pcg64Mcg) -> Optio
         dt_s: DEFAULT_DT_S,
         arrival_radius: DEFAULT_ARRIVAL_RADIUS,
         loop_timeout_s: params.loop_timeout_s,
-    })
+    }
 }
 
 /// Whether a candidate stays inside the arena, clear of the start and the target, and apart

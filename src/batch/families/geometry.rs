@@ -6,17 +6,8 @@
 use glam::DVec2;
 use rand::Rng;
 
-use crate::scenario::{Coord, ObstacleSpec};
-
-/// Rounds to the millimetre, the resolution of generated files.
-pub(super) fn mm(value: f64) -> f64 {
-    (value * 1000.0).round() / 1000.0
-}
-
-/// A point rounded to the millimetre, as the file stores it.
-pub(super) fn coord(p: DVec2) -> Coord {
-    Coord(mm(p.x), mm(p.y))
-}
+pub(super) use crate::batch::generate::{coord, mm};
+use crate::scenario::ObstacleSpec;
 
 /// Uniform on `[lo, hi)`; `lo` when the interval is empty, so computed bounds never panic.
 pub(super) fn uniform(rng: &mut impl Rng, lo: f64, hi: f64) -> f64 {

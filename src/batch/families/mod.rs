@@ -25,13 +25,9 @@ use rand::SeedableRng;
 use rand_pcg::Pcg64Mcg;
 
 use self::geometry::{Piece, mm};
-use super::generate::{GenerateError, GeneratorParams, generate};
+use super::generate::{GenerateError, GeneratorParams, generate, layout_scenario};
 use super::shortest_path::{ReferenceOptions, scenario_shortest_path};
-use crate::nav::Method;
-use crate::scenario::{
-    ArenaSpec, Coord, DEFAULT_ARRIVAL_RADIUS, DEFAULT_DT_S, PointSpec, Scenario, StartSpec,
-    signed_distance,
-};
+use crate::scenario::{Scenario, signed_distance};
 
 /// The kinds of layout `fuzzynav generate --family` and `fuzzynav suite` draw.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, clap::ValueEnum)]
@@ -238,38 +234,26 @@ fn to_scenario(family: Family, params: &GeneratorParams, seed: u64, layout: Layo
     } = layout;
     let start = DVec2::new(mm(piece.start.x), mm(piece.start.y));
     let target = DVec2::new(mm(piece.target.x), mm(piece.target.y));
-    let heading = (target - start).to_angle().to_degrees();
+    let obstacles = piece
+        .shapes
+        .iter()
+        .map(|s| s.to_spec())
+        .chain(extra)
+        .collect();
+    let scenario = layout_scenario(
+        params,
+        seed,
+        (arena, WALL_THICKNESS),
+        start,
+        target,
+        obstacles,
+    );
     Scenario {
         name: family.scenario_name(seed),
         description: format!("fuzzynav generate --family {family}: seed {seed}"),
-        arena: ArenaSpec {
-            min: Coord(0.0, 0.0),
-            max: geometry::coord(arena),
-            wall_thickness: WALL_THICKNESS,
-        },
-        start: StartSpec {
-            x: start.x,
-            y: start.y,
-            heading_deg: mm(heading),
-        },
-        target: PointSpec {
-            x: target.x,
-            y: target.y,
-        },
-        obstacles: piece
-            .shapes
-            .iter()
-            .map(|s| s.to_spec())
-            .chain(extra)
-            .collect(),
-        robot: params.robot,
-        sonar: params.sonar.clone(),
-        method: Method::default(),
-        seed,
-        max_time_s: params.max_time_s * time_scale(arena),
-        dt_s: DEFAULT_DT_S,
-        arrival_radius: DEFAULT_ARRIVAL_RADIUS,
-        loop_timeout_s: params.loop_timeout_s.map(|t| t * time_scale(arena)),
+        max_time_s: scenario.max_time_s * time_scale(arena),
+        loop_timeout_s: scenario.loop_timeout_s.map(|t| t * time_scale(arena)),
+        ..scenario
     }
 }
 
