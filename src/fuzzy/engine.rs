@@ -2,6 +2,7 @@
 
 use super::integrate::{self, ExactBuf, SampledKind};
 use super::ops::{SNorm, TNorm};
+use super::program::{Literal, Program};
 use super::rule::{Names, Rule, RuleError, parse_rule};
 use super::term::{Segment, Shape, Term, segments};
 
@@ -294,6 +295,29 @@ pub struct Engine {
     pieces_cap: usize,
     pl_ok: Vec<bool>,
     sizes: [usize; 3],
+    program: Program,
+}
+
+/// The value of a conjunction chain, folded left as the tree would be, stopping at the first
+/// zero: the activation is clamped at zero, so the rest cannot change it.
+#[inline]
+fn chain_value(lits: &[Literal], memb: &[f64], nan_input: &[bool], conj: TNorm) -> f64 {
+    let mut acc = 0.0;
+    for (i, l) in lits.iter().enumerate() {
+        let m = memb[l.memb];
+        let v = if !l.negated {
+            m
+        } else if nan_input[l.input] {
+            0.0
+        } else {
+            1.0 - m
+        };
+        acc = if i == 0 { v } else { conj.compute(acc, v) };
+        if acc == 0.0 {
+            return 0.0;
+        }
+    }
+    acc
 }
 
 /// Checks `[A-Za-z_][A-Za-z0-9_]*`.
@@ -538,12 +562,19 @@ impl Engine {
             pieces_cap,
             pl_ok,
             sizes: [0; 3],
+            program: Program::default(),
         };
         e.sizes = [
             e.inputs.iter().map(|v| v.terms.len()).sum(),
             e.outputs.iter().map(|v| v.terms.len()).sum(),
             e.rules.iter().map(|r| r.nodes.len()).max().unwrap_or(0),
         ];
+        let outputs: Vec<_> = e
+            .outputs
+            .iter()
+            .map(|v| (v.aggregation, v.terms.iter().map(|t| t.shape).collect()))
+            .collect();
+        e.program = Program::compile(&e.rules, &e.in_off, &e.out_off, &outputs);
         e.rerender();
         Ok(e)
     }
@@ -698,34 +729,33 @@ impl Engine {
         }
         let conj = self.block.conjunction.unwrap_or(TNorm::Minimum);
         let disj = self.block.disjunction.unwrap_or(SNorm::Maximum);
-        for (ri, r) in self.rules.iter().enumerate() {
-            let a = r.weight
-                * r.antecedent(
+        s.term_act.iter_mut().for_each(|v| *v = 0.0);
+        s.wa_num.iter_mut().for_each(|v| *v = 0.0);
+        s.wa_den.iter_mut().for_each(|v| *v = 0.0);
+        let p = &self.program;
+        for (ri, rp) in p.rules.iter().enumerate() {
+            let antecedent = match &rp.chain {
+                Some(lits) => chain_value(&p.literals[lits.clone()], &s.memb, &s.nan_input, conj),
+                None => self.rules[ri].antecedent(
                     &mut s.node_vals,
                     &s.memb,
                     &self.in_off,
                     &s.nan_input,
                     conj,
                     disj,
-                );
-            s.act[ri] = if a > 0.0 { a } else { 0.0 };
-        }
-        s.term_act.iter_mut().for_each(|v| *v = 0.0);
-        s.wa_num.iter_mut().for_each(|v| *v = 0.0);
-        s.wa_den.iter_mut().for_each(|v| *v = 0.0);
-        for (ri, r) in self.rules.iter().enumerate() {
-            let a = s.act[ri];
+                ),
+            };
+            let a = rp.weight * antecedent;
+            let a = if a > 0.0 { a } else { 0.0 };
+            s.act[ri] = a;
             if a <= 0.0 {
                 continue;
             }
-            for c in &r.consequents {
-                let o = &self.outputs[c.output];
-                let k = self.out_off[c.output] + c.term;
-                let agg = o.aggregation.unwrap_or(SNorm::Maximum);
-                s.term_act[k] = agg.compute(s.term_act[k], a);
-                if let Shape::Constant { value } = o.terms[c.term].shape {
-                    s.wa_num[c.output] += a * value;
-                    s.wa_den[c.output] += a;
+            for t in &p.targets[rp.targets.clone()] {
+                s.term_act[t.term_act] = t.aggregation.compute(s.term_act[t.term_act], a);
+                if let Some(value) = t.constant {
+                    s.wa_num[t.output] += a * value;
+                    s.wa_den[t.output] += a;
                 }
             }
         }

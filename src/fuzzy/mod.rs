@@ -10,6 +10,7 @@ mod engine;
 mod fll;
 mod integrate;
 mod ops;
+mod program;
 mod rule;
 mod term;
 

@@ -271,12 +271,22 @@ impl Cone {
     /// The sector's axis-aligned bounding box (apex, the two rim corners and any axis-extreme
     /// point of the arc), to cull obstacles through the world's BVH.
     pub fn aabb(&self) -> Aabb {
+        let half = self.half_angle.clamp(0.0, std::f64::consts::PI);
+        self.aabb_with(
+            DVec2::from_angle(self.direction + half),
+            DVec2::from_angle(self.direction - half),
+        )
+    }
+
+    /// [`Cone::aabb`] given the unit directions of the two rim edges, which a single-wedge
+    /// sector has already computed (a sonar read is otherwise dominated by `sin_cos`).
+    fn aabb_with(&self, left: DVec2, right: DVec2) -> Aabb {
         let a = self.apex_in_world;
         let r = self.max_range;
         let half = self.half_angle.clamp(0.0, std::f64::consts::PI);
         let mut aabb = Aabb::new(a, a);
-        aabb.take_point(a + DVec2::from_angle(self.direction + half) * r);
-        aabb.take_point(a + DVec2::from_angle(self.direction - half) * r);
+        aabb.take_point(a + left * r);
+        aabb.take_point(a + right * r);
         for k in 0..4 {
             let axis_angle = k as f64 * std::f64::consts::FRAC_PI_2;
             if wrap_angle(axis_angle - self.direction).abs() <= half {
@@ -293,8 +303,14 @@ impl Cone {
     pub fn nearest_in_world(&self, world: &World) -> Option<ConeHit> {
         let sector = self.sector();
         let apex = self.apex_in_world;
+        // Up to a right angle the sector is one wedge whose edges are the rim's (same clamp).
+        let aabb = if sector.count == 1 && self.half_angle <= std::f64::consts::FRAC_PI_2 {
+            self.aabb_with(sector.wedges[0].left, sector.wedges[0].right)
+        } else {
+            self.aabb()
+        };
         let mut best: Option<ConeHit> = None;
-        world.for_each_collider_in(&self.aabb(), |collider| {
+        world.for_each_collider_in(&aabb, |collider| {
             // Nothing in this collider can be nearer than its AABB.
             if best.is_some_and(|b| collider.aabb.distance_to_local_point(apex, true) >= b.distance)
             {
