@@ -78,6 +78,14 @@ impl Default for MemoryParams {
 /// A cell index in the grid.
 pub type Cell = (i32, i32);
 
+/// Borrowed layers of an [`OccupancyMemory`], indexed `y * width + x` (see `size`).
+pub(crate) struct Layers<'a> {
+    pub occupied: &'a [bool],
+    pub hard: &'a [u16],
+    pub soft: &'a [u16],
+    pub evidence: &'a [f32],
+}
+
 /// The evidence grid with its inflation layers.
 #[derive(Debug, Clone)]
 pub struct OccupancyMemory {
@@ -218,6 +226,17 @@ impl OccupancyMemory {
     /// The proximity cost of a cell (0 far from every remembered obstacle).
     pub fn proximity(&self, cell: Cell) -> u16 {
         self.index(cell).map_or(0, |i| self.soft[i])
+    }
+
+    /// The grid's layers as flat slices, for the planner's inner loop, which would otherwise
+    /// re-check the bounds of the same cell in every accessor.
+    pub(crate) fn layers(&self) -> Layers<'_> {
+        Layers {
+            occupied: &self.occupied,
+            hard: &self.hard,
+            soft: &self.soft,
+            evidence: &self.evidence,
+        }
     }
 
     /// Cells occupied now, for display and tests.

@@ -135,6 +135,7 @@ impl Planner {
         };
         let key = |f: f64| (f * 1e6) as u64;
         let generation = self.generation;
+        let layers = memory.layers();
         self.heap.clear();
         let s = index(start);
         self.cost[s as usize] = 0.0;
@@ -157,33 +158,45 @@ impl Planner {
                 return None;
             }
             let c = cell_of(current);
-            let current_blocked = memory.is_blocked(c);
+            let current_blocked = layers.occupied[ci] || layers.hard[ci] > 0;
             for (dx, dy, length) in NEIGHBOURS {
                 let n = (c.0 + dx, c.1 + dy);
-                if !memory.contains(n) || (memory.is_occupied(n) && n != goal) {
-                    continue;
-                }
-                // No corner cutting past an occupied cell.
-                if dx != 0
-                    && dy != 0
-                    && (memory.is_occupied((c.0 + dx, c.1)) || memory.is_occupied((c.0, c.1 + dy)))
-                {
+                if n.0 < 0 || n.1 < 0 || n.0 >= width || n.1 >= height {
                     continue;
                 }
                 let ni = index(n);
-                if self.closed[ni as usize] == generation {
+                let nu = ni as usize;
+                if layers.occupied[nu] && n != goal {
                     continue;
                 }
-                let mut step = length * cell_size * self.params.cost_per_metre(memory, n);
-                if memory.is_blocked(n) && !current_blocked {
+                // No corner cutting past an occupied cell (both corners are inside the grid).
+                if dx != 0
+                    && dy != 0
+                    && (layers.occupied[index((c.0 + dx, c.1)) as usize]
+                        || layers.occupied[index((c.0, c.1 + dy)) as usize])
+                {
+                    continue;
+                }
+                if self.closed[nu] == generation {
+                    continue;
+                }
+                // `PlannerParams::cost_per_metre`, from the layers.
+                let unknown = if layers.evidence[nu] == 0.0 {
+                    self.params.unknown_cost
+                } else {
+                    1.0
+                };
+                let per_metre = unknown + self.params.proximity_cost * f64::from(layers.soft[nu]);
+                let mut step = length * cell_size * per_metre;
+                if (layers.occupied[nu] || layers.hard[nu] > 0) && !current_blocked {
                     step += self.params.hard_cost;
                 }
                 let candidate = self.cost[ci] + step;
-                let seen = self.visit[ni as usize] == generation;
-                if !seen || candidate < self.cost[ni as usize] {
-                    self.visit[ni as usize] = generation;
-                    self.cost[ni as usize] = candidate;
-                    self.parent[ni as usize] = current;
+                let seen = self.visit[nu] == generation;
+                if !seen || candidate < self.cost[nu] {
+                    self.visit[nu] = generation;
+                    self.cost[nu] = candidate;
+                    self.parent[nu] = current;
                     self.heap.push(Reverse((key(candidate + heuristic(n)), ni)));
                 }
             }

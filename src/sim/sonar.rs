@@ -271,26 +271,37 @@ impl Cone {
     /// The sector's axis-aligned bounding box (apex, the two rim corners and any axis-extreme
     /// point of the arc), to cull obstacles through the world's BVH.
     pub fn aabb(&self) -> Aabb {
-        let half = self.half_angle.clamp(0.0, std::f64::consts::PI);
-        self.aabb_with(
-            DVec2::from_angle(self.direction + half),
-            DVec2::from_angle(self.direction - half),
-        )
-    }
-
-    /// [`Cone::aabb`] given the unit directions of the two rim edges, which a single-wedge
-    /// sector has already computed (a sonar read is otherwise dominated by `sin_cos`).
-    fn aabb_with(&self, left: DVec2, right: DVec2) -> Aabb {
         let a = self.apex_in_world;
         let r = self.max_range;
         let half = self.half_angle.clamp(0.0, std::f64::consts::PI);
         let mut aabb = Aabb::new(a, a);
-        aabb.take_point(a + left * r);
-        aabb.take_point(a + right * r);
+        aabb.take_point(a + DVec2::from_angle(self.direction + half) * r);
+        aabb.take_point(a + DVec2::from_angle(self.direction - half) * r);
         for k in 0..4 {
             let axis_angle = k as f64 * std::f64::consts::FRAC_PI_2;
             if wrap_angle(axis_angle - self.direction).abs() <= half {
                 aabb.take_point(a + DVec2::from_angle(axis_angle) * r);
+            }
+        }
+        Aabb::new(
+            aabb.mins - DVec2::splat(1e-9),
+            aabb.maxs + DVec2::splat(1e-9),
+        )
+    }
+
+    /// [`Cone::aabb`] for a cone no wider than a right angle, given the unit directions of its
+    /// two rim edges, which its single wedge has already computed: which axis extremes the arc
+    /// reaches follows from two cross products instead of four angle wraps and `sin_cos`. The
+    /// box only culls, so it need only contain the sector; it is padded by 1e-9 m.
+    fn aabb_with(&self, left: DVec2, right: DVec2) -> Aabb {
+        let a = self.apex_in_world;
+        let r = self.max_range;
+        let mut aabb = Aabb::new(a, a);
+        aabb.take_point(a + left * r);
+        aabb.take_point(a + right * r);
+        for axis in [DVec2::X, DVec2::Y, DVec2::NEG_X, DVec2::NEG_Y] {
+            if right.perp_dot(axis) >= 0.0 && axis.perp_dot(left) >= 0.0 {
+                aabb.take_point(a + axis * r);
             }
         }
         Aabb::new(
@@ -546,5 +557,36 @@ impl Perception {
             d_target: to_target.length(),
         }
         .with_senses(readings.ranges.map(|d| d <= threshold))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The box a read culls with is the general sector box, without the trigonometry.
+    #[test]
+    fn the_fast_box_matches_the_general_one() {
+        for step in 0..720 {
+            let direction = -7.0 + f64::from(step) * 0.0391;
+            for half_deg in [0.0, 1.0, 15.0, 44.9, 45.0, 60.0, 90.0] {
+                let cone = Cone {
+                    apex_in_world: DVec2::new(1.5, -2.0),
+                    direction,
+                    half_angle: half_deg * std::f64::consts::PI / 180.0,
+                    max_range: 3.0,
+                };
+                let sector = cone.sector();
+                let fast = cone.aabb_with(sector.wedges[0].left, sector.wedges[0].right);
+                let general = cone.aabb();
+                let gap = (fast.mins - general.mins)
+                    .abs()
+                    .max((fast.maxs - general.maxs).abs());
+                assert!(
+                    gap.max_element() < 1e-12,
+                    "direction {direction}, half {half_deg}°: {fast:?} vs {general:?}"
+                );
+            }
+        }
     }
 }
