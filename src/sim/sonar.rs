@@ -15,12 +15,17 @@
 
 use glam::DVec2;
 use parry2d::bounding_volume::Aabb;
+use parry2d::bounding_volume::BoundingVolume;
 use parry2d::query::PointQuery;
 use rand::Rng;
 use rand_distr::{Distribution, Normal};
 
 use super::robot::{Pose, wrap_angle};
-use super::world::{Solid, World};
+use super::world::{Collider, Solid, World};
+
+/// How many colliders one ring read gathers on the stack; a denser neighbourhood falls back to
+/// one BVH walk per cone.
+const RING_CANDIDATES: usize = 96;
 
 /// The paper's robot carries seven sonars, numbered 1..7 from left to right.
 pub const SONAR_COUNT: usize = 7;
@@ -322,31 +327,40 @@ impl Cone {
         };
         let mut best: Option<ConeHit> = None;
         world.for_each_collider_in(&aabb, |collider| {
-            // Nothing in this collider can be nearer than its AABB.
-            if best.is_some_and(|b| collider.aabb.distance_to_local_point(apex, true) >= b.distance)
-            {
-                return;
-            }
-            let hit = match &collider.solid {
-                Solid::Circle { center, radius } => sector.nearest_on_disc(*center, *radius),
-                Solid::Polygon { vertices } => {
-                    if collider.aabb.contains_local_point(apex) && collider.solid.contains(apex) {
-                        Some(ConeHit {
-                            distance: 0.0,
-                            point_in_world: apex,
-                        })
-                    } else {
-                        let n = vertices.len();
-                        (0..n)
-                            .map(|i| sector.nearest_on_segment(vertices[i], vertices[(i + 1) % n]))
-                            .fold(None, closer)
-                    }
-                }
-            };
-            best = closer(best, hit);
+            best = closer(best, sector.nearest_on_collider(apex, collider, best));
         });
         best
     }
+
+    /// [`Cone::nearest_in_world`] over colliders already gathered for the whole ring, in the
+    /// order the world's BVH visits them (a depth-first walk keeps any subset in the same
+    /// order, so ties between equally near obstacles resolve as a per-cone query would).
+    fn nearest_among(&self, world: &World, candidates: &[u32]) -> Option<ConeHit> {
+        let sector = self.sector();
+        let apex = self.apex_in_world;
+        let aabb = if sector.count == 1 && self.half_angle <= std::f64::consts::FRAC_PI_2 {
+            self.aabb_with(sector.wedges[0].left, sector.wedges[0].right)
+        } else {
+            self.aabb()
+        };
+        let mut best: Option<ConeHit> = None;
+        for &index in candidates {
+            let collider = world.collider_at(index);
+            if collider.aabb.intersects(&aabb) {
+                best = closer(best, sector.nearest_on_collider(apex, collider, best));
+            }
+        }
+        best
+    }
+}
+
+/// The squared distance from `p` to the bounding box of the segment [a, b]: a lower bound of
+/// the distance to any point of it.
+fn box_distance_squared(p: DVec2, a: DVec2, b: DVec2) -> f64 {
+    let below = a.min(b) - p;
+    let above = p - a.max(b);
+    let gap = below.max(above).max(DVec2::ZERO);
+    gap.length_squared()
 }
 
 /// A cone prepared for queries: its convex wedges and its range.
@@ -358,6 +372,45 @@ struct Sector {
 }
 
 impl Sector {
+    /// The nearest point of one collider inside the sector, if it can beat `best` (a hit no
+    /// nearer than `best` is never returned in its place, so skipping it changes nothing).
+    fn nearest_on_collider(
+        &self,
+        apex: DVec2,
+        collider: &Collider,
+        best: Option<ConeHit>,
+    ) -> Option<ConeHit> {
+        // Nothing in this collider can be nearer than its AABB.
+        if best.is_some_and(|b| collider.aabb.distance_to_local_point(apex, true) >= b.distance) {
+            return None;
+        }
+        match &collider.solid {
+            Solid::Circle { center, radius } => self.nearest_on_disc(*center, *radius),
+            Solid::Polygon { vertices } => {
+                if collider.aabb.contains_local_point(apex) && collider.solid.contains(apex) {
+                    return Some(ConeHit {
+                        distance: 0.0,
+                        point_in_world: apex,
+                    });
+                }
+                let n = vertices.len();
+                let mut nearest = None;
+                for i in 0..n {
+                    let (a, b) = (vertices[i], vertices[(i + 1) % n]);
+                    // An edge whose box lies beyond the best so far cannot win: it would have
+                    // to be strictly nearer (a nanometre of slack covers the bound's rounding).
+                    if let Some(bound) = closer(best, nearest).map(|h| h.distance + 1e-9)
+                        && box_distance_squared(apex, a, b) >= bound * bound
+                    {
+                        continue;
+                    }
+                    nearest = closer(nearest, self.nearest_on_segment(a, b));
+                }
+                nearest
+            }
+        }
+    }
+
     fn nearest_on_segment(&self, a: DVec2, b: DVec2) -> Option<ConeHit> {
         self.wedges[..self.count]
             .iter()
@@ -473,8 +526,22 @@ impl SonarRing {
         let max_range = self.params.max_range;
         let mut ranges = [max_range; SONAR_COUNT];
         let mut hits = [None; SONAR_COUNT];
+        // One BVH walk for the whole ring instead of one per cone: every cone lies within
+        // body radius + range of the centre.
+        let reach = self.body_radius.max(0.0) + max_range + 1e-6;
+        let ring_box = Aabb::new(
+            pose.position - DVec2::splat(reach),
+            pose.position + DVec2::splat(reach),
+        );
+        let mut buffer = [0_u32; RING_CANDIDATES];
+        let candidates = world.colliders_in(&ring_box, &mut buffer);
         for i in 0..SONAR_COUNT {
-            if let Some(hit) = self.cone(i, pose).nearest_in_world(world) {
+            let cone = self.cone(i, pose);
+            let hit = match candidates {
+                Some(found) if reach.is_finite() => cone.nearest_among(world, found),
+                _ => cone.nearest_in_world(world),
+            };
+            if let Some(hit) = hit {
                 let mut range = hit.distance;
                 if let (Some(noise), Some(rng)) = (&self.noise, noise_rng.as_deref_mut()) {
                     range += noise.sample(rng);

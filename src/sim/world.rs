@@ -584,19 +584,45 @@ impl World {
 
     /// Calls `visit` for every collider whose AABB meets `aabb` (BVH when there are many).
     pub(crate) fn for_each_collider_in(&self, aabb: &Aabb, mut visit: impl FnMut(&Collider)) {
+        self.for_each_collider_index_in(aabb, |index| visit(&self.colliders[index as usize]));
+    }
+
+    fn for_each_collider_index_in(&self, aabb: &Aabb, mut visit: impl FnMut(u32)) {
         if self.colliders.len() >= BVH_MIN_COLLIDERS {
             for leaf in self.bvh.intersect_aabb(aabb) {
-                if let Some(collider) = self.colliders.get(leaf as usize) {
-                    visit(collider);
+                if (leaf as usize) < self.colliders.len() {
+                    visit(leaf);
                 }
             }
         } else {
-            for collider in &self.colliders {
+            for (index, collider) in self.colliders.iter().enumerate() {
                 if collider.aabb.intersects(aabb) {
-                    visit(collider);
+                    visit(index as u32);
                 }
             }
         }
+    }
+
+    /// The indices of the colliders whose box meets `aabb`, in the order
+    /// [`World::for_each_collider_in`] visits them, written into `out`; `None` when there are
+    /// more than `out` holds.
+    pub(crate) fn colliders_in<'a>(&self, aabb: &Aabb, out: &'a mut [u32]) -> Option<&'a [u32]> {
+        let mut count = 0;
+        let mut overflow = false;
+        self.for_each_collider_index_in(aabb, |index| {
+            if let Some(slot) = out.get_mut(count) {
+                *slot = index;
+                count += 1;
+            } else {
+                overflow = true;
+            }
+        });
+        (!overflow).then_some(&out[..count])
+    }
+
+    /// A collider by the index [`World::colliders_in`] gave.
+    pub(crate) fn collider_at(&self, index: u32) -> &Collider {
+        &self.colliders[index as usize]
     }
 
     /// Distance from a world point to the nearest obstacle or arena wall surface (0 inside one),
