@@ -104,6 +104,8 @@ pub struct ProposedNavigator {
     leave_when_open: bool,
     /// Turning on the spot toward a target behind (see [`TURN_AROUND_START`]).
     turning_around: bool,
+    /// The emergency layer's turn on the spot, kept from step to step.
+    spin: safety::SpinLatch,
     /// The sonar ring's geometry, from the first step's ring.
     ring: Option<RingFrame>,
     /// The target the controllers steered to at the last step.
@@ -153,6 +155,7 @@ impl ProposedNavigator {
             safety: config.safety,
             leave_when_open: config.leave_when_open,
             turning_around: false,
+            spin: safety::SpinLatch::default(),
             ring: None,
             steering_target: None,
             previous_behaviour_value: 0.0,
@@ -323,7 +326,16 @@ impl Navigator for ProposedNavigator {
         };
         let mut speeds = self.motion.evaluate(behaviour_value, &motion_perception);
         if let Some(safety) = &self.safety {
-            speeds = safety::limit(safety, speeds, &readings, ring, input.robot, memory, pose);
+            speeds = safety::limit(
+                safety,
+                speeds,
+                &readings,
+                ring,
+                input.robot,
+                memory,
+                pose,
+                &mut self.spin,
+            );
         }
         self.previous_behaviour_value = behaviour_value;
         self.last_perception = Some(perception);

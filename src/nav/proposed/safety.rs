@@ -42,8 +42,19 @@ const TIME_SAMPLES: [f64; 5] = [0.2, 0.4, 0.6, 0.8, 1.0];
 /// Forward speed fractions tried at the commanded turn, fastest first.
 const SPEED_FRACTIONS: [f64; 2] = [0.6, 0.3];
 
+/// Which way the robot turns on the spot while no way ahead keeps clear, kept until one does.
+/// The side the nearest echo lies on flips as the robot turns; chosen afresh every step, the
+/// turn flipped with it, and a robot wedged between two poles rocked on the spot until the
+/// loop timeout.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct SpinLatch {
+    direction: Option<f64>,
+}
+
 /// Limits `speeds` so the predicted disc keeps clear of every point the readings allow.
-/// Returns the speeds unchanged when nothing is near.
+/// Returns the speeds unchanged when nothing is near. `spin` carries the direction of a turn
+/// on the spot from one step to the next.
+#[allow(clippy::too_many_arguments)]
 pub fn limit(
     params: &SafetyParams,
     speeds: WheelSpeeds,
@@ -52,6 +63,30 @@ pub fn limit(
     robot: &RobotParams,
     memory: Option<&OccupancyMemory>,
     pose: Pose,
+    spin: &mut SpinLatch,
+) -> WheelSpeeds {
+    let limited = limit_once(params, speeds, readings, frame, robot, memory, pose, spin);
+    // The latch follows whoever turns on the spot (the motion rules' own spins included, or
+    // the layer's spin would undo theirs every other step), and lets go once the robot moves.
+    let (v, w) = (limited.left + limited.right, limited.right - limited.left);
+    if v > 0.0 {
+        spin.direction = None;
+    } else if v == 0.0 && w != 0.0 {
+        spin.direction = Some(w.signum());
+    }
+    limited
+}
+
+#[allow(clippy::too_many_arguments)]
+fn limit_once(
+    params: &SafetyParams,
+    speeds: WheelSpeeds,
+    readings: &SonarReadings,
+    frame: &RingFrame,
+    robot: &RobotParams,
+    memory: Option<&OccupancyMemory>,
+    pose: Pose,
+    spin: &mut SpinLatch,
 ) -> WheelSpeeds {
     let r = robot.wheel_radius;
     let l = robot.half_track;
@@ -61,11 +96,19 @@ pub fn limit(
     if v < 0.0 {
         // Backing up: only into space memory has seen free.
         let behind = pose.position - pose.direction() * (robot.body_radius + 0.1 + v.abs());
-        let clear = memory.is_some_and(|m| m.segment_clear(pose.position, behind));
-        return if clear {
+        let clear = memory.is_some_and(|m| {
+            m.segment_clear(pose.position, behind)
+                && rear_clear(m, pose, robot.body_radius, 0.1 + v.abs())
+        });
+        // While the robot spins on the spot, backing up turning the other way undoes the spin
+        // (it rocked between two poles, and backed into one the memory line test misses).
+        let against_spin = spin.direction.is_some_and(|d| w * d < 0.0);
+        return if clear && !against_spin {
             speeds
         } else {
-            from_body(0.0, turn_or(w, params.min_turn, readings), robot)
+            let turn = turn_or(w, params.min_turn, readings);
+            let direction = *spin.direction.get_or_insert(turn.signum());
+            from_body(0.0, direction * turn.abs(), robot)
         };
     }
     if v == 0.0 {
@@ -107,10 +150,11 @@ pub fn limit(
             }
         }
     }
-    let w = if w.abs() >= params.min_turn && w.signum() == away {
+    let direction = *spin.direction.get_or_insert(away);
+    let w = if w.abs() >= params.min_turn && w.signum() == direction {
         w
     } else {
-        away * params.min_turn.max(w.abs())
+        direction * params.min_turn.max(w.abs())
     };
     from_body(0.0, w, robot)
 }
@@ -137,6 +181,33 @@ fn from_body(v: f64, w: f64, robot: &RobotParams) -> WheelSpeeds {
         left: (v - w * l) / r,
         right: (v + w * l) / r,
     }
+}
+
+/// Directions of the rear half of the body's edge, in the robot frame (90° to 270°).
+const REAR_EDGE: [DVec2; 7] = [
+    DVec2::new(0.0, 1.0),
+    DVec2::new(-0.5, 0.866_025_403_784_438_6),
+    DVec2::new(-0.866_025_403_784_438_6, 0.5),
+    DVec2::new(-1.0, 0.0),
+    DVec2::new(-0.866_025_403_784_438_6, -0.5),
+    DVec2::new(-0.5, -0.866_025_403_784_438_6),
+    DVec2::new(0.0, -1.0),
+];
+
+/// Whether the rear half of the body's edge, moved back by up to `distance`, stays out of the
+/// cells memory holds occupied. The line test along the axis alone let a robot back, turning,
+/// into a pole beside its rear (the line starts in cells the wall's inflation blocks, which
+/// it skips so a robot against a wall can still leave).
+fn rear_clear(memory: &OccupancyMemory, pose: Pose, body_radius: f64, distance: f64) -> bool {
+    let rotation = pose.direction();
+    let reach = body_radius + MEMORY_MARGIN;
+    [0.5, 1.0].iter().all(|&fraction| {
+        let centre = pose.position - rotation * (distance * fraction);
+        REAR_EDGE.iter().all(|&edge| {
+            let point = centre + rotation.rotate(edge) * reach;
+            !memory.is_occupied(memory.cell_of(point))
+        })
+    })
 }
 
 /// The commanded turn, sped up to `min_turn` when it is too slow to free the robot (toward the
@@ -370,6 +441,7 @@ mod tests {
             &robot,
             None,
             Pose::new(DVec2::ZERO, 0.0),
+            &mut SpinLatch::default(),
         );
         let v = 0.5 * robot.wheel_radius * (out.left + out.right);
         assert!(v.abs() < 1e-9, "forward speed {v}");
@@ -390,7 +462,89 @@ mod tests {
             &robot,
             None,
             Pose::new(DVec2::ZERO, 0.0),
+            &mut SpinLatch::default(),
         );
         assert_eq!(out, speeds);
+    }
+    fn blocked_ahead() -> (SonarRing, RobotParams, SonarReadings) {
+        let sonar = SonarRing::with_body_radius(SonarParams::default(), 0.2);
+        let readings = SonarReadings::new([3.0, 3.0, 3.0, 0.08, 3.0, 3.0, 3.0]);
+        (sonar, RobotParams::default(), readings)
+    }
+
+    fn turn_of(out: WheelSpeeds) -> f64 {
+        (out.right - out.left).signum()
+    }
+
+    #[test]
+    fn a_spin_on_the_spot_keeps_its_direction_until_the_robot_moves() {
+        let (sonar, robot, readings) = blocked_ahead();
+        let frame = RingFrame::new(&sonar);
+        let params = SafetyParams::default();
+        let mut spin = SpinLatch::default();
+        let pose = Pose::new(DVec2::ZERO, 0.0);
+        let run = |speeds: WheelSpeeds, readings: &SonarReadings, spin: &mut SpinLatch| {
+            limit(&params, speeds, readings, &frame, &robot, None, pose, spin)
+        };
+        let first = run(WheelSpeeds::new(9.0, 9.5), &readings, &mut spin);
+        // The motion rules now ask to turn the other way: the spin goes on as it was.
+        let second = run(WheelSpeeds::new(9.5, 9.0), &readings, &mut spin);
+        assert_eq!(turn_of(first), turn_of(second), "{first:?} then {second:?}");
+        // A pure turn the rules command themselves is followed, and then held.
+        let own = run(WheelSpeeds::new(4.0, -4.0), &readings, &mut spin);
+        assert_eq!(turn_of(own), -1.0);
+        let held = run(WheelSpeeds::new(9.0, 9.5), &readings, &mut spin);
+        assert_eq!(turn_of(held), -1.0, "{held:?}");
+        // Once the way is open and the robot moves, the latch lets go.
+        let open = SonarReadings::new([3.0; 7]);
+        let moving = run(WheelSpeeds::new(9.5, 9.0), &open, &mut spin);
+        assert!(moving.left + moving.right > 0.0);
+        assert_eq!(spin, SpinLatch::default());
+    }
+
+    #[test]
+    fn it_does_not_back_into_a_remembered_pole_beside_its_rear() {
+        let (sonar, robot, _) = blocked_ahead();
+        let readings = SonarReadings::new([3.0; 7]);
+        let pose = Pose::new(DVec2::new(2.0, 2.0), 0.0);
+        let mut memory = OccupancyMemory::new(
+            crate::nav::memory::MemoryParams::default(),
+            pose.position,
+            DVec2::new(8.0, 2.0),
+        );
+        // A pole just beside the body's right rear: the line test along the axis starts in
+        // the cells its inflation blocks, skips them, and finds the way back clear.
+        memory.mark_occupied(pose.position + DVec2::new(-0.05, -0.215));
+        assert!(memory.segment_clear(pose.position, pose.position - DVec2::new(0.6, 0.0)));
+        let backing = WheelSpeeds::new(-5.0, -4.0);
+        let out = limit(
+            &SafetyParams::default(),
+            backing,
+            &readings,
+            &RingFrame::new(&sonar),
+            &robot,
+            Some(&memory),
+            pose,
+            &mut SpinLatch::default(),
+        );
+        let v = 0.5 * robot.wheel_radius * (out.left + out.right);
+        assert!(v.abs() < 1e-9, "it backed up: {out:?}");
+        // With the pole gone, backing up is allowed.
+        let open = OccupancyMemory::new(
+            crate::nav::memory::MemoryParams::default(),
+            pose.position,
+            DVec2::new(8.0, 2.0),
+        );
+        let out = limit(
+            &SafetyParams::default(),
+            backing,
+            &readings,
+            &RingFrame::new(&sonar),
+            &robot,
+            Some(&open),
+            pose,
+            &mut SpinLatch::default(),
+        );
+        assert_eq!(out, backing);
     }
 }
