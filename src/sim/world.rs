@@ -629,6 +629,35 @@ impl World {
     /// and which obstacle it is (`None` for an arena wall). Used for clearance and to reject a
     /// start or target placed inside an obstacle.
     pub fn distance_to_obstacles(&self, point_in_world: DVec2) -> (f64, Option<usize>) {
+        if self.colliders.len() >= BVH_MIN_COLLIDERS && point_in_world.is_finite() {
+            // Through the BVH, in boxes that grow until the nearest surface lies inside one:
+            // every collider within `reach` meets the box, so nothing outside it can be nearer.
+            // Ties go to the lowest collider index, as in the scan below.
+            let mut reach = 1.0;
+            for _ in 0..6 {
+                let window = Aabb::new(
+                    point_in_world - DVec2::splat(reach),
+                    point_in_world + DVec2::splat(reach),
+                );
+                let mut best = (f64::INFINITY, usize::MAX);
+                self.for_each_collider_index_in(&window, |index| {
+                    let collider = &self.colliders[index as usize];
+                    let index = index as usize;
+                    let lower_bound = collider.aabb.distance_to_local_point(point_in_world, true);
+                    if lower_bound > best.0 || (lower_bound == best.0 && index > best.1) {
+                        return;
+                    }
+                    let distance = collider.solid.distance(point_in_world);
+                    if distance < best.0 || (distance == best.0 && index < best.1) {
+                        best = (distance, index);
+                    }
+                });
+                if best.0 <= reach {
+                    return (best.0, self.colliders[best.1].obstacle);
+                }
+                reach *= 4.0;
+            }
+        }
         let mut best = (f64::INFINITY, None);
         for collider in &self.colliders {
             // The AABB distance is a lower bound; skip colliders that cannot beat the best.
