@@ -144,9 +144,30 @@ pub fn run_scenario(
     seed: Option<u64>,
     controllers: &Controllers,
 ) -> Result<(RunSummary, Simulation), BindError> {
+    run_scenario_observed(scenario, method, seed, controllers, |_| {})
+}
+
+/// How often (in steps) [`run_scenario_observed`] reports: 10 simulated seconds at τ = 0.01 s,
+/// a few times per wall-clock second.
+pub const PROGRESS_EVERY_STEPS: u64 = 1000;
+
+/// [`run_scenario`], calling `progress` with the simulation every [`PROGRESS_EVERY_STEPS`]
+/// steps, so that a long run can show how far it got. Steps exactly as `run_scenario` does:
+/// the same trajectory.
+pub fn run_scenario_observed(
+    scenario: &Scenario,
+    method: Method,
+    seed: Option<u64>,
+    controllers: &Controllers,
+    mut progress: impl FnMut(&Simulation),
+) -> Result<(RunSummary, Simulation), BindError> {
     let started = Instant::now();
     let mut sim = build_simulation(scenario, method, seed, controllers)?;
-    sim.run_to_end();
+    while let crate::sim::StepStatus::Running = sim.step() {
+        if sim.steps() % PROGRESS_EVERY_STEPS == 0 {
+            progress(&sim);
+        }
+    }
     let wall = started.elapsed().as_secs_f64();
     let seed = seed.unwrap_or(scenario.seed);
     Ok((

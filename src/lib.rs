@@ -10,6 +10,7 @@ pub mod app;
 pub mod batch;
 pub mod cli;
 pub mod experiment;
+pub mod figure;
 pub mod files;
 pub mod fuzzy;
 pub mod nav;

@@ -243,6 +243,48 @@ fn ctrl_o_browses_the_bundled_scenarios_and_opens_one() {
     );
 }
 
+#[test]
+fn the_open_dialog_lists_a_ros_map_and_imports_it_into_the_editor() {
+    let dir = std::env::temp_dir().join(format!("fuzzynav-open-map-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    // A 6 m x 4 m room at 0.1 m per pixel with one pillar, as map_server writes it.
+    let (width, height) = (60usize, 40usize);
+    let mut pgm = format!("P5\n{width} {height}\n255\n").into_bytes();
+    for y in 0..height {
+        for x in 0..width {
+            let wall = x == 0 || y == 0 || x == width - 1 || y == height - 1;
+            let pillar = (28..32).contains(&x) && (18..22).contains(&y);
+            pgm.push(if wall || pillar { 0 } else { 254 });
+        }
+    }
+    std::fs::write(dir.join("room.pgm"), pgm).expect("write PGM");
+    std::fs::write(
+        dir.join("room.yaml"),
+        "image: room.pgm\nresolution: 0.1\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n",
+    )
+    .expect("write YAML");
+
+    let mut harness = harness(app());
+    harness.run_steps(2);
+    harness.state_mut().file_browser = Some(FileBrowser::new(Purpose::Open, &dir, ""));
+    harness.run_steps(2);
+    harness.get_by_label("🗋 room.yaml").click();
+    harness.run_steps(1);
+    harness.get_by_label("Open").click();
+    harness.run_steps(3);
+    let app = harness.state();
+    assert!(app.file_browser.is_none(), "the browser closes");
+    let scenario = app.scenario();
+    assert_eq!(scenario.name, "room");
+    // Four walls and the pillar.
+    assert_eq!(scenario.obstacles.len(), 5, "{:?}", scenario.obstacles);
+    assert_eq!(app.document.path, None, "an import has no file until saved");
+    assert!(app.is_dirty(), "closing asks before the import is lost");
+    assert!(app.path_field.ends_with("room.ron"), "{}", app.path_field);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// Confirms a Save As browser's proposed file name with Enter in its file field.
 fn save_as_in(harness: &mut Harness<'static, App>, dir: &Path, file_name: &str) {
     save_in(harness, Purpose::SaveAs, dir, file_name);

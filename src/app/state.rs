@@ -274,8 +274,12 @@ impl App {
     }
 
     /// Opens `path` at once. A file that fails to load shows its error (file, line, column)
-    /// and the current scenario stays.
+    /// and the current scenario stays. A ROS map (`.yaml`, `.pgm`, `.png`) is imported as a
+    /// new, unsaved scenario with a suggested start and target, to drag and then Save As.
     pub fn open_now(&mut self, path: &Path) -> bool {
+        if crate::scenario::map::is_map_file(path) {
+            return self.import_map_now(path);
+        }
         match Scenario::load(path) {
             Ok(scenario) => {
                 self.method = scenario.method;
@@ -292,6 +296,62 @@ impl App {
             }
             Err(error) => {
                 self.report(describe_load_error(&error));
+                false
+            }
+        }
+    }
+
+    /// Imports a ROS map (a bare image at 5 cm per pixel, `map_server`'s usual resolution)
+    /// into the editor as a scenario without a file.
+    fn import_map_now(&mut self, path: &Path) -> bool {
+        use crate::scenario::map::{MapOptions, OccupancyMap, import_map};
+        let options = MapOptions {
+            resolution_m: (!path
+                .extension()
+                .is_some_and(|e| e.eq_ignore_ascii_case("yaml") || e.eq_ignore_ascii_case("yml")))
+            .then_some(0.05),
+            unknown_occupied: false,
+        };
+        let clearance = crate::scenario::RobotSpec::default().body_radius * 2.0;
+        let imported = OccupancyMap::load(path, options).and_then(|map| {
+            let Some((start, target)) = map.suggest_start_target(clearance) else {
+                return Err(crate::scenario::map::MapError::Invalid(
+                    crate::scenario::Diagnostic {
+                        origin: path.display().to_string(),
+                        position: None,
+                        field: String::new(),
+                        message: "no free cell has room for the robot".to_owned(),
+                    },
+                ));
+            };
+            import_map(path, options, start, target)
+        });
+        match imported {
+            Ok(scenario) => {
+                self.method = scenario.method;
+                self.editor.replace_scenario(scenario.clone());
+                // No file behind it yet, and unsaved: Save asks where.
+                self.document = Document {
+                    path: None,
+                    saved: Scenario {
+                        name: String::new(),
+                        ..scenario.clone()
+                    },
+                };
+                let mut ron_path = path.to_path_buf();
+                ron_path.set_extension("ron");
+                self.path_field = ron_path.display().to_string();
+                self.fit_requested = true;
+                self.rebuild();
+                self.inform(format!(
+                    "imported {} ({} obstacles); drag the start and target, then Save As",
+                    path.display(),
+                    scenario.obstacles.len()
+                ));
+                true
+            }
+            Err(error) => {
+                self.report(format!("cannot import: {error}"));
                 false
             }
         }

@@ -133,8 +133,11 @@ impl GeneratorParams {
         if self.max_attempts == 0 {
             return bad("max_attempts must be at least 1");
         }
-        if !(self.max_time_s.is_finite() && self.max_time_s > 0.0) {
-            return bad("max_time_s must be finite and positive");
+        if !(self.max_time_s.is_finite()
+            && self.max_time_s > 0.0
+            && self.max_time_s <= crate::scenario::MAX_TIME_S)
+        {
+            return bad("max_time_s must be positive and at most 3600 s (scenario::MAX_TIME_S)");
         }
         if self
             .loop_timeout_s

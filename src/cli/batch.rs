@@ -43,12 +43,13 @@ pub struct BatchArgs {
     /// Worker threads (default: one per core).
     #[arg(long)]
     pub threads: Option<usize>,
-    /// CSV output, one row per run.
-    #[arg(long, default_value = "out/batch.csv", value_name = "FILE")]
-    pub csv: PathBuf,
-    /// JSON Lines output, one object per run.
-    #[arg(long, default_value = "out/batch.jsonl", value_name = "FILE")]
-    pub json: PathBuf,
+    /// CSV output, one row per run. With neither --csv nor --json, both go to their defaults
+    /// (out/batch.csv, out/batch.jsonl); naming one writes only that one.
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+    /// JSON Lines output, one object per run (see --csv).
+    #[arg(long, value_name = "FILE")]
+    pub json: Option<PathBuf>,
     /// Skip the shortest-path reference (no L_optimal / path efficiency).
     #[arg(long)]
     pub no_reference: bool,
@@ -81,6 +82,18 @@ pub fn parse_seeds(text: &str) -> Result<Range<u64>, String> {
     Ok(range)
 }
 
+/// Where the rows go: the files named, or with none named both defaults, so that no file is
+/// written that was not asked for.
+pub fn output_files(args: &BatchArgs) -> (Option<PathBuf>, Option<PathBuf>) {
+    match (&args.csv, &args.json) {
+        (None, None) => (
+            Some(PathBuf::from("out/batch.csv")),
+            Some(PathBuf::from("out/batch.jsonl")),
+        ),
+        (csv, json) => (csv.clone(), json.clone()),
+    }
+}
+
 /// Creates the parent folder of an output file.
 fn create_parent(path: &Path) -> anyhow::Result<()> {
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
@@ -109,27 +122,34 @@ pub fn run(args: &BatchArgs) -> anyhow::Result<()> {
     };
     let report = run_batch(&scenarios, &config, &controllers)?;
 
-    create_parent(&args.csv)?;
-    let csv =
-        File::create(&args.csv).with_context(|| format!("creating {}", args.csv.display()))?;
-    write_csv(&report.rows, BufWriter::new(csv))
-        .with_context(|| format!("writing {}", args.csv.display()))?;
-    create_parent(&args.json)?;
-    let json =
-        File::create(&args.json).with_context(|| format!("creating {}", args.json.display()))?;
-    write_json_lines(&report.rows, BufWriter::new(json))
-        .with_context(|| format!("writing {}", args.json.display()))?;
+    let (csv_path, json_path) = output_files(args);
+    if let Some(path) = &csv_path {
+        create_parent(path)?;
+        let csv = File::create(path).with_context(|| format!("creating {}", path.display()))?;
+        write_csv(&report.rows, BufWriter::new(csv))
+            .with_context(|| format!("writing {}", path.display()))?;
+    }
+    if let Some(path) = &json_path {
+        create_parent(path)?;
+        let json = File::create(path).with_context(|| format!("creating {}", path.display()))?;
+        write_json_lines(&report.rows, BufWriter::new(json))
+            .with_context(|| format!("writing {}", path.display()))?;
+    }
+    let written: Vec<String> = [&csv_path, &json_path]
+        .into_iter()
+        .flatten()
+        .map(|p| p.display().to_string())
+        .collect();
 
     print!("{}", summary_table(&summarize(&report.rows)));
     println!(
-        "{} runs in {:.2} s on {} threads: {:.1} runs/s, {:.0} steps/s; rows in {} and {}",
+        "{} runs in {:.2} s on {} threads: {:.1} runs/s, {:.0} steps/s; rows in {}",
         report.rows.len(),
         report.wall_time_s,
         report.threads,
         report.runs_per_second(),
         report.steps_per_second(),
-        args.csv.display(),
-        args.json.display()
+        written.join(" and ")
     );
     if !report.skipped.is_empty() {
         println!(

@@ -53,7 +53,7 @@ pub fn run(args: &CompareArgs) -> anyhow::Result<()> {
     let summaries = compare(&scenarios, &args.methods.list, args.seed, &controllers)?;
     let elapsed = started.elapsed().as_secs_f64();
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&summaries)?);
+        super::print_out(&format!("{}\n", serde_json::to_string_pretty(&summaries)?))?;
     } else if args.csv {
         let mut writer = csv::Writer::from_writer(std::io::stdout());
         writer.write_record([
@@ -86,8 +86,12 @@ pub fn run(args: &CompareArgs) -> anyhow::Result<()> {
         }
         writer.flush()?;
     } else {
-        print!("{}", comparison_table(&summaries));
-        println!("{} runs in {:.3} s", summaries.len(), elapsed);
+        super::print_out(&format!(
+            "{}{} runs in {:.3} s\n",
+            comparison_table(&summaries),
+            summaries.len(),
+            elapsed
+        ))?;
     }
     Ok(())
 }

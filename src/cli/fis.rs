@@ -88,7 +88,7 @@ pub fn run(args: &FisArgs) -> anyhow::Result<()> {
             match output {
                 Some(p) => crate::files::write_atomically(p, fll.as_bytes())
                     .with_context(|| format!("writing {}", p.display()))?,
-                None => print!("{fll}"),
+                None => super::print_out(&fll)?,
             }
             Ok(())
         }
@@ -139,15 +139,15 @@ pub fn run(args: &FisArgs) -> anyhow::Result<()> {
                 }
             }
             let dt = start.elapsed().as_secs_f64();
-            println!(
-                "{}: {} inferences in {:.3} s = {:.0} inferences/s ({}; checksum {})",
+            super::print_out(&format!(
+                "{}: {} inferences in {:.3} s = {:.0} inferences/s ({}; checksum {})\n",
                 engine.name(),
                 count,
                 dt,
                 count as f64 / dt,
                 if *sampled { "sampled" } else { "exact" },
                 std::hint::black_box(sink)
-            );
+            ))?;
             Ok(())
         }
     }

@@ -79,11 +79,11 @@ pub fn run(args: &GenerateArgs) -> anyhow::Result<()> {
     for failure in &failures {
         eprintln!("error: {failure}");
     }
-    println!(
-        "wrote {} scenarios to {}",
+    super::print_out(&format!(
+        "wrote {} scenarios to {}\n",
         args.count - failures.len() as u64,
         args.out.display()
-    );
+    ))?;
     anyhow::ensure!(failures.is_empty(), "{} seeds failed", failures.len());
     Ok(())
 }

@@ -3,10 +3,12 @@
 pub mod batch;
 pub mod bench;
 pub mod compare;
+pub mod figure;
 pub mod fis;
 pub mod generate;
 #[cfg(feature = "window")]
 pub mod gui;
+pub mod import_map;
 pub mod render;
 pub mod run;
 pub mod suite;
@@ -32,8 +34,12 @@ pub enum Command {
     Run(run::RunArgs),
     /// Run both methods on scenarios and print a table like the paper's Table 3.
     Compare(compare::CompareArgs),
-    /// Render a scenario's final state to a PNG, headless.
+    /// Render a scenario's final state to a PNG, or the whole run as a GIF/APNG, headless.
     Render(render::RenderArgs),
+    /// The paper's figure: trajectories over the arena, and ωl, ωr over time; SVG or PNG.
+    Figure(figure::FigureArgs),
+    /// A ROS map_server map (YAML + PGM/PNG) as a scenario file.
+    ImportMap(import_map::ImportMapArgs),
     /// The fuzzy engine on its own: export, evaluate and benchmark FLL files.
     Fis(fis::FisArgs),
     /// Many scenarios x methods x seeds in parallel, with optional randomisation; CSV/JSON out.
@@ -55,6 +61,8 @@ pub fn dispatch(cli: Cli) -> anyhow::Result<()> {
         Some(Command::Run(args)) => run::run(&args),
         Some(Command::Compare(args)) => compare::run(&args),
         Some(Command::Render(args)) => render::run(&args),
+        Some(Command::Figure(args)) => figure::run(&args),
+        Some(Command::ImportMap(args)) => import_map::run(&args),
         Some(Command::Fis(args)) => fis::run(&args),
         Some(Command::Batch(args)) => batch::run(&args),
         Some(Command::Generate(args)) => generate::run(&args),
@@ -84,6 +92,35 @@ pub struct MethodsArg {
         default_value = "proposed,baseline"
     )]
     pub list: Vec<crate::nav::Method>,
+}
+
+/// Standard output was closed before everything was written (`fuzzynav run X --json | head -1`).
+/// Not a failure of the command: whoever reads stopped reading, so `main` ends quietly.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[error("standard output was closed")]
+pub struct StdoutClosed;
+
+/// Writes `text` to standard output and flushes it, so that a closed pipe comes back as
+/// [`StdoutClosed`] instead of the panic `print!` gives.
+pub fn print_out(text: &str) -> anyhow::Result<()> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(error) if error.kind() == std::io::ErrorKind::BrokenPipe => Err(StdoutClosed.into()),
+        Err(error) => Err(anyhow::Error::new(error).context("writing to standard output")),
+    }
+}
+
+/// Whether `error` is (or wraps) [`StdoutClosed`]: `main` exits with success and no message.
+/// Also true for a broken pipe inside another error (a CSV writer on standard output).
+pub fn is_stdout_closed(error: &anyhow::Error) -> bool {
+    error.downcast_ref::<StdoutClosed>().is_some()
+        || error.chain().any(|cause| {
+            cause
+                .downcast_ref::<std::io::Error>()
+                .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+        })
 }
 
 /// Formats a float for a table: fixed decimals, or "-" when it is not finite.

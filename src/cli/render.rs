@@ -1,4 +1,5 @@
-//! `fuzzynav render SCENARIO -o out.png`: run a scenario headless and save the final frame.
+//! `fuzzynav render SCENARIO -o out.png`: run a scenario headless and save the final frame;
+//! `--animate out.gif|out.apng` saves the whole run as an animation.
 
 use std::path::PathBuf;
 
@@ -12,12 +13,25 @@ use crate::sim::{Simulation, StepStatus};
 pub struct RenderArgs {
     /// The scenario file (RON).
     pub scenario: PathBuf,
-    /// Where to write the PNG.
-    #[arg(short = 'o', long = "output", default_value = "scene.png")]
-    pub output: PathBuf,
-    /// Image size as WIDTHxHEIGHT.
-    #[arg(long, default_value = "1280x800", value_parser = parse_size)]
-    pub size: (u32, u32),
+    /// Where to write the PNG of the final state (default scene.png, unless --animate is
+    /// given alone).
+    #[arg(short = 'o', long = "output")]
+    pub output: Option<PathBuf>,
+    /// Write the whole run as an animation: `.gif` or `.apng`.
+    #[arg(long, value_name = "OUT.gif|OUT.apng")]
+    pub animate: Option<PathBuf>,
+    /// Frames per second of the animation.
+    #[arg(long, default_value_t = 20)]
+    pub fps: u32,
+    /// Simulation steps per animation frame (10 steps of 0.01 s at 20 fps: twice real time).
+    #[arg(long, default_value_t = 10, value_name = "K")]
+    pub every: u64,
+    /// Image size as WIDTHxHEIGHT (default 1280x800, and 640x400 for --animate).
+    #[arg(long, value_parser = parse_size)]
+    pub size: Option<(u32, u32)>,
+    /// Never draw the animation's progress bar (drawn only when standard error is a terminal).
+    #[arg(long)]
+    pub no_progress: bool,
     /// Navigation method that drives the robot.
     #[arg(long, value_enum, default_value_t = Method::Proposed)]
     pub method: Method,
@@ -66,15 +80,94 @@ pub fn advance(sim: &mut Simulation, time_s: Option<f64>) {
     }
 }
 
-/// Loads the scenario, runs it headless and renders the final state to `args.output`.
+/// The default PNG when neither -o nor --animate is given.
+pub const DEFAULT_OUTPUT: &str = "scene.png";
+
+/// Loads the scenario, runs it headless and renders the final state to the PNG and/or the
+/// whole run to the animation asked for; nothing else is written.
 pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
-    let mut sim = build_simulation(args)?;
-    advance(&mut sim, args.time_s);
-    let mut options = crate::render::HeadlessOptions::from_env();
-    options.software |= args.software;
-    crate::render::render_simulation_png_with(&sim, args.size, &args.output, options)
-        .with_context(|| format!("rendering {}", args.output.display()))?;
+    let mut adapter = crate::render::HeadlessOptions::from_env();
+    adapter.software |= args.software;
+    if let Some(path) = &args.animate {
+        animate(args, path, adapter)?;
+    }
+    let output = match (&args.output, &args.animate) {
+        (Some(path), _) => Some(path.clone()),
+        (None, None) => Some(PathBuf::from(DEFAULT_OUTPUT)),
+        (None, Some(_)) => None,
+    };
+    if let Some(output) = output {
+        let mut sim = build_simulation(args)?;
+        advance(&mut sim, args.time_s);
+        let size = args.size.unwrap_or((1280, 800));
+        crate::render::render_simulation_png_with(&sim, size, &output, adapter)
+            .with_context(|| format!("rendering {}", output.display()))?;
+    }
     Ok(())
+}
+
+/// Writes the run (to the end, or to --time-s) as an animation, with a progress bar on a
+/// terminal.
+fn animate(
+    args: &RenderArgs,
+    path: &std::path::Path,
+    adapter: crate::render::HeadlessOptions,
+) -> anyhow::Result<()> {
+    use crate::render::animation::{AnimationFormat, AnimationOptions, record_animation};
+    AnimationFormat::from_path(path)?;
+    let scenario = crate::scenario::Scenario::load(&args.scenario)?;
+    let controllers = crate::nav::Controllers::defaults().context("the embedded controllers")?;
+    // Fail on a bad controller binding here, not inside the recording's closure.
+    crate::experiment::build_simulation(&scenario, args.method, None, &controllers)?;
+    let make = || {
+        let mut config = scenario.simulation_config();
+        if let Some(t) = args.time_s {
+            config.max_time = config.max_time.min(t);
+        }
+        let navigator = crate::nav::build_navigator(args.method, &controllers, config.seed)
+            .expect("the binding succeeded a moment ago with the same controllers");
+        Simulation::new(config, navigator)
+    };
+    let options = AnimationOptions {
+        size: args.size.unwrap_or((640, 400)),
+        fps: args.fps,
+        every_steps: args.every,
+        adapter,
+    };
+    let bar = progress_bar(!args.no_progress);
+    let stats = record_animation(make, path, options, |done, total| {
+        bar.set_length(total as u64);
+        bar.set_position(done as u64);
+    })
+    .with_context(|| format!("writing {}", path.display()))?;
+    bar.finish_and_clear();
+    super::print_out(&format!(
+        "{}: {} frames of {} steps, {:.1} s at {} fps, {} KiB\n",
+        path.display(),
+        stats.frames,
+        stats.steps,
+        stats.frames as f64 / f64::from(args.fps),
+        args.fps,
+        stats.bytes.div_ceil(1024)
+    ))
+}
+
+/// Frames drawn against frames to draw, on standard error and only on a terminal.
+fn progress_bar(wanted: bool) -> indicatif::ProgressBar {
+    use std::io::IsTerminal;
+    if !(wanted && std::io::stderr().is_terminal()) {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::with_draw_target(
+        None,
+        indicatif::ProgressDrawTarget::stderr_with_hz(4),
+    );
+    if let Ok(style) =
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} frames  {per_sec}  eta {eta}")
+    {
+        bar.set_style(style);
+    }
+    bar
 }
 
 /// Loads the scenario and builds its simulation with the requested method.

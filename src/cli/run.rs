@@ -5,7 +5,9 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 
-use crate::experiment::{RunSummary, run_scenario};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+
+use crate::experiment::{RunSummary, run_scenario_observed};
 use crate::nav::{Controllers, Method};
 use crate::scenario::Scenario;
 use crate::sim::{Behaviour, SONAR_COUNT, Simulation};
@@ -27,6 +29,9 @@ pub struct RunArgs {
     /// Write the per-step trace to this CSV file.
     #[arg(long, value_name = "FILE.csv")]
     pub trace: Option<PathBuf>,
+    /// Never draw the progress bar (it is drawn only when standard error is a terminal).
+    #[arg(long)]
+    pub no_progress: bool,
 }
 
 /// Runs the subcommand.
@@ -34,17 +39,40 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     let scenario = Scenario::load(&args.scenario)?;
     let controllers = Controllers::defaults().context("the embedded controllers")?;
     let method = args.method.unwrap_or(scenario.method);
-    let (summary, sim) = run_scenario(&scenario, method, args.seed, &controllers)?;
+    let bar = progress_bar(!args.no_progress, scenario.max_time_s);
+    let (summary, sim) =
+        run_scenario_observed(&scenario, method, args.seed, &controllers, |sim| {
+            bar.set_position(sim.time().round() as u64);
+        })?;
+    bar.finish_and_clear();
     if let Some(path) = &args.trace {
         write_trace(&sim, path)
             .with_context(|| format!("writing the trace to {}", path.display()))?;
     }
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&summary)?);
+        super::print_out(&format!("{}\n", serde_json::to_string_pretty(&summary)?))
     } else {
-        print!("{}", summary_table(&summary, &args.scenario));
+        super::print_out(&summary_table(&summary, &args.scenario))
     }
-    Ok(())
+}
+
+/// Simulated seconds against the time limit, on standard error and only on a terminal; cleared
+/// when the run ends, so the table or JSON on standard output is all that stays.
+fn progress_bar(wanted: bool, max_time_s: f64) -> ProgressBar {
+    use std::io::IsTerminal;
+    if !(wanted && std::io::stderr().is_terminal()) {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::with_draw_target(
+        Some(max_time_s.ceil() as u64),
+        ProgressDrawTarget::stderr_with_hz(4),
+    );
+    if let Ok(style) =
+        ProgressStyle::with_template("{bar:40} {pos}/{len} s simulated  {elapsed} wall")
+    {
+        bar.set_style(style);
+    }
+    bar
 }
 
 /// The human-readable metrics table of one run.

@@ -135,10 +135,10 @@ pub fn run(args: &SuiteArgs) -> anyhow::Result<()> {
     let controllers = Controllers::defaults().context("the embedded controllers")?;
     let report = run_suite(&config, &controllers)?;
     let summary = summarize_suite(&report.runs, &config.families, &config.batch.methods);
-    print!("{}", suite_table(&summary));
-    println!(
+    super::print_out(&suite_table(&summary))?;
+    super::print_out(&format!(
         "{} runs ({} families x {} layouts x {} seeds x {} methods) in {:.1} s on {} threads \
-         ({:.1} runs/s); layouts generated in {:.2} s",
+         ({:.1} runs/s); layouts generated in {:.2} s\n",
         report.runs.len(),
         config.families.len(),
         config.layouts,
@@ -148,38 +148,45 @@ pub fn run(args: &SuiteArgs) -> anyhow::Result<()> {
         report.batch.threads,
         report.runs.len() as f64 / report.batch.wall_time_s.max(1e-9),
         report.generation_s,
-    );
+    ))?;
     for (family, seed, error) in &report.generation_failures {
         eprintln!("warning: {family} layout {seed} not generated: {error}");
     }
     if !report.batch.skipped.is_empty() {
-        println!(
+        super::print_out(&format!(
             "skipped {} (layout, seed) pairs whose jitter failed validation or closed the way {} \
-             times in a row",
+             times in a row\n",
             report.batch.skipped.len(),
             config.batch.jitter.max_draws
-        );
+        ))?;
     }
     if let Some(path) = &args.csv {
         create_parent(path)?;
         let file = File::create(path).with_context(|| format!("creating {}", path.display()))?;
         write_suite_csv(&report.runs, BufWriter::new(file))
             .with_context(|| format!("writing {}", path.display()))?;
-        println!("rows in {}", path.display());
+        super::print_out(&format!("rows in {}\n", path.display()))?;
     }
     if let Some(path) = &args.chart {
         create_parent(path)?;
         write_success_chart(&summary, &config.families, &config.batch.methods, path)
             .with_context(|| format!("writing {}", path.display()))?;
-        println!("chart in {}", path.display());
+        super::print_out(&format!("chart in {}\n", path.display()))?;
     }
     if let Some(dir) = &args.save_layouts {
         save_layouts(&report.layouts, dir)?;
-        println!("{} layouts in {}", report.layouts.len(), dir.display());
+        super::print_out(&format!(
+            "{} layouts in {}\n",
+            report.layouts.len(),
+            dir.display()
+        ))?;
     }
     if let Some(dir) = &args.render_failures {
         let count = render_failures(&report, &config, &controllers, dir, args)?;
-        println!("{count} failing runs rendered to {}", dir.display());
+        super::print_out(&format!(
+            "{count} failing runs rendered to {}\n",
+            dir.display()
+        ))?;
     }
     for error in &report.batch.errors {
         eprintln!("error: {error}");

@@ -28,6 +28,7 @@
 //! `RenderOptions::builtin_labels = false` and call [`labels::paint_labels`] from the window's
 //! own egui pass to share its context.
 
+pub mod animation;
 pub mod bench;
 pub mod camera;
 pub mod geometry;

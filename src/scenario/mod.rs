@@ -8,6 +8,7 @@
 
 mod error;
 mod locate;
+pub mod map;
 mod spec;
 mod validate;
 
@@ -22,7 +23,7 @@ use crate::sim::{Obstacle, SimulationConfig};
 pub use error::{Diagnostic, ScenarioError};
 pub use locate::{FieldPath, LineCol, PathSeg};
 pub use spec::{ArenaSpec, Coord, ObstacleSpec, PointSpec, RobotSpec, SonarSpec, StartSpec};
-pub use validate::{Issue, MAX_DT_S, MAX_POLYGON_VERTICES, signed_distance};
+pub use validate::{Issue, MAX_DT_S, MAX_POLYGON_VERTICES, MAX_TIME_S, signed_distance};
 
 /// Default `max_time_s` (s): long enough for the paper's trap scenarios.
 pub const DEFAULT_MAX_TIME_S: f64 = 300.0;
@@ -70,7 +71,7 @@ pub struct Scenario {
     /// Seed of the simulation's RNG; default 0.
     #[serde(default)]
     pub seed: u64,
-    /// Simulated time limit (s); default [`DEFAULT_MAX_TIME_S`].
+    /// Simulated time limit (s), at most [`MAX_TIME_S`]; default [`DEFAULT_MAX_TIME_S`].
     #[serde(default = "default_max_time_s")]
     pub max_time_s: f64,
     /// Fixed step τ (s), in (0, 0.1]; default [`DEFAULT_DT_S`].

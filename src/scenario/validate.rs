@@ -15,6 +15,12 @@ use crate::sim::SONAR_COUNT;
 /// sonar sampling get too coarse for the paper's speeds.
 pub const MAX_DT_S: f64 = 0.1;
 
+/// The longest simulated time limit accepted (s): one simulated hour, 360 000 steps at the
+/// default τ, about a minute of wall time and a few hundred MB of trace at worst. Every bundled
+/// and generated scenario needs far less (the largest families a few hundred seconds); a
+/// limit like 1e12 would let a trapped run go on without end and without output.
+pub const MAX_TIME_S: f64 = 3600.0;
+
 /// Polygons are checked for self-intersection pairwise; this bounds that work.
 pub const MAX_POLYGON_VERTICES: usize = 4096;
 
@@ -206,7 +212,16 @@ pub fn issues(s: &Scenario) -> Vec<Issue> {
             format!("must be in (0, {MAX_DT_S}] s, got {}", s.dt_s),
         );
     }
-    if c.positive(root.field("max_time_s"), s.max_time_s) && dt_ok && s.max_time_s < s.dt_s {
+    let max_time_ok = c.positive(root.field("max_time_s"), s.max_time_s);
+    if max_time_ok && s.max_time_s > MAX_TIME_S {
+        c.push(
+            root.field("max_time_s"),
+            format!(
+                "must be at most {MAX_TIME_S} s (one simulated hour), got {}",
+                s.max_time_s
+            ),
+        );
+    } else if max_time_ok && dt_ok && s.max_time_s < s.dt_s {
         c.push(
             root.field("max_time_s"),
             format!(

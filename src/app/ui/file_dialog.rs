@@ -30,6 +30,13 @@ impl Purpose {
         }
     }
 
+    /// Whether the dialog lists `path`: its own extension, and for Open also the ROS maps
+    /// (`.yaml`, `.yml`, `.pgm`, `.png`) that it imports.
+    pub fn lists(self, path: &Path) -> bool {
+        has_extension(path, self.extension())
+            || (self == Purpose::Open && crate::scenario::map::is_map_file(path))
+    }
+
     /// Whether it writes a file (a save dialog) rather than reads one.
     pub fn writes(self) -> bool {
         matches!(self, Purpose::SaveAs | Purpose::ExportFll(_))
@@ -75,13 +82,12 @@ impl FileBrowser {
                 .show_rename(false)
                 .show_new_folder(false)
         };
-        let extension = purpose.extension();
         let mut dialog = dialog
             .id(egui::Id::unique("fuzzynav file dialog"))
             .initial_path(directory)
             .default_size(egui::vec2(520.0, 420.0))
             .anchor(egui::Align2::CENTER_CENTER, egui::Vec2::ZERO)
-            .show_files_filter(Box::new(move |path: &Path| has_extension(path, extension)));
+            .show_files_filter(Box::new(move |path: &Path| purpose.lists(path)));
         dialog.open();
         FileBrowser { purpose, dialog }
     }
@@ -244,5 +250,8 @@ mod tests {
         assert!(has_extension(Path::new("a/motion.fll"), fll));
         assert!(Purpose::ExportFll(ControllerKind::Behaviour).writes());
         assert!(!Purpose::ImportFll(ControllerKind::Behaviour).writes());
+        assert!(Purpose::Open.lists(Path::new("maps/office.yaml")));
+        assert!(Purpose::Open.lists(Path::new("maps/office.pgm")));
+        assert!(!Purpose::SaveAs.lists(Path::new("maps/office.yaml")));
     }
 }

@@ -579,7 +579,7 @@ fn dropped_files_ui(ui: &mut Ui, app: &mut App) {
         painter.text(
             screen.center(),
             egui::Align2::CENTER_CENTER,
-            "drop a .ron scenario to open it",
+            "drop a .ron scenario (or a ROS map) to open it",
             egui::FontId::proportional(24.0),
             Color32::WHITE,
         );
@@ -587,10 +587,13 @@ fn dropped_files_ui(ui: &mut Ui, app: &mut App) {
     let Some(first) = dropped.first() else {
         return;
     };
-    if first.extension().is_some_and(|e| e == "ron") {
+    if first.extension().is_some_and(|e| e == "ron") || crate::scenario::map::is_map_file(first) {
         app.request_open(first.clone());
     } else {
-        app.report(format!("{} is not a .ron scenario", first.display()));
+        app.report(format!(
+            "{} is not a .ron scenario or a ROS map",
+            first.display()
+        ));
     }
 }
 

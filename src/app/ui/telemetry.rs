@@ -1,5 +1,5 @@
-//! Live plots of the run: ω_l and ω_r, the behaviour value over time, and the running Lt,
-//! Dc and Ro (the paper's metrics).
+//! Live plots of the run: ω_l and ω_r, the behaviour value over time, and the running Lt and
+//! Dc (the paper's metrics) above Ro on an axis of its own.
 
 use egui::{Color32, Ui};
 use egui_plot::{GridInput, GridMark, Legend, Line, Plot, PlotPoints, PlotUi, uniform_grid_spacer};
@@ -137,37 +137,56 @@ pub fn telemetry_ui(ui: &mut Ui, primary: &Run, ghost: Option<&Run>) {
                 );
             },
         );
-        strip_column(
-            ui,
-            width,
-            "running Lt (m), Dc (s), Ro (rad/s)",
-            strip_plot("metrics", width, height)
+        // Lt and Dc grow to tens of metres and seconds while Ro stays below about 1 rad/s:
+        // Ro gets a plot (an axis) of its own under them, or it sits flat at zero.
+        ui.vertical(|ui| {
+            ui.set_width(width);
+            let half = (height / 2.0).max(60.0);
+            ui.label("running Lt (m), Dc (s)");
+            let response = strip_plot("metrics", width, half)
                 .include_y(0.0)
-                .legend(Legend::default()),
-            |plot_ui| {
-                plot_ui.line(
-                    Line::new("Lt", series(samples, |s| Some(s.course_length)))
-                        .color(Color32::from_rgb(120, 220, 130)),
-                );
-                plot_ui.line(
-                    Line::new("Dc", series(samples, |s| Some(s.course_duration)))
-                        .color(Color32::from_rgb(190, 140, 255)),
-                );
-                plot_ui.line(
-                    Line::new("Ro", series(samples, |s| Some(s.rate_of_oscillations)))
-                        .color(Color32::from_rgb(230, 220, 90)),
-                );
-                if let Some(ghost) = ghost {
+                .legend(Legend::default())
+                .show(ui, |plot_ui| {
                     plot_ui.line(
-                        Line::new(
-                            format!("Lt {}", ghost.method),
-                            series(&ghost.samples, |s| Some(s.course_length)),
-                        )
-                        .color(Color32::from_rgb(150, 90, 20)),
+                        Line::new("Lt", series(samples, |s| Some(s.course_length)))
+                            .color(Color32::from_rgb(120, 220, 130)),
                     );
-                }
-            },
-        );
+                    plot_ui.line(
+                        Line::new("Dc", series(samples, |s| Some(s.course_duration)))
+                            .color(Color32::from_rgb(190, 140, 255)),
+                    );
+                    if let Some(ghost) = ghost {
+                        plot_ui.line(
+                            Line::new(
+                                format!("Lt {}", ghost.method),
+                                series(&ghost.samples, |s| Some(s.course_length)),
+                            )
+                            .color(Color32::from_rgb(150, 90, 20)),
+                        );
+                    }
+                });
+            super::frame_lean_plot(ui, &response);
+            ui.label("running Ro (rad/s)");
+            let response = strip_plot("rate of oscillations", width, half)
+                .include_y(0.0)
+                .legend(Legend::default())
+                .show(ui, |plot_ui| {
+                    plot_ui.line(
+                        Line::new("Ro", series(samples, |s| Some(s.rate_of_oscillations)))
+                            .color(Color32::from_rgb(230, 220, 90)),
+                    );
+                    if let Some(ghost) = ghost {
+                        plot_ui.line(
+                            Line::new(
+                                format!("Ro {}", ghost.method),
+                                series(&ghost.samples, |s| Some(s.rate_of_oscillations)),
+                            )
+                            .color(Color32::from_rgb(150, 90, 20)),
+                        );
+                    }
+                });
+            super::frame_lean_plot(ui, &response);
+        });
     });
 }
 

@@ -267,7 +267,8 @@ const NOMINAL_SPEED: f64 = 0.35;
 fn fit_time_limits(scenario: &mut Scenario, shortest: f64) {
     let course = shortest / NOMINAL_SPEED;
     scenario.loop_timeout_s = scenario.loop_timeout_s.map(|t| mm(t.max(1.5 * course)));
-    scenario.max_time_s = mm(scenario.max_time_s.max(4.0 * course));
+    scenario.max_time_s =
+        mm(scenario.max_time_s.max(4.0 * course)).min(crate::scenario::MAX_TIME_S);
 }
 
 /// The generator's time limits are made for the paper's 12 × 8 m arena; a family's larger

@@ -1,0 +1,120 @@
+//! `fuzzynav import-map MAP --start x,y,θ --target x,y -o scenario.ron`: a ROS `map_server`
+//! map (YAML + PGM/PNG, or a bare image with `--resolution`) as a scenario file.
+
+use std::path::PathBuf;
+
+use anyhow::Context;
+
+use crate::scenario::map::{MapOptions, OccupancyMap, import_map};
+use crate::scenario::{PointSpec, StartSpec};
+
+/// Arguments of `fuzzynav import-map`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct ImportMapArgs {
+    /// The map: a map_server YAML file (naming its image), or a PGM/PNG image.
+    pub map: PathBuf,
+    /// Metres per pixel: required for a bare image, overrides the YAML's `resolution`.
+    #[arg(long, value_name = "M")]
+    pub resolution: Option<f64>,
+    /// The start pose as X,Y,HEADING_DEG (m, m, degrees counter-clockwise from +x).
+    #[arg(long, value_name = "X,Y,HEADING_DEG", value_parser = parse_start)]
+    pub start: Option<StartSpec>,
+    /// The target as X,Y (m).
+    #[arg(long, value_name = "X,Y", value_parser = parse_target)]
+    pub target: Option<PointSpec>,
+    /// Count unknown cells (between free_thresh and occupied_thresh, or transparent) as
+    /// obstacles; by default they are free.
+    #[arg(long)]
+    pub unknown_occupied: bool,
+    /// Where to write the scenario (RON).
+    #[arg(short = 'o', long = "output", value_name = "FILE.ron")]
+    pub output: PathBuf,
+}
+
+fn numbers(text: &str, count: usize, what: &str) -> Result<Vec<f64>, String> {
+    let values: Vec<f64> = text
+        .split(',')
+        .map(|s| s.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|e| format!("{what}: {e} in {text:?}"))?;
+    if values.len() != count || values.iter().any(|v| !v.is_finite()) {
+        return Err(format!(
+            "{what}: expected {count} finite comma-separated numbers, got {text:?}"
+        ));
+    }
+    Ok(values)
+}
+
+/// Parses `X,Y,HEADING_DEG`.
+pub fn parse_start(text: &str) -> Result<StartSpec, String> {
+    let v = numbers(text, 3, "X,Y,HEADING_DEG")?;
+    Ok(StartSpec {
+        x: v[0],
+        y: v[1],
+        heading_deg: v[2],
+    })
+}
+
+/// Parses `X,Y`.
+pub fn parse_target(text: &str) -> Result<PointSpec, String> {
+    let v = numbers(text, 2, "X,Y")?;
+    Ok(PointSpec { x: v[0], y: v[1] })
+}
+
+/// Runs the subcommand: without --start or --target, suggests both (as the window does).
+pub fn run(args: &ImportMapArgs) -> anyhow::Result<()> {
+    let options = MapOptions {
+        resolution_m: args.resolution,
+        unknown_occupied: args.unknown_occupied,
+    };
+    let (start, target) = match (args.start, args.target) {
+        (Some(start), Some(target)) => (start, target),
+        (start, target) => {
+            let map = OccupancyMap::load(&args.map, options)?;
+            let clearance = crate::scenario::RobotSpec::default().body_radius * 2.0;
+            let (suggested_start, suggested_target) =
+                map.suggest_start_target(clearance).with_context(|| {
+                    format!(
+                        "{}: no free cell with room for the robot; give --start and --target",
+                        args.map.display()
+                    )
+                })?;
+            (
+                start.unwrap_or(suggested_start),
+                target.unwrap_or(suggested_target),
+            )
+        }
+    };
+    let scenario = import_map(&args.map, options, start, target)?;
+    scenario.save(&args.output)?;
+    super::print_out(&format!(
+        "{}: {} obstacles in a {} x {} m arena, start ({}, {}, {} deg), target ({}, {}); \
+         wrote {}\n",
+        args.map.display(),
+        scenario.obstacles.len(),
+        scenario.arena.max.0 - scenario.arena.min.0,
+        scenario.arena.max.1 - scenario.arena.min.1,
+        start.x,
+        start.y,
+        start.heading_deg,
+        target.x,
+        target.y,
+        args.output.display()
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn poses_parse() {
+        let s = parse_start("1.5, 2,90").unwrap();
+        assert_eq!((s.x, s.y, s.heading_deg), (1.5, 2.0, 90.0));
+        assert!(parse_start("1,2").is_err());
+        assert!(parse_start("1,2,nan").is_err());
+        let t = parse_target("3,-4").unwrap();
+        assert_eq!((t.x, t.y), (3.0, -4.0));
+        assert!(parse_target("3").is_err());
+    }
+}
