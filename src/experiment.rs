@@ -164,7 +164,7 @@ pub fn run_scenario_observed(
     let started = Instant::now();
     let mut sim = build_simulation(scenario, method, seed, controllers)?;
     while let crate::sim::StepStatus::Running = sim.step() {
-        if sim.steps() % PROGRESS_EVERY_STEPS == 0 {
+        if sim.steps().is_multiple_of(PROGRESS_EVERY_STEPS) {
             progress(&sim);
         }
     }

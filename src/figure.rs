@@ -150,7 +150,7 @@ fn thinned<T: Copy>(items: &[T]) -> Vec<T> {
     let stride = items.len().div_ceil(MAX_LINE_POINTS).max(1);
     let mut out: Vec<T> = items.iter().step_by(stride).copied().collect();
     if let Some(&last) = items.last()
-        && (items.len() - 1) % stride != 0
+        && !(items.len() - 1).is_multiple_of(stride)
     {
         out.push(last);
     }

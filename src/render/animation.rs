@@ -10,7 +10,11 @@
 //!
 //! To keep the files small, every frame after the first holds only the rectangle that changed
 //! since the frame before, with the unchanged pixels inside it transparent: most of the scene
-//! (floor, grid, obstacles, the trail so far) is written once.
+//! (floor, grid, obstacles, the trail so far) is written once. A GIF has one palette for all
+//! frames, learnt (NeuQuant) from the first and the last frame, which between them hold every
+//! colour the renderer uses (the legend shows each behaviour's and sonar state's colour in
+//! every frame): a palette per changed rectangle would learn from few pixels and shift colours
+//! that later frames keep.
 
 use std::path::Path;
 
@@ -91,7 +95,7 @@ pub enum AnimationError {
 pub fn frame_steps(total_steps: u64, every_steps: u64) -> Vec<u64> {
     let every = every_steps.max(1);
     let mut steps: Vec<u64> = (0..=total_steps / every).map(|k| k * every).collect();
-    if total_steps % every != 0 {
+    if !total_steps.is_multiple_of(every) {
         steps.push(total_steps);
     }
     steps
@@ -127,11 +131,14 @@ pub fn record_animation(
     if options.every_steps == 0 {
         return Err(AnimationError::Options("--every must be at least 1".into()));
     }
-    let total_steps = {
+    let mut renderer = HeadlessRenderer::new(options.adapter)?;
+    let render_options = RenderOptions::default();
+    let (total_steps, last_frame) = {
         let mut sim = make_simulation();
-        sim.set_record_trace(false);
         sim.run_to_end();
-        sim.steps()
+        let overlay = sim.navigator_overlay();
+        let view = SceneView::from_simulation(&sim, &overlay, &render_options);
+        (sim.steps(), renderer.render_fitted(&view, options.size)?.0)
     };
     let steps = frame_steps(total_steps, options.every_steps);
     if steps.len() > MAX_FRAMES {
@@ -142,20 +149,32 @@ pub fn record_animation(
             options.every_steps
         )));
     }
-    let mut renderer = HeadlessRenderer::new(options.adapter)?;
-    let render_options = RenderOptions::default();
     let mut sim = make_simulation();
+    let mut render_now = |sim: &Simulation| -> Result<RgbaImage, RenderError> {
+        let overlay = sim.navigator_overlay();
+        let view = SceneView::from_simulation(sim, &overlay, &render_options);
+        Ok(renderer.render_fitted(&view, options.size)?.0)
+    };
+    let first_frame = render_now(&sim)?;
     let mut bytes = Vec::new();
-    let mut encoder = FrameEncoder::new(&mut bytes, format, options, steps.len())?;
+    let mut encoder = FrameEncoder::new(
+        &mut bytes,
+        format,
+        options,
+        steps.len(),
+        [&first_frame, &last_frame],
+    )?;
     for (index, &step) in steps.iter().enumerate() {
         while sim.steps() < step {
             if let crate::sim::StepStatus::Finished(_) = sim.step() {
                 break;
             }
         }
-        let overlay = sim.navigator_overlay();
-        let view = SceneView::from_simulation(&sim, &overlay, &render_options);
-        let (frame, _) = renderer.render_fitted(&view, options.size)?;
+        let frame = if index == 0 {
+            first_frame.clone()
+        } else {
+            render_now(&sim)?
+        };
         encoder.push(&frame)?;
         progress(index + 1, steps.len());
     }
@@ -203,24 +222,109 @@ fn changed_pixels(
     out
 }
 
+/// The GIF's palette index that marks a pixel as "as before".
+const TRANSPARENT_INDEX: u8 = 255;
+
+/// The GIF side: one global palette of 255 colours and the indices of the frame before.
+struct GifState<'a> {
+    encoder: gif::Encoder<&'a mut Vec<u8>>,
+    quantizer: color_quant::NeuQuant,
+    /// Palette index of each colour seen so far (NeuQuant's search is slow; scenes have few
+    /// distinct colours).
+    cache: std::collections::HashMap<[u8; 3], u8>,
+    previous: Option<Vec<u8>>,
+    delay_cs: u16,
+}
+
+impl GifState<'_> {
+    fn indices(&mut self, frame: &RgbaImage) -> Vec<u8> {
+        frame
+            .pixels()
+            .map(|p| {
+                let rgb = [p[0], p[1], p[2]];
+                *self.cache.entry(rgb).or_insert_with(|| {
+                    // The palette has 255 entries: indices fit in a byte below TRANSPARENT_INDEX.
+                    self.quantizer.index_of(&[rgb[0], rgb[1], rgb[2], 255]) as u8
+                })
+            })
+            .collect()
+    }
+
+    fn push(&mut self, frame: &RgbaImage) -> Result<(), AnimationError> {
+        let (width, height) = frame.dimensions();
+        let indices = self.indices(frame);
+        let rect = match &self.previous {
+            None => Some((0, 0, width, height)),
+            Some(previous) => changed_indices_rect(previous, &indices, width),
+        };
+        // An unchanged frame is still a frame (a pause): one transparent pixel.
+        let (x, y, w, h) = rect.unwrap_or((0, 0, 1, 1));
+        let mut buffer = Vec::with_capacity((w * h) as usize);
+        for row in y..y + h {
+            for column in x..x + w {
+                let i = (row * width + column) as usize;
+                let same = self.previous.as_ref().is_some_and(|p| p[i] == indices[i]);
+                buffer.push(if same { TRANSPARENT_INDEX } else { indices[i] });
+            }
+        }
+        // Sizes fit in u16: checked against the canvas when the encoder was made.
+        let gif_frame = gif::Frame {
+            delay: self.delay_cs,
+            dispose: gif::DisposalMethod::Keep,
+            transparent: Some(TRANSPARENT_INDEX),
+            left: x as u16,
+            top: y as u16,
+            width: w as u16,
+            height: h as u16,
+            buffer: std::borrow::Cow::Owned(buffer),
+            ..gif::Frame::default()
+        };
+        self.encoder.write_frame(&gif_frame)?;
+        self.previous = Some(indices);
+        Ok(())
+    }
+}
+
+/// The rectangle (x, y, width, height) in which two index buffers of rows of `width` differ.
+fn changed_indices_rect(
+    previous: &[u8],
+    current: &[u8],
+    width: u32,
+) -> Option<(u32, u32, u32, u32)> {
+    let (mut x0, mut y0, mut x1, mut y1) = (u32::MAX, u32::MAX, 0, 0);
+    for (i, (a, b)) in previous.iter().zip(current).enumerate() {
+        if a != b {
+            let (x, y) = (i as u32 % width, i as u32 / width);
+            x0 = x0.min(x);
+            y0 = y0.min(y);
+            x1 = x1.max(x);
+            y1 = y1.max(y);
+        }
+    }
+    (x0 != u32::MAX).then(|| (x0, y0, x1 - x0 + 1, y1 - y0 + 1))
+}
+
 enum Sink<'a> {
-    Gif(gif::Encoder<&'a mut Vec<u8>>),
-    Apng(png::Writer<&'a mut Vec<u8>>),
+    Gif(Box<GifState<'a>>),
+    Apng {
+        writer: png::Writer<&'a mut Vec<u8>>,
+        previous: Option<RgbaImage>,
+    },
 }
 
 /// Writes frames one by one into a buffer, each after the first as its changed rectangle.
 struct FrameEncoder<'a> {
     sink: Sink<'a>,
-    previous: Option<RgbaImage>,
-    gif_delay_cs: u16,
 }
 
 impl<'a> FrameEncoder<'a> {
+    /// The first and the last frame train the GIF's palette.
     fn new(
         out: &'a mut Vec<u8>,
         format: AnimationFormat,
         options: AnimationOptions,
         frames: usize,
+        [first_frame, last_frame]: [&RgbaImage; 2],
     ) -> Result<FrameEncoder<'a>, AnimationError> {
         let (width, height) = options.size;
         let sink = match format {
@@ -230,9 +334,20 @@ impl<'a> FrameEncoder<'a> {
                         "a GIF is at most 65535 px a side, got {width}x{height}"
                     )));
                 };
-                let mut encoder = gif::Encoder::new(out, w, h, &[])?;
+                let mut samples = first_frame.as_raw().clone();
+                samples.extend_from_slice(last_frame.as_raw());
+                let quantizer = color_quant::NeuQuant::new(10, 255, &samples);
+                let mut palette = quantizer.color_map_rgb();
+                palette.resize(256 * 3, 0);
+                let mut encoder = gif::Encoder::new(out, w, h, &palette)?;
                 encoder.set_repeat(gif::Repeat::Infinite)?;
-                Sink::Gif(encoder)
+                Sink::Gif(Box::new(GifState {
+                    encoder,
+                    quantizer,
+                    cache: std::collections::HashMap::new(),
+                    previous: None,
+                    delay_cs: (100.0 / f64::from(options.fps)).round().max(1.0) as u16,
+                }))
             }
             AnimationFormat::Apng => {
                 let mut encoder = png::Encoder::new(out, width, height);
@@ -240,75 +355,64 @@ impl<'a> FrameEncoder<'a> {
                 encoder.set_depth(png::BitDepth::Eight);
                 encoder.set_animated(frames as u32, 0)?;
                 encoder.set_frame_delay(1, options.fps as u16)?;
-                Sink::Apng(encoder.write_header()?)
+                Sink::Apng {
+                    writer: encoder.write_header()?,
+                    previous: None,
+                }
             }
         };
-        Ok(FrameEncoder {
-            sink,
-            previous: None,
-            gif_delay_cs: (100.0 / f64::from(options.fps)).round().max(1.0) as u16,
-        })
+        Ok(FrameEncoder { sink })
     }
 
     fn push(&mut self, frame: &RgbaImage) -> Result<(), AnimationError> {
-        let rect = match &self.previous {
-            None => Some((0, 0, frame.width(), frame.height())),
-            Some(previous) => changed_rect(previous, frame),
-        };
-        // An unchanged frame is still a frame (a pause): one transparent pixel.
-        let (rect, mut pixels) = match (&self.previous, rect) {
-            (None, _) => (
-                (0, 0, frame.width(), frame.height()),
-                frame.as_raw().clone(),
-            ),
-            (Some(previous), Some(rect)) => (rect, changed_pixels(previous, frame, rect)),
-            (Some(previous), None) => ((0, 0, 1, 1), changed_pixels(previous, frame, (0, 0, 1, 1))),
-        };
-        let (x, y, width, height) = rect;
         match &mut self.sink {
-            Sink::Gif(encoder) => {
-                // Sizes fit in u16: checked against the canvas when the encoder was made.
-                let mut gif_frame =
-                    gif::Frame::from_rgba_speed(width as u16, height as u16, &mut pixels, 10);
-                gif_frame.left = x as u16;
-                gif_frame.top = y as u16;
-                gif_frame.delay = self.gif_delay_cs;
-                gif_frame.dispose = gif::DisposalMethod::Keep;
-                encoder.write_frame(&gif_frame)?;
-            }
-            Sink::Apng(writer) => {
+            Sink::Gif(state) => state.push(frame),
+            Sink::Apng { writer, previous } => {
+                let rect = match previous.as_ref() {
+                    None => Some((0, 0, frame.width(), frame.height())),
+                    Some(previous) => changed_rect(previous, frame),
+                };
+                let (rect, mut pixels) = match (previous.as_ref(), rect) {
+                    (None, _) => (
+                        (0, 0, frame.width(), frame.height()),
+                        frame.as_raw().clone(),
+                    ),
+                    (Some(previous), Some(rect)) => (rect, changed_pixels(previous, frame, rect)),
+                    (Some(previous), None) => {
+                        ((0, 0, 1, 1), changed_pixels(previous, frame, (0, 0, 1, 1)))
+                    }
+                };
+                let (x, y, width, height) = rect;
                 writer.reset_frame_position()?;
                 writer.set_frame_dimension(width, height)?;
                 writer.set_frame_position(x, y)?;
-                let first = self.previous.is_none();
+                let first = previous.is_none();
                 writer.set_blend_op(if first {
                     png::BlendOp::Source
                 } else {
                     png::BlendOp::Over
                 })?;
                 writer.set_dispose_op(png::DisposeOp::None)?;
-                if !first {
-                    // APNG blends by alpha: unchanged pixels fully transparent and black, which
-                    // deflates best.
-                    for pixel in pixels.chunks_exact_mut(4) {
-                        if pixel[3] == 0 {
-                            pixel.copy_from_slice(&[0, 0, 0, 0]);
-                        }
+                // APNG blends by alpha: unchanged pixels fully transparent and black, which
+                // deflates best.
+                for pixel in pixels.chunks_exact_mut(4) {
+                    if pixel[3] == 0 {
+                        pixel.copy_from_slice(&[0, 0, 0, 0]);
                     }
                 }
                 writer.write_image_data(&pixels)?;
+                *previous = Some(frame.clone());
+                Ok(())
             }
         }
-        self.previous = Some(frame.clone());
-        Ok(())
     }
 
     fn finish(self) -> Result<(), AnimationError> {
         match self.sink {
-            Sink::Gif(encoder) => {
-                encoder.into_inner()?;
+            Sink::Gif(state) => {
+                state.encoder.into_inner()?;
             }
-            Sink::Apng(writer) => writer.finish()?,
+            Sink::Apng { writer, .. } => writer.finish()?,
         }
         Ok(())
     }
