@@ -1,5 +1,5 @@
-//! Live plots of the run: ω_l and ω_r, the behaviour value over time, and the running Lt and
-//! Dc (the paper's metrics) above Ro on an axis of its own.
+//! Live plots of the run: ω_l and ω_r, the behaviour value over time, the running Lt and Dc
+//! (the paper's metrics), and Ro in a plot of its own.
 
 use egui::{Color32, Ui};
 use egui_plot::{GridInput, GridMark, Legend, Line, Plot, PlotPoints, PlotUi, uniform_grid_spacer};
@@ -99,9 +99,9 @@ fn strip_column<'a>(
     });
 }
 
-/// Three plots side by side for the primary run (and the ghost's metrics in compare mode).
+/// Four plots side by side for the primary run (and the ghost's metrics in compare mode).
 pub fn telemetry_ui(ui: &mut Ui, primary: &Run, ghost: Option<&Run>) {
-    let width = (ui.available_width() / 3.0 - 8.0).max(120.0);
+    let width = (ui.available_width() / 4.0 - 8.0).max(110.0);
     let height = (ui.available_height() - 4.0).max(80.0);
     let samples = &primary.samples;
     ui.horizontal(|ui| {
@@ -138,55 +138,60 @@ pub fn telemetry_ui(ui: &mut Ui, primary: &Run, ghost: Option<&Run>) {
             },
         );
         // Lt and Dc grow to tens of metres and seconds while Ro stays below about 1 rad/s:
-        // Ro gets a plot (an axis) of its own under them, or it sits flat at zero.
-        ui.vertical(|ui| {
-            ui.set_width(width);
-            let half = (height / 2.0).max(60.0);
-            ui.label("running Lt (m), Dc (s)");
-            let response = strip_plot("metrics", width, half)
+        // Ro gets a plot (an axis) of its own, or it sits flat at zero.
+        strip_column(
+            ui,
+            width,
+            "running Lt (m), Dc (s)",
+            strip_plot("metrics", width, height)
                 .include_y(0.0)
-                .legend(Legend::default())
-                .show(ui, |plot_ui| {
+                .legend(Legend::default()),
+            |plot_ui| {
+                plot_ui.line(
+                    Line::new("Lt", series(samples, |s| Some(s.course_length)))
+                        .color(Color32::from_rgb(120, 220, 130)),
+                );
+                plot_ui.line(
+                    Line::new("Dc", series(samples, |s| Some(s.course_duration)))
+                        .color(Color32::from_rgb(190, 140, 255)),
+                );
+                if let Some(ghost) = ghost {
                     plot_ui.line(
-                        Line::new("Lt", series(samples, |s| Some(s.course_length)))
-                            .color(Color32::from_rgb(120, 220, 130)),
+                        Line::new(
+                            format!("Lt {}", ghost.method),
+                            series(&ghost.samples, |s| Some(s.course_length)),
+                        )
+                        .color(Color32::from_rgb(150, 90, 20)),
                     );
-                    plot_ui.line(
-                        Line::new("Dc", series(samples, |s| Some(s.course_duration)))
-                            .color(Color32::from_rgb(190, 140, 255)),
-                    );
-                    if let Some(ghost) = ghost {
-                        plot_ui.line(
-                            Line::new(
-                                format!("Lt {}", ghost.method),
-                                series(&ghost.samples, |s| Some(s.course_length)),
-                            )
-                            .color(Color32::from_rgb(150, 90, 20)),
-                        );
-                    }
-                });
-            super::frame_lean_plot(ui, &response);
-            ui.label("running Ro (rad/s)");
-            let response = strip_plot("rate of oscillations", width, half)
+                }
+            },
+        );
+        strip_column(
+            ui,
+            width,
+            "running Ro (rad/s)",
+            // At least 0 to 0.5 rad/s (the paper's values lie between 0.1 and 0.75), so that
+            // a straight start reads as zero rather than the middle of an automatic ±5.
+            strip_plot("rate of oscillations", width, height)
                 .include_y(0.0)
-                .legend(Legend::default())
-                .show(ui, |plot_ui| {
+                .include_y(0.5)
+                .legend(Legend::default()),
+            |plot_ui| {
+                plot_ui.line(
+                    Line::new("Ro", series(samples, |s| Some(s.rate_of_oscillations)))
+                        .color(Color32::from_rgb(230, 220, 90)),
+                );
+                if let Some(ghost) = ghost {
                     plot_ui.line(
-                        Line::new("Ro", series(samples, |s| Some(s.rate_of_oscillations)))
-                            .color(Color32::from_rgb(230, 220, 90)),
+                        Line::new(
+                            format!("Ro {}", ghost.method),
+                            series(&ghost.samples, |s| Some(s.rate_of_oscillations)),
+                        )
+                        .color(Color32::from_rgb(150, 90, 20)),
                     );
-                    if let Some(ghost) = ghost {
-                        plot_ui.line(
-                            Line::new(
-                                format!("Ro {}", ghost.method),
-                                series(&ghost.samples, |s| Some(s.rate_of_oscillations)),
-                            )
-                            .color(Color32::from_rgb(150, 90, 20)),
-                        );
-                    }
-                });
-            super::frame_lean_plot(ui, &response);
-        });
+                }
+            },
+        );
     });
 }
 
