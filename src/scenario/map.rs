@@ -452,27 +452,46 @@ impl OccupancyMap {
     }
 
     /// Cells whose centre is farther than `clearance_m` from every occupied cell and from the
-    /// map's edge (where the arena walls stand), within one cell.
+    /// map's edge (where the arena walls stand). The distance is the 8-neighbour (Chebyshev)
+    /// cell distance from a multi-source search out of every occupied cell, which never exceeds
+    /// the Euclidean one, so a cell said to have room has it; linear in the cells, as a
+    /// 4000 × 4000 map needs.
     fn room_map(&self, clearance_m: f64) -> Vec<bool> {
-        let reach = (clearance_m / self.resolution_m).ceil() as isize + 1;
-        let reach_sq = (clearance_m / self.resolution_m + 0.5).powi(2);
-        let (w, h) = (self.width as isize, self.height as isize);
-        let mut room = vec![false; self.occupied.len()];
-        for r in 0..h {
-            for c in 0..w {
-                if c < reach || r < reach || c >= w - reach || r >= h - reach {
-                    continue;
-                }
-                let clear = (-reach..=reach).all(|dr| {
-                    (-reach..=reach).all(|dc| {
-                        ((dc * dc + dr * dr) as f64) > reach_sq
-                            || !self.is_occupied((c + dc) as usize, (r + dr) as usize)
-                    })
-                });
-                room[(r * w + c) as usize] = clear;
+        let (w, h) = (self.width, self.height);
+        let mut distance = vec![usize::MAX; w * h];
+        let mut queue = VecDeque::new();
+        for (i, &occupied) in self.occupied.iter().enumerate() {
+            if occupied {
+                distance[i] = 0;
+                queue.push_back(i);
             }
         }
-        room
+        while let Some(i) = queue.pop_front() {
+            let (c, r) = (i % w, i / w);
+            for dr in [-1isize, 0, 1] {
+                for dc in [-1isize, 0, 1] {
+                    let (nc, nr) = (c as isize + dc, r as isize + dr);
+                    if nc < 0 || nr < 0 || nc >= w as isize || nr >= h as isize {
+                        continue;
+                    }
+                    let n = nr as usize * w + nc as usize;
+                    if distance[n] == usize::MAX {
+                        distance[n] = distance[i] + 1;
+                        queue.push_back(n);
+                    }
+                }
+            }
+        }
+        (0..w * h)
+            .map(|i| {
+                let (c, r) = (i % w, i / w);
+                // Beyond the map's edge counts as occupied (the arena wall is there).
+                let edge = (c + 1).min(r + 1).min(w - c).min(h - r);
+                let cells = distance[i].min(edge);
+                // From the centre to the nearest occupied cell's near side.
+                (cells as f64 - 0.5) * self.resolution_m > clearance_m
+            })
+            .collect()
     }
 }
 
