@@ -6,8 +6,8 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use fuzzynav::nav::{Controllers, Method, build_navigator};
-use fuzzynav::render::HeadlessOptions;
 use fuzzynav::render::animation::{AnimationOptions, frame_steps, record_animation};
+use fuzzynav::render::{HeadlessOptions, HeadlessRenderer, RenderOptions, SceneView};
 use fuzzynav::scenario::Scenario;
 use fuzzynav::sim::Simulation;
 
@@ -74,7 +74,34 @@ fn a_gif_has_one_frame_per_k_steps_and_the_end() {
         .filter(|(a, b)| a != b)
         .count();
     assert!(differing > 100, "{differing} pixels changed");
+    // 256 colours: the composed last frame is the renderer's final picture up to the palette
+    // (a palette per rectangle once turned labels purple and kept them so).
+    let direct = final_render();
+    let off = last
+        .pixels()
+        .zip(direct.pixels())
+        .filter(|(a, b)| (0..3).any(|c| a[c].abs_diff(b[c]) > 64))
+        .count();
+    // Measured: 2 of 64 000 (antialiased edges between two palette entries).
+    assert!(
+        off * 2000 < direct.len() / 4,
+        "{off} pixels off by more than 64 in a channel"
+    );
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The renderer's picture of the run's final state, at the animation's size.
+fn final_render() -> image::RgbaImage {
+    let mut sim = make_simulation();
+    sim.run_to_end();
+    let overlay = sim.navigator_overlay();
+    let render_options = RenderOptions::default();
+    let view = SceneView::from_simulation(&sim, &overlay, &render_options);
+    let mut renderer = HeadlessRenderer::new(options().adapter).expect("software adapter");
+    renderer
+        .render_fitted(&view, options().size)
+        .expect("renders")
+        .0
 }
 
 #[test]
@@ -96,6 +123,22 @@ fn an_apng_has_the_same_frames_and_full_colour() {
         decoded += 1;
     }
     assert_eq!(decoded, 12);
+
+    // Lossless: the frames composed (each a changed rectangle blended over the one before)
+    // give exactly the renderer's picture of the final state.
+    let file = std::fs::File::open(&path).expect("written");
+    let decoder = image::codecs::png::PngDecoder::new(std::io::BufReader::new(file))
+        .expect("PNG")
+        .apng()
+        .expect("APNG");
+    let frames = image::AnimationDecoder::into_frames(decoder)
+        .collect_frames()
+        .expect("decodes");
+    let composed = frames.last().expect("frames").buffer().clone();
+    assert!(
+        composed == final_render(),
+        "the composed last frame differs from the render"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -16,9 +16,9 @@ use crate::sim::SONAR_COUNT;
 pub const MAX_DT_S: f64 = 0.1;
 
 /// The longest simulated time limit accepted (s): one simulated hour, 360 000 steps at the
-/// default τ, about a minute of wall time and a few hundred MB of trace at worst. Every bundled
-/// and generated scenario needs far less (the largest families a few hundred seconds); a
-/// limit like 1e12 would let a trapped run go on without end and without output.
+/// default τ (about a second of wall time for a trapped baseline, measured, and some 60 MB of
+/// trace). Every bundled and generated scenario needs far less (the largest families a few
+/// hundred seconds); a limit like 1e12 would let a trapped run go on for years without output.
 pub const MAX_TIME_S: f64 = 3600.0;
 
 /// Polygons are checked for self-intersection pairwise; this bounds that work.
