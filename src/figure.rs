@@ -103,7 +103,9 @@ impl FigureFormat {
 /// One finished run to show: the method that drove it and the simulation after the run.
 #[derive(Debug, Clone, Copy)]
 pub struct FigureRun<'a> {
+    /// Names the run in the legend and its wheel-speed panel.
     pub method: Method,
+    /// The finished run: its trace, overlay and outcome are what is drawn.
     pub sim: &'a Simulation,
 }
 

@@ -124,9 +124,13 @@ pub struct OccupancyMap {
 /// bottom).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct CellRect {
+    /// First column (from the left).
     pub column: usize,
+    /// First row (from the bottom).
     pub row: usize,
+    /// Width in cells.
     pub columns: usize,
+    /// Height in cells.
     pub rows: usize,
 }
 
