@@ -64,6 +64,18 @@ fn a_closed_pipe_ends_the_command_quietly() {
         vec!["compare", file, "--csv"],
         vec!["compare", file, "--json"],
         vec!["fis", "export", "--controller", "motion"],
+        vec![
+            "batch",
+            file,
+            "--methods",
+            "proposed",
+            "--seeds",
+            "0",
+            "--no-reference",
+            "--no-progress",
+            "--csv",
+            "/dev/null",
+        ],
     ] {
         let output = run_into_closed_pipe(&args);
         let stderr = String::from_utf8_lossy(&output.stderr);

@@ -141,23 +141,23 @@ pub fn run(args: &BatchArgs) -> anyhow::Result<()> {
         .map(|p| p.display().to_string())
         .collect();
 
-    print!("{}", summary_table(&summarize(&report.rows)));
-    println!(
-        "{} runs in {:.2} s on {} threads: {:.1} runs/s, {:.0} steps/s; rows in {}",
+    super::print_out(&summary_table(&summarize(&report.rows)))?;
+    super::print_out(&format!(
+        "{} runs in {:.2} s on {} threads: {:.1} runs/s, {:.0} steps/s; rows in {}\n",
         report.rows.len(),
         report.wall_time_s,
         report.threads,
         report.runs_per_second(),
         report.steps_per_second(),
         written.join(" and ")
-    );
+    ))?;
     if !report.skipped.is_empty() {
-        println!(
+        super::print_out(&format!(
             "skipped {} layouts (scenario, seed) whose jitter failed validation or closed the \
-             way {} times in a row",
+             way {} times in a row\n",
             report.skipped.len(),
             args.max_draws
-        );
+        ))?;
     }
     for error in &report.errors {
         eprintln!("error: {error}");
