@@ -1,5 +1,5 @@
-//! Live plots of the run: ω_l and ω_r, the behaviour value over time, and the running Lt,
-//! Dc and Ro (the paper's metrics).
+//! Live plots of the run: ω_l and ω_r, the behaviour value over time, the running Lt and Dc
+//! (the paper's metrics), and Ro in a plot of its own.
 
 use egui::{Color32, Ui};
 use egui_plot::{GridInput, GridMark, Legend, Line, Plot, PlotPoints, PlotUi, uniform_grid_spacer};
@@ -99,9 +99,9 @@ fn strip_column<'a>(
     });
 }
 
-/// Three plots side by side for the primary run (and the ghost's metrics in compare mode).
+/// Four plots side by side for the primary run (and the ghost's metrics in compare mode).
 pub fn telemetry_ui(ui: &mut Ui, primary: &Run, ghost: Option<&Run>) {
-    let width = (ui.available_width() / 3.0 - 8.0).max(120.0);
+    let width = (ui.available_width() / 4.0 - 8.0).max(110.0);
     let height = (ui.available_height() - 4.0).max(80.0);
     let samples = &primary.samples;
     ui.horizontal(|ui| {
@@ -137,10 +137,12 @@ pub fn telemetry_ui(ui: &mut Ui, primary: &Run, ghost: Option<&Run>) {
                 );
             },
         );
+        // Lt and Dc grow to tens of metres and seconds while Ro stays below about 1 rad/s:
+        // Ro gets a plot (an axis) of its own, or it sits flat at zero.
         strip_column(
             ui,
             width,
-            "running Lt (m), Dc (s), Ro (rad/s)",
+            "running Lt (m), Dc (s)",
             strip_plot("metrics", width, height)
                 .include_y(0.0)
                 .legend(Legend::default()),
@@ -153,6 +155,28 @@ pub fn telemetry_ui(ui: &mut Ui, primary: &Run, ghost: Option<&Run>) {
                     Line::new("Dc", series(samples, |s| Some(s.course_duration)))
                         .color(Color32::from_rgb(190, 140, 255)),
                 );
+                if let Some(ghost) = ghost {
+                    plot_ui.line(
+                        Line::new(
+                            format!("Lt {}", ghost.method),
+                            series(&ghost.samples, |s| Some(s.course_length)),
+                        )
+                        .color(Color32::from_rgb(150, 90, 20)),
+                    );
+                }
+            },
+        );
+        strip_column(
+            ui,
+            width,
+            "running Ro (rad/s)",
+            // At least 0 to 0.5 rad/s (the paper's values lie between 0.1 and 0.75), so that
+            // a straight start reads as zero rather than the middle of an automatic ±5.
+            strip_plot("rate of oscillations", width, height)
+                .include_y(0.0)
+                .include_y(0.5)
+                .legend(Legend::default()),
+            |plot_ui| {
                 plot_ui.line(
                     Line::new("Ro", series(samples, |s| Some(s.rate_of_oscillations)))
                         .color(Color32::from_rgb(230, 220, 90)),
@@ -160,8 +184,8 @@ pub fn telemetry_ui(ui: &mut Ui, primary: &Run, ghost: Option<&Run>) {
                 if let Some(ghost) = ghost {
                     plot_ui.line(
                         Line::new(
-                            format!("Lt {}", ghost.method),
-                            series(&ghost.samples, |s| Some(s.course_length)),
+                            format!("Ro {}", ghost.method),
+                            series(&ghost.samples, |s| Some(s.rate_of_oscillations)),
                         )
                         .color(Color32::from_rgb(150, 90, 20)),
                     );
