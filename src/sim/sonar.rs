@@ -315,16 +315,22 @@ impl Cone {
         )
     }
 
-    /// The exact nearest obstacle point of the real world inside this sector.
-    pub fn nearest_in_world(&self, world: &World) -> Option<ConeHit> {
+    /// The prepared sector and the box that culls for it. Up to a right angle the sector is one
+    /// wedge whose edges are the rim's (the same clamp), so the box reuses them.
+    fn sector_and_box(&self) -> (Sector, Aabb) {
         let sector = self.sector();
-        let apex = self.apex_in_world;
-        // Up to a right angle the sector is one wedge whose edges are the rim's (same clamp).
         let aabb = if sector.count == 1 && self.half_angle <= std::f64::consts::FRAC_PI_2 {
             self.aabb_with(sector.wedges[0].left, sector.wedges[0].right)
         } else {
             self.aabb()
         };
+        (sector, aabb)
+    }
+
+    /// The exact nearest obstacle point of the real world inside this sector.
+    pub fn nearest_in_world(&self, world: &World) -> Option<ConeHit> {
+        let (sector, aabb) = self.sector_and_box();
+        let apex = self.apex_in_world;
         let mut best: Option<ConeHit> = None;
         world.for_each_collider_in(&aabb, |collider| {
             best = closer(best, sector.nearest_on_collider(apex, collider, best));
@@ -336,13 +342,8 @@ impl Cone {
     /// order the world's BVH visits them (a depth-first walk keeps any subset in the same
     /// order, so ties between equally near obstacles resolve as a per-cone query would).
     fn nearest_among(&self, world: &World, candidates: &[u32]) -> Option<ConeHit> {
-        let sector = self.sector();
+        let (sector, aabb) = self.sector_and_box();
         let apex = self.apex_in_world;
-        let aabb = if sector.count == 1 && self.half_angle <= std::f64::consts::FRAC_PI_2 {
-            self.aabb_with(sector.wedges[0].left, sector.wedges[0].right)
-        } else {
-            self.aabb()
-        };
         let mut best: Option<ConeHit> = None;
         for &index in candidates {
             let collider = world.collider_at(index);

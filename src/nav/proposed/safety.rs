@@ -517,16 +517,19 @@ mod tests {
         memory.mark_occupied(pose.position + DVec2::new(-0.05, -0.215));
         assert!(memory.segment_clear(pose.position, pose.position - DVec2::new(0.6, 0.0)));
         let backing = WheelSpeeds::new(-5.0, -4.0);
-        let out = limit(
-            &SafetyParams::default(),
-            backing,
-            &readings,
-            &RingFrame::new(&sonar),
-            &robot,
-            Some(&memory),
-            pose,
-            &mut SpinLatch::default(),
-        );
+        let back = |memory: &OccupancyMemory| {
+            limit(
+                &SafetyParams::default(),
+                backing,
+                &readings,
+                &RingFrame::new(&sonar),
+                &robot,
+                Some(memory),
+                pose,
+                &mut SpinLatch::default(),
+            )
+        };
+        let out = back(&memory);
         let v = 0.5 * robot.wheel_radius * (out.left + out.right);
         assert!(v.abs() < 1e-9, "it backed up: {out:?}");
         // With the pole gone, backing up is allowed.
@@ -535,16 +538,6 @@ mod tests {
             pose.position,
             DVec2::new(8.0, 2.0),
         );
-        let out = limit(
-            &SafetyParams::default(),
-            backing,
-            &readings,
-            &RingFrame::new(&sonar),
-            &robot,
-            Some(&open),
-            pose,
-            &mut SpinLatch::default(),
-        );
-        assert_eq!(out, backing);
+        assert_eq!(back(&open), backing);
     }
 }
