@@ -23,6 +23,7 @@ fn config(threads: usize) -> BatchConfig {
         threads: Some(threads),
         progress: false,
         reference: true,
+        ..BatchConfig::default()
     }
 }
 

@@ -52,6 +52,7 @@ fn suite_config(families: Vec<Family>, methods: Vec<Method>, layouts: u64) -> Su
             threads: None,
             progress: false,
             reference: true,
+            ..BatchConfig::default()
         },
     }
 }

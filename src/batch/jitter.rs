@@ -16,7 +16,8 @@ use crate::scenario::{Coord, ObstacleSpec, Scenario};
 pub const DEFAULT_MAX_DRAWS: u32 = 20;
 
 /// The randomisation applied to each run; SI units. All zero = the scenario as written.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// Serialisable so a shard's manifest can record it.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Jitter {
     /// The start position moves by a uniform random offset within a disc of this radius (m).
     pub start_m: f64,

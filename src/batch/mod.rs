@@ -4,12 +4,14 @@
 //! ([`shortest_path`](mod@shortest_path)), and the throughput figures of `fuzzynav bench`.
 //! See `docs/batch.md`.
 
+pub mod bench_scene;
 pub mod chart;
 pub mod families;
 pub mod generate;
 pub mod jitter;
 pub mod output;
 pub mod runner;
+pub mod shard;
 pub mod shortest_path;
 pub mod suite;
 pub mod throughput;
@@ -19,6 +21,7 @@ pub use generate::{GenerateError, GeneratorParams, generate};
 pub use jitter::{Jitter, Jittered};
 pub use output::{CSV_COLUMNS, SummaryRow, summarize, summary_table, write_csv, write_json_lines};
 pub use runner::{BatchConfig, BatchReport, BatchScenario, collect_scenarios, run_batch};
+pub use shard::{Shard, ShardManifest, WorkList, merge_shards};
 pub use shortest_path::{
     ReferenceOptions, ShortestPath, optimal_length, scenario_shortest_path, shortest_path,
 };

@@ -10,6 +10,7 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 
 use super::jitter::{Jitter, Jittered};
+use super::shard::Shard;
 use super::shortest_path::optimal_length;
 use crate::experiment::{RunSummary, build_simulation};
 use crate::nav::{Controllers, Method};
@@ -44,10 +45,14 @@ pub struct BatchConfig {
     pub progress: bool,
     /// Compute the shortest-path reference (L_optimal and path efficiency) for every layout.
     pub reference: bool,
+    /// The slice of the work list to run ([`Shard::WHOLE`] = all of it); see
+    /// [`shard`](super::shard).
+    pub shard: Shard,
 }
 
 impl Default for BatchConfig {
-    /// Both methods, seeds 0..10, no jitter, all cores, progress bar, reference on.
+    /// Both methods, seeds 0..10, no jitter, all cores, progress bar, reference on, the
+    /// whole work list.
     fn default() -> Self {
         Self {
             methods: Method::ALL.to_vec(),
@@ -56,6 +61,7 @@ impl Default for BatchConfig {
             threads: None,
             progress: true,
             reference: true,
+            shard: Shard::WHOLE,
         }
     }
 }
@@ -227,8 +233,18 @@ fn run_in_pool(
                 .flatten()
         })
         .collect();
+    // The work list (scenario, method, seed) in row order, kept to this shard's positions.
+    let methods = config.methods.len() as u64;
+    let seed_count = config.seeds.end - config.seeds.start;
+    let in_shard = |scenario: usize, method: usize, seed: u64| {
+        let position =
+            (scenario as u64 * methods + method as u64) * seed_count + (seed - config.seeds.start);
+        config.shard.contains(position)
+    };
+    // Only the layouts some run of this shard drives.
     let pairs: Vec<(usize, u64)> = (0..scenarios.len())
         .flat_map(|i| config.seeds.clone().map(move |seed| (i, seed)))
+        .filter(|&(i, seed)| (0..config.methods.len()).any(|m| in_shard(i, m, seed)))
         .collect();
     let drawn: Vec<Result<Layout, SkippedLayout>> = pairs
         .par_iter()
@@ -260,12 +276,13 @@ fn run_in_pool(
 
     // Jobs in the order of the rows: scenario, then method, then seed.
     let mut jobs: Vec<(&Layout, Method)> = Vec::with_capacity(layouts.len() * config.methods.len());
-    for index in 0..scenarios.len() {
-        for &method in &config.methods {
+    // `layouts` is in (scenario, seed) order, so each scenario's layouts are one run of it.
+    for group in layouts.chunk_by(|a, b| a.scenario == b.scenario) {
+        for (m, &method) in config.methods.iter().enumerate() {
             jobs.extend(
-                layouts
+                group
                     .iter()
-                    .filter(|l| l.scenario == index)
+                    .filter(|l| in_shard(l.scenario, m, l.seed))
                     .map(|l| (l, method)),
             );
         }

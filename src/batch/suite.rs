@@ -169,14 +169,7 @@ pub fn run_suite(
     if layouts.is_empty() {
         return Err(SuiteError::NoLayouts);
     }
-    let scenarios: Vec<BatchScenario> = layouts
-        .iter()
-        .map(|layout| BatchScenario {
-            label: layout.scenario.name.clone(),
-            source: None,
-            scenario: layout.scenario.clone(),
-        })
-        .collect();
+    let scenarios = batch_scenarios(&layouts);
     let mut batch = run_batch(&scenarios, &config.batch, controllers).map_err(SuiteError::Batch)?;
     let index: HashMap<&str, &SuiteLayout> = layouts
         .iter()
@@ -200,6 +193,19 @@ pub fn run_suite(
         runs,
         batch,
     })
+}
+
+/// The batch scenarios of the suite's layouts, in order (labelled by the layout names,
+/// `FAMILY SEED`): what [`run_suite`] runs, and the work list a shard's manifest records.
+pub fn batch_scenarios(layouts: &[SuiteLayout]) -> Vec<BatchScenario> {
+    layouts
+        .iter()
+        .map(|layout| BatchScenario {
+            label: layout.scenario.name.clone(),
+            source: None,
+            scenario: layout.scenario.clone(),
+        })
+        .collect()
 }
 
 /// The exact scenario of one run, ready for `fuzzynav run FILE`: the layout jittered as the

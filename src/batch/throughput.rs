@@ -152,3 +152,106 @@ pub fn throughput_table(rows: &[Throughput]) -> String {
     }
     text
 }
+
+/// CPU time (user + system) this process has used so far, all threads together; `None` where
+/// `/proc/self/stat` cannot be read (not Linux). Linux counts in USER_HZ = 100 ticks, so the
+/// value moves in 10 ms steps: compare spans of a second or more.
+pub fn process_cpu_time() -> Option<Duration> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // Fields after the command name (which may hold spaces, inside parentheses): state is the
+    // first, utime and stime are the 12th and 13th.
+    let rest = &stat[stat.rfind(')')? + 1..];
+    let fields: Vec<&str> = rest.split_whitespace().collect();
+    let ticks = fields.get(11)?.parse::<u64>().ok()? + fields.get(12)?.parse::<u64>().ok()?;
+    Some(Duration::from_millis(ticks * 10))
+}
+
+/// The 1-, 5- and 15-minute load averages as `/proc/loadavg` gives them (`None` elsewhere),
+/// printed beside every timing since other processes on the machine change them.
+pub fn load_average() -> Option<String> {
+    let text = std::fs::read_to_string("/proc/loadavg").ok()?;
+    let fields: Vec<&str> = text.split_whitespace().take(3).collect();
+    (fields.len() == 3).then(|| fields.join(" "))
+}
+
+/// Why a scaling measurement failed.
+#[derive(Debug, thiserror::Error)]
+pub enum ScalingError {
+    /// The batch refused its configuration.
+    #[error("{0:#}")]
+    Batch(anyhow::Error),
+    /// Two thread counts gave different rows: the batch is not deterministic.
+    #[error("the batch on {threads} threads gave other rows than on {first} threads")]
+    RowsDiffer { threads: usize, first: usize },
+}
+
+/// One batch of a scaling measurement.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ScalingRow {
+    /// Worker threads.
+    pub threads: usize,
+    /// Runs done.
+    pub runs: usize,
+    /// Steps over all runs.
+    pub steps: u64,
+    /// Wall-clock time of the batch (s).
+    pub wall_time_s: f64,
+    /// CPU time the process used meanwhile (s), `None` where it cannot be read.
+    pub cpu_time_s: Option<f64>,
+}
+
+impl ScalingRow {
+    /// Runs per wall-clock second.
+    pub fn runs_per_second(&self) -> f64 {
+        self.runs as f64 / self.wall_time_s.max(1e-9)
+    }
+}
+
+/// Runs the same batch once per thread count in `threads` (the batch's own `threads` is
+/// replaced) and times each; the rows of every run must be identical but for wall times, or
+/// this fails. The speed-up of `n` threads is `rows[0].wall_time_s / rows[i].wall_time_s`; the
+/// CPU time tells how much of it the machine's other load took away.
+pub fn batch_scaling(
+    scenarios: &[super::runner::BatchScenario],
+    config: &super::runner::BatchConfig,
+    controllers: &Controllers,
+    threads: &[usize],
+) -> Result<Vec<ScalingRow>, ScalingError> {
+    let mut rows = Vec::with_capacity(threads.len());
+    let mut first: Option<Vec<crate::experiment::RunSummary>> = None;
+    for &n in threads {
+        let config = super::runner::BatchConfig {
+            threads: Some(n),
+            progress: false,
+            ..config.clone()
+        };
+        let cpu_before = process_cpu_time();
+        let report = super::runner::run_batch(scenarios, &config, controllers)
+            .map_err(ScalingError::Batch)?;
+        let cpu = process_cpu_time()
+            .zip(cpu_before)
+            .map(|(after, before)| (after - before).as_secs_f64());
+        let mut summaries = report.rows.clone();
+        for row in &mut summaries {
+            row.wall_time_s = 0.0;
+        }
+        match &first {
+            Some(expected) if *expected != summaries => {
+                return Err(ScalingError::RowsDiffer {
+                    threads: n,
+                    first: threads[0],
+                });
+            }
+            Some(_) => {}
+            None => first = Some(summaries),
+        }
+        rows.push(ScalingRow {
+            threads: n,
+            runs: report.rows.len(),
+            steps: report.total_steps(),
+            wall_time_s: report.wall_time_s,
+            cpu_time_s: cpu,
+        });
+    }
+    Ok(rows)
+}

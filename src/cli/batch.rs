@@ -1,8 +1,6 @@
 //! `fuzzynav batch PATHS...`: every scenario × method × seed in parallel, with optional
 //! randomisation; one CSV row and one JSON Lines object per run, and a summary table.
 
-use std::fs::File;
-use std::io::BufWriter;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 
@@ -12,6 +10,7 @@ use super::MethodsArg;
 use crate::batch::jitter::{DEFAULT_MAX_DRAWS, Jitter};
 use crate::batch::output::{summarize, summary_table, write_csv, write_json_lines};
 use crate::batch::runner::{BatchConfig, collect_scenarios, run_batch};
+use crate::batch::shard::{OutputFormat, Shard, ShardManifest, WorkList, write_manifest};
 use crate::nav::Controllers;
 
 /// Arguments of `fuzzynav batch`.
@@ -56,6 +55,11 @@ pub struct BatchArgs {
     /// Never draw the progress bar.
     #[arg(long)]
     pub no_progress: bool,
+    /// Run only shard K of N (0 <= K < N) of the work list, e.g. `--shard
+    /// "$SLURM_ARRAY_TASK_ID/8"`, and write a `FILE.shard.json` manifest beside each output for
+    /// `fuzzynav merge`.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<Shard>,
 }
 
 /// Parses `A..B`, `A..=B` or `N` into a half-open range of seeds.
@@ -102,6 +106,13 @@ fn create_parent(path: &Path) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// Creates the parent folder of `path` and writes `bytes` to it atomically.
+pub(crate) fn save(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
+    create_parent(path)?;
+    crate::files::write_atomically(path, bytes)
+        .with_context(|| format!("writing {}", path.display()))
+}
+
 /// Runs the subcommand.
 pub fn run(args: &BatchArgs) -> anyhow::Result<()> {
     let scenarios = collect_scenarios(&args.paths)?;
@@ -119,21 +130,34 @@ pub fn run(args: &BatchArgs) -> anyhow::Result<()> {
         threads: args.threads,
         progress: !args.no_progress,
         reference: !args.no_reference,
+        shard: args.shard.unwrap_or_default(),
     };
     let report = run_batch(&scenarios, &config, &controllers)?;
 
     let (csv_path, json_path) = output_files(args);
     if let Some(path) = &csv_path {
-        create_parent(path)?;
-        let csv = File::create(path).with_context(|| format!("creating {}", path.display()))?;
-        write_csv(&report.rows, BufWriter::new(csv))
-            .with_context(|| format!("writing {}", path.display()))?;
+        let mut csv = Vec::new();
+        write_csv(&report.rows, &mut csv).context("encoding the CSV rows")?;
+        save(path, &csv)?;
     }
     if let Some(path) = &json_path {
-        create_parent(path)?;
-        let json = File::create(path).with_context(|| format!("creating {}", path.display()))?;
-        write_json_lines(&report.rows, BufWriter::new(json))
-            .with_context(|| format!("writing {}", path.display()))?;
+        let mut json = Vec::new();
+        write_json_lines(&report.rows, &mut json).context("encoding the JSON rows")?;
+        save(path, &json)?;
+    }
+    let work = args.shard.map(|_| WorkList::of(&scenarios, &config));
+    if let (Some(shard), Some(work)) = (args.shard, &work) {
+        let outputs = [
+            (&csv_path, OutputFormat::Csv),
+            (&json_path, OutputFormat::JsonLines),
+        ];
+        for (path, format) in outputs {
+            if let Some(path) = path {
+                let manifest =
+                    ShardManifest::new("batch", format, shard, report.rows.len(), work.clone());
+                write_manifest(path, &manifest)?;
+            }
+        }
     }
     let written: Vec<String> = [&csv_path, &json_path]
         .into_iter()
@@ -151,6 +175,13 @@ pub fn run(args: &BatchArgs) -> anyhow::Result<()> {
         report.steps_per_second(),
         written.join(" and ")
     ))?;
+    if let (Some(shard), Some(work)) = (args.shard, &work) {
+        super::print_out(&format!(
+            "shard {shard}: {} of the batch's {} runs\n",
+            report.rows.len(),
+            work.len()
+        ))?;
+    }
     if !report.skipped.is_empty() {
         super::print_out(&format!(
             "skipped {} layouts (scenario, seed) whose jitter failed validation or closed the \

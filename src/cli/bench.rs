@@ -1,34 +1,41 @@
-//! `fuzzynav bench`: how fast the hot paths are, in a fixed 50-obstacle scene built in code.
+//! `fuzzynav bench`: how fast the hot paths are, in generated scenes of 50, 500 and 5,000
+//! obstacles (`batch::bench_scene`, one density), on one core, and how a batch scales from one
+//! thread to two. Every figure of issue 15 has a line here and a criterion bench in
+//! `benches/sim.rs`.
 //!
 //! Each measurement is one [`measure`] call, so adding a navigation method is one more line in
 //! [`run`] through [`measure_navigator`].
 
 use std::time::{Duration, Instant};
 
-use rand::{Rng, SeedableRng};
-use rand_pcg::Pcg64Mcg;
+use anyhow::Context;
 
+pub use crate::batch::bench_scene::bench_scene;
+use crate::batch::bench_scene::{BENCH_SCENE_SIZES, BenchScene};
+use crate::batch::throughput::{ScalingRow, batch_scaling, load_average};
+use crate::nav::{Controllers, Method};
 use crate::sim::reference::GoToGoal;
-use crate::sim::{
-    Arena, DVec2, Navigator, Obstacle, ObstacleShape, Outcome, Pose, Simulation, SimulationConfig,
-    SonarRing, StepStatus, TimeoutReason, World,
-};
+use crate::sim::{Navigator, Outcome, Simulation, SonarRing, StepStatus, TimeoutReason};
 
 /// Options of `fuzzynav bench`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct BenchArgs {
-    /// Seconds spent on each measurement.
+    /// Seconds spent on each measurement in the first scene (a quarter of it in the others).
     #[arg(long, default_value_t = 2.0)]
     pub seconds: f64,
-    /// Obstacles in the generated scene.
-    #[arg(long, default_value_t = 50)]
-    pub obstacles: usize,
-    /// Seed of the generated scene.
+    /// Obstacle counts of the generated scenes, comma-separated. The first scene measures the
+    /// ring read, go-to-goal and every method; the others the ring read, proposed and baseline.
+    #[arg(long, value_delimiter = ',', default_values_t = BENCH_SCENE_SIZES)]
+    pub obstacles: Vec<usize>,
+    /// Seed of the generated scenes.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Skip the whole-scenario throughput of the paper's four scenarios.
     #[arg(long)]
     pub no_scenarios: bool,
+    /// Skip the batch scaling measurement (1 thread, then 2).
+    #[arg(long)]
+    pub no_scaling: bool,
 }
 
 /// One measured rate: `count` units of work in `elapsed`.
@@ -40,7 +47,7 @@ pub struct Measurement {
     pub unit: &'static str,
     /// Units done.
     pub count: u64,
-    /// Wall-clock time they took.
+    /// Time they took (for steps: stepping only, building the next run left out).
     pub elapsed: Duration,
     /// Extra context for the printout (e.g. how the runs ended); empty when none.
     pub note: String,
@@ -52,6 +59,15 @@ impl Measurement {
         let seconds = self.elapsed.as_secs_f64();
         if seconds > 0.0 {
             self.count as f64 / seconds
+        } else {
+            0.0
+        }
+    }
+
+    /// Nanoseconds per unit (0 when nothing was counted).
+    pub fn nanos_per_unit(&self) -> f64 {
+        if self.count > 0 {
+            self.elapsed.as_secs_f64() * 1e9 / self.count as f64
         } else {
             0.0
         }
@@ -79,181 +95,115 @@ pub fn measure(
     }
 }
 
-/// Whole simulation steps per second of a navigator in the scene, restarting from the next
-/// start/target pair whenever a run ends (trace off, loop detection after 20 s).
+/// Simulation steps per second of a navigator in the scene, restarting from the next
+/// start/target pair whenever a run ends (trace off, loop detection after 20 s). Only the
+/// stepping is timed: building the next run (the world's BVH, the navigator's memory grid)
+/// is left out, so large scenes measure the step and not their set-up. `budget` bounds the
+/// wall time, set-ups included.
 pub fn measure_navigator(
     name: &str,
     budget: Duration,
-    config: &SimulationConfig,
-    endpoints: &[(Pose, DVec2)],
+    scene: &BenchScene,
     make: impl Fn() -> Box<dyn Navigator>,
 ) -> Measurement {
-    let build = |k: usize| {
-        let mut run = config.clone();
-        if let Some((start, target)) = endpoints.get(k % endpoints.len().max(1)) {
-            run.start = *start;
-            run.target = *target;
-        }
-        run.record_trace = false;
-        run.loop_timeout = Some(20.0);
-        Simulation::new(run, make())
-    };
     let mut runs = 0;
     let mut tally = [0_u64; 4]; // reached, collided, time limit, loop
-    let mut sim = build(runs);
-    let mut measurement = measure(name, "steps", budget, || {
+    let mut sim = Simulation::new(scene.run_config(runs), make());
+    let mut stepping = Duration::ZERO;
+    let mut steps = 0;
+    let started = Instant::now();
+    while started.elapsed() < budget {
+        let chunk = Instant::now();
+        let mut finished = None;
         for _ in 0..1000 {
+            steps += 1;
             if let StepStatus::Finished(outcome) = sim.step() {
-                tally[match outcome {
-                    Outcome::ReachedTarget => 0,
-                    Outcome::Collided { .. } => 1,
-                    Outcome::TimedOut {
-                        reason: TimeoutReason::TimeLimit,
-                    } => 2,
-                    Outcome::TimedOut {
-                        reason: TimeoutReason::Loop,
-                    } => 3,
-                }] += 1;
-                runs += 1;
-                sim = build(runs);
+                finished = Some(outcome);
+                break;
             }
         }
-        1000
-    });
-    measurement.note = format!(
-        "{runs} runs ended: {} reached, {} collided, {} time limit, {} loop",
-        tally[0], tally[1], tally[2], tally[3]
-    );
-    measurement
-}
-
-/// A 20×20 m arena with `count` seeded random rectangles, circles and star-shaped (concave)
-/// polygons of 0.2–0.8 m, kept off the corners (1.5, 1.5) and (18.5, 18.5).
-pub fn bench_scene(count: usize, seed: u64) -> SimulationConfig {
-    let mut rng = Pcg64Mcg::seed_from_u64(seed);
-    let arena = Arena {
-        min: DVec2::ZERO,
-        max: DVec2::splat(20.0),
-        wall_thickness: 0.1,
-    };
-    let keep_clear = [DVec2::splat(1.5), DVec2::splat(18.5)];
-    let mut obstacles = Vec::with_capacity(count);
-    while obstacles.len() < count {
-        let center = DVec2::new(rng.random_range(1.0..19.0), rng.random_range(1.0..19.0));
-        let size = rng.random_range(0.2..0.8);
-        if keep_clear.iter().any(|p| p.distance(center) < size + 1.0) {
-            continue;
-        }
-        let shape = match obstacles.len() % 3 {
-            0 => ObstacleShape::Rectangle {
-                center,
-                half_extents: DVec2::new(size, rng.random_range(0.1..size)),
-                angle: rng.random_range(-3.1..3.1),
-            },
-            1 => ObstacleShape::Circle {
-                center,
-                radius: size,
-            },
-            _ => {
-                let n = rng.random_range(5..9);
-                let vertices = (0..n)
-                    .map(|k| {
-                        let angle = std::f64::consts::TAU * k as f64 / n as f64;
-                        let radius = if k % 2 == 0 {
-                            size
-                        } else {
-                            size * rng.random_range(0.3..0.7)
-                        };
-                        center + DVec2::from_angle(angle) * radius
-                    })
-                    .collect();
-                ObstacleShape::Polygon { vertices }
-            }
-        };
-        obstacles.push(Obstacle::new(shape));
-    }
-    SimulationConfig {
-        arena,
-        obstacles,
-        start: Pose::new(keep_clear[0], 0.0),
-        target: keep_clear[1],
-        ..SimulationConfig::default()
-    }
-}
-
-/// Seeded random poses whose body disc is clear of every obstacle.
-fn free_poses(world: &World, count: usize, body_radius: f64, rng: &mut Pcg64Mcg) -> Vec<Pose> {
-    let mut poses = Vec::with_capacity(count);
-    while poses.len() < count {
-        let position = DVec2::new(rng.random_range(0.5..19.5), rng.random_range(0.5..19.5));
-        if world.distance_to_obstacles(position).0 > body_radius + 0.05 {
-            poses.push(Pose::new(position, rng.random_range(-3.1..3.1)));
+        stepping += chunk.elapsed();
+        if let Some(outcome) = finished {
+            tally[match outcome {
+                Outcome::ReachedTarget => 0,
+                Outcome::Collided { .. } => 1,
+                Outcome::TimedOut {
+                    reason: TimeoutReason::TimeLimit,
+                } => 2,
+                Outcome::TimedOut {
+                    reason: TimeoutReason::Loop,
+                } => 3,
+            }] += 1;
+            runs += 1;
+            sim = Simulation::new(scene.run_config(runs), make());
         }
     }
-    poses
+    Measurement {
+        name: name.to_owned(),
+        unit: "steps",
+        count: steps,
+        elapsed: stepping,
+        note: format!(
+            "{runs} runs ended: {} reached, {} collided, {} time limit, {} loop",
+            tally[0], tally[1], tally[2], tally[3]
+        ),
+    }
 }
 
-/// Runs every measurement and prints one line each.
-pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
-    if !(args.seconds.is_finite() && args.seconds > 0.0) {
-        anyhow::bail!("--seconds must be positive, got {}", args.seconds);
-    }
-    let budget = Duration::from_secs_f64(args.seconds);
-    let config = bench_scene(args.obstacles, args.seed);
-    let world = World::new(config.arena, config.obstacles.clone());
+/// Ring reads per second at the scene's free poses, in turn.
+fn measure_ring(scene: &BenchScene, budget: Duration) -> Measurement {
+    let config = &scene.config;
     let sonar = SonarRing::with_body_radius(config.sonar, config.robot.body_radius);
-    let mut rng = Pcg64Mcg::seed_from_u64(args.seed);
-    let poses = free_poses(&world, 1024, config.robot.body_radius, &mut rng);
-    let endpoints: Vec<(Pose, DVec2)> = poses
-        .chunks_exact(2)
-        .map(|pair| (pair[0], pair[1].position))
-        .collect();
-
-    println!(
-        "scene: {} obstacles ({} parry2d shapes with the arena walls), 20 x 20 m, seed {}",
-        config.obstacles.len(),
-        world.shape_count(),
-        args.seed
-    );
-    let mut results = Vec::new();
     let mut index = 0;
-    results.push(measure(
+    measure(
         "sonar ring read (7 exact cones)",
         "ring reads",
         budget,
         || {
             for _ in 0..256 {
-                let readings = sonar.read_exact(&world, poses[index % poses.len()]);
-                std::hint::black_box(readings);
+                let pose = scene.poses[index % scene.poses.len()];
+                std::hint::black_box(sonar.read_exact(&scene.world, pose));
                 index += 1;
             }
             256
         },
-    ));
-    results.push(measure_navigator(
-        "step, go-to-goal",
-        budget,
-        &config,
-        &endpoints,
-        || Box::new(GoToGoal::default()),
-    ));
-    let controllers = crate::nav::Controllers::defaults()?;
-    for method in crate::nav::Method::EVERY {
-        let name = format!("step, {method}");
+    )
+}
+
+/// The measurements of one scene: the ring read and a step of each method (and go-to-goal,
+/// the cost of the simulation without a controller, in the first scene).
+fn measure_scene(
+    scene: &BenchScene,
+    budget: Duration,
+    methods: &[Method],
+    with_go_to_goal: bool,
+    controllers: &Controllers,
+    seed: u64,
+) -> anyhow::Result<Vec<Measurement>> {
+    let mut results = vec![measure_ring(scene, budget)];
+    if with_go_to_goal {
+        results.push(measure_navigator("step, go-to-goal", budget, scene, || {
+            Box::new(GoToGoal::default())
+        }));
+    }
+    for &method in methods {
         // Binding can only fail for a broken controller definition; check it once here.
-        crate::nav::build_navigator(method, &controllers, args.seed)?;
+        crate::nav::build_navigator(method, controllers, seed)?;
         results.push(measure_navigator(
-            &name,
+            &format!("step, {method}"),
             budget,
-            &config,
-            &endpoints,
+            scene,
             || {
-                crate::nav::build_navigator(method, &controllers, args.seed)
+                crate::nav::build_navigator(method, controllers, seed)
                     .expect("the same controllers bound a moment ago")
             },
         ));
     }
-    for m in &results {
+    Ok(results)
+}
+
+fn print_measurements(results: &[Measurement]) {
+    for m in results {
         println!(
             "{:<36} {:>12.0} {}/s  ({} in {:.2} s) {}",
             m.name,
@@ -263,6 +213,126 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
             m.elapsed.as_secs_f64(),
             m.note
         );
+    }
+}
+
+/// Cost per unit in every scene against the first: what grows with the obstacle count.
+fn print_growth(scenes: &[(usize, Vec<Measurement>)]) {
+    let Some((first_count, first)) = scenes.first() else {
+        return;
+    };
+    if scenes.len() < 2 {
+        return;
+    }
+    println!("\ncost per unit against {first_count} obstacles:");
+    let mut header = format!("{:<36}", "");
+    for (count, _) in scenes {
+        header.push_str(&format!(" {:>16}", format!("{count} obstacles")));
+    }
+    println!("{header}");
+    for base in first {
+        let mut line = format!("{:<36}", base.name);
+        let mut any = false;
+        for (_, results) in scenes {
+            match results.iter().find(|m| m.name == base.name) {
+                Some(m) if base.nanos_per_unit() > 0.0 => {
+                    any = true;
+                    line.push_str(&format!(
+                        " {:>8.0} ns {:>4.2}x",
+                        m.nanos_per_unit(),
+                        m.nanos_per_unit() / base.nanos_per_unit()
+                    ));
+                }
+                _ => line.push_str(&format!(" {:>16}", "-")),
+            }
+        }
+        if any {
+            println!("{line}");
+        }
+    }
+}
+
+/// The batch scaling measurement: the paper's four scenarios × both methods × 4 seeds, on one
+/// thread and then on two; rows must be identical.
+fn measure_scaling() -> anyhow::Result<Vec<ScalingRow>> {
+    let paths: Vec<std::path::PathBuf> = crate::cli::compare::PAPER_SCENARIOS
+        .iter()
+        .map(std::path::PathBuf::from)
+        .collect();
+    let scenarios = crate::batch::collect_scenarios(&paths)?;
+    let config = crate::batch::BatchConfig {
+        methods: Method::ALL.to_vec(),
+        seeds: 0..4,
+        progress: false,
+        ..crate::batch::BatchConfig::default()
+    };
+    let controllers = Controllers::defaults().context("the embedded controllers")?;
+    Ok(batch_scaling(&scenarios, &config, &controllers, &[1, 2])?)
+}
+
+fn print_scaling(rows: &[ScalingRow]) {
+    println!(
+        "\nbatch scaling, the paper's 4 scenarios x 2 methods x 4 seeds (load {}):",
+        load_average().unwrap_or_else(|| "unknown".into())
+    );
+    let Some(one) = rows.first() else {
+        return;
+    };
+    for row in rows {
+        let cpu = row
+            .cpu_time_s
+            .map_or_else(|| "-".to_string(), |c| format!("{c:.2}"));
+        let cpus_used = row.cpu_time_s.map_or_else(
+            || "-".to_string(),
+            |c| format!("{:.2}", c / row.wall_time_s),
+        );
+        println!(
+            "{} threads: {} runs in {:.2} s ({:.1} runs/s), {} CPU-s ({} CPUs busy), \
+             speed-up x{:.2}",
+            row.threads,
+            row.runs,
+            row.wall_time_s,
+            row.runs_per_second(),
+            cpu,
+            cpus_used,
+            one.wall_time_s / row.wall_time_s
+        );
+    }
+}
+
+/// Runs every measurement and prints one line each.
+pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
+    if !(args.seconds.is_finite() && args.seconds > 0.0) {
+        anyhow::bail!("--seconds must be positive, got {}", args.seconds);
+    }
+    anyhow::ensure!(!args.obstacles.is_empty(), "--obstacles names no scene");
+    let controllers = Controllers::defaults()?;
+    println!(
+        "load average {}",
+        load_average().unwrap_or_else(|| "unknown".into())
+    );
+    let mut scenes = Vec::new();
+    for (i, &count) in args.obstacles.iter().enumerate() {
+        let scene = BenchScene::new(count, args.seed);
+        let side = scene.config.arena.max.x;
+        println!(
+            "\nscene: {} obstacles ({} parry2d shapes with the arena walls), {side:.0} x {side:.0} m, seed {}",
+            scene.config.obstacles.len(),
+            scene.world.shape_count(),
+            args.seed
+        );
+        let (budget, methods): (Duration, &[Method]) = if i == 0 {
+            (Duration::from_secs_f64(args.seconds), &Method::EVERY)
+        } else {
+            (Duration::from_secs_f64(args.seconds / 4.0), &Method::ALL)
+        };
+        let results = measure_scene(&scene, budget, methods, i == 0, &controllers, args.seed)?;
+        print_measurements(&results);
+        scenes.push((count, results));
+    }
+    print_growth(&scenes);
+    if !args.no_scaling {
+        print_scaling(&measure_scaling()?);
     }
     if !args.no_scenarios {
         println!("\nthe paper's scenarios, one core:");

@@ -9,6 +9,7 @@ pub mod generate;
 #[cfg(feature = "window")]
 pub mod gui;
 pub mod import_map;
+pub mod merge;
 pub mod render;
 pub mod run;
 pub mod suite;
@@ -44,6 +45,9 @@ pub enum Command {
     Fis(fis::FisArgs),
     /// Many scenarios x methods x seeds in parallel, with optional randomisation; CSV/JSON out.
     Batch(batch::BatchArgs),
+    /// Join the CSV or JSON Lines files of every shard of a batch (`--shard K/N`) into the
+    /// rows of the unsharded run.
+    Merge(merge::MergeArgs),
     /// Write random, reachable scenarios (of a navigation family) for batch runs.
     Generate(generate::GenerateArgs),
     /// Every navigation family x layouts x seeds x methods: a table per family, CSV, chart.
@@ -65,6 +69,7 @@ pub fn dispatch(cli: Cli) -> anyhow::Result<()> {
         Some(Command::ImportMap(args)) => import_map::run(&args),
         Some(Command::Fis(args)) => fis::run(&args),
         Some(Command::Batch(args)) => batch::run(&args),
+        Some(Command::Merge(args)) => merge::run(&args),
         Some(Command::Generate(args)) => generate::run(&args),
         Some(Command::Suite(args)) => suite::run(&args),
         Some(Command::Bench(args)) => bench::run(&args),

@@ -3,8 +3,6 @@
 //! a PNG + RON of every failing run. Writes no file that was not asked for.
 
 use std::collections::HashMap;
-use std::fs::File;
-use std::io::BufWriter;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 
@@ -18,9 +16,10 @@ use crate::batch::families::Family;
 use crate::batch::generate::GeneratorParams;
 use crate::batch::jitter::{DEFAULT_MAX_DRAWS, Jitter};
 use crate::batch::runner::BatchConfig;
+use crate::batch::shard::{OutputFormat, Shard, ShardManifest, WorkList, write_manifest};
 use crate::batch::suite::{
-    SuiteConfig, SuiteLayout, SuiteReport, run_file_stem, run_scenario_file, run_suite,
-    suite_table, summarize_suite, write_suite_csv,
+    SuiteConfig, SuiteLayout, SuiteReport, batch_scenarios, run_file_stem, run_scenario_file,
+    run_suite, suite_table, summarize_suite, write_suite_csv,
 };
 use crate::experiment::{RunSummary, build_simulation};
 use crate::nav::Controllers;
@@ -85,6 +84,11 @@ pub struct SuiteArgs {
     /// Never draw the progress bar.
     #[arg(long)]
     pub no_progress: bool,
+    /// Run only shard K of N (0 <= K < N) of the runs (every shard draws all the layouts) and
+    /// write `FILE.shard.json` beside `--csv` for `fuzzynav merge`; the tables and the chart
+    /// then cover this shard only.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<Shard>,
 }
 
 impl SuiteArgs {
@@ -116,6 +120,7 @@ impl SuiteArgs {
                 threads: self.threads,
                 progress: !self.no_progress,
                 reference: true,
+                shard: self.shard.unwrap_or_default(),
             },
         }
     }
@@ -161,11 +166,22 @@ pub fn run(args: &SuiteArgs) -> anyhow::Result<()> {
         ))?;
     }
     if let Some(path) = &args.csv {
-        create_parent(path)?;
-        let file = File::create(path).with_context(|| format!("creating {}", path.display()))?;
-        write_suite_csv(&report.runs, BufWriter::new(file))
-            .with_context(|| format!("writing {}", path.display()))?;
+        let mut csv = Vec::new();
+        write_suite_csv(&report.runs, &mut csv).context("encoding the CSV rows")?;
+        super::batch::save(path, &csv)?;
+        if let Some(shard) = args.shard {
+            let work = WorkList::of(&batch_scenarios(&report.layouts), &config.batch);
+            let manifest =
+                ShardManifest::new("suite", OutputFormat::Csv, shard, report.runs.len(), work);
+            write_manifest(path, &manifest)?;
+        }
         super::print_out(&format!("rows in {}\n", path.display()))?;
+    }
+    if let Some(shard) = args.shard {
+        super::print_out(&format!(
+            "shard {shard}: the table covers this shard's runs only; `fuzzynav merge` joins the \
+             CSVs\n"
+        ))?;
     }
     if let Some(path) = &args.chart {
         create_parent(path)?;
