@@ -1,7 +1,9 @@
 //! Many runs at once: scenarios × methods × seeds in parallel with optional per-run
 //! randomisation ([`jitter`](mod@jitter)), the random scenario generator
 //! ([`generate`](mod@generate)) and its navigation families ([`families`]), the shortest-path reference every run is compared with
-//! ([`shortest_path`](mod@shortest_path)), and the throughput figures of `fuzzynav bench`.
+//! ([`shortest_path`](mod@shortest_path)), splitting a batch into shards for a cluster's job
+//! array and merging their files ([`shard`]), and the throughput figures of `fuzzynav bench`
+//! ([`throughput`], [`bench_scene`]).
 //! See `docs/batch.md`.
 
 pub mod bench_scene;

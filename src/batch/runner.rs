@@ -1,6 +1,7 @@
-//! Running scenarios × methods × seeds in parallel: the layouts are drawn first (one per
-//! scenario and seed, shared by every method), then every run goes to a rayon pool, and the
-//! rows come back in a fixed order (scenario, method, seed) whatever the thread count.
+//! Running scenarios × methods × seeds in parallel: one rayon task per layout (scenario and
+//! seed, shared by every method) draws it and then runs its methods, each run a task of its
+//! own, and the rows come back in a fixed order (scenario, method, seed) whatever the thread
+//! count. A [`Shard`] keeps a slice of that work list (see [`shard`](super::shard)).
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -176,10 +177,11 @@ pub fn make_labels_unique(scenarios: &mut [BatchScenario]) {
     }
 }
 
-/// One layout to run: a scenario index, a seed, the (possibly jittered) scenario and its
-/// reference length.
+/// One run's summary, or why it could not be built.
+type RunResult = Result<RunSummary, String>;
+
+/// One layout to run: a seed, the (possibly jittered) scenario and its reference length.
 struct Layout {
-    scenario: usize,
     seed: u64,
     definition: Scenario,
     optimal: Option<f64>,
@@ -241,69 +243,87 @@ fn run_in_pool(
             (scenario as u64 * methods + method as u64) * seed_count + (seed - config.seeds.start);
         config.shard.contains(position)
     };
-    // Only the layouts some run of this shard drives.
+    // Only the layouts some run of this shard drives, in (scenario, seed) order.
     let pairs: Vec<(usize, u64)> = (0..scenarios.len())
         .flat_map(|i| config.seeds.clone().map(move |seed| (i, seed)))
         .filter(|&(i, seed)| (0..config.methods.len()).any(|m| in_shard(i, m, seed)))
         .collect();
-    let drawn: Vec<Result<Layout, SkippedLayout>> = pairs
+    let total_runs = pairs
+        .iter()
+        .map(|&(i, seed)| {
+            (0..config.methods.len())
+                .filter(|&m| in_shard(i, m, seed))
+                .count() as u64
+        })
+        .sum();
+    let progress = progress_bar(config.progress, total_runs);
+    // One pass: each task draws a layout and at once runs its methods, each run a task of its
+    // own. No barrier between drawing and running, and single tasks to steal, so no thread
+    // waits while another still has work (see docs/batch.md, "Scaling").
+    let drawn: Vec<Result<Vec<(usize, RunResult)>, SkippedLayout>> = pairs
         .par_iter()
+        .with_max_len(1)
         .map(|&(index, seed)| {
             let base = &scenarios[index];
+            let wanted: Vec<(usize, Method)> = config
+                .methods
+                .iter()
+                .copied()
+                .enumerate()
+                .filter(|&(m, _)| in_shard(index, m, seed))
+                .collect();
             match run_layout(&base.scenario, base_optimal[index], seed, config) {
-                Ok((definition, optimal)) => Ok(Layout {
-                    scenario: index,
-                    seed,
-                    definition,
-                    optimal,
-                }),
-                Err(draws) => Err(SkippedLayout {
-                    scenario: base.label.clone(),
-                    seed,
-                    draws,
-                }),
+                Ok((definition, optimal)) => {
+                    let layout = Layout {
+                        seed,
+                        definition,
+                        optimal,
+                    };
+                    Ok(wanted
+                        .par_iter()
+                        .with_max_len(1)
+                        .map(|&(m, method)| {
+                            let row = run_one(&base.label, &layout, method, controllers);
+                            progress.inc(1);
+                            (m, row)
+                        })
+                        .collect())
+                }
+                Err(draws) => {
+                    progress.inc(wanted.len() as u64);
+                    Err(SkippedLayout {
+                        scenario: base.label.clone(),
+                        seed,
+                        draws,
+                    })
+                }
             }
         })
         .collect();
-    let mut layouts = Vec::with_capacity(drawn.len());
-    let mut skipped = Vec::new();
-    for item in drawn {
-        match item {
-            Ok(layout) => layouts.push(layout),
-            Err(skip) => skipped.push(skip),
-        }
-    }
-
-    // Jobs in the order of the rows: scenario, then method, then seed.
-    let mut jobs: Vec<(&Layout, Method)> = Vec::with_capacity(layouts.len() * config.methods.len());
-    // `layouts` is in (scenario, seed) order, so each scenario's layouts are one run of it.
-    for group in layouts.chunk_by(|a, b| a.scenario == b.scenario) {
-        for (m, &method) in config.methods.iter().enumerate() {
-            jobs.extend(
-                group
-                    .iter()
-                    .filter(|l| in_shard(l.scenario, m, l.seed))
-                    .map(|l| (l, method)),
-            );
-        }
-    }
-    let progress = progress_bar(config.progress, jobs.len() as u64);
-    let results: Vec<Result<RunSummary, String>> = jobs
-        .par_iter()
-        .map(|&(layout, method)| {
-            let label = &scenarios[layout.scenario].label;
-            let row = run_one(label, layout, method, controllers);
-            progress.inc(1);
-            row
-        })
-        .collect();
     progress.finish_and_clear();
-    let mut rows = Vec::with_capacity(results.len());
+
+    // Rows in the order of the work list: scenario, then method, then seed.
+    let mut rows = Vec::with_capacity(total_runs as usize);
     let mut errors = Vec::new();
-    for result in results {
-        match result {
-            Ok(row) => rows.push(row),
-            Err(error) => errors.push(error),
+    let mut skipped = Vec::new();
+    let mut drawn: Vec<(usize, Result<Vec<(usize, RunResult)>, SkippedLayout>)> =
+        pairs.iter().map(|&(index, _)| index).zip(drawn).collect();
+    for group in drawn.chunk_by_mut(|a, b| a.0 == b.0) {
+        for m in 0..config.methods.len() {
+            for (_, layout) in group.iter_mut() {
+                let Ok(runs) = layout else { continue };
+                if let Some(at) = runs.iter().position(|(method, _)| *method == m) {
+                    match runs.swap_remove(at).1 {
+                        Ok(row) => rows.push(row),
+                        Err(error) => errors.push(error),
+                    }
+                }
+            }
+        }
+        for (_, layout) in group.iter_mut() {
+            if let Err(skip) = layout {
+                skipped.push(skip.clone());
+            }
         }
     }
     BatchReport {

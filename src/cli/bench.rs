@@ -115,7 +115,7 @@ pub fn measure_navigator(
     while started.elapsed() < budget {
         let chunk = Instant::now();
         let mut finished = None;
-        for _ in 0..1000 {
+        for _ in 0..100 {
             steps += 1;
             if let StepStatus::Finished(outcome) = sim.step() {
                 finished = Some(outcome);
