@@ -255,117 +255,92 @@ fn merge_refuses_incomplete_repeated_and_mixed_shard_sets() {
     );
 }
 
-/// The command line end to end, as the Slurm recipe in docs/batch.md runs it: three shards
-/// taking their index from `SLURM_ARRAY_TASK_ID` through the shell, then `merge`.
+/// The Slurm recipe of docs/batch.md end to end: `scripts/slurm/batch-array.sbatch` run by
+/// bash once per array task (SLURM_ARRAY_TASK_ID 0..3, SLURM_ARRAY_TASK_COUNT 3, as Slurm sets
+/// them), then `scripts/slurm/merge.sbatch`; the merged files hold the unsharded batch's rows.
 #[test]
-fn cli_shards_from_the_array_index_merge_into_the_unsharded_files() {
-    let dir = scratch("cli_shards");
+fn slurm_array_recipe_merges_into_the_unsharded_files() {
+    let dir = scratch("slurm_recipe");
     let exe = env!("CARGO_BIN_EXE_fuzzynav");
-    let common = [
-        "batch",
-        "scenarios/simple_field.ron",
-        "--seeds",
-        "0..3",
-        "--start-jitter",
-        "0.1",
-        "--sonar-noise",
-        "0.01",
-        "--threads",
-        "1",
-        "--no-progress",
-    ];
-    let run = |args: &[&str], env: Option<(&str, String)>| {
-        let mut command = Command::new("sh");
-        // The shard arguments go through the shell, as in the job script.
-        let script = format!(
-            "\"{exe}\" {} {}",
-            common.join(" "),
-            args.iter()
-                .map(|a| format!("\"{a}\""))
-                .collect::<Vec<_>>()
-                .join(" ")
-        );
-        command.arg("-c").arg(script);
-        if let Some((key, value)) = env {
-            command.env(key, value);
+    let shards = dir.join("shards");
+    let script = |name: &str, task: Option<u64>| {
+        let mut command = Command::new("bash");
+        command
+            .arg(format!("scripts/slurm/{name}"))
+            .env("FUZZYNAV", exe)
+            .env("SCENARIOS", "scenarios/simple_field.ron scenarios/deep_u_trap.ron")
+            .env("SEEDS", "0..2")
+            .env("OUT", &shards)
+            .env("MERGED", &dir)
+            .env("SLURM_CPUS_PER_TASK", "1")
+            .env("SLURM_ARRAY_TASK_COUNT", "3");
+        if let Some(task) = task {
+            command.env("SLURM_ARRAY_TASK_ID", task.to_string());
         }
-        let output = command.output().unwrap();
-        assert!(
-            output.status.success(),
-            "{}",
-            String::from_utf8_lossy(&output.stderr)
-        );
+        command.output().unwrap()
     };
-    let d = dir.display();
-    run(
-        &[
-            "--csv",
-            &format!("{d}/whole.csv"),
-            "--json",
-            &format!("{d}/whole.jsonl"),
-        ],
-        None,
-    );
-    for k in 0..3 {
-        run(
-            &[
-                "--shard",
-                "${SLURM_ARRAY_TASK_ID}/3",
-                "--csv",
-                &format!("{d}/shard-${{SLURM_ARRAY_TASK_ID}}.csv"),
-                "--json",
-                &format!("{d}/shard-${{SLURM_ARRAY_TASK_ID}}.jsonl"),
-            ],
-            Some(("SLURM_ARRAY_TASK_ID", k.to_string())),
-        );
-        assert!(manifest_path(&dir.join(format!("shard-{k}.csv"))).exists());
-    }
-    for ext in ["csv", "jsonl"] {
-        let merged = dir.join(format!("merged.{ext}"));
-        let output = Command::new(exe)
-            .arg("merge")
-            .args(shard_files(&dir, ext, &[0, 1, 2]))
-            .arg("-o")
-            .arg(&merged)
-            .output()
-            .unwrap();
+    for task in 0..3 {
+        let output = script("batch-array.sbatch", Some(task));
         assert!(
             output.status.success(),
             "{}",
             String::from_utf8_lossy(&output.stderr)
         );
-        let whole = std::fs::read(dir.join(format!("whole.{ext}"))).unwrap();
-        let merged = std::fs::read(&merged).unwrap();
-        if ext == "csv" {
-            assert_eq!(
-                csv_without_wall_time(&merged),
-                csv_without_wall_time(&whole)
-            );
-        } else {
-            assert_eq!(
-                json_without_wall_time(&merged),
-                json_without_wall_time(&whole)
-            );
-        }
+        assert!(manifest_path(&shards.join(format!("batch-{task}.csv"))).exists());
     }
-    // Two of three shards: a clear error and a failing exit status.
-    let output = Command::new(exe)
-        .arg("merge")
-        .args(shard_files(&dir, "csv", &[0, 2]))
-        .arg("-o")
-        .arg(dir.join("partial.csv"))
+    let output = script("merge.sbatch", None);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+
+    // The same batch unsharded, with the script's settings.
+    let whole = Command::new(exe)
+        .args([
+            "batch",
+            "scenarios/simple_field.ron",
+            "scenarios/deep_u_trap.ron",
+            "--methods",
+            "proposed,baseline",
+            "--seeds",
+            "0..2",
+            "--sonar-noise",
+            "0.01",
+            "--start-jitter",
+            "0.1",
+            "--target-jitter",
+            "0.1",
+            "--obstacle-jitter",
+            "0.05",
+            "--threads",
+            "2",
+            "--no-progress",
+        ])
+        .arg("--csv")
+        .arg(dir.join("whole.csv"))
+        .arg("--json")
+        .arg(dir.join("whole.jsonl"))
         .output()
         .unwrap();
+    assert!(whole.status.success(), "{}", String::from_utf8_lossy(&whole.stderr));
+    let read = |name: &str| std::fs::read(dir.join(name)).unwrap();
+    let merged_csv = csv_without_wall_time(&read("batch.csv"));
+    assert_eq!(merged_csv.len(), 1 + 2 * 2 * 2);
+    assert_eq!(merged_csv, csv_without_wall_time(&read("whole.csv")));
+    assert_eq!(
+        json_without_wall_time(&read("batch.jsonl")),
+        json_without_wall_time(&read("whole.jsonl"))
+    );
+
+    // With one task's files gone, the merge job fails and names the missing shard.
+    std::fs::remove_file(shards.join("batch-1.csv")).unwrap();
+    let output = script("merge.sbatch", None);
     assert!(!output.status.success());
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(stderr.contains("missing shards 1 of 3"), "{stderr}");
-    assert!(!dir.join("partial.csv").exists());
-    // An unset array index is named in the error.
-    let output = Command::new(exe)
-        .args(common)
-        .args(["--shard", "/3"])
-        .output()
-        .unwrap();
+    // A task started without the array variables says which one is unset.
+    let output = script("batch-array.sbatch", None);
     assert!(!output.status.success());
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(stderr.contains("SLURM_ARRAY_TASK_ID"), "{stderr}");

@@ -112,8 +112,8 @@ impl FromStr for Shard {
             let part = part.trim();
             if part.is_empty() {
                 return Err(error(format!(
-                    "the shard {what} is empty (is SLURM_ARRAY_TASK_ID or \
-                     JOB_COMPLETION_INDEX set?)"
+                    "the shard {what} is empty (an unset variable such as \
+                     SLURM_ARRAY_TASK_ID, SLURM_ARRAY_TASK_COUNT or JOB_COMPLETION_INDEX?)"
                 )));
             }
             part.parse::<u64>()
