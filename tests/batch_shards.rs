@@ -268,7 +268,10 @@ fn slurm_array_recipe_merges_into_the_unsharded_files() {
         command
             .arg(format!("scripts/slurm/{name}"))
             .env("FUZZYNAV", exe)
-            .env("SCENARIOS", "scenarios/simple_field.ron scenarios/deep_u_trap.ron")
+            .env(
+                "SCENARIOS",
+                "scenarios/simple_field.ron scenarios/deep_u_trap.ron",
+            )
             .env("SEEDS", "0..2")
             .env("OUT", &shards)
             .env("MERGED", &dir)
@@ -323,7 +326,11 @@ fn slurm_array_recipe_merges_into_the_unsharded_files() {
         .arg(dir.join("whole.jsonl"))
         .output()
         .unwrap();
-    assert!(whole.status.success(), "{}", String::from_utf8_lossy(&whole.stderr));
+    assert!(
+        whole.status.success(),
+        "{}",
+        String::from_utf8_lossy(&whole.stderr)
+    );
     let read = |name: &str| std::fs::read(dir.join(name)).unwrap();
     let merged_csv = csv_without_wall_time(&read("batch.csv"));
     assert_eq!(merged_csv.len(), 1 + 2 * 2 * 2);

@@ -17,7 +17,8 @@ use crate::experiment::{RunSummary, build_simulation};
 use crate::nav::{Controllers, Method};
 use crate::scenario::Scenario;
 
-/// The most runs one batch accepts (its rows are kept in memory: about 0.5 KB each).
+/// The most runs one batch, or one shard of a batch, accepts (its rows are kept in memory:
+/// about 0.5 KB each).
 pub const MAX_RUNS: u64 = 10_000_000;
 
 /// One scenario of a batch: its label in the tables and files, and the loaded definition.
@@ -180,6 +181,9 @@ pub fn make_labels_unique(scenarios: &mut [BatchScenario]) {
 /// One run's summary, or why it could not be built.
 type RunResult = Result<RunSummary, String>;
 
+/// What one layout task gives: its runs by method index, or the layout skipped.
+type LayoutRuns = Result<Vec<(usize, RunResult)>, SkippedLayout>;
+
 /// One layout to run: a seed, the (possibly jittered) scenario and its reference length.
 struct Layout {
     seed: u64,
@@ -201,9 +205,18 @@ pub fn run_batch(
     let runs = (config.seeds.end.saturating_sub(config.seeds.start) as u128)
         * scenarios.len() as u128
         * config.methods.len() as u128;
+    let shard = config.shard;
+    // Checked here too: the fields are public, and a count of 0 would divide by zero.
+    Shard::new(shard.index, shard.count)?;
     anyhow::ensure!(
-        runs <= MAX_RUNS as u128,
-        "{runs} runs asked for; at most {MAX_RUNS} in one batch"
+        runs <= u128::from(u64::MAX),
+        "{runs} runs asked for: the work list cannot be numbered"
+    );
+    // The limit is on what one process keeps in memory: a shard's runs.
+    let shard_runs = runs.div_ceil(u128::from(shard.count));
+    anyhow::ensure!(
+        shard_runs <= MAX_RUNS as u128,
+        "{shard_runs} runs asked for; at most {MAX_RUNS} in one batch (or one --shard of it)"
     );
     let mut builder = rayon::ThreadPoolBuilder::new();
     if let Some(threads) = config.threads {
@@ -260,7 +273,7 @@ fn run_in_pool(
     // One pass: each task draws a layout and at once runs its methods, each run a task of its
     // own. No barrier between drawing and running, and single tasks to steal, so no thread
     // waits while another still has work (see docs/batch.md, "Scaling").
-    let drawn: Vec<Result<Vec<(usize, RunResult)>, SkippedLayout>> = pairs
+    let drawn: Vec<LayoutRuns> = pairs
         .par_iter()
         .with_max_len(1)
         .map(|&(index, seed)| {
@@ -306,7 +319,7 @@ fn run_in_pool(
     let mut rows = Vec::with_capacity(total_runs as usize);
     let mut errors = Vec::new();
     let mut skipped = Vec::new();
-    let mut drawn: Vec<(usize, Result<Vec<(usize, RunResult)>, SkippedLayout>)> =
+    let mut drawn: Vec<(usize, LayoutRuns)> =
         pairs.iter().map(|&(index, _)| index).zip(drawn).collect();
     for group in drawn.chunk_by_mut(|a, b| a.0 == b.0) {
         for m in 0..config.methods.len() {
