@@ -90,28 +90,47 @@ pub struct BenchScene {
     pub config: SimulationConfig,
     /// Its world, built once.
     pub world: World,
-    /// 1,024 seeded free poses.
+    /// 1,024 seeded free poses, in pairs within one 20 × 20 m tile.
     pub poses: Vec<Pose>,
-    /// 512 start/target pairs made of consecutive poses.
+    /// 512 start/target pairs: the pairs of poses.
     pub endpoints: Vec<(Pose, DVec2)>,
 }
 
 impl BenchScene {
     /// The scene of `count` obstacles drawn from `seed`, its poses drawn from `seed` too.
+    /// The poses come in pairs within one 20 × 20 m tile of the arena (the whole arena of the
+    /// 50-obstacle scene, a random tile of the larger ones), so a run from one to the other is
+    /// as long in every scene and only the world around it grows.
     pub fn new(count: usize, seed: u64) -> Self {
         let config = bench_scene(count, seed);
         let world = World::new(config.arena, config.obstacles.clone());
         let mut rng = Pcg64Mcg::seed_from_u64(seed);
-        let side = bench_scene_side(count);
+        let tiles = (bench_scene_side(count) / REFERENCE_SIDE).floor().max(1.0) as u32;
         let radius = config.robot.body_radius;
         let mut poses = Vec::with_capacity(1024);
         while poses.len() < 1024 {
-            let position = DVec2::new(
-                rng.random_range(0.5..side - 0.5),
-                rng.random_range(0.5..side - 0.5),
-            );
-            if world.distance_to_obstacles(position).0 > radius + 0.05 {
-                poses.push(Pose::new(position, rng.random_range(-3.1..3.1)));
+            // No tile is drawn when there is one, so the 50-obstacle scene's poses stay the
+            // ones `fuzzynav bench` has always used.
+            let tile = if tiles > 1 {
+                DVec2::new(
+                    f64::from(rng.random_range(0..tiles)),
+                    f64::from(rng.random_range(0..tiles)),
+                ) * REFERENCE_SIDE
+            } else {
+                DVec2::ZERO
+            };
+            for _ in 0..2 {
+                let pose = loop {
+                    let position = tile
+                        + DVec2::new(
+                            rng.random_range(0.5..REFERENCE_SIDE - 0.5),
+                            rng.random_range(0.5..REFERENCE_SIDE - 0.5),
+                        );
+                    if world.distance_to_obstacles(position).0 > radius + 0.05 {
+                        break Pose::new(position, rng.random_range(-3.1..3.1));
+                    }
+                };
+                poses.push(pose);
             }
         }
         let endpoints = poses
@@ -160,5 +179,10 @@ mod tests {
                 .iter()
                 .all(|p| large.world.distance_to_obstacles(p.position).0 > 0.2)
         );
+        // Runs are as long as in the 50-obstacle scene: start and target share a tile.
+        for (start, target) in &large.endpoints {
+            let tile = |p: DVec2| (p / 20.0).floor();
+            assert_eq!(tile(start.position), tile(*target));
+        }
     }
 }

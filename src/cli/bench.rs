@@ -23,8 +23,8 @@ pub struct BenchArgs {
     /// Seconds spent on each measurement in the first scene (a quarter of it in the others).
     #[arg(long, default_value_t = 2.0)]
     pub seconds: f64,
-    /// Obstacle counts of the generated scenes, comma-separated. The first scene measures the
-    /// ring read, go-to-goal and every method; the others the ring read, proposed and baseline.
+    /// Obstacle counts of the generated scenes, comma-separated. Every scene measures the ring
+    /// read, go-to-goal, proposed and baseline; the first also the paper variant.
     #[arg(long, value_delimiter = ',', default_values_t = BENCH_SCENE_SIZES)]
     pub obstacles: Vec<usize>,
     /// Seed of the generated scenes.
@@ -170,22 +170,21 @@ fn measure_ring(scene: &BenchScene, budget: Duration) -> Measurement {
     )
 }
 
-/// The measurements of one scene: the ring read and a step of each method (and go-to-goal,
-/// the cost of the simulation without a controller, in the first scene).
+/// The measurements of one scene: the ring read, a step of go-to-goal (the simulation without
+/// a controller, to tell its cost from the navigators') and a step of each method.
 fn measure_scene(
     scene: &BenchScene,
     budget: Duration,
     methods: &[Method],
-    with_go_to_goal: bool,
     controllers: &Controllers,
     seed: u64,
 ) -> anyhow::Result<Vec<Measurement>> {
-    let mut results = vec![measure_ring(scene, budget)];
-    if with_go_to_goal {
-        results.push(measure_navigator("step, go-to-goal", budget, scene, || {
+    let mut results = vec![
+        measure_ring(scene, budget),
+        measure_navigator("step, go-to-goal", budget, scene, || {
             Box::new(GoToGoal::default())
-        }));
-    }
+        }),
+    ];
     for &method in methods {
         // Binding can only fail for a broken controller definition; check it once here.
         crate::nav::build_navigator(method, controllers, seed)?;
@@ -252,7 +251,7 @@ fn print_growth(scenes: &[(usize, Vec<Measurement>)]) {
     }
 }
 
-/// The batch scaling measurement: the paper's four scenarios × both methods × 4 seeds, on one
+/// The batch scaling measurement: the paper's four scenarios × both methods × 8 seeds, on one
 /// thread and then on two; rows must be identical.
 fn measure_scaling() -> anyhow::Result<Vec<ScalingRow>> {
     let paths: Vec<std::path::PathBuf> = crate::cli::compare::PAPER_SCENARIOS
@@ -262,7 +261,7 @@ fn measure_scaling() -> anyhow::Result<Vec<ScalingRow>> {
     let scenarios = crate::batch::collect_scenarios(&paths)?;
     let config = crate::batch::BatchConfig {
         methods: Method::ALL.to_vec(),
-        seeds: 0..4,
+        seeds: 0..8,
         progress: false,
         ..crate::batch::BatchConfig::default()
     };
@@ -272,7 +271,7 @@ fn measure_scaling() -> anyhow::Result<Vec<ScalingRow>> {
 
 fn print_scaling(rows: &[ScalingRow]) {
     println!(
-        "\nbatch scaling, the paper's 4 scenarios x 2 methods x 4 seeds (load {}):",
+        "\nbatch scaling, the paper's 4 scenarios x 2 methods x 8 seeds (load {}):",
         load_average().unwrap_or_else(|| "unknown".into())
     );
     let Some(one) = rows.first() else {
@@ -326,7 +325,7 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         } else {
             (Duration::from_secs_f64(args.seconds / 4.0), &Method::ALL)
         };
-        let results = measure_scene(&scene, budget, methods, i == 0, &controllers, args.seed)?;
+        let results = measure_scene(&scene, budget, methods, &controllers, args.seed)?;
         print_measurements(&results);
         scenes.push((count, results));
     }
