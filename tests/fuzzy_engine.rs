@@ -911,12 +911,13 @@ proptest! {
         let bis = eval1(&probe_engine(&refs, (lo, hi), imp, "Maximum", "Bisector 1000"), &acts);
         let n = 1_000_000;
         let dx = width / n as f64;
-        let (mut m, mut a, mut left) = (0.0, 0.0, 0.0);
+        let (mut m, mut a, mut left, mut peak) = (0.0, 0.0, 0.0, 0.0_f64);
         for i in 0..n {
             let xi = lo + (i as f64 + 0.5) * dx;
             let y = agg.membership(xi);
             m += y * xi;
             a += y;
+            peak = peak.max(y);
             if xi < bis {
                 left += y;
             }
@@ -924,8 +925,11 @@ proptest! {
         if a > 0.0 {
             let numeric = m / a;
             prop_assert!((exact - numeric).abs() <= 1e-9 * width, "exact {} numeric {} diff {}", exact, numeric, (exact - numeric).abs() / width);
-            // the bisector splits the area in halves (to the resolution of the 1e6 grid)
-            prop_assert!((left / a - 0.5).abs() <= 1e-5, "bisector {} left fraction {}", bis, left / a);
+            // The bisector splits the area in halves, to the resolution of the 1e6 grid: the
+            // sample the bisector falls beside moves the left share by up to its own share,
+            // peak / a (a narrow set spans few samples, so a fixed 1e-5 failed on one).
+            let resolution = 1e-6 + peak / a;
+            prop_assert!((left / a - 0.5).abs() <= resolution, "bisector {} left fraction {} (resolution {})", bis, left / a, resolution);
         }
     }
 }
