@@ -70,12 +70,29 @@ pub struct Route {
 #[derive(Debug, Clone, Default)]
 pub struct Planner {
     params: PlannerParams,
-    cost: Vec<f64>,
-    parent: Vec<u32>,
-    visit: Vec<u32>,
-    closed: Vec<u32>,
+    /// One record per cell: a search touches a cell's cost, parent and stamps together, and
+    /// over a 40 × 40 m window four separate arrays missed the cache four times.
+    cells: Vec<SearchCell>,
     generation: u32,
-    heap: BinaryHeap<Reverse<(u64, u32)>>,
+    /// Open cells as `priority << 32 | cell`: ordered exactly as the pair (priority, cell),
+    /// but compared in one step (the pair's compare was a twelfth of a step's time).
+    heap: BinaryHeap<Reverse<u128>>,
+}
+
+/// A heap entry for a cell at a priority (ties go to the lower cell index).
+fn entry(priority: u64, cell: u32) -> Reverse<u128> {
+    Reverse(u128::from(priority) << 32 | u128::from(cell))
+}
+
+/// What a search knows of one cell; the stamps say which search it was.
+#[derive(Debug, Clone, Copy, Default)]
+struct SearchCell {
+    cost: f64,
+    parent: u32,
+    /// Reached in this search (`cost` and `parent` are valid).
+    visit: u32,
+    /// Expanded in this search.
+    closed: u32,
 }
 
 const NEIGHBOURS: [(i32, i32, f64); 8] = [
@@ -108,17 +125,13 @@ impl Planner {
     pub fn plan(&mut self, memory: &OccupancyMemory, from: DVec2, to: DVec2) -> Option<Route> {
         let (width, height) = memory.size();
         let count = (width * height) as usize;
-        if self.cost.len() != count {
-            self.cost = vec![0.0; count];
-            self.parent = vec![0; count];
-            self.visit = vec![0; count];
-            self.closed = vec![0; count];
+        if self.cells.len() != count {
+            self.cells = vec![SearchCell::default(); count];
             self.generation = 0;
         }
         self.generation = self.generation.wrapping_add(1);
         if self.generation == 0 {
-            self.visit.fill(0);
-            self.closed.fill(0);
+            self.cells.fill(SearchCell::default());
             self.generation = 1;
         }
         let start = memory.cell_of(from);
@@ -138,18 +151,19 @@ impl Planner {
         let layers = memory.layers();
         self.heap.clear();
         let s = index(start);
-        self.cost[s as usize] = 0.0;
-        self.parent[s as usize] = s;
-        self.visit[s as usize] = generation;
-        self.heap.push(Reverse((key(heuristic(start)), s)));
+        self.cells[s as usize].cost = 0.0;
+        self.cells[s as usize].parent = s;
+        self.cells[s as usize].visit = generation;
+        self.heap.push(entry(key(heuristic(start)), s));
         let goal_index = index(goal);
         let mut expansions = 0;
-        while let Some(Reverse((_, current))) = self.heap.pop() {
+        while let Some(Reverse(open)) = self.heap.pop() {
+            let current = open as u32;
             let ci = current as usize;
-            if self.closed[ci] == generation {
+            if self.cells[ci].closed == generation {
                 continue;
             }
-            self.closed[ci] = generation;
+            self.cells[ci].closed = generation;
             if current == goal_index {
                 return Some(self.route(memory, s, goal_index, &cell_of, from, to));
             }
@@ -177,7 +191,7 @@ impl Planner {
                 {
                     continue;
                 }
-                if self.closed[nu] == generation {
+                if self.cells[nu].closed == generation {
                     continue;
                 }
                 // `PlannerParams::cost_per_metre`, from the layers.
@@ -191,13 +205,13 @@ impl Planner {
                 if (layers.occupied[nu] || layers.hard[nu] > 0) && !current_blocked {
                     step += self.params.hard_cost;
                 }
-                let candidate = self.cost[ci] + step;
-                let seen = self.visit[nu] == generation;
-                if !seen || candidate < self.cost[nu] {
-                    self.visit[nu] = generation;
-                    self.cost[nu] = candidate;
-                    self.parent[nu] = current;
-                    self.heap.push(Reverse((key(candidate + heuristic(n)), ni)));
+                let candidate = self.cells[ci].cost + step;
+                let cell = &mut self.cells[nu];
+                if cell.visit != generation || candidate < cell.cost {
+                    cell.visit = generation;
+                    cell.cost = candidate;
+                    cell.parent = current;
+                    self.heap.push(entry(key(candidate + heuristic(n)), ni));
                 }
             }
         }
@@ -216,7 +230,7 @@ impl Planner {
         let mut cells = vec![goal];
         let mut at = goal;
         while at != start {
-            at = self.parent[at as usize];
+            at = self.cells[at as usize].parent;
             cells.push(at);
         }
         cells.reverse();
@@ -231,7 +245,7 @@ impl Planner {
         Route {
             points,
             revision: memory.revision(),
-            cost: self.cost[goal as usize],
+            cost: self.cells[goal as usize].cost,
         }
     }
 }
