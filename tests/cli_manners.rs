@@ -65,6 +65,15 @@ fn a_closed_pipe_ends_the_command_quietly() {
         vec!["compare", file, "--json"],
         vec!["fis", "export", "--controller", "motion"],
         vec![
+            "bench",
+            "--seconds",
+            "0.02",
+            "--obstacles",
+            "50",
+            "--no-scaling",
+            "--no-scenarios",
+        ],
+        vec![
             "batch",
             file,
             "--methods",

@@ -68,14 +68,12 @@ impl Throughput {
 }
 
 /// Measures every scenario file with both methods for at least 0.5 s each, on the calling
-/// thread, and prints the table to stdout as well as returning it.
+/// thread; [`throughput_table`] formats the rows (the library prints nothing).
 pub fn scenario_throughput(paths: &[impl AsRef<Path>]) -> anyhow::Result<Vec<Throughput>> {
-    let rows = scenario_throughput_with(paths, &ThroughputOptions::default())?;
-    print!("{}", throughput_table(&rows));
-    Ok(rows)
+    scenario_throughput_with(paths, &ThroughputOptions::default())
 }
 
-/// [`scenario_throughput`] with explicit options and without printing.
+/// [`scenario_throughput`] with explicit options.
 pub fn scenario_throughput_with(
     paths: &[impl AsRef<Path>],
     options: &ThroughputOptions,

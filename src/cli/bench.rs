@@ -201,9 +201,16 @@ fn measure_scene(
     Ok(results)
 }
 
-fn print_measurements(results: &[Measurement]) {
+/// `println!` through [`crate::cli::print_out`]: a closed pipe ends the bench quietly.
+macro_rules! out {
+    ($($arg:tt)*) => {
+        crate::cli::print_out(&format!("{}\n", format_args!($($arg)*)))?
+    };
+}
+
+fn print_measurements(results: &[Measurement]) -> anyhow::Result<()> {
     for m in results {
-        println!(
+        out!(
             "{:<36} {:>12.0} {}/s  ({} in {:.2} s) {}",
             m.name,
             m.per_second(),
@@ -213,22 +220,23 @@ fn print_measurements(results: &[Measurement]) {
             m.note
         );
     }
+    Ok(())
 }
 
 /// Cost per unit in every scene against the first: what grows with the obstacle count.
-fn print_growth(scenes: &[(usize, Vec<Measurement>)]) {
+fn print_growth(scenes: &[(usize, Vec<Measurement>)]) -> anyhow::Result<()> {
     let Some((first_count, first)) = scenes.first() else {
-        return;
+        return Ok(());
     };
     if scenes.len() < 2 {
-        return;
+        return Ok(());
     }
-    println!("\ncost per unit against {first_count} obstacles:");
+    out!("\ncost per unit against {first_count} obstacles:");
     let mut header = format!("{:<36}", "");
     for (count, _) in scenes {
         header.push_str(&format!(" {:>16}", format!("{count} obstacles")));
     }
-    println!("{header}");
+    out!("{header}");
     for base in first {
         let mut line = format!("{:<36}", base.name);
         let mut any = false;
@@ -246,9 +254,10 @@ fn print_growth(scenes: &[(usize, Vec<Measurement>)]) {
             }
         }
         if any {
-            println!("{line}");
+            out!("{line}");
         }
     }
+    Ok(())
 }
 
 /// The batch scaling measurement: the paper's four scenarios × both methods × 8 seeds, on one
@@ -269,13 +278,13 @@ fn measure_scaling() -> anyhow::Result<Vec<ScalingRow>> {
     Ok(batch_scaling(&scenarios, &config, &controllers, &[1, 2])?)
 }
 
-fn print_scaling(rows: &[ScalingRow]) {
-    println!(
+fn print_scaling(rows: &[ScalingRow]) -> anyhow::Result<()> {
+    out!(
         "\nbatch scaling, the paper's 4 scenarios x 2 methods x 8 seeds (load {}):",
         load_average().unwrap_or_else(|| "unknown".into())
     );
     let Some(one) = rows.first() else {
-        return;
+        return Ok(());
     };
     for row in rows {
         let cpu = row
@@ -285,7 +294,7 @@ fn print_scaling(rows: &[ScalingRow]) {
             || "-".to_string(),
             |c| format!("{:.2}", c / row.wall_time_s),
         );
-        println!(
+        out!(
             "{} threads: {} runs in {:.2} s ({:.1} runs/s), {} CPU-s ({} CPUs busy), \
              speed-up x{:.2}",
             row.threads,
@@ -297,6 +306,7 @@ fn print_scaling(rows: &[ScalingRow]) {
             one.wall_time_s / row.wall_time_s
         );
     }
+    Ok(())
 }
 
 /// Runs every measurement and prints one line each.
@@ -306,7 +316,7 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     }
     anyhow::ensure!(!args.obstacles.is_empty(), "--obstacles names no scene");
     let controllers = Controllers::defaults()?;
-    println!(
+    out!(
         "load average {}",
         load_average().unwrap_or_else(|| "unknown".into())
     );
@@ -314,7 +324,7 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     for (i, &count) in args.obstacles.iter().enumerate() {
         let scene = BenchScene::new(count, args.seed);
         let side = scene.config.arena.max.x;
-        println!(
+        out!(
             "\nscene: {} obstacles ({} parry2d shapes with the arena walls), {side:.0} x {side:.0} m, seed {}",
             scene.config.obstacles.len(),
             scene.world.shape_count(),
@@ -326,16 +336,17 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
             (Duration::from_secs_f64(args.seconds / 4.0), &Method::ALL)
         };
         let results = measure_scene(&scene, budget, methods, &controllers, args.seed)?;
-        print_measurements(&results);
+        print_measurements(&results)?;
         scenes.push((count, results));
     }
-    print_growth(&scenes);
+    print_growth(&scenes)?;
     if !args.no_scaling {
-        print_scaling(&measure_scaling()?);
+        print_scaling(&measure_scaling()?)?;
     }
     if !args.no_scenarios {
-        println!("\nthe paper's scenarios, one core:");
-        crate::batch::scenario_throughput(&crate::cli::compare::PAPER_SCENARIOS)?;
+        out!("\nthe paper's scenarios, one core:");
+        let rows = crate::batch::scenario_throughput(&crate::cli::compare::PAPER_SCENARIOS)?;
+        crate::cli::print_out(&crate::batch::throughput_table(&rows))?;
     }
     Ok(())
 }

@@ -31,8 +31,8 @@ pub fn run(args: &MergeArgs) -> anyhow::Result<()> {
     let merged = merge_shards(&args.shards)?;
     super::batch::save(&args.out, &merged.bytes).context("writing the merged rows")?;
     let skipped = merged.work_runs.saturating_sub(merged.rows);
-    println!(
-        "{} shards of a {} run merged: {} rows ({}) in {}{}",
+    super::print_out(&format!(
+        "{} shards of a {} run merged: {} rows ({}) in {}{}\n",
         merged.shards,
         merged.command,
         merged.rows,
@@ -43,6 +43,6 @@ pub fn run(args: &MergeArgs) -> anyhow::Result<()> {
         } else {
             String::new()
         }
-    );
+    ))?;
     Ok(())
 }
