@@ -123,6 +123,32 @@ impl Planner {
     /// The cheapest route from `from` to `to` through cells not known occupied, or `None` when
     /// the memory closes every way (or the search budget ran out).
     pub fn plan(&mut self, memory: &OccupancyMemory, from: DVec2, to: DVec2) -> Option<Route> {
+        self.search(memory, from, to, None)
+    }
+
+    /// [`Planner::plan`] when only a route cheaper than `bound` would be used: `None` as soon
+    /// as none can be. A* takes cells in order of g + h, which never decreases along the
+    /// search (the straight-line heuristic is consistent: a metre costs at least 1), so once
+    /// the cheapest open cell lies beyond the bound, so does every route still to be found.
+    /// Any route cheaper than the bound is found exactly as `plan` finds it. The check allows
+    /// two micrometres for the rounding of the keys.
+    pub fn plan_below(
+        &mut self,
+        memory: &OccupancyMemory,
+        from: DVec2,
+        to: DVec2,
+        bound: f64,
+    ) -> Option<Route> {
+        self.search(memory, from, to, Some(bound))
+    }
+
+    fn search(
+        &mut self,
+        memory: &OccupancyMemory,
+        from: DVec2,
+        to: DVec2,
+        bound: Option<f64>,
+    ) -> Option<Route> {
         let (width, height) = memory.size();
         let count = (width * height) as usize;
         if self.cells.len() != count {
@@ -157,7 +183,13 @@ impl Planner {
         self.heap.push(entry(key(heuristic(start)), s));
         let goal_index = index(goal);
         let mut expansions = 0;
+        let beyond = bound
+            .filter(|b| b.is_finite() && *b >= 0.0)
+            .map(|b| key(b).saturating_add(2));
         while let Some(Reverse(open)) = self.heap.pop() {
+            if beyond.is_some_and(|beyond| (open >> 32) as u64 > beyond) {
+                return None;
+            }
             let current = open as u32;
             let ci = current as usize;
             if self.cells[ci].closed == generation {
@@ -271,6 +303,32 @@ mod tests {
         for pair in route.points.windows(2) {
             assert!(!memory.is_occupied(memory.cell_of(pair[1])));
         }
+    }
+
+    #[test]
+    fn a_bounded_search_finds_the_same_route_or_none_when_none_is_cheaper() {
+        let mut memory =
+            OccupancyMemory::new(MemoryParams::default(), DVec2::ZERO, DVec2::new(6.0, 0.0));
+        for k in -15..=15 {
+            memory.mark_occupied(DVec2::new(3.0, 0.1 * f64::from(k)));
+        }
+        let (from, to) = (DVec2::ZERO, DVec2::new(6.0, 0.0));
+        let mut planner = Planner::new(PlannerParams::default());
+        let full = planner.plan(&memory, from, to).expect("a way round");
+        let above = planner.plan_below(&memory, from, to, full.cost + 1e-3);
+        assert_eq!(above.as_ref(), Some(&full));
+        // Just at the cost the route is still found (the keys' rounding is allowed for) ...
+        assert_eq!(
+            planner.plan_below(&memory, from, to, full.cost).as_ref(),
+            Some(&full)
+        );
+        // ... and below it the search gives up, as early as the straight line tells it to.
+        assert!(
+            planner
+                .plan_below(&memory, from, to, 0.9 * full.cost)
+                .is_none()
+        );
+        assert!(planner.plan_below(&memory, from, to, 5.0).is_none());
     }
 
     #[test]

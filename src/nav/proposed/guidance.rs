@@ -337,10 +337,7 @@ impl Guidance {
             // clearly cheaper than what is left of this one, so the echo noise of a pole
             // field does not flip the robot between two ways round every second.
             self.planned_at = time;
-            if let (Some(current), Some(candidate)) = (
-                self.route.as_ref(),
-                self.planner.plan(memory, position, target),
-            ) {
+            if let Some(current) = self.route.as_ref() {
                 let remaining = remaining_cost(
                     memory,
                     self.planner.params(),
@@ -348,7 +345,11 @@ impl Guidance {
                     self.progress,
                     position,
                 );
-                if candidate.cost < self.params.switch_factor * remaining {
+                let bound = self.params.switch_factor * remaining;
+                // Only a clearly cheaper way is taken, so the search stops once none can be.
+                if let Some(candidate) = self.planner.plan_below(memory, position, target, bound)
+                    && candidate.cost < bound
+                {
                     self.plans += 1;
                     self.route = Some(candidate);
                     self.progress = 0;
