@@ -14,8 +14,7 @@
 //! Wider cones (half-angle above π/2) are split into two convex halves.
 
 use glam::DVec2;
-use parry2d::bounding_volume::Aabb;
-use parry2d::bounding_volume::BoundingVolume;
+use parry2d::bounding_volume::{Aabb, BoundingVolume};
 use parry2d::query::PointQuery;
 use rand::Rng;
 use rand_distr::{Distribution, Normal};

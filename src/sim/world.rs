@@ -469,6 +469,54 @@ impl Solid {
     }
 }
 
+/// The nearest collider to a point among those considered so far. Ties go to the lowest
+/// collider index whatever order they come in, so a BVH walk finds what a scan in index order
+/// finds.
+#[derive(Debug, Clone, Copy)]
+struct Nearest {
+    distance: f64,
+    index: Option<usize>,
+}
+
+impl Default for Nearest {
+    fn default() -> Self {
+        Self {
+            distance: f64::INFINITY,
+            index: None,
+        }
+    }
+}
+
+impl Nearest {
+    fn consider(&mut self, colliders: &[Collider], point: DVec2, index: usize) {
+        let collider = &colliders[index];
+        // The AABB distance is a lower bound; skip colliders that cannot beat the best.
+        let lower_bound = collider.aabb.distance_to_local_point(point, true);
+        if lower_bound > self.distance
+            || (lower_bound == self.distance && self.index.is_none_or(|best| index > best))
+        {
+            return;
+        }
+        let distance = collider.solid.distance(point);
+        if distance < self.distance
+            || (distance == self.distance && self.index.is_some_and(|best| index < best))
+        {
+            *self = Self {
+                distance,
+                index: Some(index),
+            };
+        }
+    }
+
+    /// The distance and the obstacle (`None` for an arena wall or when nothing was found).
+    fn found(&self, colliders: &[Collider]) -> (f64, Option<usize>) {
+        (
+            self.distance,
+            self.index.and_then(|index| colliders[index].obstacle),
+        )
+    }
+}
+
 /// One obstacle or arena wall, built for queries.
 #[derive(Clone)]
 pub(crate) struct Collider {
@@ -629,48 +677,31 @@ impl World {
     /// and which obstacle it is (`None` for an arena wall). Used for clearance and to reject a
     /// start or target placed inside an obstacle.
     pub fn distance_to_obstacles(&self, point_in_world: DVec2) -> (f64, Option<usize>) {
+        let mut nearest = Nearest::default();
         if self.colliders.len() >= BVH_MIN_COLLIDERS && point_in_world.is_finite() {
             // Through the BVH, in boxes that grow until the nearest surface lies inside one:
             // every collider within `reach` meets the box, so nothing outside it can be nearer.
-            // Ties go to the lowest collider index, as in the scan below.
             let mut reach = 1.0;
             for _ in 0..6 {
                 let window = Aabb::new(
                     point_in_world - DVec2::splat(reach),
                     point_in_world + DVec2::splat(reach),
                 );
-                let mut best = (f64::INFINITY, usize::MAX);
+                nearest = Nearest::default();
                 self.for_each_collider_index_in(&window, |index| {
-                    let collider = &self.colliders[index as usize];
-                    let index = index as usize;
-                    let lower_bound = collider.aabb.distance_to_local_point(point_in_world, true);
-                    if lower_bound > best.0 || (lower_bound == best.0 && index > best.1) {
-                        return;
-                    }
-                    let distance = collider.solid.distance(point_in_world);
-                    if distance < best.0 || (distance == best.0 && index < best.1) {
-                        best = (distance, index);
-                    }
+                    nearest.consider(&self.colliders, point_in_world, index as usize);
                 });
-                if best.0 <= reach {
-                    return (best.0, self.colliders[best.1].obstacle);
+                if nearest.distance <= reach {
+                    return nearest.found(&self.colliders);
                 }
                 reach *= 4.0;
             }
+            nearest = Nearest::default();
         }
-        let mut best = (f64::INFINITY, None);
-        for collider in &self.colliders {
-            // The AABB distance is a lower bound; skip colliders that cannot beat the best.
-            let lower_bound = collider.aabb.distance_to_local_point(point_in_world, true);
-            if lower_bound >= best.0 {
-                continue;
-            }
-            let distance = collider.solid.distance(point_in_world);
-            if distance < best.0 {
-                best = (distance, collider.obstacle);
-            }
+        for index in 0..self.colliders.len() {
+            nearest.consider(&self.colliders, point_in_world, index);
         }
-        best
+        nearest.found(&self.colliders)
     }
 
     /// Sweeps the body disc (radius `radius`) in a straight line from `from` to `to` and returns

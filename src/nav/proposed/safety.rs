@@ -53,7 +53,7 @@ pub struct SpinLatch {
 
 /// Limits `speeds` so the predicted disc keeps clear of every point the readings allow.
 /// Returns the speeds unchanged when nothing is near. `spin` carries the direction of a turn
-/// on the spot from one step to the next.
+/// on the spot from one step to the next; it is updated here only, from what comes out.
 #[allow(clippy::too_many_arguments)]
 pub fn limit(
     params: &SafetyParams,
@@ -65,7 +65,16 @@ pub fn limit(
     pose: Pose,
     spin: &mut SpinLatch,
 ) -> WheelSpeeds {
-    let limited = limit_once(params, speeds, readings, frame, robot, memory, pose, spin);
+    let limited = limit_once(
+        params,
+        speeds,
+        readings,
+        frame,
+        robot,
+        memory,
+        pose,
+        spin.direction,
+    );
     // The latch follows whoever turns on the spot (the motion rules' own spins included, or
     // the layer's spin would undo theirs every other step), and lets go once the robot moves.
     let (v, w) = (limited.left + limited.right, limited.right - limited.left);
@@ -86,7 +95,7 @@ fn limit_once(
     robot: &RobotParams,
     memory: Option<&OccupancyMemory>,
     pose: Pose,
-    spin: &mut SpinLatch,
+    spin: Option<f64>,
 ) -> WheelSpeeds {
     let r = robot.wheel_radius;
     let l = robot.half_track;
@@ -102,12 +111,12 @@ fn limit_once(
         });
         // While the robot spins on the spot, backing up turning the other way undoes the spin
         // (it rocked between two poles, and backed into one the memory line test misses).
-        let against_spin = spin.direction.is_some_and(|d| w * d < 0.0);
+        let against_spin = spin.is_some_and(|d| w * d < 0.0);
         return if clear && !against_spin {
             speeds
         } else {
             let turn = turn_or(w, params.min_turn, readings);
-            let direction = *spin.direction.get_or_insert(turn.signum());
+            let direction = spin.unwrap_or(turn.signum());
             from_body(0.0, direction * turn.abs(), robot)
         };
     }
@@ -150,7 +159,7 @@ fn limit_once(
             }
         }
     }
-    let direction = *spin.direction.get_or_insert(away);
+    let direction = spin.unwrap_or(away);
     let w = if w.abs() >= params.min_turn && w.signum() == direction {
         w
     } else {
@@ -466,6 +475,7 @@ mod tests {
         );
         assert_eq!(out, speeds);
     }
+
     fn blocked_ahead() -> (SonarRing, RobotParams, SonarReadings) {
         let sonar = SonarRing::with_body_radius(SonarParams::default(), 0.2);
         let readings = SonarReadings::new([3.0, 3.0, 3.0, 0.08, 3.0, 3.0, 3.0]);
