@@ -6,6 +6,7 @@
 //! activations and the aggregated output set for plotting. Centroid, bisector and mean of
 //! maximum are integrated exactly for piecewise-linear terms. See `docs/fuzzy-engine.md`.
 
+mod edit;
 mod engine;
 mod fll;
 mod integrate;
