@@ -17,3 +17,4 @@ pub mod nav;
 pub mod render;
 pub mod scenario;
 pub mod sim;
+pub mod surface;

@@ -4,6 +4,10 @@
 
 #![cfg(feature = "window")]
 
+mod common;
+
+use common::{SCENARIO, app, drag_along, gpu_harness, harness, render_scene};
+
 use std::path::{Path, PathBuf};
 
 use egui::{Key, Pos2, Vec2};
@@ -16,38 +20,6 @@ use fuzzynav::app::ui::file_dialog::{FileBrowser, Purpose};
 use fuzzynav::fuzzy::Shape;
 use fuzzynav::nav::{ControllerKind, Method};
 use fuzzynav::scenario::Scenario;
-
-const SCENARIO: &str = "scenarios/complex_field_deep_trap.ron";
-
-fn app() -> App {
-    // As the window on a software rasteriser (which the snapshots are rendered on): no plot
-    // grids. Every test starts here, so the process-wide choice is the same for all.
-    fuzzynav::app::ui::choose_lean_plots(true);
-    let path = PathBuf::from(SCENARIO);
-    let scenario = Scenario::load(&path).expect("the default scenario loads");
-    App::new(scenario, Some(path)).expect("the app starts")
-}
-
-fn harness(app: App) -> Harness<'static, App> {
-    Harness::builder()
-        .with_size(Vec2::new(1280.0, 800.0))
-        .with_step_dt(1.0 / 60.0)
-        .build_ui_state(|ui, app: &mut App| app.ui(ui), app)
-}
-
-/// Presses at `from`, moves by `by` in `steps` frames, releases: a mouse drag as egui sees it.
-fn drag_along(harness: &mut Harness<'static, App>, from: Pos2, by: Vec2, steps: u32) {
-    harness.hover_at(from);
-    harness.step();
-    harness.drag_at(from);
-    harness.step();
-    for k in 1..=steps {
-        harness.hover_at(from + by * (k as f32 / steps as f32));
-        harness.step();
-    }
-    harness.drop_at(from + by);
-    harness.run_steps(2);
-}
 
 /// The S term of n_left (Triangle 0 1 3) in the default behaviour controller.
 fn n_left_s(app: &App) -> Shape {
@@ -563,57 +535,6 @@ fn dragging_an_inspector_value_is_one_undo_step() {
 
 // ---------------------------------------------------------------------------------------------
 // Snapshots of the whole window, scene included, on the software rasteriser.
-
-struct Gpu {
-    render_state: egui_wgpu::RenderState,
-    layer: SceneLayer,
-}
-
-fn gpu_harness(app: App) -> (Harness<'static, App>, Gpu) {
-    let render_state = egui_kittest::wgpu::create_render_state(
-        egui_kittest::wgpu::default_wgpu_setup(),
-        egui_wgpu::RendererOptions::PREDICTABLE,
-    );
-    let layer = SceneLayer::new(&render_state.adapter, &render_state.device, 4);
-    let harness = Harness::builder()
-        .with_size(Vec2::new(1280.0, 800.0))
-        .with_step_dt(1.0 / 60.0)
-        .renderer(egui_kittest::wgpu::WgpuTestRenderer::from_render_state(
-            render_state.clone(),
-        ))
-        .build_ui_state(|ui, app: &mut App| app.ui(ui), app);
-    (
-        harness,
-        Gpu {
-            render_state,
-            layer,
-        },
-    )
-}
-
-/// Draws the scene layer the way the window does between the egui pass and egui's paint:
-/// twice, with a frame between (the first pass gives the image its size and texture, the
-/// frame lays it out, the second draws it as the snapshot will show it).
-fn render_scene(harness: &mut Harness<'static, App>, gpu: &mut Gpu) {
-    render_layer(harness, gpu);
-    harness.step();
-    render_layer(harness, gpu);
-}
-
-fn render_layer(harness: &mut Harness<'static, App>, gpu: &mut Gpu) {
-    let rs = &gpu.render_state;
-    let mut encoder = rs
-        .device
-        .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
-    gpu.layer.render(
-        &rs.device,
-        &rs.queue,
-        &mut encoder,
-        &mut rs.renderer.write(),
-        harness.state_mut(),
-    );
-    rs.queue.submit([encoder.finish()]);
-}
 
 #[test]
 fn snapshot_of_the_window_driving_in_compare_mode() {

@@ -244,11 +244,47 @@ impl App {
     }
 
     /// Uses `engine` for `kind` from now on, in the running navigators too.
+    /// The change is one step of the tuning panel's undo history.
     pub fn set_controller(&mut self, kind: ControllerKind, engine: Engine) {
-        let engine = Arc::new(engine);
+        let before = self.controllers.get(kind).clone();
+        self.tuning.history.record(kind, before);
+        self.install_controller(kind, Arc::new(engine));
+    }
+
+    /// Puts `engine` in use for `kind` without touching the undo history.
+    fn install_controller(&mut self, kind: ControllerKind, engine: Arc<Engine>) {
         self.controllers.set(kind, engine.clone());
         for run in self.runner.runs() {
             run.link.post(kind, engine.clone());
+        }
+    }
+
+    /// Takes back the last controller edit and shows that controller. Returns whether
+    /// anything changed.
+    pub fn undo_controller(&mut self) -> bool {
+        let controllers = &self.controllers;
+        match self.tuning.history.undo(|k| controllers.get(k).clone()) {
+            Some((kind, engine)) => {
+                self.install_controller(kind, engine);
+                self.tuning.kind = kind;
+                self.tuning.error = None;
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// Makes the last undone controller edit again.
+    pub fn redo_controller(&mut self) -> bool {
+        let controllers = &self.controllers;
+        match self.tuning.history.redo(|k| controllers.get(k).clone()) {
+            Some((kind, engine)) => {
+                self.install_controller(kind, engine);
+                self.tuning.kind = kind;
+                self.tuning.error = None;
+                true
+            }
+            None => false,
         }
     }
 

@@ -57,6 +57,38 @@ pub enum FisCommand {
         #[arg(long)]
         sampled: bool,
     },
+    /// Draw the control surface: one output over two inputs, as a PNG heat map with
+    /// contours, or as CSV rows `x,y,output`.
+    Surface(SurfaceArgs),
+}
+
+/// Arguments of `fuzzynav fis surface`.
+#[derive(Debug, clap::Args)]
+pub struct SurfaceArgs {
+    /// The controller file.
+    pub file: PathBuf,
+    /// The input on the horizontal axis.
+    #[arg(long)]
+    pub x: String,
+    /// The input on the vertical axis.
+    #[arg(long)]
+    pub y: String,
+    /// The output drawn (the first output if omitted).
+    #[arg(long)]
+    pub z: Option<String>,
+    /// Where another input is held, as NAME=VALUE (repeatable; the middle of its range if
+    /// not given).
+    #[arg(long = "at", value_name = "NAME=VALUE")]
+    pub at: Vec<String>,
+    /// Samples along x and y, both ends of each range included.
+    #[arg(long, default_value = "101x101", value_name = "WxH")]
+    pub size: String,
+    /// The PNG's size in pixels.
+    #[arg(long, default_value = "900x700", value_name = "WxH")]
+    pub image: String,
+    /// The file written: `.png` draws the chart, `.csv` writes the samples.
+    #[arg(short, long)]
+    pub output: PathBuf,
 }
 
 fn load(path: &PathBuf, sampled: bool) -> anyhow::Result<Engine> {
@@ -150,7 +182,78 @@ pub fn run(args: &FisArgs) -> anyhow::Result<()> {
             ))?;
             Ok(())
         }
+        FisCommand::Surface(surface_args) => surface(surface_args),
     }
+}
+
+/// `fis surface`: resolves the names, computes the surface and writes it.
+fn surface(args: &SurfaceArgs) -> anyhow::Result<()> {
+    use crate::surface::{Surface, SurfaceSpec, parse_size};
+    let engine = load(&args.file, false)?;
+    let input = |name: &str| {
+        engine.input_index(name).with_context(|| {
+            let names: Vec<&str> = engine.inputs().iter().map(|v| v.name()).collect();
+            format!("no input '{name}' (the inputs are {})", names.join(", "))
+        })
+    };
+    let (x, y) = (input(&args.x)?, input(&args.y)?);
+    let output = match &args.z {
+        Some(name) => engine.output_index(name).with_context(|| {
+            let names: Vec<&str> = engine.outputs().iter().map(|v| v.name()).collect();
+            format!("no output '{name}' (the outputs are {})", names.join(", "))
+        })?,
+        None => 0,
+    };
+    let mut held: Vec<f64> = engine
+        .inputs()
+        .iter()
+        .map(|v| 0.5 * (v.range().0 + v.range().1))
+        .collect();
+    for item in &args.at {
+        let (name, value) = item
+            .split_once('=')
+            .with_context(|| format!("--at '{item}' is not NAME=VALUE"))?;
+        let value: f64 = value
+            .trim()
+            .parse()
+            .ok()
+            .filter(|v: &f64| v.is_finite())
+            .with_context(|| format!("--at '{item}': '{value}' is not a number"))?;
+        held[input(name.trim())?] = value;
+    }
+    let samples = parse_size(&args.size).map_err(|e| anyhow::anyhow!("--size: {e}"))?;
+    let image = parse_size(&args.image).map_err(|e| anyhow::anyhow!("--image: {e}"))?;
+    let spec = SurfaceSpec {
+        output,
+        x,
+        y,
+        held,
+        samples,
+    };
+    let surface = Surface::compute(&engine, &spec)?;
+    let extension = args
+        .output
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase());
+    match extension.as_deref() {
+        Some("png") => {
+            let title = format!("{}: {}", engine.name(), surface.names[2]);
+            surface
+                .write_png(&args.output, (image.0 as u32, image.1 as u32), &title)
+                .with_context(|| format!("writing {}", args.output.display()))?;
+        }
+        Some("csv") => {
+            let mut text = Vec::new();
+            surface.write_csv(&mut text)?;
+            crate::files::write_atomically(&args.output, &text)
+                .with_context(|| format!("writing {}", args.output.display()))?;
+        }
+        _ => bail!(
+            "{}: the surface is written as .png or .csv",
+            args.output.display()
+        ),
+    }
+    Ok(())
 }
 
 /// Evaluates `engine` on a CSV (header of input names, any order; missing inputs are NaN)

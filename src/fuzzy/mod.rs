@@ -13,6 +13,7 @@ mod integrate;
 mod ops;
 mod program;
 mod rule;
+mod shim_tmp;
 mod term;
 
 pub use engine::{

@@ -102,14 +102,25 @@ impl App {
                         inspector_ui(ui, self);
                     });
             });
+        let pressed_at = ui.input(|i| {
+            i.pointer
+                .any_pressed()
+                .then(|| i.pointer.press_origin())
+                .flatten()
+        });
         if self.show_tuning {
-            egui::Panel::right("tuning")
+            let panel = egui::Panel::right("tuning")
                 .frame(frame)
                 .resizable(true)
                 .default_size(340.0)
                 .show(ui, |ui| {
                     tuning::tuning_ui(ui, self);
                 });
+            if let Some(at) = pressed_at {
+                self.tuning.focused = panel.response.rect.contains(at);
+            }
+        } else {
+            self.tuning.focused = false;
         }
         egui::CentralPanel::no_frame().show(ui, |ui| {
             scene::scene_ui(ui, self);
@@ -168,7 +179,14 @@ impl App {
         if space_released && !self.space_pan_used {
             self.toggle_play();
         }
-        if redo {
+        // Ctrl+Z belongs to the panel the user last pressed in.
+        if self.tuning.focused && self.show_tuning {
+            if redo {
+                self.redo_controller();
+            } else if undo {
+                self.undo_controller();
+            }
+        } else if redo {
             self.editor.redo();
         } else if undo {
             self.editor.undo();

@@ -1,0 +1,407 @@
+//! The fuzzy designer panel: each variable's terms plotted and editable (drag a handle, type a
+//! value, change a term's type, add, remove or rename terms, edit the range), the rules as a
+//! table or text with their live firing strengths, a control-surface view, and undo/redo of
+//! every controller edit. The edited engine goes into the running navigators at once; the
+//! navigator's inputs and outputs themselves are fixed, so an engine it cannot drive is
+//! refused with a message that names what does not match.
+
+mod history;
+mod rules;
+mod surface_view;
+mod terms;
+
+use std::path::Path;
+use std::sync::Arc;
+
+use egui::{Color32, Ui};
+
+use super::file_dialog::Purpose;
+use crate::app::state::App;
+use crate::fuzzy::{Engine, Explanation};
+use crate::nav::{ControllerKind, Controllers, Method};
+
+pub use history::ControllerHistory;
+pub use rules::{RuleView, TableRule};
+pub use surface_view::SurfaceState;
+use terms::{VariableView, variable_ui};
+
+/// Points per plotted aggregated output set.
+const CURVE_SAMPLES: usize = 160;
+
+/// Which field of the panel a key names.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Part {
+    /// Parameter `param` of term `term`.
+    Param,
+    /// The name of term `term`.
+    Name,
+    /// The range's minimum (`param` 0) or maximum (1).
+    Range,
+    /// Rule `term`'s text (`param` 0) or weight (1).
+    Rule,
+}
+
+/// Names one editable field of the panel.
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+pub struct ParamKey {
+    /// The variable's name (empty for rules).
+    pub variable: String,
+    /// The term's (or rule's) index.
+    pub term: usize,
+    /// The parameter's index in FLL order.
+    pub param: usize,
+    /// Which kind of field.
+    pub part: Part,
+}
+
+impl ParamKey {
+    fn term(variable: &str, term: usize, param: usize) -> ParamKey {
+        ParamKey {
+            variable: variable.to_owned(),
+            term,
+            param,
+            part: Part::Param,
+        }
+    }
+    fn name(variable: &str, term: usize) -> ParamKey {
+        ParamKey {
+            variable: variable.to_owned(),
+            term,
+            param: 0,
+            part: Part::Name,
+        }
+    }
+    fn range(variable: &str, end: usize) -> ParamKey {
+        ParamKey {
+            variable: variable.to_owned(),
+            term: 0,
+            param: end,
+            part: Part::Range,
+        }
+    }
+    fn rule(rule: usize, field: usize) -> ParamKey {
+        ParamKey {
+            variable: String::new(),
+            term: rule,
+            param: field,
+            part: Part::Rule,
+        }
+    }
+}
+
+/// The panel's own state between frames.
+#[derive(Debug, Clone)]
+pub struct TuningState {
+    /// The controller shown.
+    pub kind: ControllerKind,
+    /// The text field being typed in, with its text.
+    editing: Option<(ParamKey, String)>,
+    /// The vertex being dragged on a plot.
+    dragging: Option<ParamKey>,
+    /// Why the last edit was refused.
+    pub error: Option<String>,
+    /// Why the last rule edit was refused (shown above the rules).
+    pub rule_error: Option<String>,
+    /// Where each draggable vertex was drawn last frame (screen points), so tests and the
+    /// pointer can find it.
+    pub vertices: Vec<(ParamKey, egui::Pos2)>,
+    /// The FLL file last imported or exported, where the next FLL dialog starts.
+    pub fll_path: Option<std::path::PathBuf>,
+    /// Undo and redo of controller edits.
+    pub history: ControllerHistory,
+    /// Whether the panel was the last place the user pressed in: Ctrl+Z then undoes a
+    /// controller edit instead of a scene edit.
+    pub focused: bool,
+    /// Rules as a table or as text.
+    pub rule_view: RuleView,
+    /// The text typed into the "new rule" line.
+    pub new_rule: String,
+    /// The control-surface view.
+    pub surface: SurfaceState,
+}
+
+impl Default for TuningState {
+    /// Shows the behaviour controller.
+    fn default() -> Self {
+        TuningState {
+            kind: ControllerKind::Behaviour,
+            editing: None,
+            dragging: None,
+            error: None,
+            rule_error: None,
+            vertices: Vec::new(),
+            fll_path: None,
+            history: ControllerHistory::default(),
+            focused: false,
+            rule_view: RuleView::default(),
+            new_rule: String::new(),
+            surface: SurfaceState::default(),
+        }
+    }
+}
+
+impl TuningState {
+    /// The screen position of a vertex as drawn last frame.
+    pub fn vertex_position(&self, variable: &str, term: usize, param: usize) -> Option<egui::Pos2> {
+        self.vertices
+            .iter()
+            .find(|(k, _)| k.variable == variable && k.term == term && k.param == param)
+            .map(|(_, p)| *p)
+    }
+}
+
+/// Which controllers `method` runs.
+pub fn used_by(kind: ControllerKind, method: Method) -> bool {
+    matches!(
+        (kind, method),
+        (
+            ControllerKind::Behaviour | ControllerKind::Motion,
+            Method::Proposed | Method::Paper
+        ) | (ControllerKind::VirtualTargets, Method::Baseline)
+    )
+}
+
+fn kind_label(kind: ControllerKind) -> &'static str {
+    match kind {
+        ControllerKind::Behaviour => "Behaviour",
+        ControllerKind::Motion => "Motion",
+        ControllerKind::VirtualTargets => "Virtual targets",
+    }
+}
+
+/// The whole panel. Returns whether a controller definition changed.
+pub fn tuning_ui(ui: &mut Ui, app: &mut App) -> bool {
+    let mut changed = header_ui(ui, app);
+    let kind = app.tuning.kind;
+    let engine = app.controllers.get(kind).clone();
+    let explanation = live_explanation(app, kind, &engine);
+    let mut edited: Option<Engine> = None;
+    app.tuning.vertices.clear();
+    egui::ScrollArea::vertical()
+        .id_salt("tuning scroll")
+        .auto_shrink([false, false])
+        .show(ui, |ui| {
+            surface_section_ui(
+                ui,
+                app,
+                &engine,
+                explanation.as_ref().map(|(v, _)| v.as_slice()),
+            );
+            if let Some(new) = variables_ui(ui, app, kind, &engine, explanation.as_ref()) {
+                edited = Some(new);
+            }
+            let explained = explanation.as_ref().map(|(_, e)| e);
+            if let Some(new) = rules::rules_ui(ui, &mut app.tuning, &engine, explained) {
+                edited = Some(new);
+            }
+        });
+    if let Some(new) = edited {
+        match drivable(kind, &app.controllers, &new) {
+            Ok(()) => {
+                app.set_controller(kind, new);
+                app.tuning.error = None;
+                changed = true;
+            }
+            Err(problem) => app.tuning.error = Some(problem),
+        }
+    }
+    changed
+}
+
+/// The controller tabs, undo/redo, reset, files and the last refusal.
+fn header_ui(ui: &mut Ui, app: &mut App) -> bool {
+    let mut changed = false;
+    ui.heading("Fuzzy controllers");
+    ui.horizontal(|ui| {
+        for kind in ControllerKind::ALL {
+            let label = kind_label(kind);
+            if ui
+                .selectable_label(app.tuning.kind == kind, label)
+                .clicked()
+            {
+                if app.tuning.kind != kind {
+                    let engine = app.controllers.get(kind).clone();
+                    app.tuning.surface.reset_for(&engine);
+                }
+                app.tuning.kind = kind;
+                app.tuning.editing = None;
+            }
+        }
+    });
+    let kind = app.tuning.kind;
+    let running = app.runner.runs().any(|run| used_by(kind, run.method));
+    if !running {
+        ui.weak("(not used by the method running now)");
+    }
+    ui.horizontal(|ui| {
+        let undo = ui
+            .add_enabled(app.tuning.history.can_undo(), egui::Button::new("Undo"))
+            .on_hover_text("undo the last controller edit (Ctrl+Z in this panel)")
+            .accessible_name("undo controller edit");
+        let redo = ui
+            .add_enabled(app.tuning.history.can_redo(), egui::Button::new("Redo"))
+            .on_hover_text("redo (Ctrl+Shift+Z in this panel)")
+            .accessible_name("redo controller edit");
+        if undo.clicked() {
+            changed |= app.undo_controller();
+        }
+        if redo.clicked() {
+            changed |= app.redo_controller();
+        }
+        if ui.button("Reset to default").clicked() {
+            app.reset_controller(kind);
+            app.tuning.error = None;
+            changed = true;
+        }
+        let tuned = app.controllers.get(kind).to_fll() != app.default_controller(kind).to_fll();
+        if tuned {
+            ui.colored_label(Color32::from_rgb(255, 200, 80), "tuned");
+        }
+    });
+    fll_files_ui(ui, app, kind);
+    if let Some(error) = &app.tuning.error {
+        ui.colored_label(
+            Color32::from_rgb(255, 110, 110),
+            format!("refused: {error}"),
+        );
+    }
+    ui.separator();
+    changed
+}
+
+/// The collapsible control-surface view.
+fn surface_section_ui(ui: &mut Ui, app: &mut App, engine: &Arc<Engine>, live: Option<&[f64]>) {
+    let response = egui::CollapsingHeader::new("Control surface")
+        .id_salt("control surface")
+        .open(Some(app.tuning.surface.open))
+        .show(ui, |ui| {
+            surface_view::surface_ui(ui, &mut app.tuning.surface, engine, live);
+        });
+    if response.header_response.clicked() {
+        app.tuning.surface.open = !app.tuning.surface.open;
+    }
+}
+
+/// Every input and output variable with its terms.
+fn variables_ui(
+    ui: &mut Ui,
+    app: &mut App,
+    kind: ControllerKind,
+    engine: &Engine,
+    explanation: Option<&(Vec<f64>, Explanation)>,
+) -> Option<Engine> {
+    let mut edited = None;
+    for (index, variable) in engine.inputs().iter().enumerate() {
+        let live =
+            explanation.map(|(values, e)| (values.get(index).copied().unwrap_or(f64::NAN), e));
+        let view = VariableView {
+            name: variable.name(),
+            range: variable.range(),
+            terms: variable.terms(),
+            marker: live.map(|(value, _)| value),
+            memberships: live.and_then(|(_, e)| e.memberships.get(index).cloned()),
+            aggregated: None,
+        };
+        if let Some(new) = variable_ui(ui, &mut app.tuning, engine, kind, view) {
+            edited = Some(new);
+        }
+    }
+    for (index, variable) in engine.outputs().iter().enumerate() {
+        let out = explanation.and_then(|(_, e)| e.outputs.get(index));
+        let aggregated = out.map(|o| {
+            let (lo, hi) = variable.range();
+            let mut xs: Vec<f64> = (0..=CURVE_SAMPLES)
+                .map(|k| lo + (hi - lo) * k as f64 / CURVE_SAMPLES as f64)
+                .collect();
+            xs.extend(o.aggregated.breakpoints().iter().copied());
+            xs.sort_by(f64::total_cmp);
+            let curve: Vec<[f64; 2]> = xs
+                .iter()
+                .map(|&x| [x, o.aggregated.membership(x)])
+                .collect();
+            (curve, o.value)
+        });
+        let view = VariableView {
+            name: variable.name(),
+            range: variable.range(),
+            terms: variable.terms(),
+            marker: aggregated.as_ref().map(|(_, value)| *value),
+            memberships: out.map(|o| o.term_activations.clone()),
+            aggregated: aggregated.map(|(curve, _)| curve),
+        };
+        if let Some(new) = variable_ui(ui, &mut app.tuning, engine, kind, view) {
+            edited = Some(new);
+        }
+    }
+    edited
+}
+
+/// The inputs the running navigator fed `kind` at the last step, in the engine's order, and
+/// the engine's explanation of them.
+fn live_explanation(
+    app: &App,
+    kind: ControllerKind,
+    engine: &Engine,
+) -> Option<(Vec<f64>, Explanation)> {
+    let inputs = app.runner.runs().find_map(|run| run.link.inputs(kind))?;
+    let values = inputs.for_engine(engine);
+    let explanation = engine.explain(&values);
+    Some((values, explanation))
+}
+
+/// Whether the navigators that use `kind` can drive `engine` (its variables are theirs).
+fn drivable(kind: ControllerKind, current: &Controllers, engine: &Engine) -> Result<(), String> {
+    let mut trial = current.clone();
+    trial.set(kind, Arc::new(engine.clone()));
+    for method in Method::ALL {
+        if used_by(kind, method) {
+            crate::nav::build_navigator(method, &trial, 0).map_err(|e| e.to_string())?;
+        }
+    }
+    Ok(())
+}
+
+/// Export and import of the shown controller as FLL, through the file dialogs.
+fn fll_files_ui(ui: &mut Ui, app: &mut App, kind: ControllerKind) {
+    ui.horizontal(|ui| {
+        if ui.button("Export FLL…").clicked() {
+            app.browse(Purpose::ExportFll(kind));
+        }
+        if ui.button("Import FLL…").clicked() {
+            app.browse(Purpose::ImportFll(kind));
+        }
+    });
+}
+
+/// Writes the `kind` controller to `path` as FLL, atomically.
+pub fn export_fll_file(app: &mut App, kind: ControllerKind, path: &Path) {
+    let text = app.controllers.get(kind).to_fll();
+    match crate::files::write_atomically(path, text.as_bytes()) {
+        Ok(()) => {
+            app.inform(format!("exported {}", path.display()));
+            app.tuning.fll_path = Some(path.to_path_buf());
+        }
+        Err(e) => app.report(format!("cannot export {}: {e}", path.display())),
+    }
+}
+
+/// Replaces the `kind` controller with the FLL file at `path`, if it parses and the
+/// navigators can drive it; otherwise says why and keeps the current one.
+pub fn import_fll_file(app: &mut App, kind: ControllerKind, path: &Path) {
+    match import_fll(path, kind, &app.controllers) {
+        Ok(engine) => {
+            app.set_controller(kind, engine);
+            app.inform(format!("imported {}", path.display()));
+            app.tuning.fll_path = Some(path.to_path_buf());
+        }
+        Err(e) => app.report(format!("cannot import {}: {e}", path.display())),
+    }
+}
+
+/// Reads an FLL file and checks that the navigators can drive it before it is used.
+fn import_fll(path: &Path, kind: ControllerKind, current: &Controllers) -> Result<Engine, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| e.to_string())?;
+    let engine = Engine::from_fll(&text).map_err(|e| e.to_string())?;
+    drivable(kind, current, &engine)?;
+    Ok(engine)
+}
