@@ -263,29 +263,26 @@ impl App {
     /// anything changed.
     pub fn undo_controller(&mut self) -> bool {
         let controllers = &self.controllers;
-        match self.tuning.history.undo(|k| controllers.get(k).clone()) {
-            Some((kind, engine)) => {
-                self.install_controller(kind, engine);
-                self.tuning.kind = kind;
-                self.tuning.error = None;
-                true
-            }
-            None => false,
-        }
+        let step = self.tuning.history.undo(|k| controllers.get(k).clone());
+        self.restore_controller(step)
     }
 
     /// Makes the last undone controller edit again.
     pub fn redo_controller(&mut self) -> bool {
         let controllers = &self.controllers;
-        match self.tuning.history.redo(|k| controllers.get(k).clone()) {
-            Some((kind, engine)) => {
-                self.install_controller(kind, engine);
-                self.tuning.kind = kind;
-                self.tuning.error = None;
-                true
-            }
-            None => false,
-        }
+        let step = self.tuning.history.redo(|k| controllers.get(k).clone());
+        self.restore_controller(step)
+    }
+
+    /// Puts back an engine from the undo history and shows its controller.
+    fn restore_controller(&mut self, step: Option<(ControllerKind, Arc<Engine>)>) -> bool {
+        let Some((kind, engine)) = step else {
+            return false;
+        };
+        self.install_controller(kind, engine);
+        self.tuning.kind = kind;
+        self.tuning.error = None;
+        true
     }
 
     /// Puts the built-in definition of `kind` back.
