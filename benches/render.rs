@@ -4,7 +4,9 @@
 //! `--trail N`, `--obstacles N`, `--frames N`, `--no-msaa`.
 
 use fuzzynav::render::HeadlessOptions;
-use fuzzynav::render::bench::{BenchConfig, run_render_bench};
+mod render_bench;
+
+use render_bench::{BenchConfig, run_render_bench};
 
 fn main() {
     let mut config = BenchConfig::default();

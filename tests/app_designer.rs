@@ -7,7 +7,7 @@
 
 mod common;
 
-use common::{app, drag_along, gpu_harness, harness, render_scene};
+use common::window::{app, drag_along, gpu_harness, harness, render_scene};
 use egui::{Key, Modifiers, Vec2};
 use egui_kittest::kittest::Queryable;
 use fuzzynav::app::App;

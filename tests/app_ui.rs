@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::{SCENARIO, app, drag_along, gpu_harness, harness, render_scene};
+use common::window::{SCENARIO, app, drag_along, gpu_harness, harness, render_scene};
 
 use std::path::{Path, PathBuf};
 

@@ -1,14 +1,17 @@
 //! Snapshots of the paper's four environments after a full run of each method, rendered headless
 //! on the software rasterizer and compared with reviewed goldens in `tests/snapshots/` by the
-//! metric of `render::snapshot` (a pixel differs when a channel differs by more than 8; at most
+//! metric of `tests/common/snapshot.rs` (a pixel differs when a channel differs by more than 8; at most
 //! 0.1 % of pixels may differ). `UPDATE_SNAPSHOTS=1` re-blesses; a failure writes
 //! `NAME.new.png` and `NAME.diff.png` beside the golden.
+
+mod common;
+
+use common::snapshot as snap;
 
 use std::path::Path;
 
 use fuzzynav::experiment::run_scenario;
 use fuzzynav::nav::{Controllers, Method};
-use fuzzynav::render::snapshot as snap;
 use fuzzynav::render::{HeadlessOptions, HeadlessRenderer, RenderOptions, SceneView};
 use fuzzynav::scenario::Scenario;
 

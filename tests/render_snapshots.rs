@@ -1,16 +1,20 @@
 //! Snapshot tests of the scene renderer, on the software rasterizer (lavapipe).
 //!
-//! Metric (see `fuzzynav::render::snapshot`): a pixel differs when a channel differs by more than
+//! Metric (see `tests/common/snapshot.rs`): a pixel differs when a channel differs by more than
 //! 8 counts; at most 0.1 % of pixels may differ. On failure `tests/snapshots/NAME.new.png` and
 //! `NAME.diff.png` are written; `UPDATE_SNAPSHOTS=1 cargo test --test render_snapshots`
 //! re-blesses. A missing golden fails. Adding a scene is three lines:
 //! `snapshot("name", &view, (1280, 800));`.
 
+mod common;
+
+use common::snapshot as snap;
+
 use std::path::{Path, PathBuf};
 
 use fuzzynav::render::{
     Camera, FrameStats, GhostView, HeadlessOptions, HeadlessRenderer, RenderError, RenderOptions,
-    SceneView, default_camera, snapshot as snap, trail_from_points,
+    SceneView, default_camera, trail_from_points,
 };
 use fuzzynav::sim::reference::GoToGoal;
 use fuzzynav::sim::{

@@ -1,7 +1,7 @@
 //! Trajectory goldens: the trace of each paper scenario with each method, sampled every
 //! `STRIDE` steps, is compared with a reviewed CSV under `tests/golden/trajectories/` within
 //! `TOLERANCE`, so any behaviour change in the simulation, the controllers or the navigators
-//! shows up here without a GPU. `UPDATE_GOLDENS=1` re-blesses; a missing golden fails and writes
+//! shows up here without a GPU. `UPDATE_SNAPSHOTS=1` re-blesses; a missing golden fails and writes
 //! `NAME.new.csv` beside where it belongs.
 
 use std::fmt::Write as _;
@@ -63,7 +63,7 @@ fn check(scenario_file: &str, method: Method) {
     let name = format!("{}_{}", scenario_file.trim_end_matches(".ron"), method);
     let golden_path = golden_dir().join(format!("{name}.csv"));
     let actual = sampled_trace(scenario_file, method);
-    if std::env::var_os("UPDATE_GOLDENS").is_some() {
+    if std::env::var_os("UPDATE_SNAPSHOTS").is_some() {
         std::fs::create_dir_all(golden_dir()).expect("create golden dir");
         std::fs::write(&golden_path, &actual).expect("write golden");
         return;
@@ -73,7 +73,7 @@ fn check(scenario_file: &str, method: Method) {
         std::fs::create_dir_all(golden_dir()).expect("create golden dir");
         std::fs::write(&new_path, &actual).expect("write new trace");
         panic!(
-            "missing golden {}; wrote {} (UPDATE_GOLDENS=1 blesses)",
+            "missing golden {}; wrote {} (UPDATE_SNAPSHOTS=1 blesses)",
             golden_path.display(),
             new_path.display()
         );

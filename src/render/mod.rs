@@ -29,7 +29,6 @@
 //! own egui pass to share its context.
 
 pub mod animation;
-pub mod bench;
 pub mod camera;
 pub mod geometry;
 pub mod headless;
@@ -38,7 +37,6 @@ pub mod palette;
 pub mod pipeline;
 pub mod renderer;
 pub mod scene;
-pub mod snapshot;
 pub mod trail;
 pub mod view;
 

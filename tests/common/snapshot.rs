@@ -11,7 +11,8 @@ use std::path::{Path, PathBuf};
 pub const CHANNEL_TOLERANCE: u8 = 8;
 /// At most this fraction of pixels may differ (0.1 %).
 pub const MAX_DIFFERING_FRACTION: f64 = 0.001;
-/// Set to 1 to write the actual images as the new goldens.
+/// Set to 1 to write the actual images as the new goldens (the same variable egui_kittest
+/// reads, and the trajectory goldens: one re-bless switch for every golden).
 pub const UPDATE_ENV: &str = "UPDATE_SNAPSHOTS";
 
 /// How two images compare.

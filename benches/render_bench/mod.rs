@@ -1,16 +1,16 @@
 //! The headless frame-time benchmark: a heavy scene (200 obstacles, a 100 000-point trail) at
 //! 1280x800, timed as render + readback, with the per-frame upload size. `cargo bench --bench
-//! render` prints it; the lead can expose the same function as `fuzzynav bench render`.
+//! render` prints it. It lives with the benches, not in the shipped library.
 
 use std::time::{Duration, Instant};
 
 use glam::DVec2;
 
-use super::headless::{HeadlessOptions, HeadlessRenderer};
-use super::renderer::FrameStats;
-use super::view::{RenderOptions, SceneView, trail_from_points};
-use super::{RenderError, default_camera};
-use crate::sim::{
+use fuzzynav::render::FrameStats;
+use fuzzynav::render::{HeadlessOptions, HeadlessRenderer};
+use fuzzynav::render::{RenderError, default_camera};
+use fuzzynav::render::{RenderOptions, SceneView, trail_from_points};
+use fuzzynav::sim::{
     Arena, Behaviour, NavOverlay, Obstacle, ObstacleShape, Pose, RobotParams, SonarParams,
     VirtualObstacle,
 };
