@@ -13,6 +13,7 @@ pub mod merge;
 pub mod render;
 pub mod run;
 pub mod suite;
+mod values;
 
 use clap::{Parser, Subcommand};
 

@@ -13,7 +13,7 @@ pub const MOTION_FLL: &str = include_str!("../../assets/controllers/motion.fll")
 pub const VIRTUAL_TARGETS_FLL: &str = include_str!("../../assets/controllers/virtual_targets.fll");
 
 /// Names one of the controllers, for the CLI (`fis export --controller`) and the tuning panel.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum ControllerKind {
     Behaviour,
     Motion,

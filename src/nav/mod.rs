@@ -19,9 +19,7 @@ pub use proposed::ProposedNavigator;
 use crate::sim::Navigator;
 
 /// Which navigation method drives the robot.
-#[derive(
-    Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize, clap::ValueEnum,
-)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Method {
     /// Fuzzy behaviour control with the virtual obstacle algorithm (the paper's method).

@@ -30,7 +30,7 @@ use super::shortest_path::{ReferenceOptions, scenario_shortest_path};
 use crate::scenario::{Scenario, signed_distance};
 
 /// The kinds of layout `fuzzynav generate --family` and `fuzzynav suite` draw.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Family {
     /// Random convex and concave obstacles (the original generator).
     Clutter,
@@ -68,6 +68,22 @@ impl Family {
         Family::Poles,
         Family::Mixed,
     ];
+
+    /// One line on what the family draws, for help texts and tables.
+    pub fn description(self) -> &'static str {
+        match self {
+            Family::Clutter => "random convex and concave obstacles",
+            Family::UTrap => "one U trap between the start and the target",
+            Family::NestedU => "a U inside a wider U",
+            Family::Spiral => "spirals and hooked U shapes (J / G)",
+            Family::Comb => "a long wall with pockets facing the start",
+            Family::DeadEnd => "closed corridors pointing at the target, possibly branching",
+            Family::Doorway => "a wall across the arena with doorways",
+            Family::Corner => "L and V corners with the apex towards the target",
+            Family::Poles => "a corridor filled with small round poles",
+            Family::Mixed => "two or three of the above in one larger arena",
+        }
+    }
 
     /// The kebab-case name used on the command line, in file names and in tables.
     pub fn name(self) -> &'static str {
@@ -282,16 +298,6 @@ fn time_scale(arena: DVec2) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn names_are_the_clap_names() {
-        use clap::ValueEnum;
-        for family in Family::ALL {
-            let value = family.to_possible_value().map(|v| v.get_name().to_string());
-            assert_eq!(value.as_deref(), Some(family.name()));
-        }
-        assert_eq!(Family::value_variants().len(), Family::ALL.len());
-    }
 
     #[test]
     fn clutter_is_the_original_generator() {
