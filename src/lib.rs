@@ -18,3 +18,16 @@ pub mod render;
 pub mod scenario;
 pub mod sim;
 pub mod surface;
+
+/// An error and its sources as one line (`a: b: c`), for the places that show an error to a
+/// person without `anyhow` (the window's status line).
+pub fn error_chain(error: &dyn std::error::Error) -> String {
+    let mut text = error.to_string();
+    let mut source = error.source();
+    while let Some(cause) = source {
+        text.push_str(": ");
+        text.push_str(&cause.to_string());
+        source = cause.source();
+    }
+    text
+}

@@ -384,7 +384,7 @@ impl App {
                 true
             }
             Err(error) => {
-                self.report(format!("cannot import: {error}"));
+                self.report(format!("cannot import: {}", crate::error_chain(&error)));
                 false
             }
         }
@@ -416,7 +416,7 @@ impl App {
                 true
             }
             Err(error) => {
-                self.report(format!("not saved: {error}"));
+                self.report(format!("not saved: {}", crate::error_chain(&error)));
                 false
             }
         }
@@ -455,7 +455,7 @@ impl App {
 
 /// `file:line:column: field: message` for a scenario that did not load.
 pub fn describe_load_error(error: &ScenarioError) -> String {
-    format!("cannot open: {error}")
+    format!("cannot open: {}", crate::error_chain(error))
 }
 
 /// The `.ron` files in `dir`, sorted by name; empty when the folder is missing.

@@ -22,10 +22,12 @@ pub use families::{Family, generate_family};
 pub use generate::{GenerateError, GeneratorParams, generate};
 pub use jitter::{Jitter, Jittered};
 pub use output::{CSV_COLUMNS, SummaryRow, summarize, summary_table, write_csv, write_json_lines};
-pub use runner::{BatchConfig, BatchReport, BatchScenario, collect_scenarios, run_batch};
+pub use runner::{
+    BatchConfig, BatchError, BatchReport, BatchScenario, collect_scenarios, run_batch,
+};
 pub use shard::{Shard, ShardManifest, WorkList, merge_shards};
 pub use shortest_path::{
     ReferenceOptions, ShortestPath, optimal_length, scenario_shortest_path, shortest_path,
 };
 pub use suite::{SuiteConfig, SuiteReport, SuiteRun, run_suite, suite_table, summarize_suite};
-pub use throughput::{Throughput, scenario_throughput, throughput_table};
+pub use throughput::{Throughput, ThroughputError, scenario_throughput, throughput_table};

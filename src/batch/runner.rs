@@ -6,16 +6,48 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use anyhow::Context;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 
-use super::jitter::{Jitter, Jittered};
-use super::shard::Shard;
+use super::jitter::{Jitter, JitterError, Jittered};
+use super::shard::{Shard, ShardError};
 use super::shortest_path::optimal_length;
 use crate::experiment::{RunSummary, build_simulation};
 use crate::nav::{Controllers, Method};
-use crate::scenario::Scenario;
+use crate::scenario::{Scenario, ScenarioError};
+
+/// Why a batch could not start. Problems of single runs do not stop a batch; they are
+/// reported in its rows.
+#[derive(Debug, thiserror::Error)]
+pub enum BatchError {
+    /// A folder of scenarios could not be listed.
+    #[error("listing {}: {source}", path.display())]
+    List {
+        /// The folder.
+        path: PathBuf,
+        /// What the file system said.
+        #[source]
+        source: std::io::Error,
+    },
+    /// A folder holds no scenario file.
+    #[error("no .ron files under {}", .0.display())]
+    NoScenarios(PathBuf),
+    /// A scenario file did not load (the error names the file, line and field).
+    #[error(transparent)]
+    Scenario(#[from] ScenarioError),
+    /// The jitter settings are unusable.
+    #[error(transparent)]
+    Jitter(#[from] JitterError),
+    /// The shard is unusable.
+    #[error(transparent)]
+    Shard(#[from] ShardError),
+    /// The configuration asks for nothing, or for more than one process can hold.
+    #[error("{0}")]
+    Config(String),
+    /// The worker threads could not be started.
+    #[error("starting the worker threads: {0}")]
+    Threads(#[from] rayon::ThreadPoolBuildError),
+}
 
 /// The most runs one batch, or one shard of a batch, accepts (its rows are kept in memory:
 /// about 0.5 KB each).
@@ -120,15 +152,19 @@ impl BatchReport {
 /// Loads scenario files and every `*.ron` file under the given folders (recursively, sorted by
 /// path), in the order given. Labels are the scenario names; a repeated name gets its file stem
 /// appended so every label is unique.
-pub fn collect_scenarios(paths: &[PathBuf]) -> anyhow::Result<Vec<BatchScenario>> {
+pub fn collect_scenarios(paths: &[PathBuf]) -> Result<Vec<BatchScenario>, BatchError> {
     let mut files = Vec::new();
     for path in paths {
         if path.is_dir() {
             let mut found = Vec::new();
-            find_ron_files(path, &mut found)
-                .with_context(|| format!("listing {}", path.display()))?;
+            find_ron_files(path, &mut found).map_err(|source| BatchError::List {
+                path: path.clone(),
+                source,
+            })?;
             found.sort();
-            anyhow::ensure!(!found.is_empty(), "no .ron files under {}", path.display());
+            if found.is_empty() {
+                return Err(BatchError::NoScenarios(path.clone()));
+            }
             files.extend(found);
         } else {
             files.push(path.clone());
@@ -198,31 +234,38 @@ pub fn run_batch(
     scenarios: &[BatchScenario],
     config: &BatchConfig,
     controllers: &Controllers,
-) -> anyhow::Result<BatchReport> {
+) -> Result<BatchReport, BatchError> {
     config.jitter.validate()?;
-    anyhow::ensure!(!config.methods.is_empty(), "no methods to run");
-    anyhow::ensure!(config.threads != Some(0), "--threads must be at least 1");
+    let refuse = |why: String| Err(BatchError::Config(why));
+    if config.methods.is_empty() {
+        return refuse("no methods to run".into());
+    }
+    if config.threads == Some(0) {
+        return refuse("--threads must be at least 1".into());
+    }
     let runs = (config.seeds.end.saturating_sub(config.seeds.start) as u128)
         * scenarios.len() as u128
         * config.methods.len() as u128;
     let shard = config.shard;
     // Checked here too: the fields are public, and a count of 0 would divide by zero.
     Shard::new(shard.index, shard.count)?;
-    anyhow::ensure!(
-        runs <= u128::from(u64::MAX),
-        "{runs} runs asked for: the work list cannot be numbered"
-    );
+    if runs > u128::from(u64::MAX) {
+        return refuse(format!(
+            "{runs} runs asked for: the work list cannot be numbered"
+        ));
+    }
     // The limit is on what one process keeps in memory: a shard's runs.
     let shard_runs = runs.div_ceil(u128::from(shard.count));
-    anyhow::ensure!(
-        shard_runs <= MAX_RUNS as u128,
-        "{shard_runs} runs asked for; at most {MAX_RUNS} in one batch (or one --shard of it)"
-    );
+    if shard_runs > MAX_RUNS as u128 {
+        return refuse(format!(
+            "{shard_runs} runs asked for; at most {MAX_RUNS} in one batch (or one --shard of it)"
+        ));
+    }
     let mut builder = rayon::ThreadPoolBuilder::new();
     if let Some(threads) = config.threads {
         builder = builder.num_threads(threads);
     }
-    let pool = builder.build().context("starting the worker threads")?;
+    let pool = builder.build()?;
     let started = Instant::now();
     let report = pool.install(|| run_in_pool(scenarios, config, controllers));
     Ok(BatchReport {

@@ -44,8 +44,8 @@ pub enum SuiteError {
     #[error("invalid suite: {0}")]
     Invalid(String),
     /// The batch refused its configuration (bad jitter, no methods, no threads).
-    #[error("{0:#}")]
-    Batch(anyhow::Error),
+    #[error(transparent)]
+    Batch(#[from] super::runner::BatchError),
     /// No layout of any family could be generated.
     #[error("no layout could be generated")]
     NoLayouts,

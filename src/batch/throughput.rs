@@ -5,8 +5,6 @@
 use std::path::Path;
 use std::time::{Duration, Instant};
 
-use anyhow::Context;
-
 use crate::experiment::build_simulation;
 use crate::nav::{Controllers, Method};
 use crate::scenario::Scenario;
@@ -69,7 +67,7 @@ impl Throughput {
 
 /// Measures every scenario file with both methods for at least 0.5 s each, on the calling
 /// thread; [`throughput_table`] formats the rows (the library prints nothing).
-pub fn scenario_throughput(paths: &[impl AsRef<Path>]) -> anyhow::Result<Vec<Throughput>> {
+pub fn scenario_throughput(paths: &[impl AsRef<Path>]) -> Result<Vec<Throughput>, ThroughputError> {
     scenario_throughput_with(paths, &ThroughputOptions::default())
 }
 
@@ -77,8 +75,8 @@ pub fn scenario_throughput(paths: &[impl AsRef<Path>]) -> anyhow::Result<Vec<Thr
 pub fn scenario_throughput_with(
     paths: &[impl AsRef<Path>],
     options: &ThroughputOptions,
-) -> anyhow::Result<Vec<Throughput>> {
-    let controllers = Controllers::defaults().context("the embedded controllers")?;
+) -> Result<Vec<Throughput>, ThroughputError> {
+    let controllers = Controllers::defaults().map_err(ThroughputError::Controllers)?;
     let mut rows = Vec::new();
     for path in paths {
         let scenario = Scenario::load(path.as_ref())?;
@@ -95,7 +93,7 @@ pub fn measure(
     method: Method,
     controllers: &Controllers,
     min_wall: Duration,
-) -> anyhow::Result<Throughput> {
+) -> Result<Throughput, ThroughputError> {
     let mut row = Throughput {
         scenario: scenario.name.clone(),
         method,
@@ -172,12 +170,26 @@ pub fn load_average() -> Option<String> {
     (fields.len() == 3).then(|| fields.join(" "))
 }
 
+/// Why a throughput measurement failed.
+#[derive(Debug, thiserror::Error)]
+pub enum ThroughputError {
+    /// The embedded controllers did not parse (a build defect).
+    #[error("the embedded controllers: {0}")]
+    Controllers(crate::fuzzy::FllError),
+    /// A scenario file did not load.
+    #[error(transparent)]
+    Scenario(#[from] crate::scenario::ScenarioError),
+    /// The navigator could not use the controllers.
+    #[error(transparent)]
+    Bind(#[from] crate::nav::BindError),
+}
+
 /// Why a scaling measurement failed.
 #[derive(Debug, thiserror::Error)]
 pub enum ScalingError {
     /// The batch refused its configuration.
-    #[error("{0:#}")]
-    Batch(anyhow::Error),
+    #[error(transparent)]
+    Batch(#[from] super::runner::BatchError),
     /// Two thread counts gave different rows: the batch is not deterministic.
     #[error("the batch on {threads} threads gave other rows than on {first} threads")]
     RowsDiffer { threads: usize, first: usize },

@@ -58,14 +58,15 @@ pub enum ScenarioError {
     #[error("{0}")]
     Invalid(Diagnostic),
     /// The file could not be read or written.
-    #[error("{origin}: {action}: {cause}")]
+    #[error("{origin}: {action}")]
     Io {
         /// The path involved.
         origin: String,
         /// What was being done ("cannot read", "cannot write", …).
         action: &'static str,
-        /// The OS error. Part of the message rather than a `source`, so error chains
-        /// (`anyhow`'s `{:#}`) do not print it twice.
+        /// The OS error, kept as the error's source: a chain (`anyhow`'s `{:#}`,
+        /// [`crate::error_chain`]) prints it once, and a caller can inspect its kind.
+        #[source]
         cause: std::io::Error,
     },
 }

@@ -381,7 +381,11 @@ pub fn export_fll_file(app: &mut App, kind: ControllerKind, path: &Path) {
             app.inform(format!("exported {}", path.display()));
             app.tuning.fll_path = Some(path.to_path_buf());
         }
-        Err(e) => app.report(format!("cannot export {}: {e}", path.display())),
+        Err(e) => app.report(format!(
+            "cannot export {}: {}",
+            path.display(),
+            crate::error_chain(&e)
+        )),
     }
 }
 
