@@ -544,6 +544,8 @@ pub struct World {
     obstacles: Vec<Obstacle>,
     colliders: Vec<Collider>,
     bvh: Bvh,
+    /// Obstacles that got no shape, with why: kept so that nothing is left out silently.
+    skipped: Vec<(usize, ShapeError)>,
 }
 
 impl fmt::Debug for World {
@@ -552,6 +554,7 @@ impl fmt::Debug for World {
             .field("arena", &self.arena)
             .field("obstacles", &self.obstacles)
             .field("shape_count", &self.colliders.len())
+            .field("skipped", &self.skipped)
             .finish()
     }
 }
@@ -559,12 +562,15 @@ impl fmt::Debug for World {
 impl World {
     /// Builds the shapes of every obstacle and of the four arena walls, and a BVH over them.
     /// Obstacles that fail [`ObstacleShape::validate`] are kept in `obstacles()` but get no
-    /// shape (they would poison the BVH with NaN); use [`World::try_new`] to reject them.
+    /// shape (they would poison the BVH with NaN) and are listed by [`World::skipped`]; use
+    /// [`World::try_new`] to reject them instead.
     pub fn new(arena: Arena, obstacles: Vec<Obstacle>) -> World {
         let mut colliders = Vec::with_capacity(obstacles.len() + 4);
+        let mut skipped = Vec::new();
         for (index, obstacle) in obstacles.iter().enumerate() {
-            if obstacle.shape.validate().is_ok() {
-                colliders.push(Self::collider(&obstacle.shape, Some(index)));
+            match obstacle.shape.validate() {
+                Ok(()) => colliders.push(Self::collider(&obstacle.shape, Some(index))),
+                Err(why) => skipped.push((index, why)),
             }
         }
         if arena.min.is_finite() && arena.max.is_finite() {
@@ -579,7 +585,14 @@ impl World {
             obstacles,
             colliders,
             bvh,
+            skipped,
         }
+    }
+
+    /// The obstacles that were left out of the queries because their shape is invalid (index
+    /// into [`World::obstacles`], and why); empty for a validated configuration.
+    pub fn skipped(&self) -> &[(usize, ShapeError)] {
+        &self.skipped
     }
 
     /// Like [`World::new`] but fails on the first invalid obstacle (its index) or arena.
@@ -796,6 +809,28 @@ mod tests {
             DVec2::new(1.5, 0.0),
             DVec2::new(4.0, 0.0)
         ));
+    }
+
+    #[test]
+    fn an_invalid_obstacle_is_listed_as_skipped_not_dropped_silently() {
+        let arena = Arena {
+            min: DVec2::ZERO,
+            max: DVec2::new(10.0, 10.0),
+            wall_thickness: 0.1,
+        };
+        let good = Obstacle::new(ObstacleShape::Circle {
+            center: DVec2::new(5.0, 5.0),
+            radius: 1.0,
+        });
+        let bad = Obstacle::new(ObstacleShape::Circle {
+            center: DVec2::new(2.0, 2.0),
+            radius: -1.0,
+        });
+        let world = World::new(arena, vec![good, bad]);
+        assert_eq!(world.obstacles().len(), 2);
+        assert_eq!(world.skipped().len(), 1);
+        assert_eq!(world.skipped()[0].0, 1);
+        assert!(World::new(arena, Vec::new()).skipped().is_empty());
     }
 
     #[test]
