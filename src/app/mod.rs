@@ -3,7 +3,6 @@
 //! [`App`]; the runner ([`runner`]) steps the simulation at its fixed dt, decoupled from the
 //! frame rate; the window ([`window`]) owns the event loop, the wgpu surface and the clock.
 
-pub mod camera;
 pub mod editor;
 pub mod live;
 pub mod runner;

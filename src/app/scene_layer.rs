@@ -14,7 +14,7 @@
 //!   largest thing it would shade (about 45 % of the window's egui pixels); a copy is a
 //!   memcpy.
 
-use crate::render::{Camera as RenderCamera, GhostView, RenderOptions, SceneRenderer, SceneView};
+use crate::render::{Camera, GhostView, RenderOptions, SceneRenderer, SceneView};
 
 use super::state::App;
 
@@ -304,14 +304,15 @@ impl SceneLayer {
     }
 }
 
-/// The renderer's pixel camera for the app's point camera.
-pub fn render_camera(app: &App, pixels_per_point: f32, size: [u32; 2]) -> RenderCamera {
-    RenderCamera {
-        center_in_world: app.camera.centre,
-        pixels_per_metre: app.camera.points_per_metre * f64::from(pixels_per_point),
-        viewport_origin: glam::DVec2::ZERO,
-        viewport_size: glam::DVec2::new(f64::from(size[0]), f64::from(size[1])),
-    }
+/// The renderer's pixel camera for the app's point camera, drawing into a texture of `size`
+/// pixels (the scene rectangle's size rounded to whole pixels, its origin at 0).
+pub fn render_camera(app: &App, pixels_per_point: f32, size: [u32; 2]) -> Camera {
+    let mut camera = app.camera.scaled(f64::from(pixels_per_point));
+    camera.set_viewport(
+        glam::DVec2::ZERO,
+        glam::DVec2::new(f64::from(size[0]), f64::from(size[1])),
+    );
+    camera
 }
 
 /// What the egui pass asks the scene layer to draw next.

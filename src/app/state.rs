@@ -9,7 +9,6 @@ use crate::fuzzy::Engine;
 use crate::nav::{ControllerKind, Controllers, Method};
 use crate::scenario::{Scenario, ScenarioError};
 
-use super::camera::Camera;
 use super::editor::Editor;
 use super::runner::{Runner, Speed};
 use super::scene_layer::{SceneImage, SceneRequest};
@@ -59,7 +58,7 @@ pub struct App {
     pub runner: Runner,
     built_revision: u64,
     /// The view of the central area.
-    pub camera: Camera,
+    pub camera: crate::render::Camera,
     /// While set, the camera keeps the whole arena in view (after opening a file, or the Fit
     /// button); panning or zooming clears it.
     pub fit_requested: bool,
@@ -133,7 +132,12 @@ impl App {
             compare: false,
             runner,
             built_revision: 0,
-            camera: Camera::default(),
+            // The paper's 12 × 8 m arena at 60 points per metre until the first frame fits it.
+            camera: crate::render::Camera::centered(
+                crate::sim::DVec2::new(6.0, 4.0),
+                60.0,
+                crate::sim::DVec2::ZERO,
+            ),
             fit_requested: true,
             notice: None,
             pending: None,

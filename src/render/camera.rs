@@ -1,8 +1,11 @@
-//! The 2D camera: which part of the world is shown in which part of the target, in pixels.
+//! The 2D camera: which part of the world is shown in which part of the target. The one camera
+//! of the product: the renderer draws through it in device pixels, the window pans, zooms and
+//! picks through it in egui points, and [`Camera::scaled`] turns one into the other.
 //!
-//! World coordinates are metres with +y up; screen coordinates are pixels from the viewport's
-//! top-left corner with +y down. The camera is a uniform scale (`pixels_per_metre`) about a world
-//! centre, so lines extruded by a fixed number of pixels stay readable at any zoom.
+//! World coordinates are metres with +y up; screen coordinates are pixels (or points) from the
+//! target's top-left corner with +y down. The camera is a uniform scale (`pixels_per_metre`)
+//! about a world centre, so lines extruded by a fixed number of pixels stay readable at any
+//! zoom.
 
 use glam::DVec2;
 
@@ -88,9 +91,38 @@ impl Camera {
         self.center_in_world + DVec2::new(relative.x, -relative.y) / self.pixels_per_metre
     }
 
-    /// Moves the view by a drag of `delta_px` screen pixels: the world follows the pointer.
-    pub fn pan_by_pixels(&mut self, delta_px: DVec2) {
-        self.center_in_world -= DVec2::new(delta_px.x, -delta_px.y) / self.pixels_per_metre;
+    /// Moves the view by a drag of `delta` screen units: the world follows the pointer.
+    pub fn pan(&mut self, delta: DVec2) {
+        self.center_in_world -= DVec2::new(delta.x, -delta.y) / self.pixels_per_metre;
+    }
+
+    /// Puts the viewport at `origin` with `size` (screen units), keeping centre and zoom: the
+    /// window's scene rectangle moves and resizes with its panels.
+    pub fn set_viewport(&mut self, origin: DVec2, size: DVec2) {
+        self.viewport_origin = origin;
+        self.viewport_size = size;
+    }
+
+    /// Shows the world box `[min, max]` whole in the current viewport at 95 % of its size
+    /// (the window's Fit), centred.
+    pub fn frame(&mut self, min: DVec2, max: DVec2) {
+        let size = (max - min).max(DVec2::splat(1e-3));
+        let scale = (self.viewport_size / size).min_element() * 0.95;
+        if scale.is_finite() && scale > 0.0 {
+            self.pixels_per_metre = scale.clamp(ZOOM_LIMITS.0, ZOOM_LIMITS.1);
+        }
+        self.center_in_world = (min + max) * 0.5;
+    }
+
+    /// The same view with every screen length multiplied by `factor`: the window's camera is
+    /// in egui points, and `scaled(pixels_per_point)` is the renderer's pixel camera.
+    pub fn scaled(&self, factor: f64) -> Camera {
+        Camera {
+            center_in_world: self.center_in_world,
+            pixels_per_metre: self.pixels_per_metre * factor,
+            viewport_origin: self.viewport_origin * factor,
+            viewport_size: self.viewport_size * factor,
+        }
     }
 
     /// Multiplies the zoom by `factor` keeping the world point under `anchor_in_screen` fixed,
@@ -103,7 +135,7 @@ impl Camera {
         self.pixels_per_metre =
             (self.pixels_per_metre * factor).clamp(ZOOM_LIMITS.0, ZOOM_LIMITS.1);
         let moved_in_screen = self.screen_from_world(anchor_in_world);
-        self.pan_by_pixels(anchor_in_screen - moved_in_screen);
+        self.pan(anchor_in_screen - moved_in_screen);
     }
 
     /// The world box visible in the viewport, `(min, max)`.
@@ -168,9 +200,33 @@ mod tests {
         camera.zoom_at(anchor, 2.5);
         let after = camera.world_from_screen(anchor);
         assert!((before - after).length() < 1e-9);
-        camera.pan_by_pixels(DVec2::new(10.0, 0.0));
+        camera.pan(DVec2::new(10.0, 0.0));
         assert!(
             (camera.world_from_screen(anchor + DVec2::new(10.0, 0.0)) - before).length() < 1e-9
         );
+    }
+
+    #[test]
+    fn frame_shows_the_whole_box_inside_a_moved_viewport() {
+        let mut camera = Camera::centered(DVec2::new(6.0, 4.0), 60.0, DVec2::ZERO);
+        camera.set_viewport(DVec2::new(100.0, 50.0), DVec2::new(800.0, 600.0));
+        camera.frame(DVec2::ZERO, DVec2::new(12.0, 8.0));
+        for corner in [DVec2::ZERO, DVec2::new(12.0, 8.0)] {
+            let s = camera.screen_from_world(corner);
+            assert!(s.x >= 100.0 && s.x <= 900.0, "{s}");
+            assert!(s.y >= 50.0 && s.y <= 650.0, "{s}");
+        }
+        assert!((camera.pixels_per_metre - 800.0 / 12.0 * 0.95).abs() < 1e-9);
+    }
+
+    #[test]
+    fn a_scaled_camera_lands_every_point_at_the_scaled_position() {
+        let mut camera = Camera::centered(DVec2::new(2.0, 3.0), 50.0, DVec2::new(640.0, 400.0));
+        camera.set_viewport(DVec2::new(230.0, 30.0), DVec2::new(640.0, 400.0));
+        let pixels = camera.scaled(1.5);
+        for p in [DVec2::ZERO, DVec2::new(5.0, -1.0)] {
+            let a = camera.screen_from_world(p) * 1.5;
+            assert!((pixels.screen_from_world(p) - a).length() < 1e-9);
+        }
     }
 }

@@ -4,11 +4,11 @@
 
 use egui::{Color32, Pos2, Rect, Sense, Shape, Stroke, StrokeKind, Ui, Vec2};
 
-use crate::app::camera::{Camera, Viewport};
 use crate::app::editor::{self, Editor, Handle, Selection, Tool, shapes};
 use crate::app::runner::Run;
 use crate::app::scene_layer::{SceneImage, SceneRequest};
 use crate::app::state::App;
+use crate::render::Camera;
 use crate::scenario::{ObstacleSpec, Scenario};
 use crate::sim::{Behaviour, DVec2};
 
@@ -40,44 +40,40 @@ pub fn behaviour_colour(behaviour: Option<Behaviour>) -> Color32 {
     }
 }
 
-/// Converts between the camera and egui's screen points for one frame.
+/// The camera placed on the scene's rectangle for one frame, in egui's screen points.
 #[derive(Clone, Copy)]
 pub struct View {
-    /// The camera.
+    /// The camera, its viewport the scene rectangle.
     pub camera: Camera,
-    /// The screen rectangle.
-    pub viewport: Viewport,
 }
 
 impl View {
     /// A view of `rect` through `camera`.
-    pub fn new(camera: Camera, rect: Rect) -> View {
-        View {
-            camera,
-            viewport: Viewport {
-                min: DVec2::new(f64::from(rect.min.x), f64::from(rect.min.y)),
-                size: DVec2::new(f64::from(rect.width()), f64::from(rect.height())),
-            },
-        }
+    pub fn new(mut camera: Camera, rect: Rect) -> View {
+        camera.set_viewport(
+            DVec2::new(f64::from(rect.min.x), f64::from(rect.min.y)),
+            DVec2::new(f64::from(rect.width()), f64::from(rect.height())),
+        );
+        View { camera }
     }
 
     /// Screen position of a world point.
     pub fn screen(&self, point_in_world: DVec2) -> Pos2 {
-        let s = self.camera.screen_from_world(self.viewport, point_in_world);
+        let s = self.camera.screen_from_world(point_in_world);
         Pos2::new(s.x as f32, s.y as f32)
     }
 
     /// World point under a screen position.
     pub fn world(&self, point_on_screen: Pos2) -> DVec2 {
-        self.camera.world_from_screen(
-            self.viewport,
-            DVec2::new(f64::from(point_on_screen.x), f64::from(point_on_screen.y)),
-        )
+        self.camera.world_from_screen(DVec2::new(
+            f64::from(point_on_screen.x),
+            f64::from(point_on_screen.y),
+        ))
     }
 
     /// A length in metres as screen points.
     pub fn points(&self, metres: f64) -> f32 {
-        (metres * self.camera.points_per_metre) as f32
+        (metres * self.camera.pixels_per_metre) as f32
     }
 }
 
@@ -87,9 +83,8 @@ pub fn scene_ui(ui: &mut Ui, app: &mut App) -> bool {
     let (rect, response) = ui.allocate_exact_size(ui.available_size(), Sense::click_and_drag());
     if app.fit_requested && rect.width() > 10.0 && rect.height() > 10.0 {
         let arena = app.scenario().arena;
-        let view = View::new(app.camera, rect);
-        app.camera
-            .fit(view.viewport, arena.min.to_dvec2(), arena.max.to_dvec2());
+        app.camera = View::new(app.camera, rect).camera;
+        app.camera.frame(arena.min.to_dvec2(), arena.max.to_dvec2());
     }
     app.scene_rect = Some(rect);
     let pixels_per_point = ui.ctx().pixels_per_point();
@@ -139,6 +134,7 @@ pub fn scene_ui(ui: &mut Ui, app: &mut App) -> bool {
 }
 
 fn handle_pointer(ui: &Ui, response: &egui::Response, rect: Rect, app: &mut App) {
+    app.camera = View::new(app.camera, rect).camera;
     let view = View::new(app.camera, rect);
     let (space, pressed, down, released, scroll, zoom) = ui.input(|i| {
         (
@@ -167,15 +163,12 @@ fn handle_pointer(ui: &Ui, response: &egui::Response, rect: Rect, app: &mut App)
         if (factor - 1.0).abs() > 1e-6
             && let Some(at) = response.hover_pos()
         {
-            app.camera.zoom_at(
-                view.viewport,
-                DVec2::new(f64::from(at.x), f64::from(at.y)),
-                factor,
-            );
+            app.camera
+                .zoom_at(DVec2::new(f64::from(at.x), f64::from(at.y)), factor);
             app.fit_requested = false;
         }
     }
-    let tolerance = PICK_POINTS / app.camera.points_per_metre;
+    let tolerance = PICK_POINTS / app.camera.pixels_per_metre;
     let pointer = response.interact_pointer_pos().or(response.hover_pos());
     let Some(pointer) = pointer else {
         return;
