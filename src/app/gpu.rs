@@ -7,12 +7,13 @@ use std::sync::Arc;
 use winit::event_loop::ActiveEventLoop;
 use winit::window::Window;
 
+use super::options::{Present, ScenePath, WindowOptions};
 use super::scene_layer::{SceneImage, SceneLayer};
 use super::state::App;
 use super::window::WindowError;
 use crate::render::pipeline::colour_pass;
 
-/// Where one frame's painting spent its time, for `FUZZYNAV_FRAME_STATS`.
+/// Where one frame's painting spent its time, for the frame statistics.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct PaintTimes {
     /// Waiting for the next surface texture.
@@ -36,24 +37,25 @@ pub struct Gpu {
     config: wgpu::SurfaceConfiguration,
     egui: egui_wgpu::Renderer,
     scene: SceneLayer,
-    /// `FUZZYNAV_SCENE=egui` paints the scene with egui shapes instead of the GPU renderer.
+    /// Whether the GPU renderer draws the scene (not with [`ScenePath::Egui`]).
     scene_enabled: bool,
     max_texture_side: usize,
+    /// Whether the adapter is a software rasteriser (the window then draws lean plots).
+    software: bool,
 }
 
-/// MSAA samples of a scene layer drawing in `format`: `FUZZYNAV_MSAA` (1 or 4) if set, else 4
-/// on a GPU and 1 on a software rasteriser (lavapipe spends most of a frame resolving 4x at
-/// window size).
-fn scene_samples(adapter: &wgpu::Adapter, format: wgpu::TextureFormat) -> u32 {
+/// MSAA samples of a scene layer drawing in `format`: the options' if set, else 4 on a GPU
+/// and 1 on a software rasteriser (lavapipe spends most of a frame resolving 4x at window
+/// size).
+fn scene_samples(adapter: &wgpu::Adapter, format: wgpu::TextureFormat, msaa: Option<u32>) -> u32 {
     let supported = adapter
         .get_texture_format_features(format)
         .flags
         .sample_count_supported(4);
-    let wanted = match std::env::var("FUZZYNAV_MSAA").ok().as_deref() {
-        Some("1") => 1,
-        Some("4") => 4,
-        _ if adapter.get_info().device_type == wgpu::DeviceType::Cpu => 1,
-        _ => 4,
+    let wanted = match msaa {
+        Some(samples) => samples,
+        None if adapter.get_info().device_type == wgpu::DeviceType::Cpu => 1,
+        None => 4,
     };
     if wanted == 4 && supported { 4 } else { 1 }
 }
@@ -65,6 +67,7 @@ impl Gpu {
         event_loop: &ActiveEventLoop,
         window: Arc<Window>,
         size: [u32; 2],
+        options: &WindowOptions,
     ) -> Result<Gpu, WindowError> {
         let descriptor = wgpu::InstanceDescriptor::new_with_display_handle(Box::new(
             event_loop.owned_display_handle(),
@@ -95,10 +98,10 @@ impl Gpu {
             egui_wgpu::preferred_framebuffer_format(&capabilities.formats).map_err(|_| {
                 WindowError::Setup("the window surface offers no pixel format".to_owned())
             })?;
-        let wanted = match std::env::var("FUZZYNAV_PRESENT").ok().as_deref() {
-            Some("immediate") => wgpu::PresentMode::Immediate,
-            Some("mailbox") => wgpu::PresentMode::Mailbox,
-            _ => wgpu::PresentMode::Fifo,
+        let wanted = match options.present {
+            Present::Immediate => wgpu::PresentMode::Immediate,
+            Present::Mailbox => wgpu::PresentMode::Mailbox,
+            Present::Fifo => wgpu::PresentMode::Fifo,
         };
         let present_mode = if capabilities.present_modes.contains(&wanted) {
             wanted
@@ -110,7 +113,7 @@ impl Gpu {
         // otherwise egui shows it as an image.
         let copy_into_surface = capabilities.usages.contains(wgpu::TextureUsages::COPY_DST)
             && format.add_srgb_suffix().is_srgb()
-            && std::env::var("FUZZYNAV_SCENE").map_or(true, |v| v != "image");
+            && options.scene != ScenePath::Image;
         let config = wgpu::SurfaceConfiguration {
             usage: if copy_into_surface {
                 wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_DST
@@ -138,17 +141,17 @@ impl Gpu {
                 msaa_samples: 1,
                 // Dithering costs a noise computation per pixel, which a software rasteriser
                 // feels at window size; banding is not visible in this flat UI.
-                dithering: std::env::var("FUZZYNAV_DITHERING").is_ok_and(|v| v == "1"),
+                dithering: options.dithering,
                 ..Default::default()
             },
         );
-        crate::app::ui::choose_lean_plots(adapter.get_info().device_type == wgpu::DeviceType::Cpu);
+        let software = adapter.get_info().device_type == wgpu::DeviceType::Cpu;
         let max_texture_side = device.limits().max_texture_dimension_2d as usize;
         let scene = if copy_into_surface {
-            let samples = scene_samples(&adapter, format.add_srgb_suffix());
+            let samples = scene_samples(&adapter, format.add_srgb_suffix(), options.msaa);
             SceneLayer::composited(&adapter, &device, samples, format)
         } else {
-            let samples = scene_samples(&adapter, super::scene_layer::SCENE_FORMAT);
+            let samples = scene_samples(&adapter, super::scene_layer::SCENE_FORMAT, options.msaa);
             SceneLayer::new(&adapter, &device, samples)
         };
         Ok(Gpu {
@@ -158,9 +161,15 @@ impl Gpu {
             config,
             egui,
             scene,
-            scene_enabled: std::env::var("FUZZYNAV_SCENE").map_or(true, |v| v != "egui"),
+            scene_enabled: options.scene != ScenePath::Egui,
             max_texture_side,
+            software,
         })
+    }
+
+    /// Whether the adapter is a software rasteriser.
+    pub fn software(&self) -> bool {
+        self.software
     }
 
     /// The largest texture egui may upload.

@@ -5,11 +5,13 @@
 
 pub mod editor;
 pub mod live;
+pub mod options;
 pub mod runner;
 pub mod scene_layer;
 pub mod state;
 pub mod ui;
 
+pub use options::WindowOptions;
 pub use state::App;
 pub mod gpu;
 pub mod window;

@@ -96,6 +96,9 @@ pub struct App {
     /// then skip their own background fill, which on a software rasteriser saves shading
     /// every pixel of the window once more per frame.
     pub panels_on_cleared_frame: bool,
+    /// Plots without grid and background (see [`crate::app::ui::lean_plots`]); the window
+    /// sets it from its options and adapter.
+    pub lean_plots: bool,
 }
 
 /// Why the window could not start on a scenario.
@@ -154,6 +157,7 @@ impl App {
             scene_rect: None,
             scene_image: None,
             panels_on_cleared_frame: false,
+            lean_plots: false,
         })
     }
 

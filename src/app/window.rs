@@ -2,7 +2,7 @@
 //! egui-wgpu for painting. Each frame runs [`App::ui`] once (which advances the simulation by
 //! the real time elapsed), renders the scene layer, paints egui and presents.
 //!
-//! `FUZZYNAV_FRAME_STATS=1` prints the mean and 95th-percentile frame interval and frame
+//! [`WindowOptions::frame_stats`] prints the mean and 95th-percentile frame interval and frame
 //! work time every few seconds, to check the window holds 60 fps.
 
 use std::sync::Arc;
@@ -14,6 +14,7 @@ use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
 use winit::window::{Window, WindowId};
 
 use super::gpu::{self, Gpu, PaintTimes};
+use super::options::WindowOptions;
 use super::state::App;
 
 /// What to do when the window cannot start: the message names the packages to install.
@@ -31,7 +32,7 @@ pub enum WindowError {
     Setup(String),
 }
 
-/// Frame timing collected for `FUZZYNAV_FRAME_STATS`.
+/// Frame timing collected for [`WindowOptions::frame_stats`].
 struct FrameStats {
     enabled: bool,
     /// Sums (ms) of: egui pass (UI + stepping), acquire, tessellate, encode, submit + present.
@@ -45,9 +46,9 @@ struct FrameStats {
 }
 
 impl FrameStats {
-    fn new() -> FrameStats {
+    fn new(enabled: bool) -> FrameStats {
         FrameStats {
-            enabled: std::env::var("FUZZYNAV_FRAME_STATS").is_ok_and(|v| v != "0"),
+            enabled,
             phase_sums: [0.0; 5],
             last_counts: (0, 0),
             intervals_ms: Vec::new(),
@@ -139,10 +140,11 @@ struct Shell {
     running: Option<Running>,
     error: Option<WindowError>,
     stats: FrameStats,
+    options: WindowOptions,
 }
 
-/// Opens the window on `app` and runs until it is closed.
-pub fn run(mut app: App) -> Result<(), WindowError> {
+/// Opens the window on `app`, drawn as `options` say, and runs until it is closed.
+pub fn run(mut app: App, options: WindowOptions) -> Result<(), WindowError> {
     app.panels_on_cleared_frame = true;
     let event_loop = EventLoop::new().map_err(|e| {
         WindowError::Setup(format!(
@@ -152,7 +154,7 @@ pub fn run(mut app: App) -> Result<(), WindowError> {
     })?;
     event_loop.set_control_flow(ControlFlow::Wait);
     let context = egui::Context::default();
-    if std::env::var("FUZZYNAV_FEATHERING").is_ok_and(|v| v == "0") {
+    if !options.feathering {
         context.tessellation_options_mut(|o| o.feathering = false);
     }
     let mut shell = Shell {
@@ -160,7 +162,8 @@ pub fn run(mut app: App) -> Result<(), WindowError> {
         context,
         running: None,
         error: None,
-        stats: FrameStats::new(),
+        stats: FrameStats::new(options.frame_stats),
+        options,
     };
     event_loop
         .run_app(&mut shell)
@@ -182,7 +185,14 @@ impl Shell {
                 .map_err(|e| WindowError::Setup(format!("cannot create the window: {e}")))?,
         );
         let size = window.inner_size();
-        let gpu = gpu::Gpu::for_window(event_loop, window.clone(), [size.width, size.height])?;
+        let gpu = gpu::Gpu::for_window(
+            event_loop,
+            window.clone(),
+            [size.width, size.height],
+            &self.options,
+        )?;
+        // Lean plots on a software rasteriser unless the options say otherwise.
+        self.app.lean_plots = self.options.lean_plots.unwrap_or(gpu.software());
         let egui_state = egui_winit::State::new(
             self.context.clone(),
             egui::ViewportId::ROOT,

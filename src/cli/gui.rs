@@ -6,6 +6,7 @@ use std::path::PathBuf;
 use anyhow::Context as _;
 
 use crate::app::App;
+use crate::app::options::{Present, ScenePath, WindowOptions};
 use crate::app::runner::Speed;
 use crate::scenario::Scenario;
 
@@ -20,6 +21,59 @@ pub struct GuiArgs {
     /// Open paused instead of driving at once.
     #[arg(long)]
     pub paused: bool,
+    /// How the scene is drawn (default composited, or FUZZYNAV_SCENE): the wgpu image
+    /// composited into the frame, always as an egui image, or painted with egui shapes.
+    #[arg(long, value_parser = ["composited", "image", "egui"])]
+    pub scene: Option<String>,
+    /// Plots without grid and background (default: on a software rasteriser only, or
+    /// FUZZYNAV_LEAN_PLOTS=1|0).
+    #[arg(long, value_parser = ["on", "off"])]
+    pub lean_plots: Option<String>,
+    /// MSAA samples of the scene (default: 4 on a GPU, 1 on a software rasteriser, or
+    /// FUZZYNAV_MSAA).
+    #[arg(long, value_parser = ["1", "4"])]
+    pub msaa: Option<String>,
+    /// Present mode (default fifo, or FUZZYNAV_PRESENT).
+    #[arg(long, value_parser = ["fifo", "immediate", "mailbox"])]
+    pub present: Option<String>,
+    /// Turn off egui's anti-aliasing feathering (or FUZZYNAV_FEATHERING=0).
+    #[arg(long)]
+    pub no_feathering: bool,
+    /// Turn on egui's dithering (or FUZZYNAV_DITHERING=1).
+    #[arg(long)]
+    pub dithering: bool,
+    /// Print frame-time statistics every few seconds (or FUZZYNAV_FRAME_STATS=1).
+    #[arg(long)]
+    pub frame_stats: bool,
+}
+
+impl GuiArgs {
+    /// The window's options: the environment's switches, then the flags over them.
+    pub fn window_options(&self) -> WindowOptions {
+        let mut options = WindowOptions::from_env();
+        match self.scene.as_deref() {
+            Some("image") => options.scene = ScenePath::Image,
+            Some("egui") => options.scene = ScenePath::Egui,
+            Some(_) => options.scene = ScenePath::Composited,
+            None => {}
+        }
+        if let Some(lean) = self.lean_plots.as_deref() {
+            options.lean_plots = Some(lean == "on");
+        }
+        if let Some(samples) = self.msaa.as_deref() {
+            options.msaa = samples.parse().ok();
+        }
+        match self.present.as_deref() {
+            Some("immediate") => options.present = Present::Immediate,
+            Some("mailbox") => options.present = Present::Mailbox,
+            Some(_) => options.present = Present::Fifo,
+            None => {}
+        }
+        options.feathering &= !self.no_feathering;
+        options.dithering |= self.dithering;
+        options.frame_stats |= self.frame_stats;
+        options
+    }
 }
 
 impl Default for GuiArgs {
@@ -29,12 +83,20 @@ impl Default for GuiArgs {
             scenario: None,
             speed: 1.0,
             paused: false,
+            scene: None,
+            lean_plots: None,
+            msaa: None,
+            present: None,
+            no_feathering: false,
+            dithering: false,
+            frame_stats: false,
         }
     }
 }
 
 /// Opens the window; returns when it is closed.
 pub fn run(args: GuiArgs) -> anyhow::Result<()> {
+    let options = args.window_options();
     let path = args
         .scenario
         .unwrap_or_else(|| PathBuf::from(super::DEFAULT_SCENARIO));
@@ -46,6 +108,6 @@ pub fn run(args: GuiArgs) -> anyhow::Result<()> {
         Speed::Fastest
     };
     app.runner.playing = !args.paused;
-    crate::app::window::run(app)?;
+    crate::app::window::run(app, options)?;
     Ok(())
 }

@@ -12,12 +12,13 @@ use fuzzynav::scenario::Scenario;
 pub const SCENARIO: &str = "scenarios/complex_field_deep_trap.ron";
 
 pub fn app() -> App {
-    // As the window on a software rasteriser (which the snapshots are rendered on): no plot
-    // grids. Every test starts here, so the process-wide choice is the same for all.
-    fuzzynav::app::ui::choose_lean_plots(true);
     let path = PathBuf::from(SCENARIO);
     let scenario = Scenario::load(&path).expect("the default scenario loads");
-    App::new(scenario, Some(path)).expect("the app starts")
+    let mut app = App::new(scenario, Some(path)).expect("the app starts");
+    // As the window on a software rasteriser (which the snapshots are rendered on): no plot
+    // grids.
+    app.lean_plots = true;
+    app
 }
 
 pub fn harness(app: App) -> Harness<'static, App> {

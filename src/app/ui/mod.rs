@@ -18,41 +18,31 @@ use crate::sim::{Behaviour, Outcome, TimeoutReason};
 
 const ERROR: Color32 = Color32::from_rgb(255, 110, 110);
 
-static LEAN_PLOTS: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
-
-/// Whether plots are drawn lean (no grid lines, no background fill, only a thin frame):
-/// `FUZZYNAV_LEAN_PLOTS=1|0` if set, else what the window chose at start-up (see
-/// [`choose_lean_plots`]), else not. Every pixel egui shades costs a software rasteriser
-/// (lavapipe) dearly, and the plots' backgrounds alone were a third of the window's egui
-/// pixels; the grid roughly doubled what a plot's lines cost.
-pub fn lean_plots() -> bool {
-    *LEAN_PLOTS.get_or_init(|| lean_plots_from_env().unwrap_or(false))
+/// Where the frame's plot style is kept in egui's memory (see [`lean_plots`]).
+fn lean_plots_id() -> egui::Id {
+    egui::Id::unique("fuzzynav lean plots")
 }
 
-/// Called once by the window when it knows its adapter: full plots on a GPU, lean ones on a
-/// software rasteriser, unless `FUZZYNAV_LEAN_PLOTS` says otherwise. Later calls change
-/// nothing.
-pub fn choose_lean_plots(software_rasteriser: bool) {
-    let _ = LEAN_PLOTS.set(lean_plots_from_env().unwrap_or(software_rasteriser));
-}
-
-fn lean_plots_from_env() -> Option<bool> {
-    match std::env::var("FUZZYNAV_LEAN_PLOTS").ok().as_deref() {
-        Some("1") => Some(true),
-        Some("0") => Some(false),
-        _ => None,
-    }
+/// Whether plots are drawn lean (no grid lines, no background fill, only a thin frame), as
+/// [`App::lean_plots`] says; [`App::ui`] puts the flag into egui's memory each frame, so the
+/// plot helpers need no extra argument and there is no process-wide setting. Every pixel
+/// egui shades costs a software rasteriser (lavapipe) dearly: the plots' backgrounds alone
+/// were a third of the window's egui pixels, and the grid roughly doubled a plot's lines.
+pub fn lean_plots(ui: &Ui) -> bool {
+    ui.ctx()
+        .data(|d| d.get_temp::<bool>(lean_plots_id()))
+        .unwrap_or(false)
 }
 
 /// `plot` in the window's plot style (see [`lean_plots`]).
-pub fn styled_plot(plot: egui_plot::Plot<'_>) -> egui_plot::Plot<'_> {
-    let full = !lean_plots();
+pub fn styled_plot<'a>(ui: &Ui, plot: egui_plot::Plot<'a>) -> egui_plot::Plot<'a> {
+    let full = !lean_plots(ui);
     plot.show_grid(full).show_background(full)
 }
 
 /// Draws the thin frame a lean plot has in place of its background, once it is shown.
 pub fn frame_lean_plot<R>(ui: &Ui, response: &egui_plot::PlotResponse<R>) {
-    if lean_plots() {
+    if lean_plots(ui) {
         ui.painter().rect_stroke(
             *response.transform.frame(),
             2,
@@ -67,6 +57,8 @@ impl App {
     /// shortcuts, then draws every panel.
     pub fn ui(&mut self, ui: &mut Ui) {
         let dt = ui.input(|i| i.stable_dt);
+        let lean = self.lean_plots;
+        ui.ctx().data_mut(|d| d.insert_temp(lean_plots_id(), lean));
         self.sync_simulation();
         self.runner.advance(f64::from(dt));
         self.shortcuts(ui);

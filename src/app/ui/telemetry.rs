@@ -32,8 +32,8 @@ const STRIP_MIN_SPAN_S: f64 = 10.0;
 
 /// One plot of the telemetry strip at the strip's size (less its title line), in the
 /// window's plot style, with 1-2-5 tick steps and the mouse wheel not panning it.
-fn strip_plot(id: &'static str, width: f32, height: f32) -> Plot<'static> {
-    super::styled_plot(Plot::new(id))
+fn strip_plot(ui: &Ui, id: &'static str, width: f32, height: f32) -> Plot<'static> {
+    super::styled_plot(ui, Plot::new(id))
         .include_x(0.0)
         .include_x(STRIP_MIN_SPAN_S)
         .x_grid_spacer(uniform_grid_spacer(nice_steps))
@@ -109,7 +109,7 @@ pub fn telemetry_ui(ui: &mut Ui, primary: &Run, ghost: Option<&Run>) {
             ui,
             width,
             "wheel speeds ωl, ωr (rad/s)",
-            strip_plot("wheel speeds", width, height)
+            strip_plot(ui, "wheel speeds", width, height)
                 .include_y(0.0)
                 .legend(Legend::default()),
             |plot_ui| {
@@ -127,7 +127,7 @@ pub fn telemetry_ui(ui: &mut Ui, primary: &Run, ghost: Option<&Run>) {
             ui,
             width,
             "behaviour value Bv (TR 0, WF ⅓, OA ⅔, ESP 1)",
-            strip_plot("behaviour value", width, height)
+            strip_plot(ui, "behaviour value", width, height)
                 .include_y(0.0)
                 .include_y(1.0),
             |plot_ui| {
@@ -143,7 +143,7 @@ pub fn telemetry_ui(ui: &mut Ui, primary: &Run, ghost: Option<&Run>) {
             ui,
             width,
             "running Lt (m), Dc (s)",
-            strip_plot("metrics", width, height)
+            strip_plot(ui, "metrics", width, height)
                 .include_y(0.0)
                 .legend(Legend::default()),
             |plot_ui| {
@@ -172,7 +172,7 @@ pub fn telemetry_ui(ui: &mut Ui, primary: &Run, ghost: Option<&Run>) {
             "running Ro (rad/s)",
             // At least 0 to 0.5 rad/s (the paper's values lie between 0.1 and 0.75), so that
             // a straight start reads as zero rather than the middle of an automatic ±5.
-            strip_plot("rate of oscillations", width, height)
+            strip_plot(ui, "rate of oscillations", width, height)
                 .include_y(0.0)
                 .include_y(0.5)
                 .legend(Legend::default()),

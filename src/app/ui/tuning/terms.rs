@@ -181,7 +181,7 @@ fn plot_ui(
     let (lo, hi) = view.range;
     let press_origin = ui.input(|i| i.pointer.press_origin());
     let margin = ((hi - lo) * 0.02).max(1e-9);
-    let plot = super::super::styled_plot(Plot::new(("term plot", view.name)))
+    let plot = super::super::styled_plot(ui, Plot::new(("term plot", view.name)))
         .height(96.0)
         .allow_drag(false)
         .allow_zoom(false)
