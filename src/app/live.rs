@@ -9,11 +9,11 @@
 use std::sync::{Arc, Mutex, MutexGuard, PoisonError};
 
 use crate::fuzzy::Engine;
-use crate::nav::proposed::{Side, behaviour, motion};
+use crate::nav::proposed::{behaviour, motion};
 use crate::nav::{
     BaselineNavigator, BindError, ControllerKind, Controllers, Method, ProposedNavigator, baseline,
 };
-use crate::sim::{Decision, NavInput, NavOverlay, Navigator, Perception};
+use crate::sim::{Decision, NavInput, NavOverlay, Navigator};
 
 /// The inputs one controller saw at the last step, with the names the navigator feeds them
 /// under (which the engine maps to its own order).
@@ -147,19 +147,13 @@ impl LiveNavigator {
         match &self.inner {
             Inner::Proposed(nav) => {
                 if let Some(p) = nav.last_perception() {
-                    published[0] = Some(behaviour_inputs(p));
-                    let sigma = match nav.side() {
-                        Side::ObstacleRight => 1.0,
-                        Side::ObstacleLeft => -1.0,
-                    };
+                    published[0] = Some(ControllerInputs {
+                        names: behaviour::INPUTS,
+                        values: behaviour::inputs(p),
+                    });
                     published[1] = Some(ControllerInputs {
                         names: motion::INPUTS,
-                        values: [
-                            nav.last_behaviour_value(),
-                            p.d_target,
-                            sigma * p.phi_target.to_degrees(),
-                            p.d_front,
-                        ],
+                        values: motion::inputs(nav.last_behaviour_value(), p, nav.side()),
                     });
                 }
             }
@@ -167,24 +161,12 @@ impl LiveNavigator {
                 if let Some(p) = nav.last_perception() {
                     published[2] = Some(ControllerInputs {
                         names: baseline::INPUTS,
-                        values: [p.d_left, p.d_front, p.d_right, p.phi_target.to_degrees()],
+                        values: baseline::inputs(p),
                     });
                 }
             }
         }
         self.link.lock().inputs = published;
-    }
-}
-
-fn behaviour_inputs(p: &Perception) -> ControllerInputs {
-    ControllerInputs {
-        names: behaviour::INPUTS,
-        values: [
-            p.n_left as f64,
-            p.n_front as f64,
-            p.n_right as f64,
-            p.phi_target.to_degrees(),
-        ],
     }
 }
 

@@ -16,6 +16,17 @@ use crate::sim::{BodyVelocity, Decision, NavInput, NavOverlay, Navigator, Percep
 
 /// Input names the VT generator must declare, in the order we feed them.
 pub const INPUTS: [&str; 4] = ["d_left", "d_front", "d_right", "phi_target_deg"];
+
+/// The virtual-target generator's input vector in [`INPUTS`] order: the group minima and the
+/// heading error in degrees (what the generator and the live explanation share).
+pub fn inputs(perception: &Perception) -> [f64; 4] {
+    [
+        perception.d_left,
+        perception.d_front,
+        perception.d_right,
+        perception.phi_target.to_degrees(),
+    ]
+}
 /// Output names of β (deg) and ρ (m).
 pub const OUTPUTS: [&str; 2] = ["beta_deg", "rho"];
 
@@ -147,12 +158,7 @@ impl BaselineNavigator {
     }
 
     fn make_virtual_target(&mut self, input: &NavInput<'_>, perception: &Perception) -> DVec2 {
-        let inputs = [
-            perception.d_left,
-            perception.d_front,
-            perception.d_right,
-            perception.phi_target.to_degrees(),
-        ];
+        let inputs = inputs(perception);
         let mut outputs = [0.0; 2];
         self.generator.evaluate(&inputs, &mut outputs);
         let mut beta = if outputs[0].is_finite() {

@@ -9,6 +9,17 @@ use crate::sim::{Behaviour, Perception};
 
 /// Input names the behaviour controller must declare, in the order we feed them.
 pub const INPUTS: [&str; 4] = ["n_left", "n_front", "n_right", "phi_target_deg"];
+
+/// The behaviour controller's input vector in [`INPUTS`] order: the three sonar-group counts
+/// and the heading error in degrees (what the controller and the live explanation share).
+pub fn inputs(perception: &Perception) -> [f64; 4] {
+    [
+        perception.n_left as f64,
+        perception.n_front as f64,
+        perception.n_right as f64,
+        perception.phi_target.to_degrees(),
+    ]
+}
 /// Output name of B_v.
 pub const OUTPUT: &str = "behaviour";
 
@@ -38,12 +49,7 @@ impl BehaviourController {
     /// leaves a gap) the engine's default is NaN; we then fall back to target reaching (0),
     /// the behaviour that needs no obstacle information.
     pub fn evaluate(&mut self, perception: &Perception) -> f64 {
-        let inputs = [
-            perception.n_left as f64,
-            perception.n_front as f64,
-            perception.n_right as f64,
-            perception.phi_target.to_degrees(),
-        ];
+        let inputs = inputs(perception);
         let mut output = [0.0];
         self.bound.evaluate(&inputs, &mut output);
         if output[0].is_finite() {

@@ -13,6 +13,18 @@ use crate::sim::{Perception, WheelSpeeds};
 
 /// Input names the motion controller must declare, in the order we feed them.
 pub const INPUTS: [&str; 4] = ["behaviour", "d_it", "phi_it_deg", "d_front"];
+
+/// The motion controller's input vector in [`INPUTS`] order: B_v, the distance to the current
+/// target, the heading error mirrored by the side latch (degrees), the front clearance. One
+/// function, so the window's live explanation sees exactly what the controller saw.
+pub fn inputs(behaviour_value: f64, perception: &Perception, side: Side) -> [f64; 4] {
+    [
+        behaviour_value,
+        perception.d_target,
+        side.sign() * perception.phi_target.to_degrees(),
+        perception.d_front,
+    ]
+}
 /// Output names of ω_l and ω_r.
 pub const OUTPUTS: [&str; 2] = ["omega_left", "omega_right"];
 /// σ is re-chosen when μ_TR(B_v) falls below this.
@@ -146,13 +158,7 @@ impl MotionController {
         self.previous_mu_tr = mu_tr;
         self.previous_mu_oa = mu_oa;
 
-        let sigma = self.side.sign();
-        let inputs = [
-            behaviour_value,
-            perception.d_target,
-            sigma * perception.phi_target.to_degrees(),
-            perception.d_front,
-        ];
+        let inputs = inputs(behaviour_value, perception, self.side);
         let mut outputs = [0.0; 2];
         self.bound.evaluate(&inputs, &mut outputs);
         let [first, second] = outputs.map(|w| if w.is_finite() { w } else { 0.0 });
