@@ -11,6 +11,7 @@
 use glam::DVec2;
 
 use crate::sim::Behaviour;
+use crate::sim::geometry::point_segment_distance;
 
 /// Largest distance of a merged trace point from its drawn segment (m): 1 mm, under a pixel
 /// up to 1000 px/m.
@@ -36,16 +37,6 @@ pub struct TrailSimplifier {
     /// Points after the anchor not yet part of a finished segment; all share `open_behaviour`.
     open: Vec<DVec2>,
     open_behaviour: Option<Behaviour>,
-}
-
-fn distance_to_segment(p: DVec2, a: DVec2, b: DVec2) -> f64 {
-    let ab = b - a;
-    let length_squared = ab.length_squared();
-    if length_squared <= 0.0 {
-        return p.distance(a);
-    }
-    let t = ((p - a).dot(ab) / length_squared).clamp(0.0, 1.0);
-    p.distance(a + ab * t)
 }
 
 impl TrailSimplifier {
@@ -87,7 +78,7 @@ impl TrailSimplifier {
             && self
                 .open
                 .iter()
-                .all(|q| distance_to_segment(*q, anchor, point) <= TRAIL_TOLERANCE_M);
+                .all(|q| point_segment_distance(*q, anchor, point) <= TRAIL_TOLERANCE_M);
         if !fits {
             self.finish(out);
         }
@@ -172,7 +163,7 @@ mod tests {
         for (p, _) in &points {
             let nearest = drawn
                 .iter()
-                .map(|s| distance_to_segment(*p, s.from, s.to))
+                .map(|s| point_segment_distance(*p, s.from, s.to))
                 .fold(f64::INFINITY, f64::min);
             assert!(nearest <= TRAIL_TOLERANCE_M + 1e-12);
         }

@@ -10,6 +10,9 @@ use super::locate::FieldPath;
 use super::spec::{Coord, ObstacleSpec};
 use crate::sim::ConfigError;
 use crate::sim::SONAR_COUNT;
+use crate::sim::geometry::{
+    doubled_signed_area, point_segment_distance, polygon_contains, segments_intersect,
+};
 
 /// The longest step the fixed-step loop accepts (s); beyond it the arc integration and the
 /// sonar sampling get too coarse for the paper's speeds.
@@ -394,47 +397,15 @@ fn check_polygon(c: &mut Checker, path: FieldPath, vertices: &[Coord]) -> bool {
         );
         return false;
     }
-    if polygon_area(&pts).abs() <= tiny {
+    if (doubled_signed_area(&pts) * 0.5).abs() <= tiny {
         c.push(path, "has zero area");
         return false;
     }
     true
 }
 
-/// Signed area (shoelace); positive for counter-clockwise.
-fn polygon_area(pts: &[DVec2]) -> f64 {
-    let n = pts.len();
-    (0..n)
-        .map(|i| pts[i].perp_dot(pts[(i + 1) % n]))
-        .sum::<f64>()
-        * 0.5
-}
-
 fn orient(a: DVec2, b: DVec2, c: DVec2) -> f64 {
     (b - a).perp_dot(c - a)
-}
-
-fn on_segment(a: DVec2, b: DVec2, p: DVec2) -> bool {
-    p.x >= a.x.min(b.x) && p.x <= a.x.max(b.x) && p.y >= a.y.min(b.y) && p.y <= a.y.max(b.y)
-}
-
-/// True when the closed segments `ab` and `cd` share any point.
-fn segments_touch(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> bool {
-    let (o1, o2, o3, o4) = (
-        orient(a, b, c),
-        orient(a, b, d),
-        orient(c, d, a),
-        orient(c, d, b),
-    );
-    if ((o1 > 0.0 && o2 < 0.0) || (o1 < 0.0 && o2 > 0.0))
-        && ((o3 > 0.0 && o4 < 0.0) || (o3 < 0.0 && o4 > 0.0))
-    {
-        return true;
-    }
-    (o1 == 0.0 && on_segment(a, b, c))
-        || (o2 == 0.0 && on_segment(a, b, d))
-        || (o3 == 0.0 && on_segment(c, d, a))
-        || (o4 == 0.0 && on_segment(c, d, b))
 }
 
 /// The first pair of edges (by index) that cross or touch other than at their shared vertex;
@@ -455,7 +426,7 @@ fn self_intersection(pts: &[DVec2]) -> Option<(usize, usize)> {
                 continue; // adjacent through the closing edge
             }
             let (c, d) = edge(j);
-            if segments_touch(a, b, c, d) {
+            if segments_intersect(a, b, c, d) {
                 return Some((i, j));
             }
         }
@@ -506,26 +477,14 @@ fn box_distance(center: DVec2, half: DVec2, angle: f64, p: DVec2) -> f64 {
 
 fn polygon_distance(pts: &[DVec2], p: DVec2) -> f64 {
     let n = pts.len();
-    if n == 0 {
-        return f64::INFINITY;
+    let best = (0..n)
+        .map(|i| point_segment_distance(p, pts[i], pts[(i + 1) % n]))
+        .fold(f64::INFINITY, f64::min);
+    if polygon_contains(pts, p) {
+        -best
+    } else {
+        best
     }
-    let mut best = f64::INFINITY;
-    let mut inside = false;
-    for i in 0..n {
-        let (a, b) = (pts[i], pts[(i + 1) % n]);
-        let ab = b - a;
-        let len2 = ab.length_squared();
-        let t = if len2 > 0.0 {
-            ((p - a).dot(ab) / len2).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        best = best.min((p - (a + ab * t)).length());
-        if (a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) / (b.y - a.y) * (b.x - a.x) {
-            inside = !inside;
-        }
-    }
-    if inside { -best } else { best }
 }
 
 /// A computed number for a message: at most 6 decimals, trailing zeros trimmed, so that

@@ -15,6 +15,7 @@
 //! assert_eq!(sim.trace().len() as u64, sim.steps());
 //! ```
 
+pub mod geometry;
 pub mod metrics;
 pub mod navigator;
 pub mod reference;

@@ -9,6 +9,10 @@
 use std::fmt;
 
 use glam::DVec2;
+
+use super::geometry::{
+    box_corners, doubled_signed_area, point_segment_distance, polygon_contains, segments_intersect,
+};
 use parry2d::bounding_volume::{Aabb, BoundingVolume};
 use parry2d::math::Pose as ParryPose;
 use parry2d::partitioning::{Bvh, BvhBuildStrategy};
@@ -120,65 +124,6 @@ pub enum ObstacleShape {
         to: DVec2,
         thickness: f64,
     },
-}
-
-/// Twice the signed area of a closed polygon (positive when counter-clockwise).
-fn doubled_signed_area(vertices: &[DVec2]) -> f64 {
-    let n = vertices.len();
-    (0..n)
-        .map(|i| vertices[i].perp_dot(vertices[(i + 1) % n]))
-        .sum()
-}
-
-/// Whether two closed segments share a point (touching counts).
-fn segments_intersect(a0: DVec2, a1: DVec2, b0: DVec2, b1: DVec2) -> bool {
-    let d1 = (a1 - a0).perp_dot(b0 - a0);
-    let d2 = (a1 - a0).perp_dot(b1 - a0);
-    let d3 = (b1 - b0).perp_dot(a0 - b0);
-    let d4 = (b1 - b0).perp_dot(a1 - b0);
-    if ((d1 > 0.0 && d2 < 0.0) || (d1 < 0.0 && d2 > 0.0))
-        && ((d3 > 0.0 && d4 < 0.0) || (d3 < 0.0 && d4 > 0.0))
-    {
-        return true;
-    }
-    let on = |p: DVec2, q0: DVec2, q1: DVec2, d: f64| {
-        d == 0.0
-            && p.x >= q0.x.min(q1.x)
-            && p.x <= q0.x.max(q1.x)
-            && p.y >= q0.y.min(q1.y)
-            && p.y <= q0.y.max(q1.y)
-    };
-    on(b0, a0, a1, d1) || on(b1, a0, a1, d2) || on(a0, b0, b1, d3) || on(a1, b0, b1, d4)
-}
-
-/// Even-odd point-in-polygon test (a point exactly on the boundary may go either way).
-pub fn polygon_contains(vertices: &[DVec2], point: DVec2) -> bool {
-    let n = vertices.len();
-    let mut inside = false;
-    let mut j = n.wrapping_sub(1);
-    for i in 0..n {
-        let (a, b) = (vertices[i], vertices[j]);
-        if (a.y > point.y) != (b.y > point.y) {
-            let x = a.x + (point.y - a.y) * (b.x - a.x) / (b.y - a.y);
-            if point.x < x {
-                inside = !inside;
-            }
-        }
-        j = i;
-    }
-    inside
-}
-
-/// Distance from a point to a segment.
-pub fn point_segment_distance(point: DVec2, a: DVec2, b: DVec2) -> f64 {
-    let d = b - a;
-    let len2 = d.length_squared();
-    let t = if len2 > 0.0 {
-        ((point - a).dot(d) / len2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    (a + d * t).distance(point)
 }
 
 impl ObstacleShape {
@@ -296,20 +241,7 @@ impl ObstacleShape {
                 center,
                 half_extents,
                 angle,
-            } => {
-                let rotation = DVec2::from_angle(*angle);
-                let (hx, hy) = (half_extents.x, half_extents.y);
-                Some(
-                    [
-                        DVec2::new(-hx, -hy),
-                        DVec2::new(hx, -hy),
-                        DVec2::new(hx, hy),
-                        DVec2::new(-hx, hy),
-                    ]
-                    .map(|corner_in_shape| *center + rotation.rotate(corner_in_shape))
-                    .to_vec(),
-                )
-            }
+            } => Some(box_corners(*center, *half_extents, *angle).to_vec()),
             ObstacleShape::Wall {
                 from,
                 to,
@@ -777,38 +709,23 @@ mod tests {
     use super::*;
 
     #[test]
-    fn touching_and_crossing_segments_intersect_parallel_ones_do_not() {
-        let (a, b) = (DVec2::ZERO, DVec2::new(2.0, 0.0));
-        assert!(segments_intersect(
-            a,
-            b,
-            DVec2::new(1.0, -1.0),
-            DVec2::new(1.0, 1.0)
-        ));
-        assert!(segments_intersect(
-            a,
-            b,
-            DVec2::new(1.0, 0.0),
-            DVec2::new(1.0, 1.0)
-        ));
-        assert!(!segments_intersect(
-            a,
-            b,
-            DVec2::new(0.0, 1.0),
-            DVec2::new(2.0, 1.0)
-        ));
-        assert!(!segments_intersect(
-            a,
-            b,
+    fn a_concave_polygon_is_a_valid_shape_at_a_distance_from_its_pocket() {
+        let u = vec![
+            DVec2::new(0.0, 0.0),
             DVec2::new(3.0, 0.0),
-            DVec2::new(4.0, 0.0)
-        ));
-        assert!(segments_intersect(
-            a,
-            b,
-            DVec2::new(1.5, 0.0),
-            DVec2::new(4.0, 0.0)
-        ));
+            DVec2::new(3.0, 3.0),
+            DVec2::new(0.0, 3.0),
+            DVec2::new(0.0, 2.0),
+            DVec2::new(2.0, 2.0),
+            DVec2::new(2.0, 1.0),
+            DVec2::new(0.0, 1.0),
+        ];
+        let shape = ObstacleShape::Polygon {
+            vertices: u.clone(),
+        };
+        assert_eq!(shape.validate(), Ok(()));
+        let solid = Solid::Polygon { vertices: u };
+        assert!((solid.distance(DVec2::new(1.0, 1.5)) - 0.5).abs() < 1e-12);
     }
 
     #[test]
@@ -831,33 +748,5 @@ mod tests {
         assert_eq!(world.skipped().len(), 1);
         assert_eq!(world.skipped()[0].0, 1);
         assert!(World::new(arena, Vec::new()).skipped().is_empty());
-    }
-
-    #[test]
-    fn concave_polygons_contain_their_inside_but_not_their_pocket() {
-        let u = [
-            DVec2::new(0.0, 0.0),
-            DVec2::new(3.0, 0.0),
-            DVec2::new(3.0, 3.0),
-            DVec2::new(0.0, 3.0),
-            DVec2::new(0.0, 2.0),
-            DVec2::new(2.0, 2.0),
-            DVec2::new(2.0, 1.0),
-            DVec2::new(0.0, 1.0),
-        ];
-        assert!(polygon_contains(&u, DVec2::new(2.5, 1.5)));
-        assert!(polygon_contains(&u, DVec2::new(0.5, 0.5)));
-        assert!(
-            !polygon_contains(&u, DVec2::new(1.0, 1.5)),
-            "the pocket is outside"
-        );
-        let shape = ObstacleShape::Polygon {
-            vertices: u.to_vec(),
-        };
-        assert_eq!(shape.validate(), Ok(()));
-        let solid = Solid::Polygon {
-            vertices: u.to_vec(),
-        };
-        assert!((solid.distance(DVec2::new(1.0, 1.5)) - 0.5).abs() < 1e-12);
     }
 }

@@ -538,11 +538,9 @@ pub fn heading_handle(scenario: &Scenario) -> DVec2 {
 fn obstacle_distance(obstacle: &ObstacleSpec, point: DVec2) -> f64 {
     let by_area = signed_distance(obstacle, point).max(0.0);
     match obstacle {
-        ObstacleSpec::Wall { from, to, .. } => by_area.min(shapes::distance_to_segment(
-            point,
-            from.to_dvec2(),
-            to.to_dvec2(),
-        )),
+        ObstacleSpec::Wall { from, to, .. } => by_area.min(
+            crate::sim::geometry::point_segment_distance(point, from.to_dvec2(), to.to_dvec2()),
+        ),
         _ => by_area,
     }
 }

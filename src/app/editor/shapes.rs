@@ -4,6 +4,7 @@
 
 use crate::scenario::{Coord, ObstacleSpec};
 use crate::sim::DVec2;
+use crate::sim::geometry::box_corners;
 
 /// How far (m) the rotation handle sits beyond the top edge of a shape.
 pub const ROTATE_HANDLE_OFFSET: f64 = 0.35;
@@ -43,19 +44,11 @@ pub fn centre(o: &ObstacleSpec) -> DVec2 {
     }
 }
 
-/// The four corners of a (rotated) rectangle in world coordinates, in [`Handle::Corner`] order.
+/// The four corners of a (rotated) rectangle in world coordinates, in [`Handle::Corner`] order
+/// (the simulation's own corners of the same box).
 pub fn rectangle_corners(min: Coord, max: Coord, angle_deg: f64) -> [DVec2; 4] {
     let (min, max) = (min.to_dvec2(), max.to_dvec2());
-    let centre = (min + max) * 0.5;
-    let half = (max - min) * 0.5;
-    let rotation = DVec2::from_angle(angle_deg.to_radians());
-    [
-        DVec2::new(-half.x, -half.y),
-        DVec2::new(half.x, -half.y),
-        DVec2::new(half.x, half.y),
-        DVec2::new(-half.x, half.y),
-    ]
-    .map(|corner_in_box| centre + rotation.rotate(corner_in_box))
+    box_corners((min + max) * 0.5, (max - min) * 0.5, angle_deg.to_radians())
 }
 
 /// Every handle of `o` with its position in the world.
@@ -217,18 +210,6 @@ pub fn drag_handle(
         _ => {}
     }
     edited
-}
-
-/// Distance (m) from `p` to the segment `a`–`b`, for picking walls' and polygons' edges.
-pub fn distance_to_segment(p: DVec2, a: DVec2, b: DVec2) -> f64 {
-    let ab = b - a;
-    let length_squared = ab.length_squared();
-    let t = if length_squared > 0.0 {
-        ((p - a).dot(ab) / length_squared).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    p.distance(a + ab * t)
 }
 
 #[cfg(test)]

@@ -196,30 +196,10 @@ fn to_screen_points(view: &View, points: &[DVec2]) -> Vec<Pos2> {
     points.iter().map(|p| view.screen(*p)).collect()
 }
 
-/// Outline of an obstacle in world coordinates (a polygon), or `None` for circles.
+/// Outline of an obstacle in world coordinates (a polygon), or `None` for circles: the
+/// simulation's corners of the same shape.
 fn outline(obstacle: &ObstacleSpec) -> Option<Vec<DVec2>> {
-    match obstacle {
-        ObstacleSpec::Rectangle {
-            min,
-            max,
-            angle_deg,
-            ..
-        } => Some(shapes::rectangle_corners(*min, *max, *angle_deg).to_vec()),
-        ObstacleSpec::Circle { .. } => None,
-        ObstacleSpec::Polygon { vertices, .. } => {
-            Some(vertices.iter().map(|v| v.to_dvec2()).collect())
-        }
-        ObstacleSpec::Wall {
-            from,
-            to,
-            thickness,
-            ..
-        } => {
-            let (a, b) = (from.to_dvec2(), to.to_dvec2());
-            let across = (b - a).normalize_or_zero().perp() * (*thickness * 0.5);
-            Some(vec![a - across, b - across, b + across, a + across])
-        }
-    }
+    obstacle.to_shape().corners()
 }
 
 fn is_convex(points: &[DVec2]) -> bool {
