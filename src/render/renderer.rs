@@ -423,7 +423,33 @@ impl SceneRenderer {
             bytemuck::bytes_of(&globals),
         );
         stats.bytes_uploaded += std::mem::size_of::<Globals>() as u64;
+        self.upload_static(device, queue, encoder, view, &mut stats);
+        self.upload_trails(device, queue, encoder, view, &mut stats);
+        self.upload_dynamic(device, queue, encoder, view, &mut stats);
+        let labels = if view.options.builtin_labels {
+            let layer = self
+                .labels
+                .get_or_insert_with(|| LabelLayer::new(device, self.format, self.sample_count));
+            let (prepared, bytes) =
+                layer.prepare(device, queue, encoder, view, camera, target.size);
+            stats.label_bytes_uploaded = bytes;
+            Some(prepared)
+        } else {
+            None
+        };
+        self.record_pass(encoder, target, camera, labels.as_ref(), &mut stats);
+        stats
+    }
 
+    /// Rebuilds the world and overlay layers when their content changed (by content hash).
+    fn upload_static(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        view: &SceneView<'_>,
+        stats: &mut FrameStats,
+    ) {
         let key = scene::world_key(view);
         if self.world.key != Some(key) {
             self.scratch.clear();
@@ -440,7 +466,17 @@ impl SceneRenderer {
             self.overlay.key = Some(key);
             stats.overlay_rebuilt = true;
         }
+    }
 
+    /// Appends the new finished segments of the robot's and the ghost's trails.
+    fn upload_trails(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        view: &SceneView<'_>,
+        stats: &mut FrameStats,
+    ) {
         let width = view.options.trail_width_px;
         let (bytes, added) = self.trail.update(
             device,
@@ -454,23 +490,32 @@ impl SceneRenderer {
         stats.trail_segments = self.trail.segments;
         stats.trail_segments_added = added;
         let ghost_trail: &[TraceRow] = view.ghost.map(|g| g.trail).unwrap_or(&[]);
-        let ghost_width = (width * 0.8).max(1.0);
         let (bytes, _) = self.ghost_trail.update(
             device,
             queue,
             encoder,
             ghost_trail,
-            ghost_width,
+            ghost_width(width),
             palette::ghost_behaviour_color,
         );
         stats.bytes_uploaded += bytes;
+    }
 
-        // The dynamic layer: trail tails and cones first, then robot and targets, in one buffer
-        // pair.
+    /// The dynamic layer, rebuilt every frame: trail tails and cones first, then robot and
+    /// targets, in one buffer pair.
+    fn upload_dynamic(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        view: &SceneView<'_>,
+        stats: &mut FrameStats,
+    ) {
+        let width = view.options.trail_width_px;
         self.scratch.clear();
         self.ghost_trail.add_tail(
             &mut self.scratch,
-            ghost_width,
+            ghost_width(width),
             palette::ghost_behaviour_color,
         );
         self.trail
@@ -494,19 +539,18 @@ impl SceneRenderer {
         stats.bytes_uploaded += self.dynamic.upload(device, queue, encoder, &self.scratch);
         self.cones_range = 0..cone_indices;
         self.top_range = cone_indices..self.dynamic.index_count;
+    }
 
-        let labels = if view.options.builtin_labels {
-            let layer = self
-                .labels
-                .get_or_insert_with(|| LabelLayer::new(device, self.format, self.sample_count));
-            let (prepared, bytes) =
-                layer.prepare(device, queue, encoder, view, camera, target.size);
-            stats.label_bytes_uploaded = bytes;
-            Some(prepared)
-        } else {
-            None
-        };
-
+    /// The render pass: the layers in drawing order inside the camera's viewport, then the
+    /// labels over the whole target.
+    fn record_pass(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &RenderTarget<'_>,
+        camera: &Camera,
+        labels: Option<&PreparedLabels>,
+        stats: &mut FrameStats,
+    ) {
         let load = if target.clear {
             wgpu::LoadOp::Clear(palette::BACKGROUND.to_wgpu_linear())
         } else {
@@ -551,7 +595,7 @@ impl SceneRenderer {
         stats.draw_calls += self.dynamic.draw(&mut pass, self.cones_range.clone());
         stats.draw_calls += self.overlay.draw(&mut pass, 0..self.overlay.index_count);
         stats.draw_calls += self.dynamic.draw(&mut pass, self.top_range.clone());
-        if let (Some(layer), Some(prepared)) = (&self.labels, &labels) {
+        if let (Some(layer), Some(prepared)) = (&self.labels, labels) {
             pass.set_viewport(0.0, 0.0, w, h, 0.0, 1.0);
             layer
                 .renderer
@@ -559,6 +603,10 @@ impl SceneRenderer {
             stats.label_draw_calls = prepared.primitives.len() as u32;
         }
         drop(pass);
-        stats
     }
+}
+
+/// The ghost's trail is drawn a little thinner than the robot's.
+fn ghost_width(width: f32) -> f32 {
+    (width * 0.8).max(1.0)
 }
