@@ -7,7 +7,7 @@ use glam::DVec2;
 
 use super::Scenario;
 use super::locate::FieldPath;
-use super::spec::{Coord, ObstacleSpec};
+use super::spec::{ArenaSpec, Coord, ObstacleSpec, RobotSpec, SonarSpec};
 use crate::sim::ConfigError;
 use crate::sim::SONAR_COUNT;
 use crate::sim::geometry::{
@@ -101,9 +101,50 @@ pub fn issues(s: &Scenario) -> Vec<Issue> {
         c.push(root.field("name"), "must not be empty");
     }
 
-    // Arena.
-    let arena_path = root.field("arena");
-    let a = &s.arena;
+    let arena_ok = check_arena(&mut c, &s.arena);
+
+    // Start and target.
+    let start_path = root.field("start");
+    let target_path = root.field("target");
+    let start_ok = c.finite(start_path.field("x"), s.start.x)
+        & c.finite(start_path.field("y"), s.start.y)
+        & c.finite(start_path.field("heading_deg"), s.start.heading_deg);
+    let target_ok =
+        c.finite(target_path.field("x"), s.target.x) & c.finite(target_path.field("y"), s.target.y);
+
+    // Obstacles.
+    let obstacles_path = root.field("obstacles");
+    let mut obstacles_ok = true;
+    for (i, o) in s.obstacles.iter().enumerate() {
+        obstacles_ok &= check_obstacle(&mut c, obstacles_path.index(i), o);
+    }
+
+    let robot_ok = check_robot(&mut c, &s.robot);
+    check_sonar(&mut c, &s.sonar);
+    check_timing(&mut c, s);
+
+    // Placement: only meaningful once the numbers involved are sane.
+    if arena_ok && start_ok && target_ok && robot_ok && obstacles_ok {
+        check_placement(&mut c, s);
+    }
+
+    // A safety net: whatever passes here must also pass the simulation's own checks, so that
+    // building a run from a valid scenario never fails.
+    if c.issues.is_empty()
+        && let Err(e) = s.simulation_config().validate()
+    {
+        c.push(
+            config_error_path(&e),
+            format!("rejected by the simulation: {e}"),
+        );
+    }
+
+    c.issues
+}
+
+/// The arena's corners and walls; whether they leave a usable interior.
+fn check_arena(c: &mut Checker, a: &ArenaSpec) -> bool {
+    let arena_path = FieldPath::root().field("arena");
     let corners_ok =
         c.coord(arena_path.field("min"), a.min) & c.coord(arena_path.field("max"), a.max);
     let wall_ok = c.positive(arena_path.field("wall_thickness"), a.wall_thickness);
@@ -133,37 +174,24 @@ pub fn issues(s: &Scenario) -> Vec<Issue> {
             arena_ok = false;
         }
     }
+    arena_ok
+}
 
-    // Start and target.
-    let start_path = root.field("start");
-    let target_path = root.field("target");
-    let start_ok = c.finite(start_path.field("x"), s.start.x)
-        & c.finite(start_path.field("y"), s.start.y)
-        & c.finite(start_path.field("heading_deg"), s.start.heading_deg);
-    let target_ok =
-        c.finite(target_path.field("x"), s.target.x) & c.finite(target_path.field("y"), s.target.y);
-
-    // Obstacles.
-    let obstacles_path = root.field("obstacles");
-    let mut obstacles_ok = true;
-    for (i, o) in s.obstacles.iter().enumerate() {
-        obstacles_ok &= check_obstacle(&mut c, obstacles_path.index(i), o);
-    }
-
-    // Robot.
-    let robot_path = root.field("robot");
-    let r = &s.robot;
-    let robot_ok = c.positive(robot_path.field("wheel_radius"), r.wheel_radius)
+/// The robot's sizes and speed limit; whether all are usable.
+fn check_robot(c: &mut Checker, r: &RobotSpec) -> bool {
+    let robot_path = FieldPath::root().field("robot");
+    c.positive(robot_path.field("wheel_radius"), r.wheel_radius)
         & c.positive(robot_path.field("half_track"), r.half_track)
         & c.positive(robot_path.field("body_radius"), r.body_radius)
         & c.positive(
             robot_path.field("max_wheel_speed_rad_s"),
             r.max_wheel_speed_rad_s,
-        );
+        )
+}
 
-    // Sonar.
-    let sonar_path = root.field("sonar");
-    let so = &s.sonar;
+/// The sonar ring: seven mounting angles, aperture, range, threshold and noise.
+fn check_sonar(c: &mut Checker, so: &SonarSpec) {
+    let sonar_path = FieldPath::root().field("sonar");
     let angles_path = sonar_path.field("mounting_angles_deg");
     if so.mounting_angles_deg.len() != SONAR_COUNT {
         c.push(
@@ -206,8 +234,11 @@ pub fn issues(s: &Scenario) -> Vec<Issue> {
         );
     }
     c.non_negative(sonar_path.field("noise_std"), so.noise_std);
+}
 
-    // Timing.
+/// The step, the time limit, the arrival radius and the loop timeout.
+fn check_timing(c: &mut Checker, s: &Scenario) {
+    let root = FieldPath::root();
     let dt_ok = c.finite(root.field("dt_s"), s.dt_s);
     if dt_ok && !(s.dt_s > 0.0 && s.dt_s <= MAX_DT_S) {
         c.push(
@@ -237,24 +268,6 @@ pub fn issues(s: &Scenario) -> Vec<Issue> {
     if let Some(t) = s.loop_timeout_s {
         c.positive(root.field("loop_timeout_s"), t);
     }
-
-    // Placement: only meaningful once the numbers involved are sane.
-    if arena_ok && start_ok && target_ok && robot_ok && obstacles_ok {
-        check_placement(&mut c, s);
-    }
-
-    // A safety net: whatever passes here must also pass the simulation's own checks, so that
-    // building a run from a valid scenario never fails.
-    if c.issues.is_empty()
-        && let Err(e) = s.simulation_config().validate()
-    {
-        c.push(
-            config_error_path(&e),
-            format!("rejected by the simulation: {e}"),
-        );
-    }
-
-    c.issues
 }
 
 /// The scenario field a simulation config error is about.
