@@ -105,13 +105,7 @@ impl SceneLayer {
             targets: None,
             texture: None,
             origin_px: [0, 0],
-            options: RenderOptions {
-                // The legend and labels are painted by egui over the image (crisper text,
-                // and the window's own legend shows the methods).
-                builtin_labels: false,
-                legend: false,
-                ..RenderOptions::default()
-            },
+            options: window_render_options(),
         }
     }
 
@@ -243,16 +237,8 @@ impl SceneLayer {
             None => return,
         };
         self.origin_px = request.origin_px;
-        let primary = &app.runner.primary.sim;
-        let overlay = primary.navigator_overlay();
-        let mut view = SceneView::from_simulation(primary, &overlay, &self.options);
-        view.edit_generation = app.editor.revision();
-        if let Some(ghost) = &app.runner.ghost {
-            view.ghost = Some(GhostView {
-                pose: ghost.sim.robot().pose,
-                trail: ghost.sim.trace(),
-            });
-        }
+        let overlay = app.runner.primary.sim.navigator_overlay();
+        let view = scene_view(app, &overlay, &self.options);
         let camera = render_camera(app, request.pixels_per_point, size);
         let target = crate::render::RenderTarget {
             color: targets.multisampled.as_ref().unwrap_or(&targets.resolved),
@@ -302,6 +288,35 @@ impl SceneLayer {
             },
         );
     }
+}
+
+/// The options the window draws its scene with: the legend and labels are painted by egui
+/// over the image (crisper text, and the window's own legend shows the methods).
+pub fn window_render_options() -> RenderOptions {
+    RenderOptions {
+        builtin_labels: false,
+        legend: false,
+        ..RenderOptions::default()
+    }
+}
+
+/// What the window's scene shows this frame: the primary run, its navigator's `overlay`, the
+/// ghost run if any, and the editor's revision (so edited geometry is rebuilt at once).
+pub fn scene_view<'a>(
+    app: &'a App,
+    overlay: &'a crate::sim::NavOverlay,
+    options: &'a RenderOptions,
+) -> SceneView<'a> {
+    let primary = &app.runner.primary.sim;
+    let mut view = SceneView::from_simulation(primary, overlay, options);
+    view.edit_generation = app.editor.revision();
+    if let Some(ghost) = &app.runner.ghost {
+        view.ghost = Some(GhostView {
+            pose: ghost.sim.robot().pose,
+            trail: ghost.sim.trace(),
+        });
+    }
+    view
 }
 
 /// The renderer's pixel camera for the app's point camera, drawing into a texture of `size`

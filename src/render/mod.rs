@@ -30,6 +30,7 @@
 
 pub mod animation;
 pub mod camera;
+pub mod egui_paint;
 pub mod geometry;
 pub mod headless;
 pub mod labels;

@@ -5,8 +5,7 @@
 use egui::{Color32, Pos2, Rect, Sense, Shape, Stroke, StrokeKind, Ui, Vec2};
 
 use crate::app::editor::{self, Editor, Handle, Selection, Tool, shapes};
-use crate::app::runner::Run;
-use crate::app::scene_layer::{SceneImage, SceneRequest};
+use crate::app::scene_layer::{SceneImage, SceneRequest, scene_view, window_render_options};
 use crate::app::state::App;
 use crate::render::Camera;
 use crate::scenario::{ObstacleSpec, Scenario};
@@ -14,20 +13,12 @@ use crate::sim::{Behaviour, DVec2};
 
 /// Pick tolerance in screen points.
 const PICK_POINTS: f64 = 8.0;
-/// At most this many points of a trail are drawn; longer trails are thinned evenly.
-const TRAIL_POINTS: usize = 1500;
 
 const BACKGROUND: Color32 = Color32::from_rgb(24, 26, 30);
-const FLOOR: Color32 = Color32::from_rgb(40, 44, 50);
-const WALL: Color32 = Color32::from_rgb(150, 150, 155);
 const OBSTACLE: Color32 = Color32::from_rgb(96, 106, 124);
-const OBSTACLE_EDGE: Color32 = Color32::from_rgb(170, 180, 200);
 const SELECTED: Color32 = Color32::from_rgb(255, 210, 60);
 const ROBOT: Color32 = Color32::from_rgb(70, 150, 255);
 const GHOST: Color32 = Color32::from_rgba_premultiplied(150, 90, 20, 150);
-const TARGET: Color32 = Color32::from_rgb(80, 220, 120);
-const VIRTUAL: Color32 = Color32::from_rgb(230, 80, 220);
-const SONAR: Color32 = Color32::from_rgba_premultiplied(90, 80, 20, 90);
 
 /// Colour of a behaviour on the trail and in the legend.
 pub fn behaviour_colour(behaviour: Option<Behaviour>) -> Color32 {
@@ -120,12 +111,16 @@ pub fn scene_ui(ui: &mut Ui, app: &mut App) -> bool {
             draw_edit_markers(&painter, &view, app.scenario(), app.editor.selection());
         }
         None => {
-            painter.rect_filled(rect, 0.0, BACKGROUND);
-            draw_scenario(&painter, &view, app.scenario(), app.editor.selection());
-            if let Some(ghost) = &app.runner.ghost {
-                draw_run(&painter, &view, ghost, true);
-            }
-            draw_run(&painter, &view, &app.runner.primary, false);
+            // No scene layer (no GPU, or `--scene egui`): the renderer's own geometry,
+            // painted by egui.
+            let [r, g, b, _] = crate::render::palette::BACKGROUND.0;
+            painter.rect_filled(rect, 0.0, Color32::from_rgb(r, g, b));
+            let options = window_render_options();
+            let overlay = app.runner.primary.sim.navigator_overlay();
+            let scene = scene_view(app, &overlay, &options);
+            crate::render::egui_paint::paint_scene(&painter, &scene, &view.camera);
+            paint_gpu_labels(&painter, rect, pixels_per_point, app);
+            draw_edit_markers(&painter, &view, app.scenario(), app.editor.selection());
         }
     }
     draw_editor_overlay(&painter, &view, &app.editor, pointer_in_world);
@@ -332,139 +327,6 @@ fn draw_edit_markers(
         }
         _ => {}
     }
-}
-
-fn draw_scenario(
-    painter: &egui::Painter,
-    view: &View,
-    scenario: &Scenario,
-    selection: Option<Selection>,
-) {
-    let arena = scenario.arena;
-    let (min, max) = (arena.min.to_dvec2(), arena.max.to_dvec2());
-    let outer = Rect::from_two_pos(view.screen(min), view.screen(max));
-    painter.rect_filled(outer, 0.0, WALL);
-    let inset = DVec2::splat(arena.wall_thickness);
-    let inner = Rect::from_two_pos(view.screen(min + inset), view.screen(max - inset));
-    painter.rect_filled(inner, 0.0, FLOOR);
-    for (i, obstacle) in scenario.obstacles.iter().enumerate() {
-        let selected = selection == Some(Selection::Obstacle(i));
-        let edge = if selected {
-            Stroke::new(2.5, SELECTED)
-        } else {
-            Stroke::new(1.0, OBSTACLE_EDGE)
-        };
-        draw_obstacle(painter, view, obstacle, OBSTACLE, edge);
-        if !obstacle.name().is_empty() {
-            painter.text(
-                view.screen(shapes::centre(obstacle)),
-                egui::Align2::CENTER_CENTER,
-                obstacle.name(),
-                egui::FontId::proportional(11.0),
-                Color32::from_gray(225),
-            );
-        }
-    }
-    draw_start_pose(painter, view, scenario, selection, Color32::from_gray(210));
-    // Target: a ring and the arrival radius.
-    let target = scenario.target.to_dvec2();
-    let target_stroke = if selection == Some(Selection::Target) {
-        Stroke::new(2.5, SELECTED)
-    } else {
-        Stroke::new(2.0, TARGET)
-    };
-    painter.circle_stroke(
-        view.screen(target),
-        view.points(scenario.arrival_radius).max(5.0),
-        target_stroke,
-    );
-    painter.circle_filled(view.screen(target), 3.0, TARGET);
-}
-
-fn thinned(len: usize) -> impl Iterator<Item = usize> {
-    let stride = len.div_ceil(TRAIL_POINTS).max(1);
-    (0..len)
-        .step_by(stride)
-        .chain((len > 0 && !(len - 1).is_multiple_of(stride)).then(|| len - 1))
-}
-
-fn draw_run(painter: &egui::Painter, view: &View, run: &Run, ghost: bool) {
-    let sim = &run.sim;
-    let trace = sim.trace();
-    let start = sim.config().start.position;
-    // The trail, coloured by behaviour (one polyline per run of the same behaviour).
-    if !trace.is_empty() {
-        let mut segment: Vec<Pos2> = vec![view.screen(start)];
-        let mut colour = behaviour_colour(trace[0].behaviour);
-        for i in thinned(trace.len()) {
-            let row = &trace[i];
-            let here = view.screen(row.pose.position);
-            let c = if ghost {
-                GHOST
-            } else {
-                behaviour_colour(row.behaviour)
-            };
-            segment.push(here);
-            if c != colour {
-                painter.add(Shape::line(
-                    std::mem::take(&mut segment),
-                    Stroke::new(2.0, colour),
-                ));
-                segment.push(here);
-                colour = c;
-            }
-        }
-        let colour = if ghost { GHOST } else { colour };
-        painter.add(Shape::line(segment, Stroke::new(2.0, colour)));
-    }
-    let overlay = sim.navigator_overlay();
-    for vo in &overlay.virtual_obstacles {
-        let points = to_screen_points(view, &vo.points);
-        let stroke = if vo.active {
-            Stroke::new(3.0, VIRTUAL)
-        } else {
-            Stroke::new(1.0, VIRTUAL.gamma_multiply(0.5))
-        };
-        painter.add(Shape::line(points, stroke));
-    }
-    for g in &overlay.intermediate_targets {
-        painter.circle_stroke(view.screen(*g), 4.0, Stroke::new(1.5, VIRTUAL));
-    }
-    if let Some(current) = overlay.current_target {
-        painter.circle_filled(view.screen(current), 4.0, VIRTUAL);
-    }
-    let pose = sim.robot().pose;
-    let radius = sim.config().robot.body_radius;
-    if !ghost {
-        // Sonar: each cone as a sector outline to the reading.
-        let cones = sim.sonar().cones(pose);
-        for (cone, range) in cones.iter().zip(sim.readings().ranges) {
-            let apex = cone.apex_in_world;
-            let reach = range.min(cone.max_range);
-            let mut fan = vec![view.screen(apex)];
-            for k in 0..=6 {
-                let angle = cone.direction - cone.half_angle + cone.half_angle * f64::from(k) / 3.0;
-                fan.push(view.screen(apex + DVec2::from_angle(angle) * reach));
-            }
-            painter.add(Shape::convex_polygon(fan, SONAR, Stroke::NONE));
-        }
-    }
-    let body = if ghost {
-        GHOST
-    } else {
-        behaviour_colour(sim.last_decision().behaviour).gamma_multiply(0.9)
-    };
-    painter.circle(
-        view.screen(pose.position),
-        view.points(radius),
-        body,
-        Stroke::new(1.5, Color32::WHITE),
-    );
-    let nose = pose.position + pose.direction() * radius;
-    painter.line_segment(
-        [view.screen(pose.position), view.screen(nose)],
-        Stroke::new(2.0, Color32::WHITE),
-    );
 }
 
 fn draw_editor_overlay(
