@@ -215,4 +215,3 @@ fn snapshot_of_the_designer_with_the_surface_view() {
     render_scene(&mut harness, &mut gpu);
     harness.snapshot("app_designer_surface");
 }
-

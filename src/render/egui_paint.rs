@@ -8,7 +8,7 @@
 use glam::DVec2;
 
 use super::camera::Camera;
-use super::geometry::{Mesh, Vertex, trail_segment};
+use super::geometry::{Mesh, Vertex};
 use super::palette::{self, Rgba};
 use super::scene;
 use super::trail::TrailSimplifier;
@@ -51,17 +51,7 @@ fn add_trail(
     }
     segments.extend(simplifier.tail());
     for segment in segments {
-        let base = mesh.buffers.vertices.len() as u32;
-        if let Some((v, i)) = trail_segment(
-            segment.from,
-            segment.to,
-            width_px,
-            color(segment.behaviour),
-            base,
-        ) {
-            mesh.buffers.vertices.extend_from_slice(&v);
-            mesh.buffers.indices.extend_from_slice(&i);
-        }
+        mesh.push_trail_segment(segment.from, segment.to, width_px, color(segment.behaviour));
     }
 }
 
@@ -95,22 +85,18 @@ fn to_egui(mesh: &Mesh, camera: &Camera) -> egui::Mesh {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::{Arena, Obstacle, ObstacleShape, Pose, RobotParams, SonarParams};
+    use crate::sim::{Arena, Obstacle, ObstacleShape};
 
     #[test]
     fn an_extruded_vertex_lands_its_pixel_width_from_its_anchor() {
         let camera = Camera::centered(DVec2::new(5.0, 5.0), 40.0, DVec2::new(400.0, 400.0));
         let mut mesh = Mesh::new();
-        let (v, i) = trail_segment(
+        mesh.push_trail_segment(
             DVec2::new(4.0, 5.0),
             DVec2::new(6.0, 5.0),
             10.0,
             Rgba::hex(0x336699),
-            0,
-        )
-        .unwrap();
-        mesh.buffers.vertices.extend_from_slice(&v);
-        mesh.buffers.indices.extend_from_slice(&i);
+        );
         let egui_mesh = to_egui(&mesh, &camera);
         assert_eq!(egui_mesh.indices.len(), 6);
         // The quad is 10 px wide: 5 px either side of the line through the centre (y = 200).
@@ -132,25 +118,12 @@ mod tests {
         })];
         let options = crate::render::RenderOptions::default();
         let overlay = crate::sim::NavOverlay::default();
-        let view = SceneView {
-            arena: Arena {
-                min: DVec2::ZERO,
-                max: DVec2::new(12.0, 8.0),
-                wall_thickness: 0.1,
-            },
-            obstacles: &obstacles,
-            robot: RobotParams::default(),
-            pose: Pose::new(DVec2::new(1.0, 4.0), 0.0),
-            sonar: SonarParams::default(),
-            ranges: None,
-            trail: &[],
-            target: DVec2::new(10.0, 4.0),
-            overlay: &overlay,
-            ghost: None,
-            options: &options,
-            edit_generation: 0,
-            time_s: None,
+        let arena = Arena {
+            min: DVec2::ZERO,
+            max: DVec2::new(12.0, 8.0),
+            wall_thickness: 0.1,
         };
+        let view = SceneView::hand_made(arena, &obstacles, &overlay, &options);
         let camera = Camera::centered(DVec2::new(6.0, 4.0), 50.0, DVec2::new(640.0, 400.0));
         let mut mesh = Mesh::new();
         scene::build_world(&mut mesh, &view);

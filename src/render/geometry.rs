@@ -153,6 +153,15 @@ impl Mesh {
         self.buffers.indices.clear();
     }
 
+    /// Appends one trail segment (see [`trail_segment`]); a zero-length one adds nothing.
+    pub fn push_trail_segment(&mut self, from: DVec2, to: DVec2, width_px: f32, color: Rgba) {
+        let base = self.buffers.vertices.len() as u32;
+        if let Some((v, i)) = trail_segment(from, to, width_px, color, base) {
+            self.buffers.vertices.extend_from_slice(&v);
+            self.buffers.indices.extend_from_slice(&i);
+        }
+    }
+
     /// Whether nothing has been added.
     pub fn is_empty(&self) -> bool {
         self.buffers.indices.is_empty()

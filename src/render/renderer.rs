@@ -245,13 +245,7 @@ impl TrailLayer {
     /// Adds the open tail (last finished point to the newest point) to a per-frame mesh.
     fn add_tail(&self, mesh: &mut Mesh, width_px: f32, color: fn(Option<Behaviour>) -> Rgba) {
         if let Some(tail) = self.simplifier.tail() {
-            let base = mesh.buffers.vertices.len() as u32;
-            if let Some((v, i)) =
-                trail_segment(tail.from, tail.to, width_px, color(tail.behaviour), base)
-            {
-                mesh.buffers.vertices.extend_from_slice(&v);
-                mesh.buffers.indices.extend_from_slice(&i);
-            }
+            mesh.push_trail_segment(tail.from, tail.to, width_px, color(tail.behaviour));
         }
     }
 }
@@ -423,9 +417,14 @@ impl SceneRenderer {
             bytemuck::bytes_of(&globals),
         );
         stats.bytes_uploaded += std::mem::size_of::<Globals>() as u64;
-        self.upload_static(device, queue, encoder, view, &mut stats);
-        self.upload_trails(device, queue, encoder, view, &mut stats);
-        self.upload_dynamic(device, queue, encoder, view, &mut stats);
+        let mut gpu = Upload {
+            device,
+            queue,
+            encoder,
+        };
+        self.upload_static(&mut gpu, view, &mut stats);
+        self.upload_trails(&mut gpu, view, &mut stats);
+        self.upload_dynamic(&mut gpu, view, &mut stats);
         let labels = if view.options.builtin_labels {
             let layer = self
                 .labels
@@ -444,12 +443,16 @@ impl SceneRenderer {
     /// Rebuilds the world and overlay layers when their content changed (by content hash).
     fn upload_static(
         &mut self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        encoder: &mut wgpu::CommandEncoder,
+        gpu: &mut Upload<'_>,
         view: &SceneView<'_>,
         stats: &mut FrameStats,
     ) {
+        let Upload {
+            device,
+            queue,
+            encoder,
+        } = gpu;
+        let (device, queue) = (*device, *queue);
         let key = scene::world_key(view);
         if self.world.key != Some(key) {
             self.scratch.clear();
@@ -471,12 +474,16 @@ impl SceneRenderer {
     /// Appends the new finished segments of the robot's and the ghost's trails.
     fn upload_trails(
         &mut self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        encoder: &mut wgpu::CommandEncoder,
+        gpu: &mut Upload<'_>,
         view: &SceneView<'_>,
         stats: &mut FrameStats,
     ) {
+        let Upload {
+            device,
+            queue,
+            encoder,
+        } = gpu;
+        let (device, queue) = (*device, *queue);
         let width = view.options.trail_width_px;
         let (bytes, added) = self.trail.update(
             device,
@@ -505,12 +512,16 @@ impl SceneRenderer {
     /// targets, in one buffer pair.
     fn upload_dynamic(
         &mut self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        encoder: &mut wgpu::CommandEncoder,
+        gpu: &mut Upload<'_>,
         view: &SceneView<'_>,
         stats: &mut FrameStats,
     ) {
+        let Upload {
+            device,
+            queue,
+            encoder,
+        } = gpu;
+        let (device, queue) = (*device, *queue);
         let width = view.options.trail_width_px;
         self.scratch.clear();
         self.ghost_trail.add_tail(
@@ -604,6 +615,13 @@ impl SceneRenderer {
         }
         drop(pass);
     }
+}
+
+/// What an upload needs of the GPU, borrowed for one frame.
+struct Upload<'a> {
+    device: &'a wgpu::Device,
+    queue: &'a wgpu::Queue,
+    encoder: &'a mut wgpu::CommandEncoder,
 }
 
 /// The ghost's trail is drawn a little thinner than the robot's.

@@ -314,24 +314,16 @@ mod tests {
         let sonar = SonarParams::default();
         let mut ranges = [sonar.max_range; 7];
         ranges[0] = 0.5; // only sensor 1 senses something
+        let arena = Arena {
+            min: DVec2::ZERO,
+            max: DVec2::new(12.0, 8.0),
+            wall_thickness: 0.1,
+        };
         let view = SceneView {
-            arena: Arena {
-                min: DVec2::ZERO,
-                max: DVec2::new(12.0, 8.0),
-                wall_thickness: 0.1,
-            },
-            obstacles: &[],
-            robot: RobotParams::default(),
             pose,
             sonar,
             ranges: Some(ranges),
-            trail: &[],
-            target: DVec2::new(10.0, 4.0),
-            overlay: &overlay,
-            ghost: None,
-            options: &options,
-            edit_generation: 0,
-            time_s: None,
+            ..SceneView::hand_made(arena, &[], &overlay, &options)
         };
         let mut mesh = Mesh::new();
         build_cones(&mut mesh, &view);

@@ -72,7 +72,34 @@ pub struct SceneView<'a> {
     pub time_s: Option<f64>,
 }
 
-impl SceneView<'_> {
+impl<'a> SceneView<'a> {
+    /// A hand-made scene (tests, benches, previews): `obstacles` in `arena`, the default robot
+    /// and sonar at the arena's lower-left quarter heading +x, no readings, no trail, the
+    /// target near the right wall. Override fields with struct update syntax.
+    pub fn hand_made(
+        arena: Arena,
+        obstacles: &'a [Obstacle],
+        overlay: &'a NavOverlay,
+        options: &'a RenderOptions,
+    ) -> SceneView<'a> {
+        let size = arena.max - arena.min;
+        SceneView {
+            arena,
+            obstacles,
+            robot: RobotParams::default(),
+            pose: Pose::new(arena.min + size * DVec2::new(0.1, 0.5), 0.0),
+            sonar: SonarParams::default(),
+            ranges: None,
+            trail: &[],
+            target: arena.min + size * DVec2::new(0.9, 0.5),
+            overlay,
+            ghost: None,
+            options,
+            edit_generation: 0,
+            time_s: None,
+        }
+    }
+
     /// The behaviour at the end of the trail, used to colour the robot's heading mark.
     pub fn current_behaviour(&self) -> Option<Behaviour> {
         self.trail.last().and_then(|row| row.behaviour)

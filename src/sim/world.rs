@@ -710,22 +710,22 @@ mod tests {
 
     #[test]
     fn a_concave_polygon_is_a_valid_shape_at_a_distance_from_its_pocket() {
-        let u = vec![
+        // An L: the pocket is the missing upper-right square.
+        let l = vec![
             DVec2::new(0.0, 0.0),
-            DVec2::new(3.0, 0.0),
-            DVec2::new(3.0, 3.0),
-            DVec2::new(0.0, 3.0),
-            DVec2::new(0.0, 2.0),
-            DVec2::new(2.0, 2.0),
+            DVec2::new(2.0, 0.0),
             DVec2::new(2.0, 1.0),
-            DVec2::new(0.0, 1.0),
+            DVec2::new(1.0, 1.0),
+            DVec2::new(1.0, 2.0),
+            DVec2::new(0.0, 2.0),
         ];
         let shape = ObstacleShape::Polygon {
-            vertices: u.clone(),
+            vertices: l.clone(),
         };
         assert_eq!(shape.validate(), Ok(()));
-        let solid = Solid::Polygon { vertices: u };
-        assert!((solid.distance(DVec2::new(1.0, 1.5)) - 0.5).abs() < 1e-12);
+        let solid = Solid::Polygon { vertices: l };
+        assert!((solid.distance(DVec2::new(1.5, 1.5)) - 0.5).abs() < 1e-12);
+        assert_eq!(solid.distance(DVec2::new(0.5, 0.5)), 0.0);
     }
 
     #[test]
