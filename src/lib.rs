@@ -3,7 +3,8 @@
 //!
 //! The layers, each using only the ones listed before it: [`fuzzy`] (generic inference),
 //! [`sim`] (world, robot, sonar, metrics), [`nav`] (the navigation methods), [`scenario`]
-//! (RON files), [`render`] (wgpu), `app` (window) and [`cli`]. See ARCHITECTURE.md.
+//! (RON files), [`tune`] (automatic tuning of the controllers), [`render`] (wgpu), `app`
+//! (window) and [`cli`]. See ARCHITECTURE.md.
 
 #[cfg(feature = "window")]
 pub mod app;
@@ -17,3 +18,4 @@ pub mod nav;
 pub mod render;
 pub mod scenario;
 pub mod sim;
+pub mod tune;

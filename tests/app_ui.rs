@@ -885,3 +885,84 @@ fn the_layout_is_stable_from_frame_to_frame() {
     harness.run_steps(10);
     assert_eq!(harness.state().scene_rect, first);
 }
+
+// ---------------------------------------------------------------------------------------------
+// The Tune… window (automatic tuning in the background).
+
+/// Steps the window until the background tuning has ended (at most `limit`).
+fn until_tuning_ends(harness: &mut Harness<'static, App>, limit: std::time::Duration) {
+    let started = std::time::Instant::now();
+    while harness.state().tune.running() && started.elapsed() < limit {
+        harness.step();
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    harness.run_steps(2);
+}
+
+#[test]
+fn cancelling_a_tuning_leaves_the_controller_unchanged() {
+    let mut harness = harness(app());
+    harness.run_steps(2);
+    let before = harness
+        .state()
+        .controllers
+        .get(ControllerKind::VirtualTargets)
+        .clone();
+    harness.get_by_label("Tune…").click();
+    harness.run_steps(2);
+    // A budget that cannot finish before Cancel.
+    harness.state_mut().tune.generations = 50;
+    harness.state_mut().tune.population = 20;
+    harness.get_by_label("Start tuning").click();
+    harness.run_steps(3);
+    assert!(harness.state().tune.running(), "the tuning runs in the background");
+    harness.get_by_label("Cancel").click();
+    until_tuning_ends(&mut harness, std::time::Duration::from_secs(60));
+    let app = harness.state();
+    assert!(!app.tune.running(), "the thread stopped");
+    assert!(app.tune.finished.is_none());
+    assert!(
+        app.tune
+            .status
+            .as_deref()
+            .is_some_and(|s| s.contains("cancelled")),
+        "{:?}",
+        app.tune.status
+    );
+    let after = app.controllers.get(ControllerKind::VirtualTargets);
+    assert!(std::sync::Arc::ptr_eq(&before, after), "the same engine");
+    assert!(harness.query_by_label("Apply").is_none());
+}
+
+#[test]
+fn a_finished_tuning_compares_and_applies_to_the_controller() {
+    let path = PathBuf::from("scenarios/simple_field.ron");
+    let scenario = Scenario::load(&path).expect("the scenario loads");
+    let mut app = App::new(scenario, Some(path)).expect("the app starts");
+    app.tune.open = true;
+    app.tune.variables = vec!["d_front".into()];
+    app.tune.generations = 1;
+    app.tune.population = 2;
+    app.tune.copies = 1;
+    app.tune.validation_copies = 1;
+    let mut harness = harness(app);
+    harness.run_steps(2);
+    harness.get_by_label("Start tuning").click();
+    until_tuning_ends(&mut harness, std::time::Duration::from_secs(120));
+    let finished = harness
+        .state()
+        .tune
+        .finished
+        .clone()
+        .expect("the tuning finished");
+    assert_eq!(finished.rows.len(), 2, "one training and one validation run");
+    assert!(finished.rows[1].validation);
+    harness.get_by_label("Apply").click();
+    harness.run_steps(2);
+    let app = harness.state();
+    assert_eq!(
+        app.controllers.get(ControllerKind::VirtualTargets).to_fll(),
+        finished.engine.to_fll()
+    );
+    assert_eq!(app.tune.status.as_deref(), Some("applied"));
+}

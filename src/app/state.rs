@@ -77,6 +77,8 @@ pub struct App {
     pub bundled: Vec<PathBuf>,
     /// The fuzzy tuning panel's own state.
     pub tuning: TuningState,
+    /// The automatic tuning window's state (`ui/tune_panel.rs`).
+    pub tune: super::ui::tune_panel::TunePanel,
     /// Set once the user confirmed quitting (or there was nothing to lose).
     pub quit_confirmed: bool,
     /// Whether the side panels are shown.
@@ -142,6 +144,7 @@ impl App {
             replace_prompt: None,
             bundled: bundled_scenarios(Path::new("scenarios")),
             tuning: TuningState::default(),
+            tune: Default::default(),
             quit_confirmed: false,
             show_tuning: true,
             show_telemetry: true,

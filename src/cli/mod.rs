@@ -13,6 +13,7 @@ pub mod merge;
 pub mod render;
 pub mod run;
 pub mod suite;
+pub mod tune;
 
 use clap::{Parser, Subcommand};
 
@@ -54,6 +55,9 @@ pub enum Command {
     Suite(suite::SuiteArgs),
     /// Measure sonar reads, steps and whole scenarios per second.
     Bench(bench::BenchArgs),
+    /// Tune a controller's terms (and rule weights) with CMA-ES on training runs, checked on
+    /// validation runs; writes the tuned FLL, a CSV, a convergence plot and a checkpoint.
+    Tune(tune::TuneArgs),
 }
 
 /// The scenario opened when none is named.
@@ -73,6 +77,7 @@ pub fn dispatch(cli: Cli) -> anyhow::Result<()> {
         Some(Command::Generate(args)) => generate::run(&args),
         Some(Command::Suite(args)) => suite::run(&args),
         Some(Command::Bench(args)) => bench::run(&args),
+        Some(Command::Tune(args)) => tune::run(&args),
         #[cfg(feature = "window")]
         Some(Command::Gui(args)) => gui::run(args),
         #[cfg(feature = "window")]

@@ -5,6 +5,7 @@
 pub mod file_dialog;
 pub mod scene;
 pub mod telemetry;
+pub mod tune_panel;
 pub mod tuning;
 
 use egui::{Color32, Key, Modifiers, Ui};
@@ -116,6 +117,7 @@ impl App {
         });
         dropped_files_ui(ui, self);
         file_dialog::file_browser_ui(ui.ctx(), self);
+        tune_panel::tune_window_ui(ui.ctx(), self);
         pending_ui(ui, self);
         self.sync_simulation();
         if self.runner.playing {
@@ -311,6 +313,9 @@ pub fn controls_ui(ui: &mut Ui, app: &mut App) {
         }
         ui.separator();
         ui.checkbox(&mut app.show_tuning, "tuning");
+        if ui.button("Tune…").clicked() {
+            app.tune.open = true;
+        }
         ui.checkbox(&mut app.show_telemetry, "telemetry");
         if ui.button("Fit").clicked() {
             app.fit_requested = true;

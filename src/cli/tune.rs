@@ -1,0 +1,364 @@
+//! `fuzzynav tune`: CMA-ES over a controller's terms (and rule weights) on scenario files or
+//! generated families, with a disjoint validation set; writes the tuned FLL, a CSV of the
+//! generations, a convergence plot and a checkpoint to resume from. See docs/tuning.md.
+
+use std::ops::Range;
+use std::path::PathBuf;
+
+use anyhow::Context;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+
+use super::batch::parse_seeds;
+use crate::batch::families::Family;
+use crate::batch::generate::GeneratorParams;
+use crate::batch::jitter::{DEFAULT_MAX_DRAWS, Jitter};
+use crate::nav::{ControllerKind, Controllers, Method};
+use crate::scenario::Scenario;
+use crate::tune::{
+    Case, Checkpoint, GenerationRow, Observer, ScoreWeights, SetScore, TuneConfig, TuneProblem,
+    cases_from_families, cases_from_scenarios, generations_csv, tune, write_convergence_chart,
+};
+
+/// Arguments of `fuzzynav tune`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct TuneArgs {
+    /// Training scenario files (or folders of them); without any, `--families` are generated.
+    pub scenarios: Vec<PathBuf>,
+    /// Validation scenario files; default: the training files with `--validation-seeds`.
+    #[arg(long, value_name = "FILES", value_delimiter = ',')]
+    pub validation_scenarios: Vec<PathBuf>,
+    /// The controller to tune.
+    #[arg(long, value_enum, default_value = "virtual-targets")]
+    pub controller: ControllerKind,
+    /// The method the runs use; default: baseline for virtual-targets, proposed otherwise.
+    #[arg(long, value_enum)]
+    pub method: Option<Method>,
+    /// Variables whose terms are tuned, comma-separated (default: every input variable).
+    #[arg(long, value_delimiter = ',', value_name = "NAMES")]
+    pub vars: Vec<String>,
+    /// Tune every rule's weight too, in [0, 1].
+    #[arg(long)]
+    pub rule_weights: bool,
+    /// Families to generate when no scenario file is named (default: u-trap,comb,doorway).
+    #[arg(long, value_enum, value_delimiter = ',')]
+    pub families: Vec<Family>,
+    /// Training layouts per family.
+    #[arg(long, default_value_t = 8)]
+    pub layouts: u64,
+    /// First training layout seed.
+    #[arg(long, default_value_t = 1000, value_name = "BASE")]
+    pub layout_seed: u64,
+    /// Validation layouts per family.
+    #[arg(long, default_value_t = 8)]
+    pub validation_layouts: u64,
+    /// First validation layout seed (its range must not meet the training one).
+    #[arg(long, default_value_t = 5000, value_name = "BASE")]
+    pub validation_layout_seed: u64,
+    /// Run seeds of the training runs: `A..B`, `A..=B` or one seed.
+    #[arg(long, value_parser = parse_seeds, default_value = "0..1")]
+    pub seeds: Range<u64>,
+    /// Run seeds of the validation runs; with the same scenario files they must not meet
+    /// `--seeds`.
+    #[arg(long, value_parser = parse_seeds, default_value = "1000..1001")]
+    pub validation_seeds: Range<u64>,
+    /// Generations of CMA-ES.
+    #[arg(long, default_value_t = 10)]
+    pub generations: usize,
+    /// Candidates per generation (default: CMA-ES's 4 + 3 ln n).
+    #[arg(long)]
+    pub population: Option<usize>,
+    /// Initial step size in the search space's coordinates (a term's mean gap is 1).
+    #[arg(long, default_value_t = 0.3)]
+    pub sigma: f64,
+    /// Seed of CMA-ES's sampling.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Weight of the failure rate in the score.
+    #[arg(long, default_value_t = 1.0)]
+    pub weight_failure: f64,
+    /// Weight of the path-efficiency shortfall 1 - Lopt/Lt.
+    #[arg(long, default_value_t = 0.5)]
+    pub weight_efficiency: f64,
+    /// Weight of Ro (rad/s).
+    #[arg(long, default_value_t = 0.1)]
+    pub weight_ro: f64,
+    /// Sonar range noise standard deviation (m).
+    #[arg(long, default_value_t = 0.02, value_name = "M")]
+    pub sonar_noise: f64,
+    /// Move the start by up to this much (m), per run.
+    #[arg(long, default_value_t = 0.2, value_name = "M")]
+    pub start_jitter: f64,
+    /// Move the target by up to this much (m), per run.
+    #[arg(long, default_value_t = 0.2, value_name = "M")]
+    pub target_jitter: f64,
+    /// Time limit of the generated layouts (s).
+    #[arg(long, default_value_t = 300.0)]
+    pub max_time: f64,
+    /// Worker threads (default: one per core).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Output folder: tuned.fll, generations.csv, convergence.png, checkpoint.json.
+    #[arg(long, default_value = "out/tune", value_name = "DIR")]
+    pub out: PathBuf,
+    /// Resume from this checkpoint (of the same command line, generations aside).
+    #[arg(long, value_name = "CHECKPOINT")]
+    pub resume: Option<PathBuf>,
+    /// Never draw the progress bar.
+    #[arg(long)]
+    pub no_progress: bool,
+}
+
+/// The indicatif bar (hidden unless stderr is a terminal), fed by the search.
+struct Bar(ProgressBar);
+
+impl Observer for Bar {
+    fn begin(&self, runs: u64) {
+        self.0.set_length(runs);
+    }
+    fn run_done(&self) {
+        self.0.inc(1);
+    }
+    fn generation_done(&self, row: &GenerationRow) {
+        self.0.set_message(format!(
+            "gen {}: best {:.4}, validation {:.4}",
+            row.generation, row.best_train, row.validation
+        ));
+    }
+}
+
+fn bar(wanted: bool) -> Bar {
+    use std::io::IsTerminal;
+    if !(wanted && std::io::stderr().is_terminal()) {
+        return Bar(ProgressBar::hidden());
+    }
+    let bar = ProgressBar::with_draw_target(Some(0), ProgressDrawTarget::stderr());
+    if let Ok(style) =
+        ProgressStyle::with_template("{bar:40} {pos}/{len} runs  {per_sec}  eta {eta}  {msg}")
+    {
+        bar.set_style(style);
+    }
+    Bar(bar)
+}
+
+fn load_all(paths: &[PathBuf]) -> anyhow::Result<Vec<Scenario>> {
+    Ok(crate::batch::collect_scenarios(paths)?
+        .into_iter()
+        .map(|s| s.scenario)
+        .collect())
+}
+
+fn overlap(a: &Range<u64>, b: &Range<u64>) -> bool {
+    a.start < b.end && b.start < a.end
+}
+
+impl TuneArgs {
+    /// The library configuration of these arguments.
+    pub fn config(&self, controllers: &Controllers) -> TuneConfig {
+        let method = self.method.unwrap_or(match self.controller {
+            ControllerKind::VirtualTargets => Method::Baseline,
+            _ => Method::Proposed,
+        });
+        let variables = if self.vars.is_empty() && !self.rule_weights {
+            controllers
+                .get(self.controller)
+                .inputs()
+                .iter()
+                .map(|v| v.name().to_string())
+                .collect()
+        } else {
+            self.vars.clone()
+        };
+        TuneConfig {
+            controller: self.controller,
+            method,
+            variables,
+            rule_weights: self.rule_weights,
+            generations: self.generations,
+            population: self.population,
+            sigma: self.sigma,
+            seed: self.seed,
+            weights: ScoreWeights {
+                failure: self.weight_failure,
+                efficiency: self.weight_efficiency,
+                oscillation: self.weight_ro,
+            },
+            threads: self.threads,
+        }
+    }
+
+    /// The training and validation runs.
+    pub fn cases(&self) -> anyhow::Result<(Vec<Case>, Vec<Case>)> {
+        let jitter = Jitter {
+            start_m: self.start_jitter,
+            target_m: self.target_jitter,
+            obstacle_m: 0.0,
+            sonar_noise_std_m: Some(self.sonar_noise),
+            max_draws: DEFAULT_MAX_DRAWS,
+        };
+        if self.scenarios.is_empty() {
+            anyhow::ensure!(
+                self.validation_scenarios.is_empty(),
+                "--validation-scenarios needs training scenario files too"
+            );
+            let families = if self.families.is_empty() {
+                vec![Family::UTrap, Family::Comb, Family::Doorway]
+            } else {
+                self.families.clone()
+            };
+            let train_seeds = self.layout_seed..self.layout_seed.saturating_add(self.layouts);
+            let validation_seeds = self.validation_layout_seed
+                ..self
+                    .validation_layout_seed
+                    .saturating_add(self.validation_layouts);
+            anyhow::ensure!(
+                !overlap(&train_seeds, &validation_seeds),
+                "the validation layout seeds {validation_seeds:?} meet the training ones \
+                 {train_seeds:?}"
+            );
+            let generator = GeneratorParams {
+                max_time_s: self.max_time,
+                ..GeneratorParams::default()
+            };
+            let train = cases_from_families(
+                &families,
+                train_seeds,
+                &generator,
+                self.seeds.clone(),
+                &jitter,
+            )?;
+            let validation = cases_from_families(
+                &families,
+                validation_seeds,
+                &generator,
+                self.validation_seeds.clone(),
+                &jitter,
+            )?;
+            return Ok((train, validation));
+        }
+        let train_scenarios = load_all(&self.scenarios)?;
+        let validation_scenarios = if self.validation_scenarios.is_empty() {
+            anyhow::ensure!(
+                !overlap(&self.seeds, &self.validation_seeds),
+                "with the same scenario files, --validation-seeds {:?} must not meet --seeds {:?}",
+                self.validation_seeds,
+                self.seeds
+            );
+            train_scenarios.clone()
+        } else {
+            load_all(&self.validation_scenarios)?
+        };
+        let train = cases_from_scenarios(&train_scenarios, self.seeds.clone(), &jitter)?;
+        let validation =
+            cases_from_scenarios(&validation_scenarios, self.validation_seeds.clone(), &jitter)?;
+        Ok((train, validation))
+    }
+}
+
+fn score_line(name: &str, before: &SetScore, after: &SetScore) -> String {
+    let part = |s: &SetScore| {
+        format!(
+            "{:.4} (reached {}/{}, Lopt/Lt {:.3}, Ro {:.3})",
+            s.score,
+            s.reached(),
+            s.runs.len(),
+            s.path_efficiency,
+            s.rate_of_oscillations_rad_s
+        )
+    };
+    format!("{name:<11} {}  ->  {}\n", part(before), part(after))
+}
+
+/// Runs the subcommand.
+pub fn run(args: &TuneArgs) -> anyhow::Result<()> {
+    let controllers = Controllers::defaults().context("the embedded controllers")?;
+    let config = args.config(&controllers);
+    let (train, validation) = args.cases()?;
+    let problem = TuneProblem {
+        config,
+        controllers,
+        train,
+        validation,
+    };
+    let resume = match &args.resume {
+        Some(path) => {
+            let text = std::fs::read_to_string(path)
+                .with_context(|| format!("reading {}", path.display()))?;
+            Some(Checkpoint::from_json(&text).with_context(|| path.display().to_string())?)
+        }
+        None => None,
+    };
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("creating {}", args.out.display()))?;
+    let checkpoint = args.out.join("checkpoint.json");
+    super::print_out(&format!(
+        "tuning {} ({}) for {}: {} training runs, {} validation runs, {} generations\n",
+        problem.config.controller.name(),
+        if problem.config.variables.is_empty() {
+            "rule weights".to_string()
+        } else {
+            format!(
+                "{}{}",
+                problem.config.variables.join(", "),
+                if problem.config.rule_weights {
+                    ", rule weights"
+                } else {
+                    ""
+                }
+            )
+        },
+        problem.config.method,
+        problem.train.len(),
+        problem.validation.len(),
+        problem.config.generations
+    ))?;
+    let observer = bar(!args.no_progress);
+    let result = tune(&problem, resume.as_ref(), Some(&checkpoint), &observer)?;
+    observer.0.finish_and_clear();
+
+    let fll_path = args.out.join("tuned.fll");
+    crate::files::write_atomically(&fll_path, result.engine.to_fll().as_bytes())?;
+    let csv_path = args.out.join("generations.csv");
+    crate::files::write_atomically(&csv_path, generations_csv(&result.rows).as_bytes())?;
+    let png_path = args.out.join("convergence.png");
+    let title = format!(
+        "Tuning {} ({}), population {}, seed {}",
+        problem.config.controller.name(),
+        problem.config.method,
+        result.population,
+        problem.config.seed
+    );
+    write_convergence_chart(&result.rows, &title, &png_path)
+        .with_context(|| format!("writing {}", png_path.display()))?;
+
+    let mut text = String::new();
+    text.push_str(&score_line(
+        "training",
+        &result.before_train,
+        &result.after_train,
+    ));
+    text.push_str(&score_line(
+        "validation",
+        &result.before_validation,
+        &result.after_validation,
+    ));
+    let last = result.rows.last().map_or(0, |r| r.generation);
+    text.push_str(&format!(
+        "best from generation {} of {last} (population {}, {} candidates scored){}\n",
+        result.best_generation,
+        result.population,
+        result.rows.last().map_or(0, |r| r.evaluations),
+        result
+            .stopped
+            .as_ref()
+            .map(|why| format!("; CMA-ES stopped: {why}"))
+            .unwrap_or_default()
+    ));
+    text.push_str(&format!(
+        "wrote {}, {}, {}, {}\n",
+        fll_path.display(),
+        csv_path.display(),
+        png_path.display(),
+        checkpoint.display()
+    ));
+    super::print_out(&text)
+}
