@@ -15,7 +15,7 @@ use crate::batch::jitter::{DEFAULT_MAX_DRAWS, Jitter};
 use crate::nav::{ControllerKind, Controllers, Method};
 use crate::scenario::Scenario;
 use crate::tune::{
-    Case, Checkpoint, GenerationRow, Observer, ScoreWeights, SetScore, TuneConfig, TuneProblem,
+    Case, Checkpoint, GenerationRow, Observer, Pick, ScoreWeights, SetScore, TuneConfig, TuneProblem,
     cases_from_families, cases_from_scenarios, generations_csv, tune, write_convergence_chart,
 };
 
@@ -73,6 +73,9 @@ pub struct TuneArgs {
     /// Seed of CMA-ES's sampling.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
+    /// The controller written: CMA-ES's final mean, or the best candidate on the training runs.
+    #[arg(long, value_enum, default_value = "mean")]
+    pub pick: PickArg,
     /// Weight of the failure rate in the score.
     #[arg(long, default_value_t = 1.0)]
     pub weight_failure: f64,
@@ -108,6 +111,15 @@ pub struct TuneArgs {
     pub no_progress: bool,
 }
 
+/// `--pick`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum PickArg {
+    /// CMA-ES's final mean (robust when a score is a noisy sample).
+    Mean,
+    /// The generation best with the lowest training score.
+    Best,
+}
+
 /// The indicatif bar (hidden unless stderr is a terminal), fed by the search.
 struct Bar(ProgressBar);
 
@@ -120,8 +132,8 @@ impl Observer for Bar {
     }
     fn generation_done(&self, row: &GenerationRow) {
         self.0.set_message(format!(
-            "gen {}: best {:.4}, validation {:.4}",
-            row.generation, row.best_train, row.validation
+            "gen {}: best {:.4}, validation of the mean {:.4}",
+            row.generation, row.best_train, row.validation_mean
         ));
     }
 }
@@ -183,6 +195,10 @@ impl TuneArgs {
                 oscillation: self.weight_ro,
             },
             threads: self.threads,
+            pick: match self.pick {
+                PickArg::Mean => Pick::Mean,
+                PickArg::Best => Pick::Best,
+            },
         }
     }
 
@@ -342,8 +358,12 @@ pub fn run(args: &TuneArgs) -> anyhow::Result<()> {
         &result.after_validation,
     ));
     let last = result.rows.last().map_or(0, |r| r.generation);
+    let which = match problem.config.pick {
+        Pick::Mean => "CMA-ES's mean after generation",
+        Pick::Best => "the best candidate of generation",
+    };
     text.push_str(&format!(
-        "best from generation {} of {last} (population {}, {} candidates scored){}\n",
+        "tuned controller: {which} {} of {last} (population {}, {} candidates scored){}\n",
         result.best_generation,
         result.population,
         result.rows.last().map_or(0, |r| r.evaluations),

@@ -19,7 +19,7 @@ pub use cases::{
 };
 pub use report::{generations_csv, write_convergence_chart};
 pub use search::{
-    Checkpoint, GenerationRow, Observer, Quiet, TuneConfig, TuneProblem, TuneResult, tune,
+    Checkpoint, GenerationRow, Observer, Pick, Quiet, TuneConfig, TuneProblem, TuneResult, tune,
 };
 pub use space::SearchSpace;
 

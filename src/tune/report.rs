@@ -16,11 +16,12 @@ pub const PLOT_SIZE: (u32, u32) = (1200, 700);
 const FONT: &str = "sans-serif";
 
 /// The CSV columns, in order.
-pub const CSV_COLUMNS: [&str; 6] = [
+pub const CSV_COLUMNS: [&str; 7] = [
     "generation",
     "best_train",
     "mean_train",
     "validation",
+    "validation_mean",
     "evaluations",
     "wall_time_s",
 ];
@@ -31,11 +32,12 @@ pub fn generations_csv(rows: &[GenerationRow]) -> String {
     text.push('\n');
     for row in rows {
         text.push_str(&format!(
-            "{},{},{},{},{},{:.3}\n",
+            "{},{},{},{},{},{},{:.3}\n",
             row.generation,
             row.best_train,
             row.mean_train,
             row.validation,
+            row.validation_mean,
             row.evaluations,
             row.wall_time_s
         ));
@@ -47,8 +49,8 @@ fn draw_error(error: impl std::fmt::Display) -> ChartError {
     ChartError::Draw(error.to_string())
 }
 
-/// The convergence plot's RGB pixels: best and mean training score and the validation score
-/// of each generation's best, generation 0 being the starting controller.
+/// The convergence plot's RGB pixels: best and mean training score and the validation scores
+/// of each generation's best and of CMA-ES's mean, generation 0 being the starting controller.
 pub fn convergence_pixels(rows: &[GenerationRow], title: &str) -> Result<Vec<u8>, ChartError> {
     if rows.is_empty() {
         return Err(ChartError::Empty);
@@ -67,7 +69,7 @@ pub fn convergence_pixels(rows: &[GenerationRow], title: &str) -> Result<Vec<u8>
         root.fill(&WHITE).map_err(draw_error)?;
         let values = rows
             .iter()
-            .flat_map(|r| [r.best_train, r.mean_train, r.validation])
+            .flat_map(|r| [r.best_train, r.mean_train, r.validation, r.validation_mean])
             .filter(|v| v.is_finite());
         let (low, high) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
             (lo.min(v), hi.max(v))
@@ -100,13 +102,16 @@ pub fn convergence_pixels(rows: &[GenerationRow], title: &str) -> Result<Vec<u8>
             .y_label_formatter(&|y| format!("{y:.3}"))
             .draw()
             .map_err(draw_error)?;
-        let series: [(&str, RGBColor, fn(&GenerationRow) -> f64); 3] = [
+        let series: [(&str, RGBColor, fn(&GenerationRow) -> f64); 4] = [
             ("best training score", RGBColor(31, 119, 180), |r| r.best_train),
             ("mean training score", RGBColor(150, 190, 220), |r| {
                 r.mean_train
             }),
-            ("validation score of the best", RGBColor(214, 39, 40), |r| {
+            ("validation score of the best", RGBColor(255, 160, 150), |r| {
                 r.validation
+            }),
+            ("validation score of the mean", RGBColor(214, 39, 40), |r| {
+                r.validation_mean
             }),
         ];
         for (label, colour, value) in series {

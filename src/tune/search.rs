@@ -37,6 +37,18 @@ pub const CHECKPOINT_FORMAT: &str = "fuzzynav-tune-checkpoint";
 /// The checkpoint's `version` field.
 pub const CHECKPOINT_VERSION: u32 = 1;
 
+/// Which controller a search hands back.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Pick {
+    /// CMA-ES's final mean, the centre of its search distribution: each candidate's score is
+    /// one noisy sample (a run's outcome jumps with small changes), so the best candidate is
+    /// partly the luckiest, while the mean averages over the whole population's history.
+    #[default]
+    Mean,
+    /// The generation best with the lowest training score (the first one on ties).
+    Best,
+}
+
 /// What to tune and how hard; see `docs/tuning.md`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TuneConfig {
@@ -60,6 +72,8 @@ pub struct TuneConfig {
     pub weights: ScoreWeights,
     /// Worker threads; `None` = one per core.
     pub threads: Option<usize>,
+    /// Which controller is the result.
+    pub pick: Pick,
 }
 
 impl TuneConfig {
@@ -77,6 +91,7 @@ impl TuneConfig {
             seed: 0,
             weights: ScoreWeights::default(),
             threads: None,
+            pick: Pick::Mean,
         }
     }
 
@@ -135,6 +150,8 @@ pub struct GenerationRow {
     pub mean_train: f64,
     /// The validation score of the generation's best.
     pub validation: f64,
+    /// The validation score of CMA-ES's mean after the generation (row 0: the start).
+    pub validation_mean: f64,
     /// Candidates scored so far.
     pub evaluations: u64,
     /// Wall-clock time since the search began (s), resumed runs included; not deterministic.
@@ -144,18 +161,17 @@ pub struct GenerationRow {
 /// What a search found.
 #[derive(Debug, Clone)]
 pub struct TuneResult {
-    /// The best controller on the training runs (the first generation best with the lowest
-    /// training score).
+    /// The tuned controller, as `config.pick` says.
     pub engine: Engine,
-    /// The generation it came from.
+    /// The generation it came from (for [`Pick::Mean`], the last one).
     pub best_generation: usize,
     /// The starting controller on the training runs.
     pub before_train: SetScore,
     /// The starting controller on the validation runs.
     pub before_validation: SetScore,
-    /// The best controller on the training runs.
+    /// The tuned controller on the training runs.
     pub after_train: SetScore,
-    /// The best controller on the validation runs.
+    /// The tuned controller on the validation runs.
     pub after_validation: SetScore,
     /// Row 0 (the start) and one per generation.
     pub rows: Vec<GenerationRow>,
@@ -174,6 +190,10 @@ pub struct CheckpointGeneration {
     pub best: Vec<u64>,
     /// Its validation score.
     pub validation: u64,
+    /// CMA-ES's mean after the generation.
+    pub mean: Vec<u64>,
+    /// The mean's validation score.
+    pub validation_mean: u64,
     /// Wall time at the end of the generation (s).
     pub wall_time_s: f64,
 }
@@ -388,8 +408,9 @@ fn search(
     let live_generations = config.generations.saturating_sub(replayed.len()) as u64;
     let set_runs = (problem.train.len() + problem.validation.len()) as u64;
     relay.observer.begin(
-        live_generations * (population as u64 * problem.train.len() as u64
-            + problem.validation.len() as u64)
+        live_generations
+            * (population as u64 * problem.train.len() as u64
+                + 2 * problem.validation.len() as u64)
             + 2 * set_runs,
     );
 
@@ -404,6 +425,7 @@ fn search(
         best_train: before_train.score,
         mean_train: before_train.score,
         validation: before_validation.score,
+        validation_mean: before_validation.score,
         evaluations: 0,
         wall_time_s: if resume.is_some() {
             resume.and_then(|c| c.rows.first()).map_or(0.0, |r| r.wall_time_s)
@@ -476,21 +498,32 @@ fn search(
             .map(|individual| (individual.point.as_slice().to_vec(), individual.value))
             .ok_or_else(|| TuneError::Internal("CMA-ES gave no best candidate".into()))?;
         let best_bits = bits(&best.0);
-        let (validation, wall_time_s) = match replayed.get(generation - 1) {
+        let mean = cmaes.mean().as_slice().to_vec();
+        let mean_bits = bits(&mean);
+        let (validation, validation_mean, wall_time_s) = match replayed.get(generation - 1) {
             Some(done) => {
-                if done.best != best_bits {
+                if done.best != best_bits || done.mean != mean_bits {
                     return Err(TuneError::Checkpoint(format!(
-                        "replaying generation {generation} gave another best candidate than \
-                         the checkpoint recorded"
+                        "replaying generation {generation} gave another best candidate or mean \
+                         than the checkpoint recorded"
                     )));
                 }
-                (f64::from_bits(done.validation), done.wall_time_s)
+                (
+                    f64::from_bits(done.validation),
+                    f64::from_bits(done.validation_mean),
+                    done.wall_time_s,
+                )
             }
             None => {
-                let engine = space.decode(&best.0)?;
-                let score = score_engine(problem, &engine, &problem.validation, &relay)?
-                    .ok_or(TuneError::Cancelled)?;
-                (score.score, elapsed(&started))
+                let validate = |point: &[f64]| -> Result<f64, TuneError> {
+                    let engine = space.decode(point)?;
+                    Ok(score_engine(problem, &engine, &problem.validation, &relay)?
+                        .ok_or(TuneError::Cancelled)?
+                        .score)
+                };
+                let of_best = validate(&best.0)?;
+                let of_mean = validate(&mean)?;
+                (of_best, of_mean, elapsed(&started))
             }
         };
         let mean_train = candidates
@@ -503,6 +536,7 @@ fn search(
             best_train: best.1,
             mean_train,
             validation,
+            validation_mean,
             evaluations: cmaes.function_evals() as u64,
             wall_time_s,
         };
@@ -510,6 +544,8 @@ fn search(
             candidates,
             best: best_bits,
             validation: validation.to_bits(),
+            mean: mean_bits,
+            validation_mean: validation_mean.to_bits(),
             wall_time_s,
         });
         rows.push(row);
@@ -549,14 +585,21 @@ fn search(
             _ => Some((i, row.best_train)),
         })
         .ok_or_else(|| TuneError::Internal("no generation ran".into()))?;
-    let engine = space.decode(&from_bits(&generations[best_index].best))?;
+    let (chosen, point) = match config.pick {
+        Pick::Best => (best_index, &generations[best_index].best),
+        Pick::Mean => {
+            let last = generations.len() - 1;
+            (last, &generations[last].mean)
+        }
+    };
+    let engine = space.decode(&from_bits(point))?;
     let after_train =
         score_engine(problem, &engine, &problem.train, &relay)?.ok_or(TuneError::Cancelled)?;
     let after_validation =
         score_engine(problem, &engine, &problem.validation, &relay)?.ok_or(TuneError::Cancelled)?;
     Ok(TuneResult {
         engine,
-        best_generation: best_index + 1,
+        best_generation: chosen + 1,
         before_train,
         before_validation,
         after_train,
