@@ -915,7 +915,10 @@ fn cancelling_a_tuning_leaves_the_controller_unchanged() {
     harness.state_mut().tune.population = 20;
     harness.get_by_label("Start tuning").click();
     harness.run_steps(3);
-    assert!(harness.state().tune.running(), "the tuning runs in the background");
+    assert!(
+        harness.state().tune.running(),
+        "the tuning runs in the background"
+    );
     harness.get_by_label("Cancel").click();
     until_tuning_ends(&mut harness, std::time::Duration::from_secs(60));
     let app = harness.state();
@@ -936,6 +939,7 @@ fn cancelling_a_tuning_leaves_the_controller_unchanged() {
 
 #[test]
 fn a_finished_tuning_compares_and_applies_to_the_controller() {
+    fuzzynav::app::ui::choose_lean_plots(true);
     let path = PathBuf::from("scenarios/simple_field.ron");
     let scenario = Scenario::load(&path).expect("the scenario loads");
     let mut app = App::new(scenario, Some(path)).expect("the app starts");
@@ -945,18 +949,30 @@ fn a_finished_tuning_compares_and_applies_to_the_controller() {
     app.tune.population = 2;
     app.tune.copies = 1;
     app.tune.validation_copies = 1;
-    let mut harness = harness(app);
+    let (mut harness, mut gpu) = gpu_harness(app);
     harness.run_steps(2);
     harness.get_by_label("Start tuning").click();
+    harness.run_steps(2);
+    assert!(harness.state().tune.running(), "{:?}", harness.state().tune.status);
     until_tuning_ends(&mut harness, std::time::Duration::from_secs(120));
+    let status = harness.state().tune.status.clone();
     let finished = harness
         .state()
         .tune
         .finished
         .clone()
-        .expect("the tuning finished");
-    assert_eq!(finished.rows.len(), 2, "one training and one validation run");
+        .unwrap_or_else(|| panic!("the tuning finished: {status:?}"));
+    assert_eq!(
+        finished.rows.len(),
+        2,
+        "one training and one validation run"
+    );
     assert!(finished.rows[1].validation);
+    // The window with its comparison, over the scene (the tuning is deterministic).
+    render_scene(&mut harness, &mut gpu);
+    harness.run_steps(2);
+    render_scene(&mut harness, &mut gpu);
+    harness.snapshot("app_tune_window");
     harness.get_by_label("Apply").click();
     harness.run_steps(2);
     let app = harness.state();

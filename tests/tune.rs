@@ -44,7 +44,11 @@ fn ordered(shape: &Shape) -> Vec<f64> {
     match *shape {
         Shape::Ramp { start, end } => vec![start.min(end), start.max(end)],
         Shape::Gaussian { mean, .. } => vec![mean],
-        other => other.params().into_iter().filter(|v| v.is_finite()).collect(),
+        other => other
+            .params()
+            .into_iter()
+            .filter(|v| v.is_finite())
+            .collect(),
     }
 }
 
@@ -154,7 +158,10 @@ fn unknown_variables_and_empty_spaces_are_refused() {
         Method::Proposed,
         vec!["d_front".into()],
     );
-    assert!(matches!(wrong_method.validate(), Err(TuneError::Invalid(_))));
+    assert!(matches!(
+        wrong_method.validate(),
+        Err(TuneError::Invalid(_))
+    ));
 }
 
 /// A search small enough for the dev profile: the baseline's front distance terms on the
@@ -265,10 +272,9 @@ fn a_resumed_search_ends_where_an_uninterrupted_one_does() {
     // The finished checkpoint equals the uninterrupted one but for the wall times.
     let finished = Checkpoint::from_json(&std::fs::read_to_string(&checkpoint).expect("reads"))
         .expect("parses");
-    let whole_checkpoint = Checkpoint::from_json(
-        &std::fs::read_to_string(dir.join("whole.json")).expect("reads"),
-    )
-    .expect("parses");
+    let whole_checkpoint =
+        Checkpoint::from_json(&std::fs::read_to_string(dir.join("whole.json")).expect("reads"))
+            .expect("parses");
     let candidates = |c: &Checkpoint| -> Vec<_> {
         c.generations
             .iter()

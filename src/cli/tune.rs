@@ -15,8 +15,9 @@ use crate::batch::jitter::{DEFAULT_MAX_DRAWS, Jitter};
 use crate::nav::{ControllerKind, Controllers, Method};
 use crate::scenario::Scenario;
 use crate::tune::{
-    Case, Checkpoint, GenerationRow, Observer, Pick, ScoreWeights, SetScore, TuneConfig, TuneProblem,
-    cases_from_families, cases_from_scenarios, generations_csv, tune, write_convergence_chart,
+    Case, Checkpoint, GenerationRow, Observer, Pick, ScoreWeights, SetScore, TuneConfig,
+    TuneProblem, cases_from_families, cases_from_scenarios, generations_csv, tune,
+    write_convergence_chart,
 };
 
 /// Arguments of `fuzzynav tune`.
@@ -264,8 +265,11 @@ impl TuneArgs {
             load_all(&self.validation_scenarios)?
         };
         let train = cases_from_scenarios(&train_scenarios, self.seeds.clone(), &jitter)?;
-        let validation =
-            cases_from_scenarios(&validation_scenarios, self.validation_seeds.clone(), &jitter)?;
+        let validation = cases_from_scenarios(
+            &validation_scenarios,
+            self.validation_seeds.clone(),
+            &jitter,
+        )?;
         Ok((train, validation))
     }
 }

@@ -14,8 +14,7 @@ pub mod search;
 pub mod space;
 
 pub use cases::{
-    Case, CaseResult, ScoreWeights, SetScore, cases_from_families, cases_from_scenarios,
-    score_set,
+    Case, CaseResult, ScoreWeights, SetScore, cases_from_families, cases_from_scenarios, score_set,
 };
 pub use report::{generations_csv, write_convergence_chart};
 pub use search::{

@@ -103,13 +103,17 @@ pub fn convergence_pixels(rows: &[GenerationRow], title: &str) -> Result<Vec<u8>
             .draw()
             .map_err(draw_error)?;
         let series: [(&str, RGBColor, fn(&GenerationRow) -> f64); 4] = [
-            ("best training score", RGBColor(31, 119, 180), |r| r.best_train),
+            ("best training score", RGBColor(31, 119, 180), |r| {
+                r.best_train
+            }),
             ("mean training score", RGBColor(150, 190, 220), |r| {
                 r.mean_train
             }),
-            ("validation score of the best", RGBColor(255, 160, 150), |r| {
-                r.validation
-            }),
+            (
+                "validation score of the best",
+                RGBColor(255, 160, 150),
+                |r| r.validation,
+            ),
             ("validation score of the mean", RGBColor(214, 39, 40), |r| {
                 r.validation_mean
             }),
@@ -127,11 +131,7 @@ pub fn convergence_pixels(rows: &[GenerationRow], title: &str) -> Result<Vec<u8>
                     PathElement::new(vec![(x, y), (x + 24, y)], colour.stroke_width(3))
                 });
             chart
-                .draw_series(
-                    points
-                        .iter()
-                        .map(|&p| Circle::new(p, 4, colour.filled())),
-                )
+                .draw_series(points.iter().map(|&p| Circle::new(p, 4, colour.filled())))
                 .map_err(draw_error)?;
         }
         chart

@@ -279,10 +279,17 @@ fn fingerprint(problem: &TuneProblem) -> String {
         c.population,
         c.sigma.to_bits(),
         c.seed,
-        bits(&[c.weights.failure, c.weights.efficiency, c.weights.oscillation]),
+        bits(&[
+            c.weights.failure,
+            c.weights.efficiency,
+            c.weights.oscillation
+        ]),
     );
     text.push_str(&problem.controllers.get(c.controller).to_fll());
-    for (set, cases) in [("train", &problem.train), ("validation", &problem.validation)] {
+    for (set, cases) in [
+        ("train", &problem.train),
+        ("validation", &problem.validation),
+    ] {
         for case in cases.iter() {
             text.push_str(&format!(
                 "{set}|{}|{}|{:?}|{:?}\n",
@@ -326,7 +333,10 @@ fn score_engine(
     relay: &Relay<'_>,
 ) -> Result<Option<SetScore>, TuneError> {
     let mut controllers = problem.controllers.clone();
-    controllers.set(problem.config.controller, std::sync::Arc::new(engine.clone()));
+    controllers.set(
+        problem.config.controller,
+        std::sync::Arc::new(engine.clone()),
+    );
     score_set(
         cases,
         problem.config.method,
@@ -352,11 +362,7 @@ pub fn tune(
         ));
     }
     let base = problem.controllers.get(problem.config.controller).as_ref();
-    let space = SearchSpace::new(
-        base,
-        &problem.config.variables,
-        problem.config.rule_weights,
-    )?;
+    let space = SearchSpace::new(base, &problem.config.variables, problem.config.rule_weights)?;
     let mut builder = rayon::ThreadPoolBuilder::new();
     if let Some(threads) = problem.config.threads {
         builder = builder.num_threads(threads);
@@ -416,7 +422,8 @@ fn search(
 
     let base = space.base().clone();
     let cancelled = || TuneError::Cancelled;
-    let before_train = score_engine(problem, &base, &problem.train, &relay)?.ok_or_else(cancelled)?;
+    let before_train =
+        score_engine(problem, &base, &problem.train, &relay)?.ok_or_else(cancelled)?;
     let before_validation =
         score_engine(problem, &base, &problem.validation, &relay)?.ok_or_else(cancelled)?;
     let elapsed = |started: &Instant| wall_offset + started.elapsed().as_secs_f64();
@@ -428,7 +435,9 @@ fn search(
         validation_mean: before_validation.score,
         evaluations: 0,
         wall_time_s: if resume.is_some() {
-            resume.and_then(|c| c.rows.first()).map_or(0.0, |r| r.wall_time_s)
+            resume
+                .and_then(|c| c.rows.first())
+                .map_or(0.0, |r| r.wall_time_s)
         } else {
             elapsed(&started)
         },

@@ -41,11 +41,7 @@ pub fn sanitize(z: f64) -> f64 {
 }
 
 fn softplus(z: f64) -> f64 {
-    if z > 30.0 {
-        z
-    } else {
-        z.exp().ln_1p()
-    }
+    if z > 30.0 { z } else { z.exp().ln_1p() }
 }
 
 /// The inverse of `softplus` for `y > 0`.
@@ -256,9 +252,7 @@ impl SearchSpace {
                     .map(|slot| match *slot {
                         Slot::Value(i) => values[i],
                         Slot::Fixed(v) => v,
-                        Slot::Sigma(at) => {
-                            (hi - lo) * (softplus(sanitize(z[at])) + MIN_GAP) / 4.0
-                        }
+                        Slot::Sigma(at) => (hi - lo) * (softplus(sanitize(z[at])) + MIN_GAP) / 4.0,
                     })
                     .collect();
                 let shape = Shape::from_kind(kind, &params).map_err(TuneError::Internal)?;

@@ -249,7 +249,11 @@ fn comparison(
 
 /// Collects a finished background job (called every frame).
 pub fn poll(app: &mut App) {
-    let done = app.tune.job.as_ref().is_some_and(|job| job.handle.is_finished());
+    let done = app
+        .tune
+        .job
+        .as_ref()
+        .is_some_and(|job| job.handle.is_finished());
     if !done {
         return;
     }
@@ -262,13 +266,18 @@ pub fn poll(app: &mut App) {
             app.tune.finished = Some(Finished {
                 kind: job.kind,
                 train: (result.before_train.score, result.after_train.score),
-                validation: (result.before_validation.score, result.after_validation.score),
+                validation: (
+                    result.before_validation.score,
+                    result.after_validation.score,
+                ),
                 rows: comparison(&job.train, &job.validation, &result, &weights),
                 engine: result.engine,
             });
             app.tune.status = Some(format!(
-                "tuned in {} generations; Apply to use it",
-                job.generations
+                "done: {} generation{} of {}; Apply to use it",
+                job.generations,
+                if job.generations == 1 { "" } else { "s" },
+                job.kind.name()
             ));
         }
         Ok(Err(TuneError::Cancelled)) => {
@@ -359,14 +368,19 @@ pub fn tune_ui(ui: &mut Ui, app: &mut App) -> bool {
             ui.checkbox(&mut app.tune.rule_weights, "rule weights");
         });
         ui.horizontal(|ui| {
-            ui.label("generations");
-            ui.add(egui::DragValue::new(&mut app.tune.generations).range(1..=50));
-            ui.label("population");
-            ui.add(egui::DragValue::new(&mut app.tune.population).range(2..=40));
-            ui.label("copies");
-            ui.add(egui::DragValue::new(&mut app.tune.copies).range(1..=20));
-            ui.label("validation");
-            ui.add(egui::DragValue::new(&mut app.tune.validation_copies).range(1..=20));
+            // Each value labelled, so a screen reader (and the UI tests) can name it.
+            let label = ui.label("generations");
+            ui.add(egui::DragValue::new(&mut app.tune.generations).range(1..=50))
+                .labelled_by(label.id);
+            let label = ui.label("population");
+            ui.add(egui::DragValue::new(&mut app.tune.population).range(2..=40))
+                .labelled_by(label.id);
+            let label = ui.label("copies");
+            ui.add(egui::DragValue::new(&mut app.tune.copies).range(1..=20))
+                .labelled_by(label.id);
+            let label = ui.label("validation");
+            ui.add(egui::DragValue::new(&mut app.tune.validation_copies).range(1..=20))
+                .labelled_by(label.id);
         });
         ui.weak(format!(
             "runs with {}: the scenario jittered by 0.2 m, sonar noise 0.02 m",
@@ -390,7 +404,10 @@ pub fn tune_ui(ui: &mut Ui, app: &mut App) -> bool {
             ui.add(
                 egui::ProgressBar::new(fraction)
                     .show_percentage()
-                    .text(format!("generation {generation}, {:.0} %", fraction * 100.0)),
+                    .text(format!(
+                        "generation {generation}, {:.0} %",
+                        fraction * 100.0
+                    )),
             );
         }
     });
@@ -414,7 +431,11 @@ pub fn tune_ui(ui: &mut Ui, app: &mut App) -> bool {
                 let yes = |r: bool| if r { "yes" } else { "no" };
                 for row in &finished.rows {
                     ui.label(&row.label);
-                    ui.label(if row.validation { "validation" } else { "training" });
+                    ui.label(if row.validation {
+                        "validation"
+                    } else {
+                        "training"
+                    });
                     let better = row.score.1 < row.score.0;
                     let colour = if better {
                         Color32::from_rgb(120, 220, 120)
