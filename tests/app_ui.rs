@@ -953,7 +953,11 @@ fn a_finished_tuning_compares_and_applies_to_the_controller() {
     harness.run_steps(2);
     harness.get_by_label("Start tuning").click();
     harness.run_steps(2);
-    assert!(harness.state().tune.running(), "{:?}", harness.state().tune.status);
+    assert!(
+        harness.state().tune.running(),
+        "{:?}",
+        harness.state().tune.status
+    );
     until_tuning_ends(&mut harness, std::time::Duration::from_secs(120));
     let status = harness.state().tune.status.clone();
     let finished = harness

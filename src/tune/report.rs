@@ -15,6 +15,9 @@ pub const PLOT_SIZE: (u32, u32) = (1200, 700);
 
 const FONT: &str = "sans-serif";
 
+/// One plotted line: its legend, its colour and the value it reads from a row.
+type Series = (&'static str, RGBColor, fn(&GenerationRow) -> f64);
+
 /// The CSV columns, in order.
 pub const CSV_COLUMNS: [&str; 7] = [
     "generation",
@@ -102,7 +105,7 @@ pub fn convergence_pixels(rows: &[GenerationRow], title: &str) -> Result<Vec<u8>
             .y_label_formatter(&|y| format!("{y:.3}"))
             .draw()
             .map_err(draw_error)?;
-        let series: [(&str, RGBColor, fn(&GenerationRow) -> f64); 4] = [
+        let series: [Series; 4] = [
             ("best training score", RGBColor(31, 119, 180), |r| {
                 r.best_train
             }),
