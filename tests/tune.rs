@@ -292,3 +292,69 @@ fn a_resumed_search_ends_where_an_uninterrupted_one_does() {
     ));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn the_command_writes_the_fll_the_csv_the_plot_and_the_checkpoint() {
+    let dir = scratch("cli");
+    let output = std::process::Command::new(env!("CARGO_BIN_EXE_fuzzynav"))
+        .args([
+            "tune",
+            "scenarios/simple_field.ron",
+            "--vars",
+            "d_front",
+            "--generations",
+            "2",
+            "--population",
+            "3",
+            "--validation-seeds",
+            "1000..1001",
+            "--out",
+        ])
+        .arg(&dir)
+        .output()
+        .expect("fuzzynav runs");
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(
+        output.status.success(),
+        "{stdout}{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    assert!(stdout.contains("validation"), "{stdout}");
+    let fll = std::fs::read_to_string(dir.join("tuned.fll")).expect("tuned.fll");
+    Engine::from_fll(&fll).expect("the tuned FLL imports");
+    let csv = std::fs::read_to_string(dir.join("generations.csv")).expect("generations.csv");
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(
+        lines[0],
+        "generation,best_train,mean_train,validation,validation_mean,evaluations,wall_time_s"
+    );
+    assert_eq!(lines.len(), 4, "header, the start and two generations");
+    assert!(lines[3].starts_with("2,"), "{csv}");
+    let png = std::fs::read(dir.join("convergence.png")).expect("convergence.png");
+    assert_eq!(&png[1..4], b"PNG");
+    let checkpoint = std::fs::read_to_string(dir.join("checkpoint.json")).expect("checkpoint");
+    assert_eq!(
+        Checkpoint::from_json(&checkpoint)
+            .expect("reads")
+            .generations
+            .len(),
+        2
+    );
+    // Training and validation on the same file with meeting seeds are refused.
+    let refused = std::process::Command::new(env!("CARGO_BIN_EXE_fuzzynav"))
+        .args([
+            "tune",
+            "scenarios/simple_field.ron",
+            "--seeds",
+            "0..3",
+            "--validation-seeds",
+            "2..4",
+            "--out",
+        ])
+        .arg(&dir)
+        .output()
+        .expect("fuzzynav runs");
+    assert!(!refused.status.success());
+    assert!(String::from_utf8_lossy(&refused.stderr).contains("must not meet"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
