@@ -243,11 +243,22 @@ impl Observer for StopMidway {
     }
 }
 
+/// Counts the runs a search makes.
+struct CountRuns(AtomicUsize);
+
+impl Observer for CountRuns {
+    fn run_done(&self) {
+        self.0.fetch_add(1, Ordering::SeqCst);
+    }
+}
+
 #[test]
 fn a_resumed_search_ends_where_an_uninterrupted_one_does() {
     let dir = scratch("resume");
     let problem = small_problem(2);
-    let whole = tune(&problem, None, Some(&dir.join("whole.json")), &Quiet).expect("tunes");
+    let whole_runs = CountRuns(AtomicUsize::new(0));
+    let whole = tune(&problem, None, Some(&dir.join("whole.json")), &whole_runs).expect("tunes");
+    assert_eq!(whole_runs.0.load(Ordering::SeqCst), 36);
     assert_eq!(whole.rows.len(), 4, "row 0 and three generations");
     assert!(whole.rows.iter().all(|r| r.best_train.is_finite()));
 
@@ -267,8 +278,13 @@ fn a_resumed_search_ends_where_an_uninterrupted_one_does() {
     let saved = Checkpoint::from_json(&text).expect("the checkpoint reads");
     assert_eq!(saved.generations.len(), 1, "generation 1 was complete");
 
-    let resumed = tune(&one_thread, Some(&saved), Some(&checkpoint), &Quiet).expect("resumes");
+    let counted = CountRuns(AtomicUsize::new(0));
+    let resumed = tune(&one_thread, Some(&saved), Some(&checkpoint), &counted).expect("resumes");
     same_result(&whole, &resumed);
+    // The replayed generation ran nothing: every run but its 4 × 2 training and 2 × 1
+    // validation runs (its best and its mean) of an uninterrupted search's
+    // 3 + 3 × 10 + 3.
+    assert_eq!(counted.0.load(Ordering::SeqCst), 36 - 10);
     // The finished checkpoint equals the uninterrupted one but for the wall times.
     let finished = Checkpoint::from_json(&std::fs::read_to_string(&checkpoint).expect("reads"))
         .expect("parses");
