@@ -40,6 +40,10 @@ pub struct TuneArgs {
     /// Tune every rule's weight too, in [0, 1].
     #[arg(long)]
     pub rule_weights: bool,
+    /// Start from this FLL (a tuned controller) instead of the built-in one: the search goes
+    /// on from it, and "before" is its score.
+    #[arg(long, value_name = "FILE.fll")]
+    pub initial: Option<PathBuf>,
     /// Families to generate when no scenario file is named (default: u-trap,comb,doorway).
     #[arg(long, value_enum, value_delimiter = ',')]
     pub families: Vec<Family>,
@@ -290,7 +294,14 @@ fn score_line(name: &str, before: &SetScore, after: &SetScore) -> String {
 
 /// Runs the subcommand.
 pub fn run(args: &TuneArgs) -> anyhow::Result<()> {
-    let controllers = Controllers::defaults().context("the embedded controllers")?;
+    let mut controllers = Controllers::defaults().context("the embedded controllers")?;
+    if let Some(path) = &args.initial {
+        let text = std::fs::read_to_string(path)
+            .with_context(|| format!("reading {}", path.display()))?;
+        let engine = crate::fuzzy::Engine::from_fll(&text)
+            .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+        controllers.set(args.controller, std::sync::Arc::new(engine));
+    }
     let config = args.config(&controllers);
     let (train, validation) = args.cases()?;
     let problem = TuneProblem {
