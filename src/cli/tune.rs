@@ -296,8 +296,8 @@ fn score_line(name: &str, before: &SetScore, after: &SetScore) -> String {
 pub fn run(args: &TuneArgs) -> anyhow::Result<()> {
     let mut controllers = Controllers::defaults().context("the embedded controllers")?;
     if let Some(path) = &args.initial {
-        let text = std::fs::read_to_string(path)
-            .with_context(|| format!("reading {}", path.display()))?;
+        let text =
+            std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
         let engine = crate::fuzzy::Engine::from_fll(&text)
             .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
         controllers.set(args.controller, std::sync::Arc::new(engine));
