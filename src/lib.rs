@@ -3,7 +3,8 @@
 //!
 //! The layers, each using only the ones listed before it: [`fuzzy`] (generic inference),
 //! [`sim`] (world, robot, sonar, metrics), [`nav`] (the navigation methods), [`scenario`]
-//! (RON files), [`render`] (wgpu), `app` (window) and [`cli`]. See ARCHITECTURE.md.
+//! (RON files), [`tune`] (automatic tuning of the controllers), [`render`] (wgpu), `app`
+//! (window) and [`cli`]. See ARCHITECTURE.md.
 
 #[cfg(feature = "window")]
 pub mod app;
@@ -18,6 +19,7 @@ pub mod render;
 pub mod scenario;
 pub mod sim;
 pub mod surface;
+pub mod tune;
 
 /// An error and its sources as one line (`a: b: c`), for the places that show an error to a
 /// person without `anyhow` (the window's status line).

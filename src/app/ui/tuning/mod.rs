@@ -253,6 +253,13 @@ fn header_ui(ui: &mut Ui, app: &mut App) -> bool {
             app.tuning.error = None;
             changed = true;
         }
+        if ui
+            .button("Tune…")
+            .on_hover_text("tune a controller automatically on this scenario")
+            .clicked()
+        {
+            app.tune.open = true;
+        }
         let tuned = app.controllers.get(kind).to_fll() != app.default_controller(kind).to_fll();
         if tuned {
             ui.colored_label(Color32::from_rgb(255, 200, 80), "tuned");
