@@ -13,8 +13,8 @@ pub mod merge;
 pub mod render;
 pub mod run;
 pub mod suite;
-mod values;
 pub mod tune;
+mod values;
 
 use clap::{Parser, Subcommand};
 

@@ -153,7 +153,7 @@ pub struct Editor {
     pub snap: Snap,
     drag: Option<Drag>,
     polygon_draft: Vec<DVec2>,
-    error: Option<String>,
+    error: Option<EditError>,
     revision: u64,
     /// The edit group still open: further edits in it join its undo step (see
     /// [`Editor::apply_in_group`]).
@@ -201,8 +201,8 @@ impl Editor {
     }
 
     /// Why the last edit was refused, until the next successful edit.
-    pub fn error(&self) -> Option<&str> {
-        self.error.as_deref()
+    pub fn error(&self) -> Option<&EditError> {
+        self.error.as_ref()
     }
 
     /// Forgets the last refusal (the user dismissed it).
@@ -245,7 +245,7 @@ impl Editor {
     /// Applies `edit` to a copy; keeps it (one undo step) when the result is valid, otherwise
     /// leaves the scenario unchanged and returns the first problem. For typed values in the
     /// inspector and any edit that is not a drag.
-    pub fn apply(&mut self, edit: impl FnOnce(&mut Scenario)) -> Result<(), String> {
+    pub fn apply(&mut self, edit: impl FnOnce(&mut Scenario)) -> Result<(), EditError> {
         self.open_group = None;
         self.apply_recorded(edit, true).map(|_| ())
     }
@@ -258,7 +258,7 @@ impl Editor {
         &mut self,
         group: u64,
         edit: impl FnOnce(&mut Scenario),
-    ) -> Result<(), String> {
+    ) -> Result<(), EditError> {
         let record = self.open_group != Some(group);
         if self.apply_recorded(edit, record)? {
             self.open_group = Some(group);
@@ -277,7 +277,7 @@ impl Editor {
         &mut self,
         edit: impl FnOnce(&mut Scenario),
         record: bool,
-    ) -> Result<bool, String> {
+    ) -> Result<bool, EditError> {
         let mut candidate = self.scenario.clone();
         edit(&mut candidate);
         if candidate == self.scenario {
@@ -333,7 +333,7 @@ impl Editor {
     }
 
     /// Deletes the selected obstacle (Delete key). The start and target cannot be deleted.
-    pub fn delete_selected(&mut self) -> Result<(), String> {
+    pub fn delete_selected(&mut self) -> Result<(), EditError> {
         let Some(Selection::Obstacle(i)) = self.selection else {
             return Ok(());
         };
@@ -485,11 +485,10 @@ impl Editor {
 
     /// Closes the polygon being drawn (double-click or Enter). Needs three corners; an
     /// invalid polygon (e.g. self-intersecting) is refused and the draft kept.
-    pub fn finish_polygon(&mut self) -> Result<(), String> {
+    pub fn finish_polygon(&mut self) -> Result<(), EditError> {
         if self.polygon_draft.len() < 3 {
-            let problem = "a polygon needs at least three corners".to_owned();
-            self.error = Some(problem.clone());
-            return Err(problem);
+            self.error = Some(EditError::TooFewCorners);
+            return Err(EditError::TooFewCorners);
         }
         let mut corners = self.polygon_draft.clone();
         corners.dedup_by(|a, b| a.distance(*b) < 1e-9);
@@ -518,13 +517,33 @@ impl Editor {
     }
 }
 
-/// The first validation problem of `scenario`, formatted `field: message`.
-pub fn first_issue(scenario: &Scenario) -> Option<String> {
+/// The first validation problem of `scenario`, with its field.
+pub fn first_issue(scenario: &Scenario) -> Option<EditError> {
     scenario
         .issues()
         .into_iter()
         .next()
-        .map(|issue| format!("{}: {}", issue.path, issue.message))
+        .map(|issue| EditError::Invalid {
+            field: issue.path.to_string(),
+            message: issue.message,
+        })
+}
+
+/// Why the editor refused an edit; the scenario is left as it was.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum EditError {
+    /// The edited scenario would break a rule of the file format: the first one broken,
+    /// with the field it is about (`obstacles[2].radius`).
+    #[error("{field}: {message}")]
+    Invalid {
+        /// The field path.
+        field: String,
+        /// What is wrong there.
+        message: String,
+    },
+    /// A polygon was closed with fewer than three corners.
+    #[error("a polygon needs at least three corners")]
+    TooFewCorners,
 }
 
 /// Where the start's heading handle is: the tip of the heading arrow.
@@ -840,8 +859,12 @@ mod tests {
                 *radius = -1.0;
             }
         });
-        let message = result.err().unwrap_or_default();
-        assert!(message.contains("obstacles[1]"), "message: {message}");
+        match result {
+            Err(EditError::Invalid { field, .. }) => {
+                assert!(field.starts_with("obstacles[1]"), "field: {field}")
+            }
+            other => panic!("expected an invalid edit, got {other:?}"),
+        }
         assert_eq!(editor.scenario(), &before);
         assert!(!editor.can_undo());
     }

@@ -192,7 +192,7 @@ impl App {
             self.browse(file_dialog::Purpose::Open);
         }
         if delete && let Err(problem) = self.editor.delete_selected() {
-            self.report(problem);
+            self.report(problem.to_string());
         }
         if escape {
             self.editor.cancel();
@@ -202,7 +202,7 @@ impl App {
             && !self.editor.polygon_draft().is_empty()
             && let Err(problem) = self.editor.finish_polygon()
         {
-            self.report(problem);
+            self.report(problem.to_string());
         }
         if step {
             self.runner.playing = false;
@@ -319,7 +319,7 @@ pub fn controls_ui(ui: &mut Ui, app: &mut App) {
             .clicked()
             && let Err(problem) = app.editor.delete_selected()
         {
-            app.report(problem);
+            app.report(problem.to_string());
         }
         ui.separator();
         ui.checkbox(&mut app.show_tuning, "tuning");

@@ -183,7 +183,7 @@ fn handle_pointer(ui: &Ui, response: &egui::Response, rect: Rect, app: &mut App)
         && app.editor.tool == Tool::Polygon
         && let Err(problem) = app.editor.finish_polygon()
     {
-        app.report(problem);
+        app.report(problem.to_string());
     }
 }
 

@@ -28,6 +28,29 @@ use terms::{VariableView, variable_ui};
 /// Points per plotted aggregated output set.
 const CURVE_SAMPLES: usize = 160;
 
+/// Why the designer refused an edit; the controller stays as it was and the panel shows it.
+#[derive(Debug, thiserror::Error)]
+pub enum DesignError {
+    /// A typed value that is not a number.
+    #[error("'{0}' is not a number")]
+    NotANumber(String),
+    /// The term's parameters break its shape's rules (order, widths).
+    #[error("{0}")]
+    Shape(String),
+    /// The engine refused the edited definition (names, ranges, rules).
+    #[error(transparent)]
+    Engine(#[from] crate::fuzzy::EngineError),
+    /// The navigator cannot drive the edited controller (a variable it feeds is missing).
+    #[error(transparent)]
+    Navigator(#[from] crate::nav::BindError),
+    /// An FLL file could not be read.
+    #[error("{0}")]
+    Read(#[from] std::io::Error),
+    /// An FLL file did not parse.
+    #[error(transparent)]
+    Fll(#[from] crate::fuzzy::FllError),
+}
+
 /// Which field of the panel a key names.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Part {
@@ -202,7 +225,7 @@ pub fn tuning_ui(ui: &mut Ui, app: &mut App) -> bool {
                 app.tuning.error = None;
                 changed = true;
             }
-            Err(problem) => app.tuning.error = Some(problem),
+            Err(problem) => app.tuning.error = Some(problem.to_string()),
         }
     }
     changed
@@ -357,12 +380,16 @@ fn live_explanation(
 }
 
 /// Whether the navigators that use `kind` can drive `engine` (its variables are theirs).
-fn drivable(kind: ControllerKind, current: &Controllers, engine: &Engine) -> Result<(), String> {
+fn drivable(
+    kind: ControllerKind,
+    current: &Controllers,
+    engine: &Engine,
+) -> Result<(), DesignError> {
     let mut trial = current.clone();
     trial.set(kind, Arc::new(engine.clone()));
     for method in Method::ALL {
         if used_by(kind, method) {
-            crate::nav::build_navigator(method, &trial, 0).map_err(|e| e.to_string())?;
+            crate::nav::build_navigator(method, &trial, 0)?;
         }
     }
     Ok(())
@@ -410,9 +437,13 @@ pub fn import_fll_file(app: &mut App, kind: ControllerKind, path: &Path) {
 }
 
 /// Reads an FLL file and checks that the navigators can drive it before it is used.
-fn import_fll(path: &Path, kind: ControllerKind, current: &Controllers) -> Result<Engine, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| e.to_string())?;
-    let engine = Engine::from_fll(&text).map_err(|e| e.to_string())?;
+fn import_fll(
+    path: &Path,
+    kind: ControllerKind,
+    current: &Controllers,
+) -> Result<Engine, DesignError> {
+    let text = std::fs::read_to_string(path)?;
+    let engine = Engine::from_fll(&text)?;
     drivable(kind, current, &engine)?;
     Ok(engine)
 }

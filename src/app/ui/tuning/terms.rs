@@ -6,8 +6,8 @@
 use egui::{Color32, Pos2, Ui};
 use egui_plot::{Line, Plot, PlotPoints, VLine};
 
-use super::{ParamKey, TuningState};
-use crate::fuzzy::{Engine, Shape, Term, fmt_num};
+use super::{DesignError, ParamKey, TuningState};
+use crate::fuzzy::{Engine, EngineError, Shape, Term, fmt_num};
 use crate::nav::ControllerKind;
 
 /// Points per plotted membership curve.
@@ -102,13 +102,18 @@ fn handles(shape: &Shape) -> Vec<(usize, f64, f64)> {
 }
 
 /// `shape` with parameter `param` set to `value`, if the result is a valid shape.
-fn with_param(shape: &Shape, param: usize, value: f64) -> Result<Shape, String> {
+fn with_param(shape: &Shape, param: usize, value: f64) -> Result<Shape, DesignError> {
     let mut params = shape.params();
     match params.get_mut(param) {
         Some(slot) => *slot = value,
-        None => return Err(format!("{} has no parameter {param}", shape.kind())),
+        None => {
+            return Err(DesignError::Shape(format!(
+                "{} has no parameter {param}",
+                shape.kind()
+            )));
+        }
     }
-    Shape::from_kind(shape.kind(), &params)
+    Shape::from_kind(shape.kind(), &params).map_err(DesignError::Shape)
 }
 
 /// Draws one variable; returns an edited engine when something changed.
@@ -158,9 +163,7 @@ fn header_ui(
             if let Some(text) = param_field_ui(ui, state, &key, value, &label) {
                 let result = parse_number(&text).and_then(|v| {
                     let range = if end == 0 { (v, hi) } else { (lo, v) };
-                    engine
-                        .with_range(view.name, range)
-                        .map_err(|e| e.to_string())
+                    Ok(engine.with_range(view.name, range)?)
                 });
                 edited = accept(state, result);
             }
@@ -330,12 +333,9 @@ fn term_rows_ui(
     if add.clicked() {
         let result = engine
             .new_term_for(view.name)
-            .ok_or_else(|| format!("no variable {}", view.name))
-            .and_then(|term| {
-                engine
-                    .with_term_added(view.name, term)
-                    .map_err(|e| e.to_string())
-            });
+            .ok_or_else(|| EngineError::NoSuch(view.name.to_owned()))
+            .and_then(|term| engine.with_term_added(view.name, term))
+            .map_err(DesignError::from);
         edited = accept(state, result);
     }
     edited
@@ -382,6 +382,7 @@ fn term_row_ui(
         let result = term
             .shape
             .with_kind(chosen, view.range)
+            .map_err(DesignError::Shape)
             .and_then(|shape| set_term(engine, view.name, t, &term.name, shape));
         edited = accept(state, result);
     }
@@ -403,29 +404,29 @@ fn term_row_ui(
     if remove.clicked() {
         let result = engine
             .with_term_removed(view.name, t)
-            .map_err(|e| e.to_string());
+            .map_err(DesignError::from);
         edited = accept(state, result);
     }
     edited
 }
 
 /// Keeps an accepted edit, or notes why it was refused.
-fn accept(state: &mut TuningState, result: Result<Engine, String>) -> Option<Engine> {
+fn accept(state: &mut TuningState, result: Result<Engine, DesignError>) -> Option<Engine> {
     match result {
         Ok(engine) => Some(engine),
         Err(problem) => {
-            state.error = Some(problem);
+            state.error = Some(problem.to_string());
             None
         }
     }
 }
 
-fn parse_number(text: &str) -> Result<f64, String> {
+fn parse_number(text: &str) -> Result<f64, DesignError> {
     let t = text.trim();
     t.parse::<f64>()
         .ok()
         .filter(|v| !v.is_nan())
-        .ok_or_else(|| format!("'{t}' is not a number"))
+        .ok_or_else(|| DesignError::NotANumber(t.to_owned()))
 }
 
 /// One parameter's text field. Returns the typed text when the user commits it (Enter or
@@ -482,8 +483,6 @@ fn set_term(
     index: usize,
     name: &str,
     shape: Shape,
-) -> Result<Engine, String> {
-    engine
-        .with_term(variable, index, Term::new(name, shape))
-        .map_err(|e| e.to_string())
+) -> Result<Engine, DesignError> {
+    Ok(engine.with_term(variable, index, Term::new(name, shape))?)
 }
