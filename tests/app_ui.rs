@@ -53,7 +53,7 @@ fn drag_along(harness: &mut Harness<'static, App>, from: Pos2, by: Vec2, steps: 
 fn n_left_s(app: &App) -> Shape {
     let engine = app.controllers.get(ControllerKind::Behaviour);
     let index = engine.input_index("n_left").expect("n_left exists");
-    engine.inputs()[index].terms()[1].shape
+    engine.inputs()[index].terms()[1].shape.clone()
 }
 
 #[test]

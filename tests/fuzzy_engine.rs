@@ -692,14 +692,14 @@ fn malformed_fll_errors_have_lines_and_words() {
         ),
         (
             "defuzzifier: Centroid 100",
-            "defuzzifier: LargestOfMaximum 100",
+            "defuzzifier: MeanOfMaxima 100",
             9,
-            "unsupported 'LargestOfMaximum'",
+            "unsupported 'MeanOfMaxima'",
             None,
         ),
         (
             "aggregation: Maximum",
-            "aggregation: EinsteinSum",
+            "aggregation: EinsteinSumm",
             8,
             "unsupported S-norm",
             None,
@@ -769,10 +769,10 @@ fn malformed_fll_errors_have_lines_and_words() {
         ),
         (
             "if x is lo then",
-            "if x is very lo then",
+            "if x is quite lo then",
             15,
-            "hedges other than 'not'",
-            Some("very"),
+            "unknown term for input 'x' (or unknown hedge",
+            Some("quite"),
         ),
         (
             "if x is lo then",

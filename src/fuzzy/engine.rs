@@ -2,9 +2,10 @@
 
 use super::integrate::{self, ExactBuf, SampledKind};
 use super::ops::{SNorm, TNorm};
-use super::program::{Literal, Program};
-use super::rule::{Names, Rule, RuleError, parse_rule};
-use super::term::{Segment, Shape, Term, segments};
+use super::program::{Literal, LiteralKind, Program};
+use super::quadrature::{OutputSet, QuadBuf};
+use super::rule::{Names, Rule, RuleError, literal_value, parse_rule};
+use super::terms::{Segment, Shape, Term, segments};
 
 /// How an output's aggregated set is turned into a number.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -24,11 +25,24 @@ pub enum Defuzzifier {
         /// Number of samples in sampled mode.
         resolution: u32,
     },
+    /// The smallest x where the membership is maximal.
+    SmallestOfMaximum {
+        /// Number of samples in sampled mode.
+        resolution: u32,
+    },
+    /// The largest x where the membership is maximal.
+    LargestOfMaximum {
+        /// Number of samples in sampled mode.
+        resolution: u32,
+    },
     /// Weighted average of `Constant` term values. With aggregation `Maximum` (or
     /// `AlgebraicSum`) the weights are the per-term aggregated activations (Wang's centre
     /// average, fuzzylite 8); with aggregation `none` they are the per-rule activations
-    /// (fuzzylite 6).
+    /// (fuzzylite 6). Terms are `Constant` or (Takagi–Sugeno) `Linear`.
     WeightedAverage,
+    /// Weighted sum `sum w z` of `Constant` / `Linear` term values, weights as for
+    /// [`Defuzzifier::WeightedAverage`].
+    WeightedSum,
 }
 
 impl Defuzzifier {
@@ -37,8 +51,32 @@ impl Defuzzifier {
         match *self {
             Defuzzifier::Centroid { resolution }
             | Defuzzifier::Bisector { resolution }
-            | Defuzzifier::MeanOfMaximum { resolution } => Some(resolution),
-            Defuzzifier::WeightedAverage => None,
+            | Defuzzifier::MeanOfMaximum { resolution }
+            | Defuzzifier::SmallestOfMaximum { resolution }
+            | Defuzzifier::LargestOfMaximum { resolution } => Some(resolution),
+            Defuzzifier::WeightedAverage | Defuzzifier::WeightedSum => None,
+        }
+    }
+
+    /// Whether this defuzzifier weighs term values (`Constant`, `Linear`) instead of
+    /// integrating a fuzzy set.
+    pub fn is_weighted(&self) -> bool {
+        matches!(
+            self,
+            Defuzzifier::WeightedAverage | Defuzzifier::WeightedSum
+        )
+    }
+
+    /// The FLL class name.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Defuzzifier::Centroid { .. } => "Centroid",
+            Defuzzifier::Bisector { .. } => "Bisector",
+            Defuzzifier::MeanOfMaximum { .. } => "MeanOfMaximum",
+            Defuzzifier::SmallestOfMaximum { .. } => "SmallestOfMaximum",
+            Defuzzifier::LargestOfMaximum { .. } => "LargestOfMaximum",
+            Defuzzifier::WeightedAverage => "WeightedAverage",
+            Defuzzifier::WeightedSum => "WeightedSum",
         }
     }
 }
@@ -46,8 +84,10 @@ impl Defuzzifier {
 /// Whether integral defuzzifiers integrate exactly or sample like fuzzylite.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Integration {
-    /// Exact integration for piecewise-linear terms under max aggregation (default); other
-    /// outputs (Gaussian terms, algebraic-sum aggregation) are sampled at their resolution.
+    /// Exact integration (default): closed form for piecewise-linear terms under max
+    /// aggregation, closed forms and adaptive Gauss–Kronrod quadrature (error below 1e-11 of
+    /// the range) for centroid and bisector of every other output; the maximum-based
+    /// defuzzifiers of curved or non-max outputs are sampled at their resolution.
     #[default]
     Exact,
     /// Always sample at the defuzzifier's resolution, midpoint rule, as fuzzylite 6 does.
@@ -265,6 +305,9 @@ pub struct Scratch {
     wa_den: Vec<f64>,
     outcomes: Vec<Outcome>,
     exact: ExactBuf,
+    xs: Vec<f64>,
+    term_z: Vec<f64>,
+    quad: QuadBuf,
 }
 
 impl Scratch {
@@ -294,6 +337,7 @@ pub struct Engine {
     out_rules: Vec<Vec<usize>>,
     pieces_cap: usize,
     pl_ok: Vec<bool>,
+    has_linear: bool,
     sizes: [usize; 3],
     program: Program,
 }
@@ -304,13 +348,16 @@ pub struct Engine {
 fn chain_value(lits: &[Literal], memb: &[f64], nan_input: &[bool], conj: TNorm) -> f64 {
     let mut acc = 0.0;
     for (i, l) in lits.iter().enumerate() {
-        let m = memb[l.memb];
-        let v = if !l.negated {
-            m
-        } else if nan_input[l.input] {
-            0.0
-        } else {
-            1.0 - m
+        let v = match l.kind {
+            LiteralKind::Plain => memb[l.memb],
+            LiteralKind::Not => {
+                if nan_input[l.input] {
+                    0.0
+                } else {
+                    1.0 - memb[l.memb]
+                }
+            }
+            LiteralKind::Hedged(h) => literal_value(memb, l.memb, h, nan_input[l.input]),
         };
         acc = if i == 0 { v } else { conj.compute(acc, v) };
         if acc == 0.0 {
@@ -451,17 +498,33 @@ impl Engine {
                 return Err(oerr("an output needs at least one term"));
             }
             match o.defuzzifier {
-                Defuzzifier::WeightedAverage => {
+                Defuzzifier::WeightedAverage | Defuzzifier::WeightedSum => {
                     for (ti, t) in o.terms.iter().enumerate() {
-                        if !matches!(t.shape, Shape::Constant { .. }) {
-                            return Err(EngineError::Term {
-                                output: true,
-                                index,
-                                term_index: ti,
-                                variable: o.name.clone(),
-                                term: t.name.clone(),
-                                message: "WeightedAverage outputs need Constant terms".into(),
-                            });
+                        let terr = |message: String| EngineError::Term {
+                            output: true,
+                            index,
+                            term_index: ti,
+                            variable: o.name.clone(),
+                            term: t.name.clone(),
+                            message,
+                        };
+                        match &t.shape {
+                            Shape::Constant { .. } => {}
+                            Shape::Linear { coefficients } => {
+                                let n = inputs.len();
+                                if coefficients.len() != n && coefficients.len() != n + 1 {
+                                    return Err(terr(format!(
+                                        "Linear needs one coefficient per input ({n}) and optionally a constant, got {}",
+                                        coefficients.len()
+                                    )));
+                                }
+                            }
+                            _ => {
+                                return Err(terr(format!(
+                                    "{} outputs need Constant or Linear terms",
+                                    o.defuzzifier.name()
+                                )));
+                            }
                         }
                     }
                 }
@@ -479,13 +542,30 @@ impl Engine {
                     }
                     if o.terms
                         .iter()
-                        .any(|t| matches!(t.shape, Shape::Constant { .. }))
+                        .any(|t| matches!(t.shape, Shape::Constant { .. } | Shape::Linear { .. }))
                     {
                         return Err(oerr(
-                            "Constant terms are only allowed with WeightedAverage outputs",
+                            "Constant and Linear terms are only allowed with WeightedAverage or WeightedSum outputs",
                         ));
                     }
                 }
+            }
+        }
+        for (index, v) in inputs.iter().enumerate() {
+            if let Some((ti, t)) = v
+                .terms
+                .iter()
+                .enumerate()
+                .find(|(_, t)| matches!(t.shape, Shape::Linear { .. }))
+            {
+                return Err(EngineError::Term {
+                    output: false,
+                    index,
+                    term_index: ti,
+                    variable: v.name.clone(),
+                    term: t.name.clone(),
+                    message: "Linear terms belong to Takagi-Sugeno outputs, not inputs".into(),
+                });
             }
         }
         for (index, r) in rules.iter().enumerate() {
@@ -538,15 +618,25 @@ impl Engine {
                 }
             }
         }
+        let clip_or_scale = matches!(
+            block.implication,
+            Some(TNorm::Minimum | TNorm::AlgebraicProduct)
+        );
         let pl_ok = outputs
             .iter()
             .enumerate()
             .map(|(o, v)| {
                 v.aggregation == Some(SNorm::Maximum)
-                    && v.defuzzifier != Defuzzifier::WeightedAverage
+                    && clip_or_scale
+                    && !v.defuzzifier.is_weighted()
                     && (0..v.terms.len()).all(|t| segs[out_off[o] + t].is_some())
             })
             .collect();
+        let has_linear = outputs.iter().any(|v| {
+            v.terms
+                .iter()
+                .any(|t| matches!(t.shape, Shape::Linear { .. }))
+        });
         let mut e = Engine {
             name,
             description,
@@ -561,6 +651,7 @@ impl Engine {
             out_rules,
             pieces_cap,
             pl_ok,
+            has_linear,
             sizes: [0; 3],
             program: Program::default(),
         };
@@ -572,7 +663,12 @@ impl Engine {
         let outputs: Vec<_> = e
             .outputs
             .iter()
-            .map(|v| (v.aggregation, v.terms.iter().map(|t| t.shape).collect()))
+            .map(|v| {
+                (
+                    v.aggregation,
+                    v.terms.iter().map(|t| t.shape.clone()).collect(),
+                )
+            })
             .collect();
         e.program = Program::compile(&e.rules, &e.in_off, &e.out_off, &outputs);
         e.rerender();
@@ -688,6 +784,9 @@ impl Engine {
             wa_num: vec![0.0; self.outputs.len()],
             wa_den: vec![0.0; self.outputs.len()],
             outcomes: vec![Outcome::NoRuleFired; self.outputs.len()],
+            xs: vec![0.0; self.inputs.len()],
+            term_z: vec![0.0; n_out_terms],
+            quad: self.quad_buf(),
             exact: ExactBuf {
                 knots: Vec::with_capacity(self.pieces_cap),
                 lines: Vec::with_capacity(max_terms),
@@ -696,6 +795,28 @@ impl Engine {
                 pieces: Vec::with_capacity(self.pieces_cap),
             },
         }
+    }
+
+    /// Quadrature buffers large enough for the biggest output of this engine.
+    fn quad_buf(&self) -> QuadBuf {
+        let mut contribs = 0;
+        let mut knots = 2;
+        for (o, v) in self.outputs.iter().enumerate() {
+            let per_rule: usize = self.out_rules[o]
+                .iter()
+                .map(|&r| self.rules[r].consequents.len())
+                .sum();
+            let c = per_rule.max(v.terms.len());
+            let per_term = v
+                .terms
+                .iter()
+                .map(|t| 2 * (t.shape.params().len() + 6) + 34)
+                .max()
+                .unwrap_or(0);
+            contribs = contribs.max(c);
+            knots = knots.max(2 + c * per_term);
+        }
+        QuadBuf::with_capacity(contribs, knots)
     }
 
     fn fit(&self, s: &mut Scratch) {
@@ -707,6 +828,8 @@ impl Engine {
             || s.wa_num.len() != self.outputs.len()
             || s.wa_den.len() != self.outputs.len()
             || s.nan_input.len() != self.inputs.len()
+            || s.xs.len() != self.inputs.len()
+            || s.term_z.len() != n_out_terms
             || s.node_vals.len() < max_nodes
         {
             *s = self.scratch();
@@ -722,6 +845,7 @@ impl Engine {
                 x = x.clamp(v.range.0, v.range.1);
             }
             s.nan_input[i] = x.is_nan();
+            s.xs[i] = x;
             let off = self.in_off[i];
             for (t, term) in v.terms.iter().enumerate() {
                 s.memb[off + t] = term.shape.membership(x);
@@ -732,6 +856,9 @@ impl Engine {
         s.term_act.iter_mut().for_each(|v| *v = 0.0);
         s.wa_num.iter_mut().for_each(|v| *v = 0.0);
         s.wa_den.iter_mut().for_each(|v| *v = 0.0);
+        if self.has_linear {
+            self.linear_values(s);
+        }
         let p = &self.program;
         for (ri, rp) in p.rules.iter().enumerate() {
             let antecedent = match &rp.chain {
@@ -755,6 +882,9 @@ impl Engine {
                 s.term_act[t.term_act] = t.aggregation.compute(s.term_act[t.term_act], a);
                 if let Some(value) = t.constant {
                     s.wa_num[t.output] += a * value;
+                    s.wa_den[t.output] += a;
+                } else if t.linear {
+                    s.wa_num[t.output] += a * s.term_z[t.term_act];
                     s.wa_den[t.output] += a;
                 }
             }
@@ -782,6 +912,26 @@ impl Engine {
         self.integration == Integration::Exact && self.pl_ok.get(o).copied().unwrap_or(false)
     }
 
+    /// Takagi–Sugeno values of the `Linear` output terms for the current inputs (fuzzylite's
+    /// order of operations: the products in input order, then the constant).
+    fn linear_values(&self, s: &mut Scratch) {
+        let n = self.inputs.len();
+        for (o, v) in self.outputs.iter().enumerate() {
+            for (t, term) in v.terms.iter().enumerate() {
+                if let Shape::Linear { coefficients } = &term.shape {
+                    let mut z = 0.0;
+                    for (c, x) in coefficients.iter().zip(&s.xs) {
+                        z += c * x;
+                    }
+                    if coefficients.len() > n {
+                        z += coefficients[n];
+                    }
+                    s.term_z[self.out_off[o] + t] = z;
+                }
+            }
+        }
+    }
+
     fn defuzzify(&self, o: usize, s: &mut Scratch) -> (f64, Outcome) {
         let v = &self.outputs[o];
         let off = self.out_off[o];
@@ -793,20 +943,33 @@ impl Engine {
         let (lo, hi) = v.range;
         let implication = self.block.implication.unwrap_or(TNorm::Minimum);
         let result = match v.defuzzifier {
-            Defuzzifier::WeightedAverage => match v.aggregation {
-                None => (s.wa_den[o] > 0.0).then(|| s.wa_num[o] / s.wa_den[o]),
-                Some(_) => {
-                    let (mut num, mut den) = (0.0, 0.0);
-                    for (t, term) in v.terms.iter().enumerate() {
-                        let h = s.term_act[off + t];
-                        if let (true, Shape::Constant { value }) = (h > 0.0, term.shape) {
-                            num += h * value;
-                            den += h;
+            Defuzzifier::WeightedAverage | Defuzzifier::WeightedSum => {
+                let sum_only = v.defuzzifier == Defuzzifier::WeightedSum;
+                let (num, den) = match v.aggregation {
+                    None => (s.wa_num[o], s.wa_den[o]),
+                    Some(_) => {
+                        let (mut num, mut den) = (0.0, 0.0);
+                        for (t, term) in v.terms.iter().enumerate() {
+                            let h = s.term_act[off + t];
+                            if h > 0.0 {
+                                let z = match term.shape {
+                                    Shape::Constant { value } => value,
+                                    Shape::Linear { .. } => s.term_z[off + t],
+                                    _ => continue,
+                                };
+                                num += h * z;
+                                den += h;
+                            }
                         }
+                        (num, den)
                     }
+                };
+                if sum_only {
+                    (den > 0.0).then_some(num)
+                } else {
                     (den > 0.0).then(|| num / den)
                 }
-            },
+            }
             d => {
                 s.exact.active.clear();
                 for t in 0..n {
@@ -815,6 +978,7 @@ impl Engine {
                         s.exact.active.push((t, h));
                     }
                 }
+                let agg = v.aggregation.unwrap_or(SNorm::Maximum);
                 if self.is_exact(o) {
                     integrate::envelope(
                         &self.segs[off..off + n],
@@ -827,16 +991,48 @@ impl Engine {
                     match d {
                         Defuzzifier::Centroid { .. } => integrate::centroid(p),
                         Defuzzifier::Bisector { .. } => integrate::bisector(p),
+                        Defuzzifier::SmallestOfMaximum { .. } => integrate::smallest_of_maximum(p),
+                        Defuzzifier::LargestOfMaximum { .. } => integrate::largest_of_maximum(p),
                         _ => integrate::mean_of_maximum(p),
+                    }
+                } else if self.is_quadrature(o) {
+                    let q = &mut s.quad;
+                    q.contribs.clear();
+                    if agg == SNorm::Maximum {
+                        q.contribs.extend_from_slice(&s.exact.active);
+                    } else {
+                        for &ri in &self.out_rules[o] {
+                            let a = s.act[ri];
+                            if a > 0.0 {
+                                for c in &self.rules[ri].consequents {
+                                    if c.output == o {
+                                        q.contribs.push((c.term, a));
+                                    }
+                                }
+                            }
+                        }
+                    }
+                    let set = OutputSet {
+                        terms: &v.terms,
+                        implication,
+                        aggregation: agg,
+                        lo,
+                        hi,
+                    };
+                    if matches!(d, Defuzzifier::Centroid { .. }) {
+                        set.centroid(q)
+                    } else {
+                        set.bisector(q)
                     }
                 } else {
                     let kind = match d {
                         Defuzzifier::Centroid { .. } => SampledKind::Centroid,
                         Defuzzifier::Bisector { .. } => SampledKind::Bisector,
+                        Defuzzifier::SmallestOfMaximum { .. } => SampledKind::SmallestOfMaximum,
+                        Defuzzifier::LargestOfMaximum { .. } => SampledKind::LargestOfMaximum,
                         _ => SampledKind::MeanOfMaximum,
                     };
                     let res = d.resolution().unwrap_or(1000);
-                    let agg = v.aggregation.unwrap_or(SNorm::Maximum);
                     if agg == SNorm::Maximum {
                         let active = &s.exact.active;
                         integrate::sampled(kind, lo, hi, res, |x| {
@@ -856,14 +1052,27 @@ impl Engine {
             }
         };
         match result {
-            Some(mut value) => {
+            Some(mut value) if value.is_finite() => {
                 if v.lock_range {
                     value = value.clamp(lo, hi);
                 }
                 (value, Outcome::Defuzzified)
             }
-            None => (v.default, Outcome::EmptySet),
+            _ => (v.default, Outcome::EmptySet),
         }
+    }
+
+    /// Whether output `o` is integrated by the quadrature of `quadrature.rs` (centroid or
+    /// bisector of a set that is not piecewise linear under max, in exact mode).
+    pub fn is_quadrature(&self, o: usize) -> bool {
+        self.integration == Integration::Exact
+            && !self.pl_ok.get(o).copied().unwrap_or(true)
+            && self.outputs.get(o).is_some_and(|v| {
+                matches!(
+                    v.defuzzifier,
+                    Defuzzifier::Centroid { .. } | Defuzzifier::Bisector { .. }
+                )
+            })
     }
 
     /// Aggregated membership of output `o` at `x`, one contribution per fired rule (as
@@ -905,12 +1114,12 @@ impl Engine {
             let off = self.out_off[o];
             let term_activations = s.term_act[off..off + v.terms.len()].to_vec();
             let implication = self.block.implication.unwrap_or(TNorm::Minimum);
-            let wa = v.defuzzifier == Defuzzifier::WeightedAverage;
+            let wa = v.defuzzifier.is_weighted();
             let mut contributions = Vec::new();
             if v.aggregation == Some(SNorm::Maximum) || wa {
                 for (t, &h) in term_activations.iter().enumerate() {
                     if h > 0.0 {
-                        contributions.push((v.terms[t].shape, h));
+                        contributions.push((v.terms[t].shape.clone(), h));
                     }
                 }
             } else {
@@ -918,7 +1127,7 @@ impl Engine {
                     if s.act[ri] > 0.0 {
                         for c in &self.rules[ri].consequents {
                             if c.output == o {
-                                contributions.push((v.terms[c.term].shape, s.act[ri]));
+                                contributions.push((v.terms[c.term].shape.clone(), s.act[ri]));
                             }
                         }
                     }
@@ -1028,9 +1237,10 @@ impl AggregatedSet {
             return 0.0;
         }
         let mut mu = 0.0;
-        for &(shape, h) in &self.contributions {
+        for (shape, h) in &self.contributions {
+            let h = *h;
             let m = if self.singletons {
-                match shape {
+                match *shape {
                     Shape::Constant { value } if value == x => h,
                     _ => 0.0,
                 }

@@ -6,7 +6,7 @@ use super::engine::{
     Defuzzifier, Engine, EngineError, EngineParts, InputVariable, OutputVariable, RuleBlock,
 };
 use super::ops::{SNorm, TNorm};
-use super::term::{Shape, Term, fmt_num, fmt_params};
+use super::terms::{Shape, Term, fmt_num, fmt_params};
 
 /// An FLL import error with the 1-based line it refers to. For rule errors `word` is the
 /// offending word of the rule.
@@ -68,7 +68,10 @@ fn parse_tnorm(s: &str, line: usize, key: &str) -> Result<Option<TNorm>, FllErro
     TNorm::from_name(s).map(Some).ok_or_else(|| {
         err(
             line,
-            format!("{key}: unsupported T-norm '{s}' (supported: Minimum, AlgebraicProduct, none)"),
+            format!(
+                "{key}: unsupported T-norm '{s}' (supported: {}, none)",
+                super::ops::TNORMS.map(TNorm::name).join(", ")
+            ),
         )
     })
 }
@@ -80,7 +83,10 @@ fn parse_snorm(s: &str, line: usize, key: &str) -> Result<Option<SNorm>, FllErro
     SNorm::from_name(s).map(Some).ok_or_else(|| {
         err(
             line,
-            format!("{key}: unsupported S-norm '{s}' (supported: Maximum, AlgebraicSum, none)"),
+            format!(
+                "{key}: unsupported S-norm '{s}' (supported: {}, none)",
+                super::ops::SNORMS.map(SNorm::name).join(", ")
+            ),
         )
     })
 }
@@ -113,12 +119,22 @@ fn parse_defuzzifier(s: &str, line: usize) -> Result<Defuzzifier, FllError> {
         "MeanOfMaximum" => Ok(Defuzzifier::MeanOfMaximum {
             resolution: res(arg)?,
         }),
-        "WeightedAverage" => match arg {
-            None | Some("Automatic") | Some("TakagiSugeno") => Ok(Defuzzifier::WeightedAverage),
+        "SmallestOfMaximum" => Ok(Defuzzifier::SmallestOfMaximum {
+            resolution: res(arg)?,
+        }),
+        "LargestOfMaximum" => Ok(Defuzzifier::LargestOfMaximum {
+            resolution: res(arg)?,
+        }),
+        "WeightedAverage" | "WeightedSum" => match arg {
+            None | Some("Automatic") | Some("TakagiSugeno") => Ok(if kind == "WeightedSum" {
+                Defuzzifier::WeightedSum
+            } else {
+                Defuzzifier::WeightedAverage
+            }),
             Some(t) => Err(err(
                 line,
                 format!(
-                    "defuzzifier: WeightedAverage type '{t}' is not supported (Constant terms only)"
+                    "defuzzifier: {kind} type '{t}' is not supported (Takagi-Sugeno: Constant and Linear terms)"
                 ),
             )),
         },
@@ -126,7 +142,7 @@ fn parse_defuzzifier(s: &str, line: usize) -> Result<Defuzzifier, FllError> {
         k => Err(err(
             line,
             format!(
-                "defuzzifier: unsupported '{k}' (supported: Centroid, Bisector, MeanOfMaximum, WeightedAverage)"
+                "defuzzifier: unsupported '{k}' (supported: Centroid, Bisector, MeanOfMaximum, SmallestOfMaximum, LargestOfMaximum, WeightedAverage, WeightedSum)"
             ),
         )),
     }
@@ -483,11 +499,9 @@ impl Engine {
                 "  aggregation: {}",
                 v.aggregation.map_or("none", SNorm::name)
             );
-            let d = match v.defuzzifier {
-                Defuzzifier::Centroid { resolution } => format!("Centroid {resolution}"),
-                Defuzzifier::Bisector { resolution } => format!("Bisector {resolution}"),
-                Defuzzifier::MeanOfMaximum { resolution } => format!("MeanOfMaximum {resolution}"),
-                Defuzzifier::WeightedAverage => "WeightedAverage TakagiSugeno".to_string(),
+            let d = match v.defuzzifier.resolution() {
+                Some(resolution) => format!("{} {resolution}", v.defuzzifier.name()),
+                None => format!("{} TakagiSugeno", v.defuzzifier.name()),
             };
             let _ = writeln!(s, "  defuzzifier: {d}");
             let _ = writeln!(s, "  default: {}", fmt_num(v.default));

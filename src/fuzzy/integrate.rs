@@ -2,7 +2,7 @@
 //! and fuzzylite-compatible midpoint sampling.
 
 use super::ops::TNorm;
-use super::term::Segment;
+use super::terms::Segment;
 
 /// Reused buffers for the exact integration; sized once, cleared per call.
 #[derive(Debug, Clone, Default)]
@@ -67,9 +67,11 @@ pub(crate) fn envelope(
             cursors[ai] = c;
             let s = &ss[c];
             let (yu, yv) = (s.at(u), s.at(v));
-            let (yu, yv) = match implication {
-                TNorm::Minimum => (yu.min(h), yv.min(h)),
-                TNorm::AlgebraicProduct => (yu * h, yv * h),
+            // Only Minimum and AlgebraicProduct reach here (`Engine::pl_ok`).
+            let (yu, yv) = if implication == TNorm::Minimum {
+                (yu.min(h), yv.min(h))
+            } else {
+                (yu * h, yv * h)
             };
             // Lines that are zero on the whole interval never raise the envelope.
             if yu > 0.0 || yv > 0.0 {
@@ -238,12 +240,51 @@ pub(crate) fn mean_of_maximum(pieces: &[Segment]) -> Option<f64> {
     start.map(|s0| 0.5 * (s0 + end))
 }
 
+/// The smallest x where the pieces reach their maximum (same tolerance as
+/// [`mean_of_maximum`]).
+pub(crate) fn smallest_of_maximum(pieces: &[Segment]) -> Option<f64> {
+    let ymax = pieces.iter().fold(0.0_f64, |m, s| m.max(s.y0).max(s.y1));
+    if ymax <= 0.0 || ymax.is_nan() {
+        return None;
+    }
+    let top = |y: f64| y >= ymax - 1e-12 * ymax;
+    pieces.iter().find_map(|s| {
+        if top(s.y0) {
+            Some(s.x0)
+        } else if top(s.y1) {
+            Some(s.x1)
+        } else {
+            None
+        }
+    })
+}
+
+/// The largest x where the pieces reach their maximum.
+pub(crate) fn largest_of_maximum(pieces: &[Segment]) -> Option<f64> {
+    let ymax = pieces.iter().fold(0.0_f64, |m, s| m.max(s.y0).max(s.y1));
+    if ymax <= 0.0 || ymax.is_nan() {
+        return None;
+    }
+    let top = |y: f64| y >= ymax - 1e-12 * ymax;
+    pieces.iter().rev().find_map(|s| {
+        if top(s.y1) {
+            Some(s.x1)
+        } else if top(s.y0) {
+            Some(s.x0)
+        } else {
+            None
+        }
+    })
+}
+
 /// Which fuzzylite integral defuzzifier to replicate when sampling.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum SampledKind {
     Centroid,
     Bisector,
     MeanOfMaximum,
+    SmallestOfMaximum,
+    LargestOfMaximum,
 }
 
 const MACHEPS: f64 = 1e-6;
@@ -309,6 +350,32 @@ pub(crate) fn sampled(
                 }
             }
             (ymax > 0.0).then_some(0.5 * (xl + xs))
+        }
+        SampledKind::SmallestOfMaximum => {
+            let mut ymax = -1.0;
+            let mut xs = lo;
+            for i in 0..n {
+                let x = lo + (f64::from(i) + 0.5) * dx;
+                let y = f(x);
+                if y > ymax && !is_eq(y, ymax) {
+                    ymax = y;
+                    xs = x;
+                }
+            }
+            (ymax > 0.0).then_some(xs)
+        }
+        SampledKind::LargestOfMaximum => {
+            let mut ymax = -1.0;
+            let mut xl = hi;
+            for i in 0..n {
+                let x = lo + (f64::from(i) + 0.5) * dx;
+                let y = f(x);
+                if y > ymax || is_eq(y, ymax) {
+                    ymax = y;
+                    xl = x;
+                }
+            }
+            (ymax > 0.0).then_some(xl)
         }
     }
 }

@@ -4,21 +4,25 @@
 //! usually imported from FLL ([`Engine::from_fll`]). [`Engine::evaluate`] runs it with a
 //! reusable [`Scratch`] and allocates nothing; [`Engine::explain`] exposes memberships, rule
 //! activations and the aggregated output set for plotting. Centroid, bisector and mean of
-//! maximum are integrated exactly for piecewise-linear terms. See `docs/fuzzy-engine.md`.
+//! maximum are integrated exactly for piecewise-linear terms; centroid and bisector of curved
+//! sets by closed forms and adaptive Gauss–Kronrod quadrature (`quadrature.rs`). See `docs/fuzzy-engine.md`.
 
 mod engine;
 mod fll;
+mod hedge;
 mod integrate;
 mod ops;
 mod program;
+mod quadrature;
 mod rule;
-mod term;
+mod terms;
 
 pub use engine::{
     AggregatedSet, Defuzzifier, Engine, EngineError, EngineParts, Explanation, InputVariable,
     Integration, Outcome, OutputExplanation, OutputVariable, RuleBlock, Scratch, valid_name,
 };
 pub use fll::FllError;
-pub use ops::{SNorm, TNorm};
+pub use hedge::{HEDGES, Hedge, Hedges, MAX_HEDGES};
+pub use ops::{SNORMS, SNorm, TNORMS, TNorm};
 pub use rule::{Consequent, Node, Rule, RuleError};
-pub use term::{Segment, Shape, Term, fmt_num};
+pub use terms::{Segment, Shape, TAIL_LEVEL, Term, fmt_num};

@@ -10,19 +10,32 @@
 
 use std::ops::Range;
 
+use super::hedge::Hedges;
 use super::ops::SNorm;
 use super::rule::{Node, Rule};
-use super::term::Shape;
+use super::terms::Shape;
 
-/// One literal of a conjunction chain: a membership index, and whether it is negated.
+/// How a literal modifies its membership: the two common cases get their own arm so the hot
+/// loop does not walk a hedge list for them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum LiteralKind {
+    /// `x is t`.
+    Plain,
+    /// `x is not t`.
+    Not,
+    /// Any other hedge list (`x is very not t`, `x is any`).
+    Hedged(Hedges),
+}
+
+/// One literal of a conjunction chain: a membership index, and its hedges.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Literal {
     /// Index into the flat membership table.
     pub memb: usize,
     /// The input variable (for `not` of a missing input, which fires nothing).
     pub input: usize,
-    /// `is not`.
-    pub negated: bool,
+    /// Plain, `not`, or other hedges.
+    pub kind: LiteralKind,
 }
 
 /// One consequent, resolved: where its activation is aggregated, and with what.
@@ -36,6 +49,8 @@ pub(crate) struct Target {
     pub aggregation: SNorm,
     /// The term's value when it is a `Constant` (weighted-average numerator), else `None`.
     pub constant: Option<f64>,
+    /// Whether the term is a Takagi–Sugeno `Linear` term (its value is in the scratch).
+    pub linear: bool,
 }
 
 /// One rule, compiled.
@@ -86,6 +101,7 @@ impl Program {
                         Shape::Constant { value } => Some(value),
                         _ => None,
                     },
+                    linear: matches!(shapes[c.term], Shape::Linear { .. }),
                 });
             }
             p.rules.push(RuleProgram {
@@ -105,11 +121,17 @@ fn push_chain(nodes: &[Node], in_off: &[usize], out: &mut Vec<Literal>) -> bool 
         Node::Is {
             input,
             term,
-            negated,
+            hedges,
         } => Some(Literal {
             memb: in_off[input] + term,
             input,
-            negated,
+            kind: if hedges.is_empty() {
+                LiteralKind::Plain
+            } else if hedges == Hedges::NOT {
+                LiteralKind::Not
+            } else {
+                LiteralKind::Hedged(hedges)
+            },
         }),
         _ => None,
     };

@@ -2,7 +2,8 @@
 
 use std::fmt;
 
-use super::term::Term;
+use super::hedge::{Hedge, Hedges};
+use super::terms::Term;
 
 /// A rule parse error that points at the offending word.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -19,14 +20,14 @@ pub struct RuleError {
 /// A node of the antecedent tree, stored in an arena so evaluation needs no allocation.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Node {
-    /// `input is [not] term`.
+    /// `input is [hedges] term` (or `input is [hedges] any`, where `term` is 0 and unused).
     Is {
         /// Input variable index.
         input: usize,
         /// Term index within that input.
         term: usize,
-        /// `is not`: uses `1 - membership`.
-        negated: bool,
+        /// The hedges in written order (`is not` is `[Not]`: `1 - membership`).
+        hedges: Hedges,
     },
     /// Conjunction of two nodes (arena indices).
     And(usize, usize),
@@ -90,17 +91,8 @@ impl Rule {
                 Node::Is {
                     input,
                     term,
-                    negated,
-                } => {
-                    let m = memb[offsets[input] + term];
-                    if !negated {
-                        m
-                    } else if nan_input[input] {
-                        0.0
-                    } else {
-                        1.0 - m
-                    }
-                }
+                    hedges,
+                } => literal_value(memb, offsets[input] + term, hedges, nan_input[input]),
                 Node::And(l, r) => conj.compute(vals[l], vals[r]),
                 Node::Or(l, r) => disj.compute(vals[l], vals[r]),
             };
@@ -130,9 +122,25 @@ impl Rule {
         }
         if self.weight != 1.0 {
             s.push_str(" with ");
-            s.push_str(&super::term::fmt_num(self.weight));
+            s.push_str(&super::terms::fmt_num(self.weight));
         }
         s
+    }
+}
+
+/// The value of `x is [hedges] t` given the membership table: the membership itself without
+/// hedges; 0 for a missing (NaN) input whatever the hedges, so no rule fires through it;
+/// `any` does not read the table (its term index means nothing).
+#[inline]
+pub(crate) fn literal_value(memb: &[f64], index: usize, hedges: Hedges, nan_input: bool) -> f64 {
+    if hedges.is_empty() {
+        memb[index]
+    } else if nan_input {
+        0.0
+    } else if hedges.is_any() {
+        hedges.apply(1.0)
+    } else {
+        hedges.apply(memb[index])
     }
 }
 
@@ -149,12 +157,23 @@ fn render_node(nodes: &[Node], idx: usize, inputs: &[(&str, &[Term])], s: &mut S
         Node::Is {
             input,
             term,
-            negated,
+            hedges,
         } => {
             let (vn, terms) = inputs[input];
             s.push_str(vn);
-            s.push_str(if negated { " is not " } else { " is " });
-            s.push_str(&terms[term].name);
+            s.push_str(" is ");
+            for (i, h) in hedges.as_slice().iter().enumerate() {
+                if i > 0 {
+                    s.push(' ');
+                }
+                s.push_str(h.name());
+            }
+            if !hedges.is_any() {
+                if !hedges.is_empty() {
+                    s.push(' ');
+                }
+                s.push_str(&terms[term].name);
+            }
         }
         Node::And(l, r) | Node::Or(l, r) => {
             let me = prec(&nodes[idx]);
@@ -226,7 +245,20 @@ pub(crate) struct Names<'a> {
 }
 
 const MAX_DEPTH: usize = 64;
-const KEYWORDS: [&str; 7] = ["if", "is", "not", "and", "or", "then", "with"];
+const KEYWORDS: [&str; 12] = [
+    "if",
+    "is",
+    "not",
+    "and",
+    "or",
+    "then",
+    "with",
+    "any",
+    "extremely",
+    "seldom",
+    "somewhat",
+    "very",
+];
 
 struct Parser<'a, 'n> {
     toks: Vec<Tok<'a>>,
@@ -305,9 +337,13 @@ impl<'a> Parser<'a, '_> {
                     other => self.err(other, "expected ')' to close the '(' here"),
                 }
             }
-            Some(tok) if tok.word == "not" => {
-                self.err(t, "'not' goes after 'is' (write 'x is not term')")
-            }
+            Some(tok) if Hedge::from_name(tok.word).is_some() => self.err(
+                t,
+                format!(
+                    "'{}' goes after 'is' (write 'x is {} term')",
+                    tok.word, tok.word
+                ),
+            ),
             Some(tok) => {
                 let Some(input) = self.names.inputs.iter().position(|(n, _)| *n == tok.word) else {
                     if self.names.outputs.iter().any(|(n, _)| *n == tok.word) {
@@ -320,10 +356,24 @@ impl<'a> Parser<'a, '_> {
                 };
                 self.pos += 1;
                 self.expect("is")?;
-                let mut negated = false;
-                if self.peek().is_some_and(|t| t.word == "not") {
-                    negated = true;
+                let mut list: Vec<Hedge> = Vec::new();
+                while let Some(h) = self.peek().and_then(|t| Hedge::from_name(t.word)) {
+                    if list.len() == super::hedge::MAX_HEDGES {
+                        return self.err(self.peek(), "too many hedges on one proposition");
+                    }
+                    list.push(h);
                     self.pos += 1;
+                    if h == Hedge::Any {
+                        break;
+                    }
+                }
+                let hedges = Hedges::from_slice(&list).unwrap_or(Hedges::NONE);
+                if hedges.is_any() {
+                    return Ok(self.push(Node::Is {
+                        input,
+                        term: 0,
+                        hedges,
+                    }));
                 }
                 let tt = self.peek();
                 let terms = self.names.inputs[input].1;
@@ -334,13 +384,13 @@ impl<'a> Parser<'a, '_> {
                             Ok(self.push(Node::Is {
                                 input,
                                 term,
-                                negated,
+                                hedges,
                             }))
                         }
                         None => self.err(
                             tt,
                             format!(
-                                "unknown term for input '{}' (hedges other than 'not' are not supported)",
+                                "unknown term for input '{}' (or unknown hedge; hedges: any, extremely, not, seldom, somewhat, very)",
                                 self.names.inputs[input].0
                             ),
                         ),
@@ -368,6 +418,9 @@ impl<'a> Parser<'a, '_> {
         let tt = self.peek();
         let terms = self.names.outputs[output].1;
         match tt {
+            Some(tw) if Hedge::from_name(tw.word).is_some() => {
+                self.err(tt, "hedges in consequents are not supported")
+            }
             Some(tw) => match terms.iter().position(|term| term.name == tw.word) {
                 Some(term) => {
                     self.pos += 1;

@@ -266,6 +266,8 @@ fn vertices(shape: &Shape) -> Vec<(usize, f64, f64)> {
         Shape::Gaussian { .. } => vec![1.0],
         Shape::Constant { .. } => vec![1.0],
         Shape::Ramp { .. } => vec![0.0, 1.0],
+        // The other kinds have no draggable vertices here (edit their parameters as numbers).
+        _ => Vec::new(),
     };
     params
         .iter()

@@ -1,0 +1,493 @@
+//! Centroid and bisector of output sets that are not piecewise linear (curved terms, or any
+//! aggregation and implication other than max / min-or-product), without uniform sampling.
+//!
+//! The output range is cut at every fired term's knots (vertices, centres, means: see
+//! `Shape::knots`) and at the points where a term crosses the level at which the
+//! implication bends it (the clip level `h` under Minimum, `1 - h` under the bounded and
+//! nilpotent norms). On each resulting interval every contribution `I(mu_j(x), h_j)` is
+//! smooth and monotone, so its bounds are its end values, and under Maximum aggregation the
+//! contributions that stay below another one are dropped. What is left is integrated:
+//!
+//! * in closed form when one scaled or clipped Gaussian (or a constant) remains;
+//! * otherwise by 15-point Gauss–Kronrod; under Maximum, where the top contribution changes
+//!   between two nodes, the interval is split at the exact crossing (a root search) so that
+//!   each part is smooth.
+//!
+//! Every Gauss–Kronrod piece carries QUADPACK's error estimate; pieces whose estimate exceeds
+//! their share of `REL_TOL * area` (share proportional to width) are bisected until it does.
+//! Summed, the area and the first moment about the range's middle are then within
+//! `REL_TOL * area` and `REL_TOL * area * range / 2`, which bounds the centroid's error by
+//! `REL_TOL * range`; the bisector is found by safeguarded Newton on the same pieces.
+
+use super::ops::{SNorm, TNorm};
+use super::terms::{Shape, Term, root};
+
+/// Relative accuracy asked of the area and moment; the centroid is then within this much of
+/// the output range (see the module comment).
+pub(crate) const REL_TOL: f64 = 1e-11;
+
+/// Deepest bisection of one piece (widths down to `range * 2^-50`).
+const MAX_DEPTH: u8 = 50;
+
+/// Most pieces per evaluation: a safety net for pathological sets (jumps of drastic norms).
+const MAX_LEAVES: usize = 20_000;
+
+/// Gauss–Kronrod 15 abscissae (descending; the last is the centre) and weights, and the
+/// weights of the embedded 7-point Gauss rule on abscissae 1, 3, 5 and 7.
+const XGK: [f64; 8] = [
+    0.991_455_371_120_812_6,
+    0.949_107_912_342_758_5,
+    0.864_864_423_359_769_1,
+    0.741_531_185_599_394_4,
+    0.586_087_235_467_691_1,
+    0.405_845_151_377_397_2,
+    0.207_784_955_007_898_5,
+    0.0,
+];
+const WGK: [f64; 8] = [
+    0.022_935_322_010_529_22,
+    0.063_092_092_629_978_55,
+    0.104_790_010_322_250_2,
+    0.140_653_259_715_525_9,
+    0.169_004_726_639_267_9,
+    0.190_350_578_064_785_4,
+    0.204_432_940_075_298_9,
+    0.209_482_141_084_727_8,
+];
+const WG: [f64; 4] = [
+    0.129_484_966_168_869_7,
+    0.279_705_391_489_276_7,
+    0.381_830_050_505_118_9,
+    0.417_959_183_673_469_4,
+];
+
+/// One integrated piece of the output range.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct Leaf {
+    u: f64,
+    v: f64,
+    area: f64,
+    /// First moment about the range's middle.
+    moment: f64,
+    err_area: f64,
+    err_moment: f64,
+    depth: u8,
+}
+
+/// Reused buffers; sized once, cleared per call.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct QuadBuf {
+    /// `(term index, degree)` of each contribution, in aggregation order; set by the caller.
+    pub contribs: Vec<(usize, f64)>,
+    knots: Vec<f64>,
+    term_knots: Vec<f64>,
+    live: Vec<usize>,
+    all: Vec<usize>,
+    leaves: Vec<Leaf>,
+}
+
+impl QuadBuf {
+    /// Buffers that hold `contribs` contributions, `knots` knots and the usual number of
+    /// pieces without growing (only pathological sets that need thousands of pieces grow them).
+    pub(crate) fn with_capacity(contribs: usize, knots: usize) -> QuadBuf {
+        QuadBuf {
+            contribs: Vec::with_capacity(contribs),
+            knots: Vec::with_capacity(knots),
+            term_knots: Vec::with_capacity(knots),
+            live: Vec::with_capacity(contribs),
+            all: Vec::with_capacity(contribs),
+            leaves: Vec::with_capacity(2048.max(8 * knots)),
+        }
+    }
+}
+
+/// The aggregated output set being integrated.
+#[derive(Clone, Copy)]
+pub(crate) struct OutputSet<'a> {
+    /// The output's terms.
+    pub terms: &'a [Term],
+    /// Implication (activation of each consequent).
+    pub implication: TNorm,
+    /// Aggregation of the contributions.
+    pub aggregation: SNorm,
+    /// Output range.
+    pub lo: f64,
+    /// Output range.
+    pub hi: f64,
+}
+
+impl OutputSet<'_> {
+    #[inline]
+    fn contribution(&self, (t, h): (usize, f64), x: f64) -> f64 {
+        self.implication
+            .compute(self.terms[t].shape.membership(x), h)
+    }
+
+    /// The aggregated membership at `x` over the contributions `live` (indices into
+    /// `contribs`), and which one is largest (for Maximum).
+    #[inline]
+    fn value(&self, contribs: &[(usize, f64)], live: &[usize], x: f64) -> (f64, usize) {
+        let mut mu: f64 = 0.0;
+        let mut best = usize::MAX;
+        let mut top = f64::NEG_INFINITY;
+        for &j in live {
+            let c = self.contribution(contribs[j], x);
+            if self.aggregation == SNorm::Maximum {
+                if c > top {
+                    top = c;
+                    best = j;
+                }
+                mu = mu.max(c);
+            } else {
+                mu = self.aggregation.compute(mu, c);
+            }
+        }
+        (mu, best)
+    }
+
+    fn mid(&self) -> f64 {
+        0.5 * (self.lo + self.hi)
+    }
+
+    /// Gauss–Kronrod 15 on `[u, v]`; under Maximum also the first pair of neighbouring nodes
+    /// between which the top contribution changes, with the two contributions.
+    fn gk15(
+        &self,
+        contribs: &[(usize, f64)],
+        live: &[usize],
+        u: f64,
+        v: f64,
+        depth: u8,
+    ) -> (Leaf, Option<(f64, f64, usize, usize)>) {
+        let c = 0.5 * (u + v);
+        let h = 0.5 * (v - u);
+        let xm = self.mid();
+        let track = self.aggregation == SNorm::Maximum && live.len() > 1;
+        let mut fx = [0.0; 15];
+        let mut xs = [0.0; 15];
+        let mut change = None;
+        let mut prev: Option<usize> = None;
+        for k in 0..15 {
+            let off = if k < 7 {
+                -XGK[k]
+            } else if k == 7 {
+                0.0
+            } else {
+                XGK[14 - k]
+            };
+            let x = c + h * off;
+            let (y, arg) = self.value(contribs, live, x);
+            xs[k] = x;
+            fx[k] = y;
+            if track {
+                if let Some(p) = prev
+                    && p != arg
+                    && change.is_none()
+                {
+                    change = Some((xs[k - 1], x, p, arg));
+                }
+                prev = Some(arg);
+            }
+        }
+        let weight_k = |k: usize| if k < 8 { WGK[k] } else { WGK[14 - k] };
+        let weight_g = |k: usize| {
+            let j = if k < 8 { k } else { 14 - k };
+            if j % 2 == 1 { WG[j / 2] } else { 0.0 }
+        };
+        let mut stats = [[0.0; 4]; 2];
+        for (which, s) in stats.iter_mut().enumerate() {
+            let g = |k: usize| {
+                if which == 0 {
+                    fx[k]
+                } else {
+                    (xs[k] - xm) * fx[k]
+                }
+            };
+            let (mut rk, mut rg, mut rabs) = (0.0, 0.0, 0.0);
+            for k in 0..15 {
+                let y = g(k);
+                rk += weight_k(k) * y;
+                rg += weight_g(k) * y;
+                rabs += weight_k(k) * y.abs();
+            }
+            let mean = 0.5 * rk;
+            let rasc: f64 = (0..15).map(|k| weight_k(k) * (g(k) - mean).abs()).sum();
+            let mut err = ((rk - rg) * h).abs();
+            let rasc = rasc * h;
+            if rasc != 0.0 && err != 0.0 {
+                err = rasc * (200.0 * err / rasc).powf(1.5).min(1.0);
+            }
+            err = err.max(50.0 * f64::EPSILON * rabs * h);
+            *s = [rk * h, err, 0.0, 0.0];
+        }
+        (
+            Leaf {
+                u,
+                v,
+                area: stats[0][0],
+                moment: stats[1][0],
+                err_area: stats[0][1],
+                err_moment: stats[1][1],
+                depth,
+            },
+            change,
+        )
+    }
+
+    /// Integrates `[u, v]` (a piece between knots, or a part of one) into `leaves`.
+    fn piece(&self, buf: &mut QuadBuf, u0: f64, v0: f64, depth0: u8) {
+        let mut stack = [(0.0, 0.0, 0u8); 12];
+        let mut top = 1;
+        stack[0] = (u0, v0, depth0);
+        while top > 0 {
+            top -= 1;
+            let (u, v, depth) = stack[top];
+            if v.partial_cmp(&u) != Some(std::cmp::Ordering::Greater) {
+                continue;
+            }
+            self.prune(buf, u, v);
+            if buf.live.is_empty() {
+                continue;
+            }
+            if buf.live.len() == 1
+                && let Some(leaf) = self.closed_form(buf.contribs[buf.live[0]], u, v, depth)
+            {
+                buf.leaves.push(leaf);
+                continue;
+            }
+            let (leaf, change) = self.gk15(&buf.contribs, &buf.live, u, v, depth);
+            if let Some((a, b, i, k)) = change
+                && top + 2 <= stack.len()
+            {
+                let (ci, ck) = (buf.contribs[i], buf.contribs[k]);
+                let r = root(
+                    |x| self.contribution(ci, x) - self.contribution(ck, x),
+                    a,
+                    b,
+                );
+                if r > u && r < v {
+                    stack[top] = (u, r, depth);
+                    stack[top + 1] = (r, v, depth);
+                    top += 2;
+                    continue;
+                }
+            }
+            buf.leaves.push(leaf);
+        }
+    }
+
+    /// Keeps in `buf.live` the contributions that can matter on `(u, v)`: not zero there and,
+    /// under Maximum, not below another one. Bounds come from the values just inside the
+    /// ends (contributions are monotone between knots).
+    fn prune(&self, buf: &mut QuadBuf, u: f64, v: f64) {
+        buf.live.clear();
+        let eps = 1e-12 * (v - u);
+        let (xl, xr) = (u + eps, v - eps);
+        let max_agg = self.aggregation == SNorm::Maximum;
+        let mut best_lb = f64::NEG_INFINITY;
+        let mut best = usize::MAX;
+        // First pass: bounds; keep the ones that are not zero.
+        for (j, &cj) in buf.contribs.iter().enumerate() {
+            if !self.terms[cj.0].shape.monotone_between_knots() {
+                buf.live.push(j);
+                continue;
+            }
+            let (a, b) = (self.contribution(cj, xl), self.contribution(cj, xr));
+            if a.max(b) <= 0.0 {
+                continue;
+            }
+            if max_agg && a.min(b) > best_lb {
+                best_lb = a.min(b);
+                best = j;
+            }
+            buf.live.push(j);
+        }
+        if !max_agg || buf.live.len() < 2 {
+            return;
+        }
+        let contribs = &buf.contribs;
+        buf.live.retain(|&j| {
+            let cj = contribs[j];
+            if j == best || !self.terms[cj.0].shape.monotone_between_knots() {
+                return true;
+            }
+            let (a, b) = (self.contribution(cj, xl), self.contribution(cj, xr));
+            a.max(b) > best_lb
+        });
+    }
+
+    /// Closed-form area and moment of one contribution on `[u, v]` where one exists:
+    /// a clipped (constant) or scaled Gaussian.
+    fn closed_form(&self, (t, h): (usize, f64), u: f64, v: f64, depth: u8) -> Option<Leaf> {
+        let Shape::Gaussian { mean, sigma } = self.terms[t].shape else {
+            return None;
+        };
+        let xm = self.mid();
+        let (area, moment) = match self.implication {
+            TNorm::Minimum => {
+                if self.terms[t].shape.membership(0.5 * (u + v)) >= h {
+                    let area = h * (v - u);
+                    (area, area * (0.5 * (u + v) - xm))
+                } else {
+                    gauss_piece(1.0, mean, sigma, u, v, xm)
+                }
+            }
+            TNorm::AlgebraicProduct => gauss_piece(h, mean, sigma, u, v, xm),
+            _ => return None,
+        };
+        Some(Leaf {
+            u,
+            v,
+            area,
+            moment,
+            err_area: 0.0,
+            err_moment: 0.0,
+            depth,
+        })
+    }
+
+    /// Integrates the set over the range into `buf.leaves`; returns the total area and first
+    /// moment about the range's middle.
+    fn integrate(&self, buf: &mut QuadBuf) -> (f64, f64) {
+        let (lo, hi) = (self.lo, self.hi);
+        buf.knots.clear();
+        buf.leaves.clear();
+        buf.knots.push(lo);
+        buf.knots.push(hi);
+        for &(t, h) in &buf.contribs {
+            let shape = &self.terms[t].shape;
+            let start = buf.knots.len();
+            shape.knots(lo, hi, &mut buf.knots);
+            let level = match self.implication {
+                TNorm::Minimum => Some(h),
+                TNorm::BoundedDifference => Some(1.0 - h),
+                TNorm::NilpotentMinimum => Some(1.0 - h),
+                TNorm::DrasticProduct => Some(1.0 - 1e-6),
+                _ => None,
+            };
+            if let Some(level) = level {
+                buf.term_knots.clear();
+                buf.term_knots.push(lo);
+                buf.term_knots.extend_from_slice(&buf.knots[start..]);
+                buf.term_knots.push(hi);
+                buf.term_knots.sort_unstable_by(f64::total_cmp);
+                buf.term_knots.dedup();
+                shape.crossings(level, &buf.term_knots, &mut buf.knots);
+                if self.implication == TNorm::NilpotentMinimum {
+                    shape.crossings(h, &buf.term_knots, &mut buf.knots);
+                }
+            }
+        }
+        buf.knots.sort_unstable_by(f64::total_cmp);
+        buf.knots.dedup();
+        for k in 0..buf.knots.len() - 1 {
+            let (u, v) = (buf.knots[k], buf.knots[k + 1]);
+            self.piece(buf, u, v, 0);
+        }
+        let area0: f64 = buf.leaves.iter().map(|l| l.area).sum();
+        if !(area0 > 0.0 && area0.is_finite()) {
+            return (area0, 0.0);
+        }
+        let range = hi - lo;
+        let density = REL_TOL * area0 / range;
+        let mut i = 0;
+        while i < buf.leaves.len() {
+            let l = buf.leaves[i];
+            let w = l.v - l.u;
+            let refine = (l.err_area > density * w || l.err_moment > density * w * 0.5 * range)
+                && l.depth < MAX_DEPTH
+                && buf.leaves.len() < MAX_LEAVES;
+            if refine {
+                buf.leaves.swap_remove(i);
+                let m = 0.5 * (l.u + l.v);
+                self.piece(buf, l.u, m, l.depth + 1);
+                self.piece(buf, m, l.v, l.depth + 1);
+            } else {
+                i += 1;
+            }
+        }
+        let mut area = 0.0;
+        let mut moment = 0.0;
+        for l in &buf.leaves {
+            area += l.area;
+            moment += l.moment;
+        }
+        (area, moment)
+    }
+
+    /// The centroid of the set, `None` if its area is zero.
+    pub(crate) fn centroid(&self, buf: &mut QuadBuf) -> Option<f64> {
+        let (area, moment) = self.integrate(buf);
+        (area > 0.0 && area.is_finite() && moment.is_finite()).then(|| self.mid() + moment / area)
+    }
+
+    /// The bisector (leftmost x with half the area on each side), `None` for zero area.
+    pub(crate) fn bisector(&self, buf: &mut QuadBuf) -> Option<f64> {
+        let (area, _) = self.integrate(buf);
+        if !(area > 0.0 && area.is_finite()) {
+            return None;
+        }
+        buf.leaves.sort_unstable_by(|a, b| a.u.total_cmp(&b.u));
+        let mut target = 0.5 * area;
+        buf.all.clear();
+        buf.all.extend(0..buf.contribs.len());
+        let all = &buf.all;
+        for l in &buf.leaves {
+            if l.area < target || l.area <= 0.0 {
+                target -= l.area;
+                continue;
+            }
+            // Safeguarded Newton for F(t) = target on [u, v], F by Gauss–Kronrod from u.
+            let partial = |t: f64| {
+                if t <= l.u {
+                    0.0
+                } else {
+                    self.gk15(&buf.contribs, all, l.u, t, 0).0.area
+                }
+            };
+            let (mut a, mut b) = (l.u, l.v);
+            let mut t = l.u + (l.v - l.u) * (target / l.area);
+            for _ in 0..60 {
+                let e = partial(t) - target;
+                if e.abs() <= 1e-15 * area {
+                    break;
+                }
+                if e > 0.0 {
+                    b = t;
+                } else {
+                    a = t;
+                }
+                if b - a <= 4.0 * f64::EPSILON * a.abs().max(b.abs()) {
+                    break;
+                }
+                let f = self.value(&buf.contribs, all, t).0;
+                let newton = t - e / f;
+                t = if f > 0.0 && newton > a && newton < b {
+                    newton
+                } else {
+                    0.5 * (a + b)
+                };
+            }
+            return Some(t);
+        }
+        buf.leaves.last().map(|l| l.v)
+    }
+}
+
+/// Area and first moment about `xm` of `s * exp(-(x - m)^2 / (2 sigma^2))` on `[u, v]`,
+/// with erfc on the tails so that the difference keeps its relative precision.
+fn gauss_piece(s: f64, m: f64, sigma: f64, u: f64, v: f64, xm: f64) -> (f64, f64) {
+    let k = sigma * std::f64::consts::SQRT_2;
+    let a = (u - m) / k;
+    let b = (v - m) / k;
+    let d = if a >= 0.0 {
+        libm::erfc(a) - libm::erfc(b)
+    } else if b <= 0.0 {
+        libm::erfc(-b) - libm::erfc(-a)
+    } else {
+        libm::erf(b) - libm::erf(a)
+    };
+    let area = s * sigma * (0.5 * std::f64::consts::PI).sqrt() * d;
+    let moment = (m - xm) * area + s * sigma * sigma * ((-a * a).exp() - (-b * b).exp());
+    (area, moment)
+}

@@ -1,0 +1,184 @@
+//! Breakpoints and level crossings of terms, for the quadrature of curved output sets: between
+//! consecutive knots a term's membership is smooth (analytic) and monotone, except for the two
+//! sigmoid combinations, whose extremum has no closed form ([`Shape::monotone_between_knots`]).
+
+use super::Shape;
+
+/// Finds `x` in `[a, b]` with `f(x) = 0` given `f(a)` and `f(b)` of opposite signs (Illinois
+/// variant of regula falsi, bisection when it stalls); precise to a few ulps.
+pub(crate) fn root(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
+    let mut fa = f(a);
+    let mut fb = f(b);
+    if fa == 0.0 {
+        return a;
+    }
+    if fb == 0.0 {
+        return b;
+    }
+    let mut side = 0i8;
+    for i in 0..100 {
+        let width = b - a;
+        if width.abs() <= 4.0 * f64::EPSILON * a.abs().max(b.abs()) + f64::MIN_POSITIVE {
+            break;
+        }
+        let mut x = (a * fb - b * fa) / (fb - fa);
+        // Every fourth step, and whenever the secant leaves the bracket, bisect.
+        if !(x > a.min(b) && x < a.max(b)) || i % 4 == 3 {
+            x = 0.5 * (a + b);
+        }
+        let fx = f(x);
+        if fx == 0.0 {
+            return x;
+        }
+        if (fx < 0.0) == (fb < 0.0) {
+            b = x;
+            fb = fx;
+            if side == -1 {
+                fa *= 0.5;
+            }
+            side = -1;
+        } else {
+            a = x;
+            fa = fx;
+            if side == 1 {
+                fb *= 0.5;
+            }
+            side = 1;
+        }
+    }
+    0.5 * (a + b)
+}
+
+impl Shape {
+    /// Appends the points strictly inside `(lo, hi)` where the membership (or its first or
+    /// second derivative) is not smooth, and its extrema, so that between consecutive knots
+    /// it is analytic and (for [`Shape::monotone_between_knots`] shapes) monotone.
+    pub(crate) fn knots(&self, lo: f64, hi: f64, out: &mut Vec<f64>) {
+        let mut push = |x: f64| {
+            if x > lo && x < hi {
+                out.push(x);
+            }
+        };
+        match *self {
+            Shape::Triangle { a, b, c } => [a, b, c].into_iter().for_each(&mut push),
+            Shape::Trapezoid { a, b, c, d } => [a, b, c, d].into_iter().for_each(&mut push),
+            Shape::Rectangle { start, end } | Shape::Ramp { start, end } => {
+                push(start);
+                push(end);
+            }
+            Shape::Binary { start, .. } => push(start),
+            Shape::Discrete { ref points } => points.iter().for_each(|p| push(p.0)),
+            Shape::Gaussian { mean, .. } => push(mean),
+            Shape::Bell { center, .. } | Shape::Spike { center, .. } => push(center),
+            Shape::Cosine { center, width } => {
+                push(center - 0.5 * width);
+                push(center);
+                push(center + 0.5 * width);
+            }
+            Shape::PiShape {
+                bottom_left,
+                top_left,
+                top_right,
+                bottom_right,
+            } => {
+                for x in [
+                    bottom_left,
+                    0.5 * (bottom_left + top_left),
+                    top_left,
+                    top_right,
+                    0.5 * (top_right + bottom_right),
+                    bottom_right,
+                ] {
+                    push(x);
+                }
+            }
+            Shape::SShape { start, end } | Shape::ZShape { start, end } => {
+                push(start);
+                push(0.5 * (start + end));
+                push(end);
+            }
+            Shape::GaussianProduct {
+                mean_a,
+                sigma_a,
+                mean_b,
+                sigma_b,
+            } => {
+                push(mean_a);
+                push(mean_b);
+                if mean_a > mean_b {
+                    let (va, vb) = (sigma_a * sigma_a, sigma_b * sigma_b);
+                    push((mean_a * vb + mean_b * va) / (va + vb));
+                }
+            }
+            Shape::Concave { end, .. } => push(end),
+            Shape::SigmoidDifference {
+                left,
+                rising,
+                falling,
+                right,
+            } => {
+                // |a - b| has a kink where the two logistics are equal.
+                if rising != falling {
+                    push((rising * left - falling * right) / (rising - falling));
+                }
+            }
+            Shape::Sigmoid { .. }
+            | Shape::SigmoidProduct { .. }
+            | Shape::Constant { .. }
+            | Shape::Linear { .. } => {}
+        }
+    }
+
+    /// Whether the membership is monotone between consecutive [`knots`](Shape::knots).
+    pub(crate) fn monotone_between_knots(&self) -> bool {
+        !matches!(
+            self,
+            Shape::SigmoidDifference { .. } | Shape::SigmoidProduct { .. }
+        )
+    }
+
+    /// Appends the points strictly inside `(lo, hi)` where the membership crosses `level`.
+    /// `knots` are this shape's sorted knots on the range (from [`Shape::knots`], with `lo`
+    /// and `hi`). Closed form for the Gaussian; a bracketing root search on each monotone
+    /// piece otherwise (16 sub-pieces for the shapes that are not monotone between knots).
+    pub(crate) fn crossings(&self, level: f64, knots: &[f64], out: &mut Vec<f64>) {
+        if !(level > 0.0 && level < 1.0) {
+            return;
+        }
+        let (Some(&lo), Some(&hi)) = (knots.first(), knots.last()) else {
+            return;
+        };
+        if let Shape::Gaussian { mean, sigma } = *self {
+            let r = sigma * (-2.0 * level.ln()).sqrt();
+            for x in [mean - r, mean + r] {
+                if x > lo && x < hi {
+                    out.push(x);
+                }
+            }
+            return;
+        }
+        let pieces = if self.monotone_between_knots() { 1 } else { 16 };
+        let g = |x: f64| self.membership(x) - level;
+        for w in knots.windows(2) {
+            let (a, b) = (w[0], w[1]);
+            let mut x0 = a;
+            let mut g0 = g(a);
+            for k in 1..=pieces {
+                let x1 = if k == pieces {
+                    b
+                } else {
+                    a + (b - a) * (k as f64 / pieces as f64)
+                };
+                let g1 = g(x1);
+                if (g0 < 0.0 && g1 > 0.0) || (g0 > 0.0 && g1 < 0.0) {
+                    let x = root(g, x0, x1);
+                    if x > lo && x < hi {
+                        out.push(x);
+                    }
+                }
+                x0 = x1;
+                g0 = g1;
+            }
+        }
+    }
+}
