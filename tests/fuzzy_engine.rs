@@ -963,3 +963,119 @@ proptest! {
         }
     }
 }
+
+// ---------- property: curved output terms, quadrature vs 1,000,000-point midpoint rule ----------
+fn curved_shape(kind: u8, lo: f64, hi: f64, p: [f64; 4]) -> String {
+    let w = hi - lo;
+    let at = |t: f64| lo + t * w;
+    match kind % 12 {
+        0 => format!("Gaussian {} {}", at(p[0]), (0.02 + 0.3 * p[1]) * w),
+        1 => format!(
+            "Bell {} {} {}",
+            at(p[0]),
+            (0.05 + 0.3 * p[1]) * w,
+            0.5 + 4.0 * p[2]
+        ),
+        2 => {
+            let slope = (1.0 + 20.0 * p[1]) / w * if p[2] < 0.5 { -1.0 } else { 1.0 };
+            format!("Sigmoid {} {slope}", at(p[0]))
+        }
+        3 | 4 => {
+            let start = at(0.8 * p[0]);
+            let end = start + (0.05 + 0.5 * p[1]) * w;
+            let kind = if kind % 12 == 3 { "SShape" } else { "ZShape" };
+            format!("{kind} {start} {end}")
+        }
+        5 => {
+            let mut v = p.map(at);
+            v.sort_by(f64::total_cmp);
+            let d = v[3].max(v[0] + 1e-3 * w);
+            format!("PiShape {} {} {} {}", v[0], v[1], v[2].min(d), d)
+        }
+        6 => format!(
+            "GaussianProduct {} {} {} {}",
+            at(p[0]),
+            (0.02 + 0.2 * p[1]) * w,
+            at(p[2]),
+            (0.02 + 0.2 * p[3]) * w
+        ),
+        7 => format!("Cosine {} {}", at(p[0]), (0.1 + 0.8 * p[1]) * w),
+        8 => format!("Spike {} {}", at(p[0]), (0.1 + p[1]) * w),
+        9 => {
+            let end = at(p[0]);
+            let d = (0.05 + 0.5 * p[1]) * w;
+            let inflection = if p[2] < 0.5 { end - d } else { end + d };
+            format!("Concave {inflection} {end}")
+        }
+        10 => {
+            let left = at(0.6 * p[0]);
+            format!(
+                "SigmoidDifference {left} {} {} {}",
+                (2.0 + 20.0 * p[1]) / w,
+                (2.0 + 20.0 * p[2]) / w,
+                left + (0.1 + 0.4 * p[3]) * w
+            )
+        }
+        _ => {
+            let left = at(0.6 * p[0]);
+            format!(
+                "SigmoidProduct {left} {} {} {}",
+                (2.0 + 20.0 * p[1]) / w,
+                -(2.0 + 20.0 * p[2]) / w,
+                left + (0.1 + 0.4 * p[3]) * w
+            )
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 40, .. ProptestConfig::default() })]
+    /// The quadrature of curved sets (every curved kind, a piecewise-linear one mixed in,
+    /// min or product implication, max / algebraic-sum / Einstein-sum aggregation) agrees
+    /// with a 10^6-point midpoint integral of the same aggregated set to 1e-9 of the range.
+    #[test]
+    fn curved_centroid_matches_million_point_midpoint_rule(
+        lo in -5.0f64..5.0,
+        width in 0.5f64..20.0,
+        product in any::<bool>(),
+        aggregation in 0u8..3,
+        terms in prop::collection::vec((0u8..12, [0.0f64..1.0, 0.0f64..1.0, 0.0f64..1.0, 0.0f64..1.0], 0.05f64..1.0), 1..6),
+        linear in (0u8..4, [0.0f64..1.0, 0.0f64..1.0, 0.0f64..1.0, 0.0f64..1.0]),
+    ) {
+        let hi = lo + width;
+        let mut shapes: Vec<(String, String)> = terms
+            .iter()
+            .enumerate()
+            .map(|(i, (k, p, _))| (format!("t{i}"), curved_shape(*k, lo, hi, *p)))
+            .collect();
+        // One piecewise-linear term among the curved ones (its jumps snapped to the grid).
+        shapes.push(("pl".into(), pl_shape(linear.0, lo, hi, linear.1)));
+        let refs: Vec<(&str, &str)> = shapes.iter().map(|(a, b)| (a.as_str(), b.as_str())).collect();
+        let imp = if product { "AlgebraicProduct" } else { "Minimum" };
+        let agg = ["Maximum", "AlgebraicSum", "EinsteinSum"][usize::from(aggregation)];
+        let e = probe_engine(&refs, (lo, hi), imp, agg, "Centroid 1000");
+        prop_assert!(e.is_quadrature(0));
+        let mut acts: Vec<f64> = terms.iter().map(|t| t.2).collect();
+        acts.push(0.5);
+        let exact = eval1(&e, &acts);
+        let x = e.explain(&acts);
+        let set = &x.outputs[0].aggregated;
+        let n = 1_000_000;
+        let dx = width / n as f64;
+        let (mut m, mut a) = (0.0, 0.0);
+        for i in 0..n {
+            let xi = lo + (i as f64 + 0.5) * dx;
+            let y = set.membership(xi);
+            m += y * xi;
+            a += y;
+        }
+        if a > 0.0 {
+            let numeric = m / a;
+            prop_assert!(
+                (exact - numeric).abs() <= 1e-9 * width,
+                "exact {} numeric {} diff {:.3e} of the range",
+                exact, numeric, (exact - numeric).abs() / width
+            );
+        }
+    }
+}

@@ -1,4 +1,5 @@
-//! `fuzzynav fis …`: export, evaluate and benchmark fuzzy inference systems (FLL files).
+//! `fuzzynav fis …`: export, evaluate and benchmark fuzzy inference systems (FLL or MATLAB
+//! `.fis` files, told apart by extension, else by content).
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -8,7 +9,7 @@ use anyhow::{Context, bail};
 use crate::fuzzy::Engine;
 use crate::nav::ControllerKind;
 
-/// Arguments of `fuzzynav fis`: tools for FLL controllers.
+/// Arguments of `fuzzynav fis`: tools for FLL and `.fis` controllers.
 #[derive(Debug, clap::Args)]
 pub struct FisArgs {
     /// What to do.
@@ -19,7 +20,7 @@ pub struct FisArgs {
 /// The `fis` subcommands.
 #[derive(Debug, clap::Subcommand)]
 pub enum FisCommand {
-    /// Write a controller as FLL (a built-in one, or re-export an FLL file).
+    /// Write a controller as FLL or .fis (a built-in one, or convert an FLL / .fis file).
     Export {
         /// Built-in controller (the embedded default definition).
         #[arg(
@@ -29,16 +30,19 @@ pub enum FisCommand {
             required_unless_present = "input"
         )]
         controller: Option<ControllerKind>,
-        /// FLL file to import and re-export.
+        /// FLL or .fis file to import and re-export.
         #[arg(long)]
         input: Option<PathBuf>,
         /// Output file (stdout if omitted).
         #[arg(short, long)]
         output: Option<PathBuf>,
+        /// Format to write; by default the output file's extension (.fis or .fll), else FLL.
+        #[arg(long, value_enum)]
+        format: Option<Format>,
     },
-    /// Evaluate an FLL engine on every row of a CSV of inputs (header = input names).
+    /// Evaluate an FLL or .fis engine on every row of a CSV of inputs (header = input names).
     Eval {
-        /// The FLL file.
+        /// The FLL or .fis file.
         fll: PathBuf,
         /// CSV of inputs.
         inputs: PathBuf,
@@ -46,9 +50,9 @@ pub enum FisCommand {
         #[arg(long)]
         sampled: bool,
     },
-    /// Measure inferences per second of an FLL engine.
+    /// Measure inferences per second of an FLL or .fis engine.
     Bench {
-        /// The FLL file.
+        /// The FLL or .fis file.
         fll: PathBuf,
         /// Minimum measuring time in seconds.
         #[arg(long, default_value_t = 2.0)]
@@ -59,10 +63,55 @@ pub enum FisCommand {
     },
 }
 
-fn load(path: &PathBuf, sampled: bool) -> anyhow::Result<Engine> {
+/// A controller file format.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Format {
+    /// fuzzylite language.
+    Fll,
+    /// MATLAB Fuzzy Logic Toolbox.
+    Fis,
+}
+
+impl Format {
+    /// The format a path names by its extension, if it does.
+    fn of_path(path: &std::path::Path) -> Option<Format> {
+        match path.extension()?.to_str()?.to_ascii_lowercase().as_str() {
+            "fis" => Some(Format::Fis),
+            "fll" => Some(Format::Fll),
+            _ => None,
+        }
+    }
+
+    /// The format of a file: its extension, else its first meaningful line (`[System]`
+    /// starts a .fis file).
+    fn detect(path: &std::path::Path, text: &str) -> Format {
+        Format::of_path(path).unwrap_or_else(|| {
+            let first = text
+                .lines()
+                .map(str::trim)
+                .find(|l| !l.is_empty() && !l.starts_with('#') && !l.starts_with('%'));
+            if first.is_some_and(|l| l.starts_with('[')) {
+                Format::Fis
+            } else {
+                Format::Fll
+            }
+        })
+    }
+}
+
+/// Imports an FLL or .fis file, whichever it is.
+pub fn import(path: &std::path::Path) -> anyhow::Result<Engine> {
     let text =
         std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
-    let e = Engine::from_fll(&text).with_context(|| format!("importing {}", path.display()))?;
+    let imported = match Format::detect(path, &text) {
+        Format::Fll => Engine::from_fll(&text).map_err(anyhow::Error::from),
+        Format::Fis => Engine::from_fis(&text).map_err(anyhow::Error::from),
+    };
+    imported.with_context(|| format!("importing {}", path.display()))
+}
+
+fn load(path: &PathBuf, sampled: bool) -> anyhow::Result<Engine> {
+    let e = import(path)?;
     Ok(if sampled {
         e.with_integration(crate::fuzzy::Integration::Sampled)
     } else {
@@ -77,6 +126,7 @@ pub fn run(args: &FisArgs) -> anyhow::Result<()> {
             controller,
             input,
             output,
+            format,
         } => {
             let engine = match (controller, input) {
                 (Some(kind), _) => Engine::from_fll(kind.default_fll())
@@ -84,7 +134,13 @@ pub fn run(args: &FisArgs) -> anyhow::Result<()> {
                 (None, Some(path)) => load(path, false)?,
                 (None, None) => bail!("give --controller NAME or --input FILE.fll"),
             };
-            let fll = engine.to_fll();
+            let format = format
+                .or_else(|| output.as_deref().and_then(Format::of_path))
+                .unwrap_or(Format::Fll);
+            let fll = match format {
+                Format::Fll => engine.to_fll(),
+                Format::Fis => engine.to_fis()?,
+            };
             match output {
                 Some(p) => crate::files::write_atomically(p, fll.as_bytes())
                     .with_context(|| format!("writing {}", p.display()))?,
@@ -240,6 +296,7 @@ RuleBlock:
                 controller: None,
                 input: Some(a),
                 output: Some(b.clone()),
+                format: None,
             },
         };
         run(&args).unwrap();
@@ -250,6 +307,7 @@ RuleBlock:
                 controller: Some(ControllerKind::Behaviour),
                 input: None,
                 output: Some(b.clone()),
+                format: None,
             },
         };
         run(&builtin).unwrap();
@@ -258,6 +316,21 @@ RuleBlock:
             exported,
             Engine::from_fll(crate::nav::controllers::BEHAVIOUR_FLL).unwrap()
         );
+        // The same controller through .fis and back, by the output's extension.
+        let fis = dir.join("behaviour.fis");
+        run(&FisArgs {
+            command: FisCommand::Export {
+                controller: Some(ControllerKind::Behaviour),
+                input: None,
+                output: Some(fis.clone()),
+                format: None,
+            },
+        })
+        .unwrap();
+        let text = std::fs::read_to_string(&fis).unwrap();
+        assert!(text.starts_with("[System]"), "{text}");
+        let back = import(&fis).unwrap();
+        assert_eq!(back.rules().len(), exported.rules().len());
         let _ = std::fs::remove_dir_all(dir);
     }
 }

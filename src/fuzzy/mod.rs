@@ -8,6 +8,7 @@
 //! sets by closed forms and adaptive Gauss–Kronrod quadrature (`quadrature.rs`). See `docs/fuzzy-engine.md`.
 
 mod engine;
+mod fis;
 mod fll;
 mod hedge;
 mod integrate;
@@ -21,6 +22,7 @@ pub use engine::{
     AggregatedSet, Defuzzifier, Engine, EngineError, EngineParts, Explanation, InputVariable,
     Integration, Outcome, OutputExplanation, OutputVariable, RuleBlock, Scratch, valid_name,
 };
+pub use fis::{FIS_RESOLUTION, FisError, FisExportError};
 pub use fll::FllError;
 pub use hedge::{HEDGES, Hedge, Hedges, MAX_HEDGES};
 pub use ops::{SNORMS, SNorm, TNORMS, TNorm};

@@ -123,13 +123,25 @@ impl OutputSet<'_> {
             .compute(self.terms[t].shape.membership(x), h)
     }
 
+    /// Whether the aggregation saturates at 1 once the plain sum of the contributions
+    /// reaches 1 (a kink or jump that is no term's knot): the saturating sums.
+    fn saturates(&self) -> bool {
+        matches!(
+            self.aggregation,
+            SNorm::BoundedSum | SNorm::NormalizedSum | SNorm::NilpotentMaximum
+        )
+    }
+
     /// The aggregated membership at `x` over the contributions `live` (indices into
-    /// `contribs`), and which one is largest (for Maximum).
+    /// `contribs`), and its regime: under Maximum which contribution is largest, under a
+    /// saturating sum whether the plain sum has reached 1 (a change of regime between two
+    /// points means a kink between them).
     #[inline]
     fn value(&self, contribs: &[(usize, f64)], live: &[usize], x: f64) -> (f64, usize) {
         let mut mu: f64 = 0.0;
         let mut best = usize::MAX;
         let mut top = f64::NEG_INFINITY;
+        let mut sum = 0.0;
         for &j in live {
             let c = self.contribution(contribs[j], x);
             if self.aggregation == SNorm::Maximum {
@@ -139,10 +151,40 @@ impl OutputSet<'_> {
                 }
                 mu = mu.max(c);
             } else {
+                sum += c;
                 mu = self.aggregation.compute(mu, c);
             }
         }
+        if self.saturates() {
+            best = usize::from(sum >= 1.0);
+        }
         (mu, best)
+    }
+
+    /// The point in `[a, b]` where the regime found at `a` (`i`) gives way to the one at
+    /// `b` (`k`): a crossing of two contributions, or the plain sum reaching 1.
+    fn regime_change(
+        &self,
+        contribs: &[(usize, f64)],
+        live: &[usize],
+        (a, b): (f64, f64),
+        (i, k): (usize, usize),
+    ) -> f64 {
+        if self.aggregation == SNorm::Maximum {
+            let (ci, ck) = (contribs[i], contribs[k]);
+            root(
+                |x| self.contribution(ci, x) - self.contribution(ck, x),
+                a,
+                b,
+            )
+        } else {
+            let sum = |x: f64| {
+                live.iter()
+                    .map(|&j| self.contribution(contribs[j], x))
+                    .sum::<f64>()
+            };
+            root(|x| sum(x) - 1.0, a, b)
+        }
     }
 
     fn mid(&self) -> f64 {
@@ -162,11 +204,18 @@ impl OutputSet<'_> {
         let c = 0.5 * (u + v);
         let h = 0.5 * (v - u);
         let xm = self.mid();
-        let track = self.aggregation == SNorm::Maximum && live.len() > 1;
+        let track = (self.aggregation == SNorm::Maximum && live.len() > 1) || self.saturates();
         let mut fx = [0.0; 15];
         let mut xs = [0.0; 15];
         let mut change = None;
+        // The scan for a change of the top contribution starts and ends just inside the
+        // interval, so that a crossing between an end and the outermost node is found too.
+        let eps = 1e-12 * (v - u);
         let mut prev: Option<usize> = None;
+        let mut prev_x = u + eps;
+        if track {
+            prev = Some(self.value(contribs, live, prev_x).1);
+        }
         for k in 0..15 {
             let off = if k < 7 {
                 -XGK[k]
@@ -184,9 +233,19 @@ impl OutputSet<'_> {
                     && p != arg
                     && change.is_none()
                 {
-                    change = Some((xs[k - 1], x, p, arg));
+                    change = Some((prev_x, x, p, arg));
                 }
                 prev = Some(arg);
+                prev_x = x;
+            }
+        }
+        if track && change.is_none() {
+            let x = v - eps;
+            let arg = self.value(contribs, live, x).1;
+            if let Some(p) = prev
+                && p != arg
+            {
+                change = Some((prev_x, x, p, arg));
             }
         }
         let weight_k = |k: usize| if k < 8 { WGK[k] } else { WGK[14 - k] };
@@ -210,14 +269,9 @@ impl OutputSet<'_> {
                 rg += weight_g(k) * y;
                 rabs += weight_k(k) * y.abs();
             }
-            let mean = 0.5 * rk;
-            let rasc: f64 = (0..15).map(|k| weight_k(k) * (g(k) - mean).abs()).sum();
-            let mut err = ((rk - rg) * h).abs();
-            let rasc = rasc * h;
-            if rasc != 0.0 && err != 0.0 {
-                err = rasc * (200.0 * err / rasc).powf(1.5).min(1.0);
-            }
-            err = err.max(50.0 * f64::EPSILON * rabs * h);
+            // |K15 - G7|, not QUADPACK's (200 |K15 - G7| / resasc)^1.5 scaling: that scaling
+            // assumes a smooth integrand and would hide a kink the node scan missed.
+            let err = ((rk - rg) * h).abs().max(50.0 * f64::EPSILON * rabs * h);
             *s = [rk * h, err, 0.0, 0.0];
         }
         (
@@ -259,12 +313,7 @@ impl OutputSet<'_> {
             if let Some((a, b, i, k)) = change
                 && top + 2 <= stack.len()
             {
-                let (ci, ck) = (buf.contribs[i], buf.contribs[k]);
-                let r = root(
-                    |x| self.contribution(ci, x) - self.contribution(ck, x),
-                    a,
-                    b,
-                );
+                let r = self.regime_change(&buf.contribs, &buf.live, (a, b), (i, k));
                 if r > u && r < v {
                     stack[top] = (u, r, depth);
                     stack[top + 1] = (r, v, depth);
