@@ -101,11 +101,7 @@ fn parity(name: &str, engine: &Engine, tol: impl Fn(usize) -> Tol, sampled_too: 
             // fuzzylite 6 drops rules whose activation is at most 1e-6; such a rule moves a
             // weighted sum by its activation, an integral output by about its activation
             // times the range over the set's area.
-            let t = if dropped {
-                t.max(1e-5 * (hi - lo))
-            } else {
-                t
-            };
+            let t = if dropped { t.max(1e-5 * (hi - lo)) } else { t };
             assert!(
                 matches(y[o], r[o], t, tiny_fired),
                 "{name} row {k} {x:?} output {}: ours {} fuzzylite {} (tol {t})",
@@ -315,5 +311,9 @@ fn bounded_difference_bumps_match_their_closed_form() {
     let gauss = 2.0 * sigma * (z - z.powi(3) / 6.0 + z.powi(5) / 40.0 - z.powi(7) / 336.0);
     let a2 = gauss - 2.0 * r * (1.0 - hc);
     let centroid = (5.0 * a1 + 7.5 * a2) / (a1 + a2);
-    assert!((y[1] - centroid).abs() < 1e-9, "ours {} closed form {centroid}", y[1]);
+    assert!(
+        (y[1] - centroid).abs() < 1e-9,
+        "ours {} closed form {centroid}",
+        y[1]
+    );
 }

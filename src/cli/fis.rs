@@ -110,7 +110,7 @@ pub fn import(path: &std::path::Path) -> anyhow::Result<Engine> {
     imported.with_context(|| format!("importing {}", path.display()))
 }
 
-fn load(path: &PathBuf, sampled: bool) -> anyhow::Result<Engine> {
+fn load(path: &std::path::Path, sampled: bool) -> anyhow::Result<Engine> {
     let e = import(path)?;
     Ok(if sampled {
         e.with_integration(crate::fuzzy::Integration::Sampled)

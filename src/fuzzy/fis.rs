@@ -245,6 +245,9 @@ fn integer(v: &str, line: usize, key: &str) -> Result<usize, FisError> {
         .map_err(|_| err(line, key, format!("expected a count, got '{}'", v.trim())))
 }
 
+/// A variable's name, range and terms once its section is read.
+type Finished = (String, (f64, f64), Vec<Term>);
+
 #[derive(Default)]
 struct VarDraft {
     line: usize,
@@ -469,36 +472,35 @@ impl Engine {
                 format!("'{defuzz}' does not go with Type='{kind}'"),
             ));
         }
-        let finish =
-            |d: VarDraft, what: &str| -> Result<(String, (f64, f64), Vec<Term>), FisError> {
-                let name = d
-                    .name
-                    .ok_or_else(|| err(d.line, "Name", format!("{what} has no Name")))?;
-                let range = d
-                    .range
-                    .ok_or_else(|| err(d.line, "Range", format!("{what} '{name}' has no Range")))?;
-                let mut mfs = d.mfs;
-                mfs.sort_by_key(|m| m.0);
-                for (k, m) in mfs.iter().enumerate() {
-                    if m.0 != k + 1 {
-                        return Err(err(
-                            m.1,
-                            &format!("MF{}", m.0),
-                            "MF numbers must be 1, 2, 3, ...",
-                        ));
-                    }
-                }
-                if let Some((n, ln)) = d.num_mfs
-                    && n != mfs.len()
-                {
+        let finish = |d: VarDraft, what: &str| -> Result<Finished, FisError> {
+            let name = d
+                .name
+                .ok_or_else(|| err(d.line, "Name", format!("{what} has no Name")))?;
+            let range = d
+                .range
+                .ok_or_else(|| err(d.line, "Range", format!("{what} '{name}' has no Range")))?;
+            let mut mfs = d.mfs;
+            mfs.sort_by_key(|m| m.0);
+            for (k, m) in mfs.iter().enumerate() {
+                if m.0 != k + 1 {
                     return Err(err(
-                        ln,
-                        "NumMFs",
-                        format!("says {n} but there are {}", mfs.len()),
+                        m.1,
+                        &format!("MF{}", m.0),
+                        "MF numbers must be 1, 2, 3, ...",
                     ));
                 }
-                Ok((valid(&name), range, mfs.into_iter().map(|m| m.2).collect()))
-            };
+            }
+            if let Some((n, ln)) = d.num_mfs
+                && n != mfs.len()
+            {
+                return Err(err(
+                    ln,
+                    "NumMFs",
+                    format!("says {n} but there are {}", mfs.len()),
+                ));
+            }
+            Ok((valid(&name), range, mfs.into_iter().map(|m| m.2).collect()))
+        };
         let in_lines: Vec<(usize, Vec<usize>)> = inputs
             .iter()
             .map(|d| (d.line, sorted_lines(&d.mfs)))

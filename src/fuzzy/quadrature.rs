@@ -61,6 +61,9 @@ const WG: [f64; 4] = [
     0.417_959_183_673_469_4,
 ];
 
+/// A change of regime between two scan points `(a, b)`: from regime `i` to `k`.
+type Change = (f64, f64, usize, usize);
+
 /// One integrated piece of the output range.
 #[derive(Debug, Clone, Copy, Default)]
 pub(crate) struct Leaf {
@@ -82,6 +85,7 @@ pub(crate) struct QuadBuf {
     knots: Vec<f64>,
     term_knots: Vec<f64>,
     live: Vec<usize>,
+    bounds: Vec<f64>,
     all: Vec<usize>,
     leaves: Vec<Leaf>,
 }
@@ -95,6 +99,7 @@ impl QuadBuf {
             knots: Vec::with_capacity(knots),
             term_knots: Vec::with_capacity(knots),
             live: Vec::with_capacity(contribs),
+            bounds: Vec::with_capacity(contribs),
             all: Vec::with_capacity(contribs),
             leaves: Vec::with_capacity(2048.max(8 * knots)),
         }
@@ -172,6 +177,12 @@ impl OutputSet<'_> {
     ) -> f64 {
         if self.aggregation == SNorm::Maximum {
             let (ci, ck) = (contribs[i], contribs[k]);
+            let mid = 0.5 * (a + b);
+            if let (Some(fi), Some(fk)) = (self.gauss_form(ci, mid), self.gauss_form(ck, mid))
+                && let Some(x) = gauss_crossing(fi, fk, a, b)
+            {
+                return x;
+            }
             root(
                 |x| self.contribution(ci, x) - self.contribution(ck, x),
                 a,
@@ -200,7 +211,7 @@ impl OutputSet<'_> {
         u: f64,
         v: f64,
         depth: u8,
-    ) -> (Leaf, Option<(f64, f64, usize, usize)>) {
+    ) -> (Leaf, Option<Change>, Option<usize>) {
         let c = 0.5 * (u + v);
         let h = 0.5 * (v - u);
         let xm = self.mid();
@@ -248,6 +259,11 @@ impl OutputSet<'_> {
                 change = Some((prev_x, x, p, arg));
             }
         }
+        let single_top = if track && change.is_none() && self.aggregation == SNorm::Maximum {
+            prev
+        } else {
+            None
+        };
         let weight_k = |k: usize| if k < 8 { WGK[k] } else { WGK[14 - k] };
         let weight_g = |k: usize| {
             let j = if k < 8 { k } else { 14 - k };
@@ -285,6 +301,7 @@ impl OutputSet<'_> {
                 depth,
             },
             change,
+            single_top,
         )
     }
 
@@ -309,7 +326,34 @@ impl OutputSet<'_> {
                 buf.leaves.push(leaf);
                 continue;
             }
-            let (leaf, change) = self.gk15(&buf.contribs, &buf.live, u, v, depth);
+            // All Gaussians under Maximum: crossings in closed form, no quadrature at all.
+            match self.gauss_top(buf, u, v) {
+                Some(Ok(i)) => {
+                    if let Some(cf) = self.closed_form(buf.contribs[i], u, v, depth) {
+                        buf.leaves.push(cf);
+                        continue;
+                    }
+                }
+                Some(Err(r)) if top + 2 <= stack.len() => {
+                    stack[top] = (u, r, depth);
+                    stack[top + 1] = (r, v, depth);
+                    top += 2;
+                    continue;
+                }
+                _ => {}
+            }
+            let (leaf, change, single_top) = self.gk15(&buf.contribs, &buf.live, u, v, depth);
+            // The same contribution on top at every node and both ends: the set is that
+            // contribution here unless another one peeks above between nodes, which would
+            // make the closed form and the quadrature disagree.
+            if let Some(i) = single_top
+                && let Some(cf) = self.closed_form(buf.contribs[i], u, v, depth)
+                && (cf.area - leaf.area).abs() <= 1e-12 * cf.area.abs()
+                && (cf.moment - leaf.moment).abs() <= 1e-12 * cf.area.abs() * (self.hi - self.lo)
+            {
+                buf.leaves.push(cf);
+                continue;
+            }
             if let Some((a, b, i, k)) = change
                 && top + 2 <= stack.len()
             {
@@ -330,6 +374,7 @@ impl OutputSet<'_> {
     /// ends (contributions are monotone between knots).
     fn prune(&self, buf: &mut QuadBuf, u: f64, v: f64) {
         buf.live.clear();
+        buf.bounds.clear();
         let eps = 1e-12 * (v - u);
         let (xl, xr) = (u + eps, v - eps);
         let max_agg = self.aggregation == SNorm::Maximum;
@@ -339,6 +384,7 @@ impl OutputSet<'_> {
         for (j, &cj) in buf.contribs.iter().enumerate() {
             if !self.terms[cj.0].shape.monotone_between_knots() {
                 buf.live.push(j);
+                buf.bounds.push(f64::INFINITY);
                 continue;
             }
             let (a, b) = (self.contribution(cj, xl), self.contribution(cj, xr));
@@ -350,19 +396,64 @@ impl OutputSet<'_> {
                 best = j;
             }
             buf.live.push(j);
+            buf.bounds.push(a.max(b));
         }
         if !max_agg || buf.live.len() < 2 {
             return;
         }
-        let contribs = &buf.contribs;
-        buf.live.retain(|&j| {
-            let cj = contribs[j];
-            if j == best || !self.terms[cj.0].shape.monotone_between_knots() {
-                return true;
+        // Second pass: under Maximum, drop what stays below the best lower bound.
+        let mut kept = 0;
+        for k in 0..buf.live.len() {
+            let j = buf.live[k];
+            if j == best || buf.bounds[k] > best_lb {
+                buf.live[kept] = j;
+                kept += 1;
             }
-            let (a, b) = (self.contribution(cj, xl), self.contribution(cj, xr));
-            a.max(b) > best_lb
-        });
+        }
+        buf.live.truncate(kept);
+    }
+
+    /// Under Maximum, when every live contribution is a clipped or scaled Gaussian: the one
+    /// on top of the whole of `(u, v)` (`Ok`), or the first point inside where two of them
+    /// cross (`Err`); `None` otherwise.
+    fn gauss_top(&self, buf: &QuadBuf, u: f64, v: f64) -> Option<Result<usize, f64>> {
+        if self.aggregation != SNorm::Maximum || buf.live.len() > 8 {
+            return None;
+        }
+        let mid = 0.5 * (u + v);
+        let mut forms = [GaussForm::Level(0.0); 8];
+        let mut best = (f64::NEG_INFINITY, usize::MAX);
+        for (k, &j) in buf.live.iter().enumerate() {
+            forms[k] = self.gauss_form(buf.contribs[j], mid)?;
+            let y = self.contribution(buf.contribs[j], mid);
+            if y > best.0 {
+                best = (y, j);
+            }
+        }
+        let n = buf.live.len();
+        let mut first = f64::INFINITY;
+        for p in 0..n {
+            for q in p + 1..n {
+                if let Some(x) = gauss_crossing(forms[p], forms[q], u, v) {
+                    first = first.min(x);
+                }
+            }
+        }
+        Some(if first < v { Err(first) } else { Ok(best.1) })
+    }
+
+    /// What a Gaussian contribution is on an interval without clip crossings, judged at `x`:
+    /// the clip level, or `s * exp(-(x - m)^2 / (2 sigma^2))`.
+    fn gauss_form(&self, (t, h): (usize, f64), x: f64) -> Option<GaussForm> {
+        let Shape::Gaussian { mean, sigma } = self.terms[t].shape else {
+            return None;
+        };
+        match self.implication {
+            TNorm::Minimum if self.terms[t].shape.membership(x) >= h => Some(GaussForm::Level(h)),
+            TNorm::Minimum => Some(GaussForm::Scaled(1.0, mean, sigma)),
+            TNorm::AlgebraicProduct => Some(GaussForm::Scaled(h, mean, sigma)),
+            _ => None,
+        }
     }
 
     /// Closed-form area and moment of one contribution on `[u, v]` where one exists:
@@ -520,6 +611,59 @@ impl OutputSet<'_> {
             return Some(t);
         }
         buf.leaves.last().map(|l| l.v)
+    }
+}
+
+/// A Gaussian contribution on an interval: clipped at a level, or a scaled Gaussian
+/// `(scale, mean, sigma)`.
+#[derive(Debug, Clone, Copy)]
+enum GaussForm {
+    Level(f64),
+    Scaled(f64, f64, f64),
+}
+
+/// Where two Gaussian contributions cross inside `(a, b)`, in closed form: a level meets a
+/// scaled Gaussian at `m ± sigma sqrt(2 ln(s / level))`; two scaled Gaussians where their
+/// logarithms (quadratics) are equal. The smallest root inside, `None` when none is.
+fn gauss_crossing(p: GaussForm, q: GaussForm, a: f64, b: f64) -> Option<f64> {
+    // Crossings within a hair of the ends are the ends themselves (no split there).
+    let hair = 1e-12 * (b - a);
+    let inside = |x: f64| x > a + hair && x < b - hair;
+    let pick = |r: [f64; 2]| r.into_iter().filter(|&x| inside(x)).min_by(f64::total_cmp);
+    match (p, q) {
+        (GaussForm::Level(_), GaussForm::Level(_)) => None,
+        (GaussForm::Level(h), GaussForm::Scaled(s, m, sg))
+        | (GaussForm::Scaled(s, m, sg), GaussForm::Level(h)) => {
+            let l = 2.0 * (s / h).ln();
+            if l.is_nan() || l < 0.0 {
+                return None;
+            }
+            let r = sg * l.sqrt();
+            pick([m - r, m + r])
+        }
+        (GaussForm::Scaled(s1, m1, g1), GaussForm::Scaled(s2, m2, g2)) => {
+            // ln s1 - (x - m1)^2 / (2 g1^2) = ln s2 - (x - m2)^2 / (2 g2^2)
+            let (w1, w2) = (0.5 / (g1 * g1), 0.5 / (g2 * g2));
+            let qa = w2 - w1;
+            let qb = 2.0 * (w1 * m1 - w2 * m2);
+            let qc = w2 * m2 * m2 - w1 * m1 * m1 - (s2 / s1).ln();
+            if qa.abs() <= 1e-12 * (w1 + w2) {
+                if qb == 0.0 {
+                    return None;
+                }
+                let x = -qc / qb;
+                return inside(x).then_some(x);
+            }
+            let disc = qb * qb - 4.0 * qa * qc;
+            if disc.is_nan() || disc < 0.0 {
+                return None;
+            }
+            // The stable pair of roots.
+            let t = -0.5 * (qb + qb.signum() * disc.sqrt());
+            let r1 = t / qa;
+            let r2 = if t != 0.0 { qc / t } else { r1 };
+            pick([r1, r2])
+        }
     }
 }
 
