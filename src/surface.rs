@@ -423,7 +423,7 @@ InputVariable: b
 InputVariable: c
   enabled: true
   range: 0 1
-  term: any Triangle 0 0.5 1
+  term: mid Triangle 0 0.5 1
 OutputVariable: z
   enabled: true
   range: 0 1
@@ -438,8 +438,8 @@ RuleBlock:
   disjunction: Maximum
   implication: Minimum
   activation: General
-  rule: if a is lo and c is any then z is zero
-  rule: if a is hi and c is any then z is one
+  rule: if a is lo and c is mid then z is zero
+  rule: if a is hi and c is mid then z is one
 ",
         )
         .unwrap()

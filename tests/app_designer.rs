@@ -22,7 +22,7 @@ fn behaviour(app: &App) -> &Engine {
 fn behaviour_term(app: &App, var: &str, index: usize) -> Shape {
     let engine = behaviour(app);
     let v = engine.input_index(var).expect("the input exists");
-    engine.inputs()[v].terms()[index].shape
+    engine.inputs()[v].terms()[index].shape.clone()
 }
 
 /// Types `text` into the field labelled `label` and presses Enter.

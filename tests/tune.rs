@@ -41,7 +41,7 @@ fn all_terms(engine: &Engine) -> Vec<((f64, f64), Vec<Term>)> {
 
 /// The finite parameters of a shape, in the order that must hold (a Ramp in either direction).
 fn ordered(shape: &Shape) -> Vec<f64> {
-    match *shape {
+    match shape.clone() {
         Shape::Ramp { start, end } => vec![start.min(end), start.max(end)],
         Shape::Gaussian { mean, .. } => vec![mean],
         other => other
@@ -139,6 +139,51 @@ fn the_search_starts_at_the_default_controller() {
         let weights: Vec<f64> = start.rules().iter().map(|r| r.weight()).collect();
         assert!(weights.iter().all(|w| *w == 1.0), "{weights:?}");
     }
+}
+
+#[test]
+fn terms_whose_parameters_are_not_places_stay_as_they_are() {
+    // A Bell's width and slope, a Sigmoid's slope: not places on the axis, so not tuned.
+    let base = Engine::from_fll(
+        "Engine: curved
+InputVariable: x
+  enabled: true
+  range: 0 10
+  term: mid Bell 5 2 3
+  term: up Sigmoid 7 1.5
+  term: low Triangle 0 2 4
+OutputVariable: y
+  enabled: true
+  range: 0 1
+  aggregation: Maximum
+  defuzzifier: Centroid 200
+  default: nan
+  term: a Triangle 0 0.2 0.5
+  term: b Triangle 0.5 0.8 1
+RuleBlock:
+  enabled: true
+  conjunction: Minimum
+  disjunction: Maximum
+  implication: Minimum
+  activation: General
+  rule: if x is mid then y is a
+  rule: if x is up then y is b
+  rule: if x is low then y is a
+",
+    )
+    .expect("the engine loads");
+    let space = SearchSpace::new(&base, &["x".to_string()], false).expect("the triangle is tuned");
+    let tuned = space
+        .decode(&vec![0.7; space.dimensions()])
+        .expect("decodes");
+    let terms = tuned.inputs()[0].terms();
+    assert_eq!(terms[0].shape, base.inputs()[0].terms()[0].shape);
+    assert_eq!(terms[1].shape, base.inputs()[0].terms()[1].shape);
+    assert_ne!(
+        terms[2].shape,
+        base.inputs()[0].terms()[2].shape,
+        "the triangle moves"
+    );
 }
 
 #[test]

@@ -4,7 +4,7 @@
 //! exactly as an imported one is; an engine stays immutable and each edit returns a copy.
 
 use super::engine::{Engine, EngineError, EngineParts};
-use super::term::{Shape, Term};
+use super::terms::{Shape, Term};
 
 impl Engine {
     /// The engine as parts with textual rules: what the FLL importer would collect for it,

@@ -142,6 +142,10 @@ impl SearchSpace {
                 continue;
             }
             for (i, term) in terms.iter().enumerate() {
+                if !tunable(&term.shape) {
+                    // Kept as it is: its parameters are not all places on the axis.
+                    continue;
+                }
                 let params = term.shape.params();
                 let gaussian = matches!(term.shape, Shape::Gaussian { .. });
                 let ordered: &[f64] = if gaussian { &params[..1] } else { &params };
@@ -361,4 +365,24 @@ impl SearchSpace {
         }
         lines
     }
+}
+
+/// Whether a term's parameters can be searched as ordered places on its variable's axis
+/// (plus a Gaussian's width). Terms whose parameters are widths, slopes, coefficients or
+/// (x, y) pairs (Bell, Sigmoid, Cosine, Spike, Discrete, Linear, ...) stay as they are: moving
+/// them as places would give shapes that mean something else.
+fn tunable(shape: &Shape) -> bool {
+    matches!(
+        shape.kind(),
+        "Triangle"
+            | "Trapezoid"
+            | "Rectangle"
+            | "Ramp"
+            | "SShape"
+            | "ZShape"
+            | "PiShape"
+            | "Concave"
+            | "Gaussian"
+            | "Constant"
+    )
 }

@@ -362,7 +362,7 @@ fn term_row_ui(
         52.0,
         Some(colour),
     ) {
-        let result = set_term(engine, view.name, t, text.trim(), term.shape);
+        let result = set_term(engine, view.name, t, text.trim(), term.shape.clone());
         edited = accept(state, result);
     }
     // The type: the same place and support in another shape.

@@ -1,0 +1,686 @@
+//! Centroid and bisector of output sets that are not piecewise linear (curved terms, or any
+//! aggregation and implication other than max / min-or-product), without uniform sampling.
+//!
+//! The output range is cut at every fired term's knots (vertices, centres, means: see
+//! `Shape::knots`) and at the points where a term crosses the level at which the
+//! implication bends it (the clip level `h` under Minimum, `1 - h` under the bounded and
+//! nilpotent norms). On each resulting interval every contribution `I(mu_j(x), h_j)` is
+//! smooth and monotone, so its bounds are its end values, and under Maximum aggregation the
+//! contributions that stay below another one are dropped. What is left is integrated:
+//!
+//! * in closed form when one scaled or clipped Gaussian (or a constant) remains;
+//! * otherwise by 15-point Gauss–Kronrod; under Maximum, where the top contribution changes
+//!   between two nodes, the interval is split at the exact crossing (a root search) so that
+//!   each part is smooth.
+//!
+//! Every Gauss–Kronrod piece carries QUADPACK's error estimate; pieces whose estimate exceeds
+//! their share of `REL_TOL * area` (share proportional to width) are bisected until it does.
+//! Summed, the area and the first moment about the range's middle are then within
+//! `REL_TOL * area` and `REL_TOL * area * range / 2`, which bounds the centroid's error by
+//! `REL_TOL * range`; the bisector is found by safeguarded Newton on the same pieces.
+
+use super::ops::{SNorm, TNorm};
+use super::terms::{Shape, Term, root};
+
+/// Relative accuracy asked of the area and moment; the centroid is then within this much of
+/// the output range (see the module comment).
+pub(crate) const REL_TOL: f64 = 1e-11;
+
+/// Deepest bisection of one piece (widths down to `range * 2^-50`).
+const MAX_DEPTH: u8 = 50;
+
+/// Most pieces per evaluation: a safety net for pathological sets (jumps of drastic norms).
+const MAX_LEAVES: usize = 20_000;
+
+/// Gauss–Kronrod 15 abscissae (descending; the last is the centre) and weights, and the
+/// weights of the embedded 7-point Gauss rule on abscissae 1, 3, 5 and 7.
+const XGK: [f64; 8] = [
+    0.991_455_371_120_812_6,
+    0.949_107_912_342_758_5,
+    0.864_864_423_359_769_1,
+    0.741_531_185_599_394_4,
+    0.586_087_235_467_691_1,
+    0.405_845_151_377_397_2,
+    0.207_784_955_007_898_5,
+    0.0,
+];
+const WGK: [f64; 8] = [
+    0.022_935_322_010_529_22,
+    0.063_092_092_629_978_55,
+    0.104_790_010_322_250_2,
+    0.140_653_259_715_525_9,
+    0.169_004_726_639_267_9,
+    0.190_350_578_064_785_4,
+    0.204_432_940_075_298_9,
+    0.209_482_141_084_727_8,
+];
+const WG: [f64; 4] = [
+    0.129_484_966_168_869_7,
+    0.279_705_391_489_276_7,
+    0.381_830_050_505_118_9,
+    0.417_959_183_673_469_4,
+];
+
+/// A change of regime between two scan points `(a, b)`: from regime `i` to `k`.
+type Change = (f64, f64, usize, usize);
+
+/// One integrated piece of the output range.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct Leaf {
+    u: f64,
+    v: f64,
+    area: f64,
+    /// First moment about the range's middle.
+    moment: f64,
+    err_area: f64,
+    err_moment: f64,
+    depth: u8,
+}
+
+/// Reused buffers; sized once, cleared per call.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct QuadBuf {
+    /// `(term index, degree)` of each contribution, in aggregation order; set by the caller.
+    pub contribs: Vec<(usize, f64)>,
+    knots: Vec<f64>,
+    term_knots: Vec<f64>,
+    live: Vec<usize>,
+    bounds: Vec<f64>,
+    all: Vec<usize>,
+    leaves: Vec<Leaf>,
+}
+
+impl QuadBuf {
+    /// Buffers that hold `contribs` contributions, `knots` knots and the usual number of
+    /// pieces without growing (only pathological sets that need thousands of pieces grow them).
+    pub(crate) fn with_capacity(contribs: usize, knots: usize) -> QuadBuf {
+        QuadBuf {
+            contribs: Vec::with_capacity(contribs),
+            knots: Vec::with_capacity(knots),
+            term_knots: Vec::with_capacity(knots),
+            live: Vec::with_capacity(contribs),
+            bounds: Vec::with_capacity(contribs),
+            all: Vec::with_capacity(contribs),
+            leaves: Vec::with_capacity(2048.max(8 * knots)),
+        }
+    }
+}
+
+/// The aggregated output set being integrated.
+#[derive(Clone, Copy)]
+pub(crate) struct OutputSet<'a> {
+    /// The output's terms.
+    pub terms: &'a [Term],
+    /// Implication (activation of each consequent).
+    pub implication: TNorm,
+    /// Aggregation of the contributions.
+    pub aggregation: SNorm,
+    /// Output range.
+    pub lo: f64,
+    /// Output range.
+    pub hi: f64,
+}
+
+impl OutputSet<'_> {
+    #[inline]
+    fn contribution(&self, (t, h): (usize, f64), x: f64) -> f64 {
+        self.implication
+            .compute(self.terms[t].shape.membership(x), h)
+    }
+
+    /// Whether the aggregation saturates at 1 once the plain sum of the contributions
+    /// reaches 1 (a kink or jump that is no term's knot): the saturating sums.
+    fn saturates(&self) -> bool {
+        matches!(
+            self.aggregation,
+            SNorm::BoundedSum | SNorm::NormalizedSum | SNorm::NilpotentMaximum
+        )
+    }
+
+    /// The aggregated membership at `x` over the contributions `live` (indices into
+    /// `contribs`), and its regime: under Maximum which contribution is largest, under a
+    /// saturating sum whether the plain sum has reached 1 (a change of regime between two
+    /// points means a kink between them).
+    #[inline]
+    fn value(&self, contribs: &[(usize, f64)], live: &[usize], x: f64) -> (f64, usize) {
+        let mut mu: f64 = 0.0;
+        let mut best = usize::MAX;
+        let mut top = f64::NEG_INFINITY;
+        let mut sum = 0.0;
+        for &j in live {
+            let c = self.contribution(contribs[j], x);
+            if self.aggregation == SNorm::Maximum {
+                if c > top {
+                    top = c;
+                    best = j;
+                }
+                mu = mu.max(c);
+            } else {
+                sum += c;
+                mu = self.aggregation.compute(mu, c);
+            }
+        }
+        if self.saturates() {
+            best = usize::from(sum >= 1.0);
+        }
+        (mu, best)
+    }
+
+    /// The point in `[a, b]` where the regime found at `a` (`i`) gives way to the one at
+    /// `b` (`k`): a crossing of two contributions, or the plain sum reaching 1.
+    fn regime_change(
+        &self,
+        contribs: &[(usize, f64)],
+        live: &[usize],
+        (a, b): (f64, f64),
+        (i, k): (usize, usize),
+    ) -> f64 {
+        if self.aggregation == SNorm::Maximum {
+            let (ci, ck) = (contribs[i], contribs[k]);
+            let mid = 0.5 * (a + b);
+            if let (Some(fi), Some(fk)) = (self.gauss_form(ci, mid), self.gauss_form(ck, mid))
+                && let Some(x) = gauss_crossing(fi, fk, a, b)
+            {
+                return x;
+            }
+            root(
+                |x| self.contribution(ci, x) - self.contribution(ck, x),
+                a,
+                b,
+            )
+        } else {
+            let sum = |x: f64| {
+                live.iter()
+                    .map(|&j| self.contribution(contribs[j], x))
+                    .sum::<f64>()
+            };
+            root(|x| sum(x) - 1.0, a, b)
+        }
+    }
+
+    fn mid(&self) -> f64 {
+        0.5 * (self.lo + self.hi)
+    }
+
+    /// Gauss–Kronrod 15 on `[u, v]`; under Maximum also the first pair of neighbouring nodes
+    /// between which the top contribution changes, with the two contributions.
+    fn gk15(
+        &self,
+        contribs: &[(usize, f64)],
+        live: &[usize],
+        u: f64,
+        v: f64,
+        depth: u8,
+    ) -> (Leaf, Option<Change>, Option<usize>) {
+        let c = 0.5 * (u + v);
+        let h = 0.5 * (v - u);
+        let xm = self.mid();
+        let track = (self.aggregation == SNorm::Maximum && live.len() > 1) || self.saturates();
+        let mut fx = [0.0; 15];
+        let mut xs = [0.0; 15];
+        let mut change = None;
+        // The scan for a change of the top contribution starts and ends just inside the
+        // interval, so that a crossing between an end and the outermost node is found too.
+        let eps = 1e-12 * (v - u);
+        let mut prev: Option<usize> = None;
+        let mut prev_x = u + eps;
+        if track {
+            prev = Some(self.value(contribs, live, prev_x).1);
+        }
+        for k in 0..15 {
+            let off = if k < 7 {
+                -XGK[k]
+            } else if k == 7 {
+                0.0
+            } else {
+                XGK[14 - k]
+            };
+            let x = c + h * off;
+            let (y, arg) = self.value(contribs, live, x);
+            xs[k] = x;
+            fx[k] = y;
+            if track {
+                if let Some(p) = prev
+                    && p != arg
+                    && change.is_none()
+                {
+                    change = Some((prev_x, x, p, arg));
+                }
+                prev = Some(arg);
+                prev_x = x;
+            }
+        }
+        if track && change.is_none() {
+            let x = v - eps;
+            let arg = self.value(contribs, live, x).1;
+            if let Some(p) = prev
+                && p != arg
+            {
+                change = Some((prev_x, x, p, arg));
+            }
+        }
+        let single_top = if track && change.is_none() && self.aggregation == SNorm::Maximum {
+            prev
+        } else {
+            None
+        };
+        let weight_k = |k: usize| if k < 8 { WGK[k] } else { WGK[14 - k] };
+        let weight_g = |k: usize| {
+            let j = if k < 8 { k } else { 14 - k };
+            if j % 2 == 1 { WG[j / 2] } else { 0.0 }
+        };
+        let mut stats = [[0.0; 4]; 2];
+        for (which, s) in stats.iter_mut().enumerate() {
+            let g = |k: usize| {
+                if which == 0 {
+                    fx[k]
+                } else {
+                    (xs[k] - xm) * fx[k]
+                }
+            };
+            let (mut rk, mut rg, mut rabs) = (0.0, 0.0, 0.0);
+            for k in 0..15 {
+                let y = g(k);
+                rk += weight_k(k) * y;
+                rg += weight_g(k) * y;
+                rabs += weight_k(k) * y.abs();
+            }
+            // |K15 - G7|, not QUADPACK's (200 |K15 - G7| / resasc)^1.5 scaling: that scaling
+            // assumes a smooth integrand and would hide a kink the node scan missed.
+            let err = ((rk - rg) * h).abs().max(50.0 * f64::EPSILON * rabs * h);
+            *s = [rk * h, err, 0.0, 0.0];
+        }
+        (
+            Leaf {
+                u,
+                v,
+                area: stats[0][0],
+                moment: stats[1][0],
+                err_area: stats[0][1],
+                err_moment: stats[1][1],
+                depth,
+            },
+            change,
+            single_top,
+        )
+    }
+
+    /// Integrates `[u, v]` (a piece between knots, or a part of one) into `leaves`.
+    fn piece(&self, buf: &mut QuadBuf, u0: f64, v0: f64, depth0: u8) {
+        let mut stack = [(0.0, 0.0, 0u8); 12];
+        let mut top = 1;
+        stack[0] = (u0, v0, depth0);
+        while top > 0 {
+            top -= 1;
+            let (u, v, depth) = stack[top];
+            if v.partial_cmp(&u) != Some(std::cmp::Ordering::Greater) {
+                continue;
+            }
+            self.prune(buf, u, v);
+            if buf.live.is_empty() {
+                continue;
+            }
+            if buf.live.len() == 1
+                && let Some(leaf) = self.closed_form(buf.contribs[buf.live[0]], u, v, depth)
+            {
+                buf.leaves.push(leaf);
+                continue;
+            }
+            // All Gaussians under Maximum: crossings in closed form, no quadrature at all.
+            match self.gauss_top(buf, u, v) {
+                Some(Ok(i)) => {
+                    if let Some(cf) = self.closed_form(buf.contribs[i], u, v, depth) {
+                        buf.leaves.push(cf);
+                        continue;
+                    }
+                }
+                Some(Err(r)) if top + 2 <= stack.len() => {
+                    stack[top] = (u, r, depth);
+                    stack[top + 1] = (r, v, depth);
+                    top += 2;
+                    continue;
+                }
+                _ => {}
+            }
+            let (leaf, change, single_top) = self.gk15(&buf.contribs, &buf.live, u, v, depth);
+            // The same contribution on top at every node and both ends: the set is that
+            // contribution here unless another one peeks above between nodes, which would
+            // make the closed form and the quadrature disagree.
+            if let Some(i) = single_top
+                && let Some(cf) = self.closed_form(buf.contribs[i], u, v, depth)
+                && (cf.area - leaf.area).abs() <= 1e-12 * cf.area.abs()
+                && (cf.moment - leaf.moment).abs() <= 1e-12 * cf.area.abs() * (self.hi - self.lo)
+            {
+                buf.leaves.push(cf);
+                continue;
+            }
+            if let Some((a, b, i, k)) = change
+                && top + 2 <= stack.len()
+            {
+                let r = self.regime_change(&buf.contribs, &buf.live, (a, b), (i, k));
+                if r > u && r < v {
+                    stack[top] = (u, r, depth);
+                    stack[top + 1] = (r, v, depth);
+                    top += 2;
+                    continue;
+                }
+            }
+            buf.leaves.push(leaf);
+        }
+    }
+
+    /// Keeps in `buf.live` the contributions that can matter on `(u, v)`: not zero there and,
+    /// under Maximum, not below another one. Bounds come from the values just inside the
+    /// ends (contributions are monotone between knots).
+    fn prune(&self, buf: &mut QuadBuf, u: f64, v: f64) {
+        buf.live.clear();
+        buf.bounds.clear();
+        let eps = 1e-12 * (v - u);
+        let (xl, xr) = (u + eps, v - eps);
+        let max_agg = self.aggregation == SNorm::Maximum;
+        let mut best_lb = f64::NEG_INFINITY;
+        let mut best = usize::MAX;
+        // First pass: bounds; keep the ones that are not zero.
+        for (j, &cj) in buf.contribs.iter().enumerate() {
+            if !self.terms[cj.0].shape.monotone_between_knots() {
+                buf.live.push(j);
+                buf.bounds.push(f64::INFINITY);
+                continue;
+            }
+            let (a, b) = (self.contribution(cj, xl), self.contribution(cj, xr));
+            if a.max(b) <= 0.0 {
+                continue;
+            }
+            if max_agg && a.min(b) > best_lb {
+                best_lb = a.min(b);
+                best = j;
+            }
+            buf.live.push(j);
+            buf.bounds.push(a.max(b));
+        }
+        if !max_agg || buf.live.len() < 2 {
+            return;
+        }
+        // Second pass: under Maximum, drop what stays below the best lower bound.
+        let mut kept = 0;
+        for k in 0..buf.live.len() {
+            let j = buf.live[k];
+            if j == best || buf.bounds[k] > best_lb {
+                buf.live[kept] = j;
+                kept += 1;
+            }
+        }
+        buf.live.truncate(kept);
+    }
+
+    /// Under Maximum, when every live contribution is a clipped or scaled Gaussian: the one
+    /// on top of the whole of `(u, v)` (`Ok`), or the first point inside where two of them
+    /// cross (`Err`); `None` otherwise.
+    fn gauss_top(&self, buf: &QuadBuf, u: f64, v: f64) -> Option<Result<usize, f64>> {
+        if self.aggregation != SNorm::Maximum || buf.live.len() > 8 {
+            return None;
+        }
+        let mid = 0.5 * (u + v);
+        let mut forms = [GaussForm::Level(0.0); 8];
+        let mut best = (f64::NEG_INFINITY, usize::MAX);
+        for (k, &j) in buf.live.iter().enumerate() {
+            forms[k] = self.gauss_form(buf.contribs[j], mid)?;
+            let y = self.contribution(buf.contribs[j], mid);
+            if y > best.0 {
+                best = (y, j);
+            }
+        }
+        let n = buf.live.len();
+        let mut first = f64::INFINITY;
+        for p in 0..n {
+            for q in p + 1..n {
+                if let Some(x) = gauss_crossing(forms[p], forms[q], u, v) {
+                    first = first.min(x);
+                }
+            }
+        }
+        Some(if first < v { Err(first) } else { Ok(best.1) })
+    }
+
+    /// What a Gaussian contribution is on an interval without clip crossings, judged at `x`:
+    /// the clip level, or `s * exp(-(x - m)^2 / (2 sigma^2))`.
+    fn gauss_form(&self, (t, h): (usize, f64), x: f64) -> Option<GaussForm> {
+        let Shape::Gaussian { mean, sigma } = self.terms[t].shape else {
+            return None;
+        };
+        match self.implication {
+            TNorm::Minimum if self.terms[t].shape.membership(x) >= h => Some(GaussForm::Level(h)),
+            TNorm::Minimum => Some(GaussForm::Scaled(1.0, mean, sigma)),
+            TNorm::AlgebraicProduct => Some(GaussForm::Scaled(h, mean, sigma)),
+            _ => None,
+        }
+    }
+
+    /// Closed-form area and moment of one contribution on `[u, v]` where one exists:
+    /// a clipped (constant) or scaled Gaussian.
+    fn closed_form(&self, (t, h): (usize, f64), u: f64, v: f64, depth: u8) -> Option<Leaf> {
+        let Shape::Gaussian { mean, sigma } = self.terms[t].shape else {
+            return None;
+        };
+        let xm = self.mid();
+        let (area, moment) = match self.implication {
+            TNorm::Minimum => {
+                if self.terms[t].shape.membership(0.5 * (u + v)) >= h {
+                    let area = h * (v - u);
+                    (area, area * (0.5 * (u + v) - xm))
+                } else {
+                    gauss_piece(1.0, mean, sigma, u, v, xm)
+                }
+            }
+            TNorm::AlgebraicProduct => gauss_piece(h, mean, sigma, u, v, xm),
+            _ => return None,
+        };
+        Some(Leaf {
+            u,
+            v,
+            area,
+            moment,
+            err_area: 0.0,
+            err_moment: 0.0,
+            depth,
+        })
+    }
+
+    /// Integrates the set over the range into `buf.leaves`; returns the total area and first
+    /// moment about the range's middle.
+    fn integrate(&self, buf: &mut QuadBuf) -> (f64, f64) {
+        let (lo, hi) = (self.lo, self.hi);
+        buf.knots.clear();
+        buf.leaves.clear();
+        buf.knots.push(lo);
+        buf.knots.push(hi);
+        for &(t, h) in &buf.contribs {
+            let shape = &self.terms[t].shape;
+            let start = buf.knots.len();
+            shape.knots(lo, hi, &mut buf.knots);
+            let level = match self.implication {
+                TNorm::Minimum => Some(h),
+                TNorm::BoundedDifference => Some(1.0 - h),
+                TNorm::NilpotentMinimum => Some(1.0 - h),
+                TNorm::DrasticProduct => Some(1.0 - 1e-6),
+                _ => None,
+            };
+            if let Some(level) = level {
+                buf.term_knots.clear();
+                buf.term_knots.push(lo);
+                buf.term_knots.extend_from_slice(&buf.knots[start..]);
+                buf.term_knots.push(hi);
+                buf.term_knots.sort_unstable_by(f64::total_cmp);
+                buf.term_knots.dedup();
+                shape.crossings(level, &buf.term_knots, &mut buf.knots);
+                if self.implication == TNorm::NilpotentMinimum {
+                    shape.crossings(h, &buf.term_knots, &mut buf.knots);
+                }
+            }
+        }
+        buf.knots.sort_unstable_by(f64::total_cmp);
+        buf.knots.dedup();
+        for k in 0..buf.knots.len() - 1 {
+            let (u, v) = (buf.knots[k], buf.knots[k + 1]);
+            self.piece(buf, u, v, 0);
+        }
+        let area0: f64 = buf.leaves.iter().map(|l| l.area).sum();
+        if !(area0 > 0.0 && area0.is_finite()) {
+            return (area0, 0.0);
+        }
+        let range = hi - lo;
+        let density = REL_TOL * area0 / range;
+        let mut i = 0;
+        while i < buf.leaves.len() {
+            let l = buf.leaves[i];
+            let w = l.v - l.u;
+            let refine = (l.err_area > density * w || l.err_moment > density * w * 0.5 * range)
+                && l.depth < MAX_DEPTH
+                && buf.leaves.len() < MAX_LEAVES;
+            if refine {
+                buf.leaves.swap_remove(i);
+                let m = 0.5 * (l.u + l.v);
+                self.piece(buf, l.u, m, l.depth + 1);
+                self.piece(buf, m, l.v, l.depth + 1);
+            } else {
+                i += 1;
+            }
+        }
+        let mut area = 0.0;
+        let mut moment = 0.0;
+        for l in &buf.leaves {
+            area += l.area;
+            moment += l.moment;
+        }
+        (area, moment)
+    }
+
+    /// The centroid of the set, `None` if its area is zero.
+    pub(crate) fn centroid(&self, buf: &mut QuadBuf) -> Option<f64> {
+        let (area, moment) = self.integrate(buf);
+        (area > 0.0 && area.is_finite() && moment.is_finite()).then(|| self.mid() + moment / area)
+    }
+
+    /// The bisector (leftmost x with half the area on each side), `None` for zero area.
+    pub(crate) fn bisector(&self, buf: &mut QuadBuf) -> Option<f64> {
+        let (area, _) = self.integrate(buf);
+        if !(area > 0.0 && area.is_finite()) {
+            return None;
+        }
+        buf.leaves.sort_unstable_by(|a, b| a.u.total_cmp(&b.u));
+        let mut target = 0.5 * area;
+        buf.all.clear();
+        buf.all.extend(0..buf.contribs.len());
+        let all = &buf.all;
+        for l in &buf.leaves {
+            if l.area < target || l.area <= 0.0 {
+                target -= l.area;
+                continue;
+            }
+            // Safeguarded Newton for F(t) = target on [u, v], F by Gauss–Kronrod from u.
+            let partial = |t: f64| {
+                if t <= l.u {
+                    0.0
+                } else {
+                    self.gk15(&buf.contribs, all, l.u, t, 0).0.area
+                }
+            };
+            let (mut a, mut b) = (l.u, l.v);
+            let mut t = l.u + (l.v - l.u) * (target / l.area);
+            for _ in 0..60 {
+                let e = partial(t) - target;
+                if e.abs() <= 1e-15 * area {
+                    break;
+                }
+                if e > 0.0 {
+                    b = t;
+                } else {
+                    a = t;
+                }
+                if b - a <= 4.0 * f64::EPSILON * a.abs().max(b.abs()) {
+                    break;
+                }
+                let f = self.value(&buf.contribs, all, t).0;
+                let newton = t - e / f;
+                t = if f > 0.0 && newton > a && newton < b {
+                    newton
+                } else {
+                    0.5 * (a + b)
+                };
+            }
+            return Some(t);
+        }
+        buf.leaves.last().map(|l| l.v)
+    }
+}
+
+/// A Gaussian contribution on an interval: clipped at a level, or a scaled Gaussian
+/// `(scale, mean, sigma)`.
+#[derive(Debug, Clone, Copy)]
+enum GaussForm {
+    Level(f64),
+    Scaled(f64, f64, f64),
+}
+
+/// Where two Gaussian contributions cross inside `(a, b)`, in closed form: a level meets a
+/// scaled Gaussian at `m ± sigma sqrt(2 ln(s / level))`; two scaled Gaussians where their
+/// logarithms (quadratics) are equal. The smallest root inside, `None` when none is.
+fn gauss_crossing(p: GaussForm, q: GaussForm, a: f64, b: f64) -> Option<f64> {
+    // Crossings within a hair of the ends are the ends themselves (no split there).
+    let hair = 1e-12 * (b - a);
+    let inside = |x: f64| x > a + hair && x < b - hair;
+    let pick = |r: [f64; 2]| r.into_iter().filter(|&x| inside(x)).min_by(f64::total_cmp);
+    match (p, q) {
+        (GaussForm::Level(_), GaussForm::Level(_)) => None,
+        (GaussForm::Level(h), GaussForm::Scaled(s, m, sg))
+        | (GaussForm::Scaled(s, m, sg), GaussForm::Level(h)) => {
+            let l = 2.0 * (s / h).ln();
+            if l.is_nan() || l < 0.0 {
+                return None;
+            }
+            let r = sg * l.sqrt();
+            pick([m - r, m + r])
+        }
+        (GaussForm::Scaled(s1, m1, g1), GaussForm::Scaled(s2, m2, g2)) => {
+            // ln s1 - (x - m1)^2 / (2 g1^2) = ln s2 - (x - m2)^2 / (2 g2^2)
+            let (w1, w2) = (0.5 / (g1 * g1), 0.5 / (g2 * g2));
+            let qa = w2 - w1;
+            let qb = 2.0 * (w1 * m1 - w2 * m2);
+            let qc = w2 * m2 * m2 - w1 * m1 * m1 - (s2 / s1).ln();
+            if qa.abs() <= 1e-12 * (w1 + w2) {
+                if qb == 0.0 {
+                    return None;
+                }
+                let x = -qc / qb;
+                return inside(x).then_some(x);
+            }
+            let disc = qb * qb - 4.0 * qa * qc;
+            if disc.is_nan() || disc < 0.0 {
+                return None;
+            }
+            // The stable pair of roots.
+            let t = -0.5 * (qb + qb.signum() * disc.sqrt());
+            let r1 = t / qa;
+            let r2 = if t != 0.0 { qc / t } else { r1 };
+            pick([r1, r2])
+        }
+    }
+}
+
+/// Area and first moment about `xm` of `s * exp(-(x - m)^2 / (2 sigma^2))` on `[u, v]`,
+/// with erfc on the tails so that the difference keeps its relative precision.
+fn gauss_piece(s: f64, m: f64, sigma: f64, u: f64, v: f64, xm: f64) -> (f64, f64) {
+    let k = sigma * std::f64::consts::SQRT_2;
+    let a = (u - m) / k;
+    let b = (v - m) / k;
+    let d = if a >= 0.0 {
+        libm::erfc(a) - libm::erfc(b)
+    } else if b <= 0.0 {
+        libm::erfc(-b) - libm::erfc(-a)
+    } else {
+        libm::erf(b) - libm::erf(a)
+    };
+    let area = s * sigma * (0.5 * std::f64::consts::PI).sqrt() * d;
+    let moment = (m - xm) * area + s * sigma * sigma * ((-a * a).exp() - (-b * b).exp());
+    (area, moment)
+}
