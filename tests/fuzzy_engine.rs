@@ -573,7 +573,7 @@ fn with_term_builds_a_new_validated_engine() {
 }
 
 #[test]
-fn gaussian_outputs_are_sampled() {
+fn gaussian_outputs_are_integrated_by_quadrature() {
     let e = probe_engine(
         &[("G", "Gaussian 2 0.5")],
         (0.0, 4.0),
@@ -582,6 +582,8 @@ fn gaussian_outputs_are_sampled() {
         "Centroid 1000",
     );
     assert!(!e.is_exact(0));
+    assert!(e.is_quadrature(0));
+    assert!(!e.with_integration(Integration::Sampled).is_quadrature(0));
     assert!((eval1(&e, &[1.0]) - 2.0).abs() < 1e-9);
     assert_eq!(
         e.outputs()[0].defuzzifier(),

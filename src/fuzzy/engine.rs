@@ -2,7 +2,7 @@
 
 use super::integrate::{self, ExactBuf, SampledKind};
 use super::ops::{SNorm, TNorm};
-use super::program::{Literal, LiteralKind, Program};
+use super::program::{Literal, Program};
 use super::quadrature::{OutputSet, QuadBuf};
 use super::rule::{Names, Rule, RuleError, literal_value, parse_rule};
 use super::terms::{Segment, Shape, Term, segments};
@@ -345,21 +345,27 @@ pub struct Engine {
 /// The value of a conjunction chain, folded left as the tree would be, stopping at the first
 /// zero: the activation is clamped at zero, so the rest cannot change it.
 #[inline]
-fn chain_value(lits: &[Literal], memb: &[f64], nan_input: &[bool], conj: TNorm) -> f64 {
+fn chain_value(
+    lits: &[Literal],
+    memb: &[f64],
+    nan_input: &[bool],
+    conj: impl Fn(f64, f64) -> f64,
+) -> f64 {
     let mut acc = 0.0;
     for (i, l) in lits.iter().enumerate() {
-        let v = match l.kind {
-            LiteralKind::Plain => memb[l.memb],
-            LiteralKind::Not => {
-                if nan_input[l.input] {
-                    0.0
-                } else {
-                    1.0 - memb[l.memb]
-                }
+        let v = if l.hedged {
+            literal_value(memb, l.memb, l.hedges, nan_input[l.input])
+        } else {
+            let m = memb[l.memb];
+            if !l.negated {
+                m
+            } else if nan_input[l.input] {
+                0.0
+            } else {
+                1.0 - m
             }
-            LiteralKind::Hedged(h) => literal_value(memb, l.memb, h, nan_input[l.input]),
         };
-        acc = if i == 0 { v } else { conj.compute(acc, v) };
+        acc = if i == 0 { v } else { conj(acc, v) };
         if acc == 0.0 {
             return 0.0;
         }
@@ -670,7 +676,7 @@ impl Engine {
                 )
             })
             .collect();
-        e.program = Program::compile(&e.rules, &e.in_off, &e.out_off, &outputs);
+        e.program = Program::compile(&e.rules, &e.in_off, &e.out_off, &outputs, e.sizes[0]);
         e.rerender();
         Ok(e)
     }
@@ -845,7 +851,6 @@ impl Engine {
                 x = x.clamp(v.range.0, v.range.1);
             }
             s.nan_input[i] = x.is_nan();
-            s.xs[i] = x;
             let off = self.in_off[i];
             for (t, term) in v.terms.iter().enumerate() {
                 s.memb[off + t] = term.shape.membership(x);
@@ -857,12 +862,30 @@ impl Engine {
         s.wa_num.iter_mut().for_each(|v| *v = 0.0);
         s.wa_den.iter_mut().for_each(|v| *v = 0.0);
         if self.has_linear {
-            self.linear_values(s);
+            self.linear_values(inputs, s);
         }
+        // The conjunction is fixed per engine: the chains get it as a closure, so the hot
+        // loop carries no dispatch on the norm (same arithmetic, so the same bits).
+        match conj {
+            TNorm::Minimum => self.fire_rules(s, conj, disj, f64::min),
+            TNorm::AlgebraicProduct => self.fire_rules(s, conj, disj, |a, b| a * b),
+            other => self.fire_rules(s, conj, disj, move |a, b| other.compute(a, b)),
+        }
+    }
+
+    /// The rule loop of [`Engine::fire`], for one conjunction `and`.
+    #[inline(always)]
+    fn fire_rules(
+        &self,
+        s: &mut Scratch,
+        conj: TNorm,
+        disj: SNorm,
+        and: impl Fn(f64, f64) -> f64 + Copy,
+    ) {
         let p = &self.program;
         for (ri, rp) in p.rules.iter().enumerate() {
             let antecedent = match &rp.chain {
-                Some(lits) => chain_value(&p.literals[lits.clone()], &s.memb, &s.nan_input, conj),
+                Some(lits) => chain_value(&p.literals[lits.clone()], &s.memb, &s.nan_input, and),
                 None => self.rules[ri].antecedent(
                     &mut s.node_vals,
                     &s.memb,
@@ -914,8 +937,15 @@ impl Engine {
 
     /// Takagi–Sugeno values of the `Linear` output terms for the current inputs (fuzzylite's
     /// order of operations: the products in input order, then the constant).
-    fn linear_values(&self, s: &mut Scratch) {
+    fn linear_values(&self, inputs: &[f64], s: &mut Scratch) {
         let n = self.inputs.len();
+        for (i, v) in self.inputs.iter().enumerate() {
+            let mut x = inputs.get(i).copied().unwrap_or(f64::NAN);
+            if v.lock_range && !x.is_nan() {
+                x = x.clamp(v.range.0, v.range.1);
+            }
+            s.xs[i] = x;
+        }
         for (o, v) in self.outputs.iter().enumerate() {
             for (t, term) in v.terms.iter().enumerate() {
                 if let Shape::Linear { coefficients } = &term.shape {

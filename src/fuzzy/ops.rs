@@ -76,9 +76,19 @@ pub const SNORMS: [SNorm; 9] = [
 ];
 
 impl TNorm {
-    /// Applies the norm.
+    /// Applies the norm. The two norms of the bundled controllers are inlined; the others
+    /// live in a separate function so that the hot loops stay as small as they were.
     #[inline]
     pub fn compute(self, a: f64, b: f64) -> f64 {
+        match self {
+            TNorm::Minimum => a.min(b),
+            TNorm::AlgebraicProduct => a * b,
+            other => other.compute_other(a, b),
+        }
+    }
+
+    #[inline(never)]
+    fn compute_other(self, a: f64, b: f64) -> f64 {
         match self {
             TNorm::Minimum => a.min(b),
             TNorm::AlgebraicProduct => a * b,
@@ -126,9 +136,18 @@ impl TNorm {
 }
 
 impl SNorm {
-    /// Applies the norm.
+    /// Applies the norm (the two common ones inlined, as for [`TNorm::compute`]).
     #[inline]
     pub fn compute(self, a: f64, b: f64) -> f64 {
+        match self {
+            SNorm::Maximum => a.max(b),
+            SNorm::AlgebraicSum => a + b - a * b,
+            other => other.compute_other(a, b),
+        }
+    }
+
+    #[inline(never)]
+    fn compute_other(self, a: f64, b: f64) -> f64 {
         match self {
             SNorm::Maximum => a.max(b),
             SNorm::AlgebraicSum => a + b - a * b,

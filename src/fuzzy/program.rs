@@ -15,27 +15,21 @@ use super::ops::SNorm;
 use super::rule::{Node, Rule};
 use super::terms::Shape;
 
-/// How a literal modifies its membership: the two common cases get their own arm so the hot
-/// loop does not walk a hedge list for them.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) enum LiteralKind {
-    /// `x is t`.
-    Plain,
-    /// `x is not t`.
-    Not,
-    /// Any other hedge list (`x is very not t`, `x is any`).
-    Hedged(Hedges),
-}
-
-/// One literal of a conjunction chain: a membership index, and its hedges.
+/// One literal of a conjunction chain: a membership index and its hedges. Plain and `not`
+/// literals (all the bundled controllers use) are told by two flags, so the hot loop does
+/// exactly what it did before hedges existed; other hedge lists take the general path.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Literal {
     /// Index into the flat membership table.
     pub memb: usize,
     /// The input variable (for `not` of a missing input, which fires nothing).
     pub input: usize,
-    /// Plain, `not`, or other hedges.
-    pub kind: LiteralKind,
+    /// `is not`.
+    pub negated: bool,
+    /// Hedges other than a single `not`: `hedges` applies.
+    pub hedged: bool,
+    /// The hedges, read only when `hedged`.
+    pub hedges: Hedges,
 }
 
 /// One consequent, resolved: where its activation is aggregated, and with what.
@@ -80,11 +74,16 @@ impl Program {
         in_off: &[usize],
         out_off: &[usize],
         outputs: &[(Option<SNorm>, Vec<Shape>)],
+        n_memb: usize,
     ) -> Program {
         let mut p = Program::default();
         for r in rules {
             let start = p.literals.len();
-            let chain = if push_chain(r.nodes(), in_off, &mut p.literals) {
+            // A chain reads every literal's membership slot, so each must exist (`x is any`
+            // points at its input's first slot, which an input without terms does not have).
+            let chain = if push_chain(r.nodes(), in_off, &mut p.literals)
+                && p.literals[start..].iter().all(|l| l.memb < n_memb)
+            {
                 Some(start..p.literals.len())
             } else {
                 p.literals.truncate(start);
@@ -125,24 +124,24 @@ fn push_chain(nodes: &[Node], in_off: &[usize], out: &mut Vec<Literal>) -> bool 
         } => Some(Literal {
             memb: in_off[input] + term,
             input,
-            kind: if hedges.is_empty() {
-                LiteralKind::Plain
-            } else if hedges == Hedges::NOT {
-                LiteralKind::Not
-            } else {
-                LiteralKind::Hedged(hedges)
-            },
+            negated: hedges == Hedges::NOT,
+            hedged: !hedges.is_empty() && hedges != Hedges::NOT,
+            hedges,
         }),
         _ => None,
     };
-    let Some(first) = nodes.first().and_then(literal) else {
+    let literal = |k: usize| literal(&nodes[k]);
+    if nodes.is_empty() {
+        return false;
+    }
+    let Some(first) = literal(0) else {
         return false;
     };
     out.push(first);
     let mut acc = 0;
     let mut i = 1;
     while i < nodes.len() {
-        let (Some(lit), Some(&Node::And(l, r))) = (literal(&nodes[i]), nodes.get(i + 1)) else {
+        let (Some(lit), Some(&Node::And(l, r))) = (literal(i), nodes.get(i + 1)) else {
             return false;
         };
         if l != acc || r != i {

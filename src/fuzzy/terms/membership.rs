@@ -83,6 +83,21 @@ impl Shape {
                     (start - x) / (start - end)
                 }
             }
+            _ => self.membership_curved(x),
+        }
+    }
+
+    /// The kinds the bundled controllers do not use, out of line so that
+    /// [`Shape::membership`] stays as small (and fast) as it was for the six first kinds.
+    #[inline(never)]
+    fn membership_curved(&self, x: f64) -> f64 {
+        match *self {
+            Shape::Triangle { .. }
+            | Shape::Trapezoid { .. }
+            | Shape::Rectangle { .. }
+            | Shape::Gaussian { .. }
+            | Shape::Constant { .. }
+            | Shape::Ramp { .. } => self.membership(x),
             Shape::Bell {
                 center,
                 width,
