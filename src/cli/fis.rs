@@ -218,7 +218,7 @@ pub fn eval_csv(
     out: impl std::io::Write,
 ) -> anyhow::Result<()> {
     use std::io::Write as _;
-    let mut rdr = csv::Reader::from_reader(input);
+    let mut rdr = csv::Reader::from_reader(std::io::BufReader::with_capacity(1 << 16, input));
     let header = rdr.headers()?.clone();
     let mut map = Vec::with_capacity(header.len());
     for h in header.iter() {
@@ -229,14 +229,19 @@ pub fn eval_csv(
                 .with_context(|| format!("CSV column '{h}' is not an input of the engine"))?,
         );
     }
-    let mut out = std::io::BufWriter::new(out);
+    let mut out = std::io::BufWriter::with_capacity(1 << 16, out);
     let names: Vec<&str> = engine.outputs().iter().map(|o| o.name()).collect();
     writeln!(out, "{}", names.join(","))?;
     let mut x = vec![f64::NAN; engine.inputs().len()];
     let mut y = vec![f64::NAN; engine.outputs().len()];
     let mut scratch = engine.scratch();
-    for (row, rec) in rdr.records().enumerate() {
-        let rec = rec.with_context(|| format!("CSV row {}", row + 2))?;
+    let mut rec = csv::StringRecord::new();
+    let mut row = 0;
+    // One record buffer reused for every row.
+    while rdr
+        .read_record(&mut rec)
+        .with_context(|| format!("CSV row {}", row + 2))?
+    {
         x.iter_mut().for_each(|v| *v = f64::NAN);
         for (col, field) in rec.iter().enumerate() {
             let Some(&i) = map.get(col) else {
@@ -248,8 +253,15 @@ pub fn eval_csv(
                 .with_context(|| format!("CSV row {}: '{}' is not a number", row + 2, field))?;
         }
         engine.evaluate(&x, &mut y, &mut scratch);
-        let cells: Vec<String> = y.iter().map(|v| format!("{v}")).collect();
-        writeln!(out, "{}", cells.join(","))?;
+        // Written cell by cell into the buffered writer: no string per row.
+        for (k, v) in y.iter().enumerate() {
+            if k > 0 {
+                out.write_all(b",")?;
+            }
+            write!(out, "{v}")?;
+        }
+        out.write_all(b"\n")?;
+        row += 1;
     }
     out.flush()?;
     Ok(())
