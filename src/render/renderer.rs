@@ -447,12 +447,7 @@ impl SceneRenderer {
         view: &SceneView<'_>,
         stats: &mut FrameStats,
     ) {
-        let Upload {
-            device,
-            queue,
-            encoder,
-        } = gpu;
-        let (device, queue) = (*device, *queue);
+        let (device, queue, encoder) = gpu.parts();
         let key = scene::world_key(view);
         if self.world.key != Some(key) {
             self.scratch.clear();
@@ -478,12 +473,7 @@ impl SceneRenderer {
         view: &SceneView<'_>,
         stats: &mut FrameStats,
     ) {
-        let Upload {
-            device,
-            queue,
-            encoder,
-        } = gpu;
-        let (device, queue) = (*device, *queue);
+        let (device, queue, encoder) = gpu.parts();
         let width = view.options.trail_width_px;
         let (bytes, added) = self.trail.update(
             device,
@@ -516,12 +506,7 @@ impl SceneRenderer {
         view: &SceneView<'_>,
         stats: &mut FrameStats,
     ) {
-        let Upload {
-            device,
-            queue,
-            encoder,
-        } = gpu;
-        let (device, queue) = (*device, *queue);
+        let (device, queue, encoder) = gpu.parts();
         let width = view.options.trail_width_px;
         self.scratch.clear();
         self.ghost_trail.add_tail(
@@ -622,6 +607,13 @@ struct Upload<'a> {
     device: &'a wgpu::Device,
     queue: &'a wgpu::Queue,
     encoder: &'a mut wgpu::CommandEncoder,
+}
+
+impl Upload<'_> {
+    /// The device, the queue and the encoder, for the layers' upload calls.
+    fn parts(&mut self) -> (&wgpu::Device, &wgpu::Queue, &mut wgpu::CommandEncoder) {
+        (self.device, self.queue, self.encoder)
+    }
 }
 
 /// The ghost's trail is drawn a little thinner than the robot's.
