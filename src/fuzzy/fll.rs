@@ -29,20 +29,317 @@ fn err(line: usize, message: impl Into<String>) -> FllError {
     }
 }
 
-#[derive(Default)]
-struct Lines {
-    inputs: Vec<(usize, Vec<usize>)>,
-    outputs: Vec<(usize, Vec<usize>)>,
-    rules: Vec<usize>,
-    block: usize,
+/// Where a variable was declared and what of it the file set, for the errors that name a line.
+struct Declared {
+    line: usize,
+    term_lines: Vec<usize>,
+    has_range: bool,
+    has_defuzzifier: bool,
 }
 
+impl Declared {
+    fn at(line: usize) -> Declared {
+        Declared {
+            line,
+            term_lines: Vec::new(),
+            has_range: false,
+            has_defuzzifier: false,
+        }
+    }
+}
+
+#[derive(Clone, Copy, PartialEq)]
 enum Section {
     None,
     Engine,
     Input,
     Output,
     Block,
+}
+
+/// The importer's state while it reads an FLL text line by line: the parts collected so far
+/// and where each came from.
+struct Reader {
+    name: String,
+    description: String,
+    inputs: Vec<InputVariable>,
+    outputs: Vec<OutputVariable>,
+    input_lines: Vec<Declared>,
+    output_lines: Vec<Declared>,
+    block: Option<RuleBlock>,
+    block_line: usize,
+    rules: Vec<String>,
+    rule_lines: Vec<usize>,
+    section: Section,
+    saw_engine: bool,
+}
+
+impl Reader {
+    fn new() -> Reader {
+        Reader {
+            name: String::new(),
+            description: String::new(),
+            inputs: Vec::new(),
+            outputs: Vec::new(),
+            input_lines: Vec::new(),
+            output_lines: Vec::new(),
+            block: None,
+            block_line: 0,
+            rules: Vec::new(),
+            rule_lines: Vec::new(),
+            section: Section::None,
+            saw_engine: false,
+        }
+    }
+
+    /// One `key: value` line.
+    fn line(&mut self, ln: usize, key: &str, value: &str) -> Result<(), FllError> {
+        if self.section_header(ln, key, value)? {
+            return Ok(());
+        }
+        match self.section {
+            Section::None => Err(err(
+                ln,
+                format!("'{key}' before any section (expected 'Engine:')"),
+            )),
+            Section::Engine => match key {
+                "description" => {
+                    self.description = value.to_string();
+                    Ok(())
+                }
+                k => Err(err(ln, format!("unknown key '{k}' in Engine"))),
+            },
+            Section::Input => self.input_key(ln, key, value),
+            Section::Output => self.output_key(ln, key, value),
+            Section::Block => self.block_key(ln, key, value),
+        }
+    }
+
+    /// A section keyword starts a new part; returns whether `key` was one.
+    fn section_header(&mut self, ln: usize, key: &str, value: &str) -> Result<bool, FllError> {
+        match key {
+            "Engine" => {
+                if self.saw_engine {
+                    return Err(err(ln, "a second Engine is not supported"));
+                }
+                self.saw_engine = true;
+                self.name = value.to_string();
+                self.section = Section::Engine;
+            }
+            "InputVariable" => {
+                self.inputs
+                    .push(InputVariable::new(value, (f64::NAN, f64::NAN), Vec::new()));
+                self.input_lines.push(Declared::at(ln));
+                self.section = Section::Input;
+            }
+            "OutputVariable" => {
+                self.outputs.push(OutputVariable::new(
+                    value,
+                    (f64::NAN, f64::NAN),
+                    Vec::new(),
+                    None,
+                    Defuzzifier::WeightedAverage,
+                ));
+                self.output_lines.push(Declared::at(ln));
+                self.section = Section::Output;
+            }
+            "RuleBlock" => {
+                if self.block.is_some() {
+                    return Err(err(ln, "only one RuleBlock is supported"));
+                }
+                self.block = Some(RuleBlock {
+                    name: value.to_string(),
+                    conjunction: None,
+                    disjunction: None,
+                    implication: None,
+                });
+                self.block_line = ln;
+                self.section = Section::Block;
+            }
+            _ => return Ok(false),
+        }
+        Ok(true)
+    }
+
+    fn input_key(&mut self, ln: usize, key: &str, value: &str) -> Result<(), FllError> {
+        let (Some(v), Some(declared)) = (self.inputs.last_mut(), self.input_lines.last_mut())
+        else {
+            return Err(err(ln, "internal: input variable missing"));
+        };
+        match key {
+            "enabled" => {
+                if !parse_bool(value, ln, key)? {
+                    return Err(err(ln, "disabled variables are not supported"));
+                }
+            }
+            "description" => {}
+            "range" => {
+                v.range = parse_range(value, ln)?;
+                declared.has_range = true;
+            }
+            "lock-range" => v.lock_range = parse_bool(value, ln, key)?,
+            "term" => {
+                v.terms.push(parse_term(value, ln)?);
+                declared.term_lines.push(ln);
+            }
+            k => return Err(err(ln, format!("unknown key '{k}' in InputVariable"))),
+        }
+        Ok(())
+    }
+
+    fn output_key(&mut self, ln: usize, key: &str, value: &str) -> Result<(), FllError> {
+        let (Some(v), Some(declared)) = (self.outputs.last_mut(), self.output_lines.last_mut())
+        else {
+            return Err(err(ln, "internal: output variable missing"));
+        };
+        match key {
+            "enabled" => {
+                if !parse_bool(value, ln, key)? {
+                    return Err(err(ln, "disabled variables are not supported"));
+                }
+            }
+            "description" => {}
+            "range" => {
+                v.range = parse_range(value, ln)?;
+                declared.has_range = true;
+            }
+            "lock-range" => v.lock_range = parse_bool(value, ln, key)?,
+            "aggregation" => v.aggregation = parse_snorm(value, ln, key)?,
+            "defuzzifier" => {
+                v.defuzzifier = parse_defuzzifier(value, ln)?;
+                declared.has_defuzzifier = true;
+            }
+            "default" => v.default = parse_num(value, ln, "default")?,
+            "lock-previous" => {
+                if parse_bool(value, ln, key)? {
+                    return Err(err(ln, "lock-previous: true is not supported"));
+                }
+            }
+            "term" => {
+                v.terms.push(parse_term(value, ln)?);
+                declared.term_lines.push(ln);
+            }
+            k => return Err(err(ln, format!("unknown key '{k}' in OutputVariable"))),
+        }
+        Ok(())
+    }
+
+    fn block_key(&mut self, ln: usize, key: &str, value: &str) -> Result<(), FllError> {
+        let Some(b) = self.block.as_mut() else {
+            return Err(err(ln, "internal: rule block missing"));
+        };
+        match key {
+            "enabled" => {
+                if !parse_bool(value, ln, key)? {
+                    return Err(err(ln, "a disabled RuleBlock is not supported"));
+                }
+            }
+            "description" => {}
+            "conjunction" => b.conjunction = parse_tnorm(value, ln, key)?,
+            "disjunction" => b.disjunction = parse_snorm(value, ln, key)?,
+            "implication" => b.implication = parse_tnorm(value, ln, key)?,
+            "activation" => {
+                if !matches!(value, "General" | "none" | "") {
+                    return Err(err(
+                        ln,
+                        format!("activation: '{value}' is not supported (only General)"),
+                    ));
+                }
+            }
+            "rule" => {
+                // The rule text is the part after the first ':' of the raw line (comments
+                // removed); columns refer to that text.
+                self.rules.push(value.to_string());
+                self.rule_lines.push(ln);
+            }
+            k => return Err(err(ln, format!("unknown key '{k}' in RuleBlock"))),
+        }
+        Ok(())
+    }
+
+    /// Checks what only the whole file can tell, builds the engine, and turns the engine's
+    /// complaints into errors at the line they are about.
+    fn finish(self, line_count: usize) -> Result<Engine, FllError> {
+        if !self.saw_engine {
+            return Err(err(1, "missing 'Engine:' line"));
+        }
+        for (v, declared) in self.outputs.iter().zip(&self.output_lines) {
+            if !declared.has_range {
+                return Err(err(
+                    declared.line,
+                    format!("output '{}' has no range", v.name),
+                ));
+            }
+            if !declared.has_defuzzifier {
+                return Err(err(
+                    declared.line,
+                    format!("output '{}' has no defuzzifier", v.name),
+                ));
+            }
+        }
+        for (v, declared) in self.inputs.iter().zip(&self.input_lines) {
+            if !declared.has_range {
+                return Err(err(
+                    declared.line,
+                    format!("input '{}' has no range", v.name),
+                ));
+            }
+        }
+        if self.outputs.is_empty() {
+            return Err(err(line_count.max(1), "the engine has no output variable"));
+        }
+        let block = self.block.unwrap_or(RuleBlock {
+            name: String::new(),
+            conjunction: None,
+            disjunction: None,
+            implication: None,
+        });
+        let parts = EngineParts {
+            name: self.name,
+            description: self.description,
+            inputs: self.inputs,
+            outputs: self.outputs,
+            block,
+            rules: self.rules,
+        };
+        let (inputs, outputs) = (&self.input_lines, &self.output_lines);
+        let (rule_lines, block_line) = (&self.rule_lines, self.block_line);
+        Engine::build(parts).map_err(|e| match e {
+            EngineError::Variable {
+                output,
+                index,
+                ref name,
+                ref message,
+            } => {
+                let l = if output { outputs } else { inputs };
+                err(
+                    l.get(index).map_or(1, |d| d.line),
+                    format!("variable '{name}': {message}"),
+                )
+            }
+            EngineError::Term {
+                output,
+                index,
+                term_index,
+                ref variable,
+                ref term,
+                ref message,
+            } => {
+                let l = if output { outputs } else { inputs };
+                let line = l
+                    .get(index)
+                    .and_then(|d| d.term_lines.get(term_index).copied())
+                    .unwrap_or(1);
+                err(line, format!("term '{term}' of '{variable}': {message}"))
+            }
+            EngineError::Rule { index, error } => FllError {
+                line: rule_lines.get(index).copied().unwrap_or(block_line),
+                message: format!("rule: {error}"),
+                word: Some(error.word),
+            },
+            other => err(block_line.max(1), other.to_string()),
+        })
+    }
 }
 
 fn parse_num(s: &str, line: usize, what: &str) -> Result<f64, FllError> {
@@ -177,18 +474,7 @@ impl Engine {
     /// Imports an engine from FLL text. Integral defuzzifiers integrate exactly for
     /// piecewise-linear terms; the written resolution is kept for sampled mode.
     pub fn from_fll(text: &str) -> Result<Engine, FllError> {
-        let mut name = String::new();
-        let mut description = String::new();
-        let mut inputs: Vec<InputVariable> = Vec::new();
-        let mut outputs: Vec<OutputVariable> = Vec::new();
-        let mut ranges_set: Vec<bool> = Vec::new();
-        let mut defuzz_set: Vec<bool> = Vec::new();
-        let mut out_ranges_set: Vec<bool> = Vec::new();
-        let mut block: Option<RuleBlock> = None;
-        let mut rules: Vec<String> = Vec::new();
-        let mut lines = Lines::default();
-        let mut section = Section::None;
-        let mut saw_engine = false;
+        let mut reader = Reader::new();
         for (i, raw) in text.lines().enumerate() {
             let ln = i + 1;
             let line = raw.split('#').next().unwrap_or("").trim();
@@ -198,244 +484,9 @@ impl Engine {
             let Some((key, value)) = line.split_once(':') else {
                 return Err(err(ln, format!("expected 'key: value', got '{line}'")));
             };
-            let key = key.trim();
-            let value = value.trim();
-            match key {
-                "Engine" => {
-                    if saw_engine {
-                        return Err(err(ln, "a second Engine is not supported"));
-                    }
-                    saw_engine = true;
-                    name = value.to_string();
-                    section = Section::Engine;
-                    continue;
-                }
-                "InputVariable" => {
-                    inputs.push(InputVariable::new(value, (f64::NAN, f64::NAN), Vec::new()));
-                    ranges_set.push(false);
-                    lines.inputs.push((ln, Vec::new()));
-                    section = Section::Input;
-                    continue;
-                }
-                "OutputVariable" => {
-                    outputs.push(OutputVariable::new(
-                        value,
-                        (f64::NAN, f64::NAN),
-                        Vec::new(),
-                        None,
-                        Defuzzifier::WeightedAverage,
-                    ));
-                    defuzz_set.push(false);
-                    out_ranges_set.push(false);
-                    lines.outputs.push((ln, Vec::new()));
-                    section = Section::Output;
-                    continue;
-                }
-                "RuleBlock" => {
-                    if block.is_some() {
-                        return Err(err(ln, "only one RuleBlock is supported"));
-                    }
-                    block = Some(RuleBlock {
-                        name: value.to_string(),
-                        conjunction: None,
-                        disjunction: None,
-                        implication: None,
-                    });
-                    lines.block = ln;
-                    section = Section::Block;
-                    continue;
-                }
-                _ => {}
-            }
-            match section {
-                Section::None => {
-                    return Err(err(
-                        ln,
-                        format!("'{key}' before any section (expected 'Engine:')"),
-                    ));
-                }
-                Section::Engine => match key {
-                    "description" => description = value.to_string(),
-                    k => return Err(err(ln, format!("unknown key '{k}' in Engine"))),
-                },
-                Section::Input => {
-                    let last = inputs.len() - 1;
-                    let v = &mut inputs[last];
-                    match key {
-                        "enabled" => {
-                            if !parse_bool(value, ln, key)? {
-                                return Err(err(ln, "disabled variables are not supported"));
-                            }
-                        }
-                        "description" => {}
-                        "range" => {
-                            v.range = parse_range(value, ln)?;
-                            ranges_set[last] = true;
-                        }
-                        "lock-range" => v.lock_range = parse_bool(value, ln, key)?,
-                        "term" => {
-                            v.terms.push(parse_term(value, ln)?);
-                            lines.inputs[last].1.push(ln);
-                        }
-                        k => return Err(err(ln, format!("unknown key '{k}' in InputVariable"))),
-                    }
-                }
-                Section::Output => {
-                    let last = outputs.len() - 1;
-                    let v = &mut outputs[last];
-                    match key {
-                        "enabled" => {
-                            if !parse_bool(value, ln, key)? {
-                                return Err(err(ln, "disabled variables are not supported"));
-                            }
-                        }
-                        "description" => {}
-                        "range" => {
-                            v.range = parse_range(value, ln)?;
-                            out_ranges_set[last] = true;
-                        }
-                        "lock-range" => v.lock_range = parse_bool(value, ln, key)?,
-                        "aggregation" => v.aggregation = parse_snorm(value, ln, key)?,
-                        "defuzzifier" => {
-                            v.defuzzifier = parse_defuzzifier(value, ln)?;
-                            defuzz_set[last] = true;
-                        }
-                        "default" => v.default = parse_num(value, ln, "default")?,
-                        "lock-previous" => {
-                            if parse_bool(value, ln, key)? {
-                                return Err(err(ln, "lock-previous: true is not supported"));
-                            }
-                        }
-                        "term" => {
-                            v.terms.push(parse_term(value, ln)?);
-                            lines.outputs[last].1.push(ln);
-                        }
-                        k => return Err(err(ln, format!("unknown key '{k}' in OutputVariable"))),
-                    }
-                }
-                Section::Block => {
-                    let Some(b) = block.as_mut() else {
-                        return Err(err(ln, "internal: rule block missing"));
-                    };
-                    match key {
-                        "enabled" => {
-                            if !parse_bool(value, ln, key)? {
-                                return Err(err(ln, "a disabled RuleBlock is not supported"));
-                            }
-                        }
-                        "description" => {}
-                        "conjunction" => b.conjunction = parse_tnorm(value, ln, key)?,
-                        "disjunction" => b.disjunction = parse_snorm(value, ln, key)?,
-                        "implication" => b.implication = parse_tnorm(value, ln, key)?,
-                        "activation" => {
-                            if !matches!(value, "General" | "none" | "") {
-                                return Err(err(
-                                    ln,
-                                    format!(
-                                        "activation: '{value}' is not supported (only General)"
-                                    ),
-                                ));
-                            }
-                        }
-                        "rule" => {
-                            // The rule text is the part after the first ':' of the raw line
-                            // (comments removed); columns refer to that text.
-                            rules.push(value.to_string());
-                            lines.rules.push(ln);
-                        }
-                        k => return Err(err(ln, format!("unknown key '{k}' in RuleBlock"))),
-                    }
-                }
-            }
+            reader.line(ln, key.trim(), value.trim())?;
         }
-        if !saw_engine {
-            return Err(err(1, "missing 'Engine:' line"));
-        }
-        for (i, v) in outputs.iter().enumerate() {
-            if !out_ranges_set[i] {
-                return Err(err(
-                    lines.outputs[i].0,
-                    format!("output '{}' has no range", v.name),
-                ));
-            }
-            if !defuzz_set[i] {
-                return Err(err(
-                    lines.outputs[i].0,
-                    format!("output '{}' has no defuzzifier", v.name),
-                ));
-            }
-        }
-        for (i, v) in inputs.iter().enumerate() {
-            if !ranges_set[i] {
-                return Err(err(
-                    lines.inputs[i].0,
-                    format!("input '{}' has no range", v.name),
-                ));
-            }
-        }
-        if outputs.is_empty() {
-            return Err(err(
-                text.lines().count().max(1),
-                "the engine has no output variable",
-            ));
-        }
-        let block = block.unwrap_or(RuleBlock {
-            name: String::new(),
-            conjunction: None,
-            disjunction: None,
-            implication: None,
-        });
-        let parts = EngineParts {
-            name,
-            description,
-            inputs,
-            outputs,
-            block,
-            rules,
-        };
-        Engine::build(parts).map_err(|e| match e {
-            EngineError::Variable {
-                output,
-                index,
-                ref name,
-                ref message,
-            } => {
-                let l = if output {
-                    &lines.outputs
-                } else {
-                    &lines.inputs
-                };
-                err(
-                    l.get(index).map_or(1, |x| x.0),
-                    format!("variable '{name}': {message}"),
-                )
-            }
-            EngineError::Term {
-                output,
-                index,
-                term_index,
-                ref variable,
-                ref term,
-                ref message,
-            } => {
-                let l = if output {
-                    &lines.outputs
-                } else {
-                    &lines.inputs
-                };
-                let line = l
-                    .get(index)
-                    .and_then(|x| x.1.get(term_index).copied())
-                    .unwrap_or(1);
-                err(line, format!("term '{term}' of '{variable}': {message}"))
-            }
-            EngineError::Rule { index, error } => FllError {
-                line: lines.rules.get(index).copied().unwrap_or(lines.block),
-                message: format!("rule: {error}"),
-                word: Some(error.word),
-            },
-            other => err(lines.block.max(1), other.to_string()),
-        })
+        reader.finish(text.lines().count())
     }
 
     /// Output indices whose weighted average fuzzylite 6 computes differently: per-term
