@@ -199,14 +199,7 @@ pub fn draw_figure(
                 root.present().map_err(draw_error)?;
                 map
             };
-            let mut bytes = Vec::new();
-            image::ImageEncoder::write_image(
-                image::codecs::png::PngEncoder::new(&mut bytes),
-                &pixels,
-                size.0,
-                size.1,
-                image::ExtendedColorType::Rgb8,
-            )?;
+            let bytes = crate::files::png_from_rgb(&pixels, size)?;
             Ok(Figure { bytes, size, map })
         }
     }

@@ -6,7 +6,6 @@
 use std::io::Write;
 use std::path::Path;
 
-use image::ImageEncoder;
 use plotters::prelude::*;
 
 use crate::fuzzy::Engine;
@@ -359,13 +358,7 @@ impl Surface {
         title: &str,
     ) -> Result<(), SurfaceError> {
         let pixels = self.chart_pixels(size, title)?;
-        let mut png = Vec::new();
-        image::codecs::png::PngEncoder::new(&mut png).write_image(
-            &pixels,
-            size.0,
-            size.1,
-            image::ExtendedColorType::Rgb8,
-        )?;
+        let png = crate::files::png_from_rgb(&pixels, size)?;
         crate::files::write_atomically(path, &png)?;
         Ok(())
     }

@@ -7,7 +7,7 @@
 
 mod common;
 
-use common::window::{app, drag_along, gpu_harness, harness, render_scene};
+use common::window::{app, drag_along, gpu_harness, harness, render_scene, type_into};
 use egui::{Key, Modifiers, Vec2};
 use egui_kittest::kittest::Queryable;
 use fuzzynav::app::App;
@@ -23,19 +23,6 @@ fn behaviour_term(app: &App, var: &str, index: usize) -> Shape {
     let engine = behaviour(app);
     let v = engine.input_index(var).expect("the input exists");
     engine.inputs()[v].terms()[index].shape.clone()
-}
-
-/// Types `text` into the field labelled `label` and presses Enter.
-fn type_into(harness: &mut egui_kittest::Harness<'static, App>, label: &str, text: &str) {
-    harness.get_by_label(label).scroll_to_me();
-    // Scrolling is animated: let it settle before clicking where the field ends up.
-    harness.run_steps(30);
-    harness.get_by_label(label).click();
-    harness.run_steps(2);
-    harness.get_by_label(label).type_text(text);
-    harness.run_steps(1);
-    harness.key_press(Key::Enter);
-    harness.run_steps(3);
 }
 
 #[test]

@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::window::{SCENARIO, app, drag_along, gpu_harness, harness, render_scene};
+use common::window::{SCENARIO, app, drag_along, gpu_harness, harness, render_scene, type_into};
 
 use std::path::{Path, PathBuf};
 
@@ -115,12 +115,7 @@ fn an_invalid_typed_value_is_refused_with_a_message() {
     harness.run_steps(3);
     let before = n_left_s(harness.state());
     // Typing after the "1" that is there makes "1x": not a number.
-    harness.get_by_label("n_left S p1").click();
-    harness.run_steps(2);
-    harness.get_by_label("n_left S p1").type_text("x");
-    harness.run_steps(1);
-    harness.key_press(Key::Enter);
-    harness.run_steps(3);
+    type_into(&mut harness, "n_left S p1", "x");
     assert_eq!(
         n_left_s(harness.state()),
         before,
@@ -136,12 +131,7 @@ fn an_invalid_typed_value_is_refused_with_a_message() {
     harness.get_by_label_contains("refused: '1x' is not a number");
 
     // "10" is a number but puts the peak beyond the right foot (3): the engine refuses it.
-    harness.get_by_label("n_left S p1").click();
-    harness.run_steps(2);
-    harness.get_by_label("n_left S p1").type_text("0");
-    harness.run_steps(1);
-    harness.key_press(Key::Enter);
-    harness.run_steps(3);
+    type_into(&mut harness, "n_left S p1", "0");
     assert_eq!(n_left_s(harness.state()), before);
     let error = harness
         .state()

@@ -6,7 +6,6 @@
 
 use std::path::Path;
 
-use image::ImageEncoder;
 use plotters::prelude::*;
 
 use super::families::Family;
@@ -171,13 +170,7 @@ pub fn write_success_chart(
     path: &Path,
 ) -> Result<(), ChartError> {
     let pixels = success_chart_pixels(rows, families, methods)?;
-    let mut png = Vec::new();
-    image::codecs::png::PngEncoder::new(&mut png).write_image(
-        &pixels,
-        CHART_SIZE.0,
-        CHART_SIZE.1,
-        image::ExtendedColorType::Rgb8,
-    )?;
+    let png = crate::files::png_from_rgb(&pixels, CHART_SIZE)?;
     crate::files::write_atomically(path, &png)?;
     Ok(())
 }

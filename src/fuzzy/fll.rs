@@ -57,6 +57,40 @@ enum Section {
     Block,
 }
 
+/// What inputs and outputs both have, borrowed from the variable being read, so their common
+/// keys are read by one function.
+struct Common<'a> {
+    range: &'a mut (f64, f64),
+    lock_range: &'a mut bool,
+    terms: &'a mut Vec<Term>,
+    declared: &'a mut Declared,
+}
+
+impl Common<'_> {
+    /// Reads one of the keys every variable has; returns whether `key` was one of them.
+    fn key(self, ln: usize, key: &str, value: &str) -> Result<bool, FllError> {
+        match key {
+            "enabled" => {
+                if !parse_bool(value, ln, key)? {
+                    return Err(err(ln, "disabled variables are not supported"));
+                }
+            }
+            "description" => {}
+            "range" => {
+                *self.range = parse_range(value, ln)?;
+                self.declared.has_range = true;
+            }
+            "lock-range" => *self.lock_range = parse_bool(value, ln, key)?,
+            "term" => {
+                self.terms.push(parse_term(value, ln)?);
+                self.declared.term_lines.push(ln);
+            }
+            _ => return Ok(false),
+        }
+        Ok(true)
+    }
+}
+
 /// The importer's state while it reads an FLL text line by line: the parts collected so far
 /// and where each came from.
 struct Reader {
@@ -166,25 +200,17 @@ impl Reader {
         else {
             return Err(err(ln, "internal: input variable missing"));
         };
-        match key {
-            "enabled" => {
-                if !parse_bool(value, ln, key)? {
-                    return Err(err(ln, "disabled variables are not supported"));
-                }
-            }
-            "description" => {}
-            "range" => {
-                v.range = parse_range(value, ln)?;
-                declared.has_range = true;
-            }
-            "lock-range" => v.lock_range = parse_bool(value, ln, key)?,
-            "term" => {
-                v.terms.push(parse_term(value, ln)?);
-                declared.term_lines.push(ln);
-            }
-            k => return Err(err(ln, format!("unknown key '{k}' in InputVariable"))),
+        let common = Common {
+            range: &mut v.range,
+            lock_range: &mut v.lock_range,
+            terms: &mut v.terms,
+            declared,
+        };
+        if common.key(ln, key, value)? {
+            Ok(())
+        } else {
+            Err(err(ln, format!("unknown key '{key}' in InputVariable")))
         }
-        Ok(())
     }
 
     fn output_key(&mut self, ln: usize, key: &str, value: &str) -> Result<(), FllError> {
@@ -193,17 +219,6 @@ impl Reader {
             return Err(err(ln, "internal: output variable missing"));
         };
         match key {
-            "enabled" => {
-                if !parse_bool(value, ln, key)? {
-                    return Err(err(ln, "disabled variables are not supported"));
-                }
-            }
-            "description" => {}
-            "range" => {
-                v.range = parse_range(value, ln)?;
-                declared.has_range = true;
-            }
-            "lock-range" => v.lock_range = parse_bool(value, ln, key)?,
             "aggregation" => v.aggregation = parse_snorm(value, ln, key)?,
             "defuzzifier" => {
                 v.defuzzifier = parse_defuzzifier(value, ln)?;
@@ -215,11 +230,17 @@ impl Reader {
                     return Err(err(ln, "lock-previous: true is not supported"));
                 }
             }
-            "term" => {
-                v.terms.push(parse_term(value, ln)?);
-                declared.term_lines.push(ln);
+            _ => {
+                let common = Common {
+                    range: &mut v.range,
+                    lock_range: &mut v.lock_range,
+                    terms: &mut v.terms,
+                    declared,
+                };
+                if !common.key(ln, key, value)? {
+                    return Err(err(ln, format!("unknown key '{key}' in OutputVariable")));
+                }
             }
-            k => return Err(err(ln, format!("unknown key '{k}' in OutputVariable"))),
         }
         Ok(())
     }

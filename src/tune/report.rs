@@ -4,7 +4,6 @@
 
 use std::path::Path;
 
-use image::ImageEncoder;
 use plotters::prelude::*;
 
 use super::search::GenerationRow;
@@ -157,13 +156,7 @@ pub fn write_convergence_chart(
     path: &Path,
 ) -> Result<(), ChartError> {
     let pixels = convergence_pixels(rows, title)?;
-    let mut png = Vec::new();
-    image::codecs::png::PngEncoder::new(&mut png).write_image(
-        &pixels,
-        PLOT_SIZE.0,
-        PLOT_SIZE.1,
-        image::ExtendedColorType::Rgb8,
-    )?;
+    let png = crate::files::png_from_rgb(&pixels, PLOT_SIZE)?;
     crate::files::write_atomically(path, &png)?;
     Ok(())
 }

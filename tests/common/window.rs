@@ -5,6 +5,7 @@ use std::path::PathBuf;
 
 use egui::{Pos2, Vec2};
 use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
 use fuzzynav::app::App;
 use fuzzynav::app::scene_layer::SceneLayer;
 use fuzzynav::scenario::Scenario;
@@ -40,6 +41,20 @@ pub fn drag_along(harness: &mut Harness<'static, App>, from: Pos2, by: Vec2, ste
     }
     harness.drop_at(from + by);
     harness.run_steps(2);
+}
+
+/// Types `text` into the field labelled `label` (after what it holds: the click puts the
+/// cursor at the end) and presses Enter, scrolling the field into view first.
+pub fn type_into(harness: &mut Harness<'static, App>, label: &str, text: &str) {
+    harness.get_by_label(label).scroll_to_me();
+    // Scrolling is animated: let it settle before clicking where the field ends up.
+    harness.run_steps(30);
+    harness.get_by_label(label).click();
+    harness.run_steps(2);
+    harness.get_by_label(label).type_text(text);
+    harness.run_steps(1);
+    harness.key_press(egui::Key::Enter);
+    harness.run_steps(3);
 }
 
 pub struct Gpu {
