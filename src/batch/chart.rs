@@ -16,7 +16,7 @@ use crate::nav::Method;
 pub const CHART_SIZE: (u32, u32) = (1400, 700);
 
 /// The font family name the chart registers its font under.
-const FONT: &str = "sans-serif";
+pub(crate) const FONT: &str = "sans-serif";
 
 /// Bar colours of the methods, in order (repeating for more methods).
 const COLOURS: [RGBColor; 6] = [
@@ -48,7 +48,7 @@ pub enum ChartError {
     Write(#[from] crate::files::WriteError),
 }
 
-fn draw_error(error: impl std::fmt::Display) -> ChartError {
+pub(crate) fn draw_error(error: impl std::fmt::Display) -> ChartError {
     ChartError::Draw(error.to_string())
 }
 
@@ -69,18 +69,7 @@ pub fn success_chart_pixels(
     if families.is_empty() || methods.is_empty() {
         return Err(ChartError::Empty);
     }
-    plotters::style::register_font(FONT, FontStyle::Normal, epaint_default_fonts::UBUNTU_LIGHT)
-        .map_err(|_| ChartError::Font)?;
-    let (width, height) = CHART_SIZE;
-    let mut pixels = vec![255u8; width as usize * height as usize * 3];
-    {
-        let backend = BitMapBackend::<plotters::backend::RGBPixel>::with_buffer_and_format(
-            &mut pixels,
-            CHART_SIZE,
-        )
-        .map_err(draw_error)?;
-        let root = backend.into_drawing_area();
-        root.fill(&WHITE).map_err(draw_error)?;
+    bitmap_chart(CHART_SIZE, |root| {
         // x in thousandths of a family slot: integer coordinates take a label formatter with
         // key points, f64 ones do not in plotters 0.3.
         let slot = |x: f64| (x * 1000.0).round() as i32;
@@ -88,7 +77,7 @@ pub fn success_chart_pixels(
         let centres: Vec<i32> = (0..families.len()).map(|i| slot(i as f64 + 0.5)).collect();
         // Room above the 100 % bars for the legend, so it never hides a bar.
         const Y_TOP: f64 = 122.0;
-        let mut chart = ChartBuilder::on(&root)
+        let mut chart = ChartBuilder::on(root)
             .caption("Success rate per navigation family", (FONT, 30).into_font())
             .margin(20)
             .x_label_area_size(60)
@@ -149,17 +138,52 @@ pub fn success_chart_pixels(
                 }))
                 .map_err(draw_error)?;
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.9))
-            .border_style(BLACK)
-            .label_font((FONT, 18))
-            .draw()
-            .map_err(draw_error)?;
+        draw_legend(&mut chart)
+    })
+}
+
+/// The RGB pixels (row-major, white background) of a chart that `draw` puts on the drawing
+/// area of a `size` bitmap, with the chart font registered: what the suite chart and the
+/// tuner's convergence plot share.
+pub(crate) fn bitmap_chart(
+    size: (u32, u32),
+    draw: impl FnOnce(
+        &DrawingArea<BitMapBackend<'_, plotters::backend::RGBPixel>, plotters::coord::Shift>,
+    ) -> Result<(), ChartError>,
+) -> Result<Vec<u8>, ChartError> {
+    plotters::style::register_font(FONT, FontStyle::Normal, epaint_default_fonts::UBUNTU_LIGHT)
+        .map_err(|_| ChartError::Font)?;
+    let (width, height) = size;
+    let mut pixels = vec![255u8; width as usize * height as usize * 3];
+    {
+        let backend =
+            BitMapBackend::<plotters::backend::RGBPixel>::with_buffer_and_format(&mut pixels, size)
+                .map_err(draw_error)?;
+        let root = backend.into_drawing_area();
+        root.fill(&WHITE).map_err(draw_error)?;
+        draw(&root)?;
         root.present().map_err(draw_error)?;
     }
     Ok(pixels)
+}
+
+/// The series legend in the upper right corner, on a translucent white box, as both charts
+/// draw it.
+pub(crate) fn draw_legend<'a, DB, CT>(
+    chart: &mut ChartContext<'a, DB, CT>,
+) -> Result<(), ChartError>
+where
+    DB: DrawingBackend + 'a,
+    CT: CoordTranslate,
+{
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .background_style(WHITE.mix(0.9))
+        .border_style(BLACK)
+        .label_font((FONT, 18))
+        .draw()
+        .map_err(draw_error)
 }
 
 /// Writes the chart as a PNG at `path` (atomically).

@@ -105,11 +105,7 @@ pub struct SummaryRow {
 impl SummaryRow {
     /// Reached / runs, on [0, 1].
     pub fn success_rate(&self) -> f64 {
-        if self.runs == 0 {
-            0.0
-        } else {
-            self.reached as f64 / self.runs as f64
-        }
+        success_rate(self.reached, self.runs)
     }
 }
 
@@ -171,10 +167,7 @@ pub fn summarize(rows: &[RunSummary]) -> Vec<SummaryRow> {
 
 /// The summary as an aligned text table.
 pub fn summary_table(summary: &[SummaryRow]) -> String {
-    let fmt = |v: Option<f64>, decimals: usize| match v {
-        Some(v) => format!("{v:.decimals$}"),
-        None => "-".to_string(),
-    };
+    let fmt = optional_cell;
     let header = [
         "scenario",
         "method",
@@ -206,8 +199,19 @@ pub fn summary_table(summary: &[SummaryRow]) -> String {
             ]
         })
         .collect();
+    aligned_table(&header, &body, &[])
+}
+
+/// Text columns padded to their widest cell: the first two (names) left-aligned, the numbers
+/// right-aligned, two spaces apart, a dashed rule under the header and before each row index in
+/// `rules_before`. What the batch and suite summaries print, so they line up the same way.
+pub fn aligned_table<const N: usize>(
+    header: &[&str; N],
+    body: &[[String; N]],
+    rules_before: &[usize],
+) -> String {
     let mut widths = header.map(|h| h.chars().count());
-    for row in &body {
+    for row in body {
         for (w, cell) in widths.iter_mut().zip(row) {
             *w = (*w).max(cell.chars().count());
         }
@@ -215,26 +219,45 @@ pub fn summary_table(summary: &[SummaryRow]) -> String {
     let line = |cells: &[String]| {
         let mut text = String::new();
         for (i, (cell, width)) in cells.iter().zip(widths).enumerate() {
-            let pad = width - cell.chars().count();
+            let pad = " ".repeat(width - cell.chars().count());
             if i < 2 {
                 text.push_str(cell);
-                text.push_str(&" ".repeat(pad));
+                text.push_str(&pad);
             } else {
-                text.push_str(&" ".repeat(pad));
+                text.push_str(&pad);
                 text.push_str(cell);
             }
             text.push_str("  ");
         }
         text.trim_end().to_string() + "\n"
     };
+    let rule = "-".repeat(widths.iter().sum::<usize>() + 2 * (N.max(1) - 1)) + "\n";
     let mut table = line(&header.map(String::from));
-    let total: usize = widths.iter().sum::<usize>() + 2 * (widths.len() - 1);
-    table.push_str(&"-".repeat(total));
-    table.push('\n');
-    for row in &body {
+    table.push_str(&rule);
+    for (i, row) in body.iter().enumerate() {
+        if rules_before.contains(&i) {
+            table.push_str(&rule);
+        }
         table.push_str(&line(row));
     }
     table
+}
+
+/// A missing statistic prints as "-", a present one with `decimals` places.
+pub fn optional_cell(value: Option<f64>, decimals: usize) -> String {
+    match value {
+        Some(v) => format!("{v:.decimals$}"),
+        None => "-".to_string(),
+    }
+}
+
+/// Reached / runs on [0, 1]; 0 for no runs: what both summaries print as "success".
+pub fn success_rate(reached: usize, runs: usize) -> f64 {
+    if runs == 0 {
+        0.0
+    } else {
+        reached as f64 / runs as f64
+    }
 }
 
 #[cfg(test)]

@@ -23,13 +23,9 @@ use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
 use glam::DVec2;
-use parry2d::bounding_volume::{Aabb, BoundingVolume};
-use parry2d::math::Pose as ParryPose;
-use parry2d::query::{PointQuery, intersection_test};
-use parry2d::shape::{Capsule, SharedShape};
 
 use crate::scenario::Scenario;
-use crate::sim::{Arena, Obstacle, ObstacleShape};
+use crate::sim::{Arena, Obstacle, ObstacleShape, World};
 
 /// Default largest angle (rad) of one piece of an inflated corner: 10°, so a right-angled
 /// corner gets 9 nodes and the outline is at most 0.38 % of `r` outside the exact arc.
@@ -221,24 +217,6 @@ fn outline_nodes(shape: &ObstacleShape, radius: f64, arc_step: f64) -> Vec<Outli
     nodes
 }
 
-/// One obstacle as the clearance tests see it.
-struct Blocker {
-    shape: SharedShape,
-    pose: ParryPose,
-    /// The shape's AABB grown by the disc radius: nothing outside it can be touched.
-    reach: Aabb,
-    /// The obstacle itself, for the point-inside test of polygons (their parry2d shape is only
-    /// the boundary).
-    solid: ObstacleShape,
-}
-
-/// The parry2d shape of an obstacle and its pose in the world: the simulation's own shapes;
-/// `None` for an invalid obstacle (the simulation builds no shape for it either).
-fn parry_shape(shape: &ObstacleShape) -> Option<(SharedShape, ParryPose)> {
-    shape.validate().ok()?;
-    Some(shape.parry_shape())
-}
-
 /// A search entry of A*: a node and its f = g + h, ordered so the heap pops the smallest.
 #[derive(Debug, Clone, Copy)]
 struct Open {
@@ -272,12 +250,14 @@ struct Planner {
     /// The region the disc's centre may occupy: the arena interior shrunk by the radius.
     free_min: DVec2,
     free_max: DVec2,
-    blockers: Vec<Blocker>,
+    /// The layout as the simulation builds it: the clearance tests ask its obstacles' own
+    /// shapes through its BVH.
+    world: World,
     nodes: Vec<OutlineNode>,
 }
 
 impl Planner {
-    /// Builds the blockers and the outline nodes that are themselves clear; `None` when the
+    /// Builds the world and the outline nodes that are themselves clear; `None` when the
     /// arena leaves no room for the disc.
     fn new(arena: &Arena, obstacles: &[Obstacle], radius: f64, arc_step: f64) -> Option<Planner> {
         arena.validate().ok()?;
@@ -286,24 +266,11 @@ impl Planner {
         if free_min.x > free_max.x || free_min.y > free_max.y {
             return None;
         }
-        let blockers: Vec<Blocker> = obstacles
-            .iter()
-            .filter_map(|obstacle| {
-                let (shape, pose) = parry_shape(&obstacle.shape)?;
-                let reach = shape.compute_aabb(&pose).loosened(radius + TOLERANCE);
-                Some(Blocker {
-                    shape,
-                    pose,
-                    reach,
-                    solid: obstacle.shape.clone(),
-                })
-            })
-            .collect();
         let mut planner = Planner {
             radius,
             free_min,
             free_max,
-            blockers,
+            world: World::new(*arena, obstacles.to_vec()),
             nodes: Vec::new(),
         };
         let nodes: Vec<OutlineNode> = obstacles
@@ -321,36 +288,15 @@ impl Planner {
         if point.cmplt(self.free_min - slack).any() || point.cmpgt(self.free_max + slack).any() {
             return false;
         }
-        let needed = self.radius - TOLERANCE;
-        self.blockers.iter().all(|blocker| {
-            if blocker.reach.distance_to_local_point(point, true) > 0.0 {
-                return true;
-            }
-            !blocker.solid.contains_point(point)
-                && blocker.shape.distance_to_point(&blocker.pose, point, true) >= needed
-        })
+        self.world
+            .obstacles_clear_of_disc(point, self.radius - TOLERANCE)
     }
 
     /// Whether the disc can move straight from `a` to `b` (both already clear) without touching
     /// an obstacle. The arena's free region is convex, so it need not be rechecked.
     fn segment_is_clear(&self, a: DVec2, b: DVec2) -> bool {
-        let swept = Aabb::from_points([a, b]);
-        let capsule = Capsule::new(a, b, (self.radius - TOLERANCE).max(0.0));
-        self.blockers.iter().all(|blocker| {
-            if !blocker.reach.intersects(&swept) {
-                return true;
-            }
-            match intersection_test(
-                &ParryPose::IDENTITY,
-                &capsule,
-                &blocker.pose,
-                blocker.shape.as_ref(),
-            ) {
-                Ok(hit) => !hit.intersecting,
-                // Every shape built here is supported; refuse the edge rather than guess.
-                Err(_) => false,
-            }
-        })
+        self.world
+            .obstacles_clear_of_capsule(a, b, self.radius - TOLERANCE)
     }
 
     /// A* from `start` to `target` over the start, the target and the outline nodes.

@@ -283,11 +283,7 @@ pub struct SuiteSummaryRow {
 impl SuiteSummaryRow {
     /// Reached / runs on [0, 1]; 0 for no runs.
     pub fn success_rate(&self) -> f64 {
-        if self.runs == 0 {
-            0.0
-        } else {
-            self.reached as f64 / self.runs as f64
-        }
+        super::output::success_rate(self.reached, self.runs)
     }
 
     fn of<'a>(
@@ -354,10 +350,7 @@ pub fn summarize_suite(
 
 /// The summary as an aligned text table (`all` in the family column for the overall rows).
 pub fn suite_table(rows: &[SuiteSummaryRow]) -> String {
-    let fmt = |v: Option<f64>, decimals: usize| match v {
-        Some(v) => format!("{v:.decimals$}"),
-        None => "-".to_string(),
-    };
+    let fmt = super::output::optional_cell;
     let header = [
         "family",
         "method",
@@ -387,37 +380,11 @@ pub fn suite_table(rows: &[SuiteSummaryRow]) -> String {
             ]
         })
         .collect();
-    let mut widths = header.map(|h| h.chars().count());
-    for row in &body {
-        for (w, cell) in widths.iter_mut().zip(row) {
-            *w = (*w).max(cell.chars().count());
-        }
-    }
-    let line = |cells: &[String]| {
-        let mut text = String::new();
-        for (i, (cell, width)) in cells.iter().zip(widths).enumerate() {
-            let pad = " ".repeat(width - cell.chars().count());
-            if i < 2 {
-                text.push_str(cell);
-                text.push_str(&pad);
-            } else {
-                text.push_str(&pad);
-                text.push_str(cell);
-            }
-            text.push_str("  ");
-        }
-        text.trim_end().to_string() + "\n"
-    };
-    let rule = "-".repeat(widths.iter().sum::<usize>() + 2 * (widths.len() - 1)) + "\n";
-    let mut table = line(&header.map(String::from));
-    table.push_str(&rule);
-    for (i, row) in body.iter().enumerate() {
-        if rows[i].family.is_none() && i > 0 && rows[i - 1].family.is_some() {
-            table.push_str(&rule);
-        }
-        table.push_str(&line(row));
-    }
-    table
+    // A rule between the per-family rows and the overall ones.
+    let overall: Vec<usize> = (1..rows.len())
+        .filter(|&i| rows[i].family.is_none() && rows[i - 1].family.is_some())
+        .collect();
+    super::output::aligned_table(&header, &body, &overall)
 }
 
 #[cfg(test)]

@@ -65,18 +65,25 @@ const SNORM_NAMES: [(&str, SNorm); 9] = [
     ("normalized_sum", SNorm::NormalizedSum),
 ];
 
-fn tnorm_name(t: TNorm) -> &'static str {
-    TNORM_NAMES
+/// The `.fis` name of a norm in one of the tables above (the table's first entry if absent).
+fn name_of<T: PartialEq>(table: &[(&'static str, T)], norm: &T) -> &'static str {
+    table
         .iter()
-        .find(|(_, n)| *n == t)
-        .map_or("min", |(s, _)| s)
+        .find(|(_, n)| n == norm)
+        .map_or(table[0].0, |(s, _)| s)
+}
+
+/// The norm a `.fis` name stands for in one of the tables above.
+fn named<T: Copy>(table: &[(&str, T)], name: &str) -> Option<T> {
+    table.iter().find(|(n, _)| *n == name).map(|(_, t)| *t)
+}
+
+fn tnorm_name(t: TNorm) -> &'static str {
+    name_of(&TNORM_NAMES, &t)
 }
 
 fn snorm_name(t: SNorm) -> &'static str {
-    SNORM_NAMES
-        .iter()
-        .find(|(_, n)| *n == t)
-        .map_or("max", |(s, _)| s)
+    name_of(&SNORM_NAMES, &t)
 }
 
 /// The `.fis` membership-function name and parameter order of a shape (MATLAB's for the
@@ -406,39 +413,36 @@ impl Engine {
                 format!("says {v} but [Rules] has {}", rule_lines.len()),
             ));
         }
-        let tnorm = |key: &str, default: &str| -> Result<Option<TNorm>, FisError> {
+        // A norm key names one of the table's entries; empty means "none".
+        let norm = |key: &str, default: &str| -> Result<Option<(String, usize)>, FisError> {
             let (v, ln) = text_of(key)?.unwrap_or((default.to_string(), 1));
-            if v.is_empty() {
-                return Ok(None);
-            }
-            TNORM_NAMES
-                .iter()
-                .find(|(n, _)| *n == v)
-                .map(|(_, t)| Some(*t))
-                .ok_or_else(|| {
-                    err(
-                        ln,
-                        key,
-                        format!("unsupported T-norm '{v}' (min, prod, ...)"),
-                    )
+            Ok((!v.is_empty()).then_some((v, ln)))
+        };
+        let tnorm = |key: &str, default: &str| -> Result<Option<TNorm>, FisError> {
+            norm(key, default)?
+                .map(|(v, ln)| {
+                    named(&TNORM_NAMES, &v).ok_or_else(|| {
+                        err(
+                            ln,
+                            key,
+                            format!("unsupported T-norm '{v}' (min, prod, ...)"),
+                        )
+                    })
                 })
+                .transpose()
         };
         let snorm = |key: &str, default: &str| -> Result<Option<SNorm>, FisError> {
-            let (v, ln) = text_of(key)?.unwrap_or((default.to_string(), 1));
-            if v.is_empty() {
-                return Ok(None);
-            }
-            SNORM_NAMES
-                .iter()
-                .find(|(n, _)| *n == v)
-                .map(|(_, t)| Some(*t))
-                .ok_or_else(|| {
-                    err(
-                        ln,
-                        key,
-                        format!("unsupported S-norm '{v}' (max, probor, sum, ...)"),
-                    )
+            norm(key, default)?
+                .map(|(v, ln)| {
+                    named(&SNORM_NAMES, &v).ok_or_else(|| {
+                        err(
+                            ln,
+                            key,
+                            format!("unsupported S-norm '{v}' (max, probor, sum, ...)"),
+                        )
+                    })
                 })
+                .transpose()
         };
         let conjunction = tnorm("AndMethod", "min")?;
         let disjunction = snorm("OrMethod", "max")?;

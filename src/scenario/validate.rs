@@ -10,9 +10,7 @@ use super::locate::FieldPath;
 use super::spec::{ArenaSpec, Coord, ObstacleSpec, RobotSpec, SonarSpec};
 use crate::sim::ConfigError;
 use crate::sim::SONAR_COUNT;
-use crate::sim::geometry::{
-    doubled_signed_area, point_segment_distance, polygon_contains, segments_intersect,
-};
+use crate::sim::geometry::{PolygonFault, point_segment_distance, polygon_contains, polygon_fault};
 
 /// The longest step the fixed-step loop accepts (s); beyond it the arc integration and the
 /// sonar sampling get too coarse for the paper's speeds.
@@ -365,86 +363,36 @@ fn check_polygon(c: &mut Checker, path: FieldPath, vertices: &[Coord]) -> bool {
         return false;
     }
     let pts: Vec<DVec2> = vertices.iter().map(|v| v.to_dvec2()).collect();
-    for j in 1..n {
-        if pts[j] == pts[j - 1] {
-            c.push(
-                path.index(j),
-                format!("repeats the previous vertex ({}, {})", pts[j].x, pts[j].y),
-            );
-            return false;
-        }
-    }
-    if pts[n - 1] == pts[0] {
-        c.push(
+    let Some(fault) = polygon_fault(&pts) else {
+        return true;
+    };
+    match fault {
+        PolygonFault::TooFewVertices(_) => unreachable!("counted above"),
+        PolygonFault::RepeatedVertex(i) if i + 1 < n => c.push(
+            path.index(i + 1),
+            format!(
+                "repeats the previous vertex ({}, {})",
+                pts[i + 1].x,
+                pts[i + 1].y
+            ),
+        ),
+        PolygonFault::RepeatedVertex(_) => c.push(
             path.index(n - 1),
             "repeats vertex 0: polygons close themselves, do not repeat the first vertex",
-        );
-        return false;
-    }
-    let scale = pts
-        .iter()
-        .fold(0.0f64, |m, p| m.max(p.x.abs()).max(p.y.abs()))
-        .max(1.0);
-    let tiny = 1e-12 * scale * scale;
-    // All on one line: say so, rather than reporting the fold-backs that follow from it.
-    let far = pts.iter().copied().fold(pts[0], |best, p| {
-        if (p - pts[0]).length_squared() > (best - pts[0]).length_squared() {
-            p
-        } else {
-            best
-        }
-    });
-    if pts.iter().all(|&p| orient(pts[0], far, p).abs() <= tiny) {
-        c.push(path, "has zero area (all vertices on one line)");
-        return false;
-    }
-    if let Some((e1, e2)) = self_intersection(&pts) {
-        c.push(
+        ),
+        PolygonFault::Collinear => c.push(path, "has zero area (all vertices on one line)"),
+        PolygonFault::SelfIntersecting { first, second } => c.push(
             path,
             format!(
-                "is self-intersecting: edge {e1} (vertex {e1} to {}) meets edge {e2} (vertex {e2} to {}); \
+                "is self-intersecting: edge {first} (vertex {first} to {}) meets edge {second} (vertex {second} to {}); \
                  list the vertices in order around the outline",
-                (e1 + 1) % n,
-                (e2 + 1) % n
+                (first + 1) % n,
+                (second + 1) % n
             ),
-        );
-        return false;
+        ),
+        PolygonFault::ZeroArea => c.push(path, "has zero area"),
     }
-    if (doubled_signed_area(&pts) * 0.5).abs() <= tiny {
-        c.push(path, "has zero area");
-        return false;
-    }
-    true
-}
-
-fn orient(a: DVec2, b: DVec2, c: DVec2) -> f64 {
-    (b - a).perp_dot(c - a)
-}
-
-/// The first pair of edges (by index) that cross or touch other than at their shared vertex;
-/// edge `i` runs from vertex `i` to vertex `i + 1`.
-fn self_intersection(pts: &[DVec2]) -> Option<(usize, usize)> {
-    let n = pts.len();
-    let edge = |i: usize| (pts[i], pts[(i + 1) % n]);
-    for i in 0..n {
-        let (a, b) = edge(i);
-        // Adjacent edge i+1 shares vertex b: they overlap only if it folds straight back.
-        let c = pts[(i + 2) % n];
-        if orient(a, b, c) == 0.0 && (b - a).dot(c - b) < 0.0 {
-            let j = (i + 1) % n;
-            return Some((i.min(j), i.max(j)));
-        }
-        for j in (i + 2)..n {
-            if i == 0 && j == n - 1 {
-                continue; // adjacent through the closing edge
-            }
-            let (c, d) = edge(j);
-            if segments_intersect(a, b, c, d) {
-                return Some((i, j));
-            }
-        }
-    }
-    None
+    false
 }
 
 /// Signed distance from `p` to the obstacle (negative inside), in metres.
@@ -588,55 +536,6 @@ fn check_placement(c: &mut Checker, s: &Scenario) {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn poly(pts: &[(f64, f64)]) -> Vec<DVec2> {
-        pts.iter().map(|&(x, y)| DVec2::new(x, y)).collect()
-    }
-
-    #[test]
-    fn bow_tie_is_self_intersecting() {
-        let p = poly(&[(0.0, 0.0), (1.0, 1.0), (1.0, 0.0), (0.0, 1.0)]);
-        assert_eq!(self_intersection(&p), Some((0, 2)));
-    }
-
-    #[test]
-    fn simple_polygons_pass() {
-        let tri = poly(&[(1.0, 1.0), (2.0, 1.0), (1.5, 2.0)]);
-        assert_eq!(self_intersection(&tri), None);
-        let concave_u = poly(&[
-            (0.0, 0.0),
-            (3.0, 0.0),
-            (3.0, 3.0),
-            (2.0, 3.0),
-            (2.0, 1.0),
-            (1.0, 1.0),
-            (1.0, 3.0),
-            (0.0, 3.0),
-        ]);
-        assert_eq!(self_intersection(&concave_u), None);
-        let mut cw = concave_u.clone();
-        cw.reverse();
-        assert_eq!(self_intersection(&cw), None);
-        // A collinear middle vertex is harmless.
-        let sq = poly(&[(0.0, 0.0), (1.0, 0.0), (2.0, 0.0), (2.0, 2.0), (0.0, 2.0)]);
-        assert_eq!(self_intersection(&sq), None);
-    }
-
-    #[test]
-    fn spikes_and_touching_edges_are_self_intersecting() {
-        let spike = poly(&[(0.0, 0.0), (2.0, 0.0), (1.0, 0.0), (1.0, 1.0)]);
-        assert!(self_intersection(&spike).is_some());
-        // Vertex 4 touches edge 0 at its middle.
-        let touch = poly(&[
-            (0.0, 0.0),
-            (2.0, 0.0),
-            (2.0, 2.0),
-            (1.5, 2.0),
-            (1.0, 0.0),
-            (0.0, 2.0),
-        ]);
-        assert!(self_intersection(&touch).is_some());
-    }
 
     #[test]
     fn signed_distances() {

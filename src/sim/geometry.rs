@@ -33,6 +33,88 @@ pub fn segments_intersect(a0: DVec2, a1: DVec2, b0: DVec2, b1: DVec2) -> bool {
     on(b0, a0, a1, d1) || on(b1, a0, a1, d2) || on(a0, b0, b1, d3) || on(a1, b0, b1, d4)
 }
 
+/// What keeps a list of vertices from being a simple polygon with an inside. The world refuses
+/// such an obstacle and the scenario validator names the field; both ask [`polygon_fault`], so
+/// a scenario that validates builds exactly the polygons the world accepts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PolygonFault {
+    /// Fewer than 3 vertices.
+    TooFewVertices(usize),
+    /// Vertex `i` coincides with the next one (vertex 0 after the last).
+    RepeatedVertex(usize),
+    /// Every vertex lies on one line.
+    Collinear,
+    /// Edge `first` meets edge `second` (`first < second`) other than at a shared vertex, or
+    /// adjacent edges fold back onto each other; edge `i` runs from vertex `i` to `i + 1`.
+    SelfIntersecting { first: usize, second: usize },
+    /// The area is zero (to the rounding of the coordinates' size).
+    ZeroArea,
+}
+
+/// The first fault of `vertices` as a simple polygon, in the order listed by [`PolygonFault`]
+/// (too few, a repeat, all on one line, the first crossing by edge index, zero area); `None`
+/// for a usable polygon. Areas compare against 1e-12 of the squared coordinate size (at least
+/// 1 m²), so the test means the same in any units' magnitude. The vertices must be finite.
+pub fn polygon_fault(vertices: &[DVec2]) -> Option<PolygonFault> {
+    let n = vertices.len();
+    if n < 3 {
+        return Some(PolygonFault::TooFewVertices(n));
+    }
+    if let Some(i) = (0..n).find(|&i| vertices[i] == vertices[(i + 1) % n]) {
+        return Some(PolygonFault::RepeatedVertex(i));
+    }
+    let scale = vertices
+        .iter()
+        .fold(0.0f64, |m, p| m.max(p.x.abs()).max(p.y.abs()))
+        .max(1.0);
+    let tiny = 1e-12 * scale * scale;
+    let orient = |a: DVec2, b: DVec2, c: DVec2| (b - a).perp_dot(c - a);
+    // All on one line: say so, rather than the fold-backs that follow from it.
+    let first = vertices[0];
+    let far = vertices.iter().copied().fold(first, |best, p| {
+        if (p - first).length_squared() > (best - first).length_squared() {
+            p
+        } else {
+            best
+        }
+    });
+    if vertices
+        .iter()
+        .all(|&p| orient(first, far, p).abs() <= tiny)
+    {
+        return Some(PolygonFault::Collinear);
+    }
+    let edge = |i: usize| (vertices[i], vertices[(i + 1) % n]);
+    for i in 0..n {
+        let (a, b) = edge(i);
+        // Adjacent edge i+1 shares vertex b: they overlap only if it folds straight back.
+        let c = vertices[(i + 2) % n];
+        if orient(a, b, c) == 0.0 && (b - a).dot(c - b) < 0.0 {
+            let j = (i + 1) % n;
+            return Some(PolygonFault::SelfIntersecting {
+                first: i.min(j),
+                second: i.max(j),
+            });
+        }
+        for j in (i + 2)..n {
+            if i == 0 && j == n - 1 {
+                continue; // adjacent through the closing edge
+            }
+            let (c, d) = edge(j);
+            if segments_intersect(a, b, c, d) {
+                return Some(PolygonFault::SelfIntersecting {
+                    first: i,
+                    second: j,
+                });
+            }
+        }
+    }
+    if (doubled_signed_area(vertices) * 0.5).abs() <= tiny {
+        return Some(PolygonFault::ZeroArea);
+    }
+    None
+}
+
 /// Even-odd point-in-polygon test (a point exactly on the boundary may go either way).
 pub fn polygon_contains(vertices: &[DVec2], point: DVec2) -> bool {
     let n = vertices.len();
@@ -145,5 +227,66 @@ mod tests {
             point_segment_distance(DVec2::new(1.0, 1.0), a, a),
             2f64.sqrt()
         );
+    }
+
+    fn poly(pts: &[(f64, f64)]) -> Vec<DVec2> {
+        pts.iter().map(|&(x, y)| DVec2::new(x, y)).collect()
+    }
+
+    #[test]
+    fn bow_tie_is_self_intersecting() {
+        let p = poly(&[(0.0, 0.0), (1.0, 1.0), (1.0, 0.0), (0.0, 1.0)]);
+        assert_eq!(
+            polygon_fault(&p),
+            Some(PolygonFault::SelfIntersecting {
+                first: 0,
+                second: 2
+            })
+        );
+    }
+
+    #[test]
+    fn simple_polygons_pass() {
+        let tri = poly(&[(1.0, 1.0), (2.0, 1.0), (1.5, 2.0)]);
+        assert_eq!(polygon_fault(&tri), None);
+        let concave_u = poly(&[
+            (0.0, 0.0),
+            (3.0, 0.0),
+            (3.0, 3.0),
+            (2.0, 3.0),
+            (2.0, 1.0),
+            (1.0, 1.0),
+            (1.0, 3.0),
+            (0.0, 3.0),
+        ]);
+        assert_eq!(polygon_fault(&concave_u), None);
+        let mut cw = concave_u.clone();
+        cw.reverse();
+        assert_eq!(polygon_fault(&cw), None);
+        // A collinear middle vertex is harmless.
+        let sq = poly(&[(0.0, 0.0), (1.0, 0.0), (2.0, 0.0), (2.0, 2.0), (0.0, 2.0)]);
+        assert_eq!(polygon_fault(&sq), None);
+    }
+
+    #[test]
+    fn spikes_and_touching_edges_are_self_intersecting() {
+        let spike = poly(&[(0.0, 0.0), (2.0, 0.0), (1.0, 0.0), (1.0, 1.0)]);
+        assert!(matches!(
+            polygon_fault(&spike),
+            Some(PolygonFault::SelfIntersecting { .. })
+        ));
+        // Vertex 4 touches edge 0 at its middle.
+        let touch = poly(&[
+            (0.0, 0.0),
+            (2.0, 0.0),
+            (2.0, 2.0),
+            (1.5, 2.0),
+            (1.0, 0.0),
+            (0.0, 2.0),
+        ]);
+        assert!(matches!(
+            polygon_fault(&touch),
+            Some(PolygonFault::SelfIntersecting { .. })
+        ));
     }
 }

@@ -11,19 +11,16 @@ use std::fmt;
 use glam::DVec2;
 
 use super::geometry::{
-    box_corners, doubled_signed_area, point_segment_distance, polygon_contains, segments_intersect,
+    PolygonFault, box_corners, point_segment_distance, polygon_contains, polygon_fault,
 };
 use parry2d::bounding_volume::{Aabb, BoundingVolume};
 use parry2d::math::Pose as ParryPose;
 use parry2d::partitioning::{Bvh, BvhBuildStrategy};
-use parry2d::query::{PointQuery, ShapeCastOptions, cast_shapes};
-use parry2d::shape::{Ball, SharedShape};
+use parry2d::query::{PointQuery, ShapeCastOptions, cast_shapes, intersection_test};
+use parry2d::shape::{Ball, Capsule, SharedShape};
 
 /// With fewer colliders than this a linear scan of the AABBs is as fast as the BVH.
 const BVH_MIN_COLLIDERS: usize = 12;
-
-/// A polygon whose |area| is below this (m²) is degenerate.
-const MIN_POLYGON_AREA: f64 = 1e-12;
 
 /// Walls thinner than this are thickened to it, so an arena wall is never a zero-width box.
 const MIN_WALL_THICKNESS: f64 = 1e-3;
@@ -182,53 +179,20 @@ impl ObstacleShape {
                 Ok(())
             }
             ObstacleShape::Polygon { vertices } => {
-                let n = vertices.len();
-                if n < 3 {
-                    return Err(ShapeError::TooFewVertices(n));
-                }
                 if vertices.iter().any(|v| !v.is_finite()) {
                     return Err(ShapeError::NonFinite);
                 }
-                for i in 0..n {
-                    if vertices[i] == vertices[(i + 1) % n] {
-                        return Err(ShapeError::RepeatedVertex(i));
+                match polygon_fault(vertices) {
+                    None => Ok(()),
+                    Some(PolygonFault::TooFewVertices(n)) => Err(ShapeError::TooFewVertices(n)),
+                    Some(PolygonFault::RepeatedVertex(i)) => Err(ShapeError::RepeatedVertex(i)),
+                    Some(PolygonFault::Collinear | PolygonFault::ZeroArea) => {
+                        Err(ShapeError::ZeroArea)
+                    }
+                    Some(PolygonFault::SelfIntersecting { first, second }) => {
+                        Err(ShapeError::SelfIntersecting { first, second })
                     }
                 }
-                for i in 0..n {
-                    for j in (i + 1)..n {
-                        // Adjacent edges share a vertex by construction; skip them.
-                        if j == i + 1 || (i == 0 && j == n - 1) {
-                            continue;
-                        }
-                        let (a0, a1) = (vertices[i], vertices[(i + 1) % n]);
-                        let (b0, b1) = (vertices[j], vertices[(j + 1) % n]);
-                        if segments_intersect(a0, a1, b0, b1) {
-                            return Err(ShapeError::SelfIntersecting {
-                                first: i,
-                                second: j,
-                            });
-                        }
-                    }
-                }
-                // Adjacent edges that fold back onto each other also self-intersect.
-                for i in 0..n {
-                    let (prev, here, next) = (
-                        vertices[(i + n - 1) % n],
-                        vertices[i],
-                        vertices[(i + 1) % n],
-                    );
-                    let (u, w) = (prev - here, next - here);
-                    if u.perp_dot(w) == 0.0 && u.dot(w) > 0.0 {
-                        return Err(ShapeError::SelfIntersecting {
-                            first: (i + n - 1) % n,
-                            second: i,
-                        });
-                    }
-                }
-                if doubled_signed_area(vertices).abs() / 2.0 < MIN_POLYGON_AREA {
-                    return Err(ShapeError::ZeroArea);
-                }
-                Ok(())
             }
         }
     }
@@ -647,6 +611,50 @@ impl World {
             nearest.consider(&self.colliders, point_in_world, index);
         }
         nearest.found(&self.colliders)
+    }
+
+    /// Whether a disc of `radius` centred at `center` keeps off every obstacle (the arena walls
+    /// are not asked): its centre is in none and each surface is at least `radius` away, by
+    /// parry2d's distance to the obstacle's own shape. The shortest-path reference asks this of
+    /// its graph nodes, so it tests the very shapes the run collides with.
+    pub fn obstacles_clear_of_disc(&self, center: DVec2, radius: f64) -> bool {
+        let window = Aabb::new(center, center).loosened(radius.max(0.0) + 1e-9);
+        let mut clear = true;
+        self.for_each_collider_in(&window, |collider| {
+            if clear && collider.obstacle.is_some() {
+                clear = !collider.solid.contains(center)
+                    && collider
+                        .shape
+                        .distance_to_point(&collider.world_from_shape, center, true)
+                        >= radius;
+            }
+        });
+        clear
+    }
+
+    /// Whether the capsule of `radius` around the segment [a, b] meets no obstacle boundary (the
+    /// arena walls are not asked). A capsule wholly inside a polygon meets no boundary either:
+    /// callers check the end points with [`World::obstacles_clear_of_disc`] first.
+    pub fn obstacles_clear_of_capsule(&self, a: DVec2, b: DVec2, radius: f64) -> bool {
+        let radius = radius.max(0.0);
+        let window = Aabb::from_points([a, b]).loosened(radius + 1e-9);
+        let capsule = Capsule::new(a, b, radius);
+        let mut clear = true;
+        self.for_each_collider_in(&window, |collider| {
+            if clear && collider.obstacle.is_some() {
+                clear = match intersection_test(
+                    &ParryPose::IDENTITY,
+                    &capsule,
+                    &collider.world_from_shape,
+                    collider.shape.as_ref(),
+                ) {
+                    Ok(hit) => !hit.intersecting,
+                    // Every shape built here is supported; refuse rather than guess.
+                    Err(_) => false,
+                };
+            }
+        });
+        clear
     }
 
     /// Sweeps the body disc (radius `radius`) in a straight line from `from` to `to` and returns

@@ -7,12 +7,10 @@ use std::path::Path;
 use plotters::prelude::*;
 
 use super::search::GenerationRow;
-use crate::batch::chart::ChartError;
+use crate::batch::chart::{ChartError, FONT, bitmap_chart, draw_error, draw_legend};
 
 /// The plot's size in pixels.
 pub const PLOT_SIZE: (u32, u32) = (1200, 700);
-
-const FONT: &str = "sans-serif";
 
 /// One plotted line: its legend, its colour and the value it reads from a row.
 type Series = (&'static str, RGBColor, fn(&GenerationRow) -> f64);
@@ -47,28 +45,13 @@ pub fn generations_csv(rows: &[GenerationRow]) -> String {
     text
 }
 
-fn draw_error(error: impl std::fmt::Display) -> ChartError {
-    ChartError::Draw(error.to_string())
-}
-
 /// The convergence plot's RGB pixels: best and mean training score and the validation scores
 /// of each generation's best and of CMA-ES's mean, generation 0 being the starting controller.
 pub fn convergence_pixels(rows: &[GenerationRow], title: &str) -> Result<Vec<u8>, ChartError> {
     if rows.is_empty() {
         return Err(ChartError::Empty);
     }
-    plotters::style::register_font(FONT, FontStyle::Normal, epaint_default_fonts::UBUNTU_LIGHT)
-        .map_err(|_| ChartError::Font)?;
-    let (width, height) = PLOT_SIZE;
-    let mut pixels = vec![255u8; width as usize * height as usize * 3];
-    {
-        let backend = BitMapBackend::<plotters::backend::RGBPixel>::with_buffer_and_format(
-            &mut pixels,
-            PLOT_SIZE,
-        )
-        .map_err(draw_error)?;
-        let root = backend.into_drawing_area();
-        root.fill(&WHITE).map_err(draw_error)?;
+    bitmap_chart(PLOT_SIZE, |root| {
         let values = rows
             .iter()
             .flat_map(|r| [r.best_train, r.mean_train, r.validation, r.validation_mean])
@@ -79,7 +62,7 @@ pub fn convergence_pixels(rows: &[GenerationRow], title: &str) -> Result<Vec<u8>
         let pad = ((high - low) * 0.08).max(1e-3);
         let last_generation = rows.last().map_or(1, |r| r.generation.max(1));
         let last = last_generation as f64;
-        let mut chart = ChartBuilder::on(&root)
+        let mut chart = ChartBuilder::on(root)
             .caption(title, (FONT, 28).into_font())
             .margin(20)
             .x_label_area_size(55)
@@ -136,17 +119,8 @@ pub fn convergence_pixels(rows: &[GenerationRow], title: &str) -> Result<Vec<u8>
                 .draw_series(points.iter().map(|&p| Circle::new(p, 4, colour.filled())))
                 .map_err(draw_error)?;
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.9))
-            .border_style(BLACK)
-            .label_font((FONT, 18))
-            .draw()
-            .map_err(draw_error)?;
-        root.present().map_err(draw_error)?;
-    }
-    Ok(pixels)
+        draw_legend(&mut chart)
+    })
 }
 
 /// Writes the convergence plot as a PNG at `path` (atomically).
