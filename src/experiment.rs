@@ -5,9 +5,10 @@ use std::time::Instant;
 
 use serde::Serialize;
 
+use crate::nav::Behaviour;
 use crate::nav::{BindError, Controllers, Method, build_navigator};
 use crate::scenario::Scenario;
-use crate::sim::{Behaviour, Metrics, Outcome, Simulation, TimeoutReason};
+use crate::sim::{Metrics, Outcome, Simulation, TimeoutReason};
 
 /// The outcome and metrics of one finished run, in the units the tables print.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -92,8 +93,9 @@ impl RunSummary {
             steps: metrics.steps,
             min_clearance_m: metrics.min_clearance,
             escapes: sim.navigator().escapes(),
-            virtual_obstacles: sim.navigator().virtual_obstacle_count() as usize,
-            time_per_behaviour_s: Behaviour::ALL.map(|b| metrics.time_in(b)),
+            // The proposed method's active polylines are its virtual obstacles.
+            virtual_obstacles: sim.navigator().active_polyline_count() as usize,
+            time_per_behaviour_s: Behaviour::ALL.map(|b| metrics.time_in(b.mode())),
             wall_time_s,
             optimal_length_m: None,
             path_efficiency: None,

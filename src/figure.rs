@@ -357,11 +357,12 @@ fn draw_map<DB: DrawingBackend>(
         }))
         .map_err(draw_error)?;
 
-    // Virtual obstacles and intermediate targets of every run (the baseline has none).
+    // Virtual obstacles (the overlays' polylines) and intermediate targets (their markers) of
+    // every run (the baseline has none).
     let overlays: Vec<NavOverlay> = runs.iter().map(|r| r.sim.navigator_overlay()).collect();
     let mut vo_labelled = false;
     for overlay in &overlays {
-        for vo in &overlay.virtual_obstacles {
+        for vo in &overlay.polylines {
             let points: Vec<(f64, f64)> = vo.points.iter().map(|p| (p.x, p.y)).collect();
             let style = if vo.active {
                 VIRTUAL_OBSTACLE.stroke_width(3)
@@ -381,7 +382,7 @@ fn draw_map<DB: DrawingBackend>(
     }
     let mut g_labelled = false;
     for overlay in &overlays {
-        for (k, g) in overlay.intermediate_targets.iter().enumerate() {
+        for (k, g) in overlay.markers.iter().enumerate() {
             let marker = EmptyElement::at((g.x, g.y))
                 + Polygon::new(
                     vec![(0, -7), (7, 0), (0, 7), (-7, 0)],

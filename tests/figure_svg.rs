@@ -111,7 +111,7 @@ fn the_deep_u_trap_svg_parses_and_holds_both_trajectories_and_the_escape() {
 
     // The paper method escapes the trap through a virtual obstacle and an intermediate target G.
     let overlay = sims[0].1.navigator_overlay();
-    assert!(!overlay.virtual_obstacles.is_empty());
+    assert!(!overlay.polylines.is_empty());
     let labels: Vec<&str> = svg
         .descendants()
         .filter(|n| n.has_tag_name("text"))

@@ -12,14 +12,15 @@ use common::snapshot as snap;
 
 use std::path::{Path, PathBuf};
 
+use fuzzynav::nav::Behaviour;
 use fuzzynav::render::{
     Camera, FrameStats, GhostView, HeadlessOptions, HeadlessRenderer, RenderError, RenderOptions,
     SceneView, default_camera, trail_from_points,
 };
 use fuzzynav::sim::reference::GoToGoal;
 use fuzzynav::sim::{
-    Arena, Behaviour, DVec2, NavOverlay, Obstacle, ObstacleShape, Pose, RobotParams, Simulation,
-    SimulationConfig, SonarParams, SonarRing, TraceRow, VirtualObstacle, World,
+    Arena, DVec2, NavOverlay, Obstacle, ObstacleShape, OverlayPolyline, Pose, RobotParams,
+    Simulation, SimulationConfig, SonarParams, SonarRing, TraceRow, World,
 };
 
 fn snapshot_dir() -> PathBuf {
@@ -148,7 +149,7 @@ fn hand_made_trail() -> Vec<TraceRow> {
     let mut points = Vec::new();
     let mut push_segment = |from: DVec2, to: DVec2, behaviour: Behaviour, n: usize| {
         for k in 0..n {
-            points.push((from.lerp(to, k as f64 / n as f64), Some(behaviour)));
+            points.push((from.lerp(to, k as f64 / n as f64), Some(behaviour.mode())));
         }
     };
     let waypoints = [
@@ -202,9 +203,9 @@ fn hand_made_trail() -> Vec<TraceRow> {
 fn hand_made_overlay() -> NavOverlay {
     NavOverlay {
         current_target: Some(DVec2::new(9.6, 2.6)),
-        intermediate_targets: vec![DVec2::new(4.8, 2.9), DVec2::new(9.6, 2.6)],
-        virtual_obstacles: vec![
-            VirtualObstacle {
+        markers: vec![DVec2::new(4.8, 2.9), DVec2::new(9.6, 2.6)],
+        polylines: vec![
+            OverlayPolyline {
                 points: vec![
                     DVec2::new(3.2, 3.0),
                     DVec2::new(3.0, 2.6),
@@ -213,7 +214,7 @@ fn hand_made_overlay() -> NavOverlay {
                 ],
                 active: true,
             },
-            VirtualObstacle {
+            OverlayPolyline {
                 points: vec![
                     DVec2::new(8.9, 4.9),
                     DVec2::new(9.2, 5.2),
@@ -302,7 +303,7 @@ fn close_up_shows_cones_intermediate_target_and_virtual_obstacle() {
     let mut points = Vec::new();
     let mut leg = |from: DVec2, to: DVec2, behaviour: Behaviour| {
         for k in 0..100 {
-            points.push((from.lerp(to, f64::from(k) / 100.0), Some(behaviour)));
+            points.push((from.lerp(to, f64::from(k) / 100.0), Some(behaviour.mode())));
         }
     };
     leg(
@@ -334,8 +335,8 @@ fn close_up_shows_cones_intermediate_target_and_virtual_obstacle() {
     let g = DVec2::new(2.8, 4.0);
     let overlay = NavOverlay {
         current_target: Some(g),
-        intermediate_targets: vec![g],
-        virtual_obstacles: vec![VirtualObstacle {
+        markers: vec![g],
+        polylines: vec![OverlayPolyline {
             points: vec![
                 DVec2::new(4.3, 5.1),
                 DVec2::new(3.8, 5.1),
@@ -378,7 +379,7 @@ fn compare_mode_draws_the_ghost_faded() {
             let t = k as f64 / 600.0;
             (
                 DVec2::new(1.0 + 6.0 * t, 4.0 - 1.4 * (t * std::f64::consts::PI).sin()),
-                Some(Behaviour::TargetReaching),
+                Some(Behaviour::TargetReaching.mode()),
             )
         })
         .collect();

@@ -5,19 +5,22 @@ use std::f64::consts::PI;
 
 use fuzzynav::sim::reference::GoToGoal;
 use fuzzynav::sim::{
-    Arena, Behaviour, DVec2, Decision, NavInput, NavOverlay, Navigator, Obstacle, ObstacleShape,
+    Arena, DVec2, Decision, Mode, NavInput, NavOverlay, Navigator, Obstacle, ObstacleShape,
     Outcome, Pose, RobotParams, Simulation, SimulationConfig, SonarParams, StepStatus,
     TimeoutReason, WheelSpeeds,
 };
 
-/// Plays a fixed list of (steps, speeds, behaviour), then stops.
+/// The modes the scripted navigator declares; the simulation knows them only by index and tag.
+const MODES: [Mode; 3] = [Mode::new(0, "A"), Mode::new(1, "B"), Mode::new(2, "C")];
+
+/// Plays a fixed list of (steps, speeds, mode), then stops.
 struct Scripted {
-    script: Vec<(usize, WheelSpeeds, Option<Behaviour>)>,
+    script: Vec<(usize, WheelSpeeds, Option<Mode>)>,
     step: usize,
 }
 
 impl Scripted {
-    fn new(script: Vec<(usize, WheelSpeeds, Option<Behaviour>)>) -> Box<Self> {
+    fn new(script: Vec<(usize, WheelSpeeds, Option<Mode>)>) -> Box<Self> {
         Box::new(Self { script, step: 0 })
     }
     fn constant(speeds: WheelSpeeds) -> Box<Self> {
@@ -40,17 +43,20 @@ impl Navigator for Scripted {
     fn decide(&mut self, _input: &NavInput<'_>) -> Decision {
         let mut k = self.step;
         self.step += 1;
-        for (count, speeds, behaviour) in &self.script {
+        for (count, speeds, mode) in &self.script {
             if k < *count {
                 return Decision {
                     speeds: *speeds,
-                    behaviour: *behaviour,
-                    behaviour_value: None,
+                    mode: *mode,
+                    mode_value: None,
                 };
             }
             k -= count;
         }
         Decision::default()
+    }
+    fn modes(&self) -> &'static [Mode] {
+        &MODES
     }
     fn overlay(&self) -> NavOverlay {
         NavOverlay::default()
@@ -241,23 +247,11 @@ fn a_start_overlapping_an_obstacle_fails_validation_and_collides_at_once() {
 fn metrics_of_a_hand_made_trajectory_equal_hand_computed_values() {
     let script = vec![
         // 1 s straight at v = 0.5 towards the left wall: x from 1.0 to 0.5.
-        (
-            100,
-            WheelSpeeds::new(10.0, 10.0),
-            Some(Behaviour::TargetReaching),
-        ),
+        (100, WheelSpeeds::new(10.0, 10.0), Some(MODES[0])),
         // 1 s spin at w = −R·10/L = −5/3 rad/s.
-        (
-            100,
-            WheelSpeeds::new(5.0, -5.0),
-            Some(Behaviour::ObstacleAvoiding),
-        ),
+        (100, WheelSpeeds::new(5.0, -5.0), Some(MODES[2])),
         // 1 s arc at v = 0.375, w = −0.05·5/0.3 = −5/6 rad/s, away from the wall.
-        (
-            100,
-            WheelSpeeds::new(10.0, 5.0),
-            Some(Behaviour::WallFollowing),
-        ),
+        (100, WheelSpeeds::new(10.0, 5.0), Some(MODES[1])),
     ];
     let mut cfg = config(
         vec![],
@@ -297,11 +291,11 @@ fn metrics_of_a_hand_made_trajectory_equal_hand_computed_values() {
         "clearance {}",
         m.min_clearance
     );
-    assert_eq!(
-        m.time_per_behaviour.map(|t| (t * 1e9).round() / 1e9),
-        [1.0, 1.0, 1.0, 0.0]
-    );
-    assert!((m.time_in(Behaviour::WallFollowing) - 1.0).abs() < 1e-9);
+    let per_mode = m.time_per_mode.map(|t| (t * 1e9).round() / 1e9);
+    assert_eq!(per_mode[..3], [1.0, 1.0, 1.0]);
+    assert!(per_mode[3..].iter().all(|t| *t == 0.0), "{per_mode:?}");
+    assert!((m.time_in(MODES[1]) - 1.0).abs() < 1e-9);
+    assert_eq!(sim.trace()[150].mode.map(Mode::abbreviation), Some("C"));
     assert_eq!(sim.trace().len(), 300);
     assert!((sim.trace()[99].pose.position.x - 0.5).abs() < 1e-12);
 }
@@ -466,8 +460,8 @@ impl Navigator for Broken {
     fn decide(&mut self, _input: &NavInput<'_>) -> Decision {
         Decision {
             speeds: WheelSpeeds::new(f64::NAN, f64::INFINITY),
-            behaviour: None,
-            behaviour_value: Some(f64::NAN),
+            mode: None,
+            mode_value: Some(f64::NAN),
         }
     }
     fn overlay(&self) -> NavOverlay {
@@ -490,7 +484,7 @@ fn non_finite_navigator_output_becomes_zero_speeds_and_is_counted() {
     assert!(
         sim.trace()
             .iter()
-            .all(|row| row.behaviour_value.is_none() && row.speeds == WheelSpeeds::ZERO)
+            .all(|row| row.mode_value.is_none() && row.speeds == WheelSpeeds::ZERO)
     );
 }
 
@@ -518,4 +512,44 @@ fn simulations_can_move_to_worker_threads() {
     assert_send::<Simulation>();
     fn assert_send_sync<T: Send + Sync>() {}
     assert_send_sync::<fuzzynav::sim::World>();
+}
+
+/// Reports a mode it never declared.
+struct Undeclared;
+
+impl Navigator for Undeclared {
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
+
+    fn as_any_mut(&mut self) -> &mut dyn std::any::Any {
+        self
+    }
+
+    fn name(&self) -> &str {
+        "undeclared"
+    }
+    fn decide(&mut self, _input: &NavInput<'_>) -> Decision {
+        Decision {
+            mode: Some(MODES[0]),
+            ..Decision::default()
+        }
+    }
+    fn overlay(&self) -> NavOverlay {
+        NavOverlay::default()
+    }
+}
+
+/// Debug builds catch a navigator whose reported modes disagree with its declared list, which
+/// would make per-mode tables and legends silently wrong.
+#[cfg(debug_assertions)]
+#[test]
+#[should_panic(expected = "undeclared reported a mode it does not declare")]
+fn a_mode_the_navigator_does_not_declare_is_caught() {
+    let cfg = config(
+        vec![],
+        Pose::new(DVec2::new(10.0, 10.0), 0.0),
+        DVec2::new(15.0, 15.0),
+    );
+    Simulation::new(cfg, Box::new(Undeclared)).step();
 }

@@ -1,10 +1,11 @@
-//! The exact sonar sector readings, the perception built on them, and the shape validation.
+//! The exact sonar sector readings and the shape validation (the paper's perception built on
+//! them is tested in `nav::perception`).
 
 use std::f64::consts::PI;
 
 use fuzzynav::sim::{
-    Arena, Cone, DVec2, Obstacle, ObstacleShape, Perception, Pose, SONAR_COUNT, ShapeError,
-    SonarParams, SonarReadings, SonarRing, World,
+    Arena, Cone, DVec2, Obstacle, ObstacleShape, Pose, SONAR_COUNT, ShapeError, SonarParams,
+    SonarRing, World,
 };
 use proptest::prelude::*;
 use rand::SeedableRng;
@@ -189,29 +190,6 @@ fn virtual_segments_are_read_with_the_same_sector_maths() {
         ranges[0], 3.0,
         "the left sensor looks along the segment's side"
     );
-}
-
-#[test]
-fn perception_groups_share_sensors_3_and_5() {
-    let readings = SonarReadings::new([0.5, 0.9, 2.0, 3.0, 1.1, 3.0, 0.4]);
-    let pose = Pose::new(DVec2::new(1.0, 1.0), 0.5 * PI);
-    let p = Perception::new(&readings, 1.2, pose, DVec2::new(2.0, 1.0));
-    assert_eq!(p.senses, [true, true, false, false, true, false, true]);
-    assert_eq!((p.n_left, p.n_front, p.n_right), (2, 1, 2));
-    assert_eq!((p.d_left, p.d_front, p.d_right), (0.5, 1.1, 0.4));
-    assert!(
-        (p.phi_target + 0.5 * PI).abs() < 1e-12,
-        "target to the right: {}",
-        p.phi_target
-    );
-    assert!((p.d_target - 1.0).abs() < 1e-12);
-    let behind = Perception::new(
-        &readings,
-        1.2,
-        Pose::new(DVec2::ZERO, 0.0),
-        DVec2::new(-1.0, 0.0),
-    );
-    assert_eq!(behind.phi_target, PI);
 }
 
 #[test]

@@ -39,8 +39,8 @@ fn sampled_trace(scenario_file: &str, method: Method) -> String {
                 row.pose.position.x,
                 row.pose.position.y,
                 row.pose.heading,
-                row.behaviour_value.unwrap_or(f64::NAN),
-                row.virtual_obstacles
+                row.mode_value.unwrap_or(f64::NAN),
+                row.active_polylines
             )
             .expect("writing to a String cannot fail");
         }

@@ -6,13 +6,14 @@ use std::time::{Duration, Instant};
 
 use glam::DVec2;
 
+use fuzzynav::nav::Behaviour;
 use fuzzynav::render::FrameStats;
 use fuzzynav::render::{HeadlessOptions, HeadlessRenderer};
 use fuzzynav::render::{RenderError, default_camera};
 use fuzzynav::render::{RenderOptions, SceneView, trail_from_points};
 use fuzzynav::sim::{
-    Arena, Behaviour, NavOverlay, Obstacle, ObstacleShape, Pose, RobotParams, SonarParams,
-    VirtualObstacle,
+    Arena, Mode, NavOverlay, Obstacle, ObstacleShape, OverlayPolyline, Pose, RobotParams,
+    SonarParams,
 };
 
 /// Benchmark parameters.
@@ -154,7 +155,7 @@ fn bench_obstacles(count: usize) -> Vec<Obstacle> {
 
 /// A wandering trail with steps of about 5 mm (a robot at 0.5 m/s sampled every 10 ms) that
 /// switches behaviour every 700 points.
-fn bench_trail_points(count: usize) -> Vec<(DVec2, Option<Behaviour>)> {
+fn bench_trail_points(count: usize) -> Vec<(DVec2, Option<Mode>)> {
     (0..count)
         .map(|k| {
             let t = k as f64 * 0.01 / 3.0;
@@ -162,7 +163,7 @@ fn bench_trail_points(count: usize) -> Vec<(DVec2, Option<Behaviour>)> {
                 6.0 + 5.2 * (0.31 * t).sin() * (0.05 * t).cos(),
                 4.0 + 3.4 * (0.23 * t).sin(),
             );
-            (p, Some(Behaviour::ALL[(k / 700) % 4]))
+            (p, Some(Behaviour::ALL[(k / 700) % 4].mode()))
         })
         .collect()
 }
@@ -205,8 +206,8 @@ pub fn run_render_bench(
     let trail = trail_from_points(&points);
     let overlay = NavOverlay {
         current_target: Some(DVec2::new(2.0, 7.0)),
-        intermediate_targets: vec![DVec2::new(2.0, 7.0)],
-        virtual_obstacles: vec![VirtualObstacle {
+        markers: vec![DVec2::new(2.0, 7.0)],
+        polylines: vec![OverlayPolyline {
             points: vec![
                 DVec2::new(1.0, 6.5),
                 DVec2::new(3.0, 6.5),

@@ -13,7 +13,7 @@ use crate::nav::proposed::{behaviour, motion};
 use crate::nav::{
     BaselineNavigator, BindError, ControllerKind, Controllers, Method, ProposedNavigator, baseline,
 };
-use crate::sim::{Decision, NavInput, NavOverlay, Navigator};
+use crate::sim::{Decision, Mode, NavInput, NavOverlay, Navigator};
 
 /// The inputs one controller saw at the last step, with the names the navigator feeds them
 /// under (which the engine maps to its own order).
@@ -209,10 +209,17 @@ impl Navigator for LiveNavigator {
         }
     }
 
-    fn virtual_obstacle_count(&self) -> u32 {
+    fn active_polyline_count(&self) -> u32 {
         match &self.inner {
-            Inner::Proposed(nav) => nav.virtual_obstacle_count(),
-            Inner::Baseline(nav) => nav.virtual_obstacle_count(),
+            Inner::Proposed(nav) => nav.active_polyline_count(),
+            Inner::Baseline(nav) => nav.active_polyline_count(),
+        }
+    }
+
+    fn modes(&self) -> &'static [Mode] {
+        match &self.inner {
+            Inner::Proposed(nav) => nav.modes(),
+            Inner::Baseline(nav) => nav.modes(),
         }
     }
 

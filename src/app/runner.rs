@@ -109,7 +109,7 @@ impl Run {
             time: self.sim.time(),
             omega_left: decision.speeds.left,
             omega_right: decision.speeds.right,
-            behaviour_value: decision.behaviour_value,
+            behaviour_value: decision.mode_value,
             course_length: metrics.course_length,
             course_duration: metrics.course_duration,
             rate_of_oscillations: metrics.rate_of_oscillations(),

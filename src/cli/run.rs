@@ -8,9 +8,10 @@ use anyhow::Context;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use crate::experiment::{RunSummary, run_scenario_observed};
+use crate::nav::Behaviour;
 use crate::nav::{Controllers, Method};
 use crate::scenario::Scenario;
-use crate::sim::{Behaviour, SONAR_COUNT, Simulation};
+use crate::sim::{SONAR_COUNT, Simulation};
 
 /// Arguments of `fuzzynav run`.
 #[derive(Debug, clap::Args)]
@@ -221,13 +222,13 @@ pub fn write_trace(sim: &Simulation, path: &Path) -> anyhow::Result<()> {
         }
         record.extend(row.ranges.iter().map(|d| d.to_string()));
         record.push(
-            row.behaviour
-                .map_or(String::new(), |b| b.abbreviation().to_string()),
+            row.mode
+                .map_or(String::new(), |m| m.abbreviation().to_string()),
         );
-        record.push(row.behaviour_value.map_or(String::new(), |v| v.to_string()));
+        record.push(row.mode_value.map_or(String::new(), |v| v.to_string()));
         record.push(row.current_target.x.to_string());
         record.push(row.current_target.y.to_string());
-        record.push(row.virtual_obstacles.to_string());
+        record.push(row.active_polylines.to_string());
         writer.write_record(&record)?;
     }
     writer.flush()?;

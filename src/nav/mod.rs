@@ -14,7 +14,8 @@ use serde::{Deserialize, Serialize};
 
 pub use baseline::BaselineNavigator;
 pub use controllers::{BindError, ControllerKind, Controllers};
-pub use proposed::ProposedNavigator;
+pub use perception::Perception;
+pub use proposed::{Behaviour, ProposedNavigator};
 
 use crate::sim::Navigator;
 

@@ -1,10 +1,72 @@
 //! The controllers' inputs (paper Eq. 4–5), computed from the sonar readings and the pose with
 //! respect to the *current* target: the intermediate target G while the emergency situation
-//! preventing behaviour is active, the final target otherwise.
+//! preventing behaviour is active, the final target otherwise. The readings are the
+//! simulation's; the sensing counts and group minima are the paper's, so they live here.
 
 use glam::DVec2;
 
-use crate::sim::{Perception, Pose, SonarReadings};
+use crate::sim::robot::wrap_angle;
+use crate::sim::{Pose, SONAR_COUNT, SonarReadings};
+
+/// The paper's perception (Eq. 4–5) computed from one set of readings: which sensors sense an
+/// obstacle, the group counts and minima, and the target's bearing and distance.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Perception {
+    /// d_1..d_7 behind the counts and minima: which side is open is something only the
+    /// individual readings tell.
+    pub ranges: [f64; SONAR_COUNT],
+    /// Sensor i senses an obstacle: d_i ≤ threshold.
+    pub senses: [bool; SONAR_COUNT],
+    /// n_L: sensing sensors among 1–3 (indices 0..=2).
+    pub n_left: usize,
+    /// n_F: sensing sensors among 3–5 (indices 2..=4).
+    pub n_front: usize,
+    /// n_R: sensing sensors among 5–7 (indices 4..=6).
+    pub n_right: usize,
+    /// d_L: minimum reading of sensors 1–3 (m).
+    pub d_left: f64,
+    /// d_F: minimum reading of sensors 3–5 (m).
+    pub d_front: f64,
+    /// d_R: minimum reading of sensors 5–7 (m).
+    pub d_right: f64,
+    /// φ_t = α − θ, the target's bearing relative to the heading, wrapped to (−π, π] (rad).
+    pub phi_target: f64,
+    /// d_T, distance from P to the target (m).
+    pub d_target: f64,
+}
+
+impl Perception {
+    /// The same perception with `senses` replaced (e.g. held by a hysteresis band) and the
+    /// counts n_L, n_F, n_R recomputed from them.
+    pub fn with_senses(mut self, senses: [bool; SONAR_COUNT]) -> Self {
+        let count = |first: usize, last: usize| senses[first..=last].iter().filter(|s| **s).count();
+        self.senses = senses;
+        self.n_left = count(0, 2);
+        self.n_front = count(2, 4);
+        self.n_right = count(4, 6);
+        self
+    }
+
+    /// Computes Eq. (4)–(5); `threshold` is d_th or whatever cap the method applies
+    /// (e.g. min(d_th, d_it)).
+    pub fn new(readings: &SonarReadings, threshold: f64, pose: Pose, target: DVec2) -> Self {
+        let to_target = target - pose.position;
+        let bearing = to_target.y.atan2(to_target.x);
+        Self {
+            ranges: readings.ranges,
+            senses: [false; SONAR_COUNT],
+            n_left: 0,
+            n_front: 0,
+            n_right: 0,
+            d_left: readings.min_of(0, 2),
+            d_front: readings.min_of(2, 4),
+            d_right: readings.min_of(4, 6),
+            phi_target: wrap_angle(bearing - pose.heading),
+            d_target: to_target.length(),
+        }
+        .with_senses(readings.ranges.map(|d| d <= threshold))
+    }
+}
 
 /// The cap of paper-spec §2: a sensor senses an obstacle when its reading is at most
 /// min(d_th, d_it), so obstacles beyond the current target do not count.
@@ -160,5 +222,28 @@ mod tests {
         let readings = SonarReadings::new([0.95; 7]);
         let p = perceive_with_hysteresis(&readings, pose, DVec2::new(0.8, 0.0), 1.1, &held, 0.1);
         assert_eq!((p.n_left, p.n_front, p.n_right), (0, 0, 0));
+    }
+
+    #[test]
+    fn perception_groups_share_sensors_3_and_5() {
+        let readings = SonarReadings::new([0.5, 0.9, 2.0, 3.0, 1.1, 3.0, 0.4]);
+        let pose = Pose::new(DVec2::new(1.0, 1.0), 0.5 * std::f64::consts::PI);
+        let p = Perception::new(&readings, 1.2, pose, DVec2::new(2.0, 1.0));
+        assert_eq!(p.senses, [true, true, false, false, true, false, true]);
+        assert_eq!((p.n_left, p.n_front, p.n_right), (2, 1, 2));
+        assert_eq!((p.d_left, p.d_front, p.d_right), (0.5, 1.1, 0.4));
+        assert!(
+            (p.phi_target + 0.5 * std::f64::consts::PI).abs() < 1e-12,
+            "target to the right: {}",
+            p.phi_target
+        );
+        assert!((p.d_target - 1.0).abs() < 1e-12);
+        let behind = Perception::new(
+            &readings,
+            1.2,
+            Pose::new(DVec2::ZERO, 0.0),
+            DVec2::new(-1.0, 0.0),
+        );
+        assert_eq!(behind.phi_target, std::f64::consts::PI);
     }
 }

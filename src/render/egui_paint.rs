@@ -13,7 +13,7 @@ use super::palette::{self, Rgba};
 use super::scene;
 use super::trail::TrailSimplifier;
 use super::view::SceneView;
-use crate::sim::{Behaviour, TraceRow};
+use crate::sim::{Mode, TraceRow};
 
 /// Paints `view` through `camera` (in the painter's screen units, egui points) in the
 /// renderer's layer order: world, trails, cones, overlay, robot and targets. The caller
@@ -27,10 +27,10 @@ pub fn paint_scene(painter: &egui::Painter, view: &SceneView<'_>, camera: &Camer
             &mut mesh,
             ghost.trail,
             (width * 0.8).max(1.0),
-            palette::ghost_behaviour_color,
+            palette::ghost_mode_color,
         );
     }
-    add_trail(&mut mesh, view.trail, width, palette::behaviour_color);
+    add_trail(&mut mesh, view.trail, width, palette::mode_color);
     scene::build_cones(&mut mesh, view);
     scene::build_overlay(&mut mesh, view);
     scene::build_top(&mut mesh, view);
@@ -38,20 +38,15 @@ pub fn paint_scene(painter: &egui::Painter, view: &SceneView<'_>, camera: &Camer
 }
 
 /// The trail as the renderer draws it: simplified into segments, each a quad.
-fn add_trail(
-    mesh: &mut Mesh,
-    trail: &[TraceRow],
-    width_px: f32,
-    color: fn(Option<Behaviour>) -> Rgba,
-) {
+fn add_trail(mesh: &mut Mesh, trail: &[TraceRow], width_px: f32, color: fn(Option<Mode>) -> Rgba) {
     let mut simplifier = TrailSimplifier::new();
     let mut segments = Vec::new();
     for row in trail {
-        simplifier.push(row.pose.position, row.behaviour, &mut segments);
+        simplifier.push(row.pose.position, row.mode, &mut segments);
     }
     segments.extend(simplifier.tail());
     for segment in segments {
-        mesh.push_trail_segment(segment.from, segment.to, width_px, color(segment.behaviour));
+        mesh.push_trail_segment(segment.from, segment.to, width_px, color(segment.mode));
     }
 }
 

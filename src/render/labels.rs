@@ -10,7 +10,7 @@ use glam::DVec2;
 use super::SceneView;
 use super::camera::Camera;
 use super::palette::{self, Rgba};
-use crate::sim::Behaviour;
+use crate::nav::Behaviour;
 
 /// Height of the legend strip at the bottom of the viewport (px); the default camera keeps the
 /// arena clear of it.
@@ -231,7 +231,7 @@ fn legend_entries(view: &SceneView<'_>) -> Vec<(Swatch, &'static str)> {
         .iter()
         .map(|b| {
             (
-                Swatch::Line(palette::behaviour_color(Some(*b))),
+                Swatch::Line(palette::mode_color(Some(b.mode()))),
                 b.abbreviation(),
             )
         })
@@ -251,7 +251,7 @@ fn legend_entries(view: &SceneView<'_>) -> Vec<(Swatch, &'static str)> {
     }
     if view.ghost.is_some() {
         entries.push((
-            Swatch::Line(palette::ghost_behaviour_color(None)),
+            Swatch::Line(palette::ghost_mode_color(None)),
             "baseline (faded)",
         ));
     }

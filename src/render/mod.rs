@@ -7,8 +7,8 @@
 //! Layers, in draw order (one draw call each, whatever the obstacle count): the static world
 //! (floor, grid, obstacles, arena walls; re-uploaded only when its content key changes), the
 //! compare-mode ghost trail and the trail (append-only GPU buffers), the sonar cones, the
-//! navigator overlay (virtual obstacles, intermediate targets; keyed by content), the robot and
-//! targets, then text with egui.
+//! navigator overlay (its polylines and markers: virtual obstacles, intermediate targets; keyed
+//! by content), the robot and targets, then text with egui.
 //!
 //! In a window (the surface is just another target):
 //! ```ignore

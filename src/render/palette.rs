@@ -2,7 +2,8 @@
 //! agree. Colours are sRGB bytes with straight (not premultiplied) alpha; the shader converts
 //! them to linear light before blending.
 
-use crate::sim::Behaviour;
+use crate::nav::Behaviour;
+use crate::sim::Mode;
 
 /// An sRGB colour with straight alpha, as stored in vertices.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, bytemuck::Pod, bytemuck::Zeroable)]
@@ -95,24 +96,25 @@ pub const ROBOT_FILL: Rgba = Rgba::hex(0xffffff);
 /// Robot outline, heading mark and wheels.
 pub const ROBOT_INK: Rgba = Rgba::hex(0x1d2127);
 /// Trail points recorded without a behaviour (methods without behaviours).
-pub const TRAIL_NO_BEHAVIOUR: Rgba = Rgba::hex(0x5b6570);
+pub const TRAIL_NO_MODE: Rgba = Rgba::hex(0x5b6570);
 /// How far the compare-mode ghost is faded towards the floor colour.
 pub const GHOST_FADE: f32 = 0.6;
 /// Text on the floor (grid labels, names).
 pub const LABEL_TEXT: Rgba = Rgba::hex(0x30353c);
 
-/// The trail colour of one behaviour: TR blue, WF green, OA orange, ESP red.
-pub fn behaviour_color(behaviour: Option<Behaviour>) -> Rgba {
-    match behaviour {
+/// The trail colour of one recorded mode: the proposed method's behaviours TR blue, WF green,
+/// OA orange, ESP red; no mode (or a mode that is not a behaviour) grey.
+pub fn mode_color(mode: Option<Mode>) -> Rgba {
+    match Behaviour::from_mode(mode) {
         Some(Behaviour::TargetReaching) => Rgba::hex(0x1f6fd1),
         Some(Behaviour::WallFollowing) => Rgba::hex(0x23a34a),
         Some(Behaviour::ObstacleAvoiding) => Rgba::hex(0xf08c00),
         Some(Behaviour::EmergencyPreventing) => Rgba::hex(0xe0242b),
-        None => TRAIL_NO_BEHAVIOUR,
+        None => TRAIL_NO_MODE,
     }
 }
 
 /// The colour of a trail point of the compare-mode ghost (the baseline run drawn faded).
-pub fn ghost_behaviour_color(behaviour: Option<Behaviour>) -> Rgba {
-    behaviour_color(behaviour).mix(FLOOR, GHOST_FADE)
+pub fn ghost_mode_color(mode: Option<Mode>) -> Rgba {
+    mode_color(mode).mix(FLOOR, GHOST_FADE)
 }

@@ -11,7 +11,7 @@ use super::pipeline::{Globals, GrowableBuffer, ScenePipeline};
 use super::scene;
 use super::trail::{TrailSegment, TrailSimplifier};
 use super::view::SceneView;
-use crate::sim::{Behaviour, TraceRow};
+use crate::sim::{Mode, TraceRow};
 
 /// What one frame cost, so "upload proportional to what changed" can be checked and shown.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -197,7 +197,7 @@ impl TrailLayer {
         encoder: &mut wgpu::CommandEncoder,
         trail: &[TraceRow],
         width_px: f32,
-        color: fn(Option<Behaviour>) -> Rgba,
+        color: fn(Option<Mode>) -> Rgba,
     ) -> (u64, u64) {
         if !self.continues(trail) {
             self.reset();
@@ -205,7 +205,7 @@ impl TrailLayer {
         self.finished.clear();
         for row in &trail[self.rows_done..] {
             self.simplifier
-                .push(row.pose.position, row.behaviour, &mut self.finished);
+                .push(row.pose.position, row.mode, &mut self.finished);
         }
         self.rows_done = trail.len();
         self.first_row = trail.first().map(|r| r.pose.position);
@@ -218,7 +218,7 @@ impl TrailLayer {
                 segment.from,
                 segment.to,
                 width_px,
-                color(segment.behaviour),
+                color(segment.mode),
                 base,
             ) {
                 self.new_vertices.extend_from_slice(&v);
@@ -243,9 +243,9 @@ impl TrailLayer {
     }
 
     /// Adds the open tail (last finished point to the newest point) to a per-frame mesh.
-    fn add_tail(&self, mesh: &mut Mesh, width_px: f32, color: fn(Option<Behaviour>) -> Rgba) {
+    fn add_tail(&self, mesh: &mut Mesh, width_px: f32, color: fn(Option<Mode>) -> Rgba) {
         if let Some(tail) = self.simplifier.tail() {
-            mesh.push_trail_segment(tail.from, tail.to, width_px, color(tail.behaviour));
+            mesh.push_trail_segment(tail.from, tail.to, width_px, color(tail.mode));
         }
     }
 }
@@ -481,7 +481,7 @@ impl SceneRenderer {
             encoder,
             view.trail,
             width,
-            palette::behaviour_color,
+            palette::mode_color,
         );
         stats.bytes_uploaded += bytes;
         stats.trail_segments = self.trail.segments;
@@ -493,7 +493,7 @@ impl SceneRenderer {
             encoder,
             ghost_trail,
             ghost_width(width),
-            palette::ghost_behaviour_color,
+            palette::ghost_mode_color,
         );
         stats.bytes_uploaded += bytes;
     }
@@ -512,10 +512,10 @@ impl SceneRenderer {
         self.ghost_trail.add_tail(
             &mut self.scratch,
             ghost_width(width),
-            palette::ghost_behaviour_color,
+            palette::ghost_mode_color,
         );
         self.trail
-            .add_tail(&mut self.scratch, width, palette::behaviour_color);
+            .add_tail(&mut self.scratch, width, palette::mode_color);
         scene::build_cones(&mut self.scratch, view);
         self.top_scratch.clear();
         scene::build_top(&mut self.top_scratch, view);

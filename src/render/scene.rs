@@ -131,16 +131,16 @@ pub fn build_world(mesh: &mut Mesh, view: &SceneView<'_>) {
     }
 }
 
-/// A content key of the navigator overlay (virtual obstacles, intermediate targets).
+/// A content key of the navigator overlay (polylines, markers).
 pub fn overlay_key(view: &SceneView<'_>) -> u64 {
     let mut hasher = std::hash::DefaultHasher::new();
     let overlay = view.overlay;
-    overlay.intermediate_targets.len().hash(&mut hasher);
-    for g in &overlay.intermediate_targets {
+    overlay.markers.len().hash(&mut hasher);
+    for g in &overlay.markers {
         hash_vec(&mut hasher, *g);
     }
-    overlay.virtual_obstacles.len().hash(&mut hasher);
-    for vo in &overlay.virtual_obstacles {
+    overlay.polylines.len().hash(&mut hasher);
+    for vo in &overlay.polylines {
         vo.active.hash(&mut hasher);
         vo.points.len().hash(&mut hasher);
         for p in &vo.points {
@@ -159,10 +159,11 @@ fn diamond_px(radius: f64) -> [DVec2; 4] {
     ]
 }
 
-/// Virtual obstacles (dashed purple, thinner and faded while pending) and intermediate targets
-/// (purple diamonds): clearly not real obstacles.
+/// The overlay's polylines, the proposed method's virtual obstacles (dashed purple, thinner and
+/// faded while pending), and its markers, the intermediate targets (purple diamonds): clearly
+/// not real obstacles.
 pub fn build_overlay(mesh: &mut Mesh, view: &SceneView<'_>) {
-    for vo in &view.overlay.virtual_obstacles {
+    for vo in &view.overlay.polylines {
         let (stroke, end_color) = if vo.active {
             (
                 Stroke::dashed(VIRTUAL_OBSTACLE_PX.0, palette::VIRTUAL_OBSTACLE),
@@ -179,7 +180,7 @@ pub fn build_overlay(mesh: &mut Mesh, view: &SceneView<'_>) {
             mesh.marker_disc(*p, stroke.width_px * 0.9, end_color);
         }
     }
-    for g in &view.overlay.intermediate_targets {
+    for g in &view.overlay.markers {
         mesh.marker_fill(*g, &diamond_px(8.0), Rgba::hex(0xffffff));
         mesh.marker_fill(*g, &diamond_px(6.5), palette::INTERMEDIATE_TARGET);
     }
@@ -279,7 +280,7 @@ pub fn build_top(mesh: &mut Mesh, view: &SceneView<'_>) {
     }
     if let Some(ghost) = &view.ghost {
         let ink = palette::ROBOT_INK.mix(palette::FLOOR, palette::GHOST_FADE);
-        let heading = palette::ghost_behaviour_color(ghost.trail.last().and_then(|r| r.behaviour));
+        let heading = palette::ghost_mode_color(ghost.trail.last().and_then(|r| r.mode));
         robot_shapes(
             mesh,
             &ghost.pose,
@@ -289,7 +290,7 @@ pub fn build_top(mesh: &mut Mesh, view: &SceneView<'_>) {
             heading,
         );
     }
-    let heading = palette::behaviour_color(view.current_behaviour());
+    let heading = palette::mode_color(view.current_mode());
     robot_shapes(
         mesh,
         &view.pose,

@@ -1,6 +1,6 @@
 //! Incremental simplification of the trail: consecutive trace points are merged into one
 //! segment while every merged point stays within [`TRAIL_TOLERANCE_M`] of the segment and the
-//! behaviour does not change. A run at 0.01 s steps records a point every few millimetres; most
+//! mode does not change. A run at 0.01 s steps records a point every few millimetres; most
 //! of them add nothing visible, and each drawn segment costs rasterizer time (a lot of it on a
 //! software rasterizer with MSAA).
 //!
@@ -10,7 +10,7 @@
 
 use glam::DVec2;
 
-use crate::sim::Behaviour;
+use crate::sim::Mode;
 use crate::sim::geometry::point_segment_distance;
 
 /// Largest distance of a merged trace point from its drawn segment (m): 1 mm, under a pixel
@@ -21,12 +21,12 @@ pub const TRAIL_MAX_SEGMENT_M: f64 = 0.5;
 /// Most points held in the open run, which bounds the work per appended point.
 const MAX_OPEN_POINTS: usize = 256;
 
-/// One finished segment of the trail, coloured by the behaviour at its end.
+/// One finished segment of the trail, coloured by the mode at its end.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TrailSegment {
     pub from: DVec2,
     pub to: DVec2,
-    pub behaviour: Option<Behaviour>,
+    pub mode: Option<Mode>,
 }
 
 /// The append-only simplifier state.
@@ -34,9 +34,9 @@ pub struct TrailSegment {
 pub struct TrailSimplifier {
     /// The last finished point (start of the open run).
     anchor: Option<DVec2>,
-    /// Points after the anchor not yet part of a finished segment; all share `open_behaviour`.
+    /// Points after the anchor not yet part of a finished segment; all share `open_mode`.
     open: Vec<DVec2>,
-    open_behaviour: Option<Behaviour>,
+    open_mode: Option<Mode>,
 }
 
 impl TrailSimplifier {
@@ -51,7 +51,7 @@ impl TrailSimplifier {
             out.push(TrailSegment {
                 from: anchor,
                 to: last,
-                behaviour: self.open_behaviour,
+                mode: self.open_mode,
             });
             self.anchor = Some(last);
             self.open.clear();
@@ -59,17 +59,12 @@ impl TrailSimplifier {
     }
 
     /// Appends one trace point; pushes any segments it finishes onto `out`.
-    pub fn push(
-        &mut self,
-        point: DVec2,
-        behaviour: Option<Behaviour>,
-        out: &mut Vec<TrailSegment>,
-    ) {
+    pub fn push(&mut self, point: DVec2, mode: Option<Mode>, out: &mut Vec<TrailSegment>) {
         let Some(anchor) = self.anchor else {
             self.anchor = Some(point);
             return;
         };
-        if !self.open.is_empty() && behaviour != self.open_behaviour {
+        if !self.open.is_empty() && mode != self.open_mode {
             self.finish(out);
         }
         let anchor = self.anchor.unwrap_or(anchor);
@@ -91,13 +86,13 @@ impl TrailSimplifier {
             out.push(TrailSegment {
                 from: self.anchor.unwrap_or(point),
                 to: point,
-                behaviour,
+                mode,
             });
             self.anchor = Some(point);
             return;
         }
         self.open.push(point);
-        self.open_behaviour = behaviour;
+        self.open_mode = mode;
     }
 
     /// The open run as one segment (anchor to newest point), drawn each frame until finished.
@@ -105,7 +100,7 @@ impl TrailSimplifier {
         Some(TrailSegment {
             from: self.anchor?,
             to: *self.open.last()?,
-            behaviour: self.open_behaviour,
+            mode: self.open_mode,
         })
     }
 }
@@ -114,7 +109,11 @@ impl TrailSimplifier {
 mod tests {
     use super::*;
 
-    fn run(points: &[(DVec2, Option<Behaviour>)]) -> (Vec<TrailSegment>, Option<TrailSegment>) {
+    /// Two labels of some navigator; the simplifier only compares them.
+    const FIRST: Mode = Mode::new(0, "A");
+    const SECOND: Mode = Mode::new(1, "B");
+
+    fn run(points: &[(DVec2, Option<Mode>)]) -> (Vec<TrailSegment>, Option<TrailSegment>) {
         let mut simplifier = TrailSimplifier::new();
         let mut out = Vec::new();
         for (p, b) in points {
@@ -126,12 +125,7 @@ mod tests {
     #[test]
     fn a_straight_line_becomes_few_segments_and_every_point_stays_close() {
         let points: Vec<_> = (0..1000)
-            .map(|k| {
-                (
-                    DVec2::new(k as f64 * 0.005, 1.0),
-                    Some(Behaviour::TargetReaching),
-                )
-            })
+            .map(|k| (DVec2::new(k as f64 * 0.005, 1.0), Some(FIRST)))
             .collect();
         let (segments, tail) = run(&points);
         // 5 m in segments of at most 0.5 m.
@@ -139,7 +133,7 @@ mod tests {
         let tail = tail.unwrap_or(TrailSegment {
             from: DVec2::ZERO,
             to: DVec2::ZERO,
-            behaviour: None,
+            mode: None,
         });
         assert!(
             (tail.to - DVec2::new(4.995, 1.0)).length() < 1e-12,
@@ -174,27 +168,14 @@ mod tests {
     }
 
     #[test]
-    fn a_behaviour_change_starts_a_new_segment_in_the_new_colour() {
+    fn a_mode_change_starts_a_new_segment_in_the_new_colour() {
         let mut points: Vec<_> = (0..10)
-            .map(|k| {
-                (
-                    DVec2::new(k as f64 * 0.01, 0.0),
-                    Some(Behaviour::TargetReaching),
-                )
-            })
+            .map(|k| (DVec2::new(k as f64 * 0.01, 0.0), Some(FIRST)))
             .collect();
-        points.extend((10..20).map(|k| {
-            (
-                DVec2::new(k as f64 * 0.01, 0.0),
-                Some(Behaviour::EmergencyPreventing),
-            )
-        }));
+        points.extend((10..20).map(|k| (DVec2::new(k as f64 * 0.01, 0.0), Some(SECOND))));
         let (segments, tail) = run(&points);
         assert_eq!(segments.len(), 1);
-        assert_eq!(segments[0].behaviour, Some(Behaviour::TargetReaching));
-        assert_eq!(
-            tail.map(|t| t.behaviour),
-            Some(Some(Behaviour::EmergencyPreventing))
-        );
+        assert_eq!(segments[0].mode, Some(FIRST));
+        assert_eq!(tail.map(|t| t.mode), Some(Some(SECOND)));
     }
 }

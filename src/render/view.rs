@@ -4,7 +4,7 @@
 use glam::DVec2;
 
 use crate::sim::{
-    Arena, Behaviour, NavOverlay, Obstacle, Pose, RobotParams, SONAR_COUNT, SonarParams, TraceRow,
+    Arena, Mode, NavOverlay, Obstacle, Pose, RobotParams, SONAR_COUNT, SonarParams, TraceRow,
     WheelSpeeds,
 };
 
@@ -57,11 +57,11 @@ pub struct SceneView<'a> {
     pub sonar: SonarParams,
     /// The current sonar readings d_1..d_7 (m); `None` draws no cones (e.g. before the first step).
     pub ranges: Option<[f64; SONAR_COUNT]>,
-    /// The trail: one row per step; position and behaviour are used.
+    /// The trail: one row per step; position and mode are used.
     pub trail: &'a [TraceRow],
     /// The final target T.
     pub target: DVec2,
-    /// The navigator's memory: intermediate targets and virtual obstacles.
+    /// The navigator's memory as display primitives (markers, polylines).
     pub overlay: &'a NavOverlay,
     pub ghost: Option<GhostView<'a>>,
     pub options: &'a RenderOptions,
@@ -100,20 +100,20 @@ impl<'a> SceneView<'a> {
         }
     }
 
-    /// The behaviour at the end of the trail, used to colour the robot's heading mark.
-    pub fn current_behaviour(&self) -> Option<Behaviour> {
-        self.trail.last().and_then(|row| row.behaviour)
+    /// The mode at the end of the trail, used to colour the robot's heading mark.
+    pub fn current_mode(&self) -> Option<Mode> {
+        self.trail.last().and_then(|row| row.mode)
     }
 }
 
-/// Trace rows with only a position and a behaviour set, for hand-made scenes (tests, benches,
+/// Trace rows with only a position and a mode set, for hand-made scenes (tests, benches,
 /// previews). Headings follow the direction of travel.
-pub fn trail_from_points(points: &[(DVec2, Option<Behaviour>)]) -> Vec<TraceRow> {
+pub fn trail_from_points(points: &[(DVec2, Option<Mode>)]) -> Vec<TraceRow> {
     let mut heading = 0.0;
     points
         .iter()
         .enumerate()
-        .map(|(i, (position, behaviour))| {
+        .map(|(i, (position, mode))| {
             if let Some((next, _)) = points.get(i + 1) {
                 let along = *next - *position;
                 if along.length_squared() > 0.0 {
@@ -130,10 +130,10 @@ pub fn trail_from_points(points: &[(DVec2, Option<Behaviour>)]) -> Vec<TraceRow>
                 linear: 0.0,
                 angular: 0.0,
                 ranges: [0.0; SONAR_COUNT],
-                behaviour: *behaviour,
-                behaviour_value: None,
+                mode: *mode,
+                mode_value: None,
                 current_target: DVec2::ZERO,
-                virtual_obstacles: 0,
+                active_polylines: 0,
             }
         })
         .collect()

@@ -1,6 +1,6 @@
 //! The paper's metrics (Lt, Dc, Ro, N) and the outcome of a run.
 
-use super::navigator::Behaviour;
+use super::mode::{MAX_MODES, Mode};
 
 /// Why a run stopped without reaching the target in time.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -41,8 +41,9 @@ pub struct Metrics {
     pub total_turning: f64,
     /// Smallest distance between the body disc's edge and any real obstacle (m).
     pub min_clearance: f64,
-    /// Seconds spent in each behaviour, indexed by [`Behaviour::index`].
-    pub time_per_behaviour: [f64; 4],
+    /// Seconds spent in each of the navigator's modes, indexed by [`Mode::index`] (steps
+    /// without a mode count nowhere).
+    pub time_per_mode: [f64; MAX_MODES],
 }
 
 impl Metrics {
@@ -64,9 +65,9 @@ impl Metrics {
         }
     }
 
-    /// Time spent in one behaviour (s).
-    pub fn time_in(&self, behaviour: Behaviour) -> f64 {
-        self.time_per_behaviour[behaviour.index()]
+    /// Time spent in one mode (s).
+    pub fn time_in(&self, mode: Mode) -> f64 {
+        self.time_per_mode[mode.index()]
     }
 }
 
@@ -83,8 +84,8 @@ pub struct StepSample {
     pub displacement: f64,
     /// Clearance of the body disc after the step (m).
     pub clearance: f64,
-    /// The behaviour the navigator reported, if any, to attribute the time to.
-    pub behaviour: Option<Behaviour>,
+    /// The mode the navigator reported, if any, to attribute the time to.
+    pub mode: Option<Mode>,
 }
 
 impl Metrics {
@@ -97,7 +98,7 @@ impl Metrics {
     }
 
     /// Adds one step: N += 1, Lt += |v|·duration, path += displacement, Σ|w|·duration,
-    /// Dc = N·τ (`dt`, so it does not drift with summation), clearance minimum and behaviour time.
+    /// Dc = N·τ (`dt`, so it does not drift with summation), clearance minimum and time in the mode.
     pub fn record_step(&mut self, sample: &StepSample, dt: f64) {
         debug_assert!(sample.linear.is_finite() && sample.angular.is_finite());
         self.steps += 1;
@@ -106,8 +107,8 @@ impl Metrics {
         self.total_turning += sample.angular.abs() * sample.duration;
         self.course_duration = self.steps as f64 * dt;
         self.min_clearance = self.min_clearance.min(sample.clearance);
-        if let Some(behaviour) = sample.behaviour {
-            self.time_per_behaviour[behaviour.index()] += sample.duration;
+        if let Some(mode) = sample.mode {
+            self.time_per_mode[mode.index()] += sample.duration;
         }
     }
 }

@@ -1,6 +1,7 @@
 //! The world and the body: obstacles as parry2d shapes, the differential-drive robot, the sonar
-//! ring, collisions, the fixed-step clock and the metrics. Knows nothing of fuzzy logic; the
-//! navigation method plugs in through [`Navigator`].
+//! ring, collisions, the fixed-step clock and the metrics. Knows nothing of fuzzy logic nor of
+//! any method's notions; the navigation method plugs in through [`Navigator`] and reports an
+//! opaque [`Mode`] and neutral display primitives ([`NavOverlay`]).
 //!
 //! ```
 //! use fuzzynav::sim::{Outcome, Simulation, SimulationConfig};
@@ -17,6 +18,7 @@
 
 pub mod geometry;
 pub mod metrics;
+pub mod mode;
 pub mod navigator;
 pub mod reference;
 pub mod robot;
@@ -26,10 +28,11 @@ pub mod world;
 
 pub use glam::DVec2;
 pub use metrics::{Metrics, Outcome, StepSample, TimeoutReason};
-pub use navigator::{Behaviour, Decision, NavInput, NavOverlay, Navigator, VirtualObstacle};
+pub use mode::{MAX_MODES, Mode};
+pub use navigator::{Decision, NavInput, NavOverlay, Navigator, OverlayPolyline};
 pub use robot::{BodyVelocity, Pose, Robot, RobotParams, WheelSpeeds, integrate_pose, wrap_angle};
 pub use simulation::{
     ConfigError, LOOP_MIN_PROGRESS, Simulation, SimulationConfig, StepStatus, TraceRow,
 };
-pub use sonar::{Cone, ConeHit, Perception, SONAR_COUNT, SonarParams, SonarReadings, SonarRing};
+pub use sonar::{Cone, ConeHit, SONAR_COUNT, SonarParams, SonarReadings, SonarRing};
 pub use world::{Arena, BodyHit, Obstacle, ObstacleShape, ShapeError, World};

@@ -1,50 +1,15 @@
 //! The seam between the simulation and a navigation method: the simulation senses and
-//! integrates, the navigator decides. The navigator owns its memory (virtual obstacles,
-//! intermediate targets); the simulation only records what it reports.
+//! integrates, the navigator decides. The navigator owns its memory and its vocabulary; what
+//! crosses the seam is neutral: wheel speeds, an opaque [`Mode`] label with an optional scalar,
+//! and display primitives ([`NavOverlay`]: a point, markers, polylines). The simulation records
+//! them without knowing what they mean; `nav/` says what they mean for each method.
 
 use glam::DVec2;
 
+use super::mode::Mode;
 use super::robot::{Pose, RobotParams, WheelSpeeds};
 use super::sonar::{SonarReadings, SonarRing};
 use super::world::World;
-
-/// The four reactive behaviours of the paper, as a label the trace and the renderer can use.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum Behaviour {
-    /// TR: head for the current target.
-    TargetReaching,
-    /// WF: keep a wall on one side.
-    WallFollowing,
-    /// OA: turn away from what is in front.
-    ObstacleAvoiding,
-    /// ESP: the robot is in a concave trap; the virtual obstacle algorithm is in charge.
-    EmergencyPreventing,
-}
-
-impl Behaviour {
-    /// All behaviours in severity order (the order of the B_v universe).
-    pub const ALL: [Behaviour; 4] = [
-        Behaviour::TargetReaching,
-        Behaviour::WallFollowing,
-        Behaviour::ObstacleAvoiding,
-        Behaviour::EmergencyPreventing,
-    ];
-
-    /// The paper's abbreviation (TR, WF, OA, ESP), used in tables, traces and legends.
-    pub fn abbreviation(self) -> &'static str {
-        match self {
-            Behaviour::TargetReaching => "TR",
-            Behaviour::WallFollowing => "WF",
-            Behaviour::ObstacleAvoiding => "OA",
-            Behaviour::EmergencyPreventing => "ESP",
-        }
-    }
-
-    /// Index into [`Behaviour::ALL`], for per-behaviour arrays.
-    pub fn index(self) -> usize {
-        self as usize
-    }
-}
 
 /// What a navigator sees at one step. Everything is borrowed from the simulation for the
 /// duration of `decide`.
@@ -69,34 +34,39 @@ pub struct NavInput<'a> {
     pub world: &'a World,
 }
 
-/// What a navigator decided at one step.
+/// What a navigator decided at one step: the speeds the simulation acts on, plus a label and a
+/// scalar it only records (metrics, trace), so methods can explain themselves without the
+/// simulation learning their notions.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Decision {
     /// The wheel speeds to apply; clamped to the motor limit by the simulation.
     pub speeds: WheelSpeeds,
-    /// The dominant behaviour, if the method has behaviours.
-    pub behaviour: Option<Behaviour>,
-    /// The crisp behaviour value B_v on [0, 1], if the method has one.
-    pub behaviour_value: Option<f64>,
+    /// The mode the method was in, one of [`Navigator::modes`], if the method has modes.
+    pub mode: Option<Mode>,
+    /// A scalar the method reports with its mode (the proposed method's behaviour value B_v),
+    /// for the trace and plots; dropped by the simulation if not finite.
+    pub mode_value: Option<f64>,
 }
 
-/// What a navigator has built so far, for the trace, the renderer and the panels.
+/// What a navigator has built so far, as display primitives: the renderer, the figure and the
+/// panels draw these without knowing which method made them (the proposed method's
+/// intermediate targets are the markers, its virtual obstacles the polylines).
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct NavOverlay {
-    /// The target the robot steers to now, if it differs from the final target (G or a VT).
+    /// The point the robot steers to now, if it differs from the final target.
     pub current_target: Option<DVec2>,
-    /// Every intermediate target computed so far, oldest first.
-    pub intermediate_targets: Vec<DVec2>,
-    /// Virtual obstacles as open polylines, with whether each is active (sensed) yet.
-    pub virtual_obstacles: Vec<VirtualObstacle>,
+    /// Points the method marked so far (world frame, m), oldest first.
+    pub markers: Vec<DVec2>,
+    /// Open polylines the method built, each active (in use) or pending.
+    pub polylines: Vec<OverlayPolyline>,
 }
 
-/// One virtual obstacle: a polyline the virtual sonar senses like a wall (never collided with).
+/// One open polyline of an overlay; drawn solid when active, dashed while pending.
 #[derive(Debug, Clone, PartialEq)]
-pub struct VirtualObstacle {
-    /// The polyline's vertices in the world frame (m).
+pub struct OverlayPolyline {
+    /// The vertices in the world frame (m).
     pub points: Vec<DVec2>,
-    /// Whether the virtual sonar senses it yet (it is pending until the robot leaves the pocket).
+    /// Whether the method uses it yet (pending ones are shown so the user sees them coming).
     pub active: bool,
 }
 
@@ -106,9 +76,15 @@ pub trait Navigator: Send + std::any::Any {
     fn name(&self) -> &str;
     /// Decide the wheel speeds for this step. Must return finite speeds.
     fn decide(&mut self, input: &NavInput<'_>) -> Decision;
+    /// Every mode [`Decision::mode`] may carry, in index order, so tables and legends can list
+    /// them before any step; the simulation checks in debug builds that reported modes are
+    /// declared here. The default, no modes, suits methods that report none.
+    fn modes(&self) -> &'static [Mode] {
+        &[]
+    }
     /// The method's memory for display; cheap to call once per frame.
     fn overlay(&self) -> NavOverlay;
-    /// How many times the method has escaped a trap (ESP episodes, random VT perturbations).
+    /// How many times the method has escaped a trap (its own notion of an escape).
     fn escapes(&self) -> u32 {
         0
     }
@@ -118,13 +94,14 @@ pub trait Navigator: Send + std::any::Any {
         self.overlay().current_target
     }
     /// The concrete navigator, so the window can reach method-specific state (swap a tuned
-    /// controller in, read the virtual obstacle memory) without the simulation knowing it.
+    /// controller in, read its memory) without the simulation knowing it.
     fn as_any(&self) -> &dyn std::any::Any;
     /// Mutable access to the concrete navigator; see [`Navigator::as_any`].
     fn as_any_mut(&mut self) -> &mut dyn std::any::Any;
-    /// How many virtual obstacles the method has built, for the per-step trace. The default goes
-    /// through [`Navigator::overlay`]; override it when the overlay is costly to build.
-    fn virtual_obstacle_count(&self) -> u32 {
-        self.overlay().virtual_obstacles.len() as u32
+    /// How many of the overlay's polylines are active, for the per-step trace (the proposed
+    /// method's virtual obstacles). The default goes through [`Navigator::overlay`]; override it
+    /// when the overlay is costly to build.
+    fn active_polyline_count(&self) -> u32 {
+        self.overlay().polylines.iter().filter(|p| p.active).count() as u32
     }
 }

@@ -3,8 +3,7 @@
 //! It is a fixture, not the product; it avoids nothing and gets stuck behind obstacles.
 
 use super::navigator::{Decision, NavInput, NavOverlay, Navigator};
-use super::robot::BodyVelocity;
-use super::sonar::Perception;
+use super::robot::{BodyVelocity, wrap_angle};
 
 /// Go to the goal: w = gain·φ_t, v = v_max·max(0, cos φ_t)·slowdown(d_F).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -42,25 +41,24 @@ impl Navigator for GoToGoal {
     }
 
     fn decide(&mut self, input: &NavInput<'_>) -> Decision {
-        let perception = Perception::new(
-            input.readings,
-            input.sonar.params().detection_threshold,
-            input.pose,
-            input.target,
-        );
+        // φ_t, the target's bearing relative to the heading, and d_F, the front group's minimum
+        // (sensors 3–5).
+        let to_target = input.target - input.pose.position;
+        let phi_target = wrap_angle(to_target.y.atan2(to_target.x) - input.pose.heading);
+        let d_front = input.readings.min_of(2, 4);
         let robot = input.robot;
         let span = (self.slowdown_distance - self.stop_distance).max(1e-6);
-        let slowdown = ((perception.d_front - self.stop_distance) / span).clamp(0.0, 1.0);
-        let linear = robot.max_linear_speed() * perception.phi_target.cos().max(0.0) * slowdown;
+        let slowdown = ((d_front - self.stop_distance) / span).clamp(0.0, 1.0);
+        let linear = robot.max_linear_speed() * phi_target.cos().max(0.0) * slowdown;
         let max_turn = robot.max_angular_speed();
-        let angular = (self.heading_gain * perception.phi_target).clamp(-max_turn, max_turn);
+        let angular = (self.heading_gain * phi_target).clamp(-max_turn, max_turn);
         let speeds = BodyVelocity { linear, angular }
             .wheels_from_body(robot)
             .scaled_to_limit(robot.max_wheel_speed);
         Decision {
             speeds,
-            behaviour: None,
-            behaviour_value: None,
+            mode: None,
+            mode_value: None,
         }
     }
 

@@ -17,7 +17,8 @@ use rand::SeedableRng;
 use rand_pcg::Pcg64Mcg;
 
 use super::metrics::{Metrics, Outcome, StepSample, TimeoutReason};
-use super::navigator::{Behaviour, Decision, NavInput, NavOverlay, Navigator};
+use super::mode::Mode;
+use super::navigator::{Decision, NavInput, NavOverlay, Navigator};
 use super::robot::{BodyVelocity, Pose, Robot, RobotParams, WheelSpeeds, integrate_pose};
 use super::sonar::{SONAR_COUNT, SonarParams, SonarReadings, SonarRing};
 use super::world::{Arena, Obstacle, ShapeError, World};
@@ -188,14 +189,14 @@ pub struct TraceRow {
     pub angular: f64,
     /// The readings the decision was based on.
     pub ranges: [f64; SONAR_COUNT],
-    /// The dominant behaviour the navigator reported.
-    pub behaviour: Option<Behaviour>,
-    /// B_v the navigator reported (dropped if not finite).
-    pub behaviour_value: Option<f64>,
-    /// The target steered to at this step (the intermediate target G while ESP is active).
+    /// The mode the navigator reported.
+    pub mode: Option<Mode>,
+    /// The scalar the navigator reported with it (dropped if not finite).
+    pub mode_value: Option<f64>,
+    /// The point steered to at this step (the final target unless the navigator says otherwise).
     pub current_target: DVec2,
-    /// Virtual obstacles the navigator had built by this step.
-    pub virtual_obstacles: u32,
+    /// Active polylines in the navigator's overlay after this step.
+    pub active_polylines: u32,
 }
 
 /// What one call to `Simulation::step` did.
@@ -320,9 +321,17 @@ impl Simulation {
             self.non_finite_decisions += 1;
             decision.speeds = WheelSpeeds::ZERO;
         }
-        if decision.behaviour_value.is_some_and(|b| !b.is_finite()) {
-            decision.behaviour_value = None;
+        if decision.mode_value.is_some_and(|b| !b.is_finite()) {
+            decision.mode_value = None;
         }
+        debug_assert!(
+            decision
+                .mode
+                .is_none_or(|mode| self.navigator.modes().contains(&mode)),
+            "{} reported a mode it does not declare: {:?}",
+            self.navigator.name(),
+            decision.mode
+        );
         let applied = decision.speeds.clamped(self.config.robot.max_wheel_speed);
         let velocity = self.robot.body_velocity(applied);
         self.last_decision = Decision {
@@ -342,7 +351,7 @@ impl Simulation {
                 duration,
                 displacement: end_pose.position.distance(pose.position),
                 clearance: self.clearance,
-                behaviour: decision.behaviour,
+                mode: decision.mode,
             },
             dt,
         );
@@ -355,10 +364,10 @@ impl Simulation {
                 linear: velocity.linear,
                 angular: velocity.angular,
                 ranges: self.readings.ranges,
-                behaviour: decision.behaviour,
-                behaviour_value: decision.behaviour_value,
+                mode: decision.mode,
+                mode_value: decision.mode_value,
                 current_target: self.navigator.current_target().unwrap_or(target),
-                virtual_obstacles: self.navigator.virtual_obstacle_count(),
+                active_polylines: self.navigator.active_polyline_count(),
             });
         }
 

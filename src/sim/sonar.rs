@@ -567,66 +567,6 @@ impl SonarRing {
     }
 }
 
-/// The paper's perception (Eq. 4–5) computed from one set of readings: which sensors sense an
-/// obstacle, the group counts and minima, and the target's bearing and distance.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Perception {
-    /// d_1..d_7 behind the counts and minima: which side is open is something only the
-    /// individual readings tell.
-    pub ranges: [f64; SONAR_COUNT],
-    /// Sensor i senses an obstacle: d_i ≤ threshold.
-    pub senses: [bool; SONAR_COUNT],
-    /// n_L: sensing sensors among 1–3 (indices 0..=2).
-    pub n_left: usize,
-    /// n_F: sensing sensors among 3–5 (indices 2..=4).
-    pub n_front: usize,
-    /// n_R: sensing sensors among 5–7 (indices 4..=6).
-    pub n_right: usize,
-    /// d_L: minimum reading of sensors 1–3 (m).
-    pub d_left: f64,
-    /// d_F: minimum reading of sensors 3–5 (m).
-    pub d_front: f64,
-    /// d_R: minimum reading of sensors 5–7 (m).
-    pub d_right: f64,
-    /// φ_t = α − θ, the target's bearing relative to the heading, wrapped to (−π, π] (rad).
-    pub phi_target: f64,
-    /// d_T, distance from P to the target (m).
-    pub d_target: f64,
-}
-
-impl Perception {
-    /// The same perception with `senses` replaced (e.g. held by a hysteresis band) and the
-    /// counts n_L, n_F, n_R recomputed from them.
-    pub fn with_senses(mut self, senses: [bool; SONAR_COUNT]) -> Self {
-        let count = |first: usize, last: usize| senses[first..=last].iter().filter(|s| **s).count();
-        self.senses = senses;
-        self.n_left = count(0, 2);
-        self.n_front = count(2, 4);
-        self.n_right = count(4, 6);
-        self
-    }
-
-    /// Computes Eq. (4)–(5); `threshold` is d_th or whatever cap the method applies
-    /// (e.g. min(d_th, d_it)).
-    pub fn new(readings: &SonarReadings, threshold: f64, pose: Pose, target: DVec2) -> Self {
-        let to_target = target - pose.position;
-        let bearing = to_target.y.atan2(to_target.x);
-        Self {
-            ranges: readings.ranges,
-            senses: [false; SONAR_COUNT],
-            n_left: 0,
-            n_front: 0,
-            n_right: 0,
-            d_left: readings.min_of(0, 2),
-            d_front: readings.min_of(2, 4),
-            d_right: readings.min_of(4, 6),
-            phi_target: wrap_angle(bearing - pose.heading),
-            d_target: to_target.length(),
-        }
-        .with_senses(readings.ranges.map(|d| d <= threshold))
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -15,7 +15,7 @@ use crate::app::runner::Speed;
 use crate::app::state::{App, PendingAction};
 use crate::nav::Method;
 use crate::scenario::ObstacleSpec;
-use crate::sim::{Behaviour, Outcome, TimeoutReason};
+use crate::sim::{Mode, Outcome, TimeoutReason};
 
 const ERROR: Color32 = Color32::from_rgb(255, 110, 110);
 
@@ -509,8 +509,8 @@ pub fn status_ui(ui: &mut Ui, app: &mut App) {
         let sim = &app.runner.primary.sim;
         let behaviour = sim
             .last_decision()
-            .behaviour
-            .map(Behaviour::abbreviation)
+            .mode
+            .map(Mode::abbreviation)
             .unwrap_or("-");
         let outcome = match sim.outcome() {
             None if app.runner.playing => "running".to_owned(),

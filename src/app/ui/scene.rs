@@ -7,9 +7,10 @@ use egui::{Color32, Pos2, Rect, Sense, Shape, Stroke, StrokeKind, Ui, Vec2};
 use crate::app::editor::{self, Editor, Handle, Selection, Tool, shapes};
 use crate::app::scene_layer::{SceneImage, SceneRequest, scene_view, window_render_options};
 use crate::app::state::App;
+use crate::nav::Behaviour;
 use crate::render::Camera;
 use crate::scenario::{ObstacleSpec, Scenario};
-use crate::sim::{Behaviour, DVec2};
+use crate::sim::DVec2;
 
 /// Pick tolerance in screen points.
 const PICK_POINTS: f64 = 8.0;

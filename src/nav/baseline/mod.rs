@@ -10,9 +10,9 @@ use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64Mcg;
 
 use crate::nav::controllers::{BindError, BoundController, Controllers};
-use crate::nav::perception::perceive;
+use crate::nav::perception::{Perception, perceive};
 use crate::sim::robot::wrap_angle;
-use crate::sim::{BodyVelocity, Decision, NavInput, NavOverlay, Navigator, Perception};
+use crate::sim::{BodyVelocity, Decision, NavInput, NavOverlay, Navigator};
 
 /// Input names the VT generator must declare, in the order we feed them.
 pub const INPUTS: [&str; 4] = ["d_left", "d_front", "d_right", "phi_target_deg"];
@@ -202,7 +202,7 @@ impl Navigator for BaselineNavigator {
         self.virtual_target
     }
 
-    fn virtual_obstacle_count(&self) -> u32 {
+    fn active_polyline_count(&self) -> u32 {
         0
     }
 
@@ -263,16 +263,16 @@ impl Navigator for BaselineNavigator {
         self.last_perception = Some(perception);
         Decision {
             speeds: speeds.scaled_to_limit(input.robot.max_wheel_speed),
-            behaviour: None,
-            behaviour_value: None,
+            mode: None,
+            mode_value: None,
         }
     }
 
     fn overlay(&self) -> NavOverlay {
         NavOverlay {
             current_target: self.virtual_target,
-            intermediate_targets: Vec::new(),
-            virtual_obstacles: Vec::new(),
+            markers: Vec::new(),
+            polylines: Vec::new(),
         }
     }
 

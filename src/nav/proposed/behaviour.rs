@@ -1,11 +1,74 @@
-//! The fuzzy behaviour controller (paper §3, Fig. 4): sonar group counts and the heading error
-//! select one behaviour value B_v on a single normalised universe.
+//! The paper's four behaviours and the fuzzy behaviour controller (paper §3, Fig. 4) that picks
+//! among them: sonar group counts and the heading error select one behaviour value B_v on a
+//! single normalised universe.
 
 use std::sync::Arc;
 
 use crate::fuzzy::Engine;
 use crate::nav::controllers::{BindError, BoundController};
-use crate::sim::{Behaviour, Perception};
+use crate::nav::perception::Perception;
+use crate::sim::Mode;
+
+/// The four reactive behaviours of the paper. The simulation sees them only as the opaque
+/// [`Mode`] labels of [`Behaviour::MODES`] (what the proposed navigator declares), so metrics,
+/// traces and trails carry them without the simulation knowing the paper.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Behaviour {
+    /// TR: head for the current target.
+    TargetReaching,
+    /// WF: keep a wall on one side.
+    WallFollowing,
+    /// OA: turn away from what is in front.
+    ObstacleAvoiding,
+    /// ESP: the robot is in a concave trap; the virtual obstacle algorithm is in charge.
+    EmergencyPreventing,
+}
+
+impl Behaviour {
+    /// All behaviours in severity order (the order of the B_v universe).
+    pub const ALL: [Behaviour; 4] = [
+        Behaviour::TargetReaching,
+        Behaviour::WallFollowing,
+        Behaviour::ObstacleAvoiding,
+        Behaviour::EmergencyPreventing,
+    ];
+
+    /// The behaviours as the simulation's mode labels, index `i` for `ALL[i]`, tagged with the
+    /// paper's abbreviations (TR, WF, OA, ESP) that tables, traces and legends print.
+    pub const MODES: [Mode; 4] = [
+        Mode::new(0, "TR"),
+        Mode::new(1, "WF"),
+        Mode::new(2, "OA"),
+        Mode::new(3, "ESP"),
+    ];
+
+    /// The paper's abbreviation (TR, WF, OA, ESP), used in tables, traces and legends.
+    pub fn abbreviation(self) -> &'static str {
+        self.mode().abbreviation()
+    }
+
+    /// Index into [`Behaviour::ALL`], for per-behaviour arrays.
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
+    /// The label the simulation records for this behaviour.
+    pub fn mode(self) -> Mode {
+        Self::MODES[self.index()]
+    }
+
+    /// The behaviour a recorded label stands for; `None` for no label or another method's.
+    pub fn from_mode(mode: Option<Mode>) -> Option<Behaviour> {
+        let mode = mode?;
+        Self::ALL.into_iter().find(|b| b.mode() == mode)
+    }
+}
+
+impl From<Behaviour> for Mode {
+    fn from(behaviour: Behaviour) -> Mode {
+        behaviour.mode()
+    }
+}
 
 /// Input names the behaviour controller must declare, in the order we feed them.
 pub const INPUTS: [&str; 4] = ["n_left", "n_front", "n_right", "phi_target_deg"];

@@ -11,19 +11,21 @@ use std::sync::Arc;
 
 use glam::DVec2;
 
-pub use behaviour::{BehaviourController, dominant_behaviour};
+pub use behaviour::{Behaviour, BehaviourController, dominant_behaviour};
 pub use guidance::{Guidance, GuidanceParams, Heading};
 pub use motion::{MotionController, Side};
 pub use safety::SafetyParams;
-pub use virtual_obstacle::{Episode, Mouth, VirtualObstacleAlgorithm, VirtualObstacleParams};
+pub use virtual_obstacle::{
+    Episode, Mouth, VirtualObstacle, VirtualObstacleAlgorithm, VirtualObstacleParams,
+};
 
 use crate::fuzzy::Engine;
 use crate::nav::controllers::{BindError, Controllers};
-use crate::nav::perception::{perceive_with_hysteresis, way_open_with_memory};
+use crate::nav::perception::{Perception, perceive_with_hysteresis, way_open_with_memory};
 use crate::nav::ring::RingFrame;
 use crate::sim::robot::wrap_angle;
 use crate::sim::{
-    Behaviour, Decision, NavInput, NavOverlay, Navigator, Perception, Pose, SonarReadings,
+    Decision, Mode, NavInput, NavOverlay, Navigator, OverlayPolyline, Pose, SonarReadings,
     SonarRing,
 };
 
@@ -221,8 +223,12 @@ impl Navigator for ProposedNavigator {
         self.steering_target
     }
 
-    fn virtual_obstacle_count(&self) -> u32 {
+    fn active_polyline_count(&self) -> u32 {
         self.virtual_obstacles.active_count() as u32
+    }
+
+    fn modes(&self) -> &'static [Mode] {
+        &Behaviour::MODES
     }
 
     fn name(&self) -> &str {
@@ -346,16 +352,26 @@ impl Navigator for ProposedNavigator {
         };
         Decision {
             speeds,
-            behaviour: Some(behaviour),
-            behaviour_value: Some(behaviour_value),
+            mode: Some(behaviour.mode()),
+            mode_value: Some(behaviour_value),
         }
     }
 
+    /// G (or a point of the remembered route) as the current target, the intermediate targets
+    /// as markers, the virtual obstacles (pending one included) as polylines.
     fn overlay(&self) -> NavOverlay {
         NavOverlay {
             current_target: self.steering_target,
-            intermediate_targets: self.virtual_obstacles.intermediate_targets().to_vec(),
-            virtual_obstacles: self.virtual_obstacles.obstacles(),
+            markers: self.virtual_obstacles.intermediate_targets().to_vec(),
+            polylines: self
+                .virtual_obstacles
+                .obstacles()
+                .into_iter()
+                .map(|vo| OverlayPolyline {
+                    points: vo.points,
+                    active: vo.active,
+                })
+                .collect(),
         }
     }
 

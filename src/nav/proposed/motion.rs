@@ -9,7 +9,8 @@ use std::sync::Arc;
 
 use crate::fuzzy::Engine;
 use crate::nav::controllers::{BindError, BoundController};
-use crate::sim::{Perception, WheelSpeeds};
+use crate::nav::perception::Perception;
+use crate::sim::WheelSpeeds;
 
 /// Input names the motion controller must declare, in the order we feed them.
 pub const INPUTS: [&str; 4] = ["behaviour", "d_it", "phi_it_deg", "d_front"];

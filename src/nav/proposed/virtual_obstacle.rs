@@ -6,7 +6,7 @@
 
 use glam::DVec2;
 
-use crate::sim::{Pose, SonarReadings, SonarRing, VirtualObstacle};
+use crate::sim::{Pose, SonarReadings, SonarRing};
 
 /// Tunable constants of the algorithm (m, s).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -109,6 +109,16 @@ impl Default for VirtualObstacleParams {
             max_virtual_obstacles: 16,
         }
     }
+}
+
+/// One virtual obstacle: a polyline the virtual sonar senses like a wall (never collided with).
+/// The navigator's overlay shows it as a polyline, active or pending.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VirtualObstacle {
+    /// The polyline's vertices in the world frame (m).
+    pub points: Vec<DVec2>,
+    /// Whether the virtual sonar senses it yet (it is pending until the robot leaves the pocket).
+    pub active: bool,
 }
 
 /// The mouth of a concave obstacle as estimated at the trigger.
