@@ -105,7 +105,7 @@ pub const LABEL_TEXT: Rgba = Rgba::hex(0x30353c);
 /// The trail colour of one recorded mode: the proposed method's behaviours TR blue, WF green,
 /// OA orange, ESP red; no mode (or a mode that is not a behaviour) grey.
 pub fn mode_color(mode: Option<Mode>) -> Rgba {
-    match Behaviour::from_mode(mode) {
+    match mode.and_then(Behaviour::from_mode) {
         Some(Behaviour::TargetReaching) => Rgba::hex(0x1f6fd1),
         Some(Behaviour::WallFollowing) => Rgba::hex(0x23a34a),
         Some(Behaviour::ObstacleAvoiding) => Rgba::hex(0xf08c00),

@@ -9,7 +9,7 @@ pub const MAX_MODES: usize = 8;
 /// What a navigator reports it was doing at a step, opaque to the simulation. The index keys
 /// per-mode arrays (time, colours) without a lookup; the abbreviation travels with it so traces,
 /// tables and legends can print it without asking the navigator.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct Mode {
     index: u8,
     abbreviation: &'static str,

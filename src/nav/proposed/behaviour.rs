@@ -57,16 +57,10 @@ impl Behaviour {
         Self::MODES[self.index()]
     }
 
-    /// The behaviour a recorded label stands for; `None` for no label or another method's.
-    pub fn from_mode(mode: Option<Mode>) -> Option<Behaviour> {
-        let mode = mode?;
+    /// The behaviour a recorded label stands for; `None` for another method's label (index
+    /// and tag must both match, so a label that merely shares an index is not taken for one).
+    pub fn from_mode(mode: Mode) -> Option<Behaviour> {
         Self::ALL.into_iter().find(|b| b.mode() == mode)
-    }
-}
-
-impl From<Behaviour> for Mode {
-    fn from(behaviour: Behaviour) -> Mode {
-        behaviour.mode()
     }
 }
 
@@ -135,4 +129,22 @@ pub fn dominant_behaviour(behaviour_value: f64) -> Behaviour {
         }
     }
     best
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The labels the trace, the metrics and the trail colours carry map back to the same
+    /// behaviours, in B_v order, with the paper's abbreviations.
+    #[test]
+    fn every_behaviour_round_trips_through_its_label_and_no_foreign_label_does() {
+        for (i, behaviour) in Behaviour::ALL.into_iter().enumerate() {
+            assert_eq!(behaviour.mode().index(), i);
+            assert_eq!(Behaviour::from_mode(behaviour.mode()), Some(behaviour));
+        }
+        let tags = Behaviour::ALL.map(Behaviour::abbreviation);
+        assert_eq!(tags, ["TR", "WF", "OA", "ESP"]);
+        assert_eq!(Behaviour::from_mode(Mode::new(0, "GO")), None);
+    }
 }
