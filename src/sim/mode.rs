@@ -1,6 +1,6 @@
 //! The label a navigator puts on each decision. The simulation gives it no meaning: it counts
 //! time per mode, records the label in the trace, and hands it to whoever draws or prints it.
-//! The navigator owns the vocabulary (the proposed method's behaviours are `nav::Behaviour`).
+//! The navigator owns the vocabulary (the proposed method's four behaviours are defined in `nav/`).
 
 /// How many distinct modes one navigator may declare: the size of the per-mode time table in
 /// [`crate::sim::Metrics`], fixed so the metrics stay `Copy` and allocation-free.
