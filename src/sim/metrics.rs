@@ -98,7 +98,8 @@ impl Metrics {
     }
 
     /// Adds one step: N += 1, Lt += |v|·duration, path += displacement, Σ|w|·duration,
-    /// Dc = N·τ (`dt`, so it does not drift with summation), clearance minimum and time in the mode.
+    /// Dc = N·τ (`dt`, so it does not drift with summation), clearance minimum and the time in
+    /// the step's mode.
     pub fn record_step(&mut self, sample: &StepSample, dt: f64) {
         debug_assert!(sample.linear.is_finite() && sample.angular.is_finite());
         self.steps += 1;
