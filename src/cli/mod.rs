@@ -90,6 +90,34 @@ pub fn dispatch(cli: Cli) -> anyhow::Result<()> {
     }
 }
 
+/// The disturbances of generated runs that `suite` and `tune` both take, with the same
+/// defaults, so a controller tuned under them is measured under them.
+#[derive(Debug, Clone, clap::Args)]
+pub struct DisturbanceArgs {
+    /// Sonar range noise standard deviation (m).
+    #[arg(long, default_value_t = 0.02, value_name = "M")]
+    pub sonar_noise: f64,
+    /// Move the start by up to this much (m, uniform in a disc), per run.
+    #[arg(long, default_value_t = 0.2, value_name = "M")]
+    pub start_jitter: f64,
+    /// Move the target by up to this much (m), per run.
+    #[arg(long, default_value_t = 0.2, value_name = "M")]
+    pub target_jitter: f64,
+}
+
+impl DisturbanceArgs {
+    /// The jitter these flags ask for, obstacles left in place.
+    pub fn jitter(&self, max_draws: u32) -> crate::batch::Jitter {
+        crate::batch::Jitter {
+            start_m: self.start_jitter,
+            target_m: self.target_jitter,
+            obstacle_m: 0.0,
+            sonar_noise_std_m: Some(self.sonar_noise),
+            max_draws,
+        }
+    }
+}
+
 /// `--methods`, shared by `compare`, `batch` and `suite`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct MethodsArg {

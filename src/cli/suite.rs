@@ -8,9 +8,9 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 
-use super::MethodsArg;
 use super::batch::parse_seeds;
 use super::render::parse_size;
+use super::{DisturbanceArgs, MethodsArg};
 use crate::batch::chart::write_success_chart;
 use crate::batch::families::Family;
 use crate::batch::generate::GeneratorParams;
@@ -41,15 +41,8 @@ pub struct SuiteArgs {
     pub seeds: Range<u64>,
     #[command(flatten)]
     pub methods: MethodsArg,
-    /// Sonar range noise standard deviation (m).
-    #[arg(long, default_value_t = 0.02, value_name = "M")]
-    pub sonar_noise: f64,
-    /// Move the start by up to this much (m, uniform in a disc), per run.
-    #[arg(long, default_value_t = 0.2, value_name = "M")]
-    pub start_jitter: f64,
-    /// Move the target by up to this much (m), per run.
-    #[arg(long, default_value_t = 0.2, value_name = "M")]
-    pub target_jitter: f64,
+    #[command(flatten)]
+    pub disturbance: DisturbanceArgs,
     /// Translate each obstacle by up to this much (m), per run.
     #[arg(long, default_value_t = 0.0, value_name = "M")]
     pub obstacle_jitter: f64,
@@ -111,11 +104,8 @@ impl SuiteArgs {
                 methods: self.methods.list.clone(),
                 seeds: self.seeds.clone(),
                 jitter: Jitter {
-                    start_m: self.start_jitter,
-                    target_m: self.target_jitter,
                     obstacle_m: self.obstacle_jitter,
-                    sonar_noise_std_m: Some(self.sonar_noise),
-                    max_draws: self.max_draws,
+                    ..self.disturbance.jitter(self.max_draws)
                 },
                 threads: self.threads,
                 progress: !self.no_progress,

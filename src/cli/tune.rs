@@ -11,7 +11,7 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use super::batch::parse_seeds;
 use crate::batch::families::Family;
 use crate::batch::generate::GeneratorParams;
-use crate::batch::jitter::{DEFAULT_MAX_DRAWS, Jitter};
+use crate::batch::jitter::DEFAULT_MAX_DRAWS;
 use crate::nav::{ControllerKind, Controllers, Method};
 use crate::scenario::Scenario;
 use crate::tune::{
@@ -90,15 +90,8 @@ pub struct TuneArgs {
     /// Weight of Ro (rad/s).
     #[arg(long, default_value_t = 0.1)]
     pub weight_ro: f64,
-    /// Sonar range noise standard deviation (m).
-    #[arg(long, default_value_t = 0.02, value_name = "M")]
-    pub sonar_noise: f64,
-    /// Move the start by up to this much (m), per run.
-    #[arg(long, default_value_t = 0.2, value_name = "M")]
-    pub start_jitter: f64,
-    /// Move the target by up to this much (m), per run.
-    #[arg(long, default_value_t = 0.2, value_name = "M")]
-    pub target_jitter: f64,
+    #[command(flatten)]
+    pub disturbance: super::DisturbanceArgs,
     /// Time limit of the generated layouts (s).
     #[arg(long, default_value_t = 300.0)]
     pub max_time: f64,
@@ -209,13 +202,7 @@ impl TuneArgs {
 
     /// The training and validation runs.
     pub fn cases(&self) -> anyhow::Result<(Vec<Case>, Vec<Case>)> {
-        let jitter = Jitter {
-            start_m: self.start_jitter,
-            target_m: self.target_jitter,
-            obstacle_m: 0.0,
-            sonar_noise_std_m: Some(self.sonar_noise),
-            max_draws: DEFAULT_MAX_DRAWS,
-        };
+        let jitter = self.disturbance.jitter(DEFAULT_MAX_DRAWS);
         if self.scenarios.is_empty() {
             anyhow::ensure!(
                 self.validation_scenarios.is_empty(),

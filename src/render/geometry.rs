@@ -244,23 +244,22 @@ impl Mesh {
     /// Fills a shape given in pixels around a world anchor (y up), e.g. a target marker that
     /// keeps its on-screen size at any zoom.
     pub fn marker_fill(&mut self, anchor: DVec2, points_px: &[DVec2], color: Rgba) {
-        let anchor = [anchor.x as f32, anchor.y as f32];
         if let Some(path) = polygon_path(points_px, true) {
-            self.fill_path(&path, MARKER_TOLERANCE, move |p| Vertex {
-                position: anchor,
-                offset: [p.x, p.y],
-                extrude_px: 1.0,
-                dash: -1.0,
-                color,
-            });
+            self.fill_marker_path(&path, anchor, color);
         }
     }
 
     /// Fills a disc of a radius in pixels around a world anchor.
     pub fn marker_disc(&mut self, anchor: DVec2, radius_px: f32, color: Rgba) {
-        let anchor = [anchor.x as f32, anchor.y as f32];
         let path = circle_path(point(0.0, 0.0), radius_px);
-        self.fill_path(&path, MARKER_TOLERANCE, move |p| Vertex {
+        self.fill_marker_path(&path, anchor, color);
+    }
+
+    /// Fills a path given in pixels about a world anchor: each vertex sits at the anchor and is
+    /// offset on screen, so the marker keeps its size at any zoom.
+    fn fill_marker_path(&mut self, path: &Path, anchor: DVec2, color: Rgba) {
+        let anchor = [anchor.x as f32, anchor.y as f32];
+        self.fill_path(path, MARKER_TOLERANCE, move |p| Vertex {
             position: anchor,
             offset: [p.x, p.y],
             extrude_px: 1.0,

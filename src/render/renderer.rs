@@ -123,6 +123,25 @@ impl CachedLayer {
         )
     }
 
+    /// Tessellates (`build`, into `scratch`) and uploads the layer when `key` differs from the
+    /// content it holds; the bytes uploaded, or `None` when it was current.
+    fn refresh(
+        &mut self,
+        gpu: &mut Upload<'_>,
+        scratch: &mut Mesh,
+        key: u64,
+        build: impl FnOnce(&mut Mesh),
+    ) -> Option<u64> {
+        if self.key == Some(key) {
+            return None;
+        }
+        let (device, queue, encoder) = gpu.parts();
+        scratch.clear();
+        build(scratch);
+        self.key = Some(key);
+        Some(self.upload(device, queue, encoder, scratch))
+    }
+
     fn draw(&self, pass: &mut wgpu::RenderPass<'_>, range: std::ops::Range<u32>) -> u32 {
         match (self.vertices.buffer(), self.indices.buffer()) {
             (Some(vertices), Some(indices)) if !range.is_empty() => {
@@ -447,21 +466,18 @@ impl SceneRenderer {
         view: &SceneView<'_>,
         stats: &mut FrameStats,
     ) {
-        let (device, queue, encoder) = gpu.parts();
         let key = scene::world_key(view);
-        if self.world.key != Some(key) {
-            self.scratch.clear();
-            scene::build_world(&mut self.scratch, view);
-            stats.bytes_uploaded += self.world.upload(device, queue, encoder, &self.scratch);
-            self.world.key = Some(key);
+        if let Some(bytes) = self.world.refresh(gpu, &mut self.scratch, key, |mesh| {
+            scene::build_world(mesh, view);
+        }) {
+            stats.bytes_uploaded += bytes;
             stats.world_rebuilt = true;
         }
         let key = scene::overlay_key(view);
-        if self.overlay.key != Some(key) {
-            self.scratch.clear();
-            scene::build_overlay(&mut self.scratch, view);
-            stats.bytes_uploaded += self.overlay.upload(device, queue, encoder, &self.scratch);
-            self.overlay.key = Some(key);
+        if let Some(bytes) = self.overlay.refresh(gpu, &mut self.scratch, key, |mesh| {
+            scene::build_overlay(mesh, view);
+        }) {
+            stats.bytes_uploaded += bytes;
             stats.overlay_rebuilt = true;
         }
     }
