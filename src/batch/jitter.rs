@@ -10,7 +10,7 @@ use glam::DVec2;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64Mcg;
 
-use crate::scenario::{Coord, ObstacleSpec, Scenario};
+use crate::scenario::Scenario;
 
 /// Default number of draws before a seed's layout is skipped.
 pub const DEFAULT_MAX_DRAWS: u32 = 20;
@@ -97,7 +97,7 @@ impl Jitter {
         s.target.x += target.x;
         s.target.y += target.y;
         for obstacle in &mut s.obstacles {
-            translate(obstacle, disc_offset(rng, self.obstacle_m));
+            obstacle.translate(disc_offset(rng, self.obstacle_m));
         }
         s
     }
@@ -153,30 +153,6 @@ fn disc_offset(rng: &mut impl Rng, radius: f64) -> DVec2 {
     let r = radius * rng.random::<f64>().sqrt();
     let angle = rng.random_range(0.0..std::f64::consts::TAU);
     DVec2::from_angle(angle) * r
-}
-
-fn shift(c: &mut Coord, by: DVec2) {
-    c.0 += by.x;
-    c.1 += by.y;
-}
-
-/// Moves an obstacle rigidly by `by`.
-fn translate(obstacle: &mut ObstacleSpec, by: DVec2) {
-    if by == DVec2::ZERO {
-        return;
-    }
-    match obstacle {
-        ObstacleSpec::Rectangle { min, max, .. } => {
-            shift(min, by);
-            shift(max, by);
-        }
-        ObstacleSpec::Circle { center, .. } => shift(center, by),
-        ObstacleSpec::Polygon { vertices, .. } => vertices.iter_mut().for_each(|v| shift(v, by)),
-        ObstacleSpec::Wall { from, to, .. } => {
-            shift(from, by);
-            shift(to, by);
-        }
-    }
 }
 
 #[cfg(test)]

@@ -177,6 +177,27 @@ impl ObstacleSpec {
         }
     }
 
+    /// Moves the obstacle rigidly by `by` (m): what the editor's drag and the batch's obstacle
+    /// jitter both do. A zero move leaves the numbers exactly as they are (even a −0).
+    pub fn translate(&mut self, by: DVec2) {
+        if by == DVec2::ZERO {
+            return;
+        }
+        let shift = |c: &mut Coord| *c = Coord::from(c.to_dvec2() + by);
+        match self {
+            ObstacleSpec::Rectangle { min, max, .. } => {
+                shift(min);
+                shift(max);
+            }
+            ObstacleSpec::Circle { center, .. } => shift(center),
+            ObstacleSpec::Polygon { vertices, .. } => vertices.iter_mut().for_each(shift),
+            ObstacleSpec::Wall { from, to, .. } => {
+                shift(from);
+                shift(to);
+            }
+        }
+    }
+
     /// The sim's shape, in SI units (degrees converted to radians).
     pub fn to_shape(&self) -> ObstacleShape {
         match self {

@@ -10,7 +10,7 @@ use super::locate::FieldPath;
 use super::spec::{ArenaSpec, Coord, ObstacleSpec, RobotSpec, SonarSpec};
 use crate::sim::ConfigError;
 use crate::sim::SONAR_COUNT;
-use crate::sim::geometry::{PolygonFault, point_segment_distance, polygon_contains, polygon_fault};
+use crate::sim::geometry::{PolygonFault, polygon_fault};
 
 /// The longest step the fixed-step loop accepts (s); beyond it the arc integration and the
 /// sonar sampling get too coarse for the paper's speeds.
@@ -395,57 +395,10 @@ fn check_polygon(c: &mut Checker, path: FieldPath, vertices: &[Coord]) -> bool {
     false
 }
 
-/// Signed distance from `p` to the obstacle (negative inside), in metres.
+/// Signed distance from `p` to the obstacle (negative inside), in metres: the simulation's
+/// shape of it measures ([`crate::sim::ObstacleShape::signed_distance`]).
 pub fn signed_distance(o: &ObstacleSpec, p: DVec2) -> f64 {
-    match o {
-        ObstacleSpec::Circle { center, radius, .. } => (p - center.to_dvec2()).length() - radius,
-        ObstacleSpec::Rectangle {
-            min,
-            max,
-            angle_deg,
-            ..
-        } => {
-            let (min, max) = (min.to_dvec2(), max.to_dvec2());
-            box_distance(
-                (min + max) * 0.5,
-                (max - min) * 0.5,
-                angle_deg.to_radians(),
-                p,
-            )
-        }
-        ObstacleSpec::Wall {
-            from,
-            to,
-            thickness,
-            ..
-        } => {
-            let (from, to) = (from.to_dvec2(), to.to_dvec2());
-            let d = to - from;
-            let half = DVec2::new(d.length() * 0.5, thickness * 0.5);
-            box_distance((from + to) * 0.5, half, d.y.atan2(d.x), p)
-        }
-        ObstacleSpec::Polygon { vertices, .. } => {
-            let pts: Vec<DVec2> = vertices.iter().map(|v| v.to_dvec2()).collect();
-            polygon_distance(&pts, p)
-        }
-    }
-}
-
-fn box_distance(center: DVec2, half: DVec2, angle: f64, p: DVec2) -> f64 {
-    let q = DVec2::from_angle(-angle).rotate(p - center).abs() - half;
-    q.max(DVec2::ZERO).length() + q.x.max(q.y).min(0.0)
-}
-
-fn polygon_distance(pts: &[DVec2], p: DVec2) -> f64 {
-    let n = pts.len();
-    let best = (0..n)
-        .map(|i| point_segment_distance(p, pts[i], pts[(i + 1) % n]))
-        .fold(f64::INFINITY, f64::min);
-    if polygon_contains(pts, p) {
-        -best
-    } else {
-        best
-    }
+    o.to_shape().signed_distance(p)
 }
 
 /// A computed number for a message: at most 6 decimals, trailing zeros trimmed, so that

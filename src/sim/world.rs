@@ -237,6 +237,29 @@ impl ObstacleShape {
         }
     }
 
+    /// Signed distance from a world point to the shape's outline (m): negative inside. What
+    /// the scenario validator keeps the start and target clear by and what the editor picks
+    /// the obstacle under the pointer with, so both measure the shape the simulation builds.
+    pub fn signed_distance(&self, point_in_world: DVec2) -> f64 {
+        match self {
+            ObstacleShape::Circle { center, radius } => center.distance(point_in_world) - radius,
+            _ => {
+                let corners = self.corners().unwrap_or_default();
+                let n = corners.len();
+                let outside = (0..n)
+                    .map(|i| {
+                        point_segment_distance(point_in_world, corners[i], corners[(i + 1) % n])
+                    })
+                    .fold(f64::INFINITY, f64::min);
+                if polygon_contains(&corners, point_in_world) {
+                    -outside
+                } else {
+                    outside
+                }
+            }
+        }
+    }
+
     /// Whether a world point lies in the solid shape (boundary included, up to rounding).
     pub fn contains_point(&self, point_in_world: DVec2) -> bool {
         match self {
