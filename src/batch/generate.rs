@@ -341,12 +341,23 @@ fn fits(
 }
 
 /// Rotates local points by `angle` and moves them to `center`, rounded to the millimetre.
-fn place(points: &[DVec2], center: DVec2, angle: f64) -> Vec<Coord> {
-    let rotation = DVec2::from_angle(angle);
-    points
-        .iter()
-        .map(|p| coord(center + rotation.rotate(*p)))
-        .collect()
+impl Placed {
+    /// The polygon of `local` points (about the origin) turned by `angle` and moved to
+    /// `center`, with the radius `bound` that holds it for the spacing tests.
+    fn polygon(local: &[DVec2], center: DVec2, angle: f64, bound: f64) -> Placed {
+        let rotation = DVec2::from_angle(angle);
+        Placed {
+            spec: ObstacleSpec::Polygon {
+                name: String::new(),
+                vertices: local
+                    .iter()
+                    .map(|p| coord(center + rotation.rotate(*p)))
+                    .collect(),
+            },
+            center,
+            bound,
+        }
+    }
 }
 
 /// A rectangle, a circle or a convex polygon of random size around `center`.
@@ -407,14 +418,7 @@ pub(crate) fn convex_shape(rng: &mut Pcg64Mcg, center: DVec2) -> Placed {
                 .map(|t| DVec2::new(a * t.cos(), b * t.sin()))
                 .collect();
             let angle = rng.random_range(0.0..TAU);
-            Placed {
-                spec: ObstacleSpec::Polygon {
-                    name: String::new(),
-                    vertices: place(&local, center, angle),
-                },
-                center,
-                bound: a.max(b),
-            }
+            Placed::polygon(&local, center, angle, a.max(b))
         }
     }
 }
@@ -452,14 +456,7 @@ fn concave_shape(
         } else {
             rng.random_range(0.0..TAU)
         };
-        Placed {
-            spec: ObstacleSpec::Polygon {
-                name: String::new(),
-                vertices: place(&local, center, angle),
-            },
-            center,
-            bound: DVec2::new(d / 2.0, h).length(),
-        }
+        Placed::polygon(&local, center, angle, DVec2::new(d / 2.0, h).length())
     } else {
         // L: arms of length a (along x) and b (along y), both `thickness` thick.
         let (a, b, t) = (
@@ -470,14 +467,7 @@ fn concave_shape(
         let local = [(0.0, 0.0), (a, 0.0), (a, t), (t, t), (t, b), (0.0, b)]
             .map(|(x, y)| DVec2::new(x - a / 2.0, y - b / 2.0));
         let angle = rng.random_range(0.0..TAU);
-        Placed {
-            spec: ObstacleSpec::Polygon {
-                name: String::new(),
-                vertices: place(&local, center, angle),
-            },
-            center,
-            bound: DVec2::new(a / 2.0, b / 2.0).length(),
-        }
+        Placed::polygon(&local, center, angle, DVec2::new(a / 2.0, b / 2.0).length())
     }
 }
 

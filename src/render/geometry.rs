@@ -270,16 +270,8 @@ impl Mesh {
 
     /// Strokes a circle of a radius in pixels around a world anchor.
     pub fn marker_ring(&mut self, anchor: DVec2, radius_px: f32, width_px: f32, color: Rgba) {
-        let anchor = [anchor.x as f32, anchor.y as f32];
         let path = circle_path(point(0.0, 0.0), radius_px);
-        let half = width_px * 0.5;
-        self.stroke_path(&path, MARKER_TOLERANCE, move |p, normal, _| Vertex {
-            position: anchor,
-            offset: [p.x + normal.x * half, p.y + normal.y * half],
-            extrude_px: 1.0,
-            dash: -1.0,
-            color,
-        });
+        self.stroke_marker_path(&path, anchor, width_px, color);
     }
 
     /// Strokes a polyline given in pixels around a world anchor.
@@ -291,17 +283,23 @@ impl Mesh {
         width_px: f32,
         color: Rgba,
     ) {
+        if let Some(path) = polygon_path(points_px, closed) {
+            self.stroke_marker_path(&path, anchor, width_px, color);
+        }
+    }
+
+    /// Strokes a path given in pixels about a world anchor, `width_px` wide: the stroke is
+    /// extruded on screen, so it keeps its width and size at any zoom.
+    fn stroke_marker_path(&mut self, path: &Path, anchor: DVec2, width_px: f32, color: Rgba) {
         let anchor = [anchor.x as f32, anchor.y as f32];
         let half = width_px * 0.5;
-        if let Some(path) = polygon_path(points_px, closed) {
-            self.stroke_path(&path, MARKER_TOLERANCE, move |p, normal, _| Vertex {
-                position: anchor,
-                offset: [p.x + normal.x * half, p.y + normal.y * half],
-                extrude_px: 1.0,
-                dash: -1.0,
-                color,
-            });
-        }
+        self.stroke_path(path, MARKER_TOLERANCE, move |p, normal, _| Vertex {
+            position: anchor,
+            offset: [p.x + normal.x * half, p.y + normal.y * half],
+            extrude_px: 1.0,
+            dash: -1.0,
+            color,
+        });
     }
 
     /// Fills a rectangle band between an outer and an inner axis-aligned box (the arena walls).
