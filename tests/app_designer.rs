@@ -15,7 +15,7 @@ use fuzzynav::fuzzy::{Engine, Shape};
 use fuzzynav::nav::ControllerKind;
 
 fn behaviour(app: &App) -> &Engine {
-    app.controllers.get(ControllerKind::Behaviour)
+    app.session.controllers.get(ControllerKind::Behaviour)
 }
 
 /// Term `index` of input `var` of the behaviour controller.
@@ -39,15 +39,15 @@ fn changing_a_terms_type_keeps_its_place_and_support() {
     let p = shape.params();
     assert_eq!((p[0], p[3]), (0.0, 3.0), "the support is kept: {p:?}");
     assert!(shape.membership(1.0) > 0.99, "the peak stays where it was");
-    assert!(harness.state().tuning.error.is_none());
+    assert!(harness.state().view.designer.error.is_none());
 }
 
 #[test]
 fn a_rule_added_in_the_editor_fires_on_the_live_inputs() {
     let mut app = app();
-    app.runner.playing = false;
+    app.session.runner.playing = false;
     for _ in 0..50 {
-        app.runner.step_once();
+        app.session.runner.step_once();
     }
     let mut harness = harness(app);
     harness.run_steps(3);
@@ -56,6 +56,7 @@ fn a_rule_added_in_the_editor_fires_on_the_live_inputs() {
     let engine = behaviour(harness.state()).clone();
     let live = harness
         .state()
+        .session
         .runner
         .runs()
         .find_map(|r| r.link.inputs(ControllerKind::Behaviour))
@@ -73,7 +74,7 @@ fn a_rule_added_in_the_editor_fires_on_the_live_inputs() {
     type_into(&mut harness, "new rule", &rule);
     let engine = behaviour(harness.state()).clone();
     assert_eq!(engine.rules().len(), rules_before + 1, "the rule was added");
-    assert!(harness.state().tuning.rule_error.is_none());
+    assert!(harness.state().view.designer.rule_error.is_none());
     // It fires, and the row says so: its weight times n_front's membership.
     let strength = engine.explain(&live).activations[rules_before];
     assert!(strength > 0.0, "the new rule must fire, got {strength}");
@@ -98,7 +99,13 @@ fn an_invalid_rule_is_refused_saying_where() {
         "a refused rule changes nothing"
     );
     let n = behaviour(harness.state()).rules().len();
-    let error = harness.state().tuning.rule_error.clone().expect("refused");
+    let error = harness
+        .state()
+        .view
+        .designer
+        .rule_error
+        .clone()
+        .expect("refused");
     assert!(
         error.contains(&format!("rule {}", n + 1))
             && error.contains("'lots'")
@@ -107,7 +114,7 @@ fn an_invalid_rule_is_refused_saying_where() {
     );
     harness.get_by_label_contains("'lots' (column 31)");
     // The typed text stays for the user to correct.
-    assert!(harness.state().tuning.new_rule.contains("lots"));
+    assert!(harness.state().view.designer.new_rule.contains("lots"));
 }
 
 #[test]
@@ -117,14 +124,18 @@ fn ctrl_z_in_the_panel_undoes_a_controller_edit_and_redo_makes_it_again() {
     let original = behaviour_term(harness.state(), "n_left", 1);
     let peak = harness
         .state()
-        .tuning
+        .view
+        .designer
         .vertex_position("n_left", 1, 1)
         .expect("the S peak of n_left is drawn");
     drag_along(&mut harness, peak, Vec2::new(60.0, 0.0), 6);
     let dragged = behaviour_term(harness.state(), "n_left", 1);
     assert_ne!(dragged, original);
-    assert!(harness.state().tuning.focused, "the drag was in the panel");
-    let scene_before = harness.state().scenario().clone();
+    assert!(
+        harness.state().view.designer.focused,
+        "the drag was in the panel"
+    );
+    let scene_before = harness.state().document.scenario().clone();
     harness.key_press_modifiers(Modifiers::COMMAND, Key::Z);
     harness.run_steps(2);
     assert_eq!(
@@ -133,7 +144,7 @@ fn ctrl_z_in_the_panel_undoes_a_controller_edit_and_redo_makes_it_again() {
         "the whole drag is one undo step"
     );
     assert_eq!(
-        harness.state().scenario(),
+        harness.state().document.scenario(),
         &scene_before,
         "the scene is untouched"
     );
@@ -154,12 +165,13 @@ fn the_surface_follows_a_term_edit() {
     harness.run_steps(3);
     let first = harness
         .state()
-        .tuning
+        .view
+        .designer
         .surface
         .surface()
         .expect("the surface is drawn")
         .clone();
-    let computed = harness.state().tuning.surface.computed;
+    let computed = harness.state().view.designer.surface.computed;
     // Surface of behaviour over n_left × n_front; move the left foot of n_left's S term
     // (typing after its "0" makes "0.5").
     type_into(&mut harness, "n_left S p0", ".5");
@@ -171,7 +183,7 @@ fn the_surface_follows_a_term_edit() {
             c: 3.0
         }
     );
-    let tuning = &harness.state().tuning;
+    let tuning = &harness.state().view.designer;
     let second = tuning.surface.surface().expect("still drawn");
     assert!(
         tuning.surface.computed > computed,
@@ -187,14 +199,14 @@ fn the_surface_follows_a_term_edit() {
 fn snapshot_of_the_designer_with_the_surface_view() {
     let mut app = app();
     for _ in 0..800 {
-        app.runner.step_once();
+        app.session.runner.step_once();
     }
-    app.tuning.kind = ControllerKind::Motion;
-    let motion = app.controllers.get(ControllerKind::Motion).clone();
-    app.tuning.surface.reset_for(&motion);
-    app.tuning.surface.open = true;
-    app.tuning.surface.x = motion.input_index("phi_it_deg").unwrap();
-    app.tuning.surface.y = motion.input_index("d_front").unwrap();
+    app.view.designer.kind = ControllerKind::Motion;
+    let motion = app.session.controllers.get(ControllerKind::Motion).clone();
+    app.view.designer.surface.reset_for(&motion);
+    app.view.designer.surface.open = true;
+    app.view.designer.surface.x = motion.input_index("phi_it_deg").unwrap();
+    app.view.designer.surface.y = motion.input_index("d_front").unwrap();
     let (mut harness, mut gpu) = gpu_harness(app);
     harness.run_steps(3);
     render_scene(&mut harness, &mut gpu);

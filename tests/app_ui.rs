@@ -23,7 +23,7 @@ use fuzzynav::scenario::Scenario;
 
 /// The S term of n_left (Triangle 0 1 3) in the default behaviour controller.
 fn n_left_s(app: &App) -> Shape {
-    let engine = app.controllers.get(ControllerKind::Behaviour);
+    let engine = app.session.controllers.get(ControllerKind::Behaviour);
     let index = engine.input_index("n_left").expect("n_left exists");
     engine.inputs()[index].terms()[1].shape.clone()
 }
@@ -32,18 +32,18 @@ fn n_left_s(app: &App) -> Shape {
 fn pressing_play_advances_the_simulation() {
     let mut harness = harness(app());
     harness.run_steps(2);
-    assert_eq!(harness.state().runner.primary.sim.time(), 0.0);
+    assert_eq!(harness.state().session.runner.primary.sim.time(), 0.0);
     harness.get_by_label("Play").click();
     harness.run_steps(30);
-    let time = harness.state().runner.primary.sim.time();
-    assert!(harness.state().runner.playing);
+    let time = harness.state().session.runner.primary.sim.time();
+    assert!(harness.state().session.runner.playing);
     // 29 frames of 1/60 s at 1x: about half a simulated second.
     assert!(time > 0.3 && time < 0.7, "simulated time {time}");
     harness.get_by_label("Pause").click();
     harness.run_steps(2);
-    let paused_at = harness.state().runner.primary.sim.time();
+    let paused_at = harness.state().session.runner.primary.sim.time();
     harness.run_steps(10);
-    assert_eq!(harness.state().runner.primary.sim.time(), paused_at);
+    assert_eq!(harness.state().session.runner.primary.sim.time(), paused_at);
 }
 
 #[test]
@@ -53,19 +53,29 @@ fn switching_the_method_resets_it_with_the_other_navigator() {
     harness.run_steps(2);
     harness.get_by_label("Step").click();
     harness.run_steps(2);
-    assert!(harness.state().runner.primary.sim.steps() >= 2);
+    assert!(harness.state().session.runner.primary.sim.steps() >= 2);
     assert_eq!(
-        harness.state().runner.primary.sim.navigator().name(),
+        harness
+            .state()
+            .session
+            .runner
+            .primary
+            .sim
+            .navigator()
+            .name(),
         "proposed"
     );
 
     harness.get_by_label("baseline").click();
     harness.run_steps(2);
     let app = harness.state();
-    assert_eq!(app.method, Method::Baseline);
-    assert_eq!(app.runner.primary.sim.navigator().name(), "baseline");
+    assert_eq!(app.session.method, Method::Baseline);
     assert_eq!(
-        app.runner.primary.sim.steps(),
+        app.session.runner.primary.sim.navigator().name(),
+        "baseline"
+    );
+    assert_eq!(
+        app.session.runner.primary.sim.steps(),
         0,
         "the run restarts from the start"
     );
@@ -74,6 +84,7 @@ fn switching_the_method_resets_it_with_the_other_navigator() {
     harness.run_steps(2);
     let ghost = harness
         .state()
+        .session
         .runner
         .ghost
         .as_ref()
@@ -96,7 +107,8 @@ fn dragging_a_term_vertex_changes_the_controller_definition() {
     );
     let peak = harness
         .state()
-        .tuning
+        .view
+        .designer
         .vertex_position("n_left", 1, 1)
         .expect("the S peak of n_left is drawn");
     drag_along(&mut harness, peak, Vec2::new(60.0, 0.0), 6);
@@ -106,7 +118,7 @@ fn dragging_a_term_vertex_changes_the_controller_definition() {
     };
     assert_eq!((a, c), (0.0, 3.0), "only the dragged vertex moves");
     assert!(b > 1.2 && b < 3.0, "the peak follows the pointer, got {b}");
-    assert!(harness.state().tuning.error.is_none());
+    assert!(harness.state().view.designer.error.is_none());
 }
 
 #[test]
@@ -123,7 +135,8 @@ fn an_invalid_typed_value_is_refused_with_a_message() {
     );
     let error = harness
         .state()
-        .tuning
+        .view
+        .designer
         .error
         .clone()
         .expect("the refusal is kept");
@@ -135,7 +148,8 @@ fn an_invalid_typed_value_is_refused_with_a_message() {
     assert_eq!(n_left_s(harness.state()), before);
     let error = harness
         .state()
-        .tuning
+        .view
+        .designer
         .error
         .clone()
         .expect("the refusal is kept");
@@ -154,8 +168,8 @@ fn a_failed_file_load_leaves_the_scenario_intact() {
     .expect("write the broken file");
     let mut harness = harness(app());
     harness.run_steps(2);
-    let before = harness.state().scenario().clone();
-    harness.state_mut().path_field = broken.display().to_string();
+    let before = harness.state().document.scenario().clone();
+    harness.state_mut().view.files.path_field = broken.display().to_string();
     harness.run_steps(1);
     // Typed into the path field and confirmed with Enter.
     harness.get_by_label("path").click();
@@ -163,9 +177,13 @@ fn a_failed_file_load_leaves_the_scenario_intact() {
     harness.key_press(Key::Enter);
     harness.run_steps(3);
     let app = harness.state();
-    assert_eq!(app.scenario(), &before, "the current scenario stays");
+    assert_eq!(
+        app.document.scenario(),
+        &before,
+        "the current scenario stays"
+    );
     assert_eq!(app.document.path.as_deref(), Some(Path::new(SCENARIO)));
-    let notice = app.notice.clone().expect("the error is shown");
+    let notice = app.view.notice.clone().expect("the error is shown");
     assert!(notice.is_error);
     assert!(
         notice.text.contains("broken.ron:4:"),
@@ -184,6 +202,8 @@ fn ctrl_o_browses_the_bundled_scenarios_and_opens_one() {
     harness.run_steps(2);
     let browser = harness
         .state()
+        .view
+        .dialogs
         .file_browser
         .as_ref()
         .expect("Ctrl+O opens the browser");
@@ -194,13 +214,16 @@ fn ctrl_o_browses_the_bundled_scenarios_and_opens_one() {
     harness.get_by_label("Open").click();
     harness.run_steps(3);
     let app = harness.state();
-    assert!(app.file_browser.is_none(), "the browser closes");
+    assert!(
+        app.view.dialogs.file_browser.is_none(),
+        "the browser closes"
+    );
     assert_eq!(
         app.document.path.as_deref(),
         Some(Path::new("scenarios/u_trap.ron"))
     );
     assert_eq!(
-        app.scenario(),
+        app.document.scenario(),
         &Scenario::load(Path::new("scenarios/u_trap.ron")).expect("loads")
     );
 }
@@ -229,21 +252,31 @@ fn the_open_dialog_lists_a_ros_map_and_imports_it_into_the_editor() {
 
     let mut harness = harness(app());
     harness.run_steps(2);
-    harness.state_mut().file_browser = Some(FileBrowser::new(Purpose::Open, &dir, ""));
+    harness.state_mut().view.dialogs.file_browser = Some(FileBrowser::new(Purpose::Open, &dir, ""));
     harness.run_steps(2);
     harness.get_by_label("🗋 room.yaml").click();
     harness.run_steps(1);
     harness.get_by_label("Open").click();
     harness.run_steps(3);
     let app = harness.state();
-    assert!(app.file_browser.is_none(), "the browser closes");
-    let scenario = app.scenario();
+    assert!(
+        app.view.dialogs.file_browser.is_none(),
+        "the browser closes"
+    );
+    let scenario = app.document.scenario();
     assert_eq!(scenario.name, "room");
     // Four walls and the pillar.
     assert_eq!(scenario.obstacles.len(), 5, "{:?}", scenario.obstacles);
     assert_eq!(app.document.path, None, "an import has no file until saved");
-    assert!(app.is_dirty(), "closing asks before the import is lost");
-    assert!(app.path_field.ends_with("room.ron"), "{}", app.path_field);
+    assert!(
+        app.document.is_dirty(),
+        "closing asks before the import is lost"
+    );
+    assert!(
+        app.view.files.path_field.ends_with("room.ron"),
+        "{}",
+        app.view.files.path_field
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -254,7 +287,7 @@ fn save_as_in(harness: &mut Harness<'static, App>, dir: &Path, file_name: &str) 
 
 /// Confirms a save dialog for `purpose`, started in `dir`, with `file_name` in its file field.
 fn save_in(harness: &mut Harness<'static, App>, purpose: Purpose, dir: &Path, file_name: &str) {
-    harness.state_mut().file_browser = Some(FileBrowser::new(purpose, dir, file_name));
+    harness.state_mut().view.dialogs.file_browser = Some(FileBrowser::new(purpose, dir, file_name));
     harness.run_steps(2);
     // egui reports a text field's value on the field and on its text run.
     harness
@@ -280,6 +313,8 @@ fn save_as_adds_the_extension_and_asks_before_replacing_another_file() {
     harness.run_steps(2);
     let browser = harness
         .state()
+        .view
+        .dialogs
         .file_browser
         .as_ref()
         .expect("the browser opens");
@@ -301,7 +336,7 @@ fn save_as_adds_the_extension_and_asks_before_replacing_another_file() {
     );
     assert_eq!(
         &Scenario::load(&copy).expect("the copy loads"),
-        harness.state().scenario()
+        harness.state().document.scenario()
     );
 
     // Another existing file is only replaced after asking; Cancel keeps it as it was.
@@ -309,7 +344,7 @@ fn save_as_adds_the_extension_and_asks_before_replacing_another_file() {
     std::fs::write(&other, "not a scenario").expect("write");
     save_as_in(&mut harness, &dir, "other.ron");
     assert_eq!(
-        harness.state().replace_prompt,
+        harness.state().view.dialogs.replace_prompt,
         Some((Purpose::SaveAs, other.clone()))
     );
     harness.get_by_label_contains("already exists");
@@ -333,12 +368,12 @@ fn save_as_adds_the_extension_and_asks_before_replacing_another_file() {
     );
     assert_eq!(
         &Scenario::load(&other).expect("replaced by the scenario"),
-        harness.state().scenario()
+        harness.state().document.scenario()
     );
 
     // Saving over the document's own file needs no question.
     save_as_in(&mut harness, &dir, "other.ron");
-    assert!(harness.state().replace_prompt.is_none());
+    assert!(harness.state().view.dialogs.replace_prompt.is_none());
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -355,6 +390,8 @@ fn a_controller_exports_and_imports_as_fll_through_the_dialogs() {
     harness.run_steps(2);
     let browser = harness
         .state()
+        .view
+        .dialogs
         .file_browser
         .as_ref()
         .expect("the dialog opens");
@@ -362,7 +399,7 @@ fn a_controller_exports_and_imports_as_fll_through_the_dialogs() {
         browser.purpose(),
         Purpose::ExportFll(ControllerKind::Behaviour)
     );
-    harness.state_mut().file_browser = None;
+    harness.state_mut().view.dialogs.file_browser = None;
 
     // Export (".fll" added), then edit the file outside and import it back.
     save_in(
@@ -377,6 +414,7 @@ fn a_controller_exports_and_imports_as_fll_through_the_dialogs() {
         exported,
         harness
             .state()
+            .session
             .controllers
             .get(ControllerKind::Behaviour)
             .to_fll()
@@ -390,6 +428,8 @@ fn a_controller_exports_and_imports_as_fll_through_the_dialogs() {
     assert_eq!(
         harness
             .state()
+            .view
+            .dialogs
             .file_browser
             .as_ref()
             .map(FileBrowser::purpose),
@@ -421,6 +461,8 @@ fn saving_a_scenario_without_a_file_asks_where() {
     assert_eq!(
         harness
             .state()
+            .view
+            .dialogs
             .file_browser
             .as_ref()
             .map(FileBrowser::purpose),
@@ -433,18 +475,19 @@ fn saving_a_scenario_without_a_file_asks_where() {
 fn ctrl_z_undoes_a_scene_edit_and_the_title_marks_unsaved_changes() {
     let mut harness = harness(app());
     harness.run_steps(2);
-    assert!(!harness.state().is_dirty());
+    assert!(!harness.state().document.is_dirty());
     harness
         .state_mut()
+        .document
         .editor
         .apply(|s| s.target.y = 3.0)
         .expect("a valid edit");
     harness.run_steps(2);
-    assert!(harness.state().title().contains('*'));
+    assert!(harness.state().document.title().contains('*'));
     harness.key_press_modifiers(egui::Modifiers::COMMAND, Key::Z);
     harness.run_steps(2);
-    assert_eq!(harness.state().scenario().target.y, 4.0);
-    assert!(!harness.state().is_dirty());
+    assert_eq!(harness.state().document.scenario().target.y, 4.0);
+    assert!(!harness.state().document.is_dirty());
 }
 
 /// A file as the window integration hands it to egui.
@@ -478,12 +521,17 @@ fn dropping_a_ron_file_opens_it_and_anything_else_is_refused() {
         harness.state().document.path.as_deref(),
         Some(Path::new("scenarios/u_trap.ron"))
     );
-    assert_eq!(harness.state().scenario().name, "U trap");
-    let before = harness.state().scenario().clone();
+    assert_eq!(harness.state().document.scenario().name, "U trap");
+    let before = harness.state().document.scenario().clone();
     drop_file(&mut harness, Path::new("README.md"));
-    assert_eq!(harness.state().scenario(), &before, "the scenario stays");
+    assert_eq!(
+        harness.state().document.scenario(),
+        &before,
+        "the scenario stays"
+    );
     let notice = harness
         .state()
+        .view
         .notice
         .clone()
         .expect("the refusal is shown");
@@ -491,24 +539,36 @@ fn dropping_a_ron_file_opens_it_and_anything_else_is_refused() {
     // With unsaved changes, a drop asks first instead of discarding them.
     harness
         .state_mut()
+        .document
         .editor
         .apply(|s| s.target.y = 3.0)
         .expect("a valid edit");
     harness.run_steps(2);
     drop_file(&mut harness, Path::new("scenarios/simple_field.ron"));
-    assert_eq!(harness.state().scenario().target.y, 3.0, "nothing lost yet");
-    assert!(harness.state().pending.is_some(), "the prompt is up");
+    assert_eq!(
+        harness.state().document.scenario().target.y,
+        3.0,
+        "nothing lost yet"
+    );
+    assert!(
+        harness.state().view.dialogs.pending.is_some(),
+        "the prompt is up"
+    );
 }
 
 #[test]
 fn dragging_an_inspector_value_is_one_undo_step() {
     let mut harness = harness(app());
-    harness.state_mut().editor.select(Some(Selection::Target));
+    harness
+        .state_mut()
+        .document
+        .editor
+        .select(Some(Selection::Target));
     harness.run_steps(3);
-    let before = harness.state().scenario().target.x;
+    let before = harness.state().document.scenario().target.x;
     let field = harness.get_by_label("x (m)").rect().center();
     drag_along(&mut harness, field, Vec2::new(32.0, 0.0), 8);
-    let after = harness.state().scenario().target.x;
+    let after = harness.state().document.scenario().target.x;
     assert!(
         after > before,
         "the drag moved the target: {before} -> {after}"
@@ -516,11 +576,11 @@ fn dragging_an_inspector_value_is_one_undo_step() {
     harness.key_press_modifiers(egui::Modifiers::COMMAND, Key::Z);
     harness.run_steps(2);
     assert_eq!(
-        harness.state().scenario().target.x,
+        harness.state().document.scenario().target.x,
         before,
         "one Ctrl+Z undoes the whole drag"
     );
-    assert!(!harness.state().editor.can_undo());
+    assert!(!harness.state().document.editor.can_undo());
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -529,10 +589,10 @@ fn dragging_an_inspector_value_is_one_undo_step() {
 #[test]
 fn snapshot_of_the_window_driving_in_compare_mode() {
     let mut app = app();
-    app.set_compare(true);
+    app.session.set_compare(true, &app.document.editor);
     // 25 simulated seconds, stepped directly so the picture does not depend on timing.
     for _ in 0..2500 {
-        app.runner.step_once();
+        app.session.runner.step_once();
     }
     let (mut harness, mut gpu) = gpu_harness(app);
     harness.run_steps(3);
@@ -545,7 +605,8 @@ fn snapshot_of_the_window_driving_in_compare_mode() {
 #[test]
 fn snapshot_of_the_window_after_an_edit() {
     let mut app = app();
-    app.editor
+    app.document
+        .editor
         .apply(|s| {
             if let Some(fuzzynav::scenario::ObstacleSpec::Rectangle { angle_deg, .. }) =
                 s.obstacles.get_mut(4)
@@ -554,12 +615,12 @@ fn snapshot_of_the_window_after_an_edit() {
             }
         })
         .expect("rotating a small box is valid");
-    app.editor.select(Some(Selection::Obstacle(4)));
+    app.document.editor.select(Some(Selection::Obstacle(4)));
     app.sync_simulation();
     for _ in 0..800 {
-        app.runner.step_once();
+        app.session.runner.step_once();
     }
-    app.tuning.kind = ControllerKind::Motion;
+    app.view.designer.kind = ControllerKind::Motion;
     let (mut harness, mut gpu) = gpu_harness(app);
     harness.run_steps(3);
     render_scene(&mut harness, &mut gpu);
@@ -625,11 +686,11 @@ fn the_composited_scene_lands_where_egui_laid_it_out() {
 
     let app = harness.state();
     assert_eq!(
-        app.scene_image,
+        app.view.scene_image,
         Some(fuzzynav::app::scene_layer::SceneImage::Composited),
         "the scene panel is told to leave its rectangle to the copy"
     );
-    let request = app.scene_request.expect("the scene was laid out");
+    let request = app.view.scene_request.expect("the scene was laid out");
     let [x0, y0] = request.origin_px;
     let [w, h] = request.size_px;
     assert!(
@@ -664,9 +725,12 @@ fn the_composited_scene_lands_where_egui_laid_it_out() {
 
     // The target's bullseye, where egui's own mapping puts it: a TARGET-coloured centre
     // with white 6 px either side, so the copy is aligned to a pixel or two.
-    let view = fuzzynav::app::ui::scene::View::new(app.camera, app.scene_rect.expect("laid out"));
+    let view = fuzzynav::app::ui::scene::SceneFrame::new(
+        app.view.camera,
+        app.view.scene_rect.expect("laid out"),
+    );
     let ppp = request.pixels_per_point;
-    let at = view.screen(app.scenario().target.to_dvec2());
+    let at = view.screen(app.document.scenario().target.to_dvec2());
     let (tx, ty) = ((at.x * ppp).round() as u32, (at.y * ppp).round() as u32);
     let close = |p: &image::Rgba<u8>, rgb: [u8; 3]| {
         p.0[..3].iter().zip(rgb).all(|(a, b)| a.abs_diff(b) <= 3)
@@ -691,9 +755,9 @@ fn the_composited_scene_lands_where_egui_laid_it_out() {
 #[ignore]
 fn offscreen_frame_cost() {
     let mut app = app();
-    app.runner.playing = false;
+    app.session.runner.playing = false;
     for _ in 0..2000 {
-        app.runner.step_once();
+        app.session.runner.step_once();
     }
     let (mut harness, mut gpu) = gpu_harness(app);
     harness.run_steps(3);
@@ -718,20 +782,20 @@ fn dragging_the_target_in_the_scene_moves_it_in_metres() {
     let mut harness = harness(app());
     harness.run_steps(3);
     let app = harness.state();
-    let rect = app.scene_rect.expect("the scene was laid out");
-    let view = fuzzynav::app::ui::scene::View::new(app.camera, rect);
-    let from = view.screen(app.scenario().target.to_dvec2());
+    let rect = app.view.scene_rect.expect("the scene was laid out");
+    let view = fuzzynav::app::ui::scene::SceneFrame::new(app.view.camera, rect);
+    let from = view.screen(app.document.scenario().target.to_dvec2());
     let to = view.screen(fuzzynav::sim::DVec2::new(10.4, 3.2));
     drag_along(&mut harness, from, to - from, 5);
     // The panels may settle by a few points while dragging; the target must end under the
     // pointer as the final frame maps it.
     let app = harness.state();
-    let view = fuzzynav::app::ui::scene::View::new(
-        app.camera,
-        app.scene_rect.expect("the scene was laid out"),
+    let view = fuzzynav::app::ui::scene::SceneFrame::new(
+        app.view.camera,
+        app.view.scene_rect.expect("the scene was laid out"),
     );
     let under_pointer = view.world(to);
-    let target = app.scenario().target.to_dvec2();
+    let target = app.document.scenario().target.to_dvec2();
     assert!(
         target.distance(under_pointer) < 0.03,
         "target at {target}, pointer over {under_pointer}"
@@ -740,8 +804,11 @@ fn dragging_the_target_in_the_scene_moves_it_in_metres() {
         target.distance(fuzzynav::sim::DVec2::new(10.4, 3.2)) < 0.5,
         "target at {target}"
     );
-    assert!(harness.state().is_dirty());
-    assert_eq!(harness.state().editor.selection(), Some(Selection::Target));
+    assert!(harness.state().document.is_dirty());
+    assert_eq!(
+        harness.state().document.editor.selection(),
+        Some(Selection::Target)
+    );
 }
 
 #[test]
@@ -753,6 +820,7 @@ fn opening_with_unsaved_changes_asks_first_and_save_as_writes_the_file() {
     harness.run_steps(2);
     harness
         .state_mut()
+        .document
         .editor
         .apply(|s| s.target.y = 3.0)
         .expect("a valid edit");
@@ -761,12 +829,12 @@ fn opening_with_unsaved_changes_asks_first_and_save_as_writes_the_file() {
     // Another bundled scenario: the prompt appears and nothing is lost yet.
     harness.get_by_label("u_trap").click();
     harness.run_steps(2);
-    assert!(harness.state().pending.is_some());
-    assert_eq!(harness.state().scenario().target.y, 3.0);
+    assert!(harness.state().view.dialogs.pending.is_some());
+    assert_eq!(harness.state().document.scenario().target.y, 3.0);
     harness.get_by_label("Cancel").click();
     harness.run_steps(2);
-    assert!(harness.state().pending.is_none());
-    assert_eq!(harness.state().scenario().target.y, 3.0);
+    assert!(harness.state().view.dialogs.pending.is_none());
+    assert_eq!(harness.state().document.scenario().target.y, 3.0);
 
     // Save As to a new file: written atomically, loads back equal, no longer dirty.
     let name = copy
@@ -775,14 +843,22 @@ fn opening_with_unsaved_changes_asks_first_and_save_as_writes_the_file() {
         .expect("a file name");
     save_as_in(&mut harness, &dir, name);
     let saved = Scenario::load(&copy).expect("the saved file loads");
-    assert_eq!(&saved, harness.state().scenario());
-    assert!(!harness.state().is_dirty());
+    assert_eq!(&saved, harness.state().document.scenario());
+    assert!(!harness.state().document.is_dirty());
 
     // Clean now: opening another file needs no prompt.
     harness.get_by_label("u_trap").click();
     harness.run_steps(2);
-    assert!(harness.state().pending.is_none());
-    assert!(harness.state().scenario().name.to_lowercase().contains("u"));
+    assert!(harness.state().view.dialogs.pending.is_none());
+    assert!(
+        harness
+            .state()
+            .document
+            .scenario()
+            .name
+            .to_lowercase()
+            .contains("u")
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -792,9 +868,9 @@ fn opening_with_unsaved_changes_asks_first_and_save_as_writes_the_file() {
 fn the_layout_is_stable_from_frame_to_frame() {
     let mut harness = harness(app());
     harness.run_steps(4);
-    let first = harness.state().scene_rect;
+    let first = harness.state().view.scene_rect;
     harness.run_steps(10);
-    assert_eq!(harness.state().scene_rect, first);
+    assert_eq!(harness.state().view.scene_rect, first);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -803,7 +879,7 @@ fn the_layout_is_stable_from_frame_to_frame() {
 /// Steps the window until the background tuning has ended (at most `limit`).
 fn until_tuning_ends(harness: &mut Harness<'static, App>, limit: std::time::Duration) {
     let started = std::time::Instant::now();
-    while harness.state().tune.running() && started.elapsed() < limit {
+    while harness.state().view.tuner.running() && started.elapsed() < limit {
         harness.step();
         std::thread::sleep(std::time::Duration::from_millis(20));
     }
@@ -816,34 +892,36 @@ fn cancelling_a_tuning_leaves_the_controller_unchanged() {
     harness.run_steps(2);
     let before = harness
         .state()
+        .session
         .controllers
         .get(ControllerKind::VirtualTargets)
         .clone();
     harness.get_by_label("Tune…").click();
     harness.run_steps(2);
     // A budget that cannot finish before Cancel.
-    harness.state_mut().tune.generations = 50;
-    harness.state_mut().tune.population = 20;
+    harness.state_mut().view.tuner.generations = 50;
+    harness.state_mut().view.tuner.population = 20;
     harness.get_by_label("Start tuning").click();
     harness.run_steps(3);
     assert!(
-        harness.state().tune.running(),
+        harness.state().view.tuner.running(),
         "the tuning runs in the background"
     );
     harness.get_by_label("Cancel").click();
     until_tuning_ends(&mut harness, std::time::Duration::from_secs(60));
     let app = harness.state();
-    assert!(!app.tune.running(), "the thread stopped");
-    assert!(app.tune.finished.is_none());
+    assert!(!app.view.tuner.running(), "the thread stopped");
+    assert!(app.view.tuner.finished.is_none());
     assert!(
-        app.tune
+        app.view
+            .tuner
             .status
             .as_deref()
             .is_some_and(|s| s.contains("cancelled")),
         "{:?}",
-        app.tune.status
+        app.view.tuner.status
     );
-    let after = app.controllers.get(ControllerKind::VirtualTargets);
+    let after = app.session.controllers.get(ControllerKind::VirtualTargets);
     assert!(std::sync::Arc::ptr_eq(&before, after), "the same engine");
     assert!(harness.query_by_label("Apply").is_none());
 }
@@ -853,27 +931,28 @@ fn a_finished_tuning_compares_and_applies_to_the_controller() {
     let path = PathBuf::from("scenarios/simple_field.ron");
     let scenario = Scenario::load(&path).expect("the scenario loads");
     let mut app = App::new(scenario, Some(path)).expect("the app starts");
-    app.lean_plots = true;
-    app.tune.open = true;
-    app.tune.variables = vec!["d_front".into()];
-    app.tune.generations = 1;
-    app.tune.population = 2;
-    app.tune.copies = 1;
-    app.tune.validation_copies = 1;
+    app.view.lean_plots = true;
+    app.view.tuner.open = true;
+    app.view.tuner.variables = vec!["d_front".into()];
+    app.view.tuner.generations = 1;
+    app.view.tuner.population = 2;
+    app.view.tuner.copies = 1;
+    app.view.tuner.validation_copies = 1;
     let (mut harness, mut gpu) = gpu_harness(app);
     harness.run_steps(2);
     harness.get_by_label("Start tuning").click();
     harness.run_steps(2);
     assert!(
-        harness.state().tune.running(),
+        harness.state().view.tuner.running(),
         "{:?}",
-        harness.state().tune.status
+        harness.state().view.tuner.status
     );
     until_tuning_ends(&mut harness, std::time::Duration::from_secs(120));
-    let status = harness.state().tune.status.clone();
+    let status = harness.state().view.tuner.status.clone();
     let finished = harness
         .state()
-        .tune
+        .view
+        .tuner
         .finished
         .clone()
         .unwrap_or_else(|| panic!("the tuning finished: {status:?}"));
@@ -892,8 +971,11 @@ fn a_finished_tuning_compares_and_applies_to_the_controller() {
     harness.run_steps(2);
     let app = harness.state();
     assert_eq!(
-        app.controllers.get(ControllerKind::VirtualTargets).to_fll(),
+        app.session
+            .controllers
+            .get(ControllerKind::VirtualTargets)
+            .to_fll(),
         finished.engine.to_fll()
     );
-    assert_eq!(app.tune.status.as_deref(), Some("applied"));
+    assert_eq!(app.view.tuner.status.as_deref(), Some("applied"));
 }

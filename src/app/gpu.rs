@@ -249,7 +249,7 @@ impl Gpu {
             self.scene
                 .render(&self.device, &self.queue, &mut encoder, &mut self.egui, app);
         } else {
-            app.scene_image = None;
+            app.view.scene_image = None;
         }
         let mut commands = self.egui.update_buffers(
             &self.device,
@@ -259,7 +259,7 @@ impl Gpu {
             &screen,
         );
         let clear = wgpu::LoadOp::Clear(self.clear_colour(context));
-        let egui_load = if app.scene_image == Some(SceneImage::Composited) {
+        let egui_load = if app.view.scene_image == Some(SceneImage::Composited) {
             // Clear, put the scene in, then let egui paint over both.
             drop(colour_pass(&mut encoder, "clear", &view, None, clear));
             self.scene.composite(&mut encoder, &frame.texture);
@@ -285,7 +285,7 @@ impl Gpu {
 
 impl Gpu {
     /// The panels' background in the framebuffer's encoding: the panels leave their fill to
-    /// this clear (see `App::panels_on_cleared_frame`).
+    /// this clear (see `View::panels_on_cleared_frame`).
     fn clear_colour(&self, context: &egui::Context) -> wgpu::Color {
         let fill = context.global_style().visuals.panel_fill;
         let [r, g, b, a] = if self.config.format.is_srgb() {

@@ -16,6 +16,7 @@
 
 use crate::render::{Camera, GhostView, RenderOptions, SceneRenderer, SceneView};
 
+use super::runner::Runner;
 use super::state::App;
 
 /// The format the scene renderer draws in for the egui-image mode: sRGB, so it blends in
@@ -219,7 +220,7 @@ impl SceneLayer {
         egui_renderer: &mut egui_wgpu::Renderer,
         app: &mut App,
     ) {
-        let Some(request) = app.scene_request else {
+        let Some(request) = app.view.scene_request else {
             return;
         };
         let limit = device.limits().max_texture_dimension_2d;
@@ -237,9 +238,11 @@ impl SceneLayer {
             None => return,
         };
         self.origin_px = request.origin_px;
-        let overlay = app.runner.primary.sim.navigator_overlay();
-        let view = scene_view(app, &overlay, &self.options);
-        let camera = render_camera(app, request.pixels_per_point, size);
+        let runner = &app.session.runner;
+        let overlay = runner.primary.sim.navigator_overlay();
+        let revision = app.document.editor.revision();
+        let view = scene_view(runner, revision, &overlay, &self.options);
+        let camera = render_camera(&app.view.camera, request.pixels_per_point, size);
         let target = crate::render::RenderTarget {
             color: targets.multisampled.as_ref().unwrap_or(&targets.resolved),
             resolve: targets.multisampled.as_ref().map(|_| &targets.resolved),
@@ -256,7 +259,7 @@ impl SceneLayer {
                 targets.image.size(),
             );
         }
-        app.scene_image = Some(image);
+        app.view.scene_image = Some(image);
     }
 
     /// Copies the last render into `framebuffer` (a texture of the storage format with
@@ -301,16 +304,17 @@ pub fn window_render_options() -> RenderOptions {
 }
 
 /// What the window's scene shows this frame: the primary run, its navigator's `overlay`, the
-/// ghost run if any, and the editor's revision (so edited geometry is rebuilt at once).
+/// ghost run if any, and the editor's `revision` (so edited geometry is rebuilt at once).
 pub fn scene_view<'a>(
-    app: &'a App,
+    runner: &'a Runner,
+    revision: u64,
     overlay: &'a crate::sim::NavOverlay,
     options: &'a RenderOptions,
 ) -> SceneView<'a> {
-    let primary = &app.runner.primary.sim;
+    let primary = &runner.primary.sim;
     let mut view = SceneView::from_simulation(primary, overlay, options);
-    view.edit_generation = app.editor.revision();
-    if let Some(ghost) = &app.runner.ghost {
+    view.edit_generation = revision;
+    if let Some(ghost) = &runner.ghost {
         view.ghost = Some(GhostView {
             pose: ghost.sim.robot().pose,
             trail: ghost.sim.trace(),
@@ -319,10 +323,10 @@ pub fn scene_view<'a>(
     view
 }
 
-/// The renderer's pixel camera for the app's point camera, drawing into a texture of `size`
-/// pixels (the scene rectangle's size rounded to whole pixels, its origin at 0).
-pub fn render_camera(app: &App, pixels_per_point: f32, size: [u32; 2]) -> Camera {
-    let mut camera = app.camera.scaled(f64::from(pixels_per_point));
+/// The renderer's pixel camera for the window's point `camera`, drawing into a texture of
+/// `size` pixels (the scene rectangle's size rounded to whole pixels, its origin at 0).
+pub fn render_camera(camera: &Camera, pixels_per_point: f32, size: [u32; 2]) -> Camera {
+    let mut camera = camera.scaled(f64::from(pixels_per_point));
     camera.set_viewport(
         glam::DVec2::ZERO,
         glam::DVec2::new(f64::from(size[0]), f64::from(size[1])),

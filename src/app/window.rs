@@ -97,9 +97,9 @@ impl FrameStats {
                  ({fps:.1} fps), work mean {work_mean:.2} ms p95 {work_p95:.2} ms, sim t = {:.2} s, \
                  {:.0} steps/s, speed {}",
                 self.work_ms.len(),
-                app.runner.primary.sim.time(),
-                app.runner.steps_per_second(),
-                app.runner.speed.label(),
+                app.session.runner.primary.sim.time(),
+                app.session.runner.steps_per_second(),
+                app.session.runner.speed.label(),
             );
             let n = self.work_ms.len().max(1) as f64;
             let [ui, acquire, tessellate, encode, present] = self.phase_sums.map(|v| v / n);
@@ -145,7 +145,7 @@ struct Shell {
 
 /// Opens the window on `app`, drawn as `options` say, and runs until it is closed.
 pub fn run(mut app: App, options: WindowOptions) -> Result<(), WindowError> {
-    app.panels_on_cleared_frame = true;
+    app.view.panels_on_cleared_frame = true;
     let event_loop = EventLoop::new().map_err(|e| {
         WindowError::Setup(format!(
             "cannot open a window ({e}); is DISPLAY set? Headless machines can use \
@@ -177,7 +177,7 @@ pub fn run(mut app: App, options: WindowOptions) -> Result<(), WindowError> {
 impl Shell {
     fn start(&mut self, event_loop: &ActiveEventLoop) -> Result<Running, WindowError> {
         let attributes = Window::default_attributes()
-            .with_title(self.app.title())
+            .with_title(self.app.document.title())
             .with_inner_size(winit::dpi::LogicalSize::new(1280.0, 800.0));
         let window = Arc::new(
             event_loop
@@ -192,7 +192,7 @@ impl Shell {
             &self.options,
         )?;
         // Lean plots on a software rasteriser unless the options say otherwise.
-        self.app.lean_plots = self.options.lean_plots.unwrap_or(gpu.software());
+        self.app.view.lean_plots = self.options.lean_plots.unwrap_or(gpu.software());
         let egui_state = egui_winit::State::new(
             self.context.clone(),
             egui::ViewportId::ROOT,
@@ -202,7 +202,7 @@ impl Shell {
             Some(gpu.max_texture_side()),
         );
         Ok(Running {
-            title: self.app.title(),
+            title: self.app.document.title(),
             window,
             gpu,
             egui_state,
@@ -227,18 +227,18 @@ impl Shell {
             .paint(&self.context, output, pixels_per_point, app)
         {
             Ok(times) => self.stats.phases(ui_done.duration_since(started), times),
-            Err(problem) => app.report(problem),
+            Err(problem) => app.view.report(problem),
         }
-        let title = app.title();
+        let title = app.document.title();
         if title != running.title {
             running.window.set_title(&title);
             running.title = title;
         }
-        if app.quit_confirmed {
+        if app.view.quit_confirmed {
             event_loop.exit();
             return;
         }
-        if app.runner.playing || self.context.has_requested_repaint() {
+        if app.session.runner.playing || self.context.has_requested_repaint() {
             running.window.request_redraw();
         }
         self.stats.record(started, app);
@@ -270,7 +270,7 @@ impl ApplicationHandler for Shell {
         match event {
             WindowEvent::CloseRequested => {
                 self.app.request_quit();
-                if self.app.quit_confirmed {
+                if self.app.view.quit_confirmed {
                     event_loop.exit();
                 } else {
                     running.window.request_redraw();
@@ -291,7 +291,7 @@ impl ApplicationHandler for Shell {
 
     fn about_to_wait(&mut self, _event_loop: &ActiveEventLoop) {
         if let Some(running) = &self.running
-            && self.app.runner.playing
+            && self.app.session.runner.playing
         {
             running.window.request_redraw();
         }

@@ -102,12 +102,12 @@ pub fn run(args: GuiArgs) -> anyhow::Result<()> {
         .unwrap_or_else(|| PathBuf::from(super::DEFAULT_SCENARIO));
     let scenario = Scenario::load(&path).context("cannot open the window")?;
     let mut app = App::new(scenario, Some(path)).context("cannot start the simulation")?;
-    app.runner.speed = if args.speed > 0.0 && args.speed.is_finite() {
+    app.session.runner.speed = if args.speed > 0.0 && args.speed.is_finite() {
         Speed::Factor(args.speed)
     } else {
         Speed::Fastest
     };
-    app.runner.playing = !args.paused;
+    app.session.runner.playing = !args.paused;
     crate::app::window::run(app, options)?;
     Ok(())
 }

@@ -18,7 +18,7 @@ pub fn app() -> App {
     let mut app = App::new(scenario, Some(path)).expect("the app starts");
     // As the window on a software rasteriser (which the snapshots are rendered on): no plot
     // grids.
-    app.lean_plots = true;
+    app.view.lean_plots = true;
     app
 }
 

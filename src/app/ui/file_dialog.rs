@@ -5,7 +5,7 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::app::state::App;
+use crate::app::view::Dialogs;
 use crate::nav::ControllerKind;
 
 /// What the dialog's chosen path is for.
@@ -113,69 +113,56 @@ pub fn with_default_extension(path: &Path, extension: &str) -> PathBuf {
     }
 }
 
-impl App {
-    /// Opens the file browser for `purpose`: scenarios in the folder of the current file
-    /// (else of the bundled scenarios, else the working directory), FLL files where the last
-    /// one was imported or exported (else the same).
-    pub fn browse(&mut self, purpose: Purpose) {
-        let current = self.document.path.as_deref();
+impl FileBrowser {
+    /// The browser for `purpose` where the user most likely wants it: scenarios in the
+    /// folder of the `document`'s file (else of the `bundled` scenarios, else the working
+    /// directory), FLL files where the last one was imported or exported (`fll`, else the
+    /// same).
+    pub fn near(
+        purpose: Purpose,
+        document: Option<&Path>,
+        fll: Option<&Path>,
+        bundled: &[PathBuf],
+    ) -> FileBrowser {
         let near = match purpose {
-            Purpose::ImportFll(_) | Purpose::ExportFll(_) => {
-                self.tuning.fll_path.as_deref().or(current)
-            }
-            Purpose::Open | Purpose::SaveAs => current,
+            Purpose::ImportFll(_) | Purpose::ExportFll(_) => fll.or(document),
+            Purpose::Open | Purpose::SaveAs => document,
         };
         let directory = near
             .and_then(Path::parent)
-            .or_else(|| self.bundled.first().and_then(|p| p.parent()))
+            .or_else(|| bundled.first().and_then(|p| p.parent()))
             .filter(|d| !d.as_os_str().is_empty())
             .map(Path::to_path_buf)
             .or_else(|| std::env::current_dir().ok())
             .unwrap_or_default();
         let file_name = match purpose {
             Purpose::ExportFll(kind) => format!("{}.fll", kind.name()),
-            _ => current.and_then(Path::file_name).map_or_else(
+            _ => document.and_then(Path::file_name).map_or_else(
                 || "scenario.ron".to_owned(),
                 |n| n.to_string_lossy().into_owned(),
             ),
         };
-        self.file_browser = Some(FileBrowser::new(purpose, &directory, &file_name));
-    }
-
-    /// Save (Ctrl+S): to the document's file, or through the Save As dialog when the
-    /// scenario has no file yet.
-    pub fn save_or_browse(&mut self) {
-        if self.document.path.is_some() {
-            self.save();
-        } else {
-            self.browse(Purpose::SaveAs);
-        }
-    }
-
-    /// Does what a dialog was opened for with the path chosen in it.
-    fn carry_out(&mut self, purpose: Purpose, path: &Path) {
-        match purpose {
-            Purpose::Open => self.request_open(path.to_path_buf()),
-            Purpose::SaveAs => {
-                self.save_as(path);
-            }
-            Purpose::ImportFll(kind) => super::tuning::import_fll_file(self, kind, path),
-            Purpose::ExportFll(kind) => super::tuning::export_fll_file(self, kind, path),
-        }
+        FileBrowser::new(purpose, &directory, &file_name)
     }
 }
 
-/// Shows the file browser while one is open and carries out its choice: Open goes through
-/// the unsaved-changes prompt; a save asks before it replaces an existing file other than the
-/// document's own, then writes atomically.
-pub fn file_browser_ui(ctx: &egui::Context, app: &mut App) {
-    replace_prompt_ui(ctx, app);
-    let Some(browser) = app.file_browser.as_mut() else {
-        return;
+/// Shows the file browser while one is open and returns the choices made this frame, each
+/// with what it is for. A save asks first before it replaces an existing file other than the
+/// document's own (`document`); Open goes through the caller's unsaved-changes prompt.
+pub fn file_browser_ui(
+    ctx: &egui::Context,
+    dialogs: &mut Dialogs,
+    document: Option<&Path>,
+) -> Vec<(Purpose, PathBuf)> {
+    let mut choices: Vec<_> = replace_prompt_ui(ctx, &mut dialogs.replace_prompt)
+        .into_iter()
+        .collect();
+    let Some(browser) = dialogs.file_browser.as_mut() else {
+        return choices;
     };
     browser.dialog.show(ctx);
     if browser.dialog.visible() {
-        return;
+        return choices;
     }
     let purpose = browser.purpose;
     let chosen = browser
@@ -183,41 +170,46 @@ pub fn file_browser_ui(ctx: &egui::Context, app: &mut App) {
         .selected()
         .then(|| browser.dialog.path().map(Path::to_path_buf))
         .flatten();
-    app.file_browser = None;
+    dialogs.file_browser = None;
     let Some(chosen) = chosen else {
-        return;
+        return choices;
     };
     if !purpose.writes() {
-        app.carry_out(purpose, &chosen);
-        return;
+        choices.push((purpose, chosen));
+        return choices;
     }
     let path = with_default_extension(&chosen, purpose.extension());
-    let own_file = purpose == Purpose::SaveAs && app.document.path.as_ref() == Some(&path);
+    let own_file = purpose == Purpose::SaveAs && document == Some(path.as_path());
     if path.exists() && !own_file {
-        app.replace_prompt = Some((purpose, path));
+        dialogs.replace_prompt = Some((purpose, path));
     } else {
-        app.carry_out(purpose, &path);
+        choices.push((purpose, path));
     }
+    choices
 }
 
-/// "Replace this file?" before a save overwrites an existing file.
-fn replace_prompt_ui(ctx: &egui::Context, app: &mut App) {
-    let Some((purpose, path)) = app.replace_prompt.clone() else {
-        return;
-    };
+/// "Replace this file?" before a save overwrites an existing file; returns the save once
+/// confirmed.
+fn replace_prompt_ui(
+    ctx: &egui::Context,
+    prompt: &mut Option<(Purpose, PathBuf)>,
+) -> Option<(Purpose, PathBuf)> {
+    let (purpose, path) = prompt.clone()?;
+    let mut confirmed = None;
     egui::Modal::new(egui::Id::unique("replace file")).show(ctx, |ui| {
         ui.heading("Replace file?");
         ui.label(format!("{} already exists. Replace it?", path.display()));
         ui.horizontal(|ui| {
             if ui.button("Replace").clicked() {
-                app.replace_prompt = None;
-                app.carry_out(purpose, &path);
+                *prompt = None;
+                confirmed = Some((purpose, path.clone()));
             }
             if ui.button("Cancel").clicked() {
-                app.replace_prompt = None;
+                *prompt = None;
             }
         });
     });
+    confirmed
 }
 
 #[cfg(test)]

@@ -4,9 +4,11 @@
 
 use egui::{Color32, Pos2, Rect, Sense, Shape, Stroke, StrokeKind, Ui, Vec2};
 
+use crate::app::change::Change;
 use crate::app::editor::{self, Editor, Handle, Selection, Tool, shapes};
+use crate::app::runner::Runner;
 use crate::app::scene_layer::{SceneImage, SceneRequest, scene_view, window_render_options};
-use crate::app::state::App;
+use crate::app::view::{Notice, View};
 use crate::nav::Behaviour;
 use crate::render::Camera;
 use crate::scenario::{ObstacleSpec, Scenario};
@@ -34,19 +36,19 @@ pub fn behaviour_colour(behaviour: Option<Behaviour>) -> Color32 {
 
 /// The camera placed on the scene's rectangle for one frame, in egui's screen points.
 #[derive(Clone, Copy)]
-pub struct View {
+pub struct SceneFrame {
     /// The camera, its viewport the scene rectangle.
     pub camera: Camera,
 }
 
-impl View {
+impl SceneFrame {
     /// A view of `rect` through `camera`.
-    pub fn new(mut camera: Camera, rect: Rect) -> View {
+    pub fn new(mut camera: Camera, rect: Rect) -> SceneFrame {
         camera.set_viewport(
             DVec2::new(f64::from(rect.min.x), f64::from(rect.min.y)),
             DVec2::new(f64::from(rect.width()), f64::from(rect.height())),
         );
-        View { camera }
+        SceneFrame { camera }
     }
 
     /// Screen position of a world point.
@@ -69,18 +71,20 @@ impl View {
     }
 }
 
-/// Draws the scene into the rest of `ui` and handles the pointer. Returns whether the
-/// scenario changed (an edit was applied).
-pub fn scene_ui(ui: &mut Ui, app: &mut App) -> bool {
+/// Draws the scene into the rest of `ui` and turns the pointer into camera moves (`view`)
+/// and edits (`editor`; the runs follow them by the editor's revision). Returns the refusal
+/// of an edit, to show.
+pub fn scene_ui(ui: &mut Ui, view: &mut View, editor: &mut Editor, runner: &Runner) -> Vec<Change> {
     let (rect, response) = ui.allocate_exact_size(ui.available_size(), Sense::click_and_drag());
-    if app.fit_requested && rect.width() > 10.0 && rect.height() > 10.0 {
-        let arena = app.scenario().arena;
-        app.camera = View::new(app.camera, rect).camera;
-        app.camera.frame(arena.min.to_dvec2(), arena.max.to_dvec2());
+    if view.fit_requested && rect.width() > 10.0 && rect.height() > 10.0 {
+        let arena = editor.scenario().arena;
+        view.camera = SceneFrame::new(view.camera, rect).camera;
+        view.camera
+            .frame(arena.min.to_dvec2(), arena.max.to_dvec2());
     }
-    app.scene_rect = Some(rect);
+    view.scene_rect = Some(rect);
     let pixels_per_point = ui.ctx().pixels_per_point();
-    app.scene_request = Some(SceneRequest {
+    view.scene_request = Some(SceneRequest {
         origin_px: [
             (rect.min.x * pixels_per_point).round().max(0.0) as u32,
             (rect.min.y * pixels_per_point).round().max(0.0) as u32,
@@ -92,13 +96,12 @@ pub fn scene_ui(ui: &mut Ui, app: &mut App) -> bool {
         pixels_per_point,
     });
 
-    let revision = app.editor.revision();
-    handle_pointer(ui, &response, rect, app);
-    let view = View::new(app.camera, rect);
+    let changes = handle_pointer(ui, &response, rect, view, editor);
+    let frame = SceneFrame::new(view.camera, rect);
 
     let painter = ui.painter_at(rect);
-    let pointer_in_world = response.hover_pos().map(|p| view.world(p));
-    match app.scene_image {
+    let pointer_in_world = response.hover_pos().map(|p| frame.world(p));
+    match view.scene_image {
         Some(image) => {
             if let SceneImage::Texture(texture) = image {
                 painter.image(
@@ -108,8 +111,8 @@ pub fn scene_ui(ui: &mut Ui, app: &mut App) -> bool {
                     Color32::WHITE,
                 );
             }
-            paint_gpu_labels(&painter, rect, pixels_per_point, app);
-            draw_edit_markers(&painter, &view, app.scenario(), app.editor.selection());
+            paint_gpu_labels(&painter, rect, pixels_per_point, runner, &view.camera);
+            draw_edit_markers(&painter, &frame, editor.scenario(), editor.selection());
         }
         None => {
             // No scene layer (no GPU, or `--scene egui`): the renderer's own geometry,
@@ -117,21 +120,29 @@ pub fn scene_ui(ui: &mut Ui, app: &mut App) -> bool {
             let [r, g, b, _] = crate::render::palette::BACKGROUND.0;
             painter.rect_filled(rect, 0.0, Color32::from_rgb(r, g, b));
             let options = window_render_options();
-            let overlay = app.runner.primary.sim.navigator_overlay();
-            let scene = scene_view(app, &overlay, &options);
-            crate::render::egui_paint::paint_scene(&painter, &scene, &view.camera);
-            paint_gpu_labels(&painter, rect, pixels_per_point, app);
-            draw_edit_markers(&painter, &view, app.scenario(), app.editor.selection());
+            let overlay = runner.primary.sim.navigator_overlay();
+            let scene = scene_view(runner, editor.revision(), &overlay, &options);
+            crate::render::egui_paint::paint_scene(&painter, &scene, &frame.camera);
+            paint_gpu_labels(&painter, rect, pixels_per_point, runner, &view.camera);
+            draw_edit_markers(&painter, &frame, editor.scenario(), editor.selection());
         }
     }
-    draw_editor_overlay(&painter, &view, &app.editor, pointer_in_world);
-    draw_legend(&painter, rect, app);
-    app.editor.revision() != revision
+    draw_editor_overlay(&painter, &frame, editor, pointer_in_world);
+    draw_legend(&painter, rect, runner);
+    changes
 }
 
-fn handle_pointer(ui: &Ui, response: &egui::Response, rect: Rect, app: &mut App) {
-    app.camera = View::new(app.camera, rect).camera;
-    let view = View::new(app.camera, rect);
+/// Pans and zooms the camera and hands presses, drags and releases to the editor (in
+/// metres). Returns the refusal of a polygon that could not be finished.
+fn handle_pointer(
+    ui: &Ui,
+    response: &egui::Response,
+    rect: Rect,
+    view: &mut View,
+    editor: &mut Editor,
+) -> Vec<Change> {
+    view.camera = SceneFrame::new(view.camera, rect).camera;
+    let frame = SceneFrame::new(view.camera, rect);
     let (space, pressed, down, released, scroll, zoom) = ui.input(|i| {
         (
             i.key_down(egui::Key::Space),
@@ -147,48 +158,49 @@ fn handle_pointer(ui: &Ui, response: &egui::Response, rect: Rect, app: &mut App)
         || (space && response.dragged_by(egui::PointerButton::Primary));
     if panning {
         let delta = response.drag_delta();
-        app.camera
+        view.camera
             .pan(DVec2::new(f64::from(delta.x), f64::from(delta.y)));
         if space {
-            app.space_pan_used = true;
+            view.space_pan_used = true;
         }
-        app.fit_requested = false;
+        view.fit_requested = false;
     }
     if response.hovered() {
         let factor = f64::from(zoom) * (f64::from(scroll) * 0.0025).exp();
         if (factor - 1.0).abs() > 1e-6
             && let Some(at) = response.hover_pos()
         {
-            app.camera
+            view.camera
                 .zoom_at(DVec2::new(f64::from(at.x), f64::from(at.y)), factor);
-            app.fit_requested = false;
+            view.fit_requested = false;
         }
     }
-    let tolerance = PICK_POINTS / app.camera.pixels_per_metre;
+    let tolerance = PICK_POINTS / view.camera.pixels_per_metre;
     let pointer = response.interact_pointer_pos().or(response.hover_pos());
     let Some(pointer) = pointer else {
-        return;
+        return Vec::new();
     };
-    let world = view.world(pointer);
+    let world = frame.world(pointer);
     if !space {
         if pressed && response.hovered() {
-            app.editor.pointer_down(world, tolerance);
-        } else if down && app.editor.is_dragging() {
-            app.editor.pointer_drag(world);
+            editor.pointer_down(world, tolerance);
+        } else if down && editor.is_dragging() {
+            editor.pointer_drag(world);
         }
         if released {
-            app.editor.pointer_up(world);
+            editor.pointer_up(world);
         }
     }
     if response.double_clicked()
-        && app.editor.tool == Tool::Polygon
-        && let Err(problem) = app.editor.finish_polygon()
+        && editor.tool == Tool::Polygon
+        && let Err(problem) = editor.finish_polygon()
     {
-        app.report(problem.to_string());
+        return vec![Notice::error(problem.to_string()).into()];
     }
+    Vec::new()
 }
 
-fn to_screen_points(view: &View, points: &[DVec2]) -> Vec<Pos2> {
+fn to_screen_points(view: &SceneFrame, points: &[DVec2]) -> Vec<Pos2> {
     points.iter().map(|p| view.screen(*p)).collect()
 }
 
@@ -223,7 +235,7 @@ fn is_convex(points: &[DVec2]) -> bool {
 
 fn draw_obstacle(
     painter: &egui::Painter,
-    view: &View,
+    view: &SceneFrame,
     obstacle: &ObstacleSpec,
     fill: Color32,
     edge: Stroke,
@@ -253,17 +265,23 @@ fn draw_obstacle(
 }
 
 /// Grid labels and obstacle names over the GPU image (the renderer leaves text to egui).
-fn paint_gpu_labels(painter: &egui::Painter, rect: Rect, pixels_per_point: f32, app: &App) {
+fn paint_gpu_labels(
+    painter: &egui::Painter,
+    rect: Rect,
+    pixels_per_point: f32,
+    runner: &Runner,
+    camera: &Camera,
+) {
     let options = crate::render::RenderOptions {
         builtin_labels: false,
         legend: false,
         ..crate::render::RenderOptions::default()
     };
-    let sim = &app.runner.primary.sim;
+    let sim = &runner.primary.sim;
     let overlay = crate::sim::NavOverlay::default();
     let view = crate::render::SceneView::from_simulation(sim, &overlay, &options);
     let mut camera = crate::app::scene_layer::render_camera(
-        app,
+        camera,
         pixels_per_point,
         [
             (rect.width() * pixels_per_point) as u32,
@@ -281,7 +299,7 @@ fn paint_gpu_labels(painter: &egui::Painter, rect: Rect, pixels_per_point: f32, 
 /// drawn in `colour` unless selected (dark over the GPU image, light on egui's own floor).
 fn draw_start_pose(
     painter: &egui::Painter,
-    view: &View,
+    view: &SceneFrame,
     scenario: &Scenario,
     selection: Option<Selection>,
     colour: Color32,
@@ -302,7 +320,7 @@ fn draw_start_pose(
 /// the selection outline.
 fn draw_edit_markers(
     painter: &egui::Painter,
-    view: &View,
+    view: &SceneFrame,
     scenario: &Scenario,
     selection: Option<Selection>,
 ) {
@@ -332,7 +350,7 @@ fn draw_edit_markers(
 
 fn draw_editor_overlay(
     painter: &egui::Painter,
-    view: &View,
+    view: &SceneFrame,
     editor: &Editor,
     pointer: Option<DVec2>,
 ) {
@@ -383,8 +401,8 @@ fn draw_editor_overlay(
     }
 }
 
-fn draw_legend(painter: &egui::Painter, rect: Rect, app: &App) {
-    let rows = if app.runner.ghost.is_some() { 3.0 } else { 2.0 };
+fn draw_legend(painter: &egui::Painter, rect: Rect, runner: &Runner) {
+    let rows = if runner.ghost.is_some() { 3.0 } else { 2.0 };
     painter.rect_filled(
         Rect::from_min_size(
             rect.min + Vec2::new(4.0, 4.0),
@@ -396,7 +414,7 @@ fn draw_legend(painter: &egui::Painter, rect: Rect, app: &App) {
     let mut y = rect.min.y + 8.0;
     let x = rect.min.x + 10.0;
     let font = egui::FontId::proportional(12.0);
-    let primary = format!("{} (robot)", app.runner.primary.method);
+    let primary = format!("{} (robot)", runner.primary.method);
     painter.text(
         Pos2::new(x, y),
         egui::Align2::LEFT_TOP,
@@ -405,7 +423,7 @@ fn draw_legend(painter: &egui::Painter, rect: Rect, app: &App) {
         ROBOT,
     );
     y += 16.0;
-    if let Some(ghost) = &app.runner.ghost {
+    if let Some(ghost) = &runner.ghost {
         painter.text(
             Pos2::new(x, y),
             egui::Align2::LEFT_TOP,

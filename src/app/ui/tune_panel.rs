@@ -10,10 +10,13 @@ use std::thread::JoinHandle;
 
 use egui::{Color32, Ui};
 
-use crate::app::state::App;
+use crate::app::change::Change;
+use crate::app::session::Session;
+use crate::app::view::Notice;
 use crate::batch::jitter::Jitter;
 use crate::fuzzy::Engine;
 use crate::nav::{ControllerKind, Method};
+use crate::scenario::Scenario;
 use crate::tune::{
     Case, GenerationRow, Observer, SetScore, TuneConfig, TuneError, TuneProblem, TuneResult,
     cases_from_scenarios, tune,
@@ -162,10 +165,11 @@ fn method_for(kind: ControllerKind, current: Method) -> Method {
     }
 }
 
-/// Starts the tuning the panel describes on the app's current scenario.
-pub fn start(app: &mut App) {
-    let panel = &app.tune;
-    let scenario = app.editor.scenario().clone();
+/// Starts the tuning the panel describes on `scenario`, from the session's controllers and
+/// with its method.
+pub fn start(tuner: &mut TunePanel, session: &Session, scenario: &Scenario) {
+    let panel = &*tuner;
+    let scenario = scenario.clone();
     let jitter = Jitter {
         start_m: 0.2,
         target_m: 0.2,
@@ -180,13 +184,13 @@ pub fn start(app: &mut App) {
     let (train, validation) = match cases {
         Ok(cases) => cases,
         Err(error) => {
-            app.tune.status = Some(format!("cannot tune: {error}"));
+            tuner.status = Some(format!("cannot tune: {error}"));
             return;
         }
     };
     let mut config = TuneConfig::new(
         panel.kind,
-        method_for(panel.kind, app.method),
+        method_for(panel.kind, session.method),
         panel.variables.clone(),
     );
     config.rule_weights = panel.rule_weights;
@@ -194,7 +198,7 @@ pub fn start(app: &mut App) {
     config.population = Some(panel.population);
     let problem = TuneProblem {
         config,
-        controllers: app.controllers.clone(),
+        controllers: session.controllers.clone(),
         train: train.clone(),
         validation: validation.clone(),
     };
@@ -202,9 +206,9 @@ pub fn start(app: &mut App) {
     let relay = Relay(shared.clone());
     let (kind, generations) = (panel.kind, panel.generations);
     let handle = std::thread::spawn(move || tune(&problem, None, None, &relay));
-    app.tune.finished = None;
-    app.tune.status = None;
-    app.tune.job = Some(Job {
+    tuner.finished = None;
+    tuner.status = None;
+    tuner.job = Some(Job {
         shared,
         handle,
         kind,
@@ -248,22 +252,21 @@ fn comparison(
 }
 
 /// Collects a finished background job (called every frame).
-pub fn poll(app: &mut App) {
-    let done = app
-        .tune
+pub fn poll(tuner: &mut TunePanel) {
+    let done = tuner
         .job
         .as_ref()
         .is_some_and(|job| job.handle.is_finished());
     if !done {
         return;
     }
-    let Some(job) = app.tune.job.take() else {
+    let Some(job) = tuner.job.take() else {
         return;
     };
     match job.handle.join() {
         Ok(Ok(result)) => {
             let weights = crate::tune::ScoreWeights::default();
-            app.tune.finished = Some(Finished {
+            tuner.finished = Some(Finished {
                 kind: job.kind,
                 train: (result.before_train.score, result.after_train.score),
                 validation: (
@@ -273,7 +276,7 @@ pub fn poll(app: &mut App) {
                 rows: comparison(&job.train, &job.validation, &result, &weights),
                 engine: result.engine,
             });
-            app.tune.status = Some(format!(
+            tuner.status = Some(format!(
                 "done: {} generation{} of {}; Apply to use it",
                 job.generations,
                 if job.generations == 1 { "" } else { "s" },
@@ -281,45 +284,59 @@ pub fn poll(app: &mut App) {
             ));
         }
         Ok(Err(TuneError::Cancelled)) => {
-            app.tune.status = Some("cancelled: the controller is unchanged".into());
+            tuner.status = Some("cancelled: the controller is unchanged".into());
         }
-        Ok(Err(error)) => app.tune.status = Some(format!("tuning failed: {error}")),
-        Err(_) => app.tune.status = Some("the tuning thread failed".into()),
+        Ok(Err(error)) => tuner.status = Some(format!("tuning failed: {error}")),
+        Err(_) => tuner.status = Some("the tuning thread failed".into()),
     }
 }
 
-/// Swaps the finished engine into the controllers and the running navigators.
-pub fn apply(app: &mut App) {
-    if let Some(finished) = app.tune.finished.take() {
-        app.set_controller(finished.kind, finished.engine);
-        app.inform(format!(
-            "{} controller tuned (validation score {:.4} -> {:.4})",
-            finished.kind.name(),
-            finished.validation.0,
-            finished.validation.1
-        ));
-        app.tune.status = Some("applied".into());
-    }
+/// Hands the finished engine over to be swapped into the controllers and the running
+/// navigators (the tuner holds neither), with the message that says so.
+pub fn apply(tuner: &mut TunePanel) -> Vec<Change> {
+    let Some(finished) = tuner.finished.take() else {
+        return Vec::new();
+    };
+    let message = Notice::info(format!(
+        "{} controller tuned (validation score {:.4} -> {:.4})",
+        finished.kind.name(),
+        finished.validation.0,
+        finished.validation.1
+    ));
+    tuner.status = Some("applied".into());
+    vec![
+        Change::ControllerTuned(finished.kind, finished.engine),
+        message.into(),
+    ]
 }
 
 /// The Tune window, when open. Closing it cancels a running tuning.
-pub fn tune_window_ui(ctx: &egui::Context, app: &mut App) {
-    poll(app);
-    if !app.tune.open {
-        return;
+/// Returns what Apply hands over.
+pub fn tune_window_ui(
+    ctx: &egui::Context,
+    tuner: &mut TunePanel,
+    session: &Session,
+    scenario: &Scenario,
+) -> Vec<Change> {
+    poll(tuner);
+    if !tuner.open {
+        return Vec::new();
     }
     let mut open = true;
-    egui::Window::new("Tune")
+    let changes = egui::Window::new("Tune")
         .open(&mut open)
         .default_width(460.0)
-        .show(ctx, |ui| tune_ui(ui, app));
+        .show(ctx, |ui| tune_ui(ui, tuner, session, scenario))
+        .and_then(|response| response.inner)
+        .unwrap_or_default();
     if !open {
-        app.tune.cancel();
-        app.tune.open = false;
+        tuner.cancel();
+        tuner.open = false;
     }
-    if app.tune.running() {
+    if tuner.running() {
         ctx.request_repaint();
     }
+    changes
 }
 
 fn kind_label(kind: ControllerKind) -> &'static str {
@@ -331,23 +348,28 @@ fn kind_label(kind: ControllerKind) -> &'static str {
 }
 
 /// The window's contents: what to tune, the budget, Tune/Cancel, progress, the comparison
-/// and Apply. Returns whether the controllers changed (Apply).
-pub fn tune_ui(ui: &mut Ui, app: &mut App) -> bool {
-    let running = app.tune.running();
+/// and Apply. Returns what Apply hands over (see [`apply`]).
+pub fn tune_ui(
+    ui: &mut Ui,
+    tuner: &mut TunePanel,
+    session: &Session,
+    scenario: &Scenario,
+) -> Vec<Change> {
+    let running = tuner.running();
     ui.add_enabled_ui(!running, |ui| {
         ui.horizontal(|ui| {
             for kind in ControllerKind::ALL {
                 if ui
-                    .selectable_label(app.tune.kind == kind, kind_label(kind))
+                    .selectable_label(tuner.kind == kind, kind_label(kind))
                     .clicked()
-                    && app.tune.kind != kind
+                    && tuner.kind != kind
                 {
-                    app.tune.kind = kind;
-                    app.tune.variables.clear();
+                    tuner.kind = kind;
+                    tuner.variables.clear();
                 }
             }
         });
-        let engine = app.controllers.get(app.tune.kind).clone();
+        let engine = session.controllers.get(tuner.kind).clone();
         ui.horizontal_wrapped(|ui| {
             ui.label("terms of:");
             let names = engine
@@ -356,48 +378,47 @@ pub fn tune_ui(ui: &mut Ui, app: &mut App) -> bool {
                 .map(|v| v.name())
                 .chain(engine.outputs().iter().map(|v| v.name()));
             for name in names {
-                let mut on = app.tune.variables.iter().any(|v| v == name);
+                let mut on = tuner.variables.iter().any(|v| v == name);
                 if ui.checkbox(&mut on, name).changed() {
                     if on {
-                        app.tune.variables.push(name.to_string());
+                        tuner.variables.push(name.to_string());
                     } else {
-                        app.tune.variables.retain(|v| v != name);
+                        tuner.variables.retain(|v| v != name);
                     }
                 }
             }
-            ui.checkbox(&mut app.tune.rule_weights, "rule weights");
+            ui.checkbox(&mut tuner.rule_weights, "rule weights");
         });
         ui.horizontal(|ui| {
             // Each value labelled, so a screen reader (and the UI tests) can name it.
             let label = ui.label("generations");
-            ui.add(egui::DragValue::new(&mut app.tune.generations).range(1..=50))
+            ui.add(egui::DragValue::new(&mut tuner.generations).range(1..=50))
                 .labelled_by(label.id);
             let label = ui.label("population");
-            ui.add(egui::DragValue::new(&mut app.tune.population).range(2..=40))
+            ui.add(egui::DragValue::new(&mut tuner.population).range(2..=40))
                 .labelled_by(label.id);
             let label = ui.label("copies");
-            ui.add(egui::DragValue::new(&mut app.tune.copies).range(1..=20))
+            ui.add(egui::DragValue::new(&mut tuner.copies).range(1..=20))
                 .labelled_by(label.id);
             let label = ui.label("validation");
-            ui.add(egui::DragValue::new(&mut app.tune.validation_copies).range(1..=20))
+            ui.add(egui::DragValue::new(&mut tuner.validation_copies).range(1..=20))
                 .labelled_by(label.id);
         });
         ui.weak(format!(
             "runs with {}: the scenario jittered by 0.2 m, sonar noise 0.02 m",
-            method_for(app.tune.kind, app.method)
+            method_for(tuner.kind, session.method)
         ));
     });
     ui.horizontal(|ui| {
         if running {
             if ui.button("Cancel").clicked() {
-                app.tune.cancel();
+                tuner.cancel();
             }
         } else if ui.button("Start tuning").clicked() {
-            start(app);
+            start(tuner, session, scenario);
         }
-        if let Some(fraction) = app.tune.progress() {
-            let generation = app
-                .tune
+        if let Some(fraction) = tuner.progress() {
+            let generation = tuner
                 .job
                 .as_ref()
                 .map_or(0, |j| j.shared.generation.load(Ordering::Relaxed));
@@ -411,11 +432,11 @@ pub fn tune_ui(ui: &mut Ui, app: &mut App) -> bool {
             );
         }
     });
-    if let Some(status) = &app.tune.status {
+    if let Some(status) = &tuner.status {
         ui.label(status.as_str());
     }
-    let mut changed = false;
-    if let Some(finished) = &app.tune.finished {
+    let mut applied = false;
+    if let Some(finished) = &tuner.finished {
         ui.separator();
         ui.label(format!(
             "score (lower is better): training {:.4} -> {:.4}, validation {:.4} -> {:.4}",
@@ -454,11 +475,8 @@ pub fn tune_ui(ui: &mut Ui, app: &mut App) -> bool {
                 }
             });
         if ui.button("Apply").clicked() {
-            changed = true;
+            applied = true;
         }
     }
-    if changed {
-        apply(app);
-    }
-    changed
+    if applied { apply(tuner) } else { Vec::new() }
 }

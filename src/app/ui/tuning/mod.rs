@@ -5,7 +5,6 @@
 //! navigator's inputs and outputs themselves are fixed, so an engine it cannot drive is
 //! refused with a message that names what does not match.
 
-mod history;
 mod rules;
 mod surface_view;
 mod terms;
@@ -16,11 +15,14 @@ use std::sync::Arc;
 use egui::{Color32, Ui};
 
 use super::file_dialog::Purpose;
-use crate::app::state::App;
+use crate::app::change::Change;
+use crate::app::controller_history::ControllerHistory;
+use crate::app::runner::Runner;
+use crate::app::session::Session;
+use crate::app::view::Notice;
 use crate::fuzzy::{Engine, Explanation};
 use crate::nav::{ControllerKind, Controllers, Method};
 
-pub use history::ControllerHistory;
 pub use rules::{RuleView, TableRule};
 pub use surface_view::SurfaceState;
 use terms::{VariableView, variable_ui};
@@ -130,8 +132,6 @@ pub struct TuningState {
     pub vertices: Vec<(ParamKey, egui::Pos2)>,
     /// The FLL file last imported or exported, where the next FLL dialog starts.
     pub fll_path: Option<std::path::PathBuf>,
-    /// Undo and redo of controller edits.
-    pub history: ControllerHistory,
     /// Whether the panel was the last place the user pressed in: Ctrl+Z then undoes a
     /// controller edit instead of a scene edit.
     pub focused: bool,
@@ -154,7 +154,6 @@ impl Default for TuningState {
             rule_error: None,
             vertices: Vec::new(),
             fll_path: None,
-            history: ControllerHistory::default(),
             focused: false,
             rule_view: RuleView::default(),
             new_rule: String::new(),
@@ -170,6 +169,12 @@ impl TuningState {
             .iter()
             .find(|(k, _)| k.variable == variable && k.term == term && k.param == param)
             .map(|(_, p)| *p)
+    }
+
+    /// Shows `kind` after an undo or redo changed it, so the user sees what came back.
+    pub fn show_restored(&mut self, kind: ControllerKind) {
+        self.kind = kind;
+        self.error = None;
     }
 }
 
@@ -192,130 +197,142 @@ fn kind_label(kind: ControllerKind) -> &'static str {
     }
 }
 
-/// The whole panel. Returns whether a controller definition changed.
-pub fn tuning_ui(ui: &mut Ui, app: &mut App) -> bool {
-    let mut changed = header_ui(ui, app);
-    let kind = app.tuning.kind;
-    let engine = app.controllers.get(kind).clone();
-    let explanation = live_explanation(app, kind, &engine);
+/// The whole panel: edits the session's controllers (each edit goes into the running
+/// navigators and the undo history at once) and reports what it asks of the rest of the
+/// window (a message, a file dialog, the Tune window).
+pub fn tuning_ui(ui: &mut Ui, designer: &mut TuningState, session: &mut Session) -> Vec<Change> {
+    let changes = header_ui(ui, designer, session);
+    let kind = designer.kind;
+    let engine = session.controllers.get(kind).clone();
+    let explanation = live_explanation(&session.runner, kind, &engine);
     let mut edited: Option<Engine> = None;
-    app.tuning.vertices.clear();
+    designer.vertices.clear();
     egui::ScrollArea::vertical()
         .id_salt("tuning scroll")
         .auto_shrink([false, false])
         .show(ui, |ui| {
             surface_section_ui(
                 ui,
-                app,
+                designer,
                 &engine,
                 explanation.as_ref().map(|(v, _)| v.as_slice()),
             );
-            if let Some(new) = variables_ui(ui, app, kind, &engine, explanation.as_ref()) {
+            let history = &mut session.controller_history;
+            if let Some(new) =
+                variables_ui(ui, designer, history, kind, &engine, explanation.as_ref())
+            {
                 edited = Some(new);
             }
             let explained = explanation.as_ref().map(|(_, e)| e);
-            if let Some(new) = rules::rules_ui(ui, &mut app.tuning, &engine, explained) {
+            if let Some(new) = rules::rules_ui(ui, designer, &engine, explained) {
                 edited = Some(new);
             }
         });
     if let Some(new) = edited {
-        match drivable(kind, &app.controllers, &new) {
+        match drivable(kind, &session.controllers, &new) {
             Ok(()) => {
-                app.set_controller(kind, new);
-                app.tuning.error = None;
-                changed = true;
+                session.set_controller(kind, new);
+                designer.error = None;
             }
-            Err(problem) => app.tuning.error = Some(problem.to_string()),
+            Err(problem) => designer.error = Some(problem.to_string()),
         }
     }
-    changed
+    changes
 }
 
 /// The controller tabs, undo/redo, reset, files and the last refusal.
-fn header_ui(ui: &mut Ui, app: &mut App) -> bool {
-    let mut changed = false;
+fn header_ui(ui: &mut Ui, designer: &mut TuningState, session: &mut Session) -> Vec<Change> {
+    let mut changes = Vec::new();
     ui.heading("Fuzzy controllers");
     ui.horizontal(|ui| {
         for kind in ControllerKind::ALL {
             let label = kind_label(kind);
-            if ui
-                .selectable_label(app.tuning.kind == kind, label)
-                .clicked()
-            {
-                if app.tuning.kind != kind {
-                    let engine = app.controllers.get(kind).clone();
-                    app.tuning.surface.reset_for(&engine);
+            if ui.selectable_label(designer.kind == kind, label).clicked() {
+                if designer.kind != kind {
+                    let engine = session.controllers.get(kind).clone();
+                    designer.surface.reset_for(&engine);
                 }
-                app.tuning.kind = kind;
-                app.tuning.editing = None;
+                designer.kind = kind;
+                designer.editing = None;
             }
         }
     });
-    let kind = app.tuning.kind;
-    let running = app.runner.runs().any(|run| used_by(kind, run.method));
+    let kind = designer.kind;
+    let running = session.runner.runs().any(|run| used_by(kind, run.method));
     if !running {
         ui.weak("(not used by the method running now)");
     }
     ui.horizontal(|ui| {
+        let history = &session.controller_history;
         let undo = ui
-            .add_enabled(app.tuning.history.can_undo(), egui::Button::new("Undo"))
+            .add_enabled(history.can_undo(), egui::Button::new("Undo"))
             .on_hover_text("undo the last controller edit (Ctrl+Z in this panel)")
             .accessible_name("undo controller edit");
         let redo = ui
-            .add_enabled(app.tuning.history.can_redo(), egui::Button::new("Redo"))
+            .add_enabled(history.can_redo(), egui::Button::new("Redo"))
             .on_hover_text("redo (Ctrl+Shift+Z in this panel)")
             .accessible_name("redo controller edit");
-        if undo.clicked() {
-            changed |= app.undo_controller();
+        if undo.clicked()
+            && let Some(restored) = session.undo_controller()
+        {
+            designer.show_restored(restored);
         }
-        if redo.clicked() {
-            changed |= app.redo_controller();
+        if redo.clicked()
+            && let Some(restored) = session.redo_controller()
+        {
+            designer.show_restored(restored);
         }
         if ui.button("Reset to default").clicked() {
-            app.reset_controller(kind);
-            app.tuning.error = None;
-            changed = true;
+            changes.push(session.reset_controller(kind).into());
+            designer.error = None;
         }
         if ui
             .button("Tune…")
             .on_hover_text("tune a controller automatically on this scenario")
             .clicked()
         {
-            app.tune.open = true;
+            changes.push(Change::ShowTuner);
         }
-        let tuned = app.controllers.get(kind).to_fll() != app.default_controller(kind).to_fll();
+        let tuned =
+            session.controllers.get(kind).to_fll() != session.default_controller(kind).to_fll();
         if tuned {
             ui.colored_label(Color32::from_rgb(255, 200, 80), "tuned");
         }
     });
-    fll_files_ui(ui, app, kind);
-    if let Some(error) = &app.tuning.error {
+    changes.extend(fll_files_ui(ui, kind));
+    if let Some(error) = &designer.error {
         ui.colored_label(
             Color32::from_rgb(255, 110, 110),
             format!("refused: {error}"),
         );
     }
     ui.separator();
-    changed
+    changes
 }
 
 /// The collapsible control-surface view.
-fn surface_section_ui(ui: &mut Ui, app: &mut App, engine: &Arc<Engine>, live: Option<&[f64]>) {
+fn surface_section_ui(
+    ui: &mut Ui,
+    designer: &mut TuningState,
+    engine: &Arc<Engine>,
+    live: Option<&[f64]>,
+) {
     let response = egui::CollapsingHeader::new("Control surface")
         .id_salt("control surface")
-        .open(Some(app.tuning.surface.open))
+        .open(Some(designer.surface.open))
         .show(ui, |ui| {
-            surface_view::surface_ui(ui, &mut app.tuning.surface, engine, live);
+            surface_view::surface_ui(ui, &mut designer.surface, engine, live);
         });
     if response.header_response.clicked() {
-        app.tuning.surface.open = !app.tuning.surface.open;
+        designer.surface.open = !designer.surface.open;
     }
 }
 
 /// Every input and output variable with its terms.
 fn variables_ui(
     ui: &mut Ui,
-    app: &mut App,
+    designer: &mut TuningState,
+    history: &mut ControllerHistory,
     kind: ControllerKind,
     engine: &Engine,
     explanation: Option<&(Vec<f64>, Explanation)>,
@@ -332,7 +349,7 @@ fn variables_ui(
             memberships: live.and_then(|(_, e)| e.memberships.get(index).cloned()),
             aggregated: None,
         };
-        if let Some(new) = variable_ui(ui, &mut app.tuning, engine, kind, view) {
+        if let Some(new) = variable_ui(ui, designer, history, engine, kind, view) {
             edited = Some(new);
         }
     }
@@ -359,7 +376,7 @@ fn variables_ui(
             memberships: out.map(|o| o.term_activations.clone()),
             aggregated: aggregated.map(|(curve, _)| curve),
         };
-        if let Some(new) = variable_ui(ui, &mut app.tuning, engine, kind, view) {
+        if let Some(new) = variable_ui(ui, designer, history, engine, kind, view) {
             edited = Some(new);
         }
     }
@@ -369,11 +386,11 @@ fn variables_ui(
 /// The inputs the running navigator fed `kind` at the last step, in the engine's order, and
 /// the engine's explanation of them.
 fn live_explanation(
-    app: &App,
+    runner: &Runner,
     kind: ControllerKind,
     engine: &Engine,
 ) -> Option<(Vec<f64>, Explanation)> {
-    let inputs = app.runner.runs().find_map(|run| run.link.inputs(kind))?;
+    let inputs = runner.runs().find_map(|run| run.link.inputs(kind))?;
     let values = inputs.for_engine(engine);
     let explanation = engine.explain(&values);
     Some((values, explanation))
@@ -396,26 +413,35 @@ fn drivable(
 }
 
 /// Export and import of the shown controller as FLL, through the file dialogs.
-fn fll_files_ui(ui: &mut Ui, app: &mut App, kind: ControllerKind) {
+fn fll_files_ui(ui: &mut Ui, kind: ControllerKind) -> Option<Change> {
     ui.horizontal(|ui| {
+        let mut asked = None;
         if ui.button("Export FLL…").clicked() {
-            app.browse(Purpose::ExportFll(kind));
+            asked = Some(Change::Browse(Purpose::ExportFll(kind)));
         }
         if ui.button("Import FLL…").clicked() {
-            app.browse(Purpose::ImportFll(kind));
+            asked = Some(Change::Browse(Purpose::ImportFll(kind)));
         }
-    });
+        asked
+    })
+    .inner
 }
 
-/// Writes the `kind` controller to `path` as FLL, atomically.
-pub fn export_fll_file(app: &mut App, kind: ControllerKind, path: &Path) {
-    let text = app.controllers.get(kind).to_fll();
+/// Writes the `kind` controller to `path` as FLL, atomically; the next FLL dialog starts
+/// there. Returns what to tell the user.
+pub fn export_fll_file(
+    session: &Session,
+    designer: &mut TuningState,
+    kind: ControllerKind,
+    path: &Path,
+) -> Notice {
+    let text = session.controllers.get(kind).to_fll();
     match crate::files::write_atomically(path, text.as_bytes()) {
         Ok(()) => {
-            app.inform(format!("exported {}", path.display()));
-            app.tuning.fll_path = Some(path.to_path_buf());
+            designer.fll_path = Some(path.to_path_buf());
+            Notice::info(format!("exported {}", path.display()))
         }
-        Err(e) => app.report(format!(
+        Err(e) => Notice::error(format!(
             "cannot export {}: {}",
             path.display(),
             crate::error_chain(&e)
@@ -424,15 +450,20 @@ pub fn export_fll_file(app: &mut App, kind: ControllerKind, path: &Path) {
 }
 
 /// Replaces the `kind` controller with the FLL file at `path`, if it parses and the
-/// navigators can drive it; otherwise says why and keeps the current one.
-pub fn import_fll_file(app: &mut App, kind: ControllerKind, path: &Path) {
-    match import_fll(path, kind, &app.controllers) {
+/// navigators can drive it; otherwise keeps the current one. Returns what to tell the user.
+pub fn import_fll_file(
+    session: &mut Session,
+    designer: &mut TuningState,
+    kind: ControllerKind,
+    path: &Path,
+) -> Notice {
+    match import_fll(path, kind, &session.controllers) {
         Ok(engine) => {
-            app.set_controller(kind, engine);
-            app.inform(format!("imported {}", path.display()));
-            app.tuning.fll_path = Some(path.to_path_buf());
+            session.set_controller(kind, engine);
+            designer.fll_path = Some(path.to_path_buf());
+            Notice::info(format!("imported {}", path.display()))
         }
-        Err(e) => app.report(format!("cannot import {}: {e}", path.display())),
+        Err(e) => Notice::error(format!("cannot import {}: {e}", path.display())),
     }
 }
 

@@ -7,6 +7,7 @@ use egui::{Color32, Pos2, Ui};
 use egui_plot::{Line, Plot, PlotPoints, VLine};
 
 use super::{DesignError, ParamKey, TuningState};
+use crate::app::controller_history::ControllerHistory;
 use crate::fuzzy::{Engine, EngineError, Shape, Term, fmt_num};
 use crate::nav::ControllerKind;
 
@@ -120,12 +121,13 @@ fn with_param(shape: &Shape, param: usize, value: f64) -> Result<Shape, DesignEr
 pub(super) fn variable_ui(
     ui: &mut Ui,
     state: &mut TuningState,
+    history: &mut ControllerHistory,
     engine: &Engine,
     kind: ControllerKind,
     view: VariableView<'_>,
 ) -> Option<Engine> {
     let mut edited = header_ui(ui, state, engine, &view);
-    if let Some(new) = plot_ui(ui, state, engine, kind, &view) {
+    if let Some(new) = plot_ui(ui, state, history, engine, kind, &view) {
         edited = Some(new);
     }
     if let Some(new) = term_rows_ui(ui, state, engine, &view) {
@@ -176,6 +178,7 @@ fn header_ui(
 fn plot_ui(
     ui: &mut Ui,
     state: &mut TuningState,
+    history: &mut ControllerHistory,
     engine: &Engine,
     kind: ControllerKind,
     view: &VariableView<'_>,
@@ -261,7 +264,7 @@ fn plot_ui(
     {
         state.dragging = nearest_handle(&positions, origin);
         if state.dragging.is_some() {
-            state.history.begin_group(kind);
+            history.begin_group(kind);
         }
     }
     if plot_response.dragged()
@@ -292,7 +295,7 @@ fn plot_ui(
     }
     if plot_response.drag_stopped() {
         state.dragging = None;
-        state.history.end_group();
+        history.end_group();
     }
     state.vertices.extend(positions);
     edited

@@ -1,0 +1,153 @@
+//! The scenario being edited and the file behind it: the editor (which holds the scenario and
+//! its undo history), where it was loaded from or saved to, and the copy on disk that tells
+//! whether anything would be lost. Opening, importing and saving are here as plain Rust on
+//! files, so that the window only decides when to ask first.
+
+use std::path::{Path, PathBuf};
+
+use crate::nav::Method;
+use crate::scenario::{Scenario, ScenarioError};
+
+use super::editor::Editor;
+
+/// The document: the scenario in the editor and its file.
+pub struct Document {
+    /// The scenario editor (the document's current contents).
+    pub editor: Editor,
+    /// Where it was loaded from or last saved to; `None` for a new or imported scenario.
+    pub path: Option<PathBuf>,
+    /// The scenario as on disk, to tell whether there are unsaved changes.
+    saved: Scenario,
+}
+
+/// What opening a file put in the editor, for the parts of the window that follow it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Opened {
+    /// The method the scenario names: the runs switch to it.
+    pub method: Method,
+    /// What the path field shows now (for an imported map, the `.ron` to save it as).
+    pub path_field: String,
+    /// What to tell the user.
+    pub message: String,
+}
+
+impl Document {
+    /// `scenario`, loaded from `path` if it came from a file, with nothing unsaved.
+    pub fn new(scenario: Scenario, path: Option<PathBuf>) -> Document {
+        Document {
+            editor: Editor::new(scenario.clone()),
+            path,
+            saved: scenario,
+        }
+    }
+
+    /// The scenario being edited (and run).
+    pub fn scenario(&self) -> &Scenario {
+        self.editor.scenario()
+    }
+
+    /// Whether the scenario differs from the file on disk.
+    pub fn is_dirty(&self) -> bool {
+        self.editor.scenario() != &self.saved
+    }
+
+    /// The title for the window bar: file name and an unsaved-changes marker.
+    pub fn title(&self) -> String {
+        let name = self
+            .path
+            .as_ref()
+            .and_then(|p| p.file_name())
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "unsaved scenario".to_owned());
+        let marker = if self.is_dirty() { "*" } else { "" };
+        format!("{name}{marker} - fuzzynav")
+    }
+
+    /// Replaces the document with the file at `path`. A file that fails to load returns its
+    /// error (file, line, column) and the current scenario stays. A ROS map (`.yaml`,
+    /// `.pgm`, `.png`) is imported as a new, unsaved scenario with a suggested start and
+    /// target, to drag and then Save As.
+    pub fn open(&mut self, path: &Path) -> Result<Opened, String> {
+        if crate::scenario::map::is_map_file(path) {
+            return self.import_map(path);
+        }
+        let scenario = Scenario::load(path).map_err(|error| describe_load_error(&error))?;
+        let method = scenario.method;
+        self.editor.replace_scenario(scenario.clone());
+        self.path = Some(path.to_path_buf());
+        self.saved = scenario;
+        Ok(Opened {
+            method,
+            path_field: path.display().to_string(),
+            message: format!("opened {}", path.display()),
+        })
+    }
+
+    /// Imports a ROS map (a bare image at 5 cm per pixel, `map_server`'s usual resolution)
+    /// into the editor as a scenario without a file.
+    fn import_map(&mut self, path: &Path) -> Result<Opened, String> {
+        use crate::scenario::map::{MapOptions, OccupancyMap, import_map};
+        let options = MapOptions {
+            resolution_m: (!path
+                .extension()
+                .is_some_and(|e| e.eq_ignore_ascii_case("yaml") || e.eq_ignore_ascii_case("yml")))
+            .then_some(0.05),
+            unknown_occupied: false,
+        };
+        let clearance = crate::scenario::RobotSpec::default().body_radius * 2.0;
+        let imported = OccupancyMap::load(path, options).and_then(|map| {
+            let Some((start, target)) = map.suggest_start_target(clearance) else {
+                return Err(crate::scenario::map::MapError::Invalid(
+                    crate::scenario::Diagnostic {
+                        origin: path.display().to_string(),
+                        position: None,
+                        field: String::new(),
+                        message: "no free cell has room for the robot".to_owned(),
+                    },
+                ));
+            };
+            import_map(path, options, start, target)
+        });
+        let scenario =
+            imported.map_err(|error| format!("cannot import: {}", crate::error_chain(&error)))?;
+        let method = scenario.method;
+        self.editor.replace_scenario(scenario.clone());
+        // No file behind it yet, and unsaved: Save asks where.
+        self.path = None;
+        self.saved = Scenario {
+            name: String::new(),
+            ..scenario.clone()
+        };
+        let mut ron_path = path.to_path_buf();
+        ron_path.set_extension("ron");
+        Ok(Opened {
+            method,
+            path_field: ron_path.display().to_string(),
+            message: format!(
+                "imported {} ({} obstacles); drag the start and target, then Save As",
+                path.display(),
+                scenario.obstacles.len()
+            ),
+        })
+    }
+
+    /// Saves atomically to `path` and makes it the document's file. Returns the message
+    /// that says so, or why it was not saved.
+    pub fn save_as(&mut self, path: &Path) -> Result<String, String> {
+        if path.as_os_str().is_empty() {
+            return Err("type a file name in the path field first".to_owned());
+        }
+        self.editor
+            .scenario()
+            .save(path)
+            .map_err(|error| format!("not saved: {}", crate::error_chain(&error)))?;
+        self.path = Some(path.to_path_buf());
+        self.saved = self.editor.scenario().clone();
+        Ok(format!("saved {}", path.display()))
+    }
+}
+
+/// `file:line:column: field: message` for a scenario that did not load.
+pub fn describe_load_error(error: &ScenarioError) -> String {
+    format!("cannot open: {}", crate::error_chain(error))
+}
