@@ -28,7 +28,7 @@ pub enum Change {
     /// Show the automatic tuning window.
     ShowTuner,
     /// A tuning finished and was applied: use this engine for this controller from now on.
-    ControllerTuned(ControllerKind, Engine),
+    ControllerTuned(ControllerKind, Box<Engine>),
 }
 
 impl From<Notice> for Change {

@@ -51,7 +51,7 @@ impl App {
                 Change::Browse(purpose) => self.browse(purpose),
                 Change::ShowTuner => self.view.tuner.open = true,
                 Change::ControllerTuned(kind, engine) => {
-                    self.session.set_controller(kind, engine);
+                    self.session.set_controller(kind, *engine);
                 }
             }
         }
@@ -213,5 +213,77 @@ impl App {
         } else {
             self.view.dialogs.pending = None;
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::app::editor::Selection;
+    use crate::app::view::Notice;
+    use crate::fuzzy::Engine;
+    use crate::nav::{ControllerKind, Method};
+
+    fn app_on(path: &str) -> App {
+        let path = PathBuf::from(path);
+        let scenario = Scenario::load(&path).expect("a bundled scenario loads");
+        App::new(scenario, Some(path)).expect("the app starts")
+    }
+
+    #[test]
+    fn opening_over_unsaved_edits_waits_for_the_answer() {
+        let mut app = app_on("scenarios/u_trap.ron");
+        app.document.editor.select(Some(Selection::Target));
+        app.document
+            .editor
+            .apply(|s| s.target.y += 0.5)
+            .expect("moving the target is valid");
+        assert!(app.document.is_dirty());
+        let other = PathBuf::from("scenarios/simple_field.ron");
+        app.apply([Change::Open(other.clone())]);
+        assert_eq!(
+            app.view.dialogs.pending,
+            Some(PendingAction::Open(other.clone()))
+        );
+        assert_eq!(
+            app.document.path.as_deref(),
+            Some(Path::new("scenarios/u_trap.ron"))
+        );
+        app.answer_pending(PendingAnswer::Discard);
+        assert_eq!(app.document.path, Some(other.clone()));
+        assert!(!app.document.is_dirty());
+        assert_eq!(app.view.files.path_field, other.display().to_string());
+        assert!(app.view.fit_requested);
+        assert_eq!(
+            app.view.notice,
+            Some(Notice::info(format!("opened {}", other.display())))
+        );
+    }
+
+    #[test]
+    fn a_tuned_controller_reaches_the_session_and_its_undo_history() {
+        let mut app = app_on("scenarios/u_trap.ron");
+        let kind = ControllerKind::Behaviour;
+        let before = app.session.controllers.get(kind).to_fll();
+        let engine = Engine::from_fll(&before.replacen("Engine: ", "Engine: tuned_", 1))
+            .expect("the renamed definition parses");
+        app.apply([Change::ControllerTuned(kind, Box::new(engine))]);
+        assert_ne!(app.session.controllers.get(kind).to_fll(), before);
+        assert_eq!(app.session.undo_controller(), Some(kind));
+        assert_eq!(app.session.controllers.get(kind).to_fll(), before);
+    }
+
+    #[test]
+    fn switching_the_method_restarts_the_run_with_it() {
+        let mut app = app_on("scenarios/u_trap.ron");
+        for _ in 0..10 {
+            app.session.runner.step_once();
+        }
+        let problem = app
+            .session
+            .set_method(Method::Baseline, &app.document.editor);
+        assert_eq!(problem, None);
+        assert_eq!(app.session.runner.primary.method, Method::Baseline);
+        assert_eq!(app.session.runner.primary.sim.steps(), 0);
     }
 }

@@ -1,8 +1,8 @@
 //! The panels. [`App::ui`] lays out the whole window in one egui pass: the control bar, the
 //! files panel and inspector, the tuning panel, the telemetry plots, the status line and the
 //! scene. Each panel is a `*_ui` function taking the part of the state it edits and
-//! returning what it asks of the rest as [`Change`]s, which the frame applies as soon as
-//! the panel returns.
+//! returning what it asks of the rest as [`Change`](crate::app::change::Change)s, which the
+//! frame applies as soon as the panel returns.
 
 pub mod controls;
 pub mod file_dialog;
@@ -16,10 +16,8 @@ pub mod tuning;
 
 use egui::{Color32, Ui};
 
-use crate::app::change::Change;
 use crate::app::editor::Tool;
 use crate::app::state::App;
-use crate::app::view::Notice;
 
 pub use controls::outcome_text;
 use shortcuts::Keys;
@@ -202,7 +200,6 @@ impl App {
             let problem = self.session.toggle_play(&self.document.editor);
             self.view.notify(problem);
         }
-        let editor = &mut self.document.editor;
         if self.view.designer.focused && self.view.show_tuning {
             let restored = if keys.redo {
                 self.session.redo_controller()
@@ -215,23 +212,23 @@ impl App {
                 self.view.designer.show_restored(kind);
             }
         } else if keys.redo {
-            editor.redo();
+            self.document.editor.redo();
         } else if keys.undo {
-            editor.undo();
+            self.document.editor.undo();
         }
         if keys.save {
-            self.apply([Change::Save]);
+            self.save_or_browse();
         }
         if keys.open {
-            self.apply([Change::Browse(file_dialog::Purpose::Open)]);
+            self.browse(file_dialog::Purpose::Open);
         }
         let editor = &mut self.document.editor;
+        let mut refused = None;
         if keys.delete
             && let Err(problem) = editor.delete_selected()
         {
-            self.view.notice = Some(Notice::error(problem.to_string()));
+            refused = Some(problem.to_string());
         }
-        let editor = &mut self.document.editor;
         if keys.escape {
             editor.cancel();
         }
@@ -240,7 +237,10 @@ impl App {
             && !editor.polygon_draft().is_empty()
             && let Err(problem) = editor.finish_polygon()
         {
-            self.view.notice = Some(Notice::error(problem.to_string()));
+            refused = Some(problem.to_string());
+        }
+        if let Some(problem) = refused {
+            self.view.report(problem);
         }
         if keys.step {
             self.session.step();

@@ -169,18 +169,17 @@ fn method_for(kind: ControllerKind, current: Method) -> Method {
 /// with its method.
 pub fn start(tuner: &mut TunePanel, session: &Session, scenario: &Scenario) {
     let panel = &*tuner;
-    let scenario = scenario.clone();
     let jitter = Jitter {
         start_m: 0.2,
         target_m: 0.2,
         sonar_noise_std_m: Some(0.02),
         ..Jitter::default()
     };
-    let cases = cases_from_scenarios(std::slice::from_ref(&scenario), 0..panel.copies, &jitter)
-        .and_then(|train| {
-            cases_from_scenarios(&[scenario], 1000..1000 + panel.validation_copies, &jitter)
-                .map(|validation| (train, validation))
-        });
+    let scenarios = std::slice::from_ref(scenario);
+    let cases = cases_from_scenarios(scenarios, 0..panel.copies, &jitter).and_then(|train| {
+        cases_from_scenarios(scenarios, 1000..1000 + panel.validation_copies, &jitter)
+            .map(|validation| (train, validation))
+    });
     let (train, validation) = match cases {
         Ok(cases) => cases,
         Err(error) => {
@@ -305,7 +304,7 @@ pub fn apply(tuner: &mut TunePanel) -> Vec<Change> {
     ));
     tuner.status = Some("applied".into());
     vec![
-        Change::ControllerTuned(finished.kind, finished.engine),
+        Change::ControllerTuned(finished.kind, Box::new(finished.engine)),
         message.into(),
     ]
 }
