@@ -200,8 +200,8 @@ fn handle_pointer(
     Vec::new()
 }
 
-fn to_screen_points(view: &SceneFrame, points: &[DVec2]) -> Vec<Pos2> {
-    points.iter().map(|p| view.screen(*p)).collect()
+fn to_screen_points(frame: &SceneFrame, points: &[DVec2]) -> Vec<Pos2> {
+    points.iter().map(|p| frame.screen(*p)).collect()
 }
 
 /// Outline of an obstacle in world coordinates (a polygon), or `None` for circles: the
@@ -235,7 +235,7 @@ fn is_convex(points: &[DVec2]) -> bool {
 
 fn draw_obstacle(
     painter: &egui::Painter,
-    view: &SceneFrame,
+    frame: &SceneFrame,
     obstacle: &ObstacleSpec,
     fill: Color32,
     edge: Stroke,
@@ -243,20 +243,20 @@ fn draw_obstacle(
     match obstacle {
         ObstacleSpec::Circle { center, radius, .. } => {
             painter.circle(
-                view.screen(center.to_dvec2()),
-                view.points(*radius),
+                frame.screen(center.to_dvec2()),
+                frame.points(*radius),
                 fill,
                 edge,
             );
         }
         other => {
             if let Some(points) = outline(other) {
-                let on_screen = to_screen_points(view, &points);
+                let on_screen = to_screen_points(frame, &points);
                 if is_convex(&points) {
                     painter.add(Shape::convex_polygon(on_screen, fill, edge));
                 } else {
                     painter.add(Shape::closed_line(on_screen, Stroke::new(3.0, fill)));
-                    let outline_points = to_screen_points(view, &points);
+                    let outline_points = to_screen_points(frame, &points);
                     painter.add(Shape::closed_line(outline_points, edge));
                 }
             }
@@ -299,19 +299,19 @@ fn paint_gpu_labels(
 /// drawn in `colour` unless selected (dark over the GPU image, light on egui's own floor).
 fn draw_start_pose(
     painter: &egui::Painter,
-    view: &SceneFrame,
+    frame: &SceneFrame,
     scenario: &Scenario,
     selection: Option<Selection>,
     colour: Color32,
 ) {
-    let start = view.screen(scenario.start.position());
+    let start = frame.screen(scenario.start.position());
     let stroke = if selection == Some(Selection::Start) {
         Stroke::new(2.5, SELECTED)
     } else {
         Stroke::new(1.5, colour)
     };
-    painter.circle_stroke(start, view.points(scenario.robot.body_radius), stroke);
-    let tip = view.screen(editor::heading_handle(scenario));
+    painter.circle_stroke(start, frame.points(scenario.robot.body_radius), stroke);
+    let tip = frame.screen(editor::heading_handle(scenario));
     painter.arrow(start, tip - start, stroke);
     painter.circle_filled(tip, 4.0, stroke.color);
 }
@@ -320,17 +320,17 @@ fn draw_start_pose(
 /// the selection outline.
 fn draw_edit_markers(
     painter: &egui::Painter,
-    view: &SceneFrame,
+    frame: &SceneFrame,
     scenario: &Scenario,
     selection: Option<Selection>,
 ) {
-    draw_start_pose(painter, view, scenario, selection, Color32::from_gray(90));
+    draw_start_pose(painter, frame, scenario, selection, Color32::from_gray(90));
     match selection {
         Some(Selection::Obstacle(i)) => {
             if let Some(obstacle) = scenario.obstacles.get(i) {
                 draw_obstacle(
                     painter,
-                    view,
+                    frame,
                     obstacle,
                     Color32::TRANSPARENT,
                     Stroke::new(2.5, SELECTED),
@@ -339,8 +339,8 @@ fn draw_edit_markers(
         }
         Some(Selection::Target) => {
             painter.circle_stroke(
-                view.screen(scenario.target.to_dvec2()),
-                view.points(scenario.arrival_radius).max(6.0),
+                frame.screen(scenario.target.to_dvec2()),
+                frame.points(scenario.arrival_radius).max(6.0),
                 Stroke::new(2.5, SELECTED),
             );
         }
@@ -350,7 +350,7 @@ fn draw_edit_markers(
 
 fn draw_editor_overlay(
     painter: &egui::Painter,
-    view: &SceneFrame,
+    frame: &SceneFrame,
     editor: &Editor,
     pointer: Option<DVec2>,
 ) {
@@ -358,11 +358,11 @@ fn draw_editor_overlay(
         && let Some(obstacle) = editor.scenario().obstacles.get(i)
     {
         for (handle, at) in shapes::handles(obstacle) {
-            let p = view.screen(at);
+            let p = frame.screen(at);
             match handle {
                 Handle::Rotate => {
                     painter.line_segment(
-                        [view.screen(shapes::centre(obstacle)), p],
+                        [frame.screen(shapes::centre(obstacle)), p],
                         Stroke::new(1.0, SELECTED.gamma_multiply(0.6)),
                     );
                     painter.circle(p, 5.0, BACKGROUND, Stroke::new(2.0, SELECTED));
@@ -383,7 +383,7 @@ fn draw_editor_overlay(
         if let Some(preview) = editor.creation_preview(point) {
             draw_obstacle(
                 painter,
-                view,
+                frame,
                 &preview,
                 OBSTACLE.gamma_multiply(0.5),
                 Stroke::new(1.5, SELECTED),
@@ -391,11 +391,11 @@ fn draw_editor_overlay(
         }
         let draft = editor.polygon_draft();
         if !draft.is_empty() {
-            let mut points = to_screen_points(view, draft);
-            points.push(view.screen(editor.snap.point(point)));
+            let mut points = to_screen_points(frame, draft);
+            points.push(frame.screen(editor.snap.point(point)));
             painter.add(Shape::line(points, Stroke::new(1.5, SELECTED)));
             for corner in draft {
-                painter.circle_filled(view.screen(*corner), 3.5, SELECTED);
+                painter.circle_filled(frame.screen(*corner), 3.5, SELECTED);
             }
         }
     }
