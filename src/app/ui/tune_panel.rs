@@ -338,14 +338,6 @@ pub fn tune_window_ui(
     changes
 }
 
-fn kind_label(kind: ControllerKind) -> &'static str {
-    match kind {
-        ControllerKind::Behaviour => "Behaviour",
-        ControllerKind::Motion => "Motion",
-        ControllerKind::VirtualTargets => "Virtual targets",
-    }
-}
-
 /// The window's contents: what to tune, the budget, Tune/Cancel, progress, the comparison
 /// and Apply. Returns what Apply hands over (see [`apply`]).
 pub fn tune_ui(
@@ -359,7 +351,7 @@ pub fn tune_ui(
         ui.horizontal(|ui| {
             for kind in ControllerKind::ALL {
                 if ui
-                    .selectable_label(tuner.kind == kind, kind_label(kind))
+                    .selectable_label(tuner.kind == kind, super::tuning::kind_label(kind))
                     .clicked()
                     && tuner.kind != kind
                 {

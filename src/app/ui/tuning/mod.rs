@@ -189,7 +189,8 @@ pub fn used_by(kind: ControllerKind, method: Method) -> bool {
     )
 }
 
-fn kind_label(kind: ControllerKind) -> &'static str {
+/// A controller's tab label, shared with the Tune window so both name it alike.
+pub(crate) fn kind_label(kind: ControllerKind) -> &'static str {
     match kind {
         ControllerKind::Behaviour => "Behaviour",
         ControllerKind::Motion => "Motion",
