@@ -571,7 +571,7 @@ fn move_picked(scenario: &mut Scenario, pick: Pick, grab: DVec2, point: DVec2, s
             if let Some(obstacle) = scenario.obstacles.get_mut(i) {
                 let anchor = shapes::centre(obstacle);
                 let delta = snap.point(anchor + (point - grab)) - anchor;
-                shapes::translate(obstacle, delta);
+                obstacle.translate(delta);
             }
         }
         Pick::Handle(i, handle) => {

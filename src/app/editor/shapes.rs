@@ -100,23 +100,6 @@ pub fn handles(o: &ObstacleSpec) -> Vec<(Handle, DVec2)> {
     }
 }
 
-/// Moves the whole shape by `delta` (m).
-pub fn translate(o: &mut ObstacleSpec, delta: DVec2) {
-    let shift = |c: &mut Coord| *c = Coord::from(c.to_dvec2() + delta);
-    match o {
-        ObstacleSpec::Rectangle { min, max, .. } => {
-            shift(min);
-            shift(max);
-        }
-        ObstacleSpec::Circle { center, .. } => shift(center),
-        ObstacleSpec::Polygon { vertices, .. } => vertices.iter_mut().for_each(shift),
-        ObstacleSpec::Wall { from, to, .. } => {
-            shift(from);
-            shift(to);
-        }
-    }
-}
-
 /// Rotates the shape by `angle` (rad, CCW) about its [`centre`]. Rectangles keep their box
 /// and change `angle_deg`; polygons and walls move their points; circles do not change.
 pub fn rotate(o: &mut ObstacleSpec, angle: f64) {
