@@ -94,6 +94,29 @@ pub enum Integration {
     Sampled,
 }
 
+/// The read accessors both kinds of variable share (the fields they have in common), written
+/// once; `$lock` documents what the range lock means for the kind.
+macro_rules! variable_accessors {
+    ($lock:literal) => {
+        /// Name as used in rules.
+        pub fn name(&self) -> &str {
+            &self.name
+        }
+        /// `(minimum, maximum)`.
+        pub fn range(&self) -> (f64, f64) {
+            self.range
+        }
+        #[doc = $lock]
+        pub fn lock_range(&self) -> bool {
+            self.lock_range
+        }
+        /// The terms in declaration order.
+        pub fn terms(&self) -> &[Term] {
+            &self.terms
+        }
+    };
+}
+
 /// An input variable: a named range with terms.
 #[derive(Debug, Clone, PartialEq)]
 pub struct InputVariable {
@@ -118,22 +141,7 @@ impl InputVariable {
         self.lock_range = lock;
         self
     }
-    /// Name as used in rules.
-    pub fn name(&self) -> &str {
-        &self.name
-    }
-    /// `(minimum, maximum)`.
-    pub fn range(&self) -> (f64, f64) {
-        self.range
-    }
-    /// Whether inputs are clamped into the range.
-    pub fn lock_range(&self) -> bool {
-        self.lock_range
-    }
-    /// The terms in declaration order.
-    pub fn terms(&self) -> &[Term] {
-        &self.terms
-    }
+    variable_accessors!("Whether inputs are clamped into the range.");
 }
 
 /// An output variable: range, terms, aggregation, defuzzifier and the no-rule-fired default.
@@ -190,22 +198,7 @@ impl OutputVariable {
         self.lock_range = lock;
         self
     }
-    /// Name as used in rules.
-    pub fn name(&self) -> &str {
-        &self.name
-    }
-    /// `(minimum, maximum)`.
-    pub fn range(&self) -> (f64, f64) {
-        self.range
-    }
-    /// Whether the value is clamped into the range.
-    pub fn lock_range(&self) -> bool {
-        self.lock_range
-    }
-    /// The terms in declaration order.
-    pub fn terms(&self) -> &[Term] {
-        &self.terms
-    }
+    variable_accessors!("Whether the value is clamped into the range.");
     /// Aggregation operator (`None` = FLL `none`).
     pub fn aggregation(&self) -> Option<SNorm> {
         self.aggregation
