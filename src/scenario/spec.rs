@@ -234,6 +234,44 @@ impl ObstacleSpec {
         }
     }
 
+    /// The file form of a simulation shape: the inverse of [`ObstacleSpec::to_shape`]
+    /// (radians become `angle_deg`; a rectangle's centre and half extents become its unturned
+    /// `min` and `max`). What writes SI geometry, such as a generator's, into a scenario file.
+    pub fn from_shape(shape: &ObstacleShape, name: impl Into<String>) -> ObstacleSpec {
+        let name = name.into();
+        match shape {
+            ObstacleShape::Rectangle {
+                center,
+                half_extents,
+                angle,
+            } => ObstacleSpec::Rectangle {
+                name,
+                min: Coord::from(*center - *half_extents),
+                max: Coord::from(*center + *half_extents),
+                angle_deg: angle.to_degrees(),
+            },
+            ObstacleShape::Circle { center, radius } => ObstacleSpec::Circle {
+                name,
+                center: Coord::from(*center),
+                radius: *radius,
+            },
+            ObstacleShape::Polygon { vertices } => ObstacleSpec::Polygon {
+                name,
+                vertices: vertices.iter().map(|v| Coord::from(*v)).collect(),
+            },
+            ObstacleShape::Wall {
+                from,
+                to,
+                thickness,
+            } => ObstacleSpec::Wall {
+                name,
+                from: Coord::from(*from),
+                to: Coord::from(*to),
+                thickness: *thickness,
+            },
+        }
+    }
+
     /// The sim's obstacle: shape plus the name (`None` when empty).
     pub fn to_obstacle(&self) -> Obstacle {
         let name = self.name();
@@ -409,6 +447,57 @@ pub(crate) mod plain_option {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Every kind goes to the simulation's shape and back to the same file numbers (up to
+    /// the rounding of the degree conversion), and a shape comes back from its file form.
+    #[test]
+    fn obstacles_convert_to_shapes_and_back() {
+        let specs = [
+            ObstacleSpec::Rectangle {
+                name: "box".into(),
+                min: Coord(1.0, 2.0),
+                max: Coord(3.5, 2.5),
+                angle_deg: 30.0,
+            },
+            ObstacleSpec::Circle {
+                name: String::new(),
+                center: Coord(-1.0, 4.0),
+                radius: 0.3,
+            },
+            ObstacleSpec::Polygon {
+                name: String::new(),
+                vertices: vec![Coord(0.0, 0.0), Coord(1.0, 0.0), Coord(0.5, 1.0)],
+            },
+            ObstacleSpec::Wall {
+                name: "w".into(),
+                from: Coord(0.0, 0.0),
+                to: Coord(0.0, 5.0),
+                thickness: 0.1,
+            },
+        ];
+        for spec in specs {
+            let shape = spec.to_shape();
+            let back = ObstacleSpec::from_shape(&shape, spec.name());
+            assert_eq!(back.kind(), spec.kind());
+            assert_eq!(back.name(), spec.name());
+            let again = back.to_shape();
+            let (a, b) = (
+                shape.corners().unwrap_or_default(),
+                again.corners().unwrap_or_default(),
+            );
+            assert_eq!(a.len(), b.len());
+            for (p, q) in a.iter().zip(&b) {
+                assert!(p.distance(*q) < 1e-12, "{spec:?}: {p} vs {q}");
+            }
+            if let (
+                ObstacleSpec::Rectangle { angle_deg: x, .. },
+                ObstacleSpec::Rectangle { angle_deg: y, .. },
+            ) = (&spec, &back)
+            {
+                assert!((x - y).abs() < 1e-12);
+            }
+        }
+    }
 
     #[test]
     fn defaults_match_the_sim_defaults() {

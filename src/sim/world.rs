@@ -237,6 +237,71 @@ impl ObstacleShape {
         }
     }
 
+    /// The shape turned about the origin by `rotation` (a unit vector, the turn's cosine and
+    /// sine) and then moved by `offset`: how a generator places a piece it drew in its own frame.
+    pub fn transformed(&self, rotation: DVec2, offset: DVec2) -> ObstacleShape {
+        let map = |p: DVec2| rotation.rotate(p) + offset;
+        match self {
+            ObstacleShape::Rectangle {
+                center,
+                half_extents,
+                angle,
+            } => ObstacleShape::Rectangle {
+                center: map(*center),
+                half_extents: *half_extents,
+                angle: angle + rotation.to_angle(),
+            },
+            ObstacleShape::Circle { center, radius } => ObstacleShape::Circle {
+                center: map(*center),
+                radius: *radius,
+            },
+            ObstacleShape::Polygon { vertices } => ObstacleShape::Polygon {
+                vertices: vertices.iter().map(|v| map(*v)).collect(),
+            },
+            ObstacleShape::Wall {
+                from,
+                to,
+                thickness,
+            } => ObstacleShape::Wall {
+                from: map(*from),
+                to: map(*to),
+                thickness: *thickness,
+            },
+        }
+    }
+
+    /// The shape mirrored across the x axis (y to -y): a spiral that turns the other way.
+    pub fn mirrored_y(&self) -> ObstacleShape {
+        let flip = |p: DVec2| DVec2::new(p.x, -p.y);
+        match self {
+            ObstacleShape::Rectangle {
+                center,
+                half_extents,
+                angle,
+            } => ObstacleShape::Rectangle {
+                center: flip(*center),
+                half_extents: *half_extents,
+                angle: -angle,
+            },
+            ObstacleShape::Circle { center, radius } => ObstacleShape::Circle {
+                center: flip(*center),
+                radius: *radius,
+            },
+            ObstacleShape::Polygon { vertices } => ObstacleShape::Polygon {
+                vertices: vertices.iter().map(|v| flip(*v)).collect(),
+            },
+            ObstacleShape::Wall {
+                from,
+                to,
+                thickness,
+            } => ObstacleShape::Wall {
+                from: flip(*from),
+                to: flip(*to),
+                thickness: *thickness,
+            },
+        }
+    }
+
     /// Signed distance from a world point to the shape's outline (m): negative inside. What
     /// the scenario validator keeps the start and target clear by and what the editor picks
     /// the obstacle under the pointer with, so both measure the shape the simulation builds.
@@ -738,6 +803,28 @@ impl World {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A placed or mirrored rectangle has the corners of its placed or mirrored outline: the
+    /// box turns with the rotation and its angle flips with the mirror.
+    #[test]
+    fn moved_and_mirrored_shapes_keep_their_outline() {
+        let rectangle = ObstacleShape::Rectangle {
+            center: DVec2::new(2.0, 1.0),
+            half_extents: DVec2::new(1.0, 0.25),
+            angle: 0.3,
+        };
+        let (rotation, offset) = (DVec2::from_angle(1.1), DVec2::new(-3.0, 0.5));
+        let corners = rectangle.corners().unwrap();
+        let placed = rectangle.transformed(rotation, offset).corners().unwrap();
+        for (c, p) in corners.iter().zip(&placed) {
+            assert!((rotation.rotate(*c) + offset).distance(*p) < 1e-12);
+        }
+        let mirrored = rectangle.mirrored_y().corners().unwrap();
+        for c in &corners {
+            let flipped = DVec2::new(c.x, -c.y);
+            assert!(mirrored.iter().any(|m| m.distance(flipped) < 1e-12));
+        }
+    }
 
     #[test]
     fn a_concave_polygon_is_a_valid_shape_at_a_distance_from_its_pocket() {

@@ -6,8 +6,9 @@
 use glam::DVec2;
 use rand::Rng;
 
-pub(super) use crate::batch::generate::{coord, mm};
+pub(super) use crate::batch::generate::mm;
 use crate::scenario::ObstacleSpec;
+use crate::sim::ObstacleShape;
 
 /// Uniform on `[lo, hi)`; `lo` when the interval is empty, so computed bounds never panic.
 pub(super) fn uniform(rng: &mut impl Rng, lo: f64, hi: f64) -> f64 {
@@ -23,84 +24,62 @@ pub(super) fn dir(angle: f64) -> DVec2 {
     DVec2::from_angle(angle)
 }
 
-/// One obstacle being drawn.
-#[derive(Debug, Clone, PartialEq)]
-pub(super) enum Shape {
-    /// A straight wall of full `thickness` centred on `from`–`to`.
-    Wall {
-        from: DVec2,
-        to: DVec2,
-        thickness: f64,
-    },
-    /// A disc (a pole).
-    Circle { center: DVec2, radius: f64 },
+/// A box that contains a drawn obstacle (a wall's ends grown by half its thickness; the
+/// corners' box for the kinds the families do not draw).
+fn bounds(shape: &ObstacleShape) -> (DVec2, DVec2) {
+    match shape {
+        ObstacleShape::Wall {
+            from,
+            to,
+            thickness,
+        } => {
+            let half = DVec2::splat(thickness / 2.0);
+            (from.min(*to) - half, from.max(*to) + half)
+        }
+        ObstacleShape::Circle { center, radius } => (
+            *center - DVec2::splat(*radius),
+            *center + DVec2::splat(*radius),
+        ),
+        other => {
+            let corners = other.corners().unwrap_or_default();
+            corners.iter().fold(
+                (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
+                |(lo, hi), &c| (lo.min(c), hi.max(c)),
+            )
+        }
+    }
 }
 
-impl Shape {
-    /// The shape rotated by `rotation` (a unit vector) about the origin, then moved by `offset`.
-    fn transformed(&self, rotation: DVec2, offset: DVec2) -> Shape {
-        let map = |p: DVec2| rotation.rotate(p) + offset;
-        match self {
-            Shape::Wall {
-                from,
-                to,
-                thickness,
-            } => Shape::Wall {
-                from: map(*from),
-                to: map(*to),
-                thickness: *thickness,
-            },
-            Shape::Circle { center, radius } => Shape::Circle {
-                center: map(*center),
-                radius: *radius,
-            },
-        }
-    }
+/// The file form of a drawn obstacle, rounded to the millimetre as generated files are.
+pub(super) fn to_spec(shape: &ObstacleShape) -> ObstacleSpec {
+    let rounded = match shape {
+        ObstacleShape::Wall {
+            from,
+            to,
+            thickness,
+        } => ObstacleShape::Wall {
+            from: mm_point(*from),
+            to: mm_point(*to),
+            thickness: mm(*thickness),
+        },
+        ObstacleShape::Circle { center, radius } => ObstacleShape::Circle {
+            center: mm_point(*center),
+            radius: mm(*radius),
+        },
+        other => other.clone(),
+    };
+    ObstacleSpec::from_shape(&rounded, "")
+}
 
-    /// A box that contains the shape (a wall's ends grown by half its thickness).
-    fn bounds(&self) -> (DVec2, DVec2) {
-        match self {
-            Shape::Wall {
-                from,
-                to,
-                thickness,
-            } => {
-                let half = DVec2::splat(thickness / 2.0);
-                (from.min(*to) - half, from.max(*to) + half)
-            }
-            Shape::Circle { center, radius } => (
-                *center - DVec2::splat(*radius),
-                *center + DVec2::splat(*radius),
-            ),
-        }
-    }
-
-    /// The file form, rounded to the millimetre.
-    pub(super) fn to_spec(&self) -> ObstacleSpec {
-        match self {
-            Shape::Wall {
-                from,
-                to,
-                thickness,
-            } => ObstacleSpec::Wall {
-                name: String::new(),
-                from: coord(*from),
-                to: coord(*to),
-                thickness: mm(*thickness),
-            },
-            Shape::Circle { center, radius } => ObstacleSpec::Circle {
-                name: String::new(),
-                center: coord(*center),
-                radius: mm(*radius),
-            },
-        }
-    }
+/// A point rounded to the millimetre.
+fn mm_point(p: DVec2) -> DVec2 {
+    DVec2::new(mm(p.x), mm(p.y))
 }
 
 /// A family's element: obstacles with the start and the target they were drawn for.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub(super) struct Piece {
-    pub shapes: Vec<Shape>,
+    pub shapes: Vec<ObstacleShape>,
     pub start: DVec2,
     pub target: DVec2,
 }
@@ -108,7 +87,7 @@ pub(super) struct Piece {
 impl Piece {
     /// Adds a straight wall.
     pub fn wall(&mut self, from: DVec2, to: DVec2, thickness: f64) {
-        self.shapes.push(Shape::Wall {
+        self.shapes.push(ObstacleShape::Wall {
             from,
             to,
             thickness,
@@ -117,7 +96,7 @@ impl Piece {
 
     /// Adds a pole.
     pub fn circle(&mut self, center: DVec2, radius: f64) {
-        self.shapes.push(Shape::Circle { center, radius });
+        self.shapes.push(ObstacleShape::Circle { center, radius });
     }
 
     /// Adds walls along a polyline; each wall is extended by half the thickness at the inner
@@ -155,21 +134,7 @@ impl Piece {
     pub fn mirror_y(&mut self) {
         let flip = |p: DVec2| DVec2::new(p.x, -p.y);
         for shape in &mut self.shapes {
-            *shape = match shape {
-                Shape::Wall {
-                    from,
-                    to,
-                    thickness,
-                } => Shape::Wall {
-                    from: flip(*from),
-                    to: flip(*to),
-                    thickness: *thickness,
-                },
-                Shape::Circle { center, radius } => Shape::Circle {
-                    center: flip(*center),
-                    radius: *radius,
-                },
-            };
+            *shape = shape.mirrored_y();
         }
         self.start = flip(self.start);
         self.target = flip(self.target);
@@ -179,7 +144,7 @@ impl Piece {
     pub fn obstacle_bounds(&self) -> Option<(DVec2, DVec2)> {
         self.shapes
             .iter()
-            .map(Shape::bounds)
+            .map(bounds)
             .reduce(|(lo, hi), (a, b)| (lo.min(a), hi.max(b)))
     }
 

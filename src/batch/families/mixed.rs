@@ -73,7 +73,7 @@ pub(super) fn draw(rng: &mut Pcg64Mcg, body_radius: f64) -> Option<Layout> {
     }
     let mut extra = Vec::new();
     if clutter {
-        let specs: Vec<ObstacleSpec> = piece.shapes.iter().map(|s| s.to_spec()).collect();
+        let specs: Vec<ObstacleSpec> = piece.shapes.iter().map(super::geometry::to_spec).collect();
         for _ in 0..rng.random_range(3..=6u32) {
             if let Some(spec) = place_clutter(rng, &specs, &extra, &piece, body_radius) {
                 extra.push(spec);

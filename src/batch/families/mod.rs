@@ -253,7 +253,7 @@ fn to_scenario(family: Family, params: &GeneratorParams, seed: u64, layout: Layo
     let obstacles = piece
         .shapes
         .iter()
-        .map(|s| s.to_spec())
+        .map(geometry::to_spec)
         .chain(extra)
         .collect();
     let scenario = layout_scenario(
