@@ -273,14 +273,21 @@ enum Section {
     Rules,
 }
 
-impl Engine {
-    /// Imports a MATLAB `.fis` file (Mamdani or Sugeno). Sugeno outputs weigh each rule
-    /// separately (aggregation `none`), as MATLAB and fuzzylite 6 do.
-    pub fn from_fis(text: &str) -> Result<Engine, FisError> {
-        let mut system: Vec<(String, String, usize)> = Vec::new();
-        let mut inputs: Vec<VarDraft> = Vec::new();
-        let mut outputs: Vec<VarDraft> = Vec::new();
-        let mut rule_lines: Vec<(usize, String)> = Vec::new();
+/// A `.fis` file cut into its sections, each line kept with its number; what the keys mean is
+/// checked afterwards, so every error can name the line it is about.
+#[derive(Default)]
+struct FisFile {
+    /// `[System]` keys: key, value, line.
+    system: Vec<(String, String, usize)>,
+    inputs: Vec<VarDraft>,
+    outputs: Vec<VarDraft>,
+    /// `[Rules]` lines with their numbers.
+    rule_lines: Vec<(usize, String)>,
+}
+
+impl FisFile {
+    fn read(text: &str) -> Result<FisFile, FisError> {
+        let mut file = FisFile::default();
         let mut section = Section::None;
         for (i, raw) in text.lines().enumerate() {
             let ln = i + 1;
@@ -289,42 +296,11 @@ impl Engine {
                 continue;
             }
             if let Some(name) = line.strip_prefix('[').and_then(|r| r.strip_suffix(']')) {
-                let index = |prefix: &str| -> Option<usize> {
-                    name.strip_prefix(prefix)?.parse::<usize>().ok()
-                };
-                section = if name == "System" {
-                    Section::System
-                } else if name == "Rules" {
-                    Section::Rules
-                } else if let Some(k) = index("Input") {
-                    Section::Input(k)
-                } else if let Some(k) = index("Output") {
-                    Section::Output(k)
-                } else {
-                    return Err(err(ln, "section", format!("unknown section [{name}]")));
-                };
-                let list = match section {
-                    Section::Input(_) => Some(&mut inputs),
-                    Section::Output(_) => Some(&mut outputs),
-                    _ => None,
-                };
-                if let (Some(list), Section::Input(k) | Section::Output(k)) = (list, section) {
-                    if k != list.len() + 1 {
-                        return Err(err(
-                            ln,
-                            "section",
-                            format!("[{name}] out of order (expected number {})", list.len() + 1),
-                        ));
-                    }
-                    list.push(VarDraft {
-                        line: ln,
-                        ..VarDraft::default()
-                    });
-                }
+                section = file.open_section(name, ln)?;
                 continue;
             }
             if section == Section::Rules {
-                rule_lines.push((ln, line.to_string()));
+                file.rule_lines.push((ln, line.to_string()));
                 continue;
             }
             let Some((key, value)) = line.split_once('=') else {
@@ -339,116 +315,171 @@ impl Engine {
                 Section::None => {
                     return Err(err(ln, key, "before any section (expected [System])"));
                 }
-                Section::System => system.push((key.to_string(), value.to_string(), ln)),
+                Section::System => file.system.push((key.to_string(), value.to_string(), ln)),
                 Section::Input(_) | Section::Output(_) => {
                     let list = if matches!(section, Section::Input(_)) {
-                        &mut inputs
+                        &mut file.inputs
                     } else {
-                        &mut outputs
+                        &mut file.outputs
                     };
                     let Some(v) = list.last_mut() else {
                         return Err(err(ln, key, "outside a variable section"));
                     };
-                    match key {
-                        "Name" => v.name = Some(unquote(value, ln, key)?),
-                        "Range" => {
-                            let r = numbers(value, ln, key)?;
-                            if r.len() != 2 {
-                                return Err(err(ln, key, "expected [min max]"));
-                            }
-                            v.range = Some((r[0], r[1]));
-                        }
-                        "NumMFs" => v.num_mfs = Some((integer(value, ln, key)?, ln)),
-                        k if k.starts_with("MF") => {
-                            let index = k[2..]
-                                .parse::<usize>()
-                                .map_err(|_| err(ln, k, "expected MF followed by a number"))?;
-                            v.mfs.push((index, ln, parse_mf(value, ln, k)?));
-                        }
-                        k => return Err(err(ln, k, "unknown key")),
-                    }
+                    v.set(key, value, ln)?;
                 }
                 Section::Rules => {}
             }
         }
-        let get = |key: &str| system.iter().find(|(k, _, _)| k == key);
-        let text_of = |key: &str| -> Result<Option<(String, usize)>, FisError> {
-            match get(key) {
-                Some((k, v, ln)) => Ok(Some((unquote(v, *ln, k)?, *ln))),
-                None => Ok(None),
-            }
+        Ok(file)
+    }
+
+    /// The section a `[name]` header opens; variable sections must come numbered in order.
+    fn open_section(&mut self, name: &str, ln: usize) -> Result<Section, FisError> {
+        let index =
+            |prefix: &str| -> Option<usize> { name.strip_prefix(prefix)?.parse::<usize>().ok() };
+        let section = if name == "System" {
+            Section::System
+        } else if name == "Rules" {
+            Section::Rules
+        } else if let Some(k) = index("Input") {
+            Section::Input(k)
+        } else if let Some(k) = index("Output") {
+            Section::Output(k)
+        } else {
+            return Err(err(ln, "section", format!("unknown section [{name}]")));
         };
-        let Some((kind, kind_line)) = text_of("Type")? else {
+        let (list, k) = match section {
+            Section::Input(k) => (&mut self.inputs, k),
+            Section::Output(k) => (&mut self.outputs, k),
+            _ => return Ok(section),
+        };
+        if k != list.len() + 1 {
+            return Err(err(
+                ln,
+                "section",
+                format!("[{name}] out of order (expected number {})", list.len() + 1),
+            ));
+        }
+        list.push(VarDraft {
+            line: ln,
+            ..VarDraft::default()
+        });
+        Ok(section)
+    }
+
+    fn get(&self, key: &str) -> Option<&(String, String, usize)> {
+        self.system.iter().find(|(k, _, _)| k == key)
+    }
+
+    /// A `[System]` text value without its quotes, with its line.
+    fn text_of(&self, key: &str) -> Result<Option<(String, usize)>, FisError> {
+        match self.get(key) {
+            Some((k, v, ln)) => Ok(Some((unquote(v, *ln, k)?, *ln))),
+            None => Ok(None),
+        }
+    }
+
+    /// `Type`: whether the system is Sugeno (else Mamdani), and the type as written.
+    fn kind(&self) -> Result<(bool, String), FisError> {
+        let Some((kind, kind_line)) = self.text_of("Type")? else {
             return Err(err(
                 1,
                 "Type",
                 "missing [System] Type='mamdani' or 'sugeno'",
             ));
         };
-        let sugeno = match kind.to_ascii_lowercase().as_str() {
-            "mamdani" => false,
-            "sugeno" => true,
-            other => {
-                return Err(err(
-                    kind_line,
-                    "Type",
-                    format!("unsupported type '{other}' (mamdani or sugeno)"),
-                ));
-            }
-        };
-        let name = text_of("Name")?.map_or_else(String::new, |(n, _)| n);
-        for (key, count) in [("NumInputs", inputs.len()), ("NumOutputs", outputs.len())] {
-            if let Some((_, v, ln)) = get(key)
+        match kind.to_ascii_lowercase().as_str() {
+            "mamdani" => Ok((false, kind)),
+            "sugeno" => Ok((true, kind)),
+            other => Err(err(
+                kind_line,
+                "Type",
+                format!("unsupported type '{other}' (mamdani or sugeno)"),
+            )),
+        }
+    }
+
+    /// `NumInputs`, `NumOutputs` and `NumRules` agree with the sections read.
+    fn check_counts(&self) -> Result<(), FisError> {
+        for (key, count) in [
+            ("NumInputs", self.inputs.len()),
+            ("NumOutputs", self.outputs.len()),
+        ] {
+            if let Some((_, v, ln)) = self.get(key)
                 && integer(v, *ln, key)? != count
             {
                 return Err(err(*ln, key, format!("says {v} but the file has {count}")));
             }
         }
-        if let Some((_, v, ln)) = get("NumRules")
-            && integer(v, *ln, "NumRules")? != rule_lines.len()
+        if let Some((_, v, ln)) = self.get("NumRules")
+            && integer(v, *ln, "NumRules")? != self.rule_lines.len()
         {
             return Err(err(
                 *ln,
                 "NumRules",
-                format!("says {v} but [Rules] has {}", rule_lines.len()),
+                format!("says {v} but [Rules] has {}", self.rule_lines.len()),
             ));
         }
-        // A norm key names one of the table's entries; empty means "none".
-        let norm = |key: &str, default: &str| -> Result<Option<(String, usize)>, FisError> {
-            let (v, ln) = text_of(key)?.unwrap_or((default.to_string(), 1));
-            Ok((!v.is_empty()).then_some((v, ln)))
+        Ok(())
+    }
+
+    /// A norm key's table entry (MATLAB's default when absent); an empty value means "none".
+    fn norm<T: Copy>(
+        &self,
+        key: &str,
+        default: &str,
+        table: &[(&str, T)],
+        (what, examples): (&str, &str),
+    ) -> Result<Option<T>, FisError> {
+        let (v, ln) = self.text_of(key)?.unwrap_or((default.to_string(), 1));
+        if v.is_empty() {
+            return Ok(None);
+        }
+        named(table, &v).map(Some).ok_or_else(|| {
+            err(
+                ln,
+                key,
+                format!("unsupported {what} '{v}' ({examples}, ...)"),
+            )
+        })
+    }
+
+    /// The rule block's operators and the outputs' aggregation, with MATLAB's defaults for
+    /// the system's type.
+    fn block(&self, sugeno: bool) -> Result<(RuleBlock, Option<SNorm>), FisError> {
+        let tnorms = ("T-norm", "min, prod");
+        let snorms = ("S-norm", "max, probor, sum");
+        let conjunction = self.norm("AndMethod", "min", &TNORM_NAMES, tnorms)?;
+        let disjunction = self.norm("OrMethod", "max", &SNORM_NAMES, snorms)?;
+        let implication = self.norm(
+            "ImpMethod",
+            if sugeno { "prod" } else { "min" },
+            &TNORM_NAMES,
+            tnorms,
+        )?;
+        let aggregation = self.norm(
+            "AggMethod",
+            if sugeno { "sum" } else { "max" },
+            &SNORM_NAMES,
+            snorms,
+        )?;
+        let block = RuleBlock {
+            name: String::new(),
+            conjunction,
+            disjunction,
+            implication: if sugeno {
+                implication.or(Some(TNorm::AlgebraicProduct))
+            } else {
+                implication
+            },
         };
-        let tnorm = |key: &str, default: &str| -> Result<Option<TNorm>, FisError> {
-            norm(key, default)?
-                .map(|(v, ln)| {
-                    named(&TNORM_NAMES, &v).ok_or_else(|| {
-                        err(
-                            ln,
-                            key,
-                            format!("unsupported T-norm '{v}' (min, prod, ...)"),
-                        )
-                    })
-                })
-                .transpose()
-        };
-        let snorm = |key: &str, default: &str| -> Result<Option<SNorm>, FisError> {
-            norm(key, default)?
-                .map(|(v, ln)| {
-                    named(&SNORM_NAMES, &v).ok_or_else(|| {
-                        err(
-                            ln,
-                            key,
-                            format!("unsupported S-norm '{v}' (max, probor, sum, ...)"),
-                        )
-                    })
-                })
-                .transpose()
-        };
-        let conjunction = tnorm("AndMethod", "min")?;
-        let disjunction = snorm("OrMethod", "max")?;
-        let implication = tnorm("ImpMethod", if sugeno { "prod" } else { "min" })?;
-        let aggregation = snorm("AggMethod", if sugeno { "sum" } else { "max" })?;
-        let (defuzz, defuzz_line) = text_of("DefuzzMethod")?
+        Ok((block, if sugeno { None } else { aggregation }))
+    }
+
+    /// `DefuzzMethod`, which must suit the type (weighted for Sugeno, integral for Mamdani).
+    fn defuzzifier(&self, sugeno: bool, kind: &str) -> Result<Defuzzifier, FisError> {
+        let (defuzz, defuzz_line) = self
+            .text_of("DefuzzMethod")?
             .unwrap_or((if sugeno { "wtaver" } else { "centroid" }.into(), 1));
         let resolution = FIS_RESOLUTION;
         let defuzzifier = match defuzz.as_str() {
@@ -476,53 +507,139 @@ impl Engine {
                 format!("'{defuzz}' does not go with Type='{kind}'"),
             ));
         }
-        let finish = |d: VarDraft, what: &str| -> Result<Finished, FisError> {
-            let name = d
-                .name
-                .ok_or_else(|| err(d.line, "Name", format!("{what} has no Name")))?;
-            let range = d
-                .range
-                .ok_or_else(|| err(d.line, "Range", format!("{what} '{name}' has no Range")))?;
-            let mut mfs = d.mfs;
-            mfs.sort_by_key(|m| m.0);
-            for (k, m) in mfs.iter().enumerate() {
-                if m.0 != k + 1 {
-                    return Err(err(
-                        m.1,
-                        &format!("MF{}", m.0),
-                        "MF numbers must be 1, 2, 3, ...",
-                    ));
+        Ok(defuzzifier)
+    }
+}
+
+impl VarDraft {
+    /// One `Key=value` line of an `[InputN]` or `[OutputN]` section.
+    fn set(&mut self, key: &str, value: &str, ln: usize) -> Result<(), FisError> {
+        match key {
+            "Name" => self.name = Some(unquote(value, ln, key)?),
+            "Range" => {
+                let r = numbers(value, ln, key)?;
+                if r.len() != 2 {
+                    return Err(err(ln, key, "expected [min max]"));
                 }
+                self.range = Some((r[0], r[1]));
             }
-            if let Some((n, ln)) = d.num_mfs
-                && n != mfs.len()
-            {
+            "NumMFs" => self.num_mfs = Some((integer(value, ln, key)?, ln)),
+            k if k.starts_with("MF") => {
+                let index = k[2..]
+                    .parse::<usize>()
+                    .map_err(|_| err(ln, k, "expected MF followed by a number"))?;
+                self.mfs.push((index, ln, parse_mf(value, ln, k)?));
+            }
+            k => return Err(err(ln, k, "unknown key")),
+        }
+        Ok(())
+    }
+
+    /// The variable's name, range and terms, once its MF numbers and count are checked.
+    fn finish(self, what: &str) -> Result<Finished, FisError> {
+        let name = self
+            .name
+            .ok_or_else(|| err(self.line, "Name", format!("{what} has no Name")))?;
+        let range = self
+            .range
+            .ok_or_else(|| err(self.line, "Range", format!("{what} '{name}' has no Range")))?;
+        let mut mfs = self.mfs;
+        mfs.sort_by_key(|m| m.0);
+        for (k, m) in mfs.iter().enumerate() {
+            if m.0 != k + 1 {
                 return Err(err(
-                    ln,
-                    "NumMFs",
-                    format!("says {n} but there are {}", mfs.len()),
+                    m.1,
+                    &format!("MF{}", m.0),
+                    "MF numbers must be 1, 2, 3, ...",
                 ));
             }
-            Ok((valid(&name), range, mfs.into_iter().map(|m| m.2).collect()))
+        }
+        if let Some((n, ln)) = self.num_mfs
+            && n != mfs.len()
+        {
+            return Err(err(
+                ln,
+                "NumMFs",
+                format!("says {n} but there are {}", mfs.len()),
+            ));
+        }
+        Ok((valid(&name), range, mfs.into_iter().map(|m| m.2).collect()))
+    }
+}
+
+/// Where an engine error points in the file: a variable's section line, a term's `MFk` line or
+/// a rule's line, from the lines each part was read on.
+fn placed(
+    error: EngineError,
+    in_lines: &[(usize, Vec<usize>)],
+    out_lines: &[(usize, Vec<usize>)],
+    rule_lines: &[(usize, String)],
+) -> FisError {
+    match error {
+        EngineError::Variable {
+            output,
+            index,
+            ref message,
+            ..
+        } => {
+            let l = if output { out_lines } else { in_lines };
+            err(l.get(index).map_or(1, |x| x.0), "Range", message.clone())
+        }
+        EngineError::Term {
+            output,
+            index,
+            term_index,
+            ref message,
+            ..
+        } => {
+            let l = if output { out_lines } else { in_lines };
+            let line = l
+                .get(index)
+                .and_then(|x| x.1.get(term_index).copied())
+                .unwrap_or(1);
+            err(line, &format!("MF{}", term_index + 1), message.clone())
+        }
+        EngineError::Rule { index, error } => err(
+            rule_lines.get(index).map_or(1, |r| r.0),
+            "rule",
+            error.message,
+        ),
+        other => err(1, "System", other.to_string()),
+    }
+}
+
+impl Engine {
+    /// Imports a MATLAB `.fis` file (Mamdani or Sugeno). Sugeno outputs weigh each rule
+    /// separately (aggregation `none`), as MATLAB and fuzzylite 6 do.
+    pub fn from_fis(text: &str) -> Result<Engine, FisError> {
+        let file = FisFile::read(text)?;
+        let (sugeno, kind) = file.kind()?;
+        let name = file.text_of("Name")?.map_or_else(String::new, |(n, _)| n);
+        file.check_counts()?;
+        let (block, aggregation) = file.block(sugeno)?;
+        let defuzzifier = file.defuzzifier(sugeno, &kind)?;
+        let FisFile {
+            inputs,
+            outputs,
+            rule_lines,
+            ..
+        } = file;
+        let lines = |drafts: &[VarDraft]| -> Vec<(usize, Vec<usize>)> {
+            drafts
+                .iter()
+                .map(|d| (d.line, sorted_lines(&d.mfs)))
+                .collect()
         };
-        let in_lines: Vec<(usize, Vec<usize>)> = inputs
-            .iter()
-            .map(|d| (d.line, sorted_lines(&d.mfs)))
-            .collect();
-        let out_lines: Vec<(usize, Vec<usize>)> = outputs
-            .iter()
-            .map(|d| (d.line, sorted_lines(&d.mfs)))
-            .collect();
+        let (in_lines, out_lines) = (lines(&inputs), lines(&outputs));
         let mut in_vars = Vec::new();
         for d in inputs {
-            let (n, r, t) = finish(d, "input")?;
+            let (n, r, t) = d.finish("input")?;
             in_vars.push(InputVariable::new(n, r, t));
         }
         let mut out_vars = Vec::new();
         for d in outputs {
-            let (n, r, t) = finish(d, "output")?;
-            let agg = if sugeno { None } else { aggregation };
-            out_vars.push(OutputVariable::new(n, r, t, agg, defuzzifier));
+            let (n, r, t) = d.finish("output")?;
+            out_vars.push(OutputVariable::new(n, r, t, aggregation, defuzzifier));
         }
         let mut rules = Vec::new();
         for (ln, text) in &rule_lines {
@@ -533,49 +650,10 @@ impl Engine {
             description: String::new(),
             inputs: in_vars,
             outputs: out_vars,
-            block: RuleBlock {
-                name: String::new(),
-                conjunction,
-                disjunction,
-                implication: if sugeno {
-                    implication.or(Some(TNorm::AlgebraicProduct))
-                } else {
-                    implication
-                },
-            },
+            block,
             rules,
         };
-        Engine::build(parts).map_err(|e| match e {
-            EngineError::Variable {
-                output,
-                index,
-                ref message,
-                ..
-            } => {
-                let l = if output { &out_lines } else { &in_lines };
-                err(l.get(index).map_or(1, |x| x.0), "Range", message.clone())
-            }
-            EngineError::Term {
-                output,
-                index,
-                term_index,
-                ref message,
-                ..
-            } => {
-                let l = if output { &out_lines } else { &in_lines };
-                let line = l
-                    .get(index)
-                    .and_then(|x| x.1.get(term_index).copied())
-                    .unwrap_or(1);
-                err(line, &format!("MF{}", term_index + 1), message.clone())
-            }
-            EngineError::Rule { index, error } => err(
-                rule_lines.get(index).map_or(1, |r| r.0),
-                "rule",
-                error.message,
-            ),
-            other => err(1, "System", other.to_string()),
-        })
+        Engine::build(parts).map_err(|e| placed(e, &in_lines, &out_lines, &rule_lines))
     }
 
     /// Exports to MATLAB `.fis`. Fails when the engine does not fit the format: outputs with
