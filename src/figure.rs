@@ -14,7 +14,10 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 use crate::nav::Method;
-use crate::sim::{NavOverlay, Simulation, TraceRow};
+use crate::sim::{Arena, NavOverlay, Simulation, SimulationConfig, TraceRow, World};
+
+/// The map panel's chart, in metres.
+type MapChart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
 /// The font family name the figure registers its font under (egui's bundled Ubuntu-Light, as
 /// the suite chart does; SVG viewers substitute their own sans-serif).
@@ -301,8 +304,27 @@ fn draw_map<DB: DrawingBackend>(
     lines: Lines,
 ) -> Result<Cartesian2d<RangedCoordf64, RangedCoordf64>, FigureError> {
     let sim = runs[0].sim;
-    let world = sim.world();
-    let arena = *world.arena();
+    let mut chart = map_axes(area, sim.world().arena())?;
+    draw_obstacles(&mut chart, sim.world())?;
+    draw_overlays(&mut chart, runs)?;
+    draw_trajectories(&mut chart, runs, lines)?;
+    draw_start_and_target(&mut chart, sim.config())?;
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperLeft)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK.mix(0.4))
+        .label_font((FONT, 15))
+        .draw()
+        .map_err(draw_error)?;
+    Ok(chart.as_coord_spec().clone())
+}
+
+/// The map's chart: metres on both axes, labelled, no grid.
+fn map_axes<'a, DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    arena: &Arena,
+) -> Result<MapChart<'a, DB>, FigureError> {
     let mut chart = ChartBuilder::on(area)
         .margin(MAP_MARGIN)
         .x_label_area_size(MAP_X_LABELS)
@@ -320,8 +342,15 @@ fn draw_map<DB: DrawingBackend>(
         .axis_desc_style((FONT, 16))
         .draw()
         .map_err(draw_error)?;
+    Ok(chart)
+}
 
-    // Arena walls and obstacles.
+/// Arena walls and obstacles, filled and outlined.
+fn draw_obstacles<DB: DrawingBackend>(
+    chart: &mut MapChart<'_, DB>,
+    world: &World,
+) -> Result<(), FigureError> {
+    let arena = world.arena();
     let t = arena.wall_thickness;
     let (lo, hi) = (arena.min, arena.max);
     let walls = [
@@ -356,9 +385,15 @@ fn draw_map<DB: DrawingBackend>(
             PathElement::new(closed, OBSTACLE_EDGE.stroke_width(1))
         }))
         .map_err(draw_error)?;
+    Ok(())
+}
 
-    // Virtual obstacles (the overlays' polylines) and intermediate targets (their markers) of
-    // every run (the baseline has none).
+/// Virtual obstacles (the overlays' polylines) and intermediate targets (their markers) of
+/// every run (the baseline has none), each kind named once in the legend.
+fn draw_overlays<DB: DrawingBackend>(
+    chart: &mut MapChart<'_, DB>,
+    runs: &[FigureRun<'_>],
+) -> Result<(), FigureError> {
     let overlays: Vec<NavOverlay> = runs.iter().map(|r| r.sim.navigator_overlay()).collect();
     let mut vo_labelled = false;
     for overlay in &overlays {
@@ -407,8 +442,15 @@ fn draw_map<DB: DrawingBackend>(
             }
         }
     }
+    Ok(())
+}
 
-    // The trajectories, one colour per method, the first method drawn last (on top).
+/// The trajectories, one colour per method, the first method drawn last (on top).
+fn draw_trajectories<DB: DrawingBackend>(
+    chart: &mut MapChart<'_, DB>,
+    runs: &[FigureRun<'_>],
+    lines: Lines,
+) -> Result<(), FigureError> {
     for (index, run) in runs.iter().enumerate().rev() {
         let points: Vec<(f64, f64)> = thinned(run.sim.trace())
             .iter()
@@ -423,9 +465,14 @@ fn draw_map<DB: DrawingBackend>(
             .label(format!("{} ({})", run.method, outcome_label(run.sim)))
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], style));
     }
+    Ok(())
+}
 
-    // Start pose, target and its arrival circle.
-    let config = sim.config();
+/// The start pose (a dot with a heading tick) and the target.
+fn draw_start_and_target<DB: DrawingBackend>(
+    chart: &mut MapChart<'_, DB>,
+    config: &SimulationConfig,
+) -> Result<(), FigureError> {
     let start = config.start;
     let heading = DVec2::from_angle(start.heading) * (config.robot.body_radius * 2.0);
     let tip = start.position + heading;
@@ -451,16 +498,7 @@ fn draw_map<DB: DrawingBackend>(
                 + Text::new("T", (9, -20), (FONT, 17).into_font().color(&TARGET)),
         ))
         .map_err(draw_error)?;
-
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK.mix(0.4))
-        .label_font((FONT, 15))
-        .draw()
-        .map_err(draw_error)?;
-    Ok(chart.as_coord_spec().clone())
+    Ok(())
 }
 
 fn draw_wheel_speeds<DB: DrawingBackend>(

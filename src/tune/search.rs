@@ -383,42 +383,18 @@ fn search(
     let started = Instant::now();
     let config = &problem.config;
     let fingerprint = fingerprint(problem);
-    let replayed: &[CheckpointGeneration] = match resume {
-        Some(checkpoint) => {
-            if checkpoint.fingerprint != fingerprint || checkpoint.seed != config.seed {
-                return Err(TuneError::Checkpoint(
-                    "the checkpoint belongs to another search (controller, variables, runs, \
-                     population, sigma, weights or seed differ)"
-                        .into(),
-                ));
-            }
-            &checkpoint.generations
-        }
-        None => &[],
-    };
+    let replayed = replayed_generations(resume, &fingerprint, config.seed)?;
     let wall_offset = replayed.last().map_or(0.0, |g| g.wall_time_s);
-    let mut options = CMAESOptions::new(space.encode(), config.sigma)
-        .seed(config.seed)
-        .tol_fun(0.0)
-        .tol_fun_hist(0.0)
-        .tol_stagnation(usize::MAX / 2);
-    if let Some(population) = config.population {
-        options = options.population_size(population);
-    }
+    let options = cma_options(space, config);
     let population = options.population_size;
     let relay = Relay {
         observer,
         cancel: AtomicBool::new(false),
         runs: AtomicU64::new(0),
     };
-    let live_generations = config.generations.saturating_sub(replayed.len()) as u64;
-    let set_runs = (problem.train.len() + problem.validation.len()) as u64;
-    relay.observer.begin(
-        live_generations
-            * (population as u64 * problem.train.len() as u64
-                + 2 * problem.validation.len() as u64)
-            + 2 * set_runs,
-    );
+    relay
+        .observer
+        .begin(expected_runs(problem, population, replayed.len()));
 
     let base = space.base().clone();
     let cancelled = || TuneError::Cancelled;
@@ -559,17 +535,7 @@ fn search(
         });
         rows.push(row);
         if let Some(path) = checkpoint_path {
-            let state = Checkpoint {
-                format: CHECKPOINT_FORMAT.into(),
-                version: CHECKPOINT_VERSION,
-                fingerprint: fingerprint.clone(),
-                seed: config.seed,
-                generations: generations.clone(),
-                rows: rows.clone(),
-            };
-            let text = serde_json::to_string_pretty(&state)
-                .map_err(|e| TuneError::Checkpoint(e.to_string()))?;
-            crate::files::write_atomically(path, text.as_bytes())?;
+            write_checkpoint(path, &fingerprint, config.seed, &generations, &rows)?;
         }
         observer.generation_done(rows.last().unwrap_or(&rows[0]));
         if let Some(data) = termination {
@@ -584,24 +550,8 @@ fn search(
         }
     }
 
-    // The first generation best with the lowest training score.
-    let (best_index, _) = generations
-        .iter()
-        .zip(&rows[1..])
-        .enumerate()
-        .fold(None, |acc: Option<(usize, f64)>, (i, (_, row))| match acc {
-            Some((_, score)) if score <= row.best_train => acc,
-            _ => Some((i, row.best_train)),
-        })
-        .ok_or_else(|| TuneError::Internal("no generation ran".into()))?;
-    let (chosen, point) = match config.pick {
-        Pick::Best => (best_index, &generations[best_index].best),
-        Pick::Mean => {
-            let last = generations.len() - 1;
-            (last, &generations[last].mean)
-        }
-    };
-    let engine = space.decode(&from_bits(point))?;
+    let (chosen, point) = chosen_generation(config.pick, &generations, &rows)?;
+    let engine = space.decode(&from_bits(&point))?;
     let after_train =
         score_engine(problem, &engine, &problem.train, &relay)?.ok_or(TuneError::Cancelled)?;
     let after_validation =
@@ -616,5 +566,97 @@ fn search(
         rows,
         stopped,
         population,
+    })
+}
+
+/// The generations a resumed search replays, after checking that the checkpoint was written
+/// by this very search: replaying another one's scores would give a silently wrong result.
+fn replayed_generations<'a>(
+    resume: Option<&'a Checkpoint>,
+    fingerprint: &str,
+    seed: u64,
+) -> Result<&'a [CheckpointGeneration], TuneError> {
+    let Some(checkpoint) = resume else {
+        return Ok(&[]);
+    };
+    if checkpoint.fingerprint != fingerprint || checkpoint.seed != seed {
+        return Err(TuneError::Checkpoint(
+            "the checkpoint belongs to another search (controller, variables, runs, \
+             population, sigma, weights or seed differ)"
+                .into(),
+        ));
+    }
+    Ok(&checkpoint.generations)
+}
+
+/// CMA-ES set up to run for exactly the generations asked for: the library's own
+/// convergence tests are off, so a search's length does not depend on noise in the scores.
+fn cma_options(space: &SearchSpace, config: &TuneConfig) -> CMAESOptions {
+    let options = CMAESOptions::new(space.encode(), config.sigma)
+        .seed(config.seed)
+        .tol_fun(0.0)
+        .tol_fun_hist(0.0)
+        .tol_stagnation(usize::MAX / 2);
+    match config.population {
+        Some(population) => options.population_size(population),
+        None => options,
+    }
+}
+
+/// How many simulation runs the observer's progress bar should expect: every live
+/// generation scores its population on the training set and two points on the validation
+/// set, and the base and the chosen controller are scored once on both sets.
+fn expected_runs(problem: &TuneProblem, population: usize, replayed: usize) -> u64 {
+    let live_generations = problem.config.generations.saturating_sub(replayed) as u64;
+    let train = problem.train.len() as u64;
+    let validation = problem.validation.len() as u64;
+    live_generations * (population as u64 * train + 2 * validation) + 2 * (train + validation)
+}
+
+/// Writes the search so far where `tune --resume` can pick it up; atomically, so a search
+/// killed mid-write leaves the previous checkpoint intact.
+fn write_checkpoint(
+    path: &Path,
+    fingerprint: &str,
+    seed: u64,
+    generations: &[CheckpointGeneration],
+    rows: &[GenerationRow],
+) -> Result<(), TuneError> {
+    let state = Checkpoint {
+        format: CHECKPOINT_FORMAT.into(),
+        version: CHECKPOINT_VERSION,
+        fingerprint: fingerprint.to_owned(),
+        seed,
+        generations: generations.to_vec(),
+        rows: rows.to_vec(),
+    };
+    let text =
+        serde_json::to_string_pretty(&state).map_err(|e| TuneError::Checkpoint(e.to_string()))?;
+    crate::files::write_atomically(path, text.as_bytes())?;
+    Ok(())
+}
+
+/// The generation whose point the search returns, and that point's bits: with `Pick::Best`
+/// the first generation best with the lowest training score, with `Pick::Mean` the last mean.
+fn chosen_generation(
+    pick: Pick,
+    generations: &[CheckpointGeneration],
+    rows: &[GenerationRow],
+) -> Result<(usize, Vec<u64>), TuneError> {
+    let (best_index, _) = generations
+        .iter()
+        .zip(&rows[1..])
+        .enumerate()
+        .fold(None, |acc: Option<(usize, f64)>, (i, (_, row))| match acc {
+            Some((_, score)) if score <= row.best_train => acc,
+            _ => Some((i, row.best_train)),
+        })
+        .ok_or_else(|| TuneError::Internal("no generation ran".into()))?;
+    Ok(match pick {
+        Pick::Best => (best_index, generations[best_index].best.clone()),
+        Pick::Mean => {
+            let last = generations.len() - 1;
+            (last, generations[last].mean.clone())
+        }
     })
 }
