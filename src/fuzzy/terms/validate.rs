@@ -12,6 +12,26 @@ impl Shape {
         if p.iter().any(|v| v.is_nan()) {
             return Err(format!("{kind} parameters must not be NaN"));
         }
+        let Some((s_lo, s_hi)) = self.checked_support()? else {
+            return Ok(());
+        };
+        if s_hi < lo || s_lo > hi {
+            return Err(format!(
+                "{} {} lies outside the range [{lo}, {hi}]",
+                kind,
+                fmt_params(&p)
+            ));
+        }
+        Ok(())
+    }
+
+    /// Checks each kind's own parameter rules (ordered vertices, positive widths, finite
+    /// centres) and returns the interval where the term can be non-zero, which `validate`
+    /// compares with the variable's range; `None` for Sugeno outputs (constant, linear), which
+    /// have no range to lie in. One arm per kind: the rules differ per kind.
+    fn checked_support(&self) -> Result<Option<(f64, f64)>, String> {
+        let p = self.params();
+        let kind = self.kind();
         let finite = |v: f64, what: &str| -> Result<(), String> {
             if v.is_finite() {
                 Ok(())
@@ -29,7 +49,7 @@ impl Shape {
             }
         };
         let everywhere = (f64::NEG_INFINITY, f64::INFINITY);
-        let (s_lo, s_hi) = match *self {
+        Ok(Some(match *self {
             Shape::Triangle { a, b, c } => {
                 finite(b, "vertex b")?;
                 if a == f64::INFINITY || c == f64::NEG_INFINITY {
@@ -75,13 +95,13 @@ impl Shape {
             }
             Shape::Constant { value } => {
                 finite(value, "value")?;
-                return Ok(());
+                return Ok(None);
             }
             Shape::Linear { ref coefficients } => {
                 if coefficients.iter().any(|c| !c.is_finite()) {
                     return Err("Linear coefficients must be finite".into());
                 }
-                return Ok(());
+                return Ok(None);
             }
             Shape::Ramp { start, end } => {
                 finite(start, "start")?;
@@ -231,14 +251,6 @@ impl Shape {
                     (f64::NEG_INFINITY, end)
                 }
             }
-        };
-        if s_hi < lo || s_lo > hi {
-            return Err(format!(
-                "{} {} lies outside the range [{lo}, {hi}]",
-                kind,
-                fmt_params(&p)
-            ));
-        }
-        Ok(())
+        }))
     }
 }
