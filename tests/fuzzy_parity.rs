@@ -41,14 +41,14 @@ fn rows(name: &str) -> Vec<Vec<f64>> {
         .collect()
 }
 
-/// Writes (with FUZZYNAV_BLESS=1) or checks the committed exports that fuzzylite was run on.
+/// Writes (with UPDATE_SNAPSHOTS=1, the variable every golden uses) or checks the committed exports that fuzzylite was run on.
 #[test]
 fn bless_exports() {
     for name in ENGINES {
         let e = engine(name);
         let out = e.to_fll();
         let golden = format!("{name}.export.fll");
-        if std::env::var_os("FUZZYNAV_BLESS").is_some() {
+        if std::env::var("UPDATE_SNAPSHOTS").is_ok_and(|v| v == "1" || v == "true") {
             std::fs::write(path(&golden), &out).expect("write export");
         } else {
             assert_eq!(

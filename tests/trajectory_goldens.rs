@@ -63,7 +63,7 @@ fn check(scenario_file: &str, method: Method) {
     let name = format!("{}_{}", scenario_file.trim_end_matches(".ron"), method);
     let golden_path = golden_dir().join(format!("{name}.csv"));
     let actual = sampled_trace(scenario_file, method);
-    if std::env::var_os("UPDATE_SNAPSHOTS").is_some() {
+    if std::env::var("UPDATE_SNAPSHOTS").is_ok_and(|v| v == "1" || v == "true") {
         std::fs::create_dir_all(golden_dir()).expect("create golden dir");
         std::fs::write(&golden_path, &actual).expect("write golden");
         return;

@@ -6,6 +6,7 @@
 use std::path::{Path, PathBuf};
 
 use crate::nav::Method;
+use crate::scenario::map::MapError;
 use crate::scenario::{Scenario, ScenarioError};
 
 use super::editor::Editor;
@@ -18,6 +19,24 @@ pub struct Document {
     pub path: Option<PathBuf>,
     /// The scenario as on disk, to tell whether there are unsaved changes.
     saved: Scenario,
+}
+
+/// Why a file did not open or save; its text is what the status line shows (file, line,
+/// column and field where the scenario loader knows them).
+#[derive(Debug, thiserror::Error)]
+pub enum DocumentError {
+    /// The scenario file did not load; the editor keeps what it had.
+    #[error("cannot open: {}", crate::error_chain(.0))]
+    Open(ScenarioError),
+    /// The ROS map did not import.
+    #[error("cannot import: {}", crate::error_chain(.0))]
+    Import(MapError),
+    /// Save was asked for without a file name.
+    #[error("type a file name in the path field first")]
+    NoFileName,
+    /// The scenario could not be written; the file on disk is as it was.
+    #[error("not saved: {}", crate::error_chain(.0))]
+    Save(ScenarioError),
 }
 
 /// What opening a file put in the editor, for the parts of the window that follow it.
@@ -67,11 +86,11 @@ impl Document {
     /// error (file, line, column) and the current scenario stays. A ROS map (`.yaml`,
     /// `.pgm`, `.png`) is imported as a new, unsaved scenario with a suggested start and
     /// target, to drag and then Save As.
-    pub fn open(&mut self, path: &Path) -> Result<Opened, String> {
+    pub fn open(&mut self, path: &Path) -> Result<Opened, DocumentError> {
         if crate::scenario::map::is_map_file(path) {
             return self.import_map(path);
         }
-        let scenario = Scenario::load(path).map_err(|error| describe_load_error(&error))?;
+        let scenario = Scenario::load(path).map_err(DocumentError::Open)?;
         let method = scenario.method;
         self.editor.replace_scenario(scenario.clone());
         self.path = Some(path.to_path_buf());
@@ -85,7 +104,7 @@ impl Document {
 
     /// Imports a ROS map (a bare image at 5 cm per pixel, `map_server`'s usual resolution)
     /// into the editor as a scenario without a file.
-    fn import_map(&mut self, path: &Path) -> Result<Opened, String> {
+    fn import_map(&mut self, path: &Path) -> Result<Opened, DocumentError> {
         use crate::scenario::map::{MapOptions, OccupancyMap, import_map};
         let options = MapOptions {
             resolution_m: (!path
@@ -97,19 +116,16 @@ impl Document {
         let clearance = crate::scenario::RobotSpec::default().body_radius * 2.0;
         let imported = OccupancyMap::load(path, options).and_then(|map| {
             let Some((start, target)) = map.suggest_start_target(clearance) else {
-                return Err(crate::scenario::map::MapError::Invalid(
-                    crate::scenario::Diagnostic {
-                        origin: path.display().to_string(),
-                        position: None,
-                        field: String::new(),
-                        message: "no free cell has room for the robot".to_owned(),
-                    },
-                ));
+                return Err(MapError::Invalid(crate::scenario::Diagnostic {
+                    origin: path.display().to_string(),
+                    position: None,
+                    field: String::new(),
+                    message: "no free cell has room for the robot".to_owned(),
+                }));
             };
             import_map(path, options, start, target)
         });
-        let scenario =
-            imported.map_err(|error| format!("cannot import: {}", crate::error_chain(&error)))?;
+        let scenario = imported.map_err(DocumentError::Import)?;
         let method = scenario.method;
         self.editor.replace_scenario(scenario.clone());
         // No file behind it yet, and unsaved: Save asks where.
@@ -133,21 +149,16 @@ impl Document {
 
     /// Saves atomically to `path` and makes it the document's file. Returns the message
     /// that says so, or why it was not saved.
-    pub fn save_as(&mut self, path: &Path) -> Result<String, String> {
+    pub fn save_as(&mut self, path: &Path) -> Result<String, DocumentError> {
         if path.as_os_str().is_empty() {
-            return Err("type a file name in the path field first".to_owned());
+            return Err(DocumentError::NoFileName);
         }
         self.editor
             .scenario()
             .save(path)
-            .map_err(|error| format!("not saved: {}", crate::error_chain(&error)))?;
+            .map_err(DocumentError::Save)?;
         self.path = Some(path.to_path_buf());
         self.saved = self.editor.scenario().clone();
         Ok(format!("saved {}", path.display()))
     }
-}
-
-/// `file:line:column: field: message` for a scenario that did not load.
-pub fn describe_load_error(error: &ScenarioError) -> String {
-    format!("cannot open: {}", crate::error_chain(error))
 }

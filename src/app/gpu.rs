@@ -187,15 +187,16 @@ impl Gpu {
         self.surface.configure(&self.device, &self.config);
     }
 
-    /// Paints one egui frame (and the scene layer) and presents it. Returns a message when
-    /// the frame could not be drawn; the next frame tries again.
+    /// Paints one egui frame (and the scene layer) and presents it, returning where the time
+    /// went. A frame the surface cannot take (outdated, lost, occluded) is skipped without a
+    /// word: the next frame tries again.
     pub fn paint(
         &mut self,
         context: &egui::Context,
         mut output: egui::FullOutput,
         pixels_per_point: f32,
         app: &mut App,
-    ) -> Result<PaintTimes, String> {
+    ) -> PaintTimes {
         let mut times = PaintTimes::default();
         let started = std::time::Instant::now();
         // Texture uploads first: a skipped frame must not lose the font atlas.
@@ -211,13 +212,13 @@ impl Gpu {
             wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
                 self.surface.configure(&self.device, &self.config);
                 free_textures(&mut self.egui, &mut output.textures_delta);
-                return Ok(times);
+                return times;
             }
             wgpu::CurrentSurfaceTexture::Timeout
             | wgpu::CurrentSurfaceTexture::Occluded
             | wgpu::CurrentSurfaceTexture::Validation => {
                 free_textures(&mut self.egui, &mut output.textures_delta);
-                return Ok(times);
+                return times;
             }
         };
         let acquired = std::time::Instant::now();
@@ -279,7 +280,7 @@ impl Gpu {
         self.queue.present(frame);
         free_textures(&mut self.egui, &mut output.textures_delta);
         times.submit_present = encoded.elapsed();
-        Ok(times)
+        times
     }
 }
 

@@ -87,7 +87,7 @@ impl App {
                 true
             }
             Err(problem) => {
-                self.view.report(problem);
+                self.view.report(problem.to_string());
                 false
             }
         }
@@ -122,7 +122,7 @@ impl App {
                 true
             }
             Err(problem) => {
-                self.view.report(problem);
+                self.view.report(problem.to_string());
                 false
             }
         }

@@ -222,13 +222,10 @@ impl Shell {
             .egui_state
             .handle_platform_output(&running.window, output.platform_output.clone());
         let pixels_per_point = output.pixels_per_point;
-        match running
+        let times = running
             .gpu
-            .paint(&self.context, output, pixels_per_point, app)
-        {
-            Ok(times) => self.stats.phases(ui_done.duration_since(started), times),
-            Err(problem) => app.view.report(problem),
-        }
+            .paint(&self.context, output, pixels_per_point, app);
+        self.stats.phases(ui_done.duration_since(started), times);
         let title = app.document.title();
         if title != running.title {
             running.window.set_title(&title);
