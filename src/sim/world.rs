@@ -240,63 +240,42 @@ impl ObstacleShape {
     /// The shape turned about the origin by `rotation` (a unit vector, the turn's cosine and
     /// sine) and then moved by `offset`: how a generator places a piece it drew in its own frame.
     pub fn transformed(&self, rotation: DVec2, offset: DVec2) -> ObstacleShape {
-        let map = |p: DVec2| rotation.rotate(p) + offset;
-        match self {
-            ObstacleShape::Rectangle {
-                center,
-                half_extents,
-                angle,
-            } => ObstacleShape::Rectangle {
-                center: map(*center),
-                half_extents: *half_extents,
-                angle: angle + rotation.to_angle(),
-            },
-            ObstacleShape::Circle { center, radius } => ObstacleShape::Circle {
-                center: map(*center),
-                radius: *radius,
-            },
-            ObstacleShape::Polygon { vertices } => ObstacleShape::Polygon {
-                vertices: vertices.iter().map(|v| map(*v)).collect(),
-            },
-            ObstacleShape::Wall {
-                from,
-                to,
-                thickness,
-            } => ObstacleShape::Wall {
-                from: map(*from),
-                to: map(*to),
-                thickness: *thickness,
-            },
-        }
+        let turn = rotation.to_angle();
+        self.mapped(|p| rotation.rotate(p) + offset, |angle| angle + turn)
     }
 
     /// The shape mirrored across the x axis (y to -y): a spiral that turns the other way.
     pub fn mirrored_y(&self) -> ObstacleShape {
-        let flip = |p: DVec2| DVec2::new(p.x, -p.y);
+        self.mapped(|p| DVec2::new(p.x, -p.y), |angle| -angle)
+    }
+
+    /// The shape with every point moved by `point` and its orientation by `angle`; sizes
+    /// stay. For maps that keep lengths (turns, moves, mirrors), which keep the shape valid.
+    fn mapped(&self, point: impl Fn(DVec2) -> DVec2, angle: impl Fn(f64) -> f64) -> ObstacleShape {
         match self {
             ObstacleShape::Rectangle {
                 center,
                 half_extents,
-                angle,
+                angle: a,
             } => ObstacleShape::Rectangle {
-                center: flip(*center),
+                center: point(*center),
                 half_extents: *half_extents,
-                angle: -angle,
+                angle: angle(*a),
             },
             ObstacleShape::Circle { center, radius } => ObstacleShape::Circle {
-                center: flip(*center),
+                center: point(*center),
                 radius: *radius,
             },
             ObstacleShape::Polygon { vertices } => ObstacleShape::Polygon {
-                vertices: vertices.iter().map(|v| flip(*v)).collect(),
+                vertices: vertices.iter().map(|v| point(*v)).collect(),
             },
             ObstacleShape::Wall {
                 from,
                 to,
                 thickness,
             } => ObstacleShape::Wall {
-                from: flip(*from),
-                to: flip(*to),
+                from: point(*from),
+                to: point(*to),
                 thickness: *thickness,
             },
         }
