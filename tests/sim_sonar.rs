@@ -4,8 +4,8 @@
 use std::f64::consts::PI;
 
 use fuzzynav::sim::{
-    Arena, Cone, DVec2, Obstacle, ObstacleShape, Pose, SONAR_COUNT, ShapeError, SonarParams,
-    SonarRing, World,
+    Arena, Cone, DVec2, Obstacle, ObstacleShape, Pose, RingCandidates, SONAR_COUNT, ShapeError,
+    SonarParams, SonarRing, World,
 };
 use proptest::prelude::*;
 use rand::SeedableRng;
@@ -260,6 +260,88 @@ fn the_bvh_finds_what_a_scan_of_single_obstacle_worlds_finds() {
                 .fold(3.0, f64::min);
             assert_eq!(all.ranges[i], expected);
         }
+    }
+}
+
+/// The candidate cache a run keeps must not change a reading by a bit: along a wandering path
+/// through a sparse field (gathered lists reused for tens of steps), through a clump denser
+/// than the cache holds (uncached reads), and after jumps farther than the margin.
+#[test]
+fn cached_ring_reads_equal_uncached_ones_bit_for_bit() {
+    let mut rng = Uniform(7);
+    let mut shapes = Vec::new();
+    for _ in 0..300 {
+        let center = DVec2::new(rng.range(-40.0..40.0), rng.range(-40.0..40.0));
+        shapes.push(if rng.range(0.0..1.0) < 0.5 {
+            ObstacleShape::Circle {
+                center,
+                radius: rng.range(0.05..0.6),
+            }
+        } else {
+            ObstacleShape::Rectangle {
+                center,
+                half_extents: DVec2::new(rng.range(0.05..0.8), rng.range(0.05..0.8)),
+                angle: rng.range(-PI..PI),
+            }
+        });
+    }
+    // A clump of 400 small poles around (30, 30): more colliders than the cache keeps.
+    for k in 0..400 {
+        let center = DVec2::new(30.0 + (k % 20) as f64 * 0.25, 30.0 + (k / 20) as f64 * 0.25);
+        shapes.push(ObstacleShape::Circle {
+            center,
+            radius: 0.05,
+        });
+    }
+    let world = world_with(shapes);
+    let sonar = ring();
+    let mut cache = RingCandidates::default();
+    let mut pose = Pose::new(DVec2::new(-35.0, -35.0), 0.3);
+    let mut seen = 0;
+    for step in 0..20_000 {
+        if step % 2_500 == 0 {
+            // A jump (teleport) and sometimes into the clump.
+            let clump = step % 5_000 == 0;
+            pose.position = if clump {
+                DVec2::new(32.0, 32.0)
+            } else {
+                DVec2::new(rng.range(-40.0..40.0), rng.range(-40.0..40.0))
+            };
+        }
+        pose.heading += rng.range(-0.05..0.05);
+        pose.position += DVec2::from_angle(pose.heading) * 0.008;
+        pose.position = pose.position.clamp(DVec2::splat(-45.0), DVec2::splat(45.0));
+        let (cached, cached_hits) =
+            sonar.read_with_cache(&world, pose, &mut cache, None::<&mut Pcg64Mcg>);
+        let (plain, plain_hits) = sonar.read_with_hits(&world, pose, None::<&mut Pcg64Mcg>);
+        for i in 0..SONAR_COUNT {
+            assert_eq!(
+                cached.ranges[i].to_bits(),
+                plain.ranges[i].to_bits(),
+                "step {step}, sensor {i}"
+            );
+            assert_eq!(cached_hits[i], plain_hits[i], "step {step}, sensor {i}");
+        }
+        seen += cached.ranges.iter().filter(|r| **r < 3.0).count();
+    }
+    assert!(
+        seen > 10_000,
+        "the path saw too few echoes ({seen}) to test anything"
+    );
+}
+
+/// A small deterministic source of uniform numbers (SplitMix64) for the path test.
+struct Uniform(u64);
+
+impl Uniform {
+    fn range(&mut self, range: std::ops::Range<f64>) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        let unit = (z >> 11) as f64 / (1_u64 << 53) as f64;
+        range.start + unit * (range.end - range.start)
     }
 }
 

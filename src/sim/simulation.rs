@@ -20,7 +20,7 @@ use super::metrics::{Metrics, Outcome, StepSample, TimeoutReason};
 use super::mode::Mode;
 use super::navigator::{Decision, NavInput, NavOverlay, Navigator};
 use super::robot::{BodyVelocity, Pose, Robot, RobotParams, WheelSpeeds, integrate_pose};
-use super::sonar::{SONAR_COUNT, SonarParams, SonarReadings, SonarRing};
+use super::sonar::{RingCandidates, SONAR_COUNT, SonarParams, SonarReadings, SonarRing};
 use super::world::{Arena, Obstacle, ShapeError, World};
 
 /// Progress (m) towards the target that resets the loop-detection clock.
@@ -213,6 +213,8 @@ pub struct Simulation {
     world: World,
     robot: Robot,
     sonar: SonarRing,
+    /// The colliders near the robot, gathered every few tens of steps for the ring reads.
+    ring_candidates: RingCandidates,
     navigator: Box<dyn Navigator>,
     rng: Pcg64Mcg,
     readings: SonarReadings,
@@ -274,6 +276,7 @@ impl Simulation {
             world,
             robot,
             sonar,
+            ring_candidates: RingCandidates::default(),
             navigator,
             readings,
             sonar_hits,
@@ -300,9 +303,12 @@ impl Simulation {
         let pose = self.robot.pose;
         let target = self.config.target;
 
-        let (readings, hits) = self
-            .sonar
-            .read_with_hits(&self.world, pose, Some(&mut self.rng));
+        let (readings, hits) = self.sonar.read_with_cache(
+            &self.world,
+            pose,
+            &mut self.ring_candidates,
+            Some(&mut self.rng),
+        );
         self.readings = readings;
         self.sonar_hits = hits;
 
