@@ -4,7 +4,7 @@
 use std::f64::consts::PI;
 
 use fuzzynav::sim::{
-    Arena, Cone, DVec2, Obstacle, ObstacleShape, Pose, RingCandidates, SONAR_COUNT, ShapeError,
+    Arena, Cone, DVec2, Neighbourhood, Obstacle, ObstacleShape, Pose, SONAR_COUNT, ShapeError,
     SonarParams, SonarRing, World,
 };
 use proptest::prelude::*;
@@ -263,11 +263,12 @@ fn the_bvh_finds_what_a_scan_of_single_obstacle_worlds_finds() {
     }
 }
 
-/// The candidate cache a run keeps must not change a reading by a bit: along a wandering path
+/// The neighbourhood a run keeps must not change a reading, a swept-body hit or a clearance
+/// by a bit: along a wandering path
 /// through a sparse field (gathered lists reused for tens of steps), through a clump denser
 /// than the cache holds (uncached reads), and after jumps farther than the margin.
 #[test]
-fn cached_ring_reads_equal_uncached_ones_bit_for_bit() {
+fn a_runs_neighbourhood_changes_no_reading_hit_or_clearance() {
     let mut rng = Uniform(7);
     let mut shapes = Vec::new();
     for _ in 0..300 {
@@ -295,9 +296,9 @@ fn cached_ring_reads_equal_uncached_ones_bit_for_bit() {
     }
     let world = world_with(shapes);
     let sonar = ring();
-    let mut cache = RingCandidates::default();
+    let mut cache = Neighbourhood::default();
     let mut pose = Pose::new(DVec2::new(-35.0, -35.0), 0.3);
-    let mut seen = 0;
+    let (mut seen, mut hits) = (0, 0);
     for step in 0..20_000 {
         if step % 2_500 == 0 {
             // A jump (teleport) and sometimes into the clump.
@@ -312,7 +313,7 @@ fn cached_ring_reads_equal_uncached_ones_bit_for_bit() {
         pose.position += DVec2::from_angle(pose.heading) * 0.008;
         pose.position = pose.position.clamp(DVec2::splat(-45.0), DVec2::splat(45.0));
         let (cached, cached_hits) =
-            sonar.read_with_cache(&world, pose, &mut cache, None::<&mut Pcg64Mcg>);
+            sonar.read_near(&world, pose, &mut cache, None::<&mut Pcg64Mcg>);
         let (plain, plain_hits) = sonar.read_with_hits(&world, pose, None::<&mut Pcg64Mcg>);
         for i in 0..SONAR_COUNT {
             assert_eq!(
@@ -323,7 +324,25 @@ fn cached_ring_reads_equal_uncached_ones_bit_for_bit() {
             assert_eq!(cached_hits[i], plain_hits[i], "step {step}, sensor {i}");
         }
         seen += cached.ranges.iter().filter(|r| **r < 3.0).count();
+        // The step's other two queries, as a run asks them after the read.
+        let next = pose.position + DVec2::from_angle(pose.heading) * 0.03;
+        let swept = world.cast_body_near(pose.position, next, 0.2, Some(&cache));
+        let plain_swept = world.cast_body(pose.position, next, 0.2);
+        assert_eq!(
+            swept.map(|h| (h.fraction.to_bits(), h.obstacle)),
+            plain_swept.map(|h| (h.fraction.to_bits(), h.obstacle)),
+            "step {step}: swept body"
+        );
+        hits += usize::from(swept.is_some());
+        let (clearance, nearest) = world.distance_to_obstacles_near(next, Some(&cache));
+        let (plain_clearance, plain_nearest) = world.distance_to_obstacles(next);
+        assert_eq!(
+            (clearance.to_bits(), nearest),
+            (plain_clearance.to_bits(), plain_nearest),
+            "step {step}: clearance"
+        );
     }
+    assert!(hits > 100, "the path ran into too few obstacles ({hits})");
     assert!(
         seen > 10_000,
         "the path saw too few echoes ({seen}) to test anything"

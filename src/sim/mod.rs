@@ -34,7 +34,5 @@ pub use robot::{BodyVelocity, Pose, Robot, RobotParams, WheelSpeeds, integrate_p
 pub use simulation::{
     ConfigError, LOOP_MIN_PROGRESS, Simulation, SimulationConfig, StepStatus, TraceRow,
 };
-pub use sonar::{
-    Cone, ConeHit, RingCandidates, SONAR_COUNT, SonarParams, SonarReadings, SonarRing,
-};
-pub use world::{Arena, BodyHit, Obstacle, ObstacleShape, ShapeError, World};
+pub use sonar::{Cone, ConeHit, SONAR_COUNT, SonarParams, SonarReadings, SonarRing};
+pub use world::{Arena, BodyHit, Neighbourhood, Obstacle, ObstacleShape, ShapeError, World};

@@ -20,8 +20,8 @@ use super::metrics::{Metrics, Outcome, StepSample, TimeoutReason};
 use super::mode::Mode;
 use super::navigator::{Decision, NavInput, NavOverlay, Navigator};
 use super::robot::{BodyVelocity, Pose, Robot, RobotParams, WheelSpeeds, integrate_pose};
-use super::sonar::{RingCandidates, SONAR_COUNT, SonarParams, SonarReadings, SonarRing};
-use super::world::{Arena, Obstacle, ShapeError, World};
+use super::sonar::{SONAR_COUNT, SonarParams, SonarReadings, SonarRing};
+use super::world::{Arena, Neighbourhood, Obstacle, ShapeError, World};
 
 /// Progress (m) towards the target that resets the loop-detection clock.
 pub const LOOP_MIN_PROGRESS: f64 = 0.25;
@@ -213,8 +213,9 @@ pub struct Simulation {
     world: World,
     robot: Robot,
     sonar: SonarRing,
-    /// The colliders near the robot, gathered every few tens of steps for the ring reads.
-    ring_candidates: RingCandidates,
+    /// The colliders near the robot, gathered every few tens of steps for the ring read,
+    /// the swept-body test and the clearance.
+    near: Neighbourhood,
     navigator: Box<dyn Navigator>,
     rng: Pcg64Mcg,
     readings: SonarReadings,
@@ -276,7 +277,7 @@ impl Simulation {
             world,
             robot,
             sonar,
-            ring_candidates: RingCandidates::default(),
+            near: Neighbourhood::default(),
             navigator,
             readings,
             sonar_hits,
@@ -303,12 +304,9 @@ impl Simulation {
         let pose = self.robot.pose;
         let target = self.config.target;
 
-        let (readings, hits) = self.sonar.read_with_cache(
-            &self.world,
-            pose,
-            &mut self.ring_candidates,
-            Some(&mut self.rng),
-        );
+        let (readings, hits) =
+            self.sonar
+                .read_near(&self.world, pose, &mut self.near, Some(&mut self.rng));
         self.readings = readings;
         self.sonar_hits = hits;
 
@@ -348,8 +346,11 @@ impl Simulation {
         let (end_pose, duration, collided_with) = self.sweep(pose, velocity, dt);
         self.robot.pose = end_pose;
         self.steps += 1;
-        self.clearance =
-            self.world.distance_to_obstacles(end_pose.position).0 - self.config.robot.body_radius;
+        self.clearance = self
+            .world
+            .distance_to_obstacles_near(end_pose.position, Some(&self.near))
+            .0
+            - self.config.robot.body_radius;
         self.metrics.record_step(
             &StepSample {
                 linear: velocity.linear,
@@ -432,10 +433,12 @@ impl Simulation {
             };
             let chord = from.position.distance(to.position);
             let sagitta = chord / 2.0 * (piece_turn / 4.0).tan();
-            if let Some(hit) = self
-                .world
-                .cast_body(from.position, to.position, radius + sagitta)
-            {
+            if let Some(hit) = self.world.cast_body_near(
+                from.position,
+                to.position,
+                radius + sagitta,
+                Some(&self.near),
+            ) {
                 let t_contact = dt * (k as f64 + hit.fraction) / pieces as f64;
                 return (
                     integrate_pose(pose, velocity, t_contact),

@@ -20,19 +20,17 @@ use rand::Rng;
 use rand_distr::{Distribution, Normal};
 
 use super::robot::{Pose, wrap_angle};
-use super::world::{Collider, Solid, World};
+use super::world::{Collider, Neighbourhood, Solid, World};
 
 /// How many colliders one ring read gathers on the stack; a denser neighbourhood falls back to
 /// one BVH walk per cone.
 const RING_CANDIDATES: usize = 96;
 
-/// How many colliders a [`RingCandidates`] keeps; a denser neighbourhood reads uncached.
-const CACHED_CANDIDATES: usize = 192;
-
-/// How far (m, per axis) the robot may move before a [`RingCandidates`] gathers again. The
-/// robot covers a few millimetres per step, so one BVH walk serves some tens of steps, while
-/// the box stays little larger than the ring's reach (fewer candidates for each cone to skip).
-const CANDIDATE_MARGIN: f64 = 0.25;
+/// How far (m, per axis) the robot may move before a run's [`Neighbourhood`] gathers again.
+/// The robot covers a few millimetres per step, so one BVH walk serves some tens of steps,
+/// while the box stays little larger than the ring's reach (fewer candidates for each cone to
+/// skip).
+const NEIGHBOURHOOD_MARGIN: f64 = 0.25;
 
 /// The paper's robot carries seven sonars, numbered 1..7 from left to right.
 pub const SONAR_COUNT: usize = 7;
@@ -436,29 +434,6 @@ impl Sector {
     }
 }
 
-/// The colliders near a moving robot, gathered by one BVH walk and reused by
-/// [`SonarRing::read_with_cache`] until the robot has moved [`CANDIDATE_MARGIN`] away. It
-/// belongs to one world: a run keeps one beside its world.
-#[derive(Debug, Clone)]
-pub struct RingCandidates {
-    /// Where the robot was when they were gathered; `None` before the first read.
-    centre: Option<DVec2>,
-    /// How many of `indices` hold colliders; `None` when the box held more than `indices`
-    /// can (or the pose was not finite), and the reads go uncached until the next gathering.
-    count: Option<usize>,
-    indices: [u32; CACHED_CANDIDATES],
-}
-
-impl Default for RingCandidates {
-    fn default() -> Self {
-        Self {
-            centre: None,
-            count: None,
-            indices: [0; CACHED_CANDIDATES],
-        }
-    }
-}
-
 /// The sonar ring: its parameters and the noise distribution built from them.
 #[derive(Debug, Clone)]
 pub struct SonarRing {
@@ -567,39 +542,19 @@ impl SonarRing {
     }
 
     /// [`SonarRing::read_with_hits`] for a robot that moves a little each call (a run): the
-    /// colliders near it are gathered once into `cache` for a box a margin wider than the
+    /// colliders near it are gathered once into `near` for a box a margin wider than the
     /// ring's reach, and every read while the ring's box stays inside it filters that list
     /// instead of walking the BVH. The readings are the same bits as an uncached read: each
     /// cone still tests exactly the colliders that meet its own box, in the BVH's order.
-    pub fn read_with_cache<R: Rng + ?Sized>(
+    pub fn read_near<R: Rng + ?Sized>(
         &self,
         world: &World,
         pose: Pose,
-        cache: &mut RingCandidates,
+        near: &mut Neighbourhood,
         noise_rng: Option<&mut R>,
     ) -> (SonarReadings, [Option<DVec2>; SONAR_COUNT]) {
-        let reach = self.reach();
-        let covered = cache.centre.is_some_and(|centre| {
-            let offset = (pose.position - centre).abs();
-            offset.x <= CANDIDATE_MARGIN && offset.y <= CANDIDATE_MARGIN
-        });
-        if !covered {
-            let wide = reach + CANDIDATE_MARGIN;
-            let gather_box = Aabb::new(
-                pose.position - DVec2::splat(wide),
-                pose.position + DVec2::splat(wide),
-            );
-            cache.centre = Some(pose.position);
-            cache.count = if wide.is_finite() && pose.position.is_finite() {
-                world
-                    .colliders_in(&gather_box, &mut cache.indices)
-                    .map(<[u32]>::len)
-            } else {
-                None
-            };
-        }
-        match cache.count {
-            Some(count) => self.read_among(world, pose, Some(&cache.indices[..count]), noise_rng),
+        match world.refresh_neighbourhood(near, pose.position, self.reach(), NEIGHBOURHOOD_MARGIN) {
+            Some(found) => self.read_among(world, pose, Some(found), noise_rng),
             None => self.read_with_hits(world, pose, noise_rng),
         }
     }

@@ -522,7 +522,96 @@ impl fmt::Debug for World {
     }
 }
 
+/// How many colliders a [`Neighbourhood`] keeps; a denser neighbourhood is asked through
+/// the BVH.
+const NEIGHBOURHOOD_CAPACITY: usize = 192;
+
+/// The colliders near a moving robot, gathered by one BVH walk for a box a margin wider than
+/// what the run asks each step (the ring's reach), and reused by every query whose box fits
+/// inside it: a step's ring read, swept-body test and clearance. A query filters the list by
+/// its own box, which keeps the BVH's order (a depth-first walk visits any subset in the same
+/// order), so the answers are the same bits as through the BVH. It belongs to one world: a
+/// run keeps one beside its world.
+#[derive(Debug, Clone)]
+pub struct Neighbourhood {
+    /// The box the colliders were gathered for; `None` before the first gathering.
+    gathered: Option<Aabb>,
+    /// How many of `indices` hold colliders; `None` when the box held more than `indices`
+    /// can, and queries go through the BVH until the next gathering.
+    count: Option<usize>,
+    indices: [u32; NEIGHBOURHOOD_CAPACITY],
+}
+
+impl Default for Neighbourhood {
+    fn default() -> Self {
+        Self {
+            gathered: None,
+            count: None,
+            indices: [0; NEIGHBOURHOOD_CAPACITY],
+        }
+    }
+}
+
+impl Neighbourhood {
+    /// The gathered colliders, when they include every collider that meets `aabb`.
+    fn covering(&self, aabb: &Aabb) -> Option<&[u32]> {
+        let count = self.count?;
+        self.gathered
+            .is_some_and(|gathered| box_holds(&gathered, aabb))
+            .then(|| &self.indices[..count])
+    }
+}
+
+/// Whether `outer` contains `inner` (boundaries included).
+fn box_holds(outer: &Aabb, inner: &Aabb) -> bool {
+    outer.mins.cmple(inner.mins).all() && inner.maxs.cmple(outer.maxs).all()
+}
+
 impl World {
+    /// Makes `near` cover the box `centre ± reach`: when it does not yet, it gathers again for
+    /// that box grown by `margin` on every side, so the next queries of a robot that moves
+    /// less than `margin` find their colliders in it. Returns the colliders that cover the box
+    /// (`None`: too many, or a box that is not finite).
+    pub(crate) fn refresh_neighbourhood<'a>(
+        &self,
+        near: &'a mut Neighbourhood,
+        centre: DVec2,
+        reach: f64,
+        margin: f64,
+    ) -> Option<&'a [u32]> {
+        let wanted = Aabb::new(centre - DVec2::splat(reach), centre + DVec2::splat(reach));
+        if !(centre.is_finite() && reach.is_finite() && margin.is_finite()) {
+            return None;
+        }
+        if !near.gathered.is_some_and(|g| box_holds(&g, &wanted)) {
+            let wide = wanted.loosened(margin.max(0.0));
+            near.gathered = Some(wide);
+            near.count = self
+                .colliders_in(&wide, &mut near.indices)
+                .map(<[u32]>::len);
+        }
+        near.covering(&wanted)
+    }
+
+    /// [`World::for_each_collider_index_in`] from a neighbourhood when it covers `aabb`.
+    fn for_each_collider_index_near(
+        &self,
+        aabb: &Aabb,
+        near: Option<&Neighbourhood>,
+        mut visit: impl FnMut(u32),
+    ) {
+        match near.and_then(|n| n.covering(aabb)) {
+            Some(list) => {
+                for &index in list {
+                    if self.colliders[index as usize].aabb.intersects(aabb) {
+                        visit(index);
+                    }
+                }
+            }
+            None => self.for_each_collider_index_in(aabb, visit),
+        }
+    }
+
     /// Builds the shapes of every obstacle and of the four arena walls, and a BVH over them.
     /// Obstacles that fail [`ObstacleShape::validate`] are kept in `obstacles()` but get no
     /// shape (they would poison the BVH with NaN) and are listed by [`World::skipped`]; use
@@ -653,6 +742,16 @@ impl World {
     /// and which obstacle it is (`None` for an arena wall). Used for clearance and to reject a
     /// start or target placed inside an obstacle.
     pub fn distance_to_obstacles(&self, point_in_world: DVec2) -> (f64, Option<usize>) {
+        self.distance_to_obstacles_near(point_in_world, None)
+    }
+
+    /// [`World::distance_to_obstacles`] with the colliders a run has gathered near the robot
+    /// (the same answer, without a BVH walk when they cover the search box).
+    pub fn distance_to_obstacles_near(
+        &self,
+        point_in_world: DVec2,
+        near: Option<&Neighbourhood>,
+    ) -> (f64, Option<usize>) {
         let mut nearest = Nearest::default();
         if self.colliders.len() >= BVH_MIN_COLLIDERS && point_in_world.is_finite() {
             // Through the BVH, in boxes that grow until the nearest surface lies inside one:
@@ -664,7 +763,7 @@ impl World {
                     point_in_world + DVec2::splat(reach),
                 );
                 nearest = Nearest::default();
-                self.for_each_collider_index_in(&window, |index| {
+                self.for_each_collider_index_near(&window, near, |index| {
                     nearest.consider(&self.colliders, point_in_world, index as usize);
                 });
                 if nearest.distance <= reach {
@@ -729,6 +828,18 @@ impl World {
     /// and no speed can be tunnelled through. A disc that ends with its centre inside a polygon
     /// (whose parry2d shape is only its boundary) also counts as a hit at the end.
     pub fn cast_body(&self, from: DVec2, to: DVec2, radius: f64) -> Option<BodyHit> {
+        self.cast_body_near(from, to, radius, None)
+    }
+
+    /// [`World::cast_body`] with the colliders a run has gathered near the robot (the same
+    /// answer, without a BVH walk when they cover the swept box).
+    pub fn cast_body_near(
+        &self,
+        from: DVec2,
+        to: DVec2,
+        radius: f64,
+        near: Option<&Neighbourhood>,
+    ) -> Option<BodyHit> {
         let ball = Ball::new(radius);
         let motion = to - from;
         let swept = Aabb::from_points([from, to]).loosened(radius + 1e-9);
@@ -740,7 +851,8 @@ impl World {
             compute_impact_geometry_on_penetration: false,
         };
         let mut first: Option<BodyHit> = None;
-        self.for_each_collider_in(&swept, |collider| {
+        self.for_each_collider_index_near(&swept, near, |index| {
+            let collider = &self.colliders[index as usize];
             if motion == DVec2::ZERO {
                 // Nothing to sweep (a spin in place): the disc either overlaps or it does not.
                 if collider.solid.distance(from) < radius && first.is_none() {
