@@ -1,7 +1,7 @@
 //! The exact sonar sector readings and the shape validation (the paper's perception built on
 //! them is tested in `nav::perception`).
 
-use std::f64::consts::PI;
+use std::f64::consts::{FRAC_PI_2, PI};
 
 use fuzzynav::sim::{
     Arena, Cone, DVec2, Neighbourhood, Obstacle, ObstacleShape, Pose, SONAR_COUNT, ShapeError,
@@ -560,7 +560,13 @@ proptest! {
                 .fold(3.0, f64::min);
             let step = a.distance(b) / samples as f64;
             prop_assert!(*reading <= sampled + 1e-12);
-            prop_assert!(*reading >= sampled - step - 1e-12, "sensor {}: {} vs {}", i + 1, reading, sampled);
+            // Sampling can only find the nearest point where the sector is several samples
+            // wide: a segment that passes micrometres from the apex of a narrow cone crosses
+            // it between two samples (the exact reading then sees what the samples miss).
+            let width = 2.0 * reading * cone.half_angle.min(FRAC_PI_2).sin();
+            if width > 4.0 * step {
+                prop_assert!(*reading >= sampled - step - 1e-12, "sensor {}: {} vs {}", i + 1, reading, sampled);
+            }
         }
     }
 

@@ -378,6 +378,25 @@ struct Sector {
 }
 
 impl Sector {
+    /// Whether a box lies wholly beyond one edge of a single-wedge sector (by more than a
+    /// nanometre, so rounding cannot matter): nothing in it is inside the wedge, and the apex
+    /// is not in it either (it lies on both edges), so it can give no reading and is skipped
+    /// without clipping its edges. The maximum of a linear function over a box is its value
+    /// at the centre plus the half-extents weighted by the normal's magnitudes.
+    fn misses_box(&self, aabb: &Aabb) -> bool {
+        if self.count != 1 {
+            return false;
+        }
+        let wedge = &self.wedges[0];
+        let centre = aabb.center() - wedge.apex;
+        let half = aabb.half_extents();
+        let beyond = |normal: DVec2| {
+            normal.dot(centre) + normal.x.abs() * half.x + normal.y.abs() * half.y < -1e-9
+        };
+        beyond(DVec2::new(-wedge.right.y, wedge.right.x))
+            || beyond(DVec2::new(wedge.left.y, -wedge.left.x))
+    }
+
     /// The nearest point of one collider inside the sector, if it can beat `best` (a hit no
     /// nearer than `best` is never returned in its place, so skipping it changes nothing).
     fn nearest_on_collider(
@@ -386,8 +405,14 @@ impl Sector {
         collider: &Collider,
         best: Option<ConeHit>,
     ) -> Option<ConeHit> {
-        // Nothing in this collider can be nearer than its AABB.
-        if best.is_some_and(|b| collider.aabb.distance_to_local_point(apex, true) >= b.distance) {
+        if self.misses_box(&collider.aabb) {
+            return None;
+        }
+        // Nothing in this collider can be nearer than its AABB: it cannot beat the best so
+        // far, nor be read when the box lies out of range (a nanometre of slack).
+        let box_distance = collider.aabb.distance_to_local_point(apex, true);
+        if box_distance > self.max_range + 1e-9 || best.is_some_and(|b| box_distance >= b.distance)
+        {
             return None;
         }
         match &collider.solid {
