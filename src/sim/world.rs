@@ -128,60 +128,48 @@ impl ObstacleShape {
     /// and no self-intersection, so that an invalid scenario is rejected with a reason instead of
     /// producing a world with NaN boxes or inside-out polygons.
     pub fn validate(&self) -> Result<(), ShapeError> {
+        let finite = |ok: bool| {
+            if ok {
+                Ok(())
+            } else {
+                Err(ShapeError::NonFinite)
+            }
+        };
+        let positive = |what: &'static str, value: f64| {
+            if value > 0.0 {
+                Ok(())
+            } else {
+                Err(ShapeError::NonPositive { what, value })
+            }
+        };
         match self {
             ObstacleShape::Rectangle {
                 center,
                 half_extents,
                 angle,
             } => {
-                if !(center.is_finite() && half_extents.is_finite() && angle.is_finite()) {
-                    return Err(ShapeError::NonFinite);
-                }
-                for value in [half_extents.x, half_extents.y] {
-                    if value <= 0.0 {
-                        return Err(ShapeError::NonPositive {
-                            what: "half extent",
-                            value,
-                        });
-                    }
-                }
-                Ok(())
+                finite(center.is_finite() && half_extents.is_finite() && angle.is_finite())?;
+                positive("half extent", half_extents.x)?;
+                positive("half extent", half_extents.y)
             }
             ObstacleShape::Circle { center, radius } => {
-                if !(center.is_finite() && radius.is_finite()) {
-                    return Err(ShapeError::NonFinite);
-                }
-                if *radius <= 0.0 {
-                    return Err(ShapeError::NonPositive {
-                        what: "radius",
-                        value: *radius,
-                    });
-                }
-                Ok(())
+                finite(center.is_finite() && radius.is_finite())?;
+                positive("radius", *radius)
             }
             ObstacleShape::Wall {
                 from,
                 to,
                 thickness,
             } => {
-                if !(from.is_finite() && to.is_finite() && thickness.is_finite()) {
-                    return Err(ShapeError::NonFinite);
-                }
-                if *thickness <= 0.0 {
-                    return Err(ShapeError::NonPositive {
-                        what: "thickness",
-                        value: *thickness,
-                    });
-                }
+                finite(from.is_finite() && to.is_finite() && thickness.is_finite())?;
+                positive("thickness", *thickness)?;
                 if from == to {
                     return Err(ShapeError::ZeroLengthWall);
                 }
                 Ok(())
             }
             ObstacleShape::Polygon { vertices } => {
-                if vertices.iter().any(|v| !v.is_finite()) {
-                    return Err(ShapeError::NonFinite);
-                }
+                finite(vertices.iter().all(|v| v.is_finite()))?;
                 match polygon_fault(vertices) {
                     None => Ok(()),
                     Some(PolygonFault::TooFewVertices(n)) => Err(ShapeError::TooFewVertices(n)),
