@@ -108,6 +108,10 @@ pub struct Cone {
     pub half_angle: f64,
     /// Radius of the sector (m).
     pub max_range: f64,
+    /// The unit edge directions (left, right) of its one or two convex wedges, and how many:
+    /// the sector the readings are taken over and the shape `contains` tests.
+    edges: [[DVec2; 2]; 2],
+    wedge_count: usize,
 }
 
 /// The nearest point found in a cone, with its distance from the apex.
@@ -137,14 +141,6 @@ fn closer(best: Option<ConeHit>, candidate: Option<ConeHit>) -> Option<ConeHit> 
 }
 
 impl Wedge {
-    fn new(apex: DVec2, direction: f64, half_angle: f64) -> Self {
-        Self {
-            apex,
-            left: DVec2::from_angle(direction + half_angle),
-            right: DVec2::from_angle(direction - half_angle),
-        }
-    }
-
     /// Whether a point (relative to the apex) is inside the wedge, edges included.
     fn contains_relative(&self, q: DVec2) -> bool {
         self.right.perp_dot(q) >= 0.0 && q.perp_dot(self.left) >= 0.0
@@ -226,26 +222,57 @@ impl Wedge {
     }
 }
 
+/// The edge directions of a cone's one or two convex wedges (two halves when it is wider than
+/// π/2), relative to its axis when `axis_angle` is 0, or in the world for the axis's angle.
+fn wedge_edges(axis_angle: f64, half_angle: f64) -> ([[DVec2; 2]; 2], usize) {
+    use std::f64::consts::FRAC_PI_2;
+    let half = half_angle.clamp(0.0, std::f64::consts::PI * (1.0 - 1e-12));
+    let edges = |direction: f64, half: f64| {
+        [
+            DVec2::from_angle(direction + half),
+            DVec2::from_angle(direction - half),
+        ]
+    };
+    if half <= FRAC_PI_2 {
+        let e = edges(axis_angle, half);
+        ([e, e], 1)
+    } else {
+        let quarter = half / 2.0;
+        (
+            [
+                edges(axis_angle + quarter, quarter),
+                edges(axis_angle - quarter, quarter),
+            ],
+            2,
+        )
+    }
+}
+
 impl Cone {
+    /// A cone from its apex, axis angle, half-angle and range.
+    pub fn new(apex_in_world: DVec2, direction: f64, half_angle: f64, max_range: f64) -> Cone {
+        let (edges, wedge_count) = wedge_edges(direction, half_angle);
+        Cone {
+            apex_in_world,
+            direction,
+            half_angle,
+            max_range,
+            edges,
+            wedge_count,
+        }
+    }
+
     /// The convex wedges that make up this cone (one, or two halves when wider than π/2).
     fn wedges(&self) -> ([Wedge; 2], usize) {
-        use std::f64::consts::FRAC_PI_2;
-        let half = self
-            .half_angle
-            .clamp(0.0, std::f64::consts::PI * (1.0 - 1e-12));
-        if half <= FRAC_PI_2 {
-            let w = Wedge::new(self.apex_in_world, self.direction, half);
-            ([w, w], 1)
-        } else {
-            let quarter = half / 2.0;
-            (
-                [
-                    Wedge::new(self.apex_in_world, self.direction + quarter, quarter),
-                    Wedge::new(self.apex_in_world, self.direction - quarter, quarter),
-                ],
-                2,
-            )
-        }
+        let wedge = |[left, right]: [DVec2; 2]| Wedge {
+            apex: self.apex_in_world,
+            left,
+            right,
+        };
+        (
+            [wedge(self.edges[0]), wedge(self.edges[1])],
+            self.wedge_count,
+        )
     }
 
     /// Whether a world point lies inside the sector (wedge and range), edges included.
@@ -465,6 +492,17 @@ pub struct SonarRing {
     params: SonarParams,
     body_radius: f64,
     noise: Option<Normal<f64>>,
+    /// Each sensor's axis and wedge edges relative to the heading, turned by the heading's
+    /// unit vector at a pose: one `sin_cos` per read instead of three per cone.
+    mounts: [Mount; SONAR_COUNT],
+}
+
+/// A sensor's directions in the robot frame.
+#[derive(Debug, Clone, Copy)]
+struct Mount {
+    axis: DVec2,
+    edges: [[DVec2; 2]; 2],
+    wedge_count: usize,
 }
 
 impl SonarRing {
@@ -481,10 +519,19 @@ impl SonarRing {
         } else {
             None
         };
+        let mounts = params.mounting_angles.map(|angle| {
+            let (edges, wedge_count) = wedge_edges(angle, params.half_aperture);
+            Mount {
+                axis: DVec2::from_angle(angle),
+                edges,
+                wedge_count,
+            }
+        });
         Self {
             params,
             body_radius,
             noise,
+            mounts,
         }
     }
 
@@ -501,19 +548,28 @@ impl SonarRing {
     /// The field of view of sensor `index` (0 = sensor 1, leftmost) at a pose. Indices past the
     /// last sensor are clamped to it.
     pub fn cone(&self, index: usize, pose: Pose) -> Cone {
-        let mounting = self.params.mounting_angles[index.min(SONAR_COUNT - 1)];
-        let direction = pose.heading + mounting;
+        self.turned_cone(index, pose, DVec2::from_angle(pose.heading))
+    }
+
+    /// [`SonarRing::cone`] given the heading's unit vector, shared by all seven cones.
+    fn turned_cone(&self, index: usize, pose: Pose, heading: DVec2) -> Cone {
+        let index = index.min(SONAR_COUNT - 1);
+        let mount = &self.mounts[index];
+        let turn = |e: [DVec2; 2]| [heading.rotate(e[0]), heading.rotate(e[1])];
         Cone {
-            apex_in_world: pose.position + DVec2::from_angle(direction) * self.body_radius,
-            direction,
+            apex_in_world: pose.position + heading.rotate(mount.axis) * self.body_radius,
+            direction: pose.heading + self.params.mounting_angles[index],
             half_angle: self.params.half_aperture,
             max_range: self.params.max_range,
+            edges: [turn(mount.edges[0]), turn(mount.edges[1])],
+            wedge_count: mount.wedge_count,
         }
     }
 
     /// All seven cones at a pose.
     pub fn cones(&self, pose: Pose) -> [Cone; SONAR_COUNT] {
-        std::array::from_fn(|i| self.cone(i, pose))
+        let heading = DVec2::from_angle(pose.heading);
+        std::array::from_fn(|i| self.turned_cone(i, pose, heading))
     }
 
     /// Exact readings with no noise.
@@ -602,8 +658,8 @@ impl SonarRing {
         let mut ranges = [max_range; SONAR_COUNT];
         let mut hits = [None; SONAR_COUNT];
         let reach = self.reach();
-        for i in 0..SONAR_COUNT {
-            let cone = self.cone(i, pose);
+        let cones = self.cones(pose);
+        for (i, cone) in cones.iter().enumerate() {
             let hit = match candidates {
                 Some(found) if reach.is_finite() => cone.nearest_among(world, found),
                 _ => cone.nearest_in_world(world),
@@ -623,8 +679,9 @@ impl SonarRing {
     /// A virtual sonar pass over open polylines given as segments (a navigator's virtual
     /// obstacles): the same exact sector maths, no noise, `max_range` when nothing is seen.
     pub fn read_segments(&self, segments: &[(DVec2, DVec2)], pose: Pose) -> [f64; SONAR_COUNT] {
+        let cones = self.cones(pose);
         std::array::from_fn(|i| {
-            let sector = self.cone(i, pose).sector();
+            let sector = cones[i].sector();
             segments
                 .iter()
                 .filter_map(|(a, b)| sector.nearest_on_segment(*a, *b))
@@ -644,12 +701,12 @@ mod tests {
         for step in 0..720 {
             let direction = -7.0 + f64::from(step) * 0.0391;
             for half_deg in [0.0, 1.0, 15.0, 44.9, 45.0, 60.0, 90.0] {
-                let cone = Cone {
-                    apex_in_world: DVec2::new(1.5, -2.0),
+                let cone = Cone::new(
+                    DVec2::new(1.5, -2.0),
                     direction,
-                    half_angle: half_deg * std::f64::consts::PI / 180.0,
-                    max_range: 3.0,
-                };
+                    half_deg * std::f64::consts::PI / 180.0,
+                    3.0,
+                );
                 let sector = cone.sector();
                 let fast = cone.aabb_with(sector.wedges[0].left, sector.wedges[0].right);
                 let general = cone.aabb();
