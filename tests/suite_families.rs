@@ -14,17 +14,17 @@ use fuzzynav::scenario::Scenario;
 
 /// Success floor (fraction of runs that reach the target) of the proposed method per family on
 /// this test's suite: one run of 20 below what the default method achieved when the floors
-/// were last set (2026-12-15, with the memory-guided intermediate targets; re-measured after
-/// the sonar's directions became turned mount directions, 22ee90a, which moved one comb run
-/// from reached to a loop and one dead-end run the other way; the measured value is in the
-/// comment, the same in debug and release builds). docs/method.md has the full suite (200
-/// layouts x 2 seeds per family).
+/// were last set (2026-12-15, with the memory-guided intermediate targets; the measured value
+/// is in the comment, the same in debug and release builds). After the sonar's directions
+/// became turned mount directions (22ee90a) one comb run loops where it arrived, so comb sits
+/// on its floor; its floor stays. docs/method.md has the full suite (200 layouts x 2 seeds
+/// per family).
 const FLOORS: &[(Family, f64)] = &[
     (Family::Clutter, 0.95), // measured 1.00
     (Family::UTrap, 0.95),   // measured 1.00
     (Family::NestedU, 0.95), // measured 1.00
     (Family::Spiral, 0.95),  // measured 1.00
-    (Family::Comb, 0.90),    // measured 0.95
+    (Family::Comb, 0.95),    // measured 0.95 (1.00 before 22ee90a)
     (Family::DeadEnd, 0.95), // measured 1.00
     (Family::Doorway, 0.90), // measured 0.95
     (Family::Corner, 0.95),  // measured 1.00

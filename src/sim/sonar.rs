@@ -98,6 +98,10 @@ impl SonarReadings {
 
 /// One sensor's field of view in the world: the sector the reading is taken over and the shape
 /// the renderer draws, so that what is drawn is what is modelled.
+///
+/// Build one with [`Cone::new`] or [`SonarRing::cone`]. The public fields are for reading:
+/// the wedge edges the queries clip against are computed from them when the cone is built, so
+/// a cone with a changed `direction` or `half_angle` must be built again.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Cone {
     /// The sensor's position on the body circle.
