@@ -48,6 +48,16 @@ pub struct RunSummary {
     /// Path efficiency L_optimal / Lt, about (0, 1] (1 = the shortest possible course), for runs
     /// that reached the target; filled by `batch`, `None` otherwise.
     pub path_efficiency: Option<f64>,
+    /// v_max = R·ω_max of the run's robot (m/s): what the fastest possible arrival is measured
+    /// against.
+    pub max_speed_m_s: f64,
+    /// The fastest possible arrival, L_optimal / v_max (s): the shortest path driven at full
+    /// speed all the way; filled with `optimal_length_m`.
+    pub fastest_time_s: Option<f64>,
+    /// Arrival time against the fastest possible, Dc / (L_optimal / v_max), at least about 1,
+    /// for runs that reached the target: how much time the method spends turning, creeping and
+    /// detouring, which path efficiency alone does not show.
+    pub arrival_time_ratio: Option<f64>,
 }
 
 impl RunSummary {
@@ -99,19 +109,29 @@ impl RunSummary {
             wall_time_s,
             optimal_length_m: None,
             path_efficiency: None,
+            max_speed_m_s: sim.robot().params.max_linear_speed(),
+            fastest_time_s: None,
+            arrival_time_ratio: None,
         }
     }
 
-    /// Records the shortest-path reference `optimal_length_m` and, for a run that reached the
-    /// target with a positive Lt, the path efficiency L_optimal / Lt. Not capped: the reference
-    /// is an upper bound within its stated arc error, so a near-perfect course may show a value
-    /// a fraction of a percent above 1.
+    /// Records the shortest-path reference `optimal_length_m`, the fastest possible arrival
+    /// L_optimal / v_max and, for a run that reached the target with a positive Lt and Dc, the
+    /// path efficiency L_optimal / Lt and the arrival-time ratio Dc / (L_optimal / v_max). Not
+    /// capped: the reference is an upper bound within its stated arc error, so a near-perfect
+    /// course may show an efficiency a fraction of a percent above 1.
     pub fn set_optimal_length(&mut self, optimal_length_m: Option<f64>) {
         self.optimal_length_m = optimal_length_m;
+        self.fastest_time_s = optimal_length_m
+            .filter(|_| self.max_speed_m_s > 0.0)
+            .map(|optimal| optimal / self.max_speed_m_s);
+        let arrived = self.reached() && self.course_length_m > 0.0;
         self.path_efficiency = match optimal_length_m {
-            Some(optimal) if self.reached() && self.course_length_m > 0.0 => {
-                Some(optimal / self.course_length_m)
-            }
+            Some(optimal) if arrived => Some(optimal / self.course_length_m),
+            _ => None,
+        };
+        self.arrival_time_ratio = match self.fastest_time_s {
+            Some(fastest) if arrived && fastest > 0.0 => Some(self.course_duration_s / fastest),
             _ => None,
         };
     }

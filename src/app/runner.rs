@@ -2,6 +2,7 @@
 //! from the frame rate. Each frame adds real time × speed to an accumulator and takes as many
 //! fixed steps as fit, within a bounded amount of work, so a slow frame never snowballs.
 
+use std::sync::{Arc, OnceLock};
 use std::time::{Duration, Instant};
 
 use crate::nav::{BindError, Controllers, Method};
@@ -139,6 +140,95 @@ pub struct Runner {
     steps_per_second: f64,
     window_steps: u64,
     window_start: Option<Instant>,
+    /// The shortest-path reference of the scenario, for the arrival summary.
+    reference: Reference,
+}
+
+/// The shortest-path length L* of the scenario the runs drive, computed on a background thread
+/// once a run has ended (a large imported map can take a while, and a drag rebuilds the runs
+/// every frame, so nothing is computed before there is a finished run to summarise).
+struct Reference {
+    scenario: Option<Scenario>,
+    length: Arc<OnceLock<Option<f64>>>,
+}
+
+impl Reference {
+    fn new(scenario: &Scenario) -> Reference {
+        Reference {
+            scenario: Some(scenario.clone()),
+            length: Arc::new(OnceLock::new()),
+        }
+    }
+
+    /// Starts the computation (once).
+    fn start(&mut self) {
+        let Some(scenario) = self.scenario.take() else {
+            return;
+        };
+        let length = Arc::clone(&self.length);
+        let spawned = std::thread::Builder::new()
+            .name("shortest-path reference".into())
+            .spawn(move || {
+                let _ = length.set(crate::batch::shortest_path::optimal_length(&scenario));
+            });
+        if spawned.is_err() {
+            // No thread to be had: the summary goes without L*.
+            let _ = self.length.set(None);
+        }
+    }
+}
+
+/// How a run that reached the target compares with the fastest possible arrival: what the
+/// status line shows when a run ends.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Arrival {
+    /// Dc (s).
+    pub time_s: f64,
+    /// L*, the shortest path for the body disc (m).
+    pub optimal_length_m: f64,
+    /// L* / v_max (s).
+    pub fastest_time_s: f64,
+    /// Dc / (L* / v_max).
+    pub time_ratio: f64,
+    /// L* / Lt.
+    pub path_efficiency: f64,
+}
+
+impl Arrival {
+    /// The line the status bar shows, e.g. "23.4 s, 1.35x the fastest (17.3 s), L*/Lt 0.87".
+    pub fn text(&self) -> String {
+        format!(
+            "{:.1} s, {:.2}x the fastest ({:.1} s for L* {:.2} m), L*/Lt {:.2}",
+            self.time_s,
+            self.time_ratio,
+            self.fastest_time_s,
+            self.optimal_length_m,
+            self.path_efficiency
+        )
+    }
+}
+
+impl Run {
+    /// The arrival summary of this run once it has reached the target and `optimal_length_m`
+    /// is known.
+    pub fn arrival(&self, optimal_length_m: Option<f64>) -> Option<Arrival> {
+        if self.sim.outcome() != Some(Outcome::ReachedTarget) {
+            return None;
+        }
+        let metrics = self.sim.metrics();
+        let speed = self.sim.robot().params.max_linear_speed();
+        let optimal = optimal_length_m.filter(|l| *l > 0.0)?;
+        (speed > 0.0 && metrics.course_length > 0.0).then(|| {
+            let fastest = optimal / speed;
+            Arrival {
+                time_s: metrics.course_duration,
+                optimal_length_m: optimal,
+                fastest_time_s: fastest,
+                time_ratio: metrics.course_duration / fastest,
+                path_efficiency: optimal / metrics.course_length,
+            }
+        })
+    }
 }
 
 impl Runner {
@@ -164,7 +254,14 @@ impl Runner {
             steps_per_second: 0.0,
             window_steps: 0,
             window_start: None,
+            reference: Reference::new(scenario),
         })
+    }
+
+    /// L* of the scenario, once a run has ended and the background computation is done
+    /// (`None` before, or when no way was found).
+    pub fn optimal_length(&self) -> Option<f64> {
+        self.reference.length.get().copied().flatten()
     }
 
     /// Keeps the clock settings of `previous` (play state and speed) after a rebuild.
@@ -187,6 +284,9 @@ impl Runner {
     pub fn step_once(&mut self) -> bool {
         let moved = self.primary.step();
         let ghost_moved = self.ghost.as_mut().is_some_and(Run::step);
+        if self.runs().any(|run| run.finished() == Some(Outcome::ReachedTarget)) {
+            self.reference.start();
+        }
         moved || ghost_moved
     }
 
@@ -302,6 +402,28 @@ mod tests {
         let ghost_steps = r.ghost.as_ref().map(|g| g.sim.steps());
         assert_eq!(ghost_steps, Some(r.primary.sim.steps()));
         assert_eq!(r.primary.samples.len() as u64, r.primary.sim.steps());
+    }
+
+    #[test]
+    fn a_finished_run_gets_its_arrival_against_the_fastest_possible() {
+        let mut r = runner();
+        assert_eq!(r.primary.arrival(Some(10.0)), None, "not finished yet");
+        while r.step_once() {}
+        // The background reference: wait for it (the complex field takes milliseconds).
+        let deadline = Instant::now() + Duration::from_secs(30);
+        while r.optimal_length().is_none() && Instant::now() < deadline {
+            std::thread::sleep(Duration::from_millis(10));
+        }
+        let optimal = r.optimal_length();
+        let Some(arrival) = r.primary.arrival(optimal) else {
+            panic!("the default method reaches the target here, L* {optimal:?}");
+        };
+        let metrics = r.primary.sim.metrics();
+        assert!(arrival.time_ratio > 1.0, "{arrival:?}");
+        assert!((arrival.fastest_time_s - arrival.optimal_length_m / 0.5).abs() < 1e-12);
+        assert!((arrival.time_ratio * arrival.fastest_time_s - metrics.course_duration).abs() < 1e-9);
+        assert!(arrival.path_efficiency > 0.0 && arrival.path_efficiency <= 1.01);
+        assert!(arrival.text().contains("x the fastest"), "{}", arrival.text());
     }
 
     #[test]

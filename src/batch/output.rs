@@ -10,7 +10,7 @@ use crate::nav::Method;
 
 /// The CSV header, in column order. Units are in the names; empty cells mean "not available"
 /// (e.g. no path efficiency for a run that did not reach the target).
-pub const CSV_COLUMNS: [&str; 17] = [
+pub const CSV_COLUMNS: [&str; 19] = [
     "scenario",
     "method",
     "seed",
@@ -28,6 +28,8 @@ pub const CSV_COLUMNS: [&str; 17] = [
     "path_efficiency",
     "path_length_m",
     "total_turning_rad",
+    "fastest_time_s",
+    "arrival_time_ratio",
 ];
 
 fn cell(value: f64) -> String {
@@ -55,7 +57,7 @@ pub fn write_csv(rows: &[RunSummary], out: impl Write) -> csv::Result<()> {
 
 /// One run's cells in [`CSV_COLUMNS`] order, shared by `batch` and `suite` (which adds its
 /// `family` column in front).
-pub fn csv_record(r: &RunSummary) -> [String; 17] {
+pub fn csv_record(r: &RunSummary) -> [String; 19] {
     [
         r.scenario.clone(),
         r.method.name().to_string(),
@@ -74,6 +76,8 @@ pub fn csv_record(r: &RunSummary) -> [String; 17] {
         optional(r.path_efficiency),
         cell(r.path_length_m),
         cell(r.total_turning_rad),
+        optional(r.fastest_time_s),
+        optional(r.arrival_time_ratio),
     ]
 }
 
@@ -100,6 +104,8 @@ pub struct SummaryRow {
     pub median_dc_s: Option<f64>,
     pub median_ro_rad_s: Option<f64>,
     pub median_efficiency: Option<f64>,
+    /// Median arrival-time ratio Dc / (L_optimal / v_max) over the runs that reached the target.
+    pub median_arrival_ratio: Option<f64>,
 }
 
 impl SummaryRow {
@@ -160,6 +166,9 @@ pub fn summarize(rows: &[RunSummary]) -> Vec<SummaryRow> {
                 median_efficiency: median(
                     reached.iter().filter_map(|r| r.path_efficiency).collect(),
                 ),
+                median_arrival_ratio: median(
+                    reached.iter().filter_map(|r| r.arrival_time_ratio).collect(),
+                ),
             }
         })
         .collect()
@@ -180,8 +189,9 @@ pub fn summary_table(summary: &[SummaryRow]) -> String {
         "med Dc (s)",
         "med Ro (rad/s)",
         "med Lopt/Lt",
+        "med T/T*",
     ];
-    let body: Vec<[String; 11]> = summary
+    let body: Vec<[String; 12]> = summary
         .iter()
         .map(|s| {
             [
@@ -196,6 +206,7 @@ pub fn summary_table(summary: &[SummaryRow]) -> String {
                 fmt(s.median_dc_s, 2),
                 fmt(s.median_ro_rad_s, 3),
                 fmt(s.median_efficiency, 3),
+                fmt(s.median_arrival_ratio, 2),
             ]
         })
         .collect();

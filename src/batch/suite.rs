@@ -278,6 +278,10 @@ pub struct SuiteSummaryRow {
     pub mean_ro_rad_s: Option<f64>,
     /// Mean Lt (m) over the runs that reached the target.
     pub mean_lt_m: Option<f64>,
+    /// Median arrival-time ratio Dc / (L_optimal / v_max) over the runs that reached the
+    /// target: a median, because one long detour should not hide how fast the method usually
+    /// arrives.
+    pub median_arrival_ratio: Option<f64>,
 }
 
 impl SuiteSummaryRow {
@@ -318,6 +322,9 @@ impl SuiteSummaryRow {
                     .collect(),
             ),
             mean_lt_m: mean(reached.iter().map(|r| r.course_length_m).collect()),
+            median_arrival_ratio: super::output::median(
+                reached.iter().filter_map(|r| r.arrival_time_ratio).collect(),
+            ),
         }
     }
 }
@@ -362,8 +369,9 @@ pub fn suite_table(rows: &[SuiteSummaryRow]) -> String {
         "mean Lopt/Lt",
         "mean Ro (rad/s)",
         "mean Lt (m)",
+        "med T/T*",
     ];
-    let body: Vec<[String; 10]> = rows
+    let body: Vec<[String; 11]> = rows
         .iter()
         .map(|s| {
             [
@@ -377,6 +385,7 @@ pub fn suite_table(rows: &[SuiteSummaryRow]) -> String {
                 fmt(s.mean_efficiency, 3),
                 fmt(s.mean_ro_rad_s, 3),
                 fmt(s.mean_lt_m, 2),
+                fmt(s.median_arrival_ratio, 2),
             ]
         })
         .collect();
@@ -417,6 +426,9 @@ mod tests {
             wall_time_s: 0.0,
             optimal_length_m: None,
             path_efficiency: None,
+            max_speed_m_s: 0.5,
+            fastest_time_s: None,
+            arrival_time_ratio: None,
         };
         summary.set_optimal_length(Some(8.0));
         SuiteRun {
@@ -453,6 +465,8 @@ mod tests {
         assert_eq!(rows.len(), 5);
         assert_eq!((rows[0].runs, rows[0].reached, rows[0].loops), (2, 1, 1));
         assert_eq!(rows[0].mean_efficiency, Some(0.8));
+        // 30 s against 8 m at 0.5 m/s.
+        assert_eq!(rows[0].median_arrival_ratio, Some(30.0 / 16.0));
         assert_eq!(rows[1].collided, 1);
         assert_eq!(rows[2].time_limits, 1);
         assert_eq!(rows[3].family, None);

@@ -167,7 +167,10 @@ pub fn status_ui(ui: &mut Ui, runner: &Runner, editor: &Editor, notice: &mut Opt
         let outcome = match sim.outcome() {
             None if runner.playing => "running".to_owned(),
             None => "paused".to_owned(),
-            Some(outcome) => outcome_text(outcome),
+            Some(outcome) => match runner.primary.arrival(runner.optimal_length()) {
+                Some(arrival) => format!("{} in {}", outcome_text(outcome), arrival.text()),
+                None => outcome_text(outcome),
+            },
         };
         ui.label(format!(
             "{} | behaviour {} | {} | t = {:.2} s | {:.0} steps/s",
