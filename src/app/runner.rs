@@ -284,7 +284,10 @@ impl Runner {
     pub fn step_once(&mut self) -> bool {
         let moved = self.primary.step();
         let ghost_moved = self.ghost.as_mut().is_some_and(Run::step);
-        if self.runs().any(|run| run.finished() == Some(Outcome::ReachedTarget)) {
+        if self
+            .runs()
+            .any(|run| run.finished() == Some(Outcome::ReachedTarget))
+        {
             self.reference.start();
         }
         moved || ghost_moved
@@ -421,9 +424,15 @@ mod tests {
         let metrics = r.primary.sim.metrics();
         assert!(arrival.time_ratio > 1.0, "{arrival:?}");
         assert!((arrival.fastest_time_s - arrival.optimal_length_m / 0.5).abs() < 1e-12);
-        assert!((arrival.time_ratio * arrival.fastest_time_s - metrics.course_duration).abs() < 1e-9);
+        assert!(
+            (arrival.time_ratio * arrival.fastest_time_s - metrics.course_duration).abs() < 1e-9
+        );
         assert!(arrival.path_efficiency > 0.0 && arrival.path_efficiency <= 1.01);
-        assert!(arrival.text().contains("x the fastest"), "{}", arrival.text());
+        assert!(
+            arrival.text().contains("x the fastest"),
+            "{}",
+            arrival.text()
+        );
     }
 
     #[test]

@@ -167,7 +167,10 @@ pub fn summarize(rows: &[RunSummary]) -> Vec<SummaryRow> {
                     reached.iter().filter_map(|r| r.path_efficiency).collect(),
                 ),
                 median_arrival_ratio: median(
-                    reached.iter().filter_map(|r| r.arrival_time_ratio).collect(),
+                    reached
+                        .iter()
+                        .filter_map(|r| r.arrival_time_ratio)
+                        .collect(),
                 ),
             }
         })

@@ -323,7 +323,10 @@ impl SuiteSummaryRow {
             ),
             mean_lt_m: mean(reached.iter().map(|r| r.course_length_m).collect()),
             median_arrival_ratio: super::output::median(
-                reached.iter().filter_map(|r| r.arrival_time_ratio).collect(),
+                reached
+                    .iter()
+                    .filter_map(|r| r.arrival_time_ratio)
+                    .collect(),
             ),
         }
     }

@@ -38,6 +38,9 @@ pub struct GuidanceParams {
     /// A route planned anew replaces the one being followed only when it costs less than
     /// this share of what is left of the old one.
     pub switch_factor: f64,
+    /// What a periodic switch to a way starting behind the robot must save on top (m), while
+    /// the way being followed leads on ahead.
+    pub turn_penalty: f64,
     /// The target is steered to directly only while the straight way to it keeps off every
     /// remembered obstacle by about 0.3 m (proximity at most this; past the first 0.5 m,
     /// which the robot's own surroundings decide). Nearer passes go by the route, which runs
@@ -55,6 +58,7 @@ impl Default for GuidanceParams {
             replan_period: 1.0,
             off_route: 0.8,
             switch_factor: 0.8,
+            turn_penalty: 2.0,
             stuck_radius: 1.0,
             stuck_time: 15.0,
             stuck_lookahead: 3.0,
@@ -347,8 +351,22 @@ impl Guidance {
                 );
                 let bound = self.params.switch_factor * remaining;
                 // Only a clearly cheaper way is taken, so the search stops once none can be.
+                // A way that starts behind the robot while the current one leads on must be
+                // cheaper by a turn on the spot as well: among poles, memory changes with every
+                // scan, and better-looking ways behind turned the robot round 16 times in 100 s.
+                let ahead = |route: &Route, from: usize| {
+                    leading_direction(route, from, position)
+                        .is_none_or(|d| d.dot(pose.direction()) > 0.0)
+                };
+                let current_ahead = ahead(current, self.progress);
                 if let Some(candidate) = self.planner.plan_below(memory, position, target, bound)
-                    && candidate.cost < bound
+                    && candidate.cost
+                        + if current_ahead && !ahead(&candidate, 0) {
+                            self.params.turn_penalty
+                        } else {
+                            0.0
+                        }
+                        < bound
                 {
                     self.plans += 1;
                     self.route = Some(candidate);
@@ -400,6 +418,15 @@ fn route_still_open(memory: &OccupancyMemory, route: &Route, from: usize) -> boo
     route.points[from.min(route.points.len() - 1)..]
         .iter()
         .all(|&p| !memory.is_occupied(memory.cell_of(p)))
+}
+
+/// The direction from the robot to the first point of the route at least a lookahead's
+/// minimum away (from `progress` on): which way following it starts.
+fn leading_direction(route: &Route, progress: usize, position: DVec2) -> Option<DVec2> {
+    route.points[progress.min(route.points.len() - 1)..]
+        .iter()
+        .find(|p| p.distance(position) >= 0.6)
+        .map(|p| (*p - position).normalize_or_zero())
 }
 
 fn distance_to_route(route: &Route, progress: usize, position: DVec2) -> f64 {

@@ -90,6 +90,12 @@ const G_DETOUR_FACTOR: f64 = 2.0;
 /// ... plus this much (m).
 const G_DETOUR_SLACK: f64 = 2.0;
 
+/// The remembered way to the target through G may cost at most this factor of memory's own
+/// way to the target...
+const VIA_G_FACTOR: f64 = 1.2;
+/// ... plus this much (m).
+const VIA_G_SLACK: f64 = 1.0;
+
 /// A virtual obstacle may lengthen the remembered way to the target by at most this factor...
 const VO_DETOUR_FACTOR: f64 = 1.2;
 /// ... plus this much (m).
@@ -268,7 +274,7 @@ impl Navigator for ProposedNavigator {
             body_radius,
         );
         if started {
-            self.check_goal_reachable(pose.position, input.time);
+            self.check_goal_reachable(pose.position, input.target, input.time);
         }
         // 5. Controllers on the current target: G during an episode, otherwise the target;
         //    with guidance, a point along the route to it when memory closes the straight way.
@@ -332,6 +338,13 @@ impl Navigator for ProposedNavigator {
         };
         let mut speeds = self.motion.evaluate(behaviour_value, &motion_perception);
         if let Some(safety) = &self.safety {
+            speeds = safety::cruise(
+                safety,
+                speeds,
+                motion_perception.d_front,
+                &readings,
+                input.robot,
+            );
             speeds = safety::limit(
                 safety,
                 speeds,
@@ -381,11 +394,17 @@ impl Navigator for ProposedNavigator {
 }
 
 impl ProposedNavigator {
-    /// With guidance, an episode whose G memory puts far round a wall is abandoned: G is meant
-    /// to lie just outside the pocket's mouth, so a remembered way to it much longer than the
-    /// straight line means the mouth was misjudged (in a dead-end corridor with two arms, G
-    /// landed behind one arm and the robot drove out round its far end to reach it).
-    fn check_goal_reachable(&mut self, position: DVec2, time: f64) {
+    /// With guidance, an episode is abandoned when memory does not see the trap it was
+    /// started for. G is meant to lie just outside the pocket's mouth:
+    /// - a remembered way to G much longer than the straight line means the mouth was
+    ///   misjudged (in a dead-end corridor with two arms, G landed behind one arm and the
+    ///   robot drove out round its far end to reach it);
+    /// - a way to the target through G that is much dearer than memory's own way to the
+    ///   target means the robot is not in a pocket at all: among poles every side reads an
+    ///   obstacle, the trigger fires, and G went back behind the robot, to the start area,
+    ///   while memory still had a way on between the poles. In a real trap memory's way to
+    ///   the target leaves by the mouth, past G, and the two costs agree.
+    fn check_goal_reachable(&mut self, position: DVec2, target: DVec2, time: f64) {
         let (Some(guidance), Some(goal)) = (
             self.guidance.as_mut(),
             self.virtual_obstacles.episode().map(|e| e.goal),
@@ -393,10 +412,15 @@ impl ProposedNavigator {
             return;
         };
         let straight = position.distance(goal);
-        let reachable = guidance
-            .route_cost(position, goal)
-            .is_some_and(|cost| cost <= G_DETOUR_FACTOR * straight + G_DETOUR_SLACK);
-        if !reachable {
+        let to_goal = guidance.route_cost(position, goal);
+        let reachable =
+            to_goal.is_some_and(|cost| cost <= G_DETOUR_FACTOR * straight + G_DETOUR_SLACK);
+        let through_goal = to_goal.zip(guidance.route_cost(goal, target));
+        let needed = match (through_goal, guidance.route_cost(position, target)) {
+            (Some((a, b)), Some(direct)) => a + b <= VIA_G_FACTOR * direct + VIA_G_SLACK,
+            _ => true,
+        };
+        if !(reachable && needed) {
             self.virtual_obstacles.abandon_episode(time);
         }
     }

@@ -23,6 +23,11 @@ pub struct SafetyParams {
     /// When the forward speed had to go, the robot turns at least this fast (rad/s) toward
     /// the more open side, so it never stands still.
     pub min_turn: f64,
+    /// Cruise: with the body's clearance ahead (d_F) at `cruise_from` or less, the wheel
+    /// speeds are the motion controller's; from there to `cruise_full` they are scaled up,
+    /// turn radius kept, until the faster wheel runs at the motor limit. `None` leaves the
+    /// controller's speeds alone.
+    pub cruise: Option<(f64, f64)>,
 }
 
 impl Default for SafetyParams {
@@ -31,6 +36,7 @@ impl Default for SafetyParams {
             horizon: 0.5,
             margin: 0.05,
             min_turn: 1.2,
+            cruise: Some((0.8, 1.6)),
         }
     }
 }
@@ -233,6 +239,42 @@ fn turn_or(w: f64, min_turn: f64, readings: &SonarReadings) -> f64 {
         min_turn
     } else {
         -min_turn
+    }
+}
+
+/// The wheel speeds scaled up for open space (see [`SafetyParams::cruise`]): only when both
+/// wheels drive forward, by one factor for both, so the path's curvature is the controller's.
+/// The motion rules' fastest output is a centroid below the motor limit (0.46 m/s of 0.5) and
+/// wall following runs at 0.375 m/s: in open space the robot took 1.22 times the fastest
+/// possible time on a straight line, and a quarter more than that along walls.
+pub fn cruise(
+    params: &SafetyParams,
+    speeds: WheelSpeeds,
+    d_front: f64,
+    readings: &SonarReadings,
+    robot: &RobotParams,
+) -> WheelSpeeds {
+    let Some((from, full)) = params.cruise else {
+        return speeds;
+    };
+    let top = speeds.left.max(speeds.right);
+    if !(speeds.left > 0.0 && speeds.right > 0.0 && top < robot.max_wheel_speed) || full <= from {
+        return speeds;
+    }
+    // Among poles the side cones' echoes matter as much as the way ahead: the ramp also
+    // follows the nearest reading, over half the range of d_F's.
+    let nearest = readings
+        .ranges
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min);
+    let t = ((d_front - from) / (full - from))
+        .min((nearest - 0.5 * from) / (0.5 * (full - from)))
+        .clamp(0.0, 1.0);
+    let factor = 1.0 + t * (robot.max_wheel_speed / top - 1.0);
+    WheelSpeeds {
+        left: speeds.left * factor,
+        right: speeds.right * factor,
     }
 }
 
