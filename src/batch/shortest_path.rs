@@ -37,6 +37,26 @@ const TOLERANCE: f64 = 1e-7;
 /// Smallest arc step accepted (rad); finer steps only cost time.
 const MIN_ARC_STEP_RAD: f64 = 1e-3;
 
+/// Default node count above which the search is the dense one (see [`ReferenceOptions`]).
+/// Every layout of the families drawn before the dense fields (at most a few hundred nodes) stays
+/// well below it, so their references are the exact visibility graph's.
+pub const DEFAULT_DENSE_NODES: usize = 3000;
+
+/// Largest arc step (rad) of a circle in a dense layout: 30°, 12 nodes per circle; the outline is
+/// then at most 3.5 % of the inflated radius outside the exact one (1.0 cm for a 0.075 m pole
+/// and the 0.2 m body, 1.3 cm with the generator's 0.1 m margin).
+const DENSE_CIRCLE_STEP_RAD: f64 = std::f64::consts::PI / 6.0;
+
+/// How far (m) an expanded node looks for the next one in a dense layout; longer straight
+/// edges come from the any-angle rule (an edge from the node's own predecessor).
+const DENSE_REACH: f64 = 2.0;
+
+/// Longest piece (m) of one capsule test: a long edge is tested piece by piece from its first
+/// end, so an edge blocked near its start (most edges in a dense field) costs one small
+/// neighbourhood query instead of every obstacle along its box. The pieces' capsules cover
+/// exactly the segment's capsule, so the answer is the same.
+const CAPSULE_PIECE: f64 = 0.75;
+
 /// How the reference is computed; the defaults are what batch runs report.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ReferenceOptions {
@@ -45,14 +65,22 @@ pub struct ReferenceOptions {
     /// Extra clearance (m) added to the body radius, e.g. by the generator so that a layout it
     /// calls reachable leaves the robot some room.
     pub margin: f64,
+    /// Above this many graph nodes (a field of hundreds of poles) the search is the *dense*
+    /// one: circles get arc pieces of at most 30°, each expanded node looks only at the nodes
+    /// within 2 m (the start at all of them, every node at the target) and may also connect
+    /// its candidates to its own predecessor (the any-angle rule of Theta*). Its path is still
+    /// collision-free (every edge is tested against the exact shapes), so an upper bound of
+    /// the optimum; `docs/batch.md` gives its measured distance from the exact one.
+    pub dense_nodes: usize,
 }
 
 impl Default for ReferenceOptions {
-    /// 10° arc pieces, no margin.
+    /// 10° arc pieces, no margin, the dense search above 3000 nodes.
     fn default() -> Self {
         Self {
             arc_step: DEFAULT_ARC_STEP_RAD,
             margin: 0.0,
+            dense_nodes: DEFAULT_DENSE_NODES,
         }
     }
 }
@@ -89,7 +117,12 @@ pub fn shortest_path(
     if !(radius.is_finite() && radius >= 0.0 && start.is_finite() && target.is_finite()) {
         return None;
     }
-    let planner = Planner::new(arena, obstacles, radius, arc_step)?;
+    let mut planner = Planner::new(arena, obstacles, radius, arc_step, arc_step)?;
+    if planner.nodes.len() > options.dense_nodes {
+        let circle_step = arc_step.max(DENSE_CIRCLE_STEP_RAD);
+        planner = Planner::new(arena, obstacles, radius, arc_step, circle_step)?;
+        return planner.dense_search(start, target);
+    }
     planner.search(start, target)
 }
 
@@ -122,7 +155,8 @@ pub fn optimal_length(scenario: &Scenario) -> Option<f64> {
 /// `arc_step` rad at convex corners (concave corners contribute no vertex). For drawing and
 /// tests.
 pub fn inflated_outline(shape: &ObstacleShape, radius: f64, arc_step: f64) -> Vec<DVec2> {
-    outline_nodes(shape, radius, arc_step.max(MIN_ARC_STEP_RAD))
+    let arc_step = arc_step.max(MIN_ARC_STEP_RAD);
+    outline_nodes(shape, radius, arc_step, arc_step)
         .into_iter()
         .map(|node| node.position)
         .collect()
@@ -165,8 +199,14 @@ fn arc_nodes(
     }
 }
 
-/// The nodes of one obstacle's inflated outline (see [`inflated_outline`]).
-fn outline_nodes(shape: &ObstacleShape, radius: f64, arc_step: f64) -> Vec<OutlineNode> {
+/// The nodes of one obstacle's inflated outline (see [`inflated_outline`]); circles are cut
+/// into pieces of at most `circle_step`, corners of at most `arc_step`.
+fn outline_nodes(
+    shape: &ObstacleShape,
+    radius: f64,
+    arc_step: f64,
+    circle_step: f64,
+) -> Vec<OutlineNode> {
     let mut nodes = Vec::new();
     match shape {
         ObstacleShape::Circle { center, radius: r } => {
@@ -175,7 +215,7 @@ fn outline_nodes(shape: &ObstacleShape, radius: f64, arc_step: f64) -> Vec<Outli
                 r + radius,
                 0.0,
                 std::f64::consts::TAU,
-                arc_step,
+                circle_step,
                 &mut nodes,
             );
         }
@@ -259,7 +299,13 @@ struct Planner {
 impl Planner {
     /// Builds the world and the outline nodes that are themselves clear; `None` when the
     /// arena leaves no room for the disc.
-    fn new(arena: &Arena, obstacles: &[Obstacle], radius: f64, arc_step: f64) -> Option<Planner> {
+    fn new(
+        arena: &Arena,
+        obstacles: &[Obstacle],
+        radius: f64,
+        arc_step: f64,
+        circle_step: f64,
+    ) -> Option<Planner> {
         arena.validate().ok()?;
         let inset = DVec2::splat(arena.wall_thickness + radius);
         let (free_min, free_max) = (arena.min + inset, arena.max - inset);
@@ -275,7 +321,7 @@ impl Planner {
         };
         let nodes: Vec<OutlineNode> = obstacles
             .iter()
-            .flat_map(|obstacle| outline_nodes(&obstacle.shape, radius, arc_step))
+            .flat_map(|obstacle| outline_nodes(&obstacle.shape, radius, arc_step, circle_step))
             .filter(|node| planner.point_is_clear(node.position))
             .collect();
         planner.nodes = nodes;
@@ -295,8 +341,181 @@ impl Planner {
     /// Whether the disc can move straight from `a` to `b` (both already clear) without touching
     /// an obstacle. The arena's free region is convex, so it need not be rechecked.
     fn segment_is_clear(&self, a: DVec2, b: DVec2) -> bool {
-        self.world
-            .obstacles_clear_of_capsule(a, b, self.radius - TOLERANCE)
+        let pieces = (a.distance(b) / CAPSULE_PIECE).ceil().max(1.0);
+        let count = pieces as usize;
+        (0..count).all(|i| {
+            let from = if i == 0 {
+                a
+            } else {
+                a.lerp(b, i as f64 / pieces)
+            };
+            let to = if i + 1 == count {
+                b
+            } else {
+                a.lerp(b, (i + 1) as f64 / pieces)
+            };
+            self.world
+                .obstacles_clear_of_capsule(from, to, self.radius - TOLERANCE)
+        })
+    }
+
+    /// Whether an edge along `direction` may leave or enter graph node `i` (0 start, 1
+    /// target, k + 2 outline node k): at an outline node it must be tangent to the outline
+    /// (both neighbouring outline directions on one side of it).
+    fn tangent_ok(&self, i: usize, direction: DVec2) -> bool {
+        if i < 2 {
+            return true;
+        }
+        let node = &self.nodes[i - 2];
+        let scale = direction.length_squared();
+        direction.perp_dot(node.incoming) * direction.perp_dot(node.outgoing) <= 1e-12 * scale
+    }
+
+    /// The polyline of a finished search, start first; `None` when the chain is broken.
+    fn waypoints(
+        &self,
+        previous: &[usize],
+        position: impl Fn(usize) -> DVec2,
+    ) -> Option<Vec<DVec2>> {
+        let mut waypoints = vec![position(1)];
+        let mut at = 1;
+        while at != 0 {
+            at = previous[at];
+            if at == usize::MAX {
+                return None;
+            }
+            waypoints.push(position(at));
+        }
+        waypoints.reverse();
+        Some(waypoints)
+    }
+
+    /// The search of a dense layout (see [`ReferenceOptions::dense_nodes`]): A* whose expanded
+    /// node looks at the nodes within [`DENSE_REACH`] (found through a bucket grid), the start
+    /// at every node and every node at the target; a candidate is joined to the expanded
+    /// node's predecessor when that edge is clear (Theta*), else to the node itself. Every edge
+    /// is tested against the exact shapes, so the path is collision-free.
+    fn dense_search(&self, start: DVec2, target: DVec2) -> Option<ShortestPath> {
+        if !(self.point_is_clear(start) && self.point_is_clear(target)) {
+            return None;
+        }
+        if self.segment_is_clear(start, target) {
+            return Some(ShortestPath {
+                length: start.distance(target),
+                waypoints: vec![start, target],
+            });
+        }
+        let count = self.nodes.len() + 2;
+        let position = |i: usize| match i {
+            0 => start,
+            1 => target,
+            _ => self.nodes[i - 2].position,
+        };
+        // Buckets of DENSE_REACH over the nodes' box.
+        let lo = self
+            .nodes
+            .iter()
+            .fold(DVec2::splat(f64::INFINITY), |m, n| m.min(n.position));
+        let hi = self
+            .nodes
+            .iter()
+            .fold(DVec2::splat(f64::NEG_INFINITY), |m, n| m.max(n.position));
+        let columns = (((hi.x - lo.x) / DENSE_REACH).floor() as usize + 1).max(1);
+        let rows = (((hi.y - lo.y) / DENSE_REACH).floor() as usize + 1).max(1);
+        let bucket_of = |p: DVec2| {
+            let c = (((p.x - lo.x) / DENSE_REACH).floor().max(0.0) as usize).min(columns - 1);
+            let r = (((p.y - lo.y) / DENSE_REACH).floor().max(0.0) as usize).min(rows - 1);
+            (c, r)
+        };
+        let mut buckets = vec![Vec::new(); columns * rows];
+        for (k, node) in self.nodes.iter().enumerate() {
+            let (c, r) = bucket_of(node.position);
+            buckets[r * columns + c].push(k + 2);
+        }
+        let every: Vec<usize> = (2..count).collect();
+        let mut candidates = Vec::new();
+        let mut best = vec![f64::INFINITY; count];
+        let mut previous = vec![usize::MAX; count];
+        let mut closed = vec![false; count];
+        let mut open = BinaryHeap::new();
+        best[0] = 0.0;
+        open.push(Open {
+            f: start.distance(target),
+            node: 0,
+        });
+        while let Some(Open { node: here, .. }) = open.pop() {
+            if closed[here] {
+                continue;
+            }
+            closed[here] = true;
+            if here == 1 {
+                break;
+            }
+            let from = position(here);
+            candidates.clear();
+            candidates.push(1);
+            if here == 0 {
+                candidates.extend_from_slice(&every);
+            } else {
+                let (c, r) = bucket_of(from);
+                for br in r.saturating_sub(1)..(r + 2).min(rows) {
+                    for bc in c.saturating_sub(1)..(c + 2).min(columns) {
+                        candidates.extend(
+                            buckets[br * columns + bc]
+                                .iter()
+                                .filter(|&&k| position(k).distance(from) <= DENSE_REACH),
+                        );
+                    }
+                }
+            }
+            let parent = previous[here];
+            for &next in &candidates {
+                if closed[next] {
+                    continue;
+                }
+                let to = position(next);
+                // Theta*: straight from the predecessor when that edge is clear.
+                if parent != usize::MAX {
+                    let origin = position(parent);
+                    let direction = to - origin;
+                    let g = best[parent] + direction.length();
+                    if g < best[next]
+                        && self.tangent_ok(next, direction)
+                        && self.segment_is_clear(origin, to)
+                    {
+                        best[next] = g;
+                        previous[next] = parent;
+                        open.push(Open {
+                            f: g + to.distance(target),
+                            node: next,
+                        });
+                        continue;
+                    }
+                }
+                let direction = to - from;
+                let g = best[here] + direction.length();
+                if g >= best[next]
+                    || !self.tangent_ok(here, direction)
+                    || !self.tangent_ok(next, direction)
+                    || !self.segment_is_clear(from, to)
+                {
+                    continue;
+                }
+                best[next] = g;
+                previous[next] = here;
+                open.push(Open {
+                    f: g + to.distance(target),
+                    node: next,
+                });
+            }
+        }
+        if !best[1].is_finite() {
+            return None;
+        }
+        Some(ShortestPath {
+            length: best[1],
+            waypoints: self.waypoints(&previous, position)?,
+        })
     }
 
     /// A* from `start` to `target` over the start, the target and the outline nodes.
@@ -317,14 +536,7 @@ impl Planner {
             1 => target,
             _ => self.nodes[i - 2].position,
         };
-        let tangent_ok = |i: usize, direction: DVec2| -> bool {
-            if i < 2 {
-                return true;
-            }
-            let node = &self.nodes[i - 2];
-            let scale = direction.length_squared();
-            direction.perp_dot(node.incoming) * direction.perp_dot(node.outgoing) <= 1e-12 * scale
-        };
+        let tangent_ok = |i: usize, direction: DVec2| self.tangent_ok(i, direction);
         let mut best = vec![f64::INFINITY; count];
         let mut previous = vec![usize::MAX; count];
         let mut closed = vec![false; count];
@@ -367,19 +579,9 @@ impl Planner {
         if !best[1].is_finite() {
             return None;
         }
-        let mut waypoints = vec![target];
-        let mut at = 1;
-        while at != 0 {
-            at = previous[at];
-            if at == usize::MAX {
-                return None;
-            }
-            waypoints.push(position(at));
-        }
-        waypoints.reverse();
         Some(ShortestPath {
             length: best[1],
-            waypoints,
+            waypoints: self.waypoints(&previous, position)?,
         })
     }
 }
@@ -441,7 +643,7 @@ mod tests {
             let step = step_deg.to_radians();
             let options = ReferenceOptions {
                 arc_step: step,
-                margin: 0.0,
+                ..ReferenceOptions::default()
             };
             let path = shortest_path(
                 &arena(),

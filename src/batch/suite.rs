@@ -58,6 +58,8 @@ pub struct SuiteLayout {
     pub family: Family,
     /// The seed it was generated from.
     pub seed: u64,
+    /// Its difficulty level ([`Family::level_of`]), `None` for a family without levels.
+    pub level: Option<u8>,
     /// The layout as generated (before any run's jitter).
     pub scenario: Scenario,
 }
@@ -69,6 +71,8 @@ pub struct SuiteRun {
     pub family: Family,
     /// The seed the layout was generated from.
     pub layout_seed: u64,
+    /// The layout's difficulty level, `None` for a family without levels.
+    pub level: Option<u8>,
     /// The batch row (its `scenario` is the layout's name, `FAMILY SEED`).
     pub summary: RunSummary,
 }
@@ -132,6 +136,7 @@ pub fn generate_layouts(
                 .map(|scenario| SuiteLayout {
                     family,
                     seed,
+                    level: family.level_of(seed),
                     scenario,
                 })
                 .map_err(|e| (family, seed, e))
@@ -182,6 +187,7 @@ pub fn run_suite(
             Some(SuiteRun {
                 family: layout.family,
                 layout_seed: layout.seed,
+                level: layout.level,
                 summary,
             })
         })
@@ -235,20 +241,23 @@ pub fn run_file_stem(run: &SuiteRun) -> String {
     )
 }
 
-/// The header of the suite CSV: `family`, then the batch columns.
+/// The header of the suite CSV: `family`, `level`, then the batch columns.
 pub fn suite_csv_columns() -> Vec<&'static str> {
-    std::iter::once("family")
+    ["family", "level"]
+        .into_iter()
         .chain(CSV_COLUMNS.iter().copied())
         .collect()
 }
 
-/// Writes the header and one row per run: the family, then the batch CSV cells.
+/// Writes the header and one row per run: the family, the level (empty for a family without
+/// levels), then the batch CSV cells.
 pub fn write_suite_csv(runs: &[SuiteRun], out: impl Write) -> csv::Result<()> {
     let mut writer = csv::Writer::from_writer(out);
     writer.write_record(suite_csv_columns())?;
     for run in runs {
         let cells = csv_record(&run.summary);
-        writer.write_record(std::iter::once(run.family.name().to_string()).chain(cells))?;
+        let level = run.level.map(|l| l.to_string()).unwrap_or_default();
+        writer.write_record([run.family.name().to_string(), level].into_iter().chain(cells))?;
     }
     writer.flush()?;
     Ok(())
@@ -387,6 +396,88 @@ pub fn suite_table(rows: &[SuiteSummaryRow]) -> String {
     super::output::aligned_table(&header, &body, &overall)
 }
 
+/// Success of one level of a family with levels, with one method: what the per-level table
+/// shows, so a suite tells how success falls as a family gets harder.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SuiteLevelRow {
+    /// The family.
+    pub family: Family,
+    /// Its level (1 ..= `family.levels()`).
+    pub level: u8,
+    /// The method of these runs.
+    pub method: Method,
+    /// Runs at this level.
+    pub runs: usize,
+    /// Runs that reached the target.
+    pub reached: usize,
+    /// Runs that ended in a collision.
+    pub collided: usize,
+}
+
+impl SuiteLevelRow {
+    /// Reached / runs on [0, 1]; 0 for no runs.
+    pub fn success_rate(&self) -> f64 {
+        super::output::success_rate(self.reached, self.runs)
+    }
+}
+
+/// One row per family with levels × level × method (in the given orders; empty groups left
+/// out); families without levels give none.
+pub fn summarize_levels(
+    runs: &[SuiteRun],
+    families: &[Family],
+    methods: &[Method],
+) -> Vec<SuiteLevelRow> {
+    let mut rows = Vec::new();
+    for &family in families.iter().filter(|f| f.levels() > 1) {
+        for level in 1..=family.levels() {
+            for &method in methods {
+                let group: Vec<&RunSummary> = runs
+                    .iter()
+                    .filter(|r| {
+                        r.family == family && r.level == Some(level) && r.summary.method == method
+                    })
+                    .map(|r| &r.summary)
+                    .collect();
+                if group.is_empty() {
+                    continue;
+                }
+                rows.push(SuiteLevelRow {
+                    family,
+                    level,
+                    method,
+                    runs: group.len(),
+                    reached: group.iter().filter(|r| r.reached()).count(),
+                    collided: group.iter().filter(|r| r.outcome == "collided").count(),
+                });
+            }
+        }
+    }
+    rows
+}
+
+/// The per-level summary as an aligned text table; empty when no family has levels.
+pub fn level_table(rows: &[SuiteLevelRow]) -> String {
+    if rows.is_empty() {
+        return String::new();
+    }
+    let header = ["family", "level", "method", "runs", "success", "collided"];
+    let body: Vec<[String; 6]> = rows
+        .iter()
+        .map(|s| {
+            [
+                s.family.name().to_string(),
+                s.level.to_string(),
+                s.method.name().to_string(),
+                s.runs.to_string(),
+                format!("{:.1} %", 100.0 * s.success_rate()),
+                s.collided.to_string(),
+            ]
+        })
+        .collect();
+    super::output::aligned_table(&header, &body, &[])
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -422,6 +513,7 @@ mod tests {
         SuiteRun {
             family,
             layout_seed: 1,
+            level: family.level_of(1),
             summary,
         }
     }
@@ -463,13 +555,36 @@ mod tests {
         let mut csv = Vec::new();
         write_suite_csv(&runs, &mut csv).unwrap();
         let text = String::from_utf8(csv).unwrap();
-        assert!(text.starts_with("family,scenario,method,seed,outcome"));
+        assert!(text.starts_with("family,level,scenario,method,seed,outcome"));
         assert_eq!(text.lines().count(), 5);
         assert!(
             text.lines()
                 .nth(1)
                 .unwrap()
-                .starts_with("u-trap,u-trap 1,proposed,0,reached")
+                .starts_with("u-trap,,u-trap 1,proposed,0,reached")
         );
+        assert!(level_table(&summarize_levels(&runs, &[Family::UTrap], &[Method::Proposed])).is_empty());
+    }
+
+    #[test]
+    fn levels_are_summarized_per_level() {
+        let mut runs = vec![
+            run(Family::Poles, Method::Proposed, "reached", None),
+            run(Family::Poles, Method::Proposed, "collided", Some("obstacle 3")),
+            run(Family::Poles, Method::Proposed, "reached", None),
+        ];
+        runs[1].level = Some(6);
+        runs[2].level = Some(6);
+        let rows = summarize_levels(&runs, &[Family::UTrap, Family::Poles], &[Method::Proposed]);
+        assert_eq!(rows.len(), 2);
+        assert_eq!((rows[0].level, rows[0].runs, rows[0].reached), (2, 1, 1));
+        assert_eq!((rows[1].level, rows[1].runs, rows[1].collided), (6, 2, 1));
+        assert!((rows[1].success_rate() - 0.5).abs() < 1e-12);
+        let table = level_table(&rows);
+        assert!(table.contains("poles") && table.contains("50.0 %"));
+        let mut csv = Vec::new();
+        write_suite_csv(&runs, &mut csv).unwrap();
+        let text = String::from_utf8(csv).unwrap();
+        assert!(text.lines().nth(2).unwrap().starts_with("poles,6,poles 1,"));
     }
 }

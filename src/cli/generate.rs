@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use anyhow::Context;
 use rayon::prelude::*;
 
-use crate::batch::families::{Family, generate_family};
+use crate::batch::families::{Family, generate_family_level};
 use crate::batch::generate::GeneratorParams;
 
 /// Arguments of `fuzzynav generate`.
@@ -22,6 +22,10 @@ pub struct GenerateArgs {
     /// Seed of the first scenario; the others take the next seeds.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
+    /// Difficulty level of every layout (`poles`: 1 sparse ..= 6 densest); by default each
+    /// seed's own level (`poles`: seed % 6 + 1).
+    #[arg(long, value_name = "N")]
+    pub level: Option<u8>,
     /// Rectangles, circles and convex polygons per arena (`clutter` only).
     #[arg(long, default_value_t = 6)]
     pub convex: usize,
@@ -56,6 +60,14 @@ pub fn run(args: &GenerateArgs) -> anyhow::Result<()> {
         ..GeneratorParams::default()
     };
     params.validate()?;
+    if let Some(level) = args.level {
+        let levels = args.family.levels();
+        anyhow::ensure!(
+            (1..=levels).contains(&level),
+            "--level {level}: {} has levels 1..={levels}",
+            args.family
+        );
+    }
     let last = args
         .seed
         .checked_add(args.count)
@@ -65,7 +77,7 @@ pub fn run(args: &GenerateArgs) -> anyhow::Result<()> {
     let results: Vec<anyhow::Result<()>> = (args.seed..last)
         .into_par_iter()
         .map(|seed| {
-            let scenario = generate_family(args.family, &params, seed)?;
+            let scenario = generate_family_level(args.family, &params, seed, args.level)?;
             let prefix = args.family.file_prefix();
             let path = args.out.join(format!("{prefix}_{seed:06}.ron"));
             scenario.save(&path)?;

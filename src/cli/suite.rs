@@ -18,8 +18,9 @@ use crate::batch::jitter::{DEFAULT_MAX_DRAWS, Jitter};
 use crate::batch::runner::BatchConfig;
 use crate::batch::shard::{OutputFormat, Shard, ShardManifest, WorkList, write_manifest};
 use crate::batch::suite::{
-    SuiteConfig, SuiteLayout, SuiteReport, batch_scenarios, run_file_stem, run_scenario_file,
-    run_suite, suite_table, summarize_suite, write_suite_csv,
+    SuiteConfig, SuiteLayout, SuiteReport, batch_scenarios, level_table, run_file_stem,
+    run_scenario_file, run_suite, suite_table, summarize_levels, summarize_suite,
+    write_suite_csv,
 };
 use crate::experiment::{RunSummary, build_simulation};
 use crate::nav::Controllers;
@@ -131,6 +132,10 @@ pub fn run(args: &SuiteArgs) -> anyhow::Result<()> {
     let report = run_suite(&config, &controllers)?;
     let summary = summarize_suite(&report.runs, &config.families, &config.batch.methods);
     super::print_out(&suite_table(&summary))?;
+    let levels = summarize_levels(&report.runs, &config.families, &config.batch.methods);
+    if !levels.is_empty() {
+        super::print_out(&format!("\n{}\n", level_table(&levels)))?;
+    }
     super::print_out(&format!(
         "{} runs ({} families x {} layouts x {} seeds x {} methods) in {:.1} s on {} threads \
          ({:.1} runs/s); layouts generated in {:.2} s\n",

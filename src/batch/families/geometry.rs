@@ -40,6 +40,18 @@ fn bounds(shape: &ObstacleShape) -> (DVec2, DVec2) {
             *center - DVec2::splat(*radius),
             *center + DVec2::splat(*radius),
         ),
+        ObstacleShape::Rectangle {
+            center,
+            half_extents,
+            angle,
+        } => {
+            let (sin, cos) = (angle.sin().abs(), angle.cos().abs());
+            let reach = DVec2::new(
+                half_extents.x * cos + half_extents.y * sin,
+                half_extents.x * sin + half_extents.y * cos,
+            );
+            (*center - reach, *center + reach)
+        }
         other => {
             let corners = other.corners().unwrap_or_default();
             corners.iter().fold(
@@ -65,6 +77,16 @@ pub(super) fn to_spec(shape: &ObstacleShape) -> ObstacleSpec {
         ObstacleShape::Circle { center, radius } => ObstacleShape::Circle {
             center: mm_point(*center),
             radius: mm(*radius),
+        },
+        ObstacleShape::Rectangle {
+            center,
+            half_extents,
+            angle,
+        } => ObstacleShape::Rectangle {
+            center: mm_point(*center),
+            half_extents: mm_point(*half_extents),
+            // To the milliradian: a millimetre at a metre.
+            angle: (angle * 1e3).round() / 1e3,
         },
         other => other.clone(),
     };

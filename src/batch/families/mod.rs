@@ -1,7 +1,9 @@
 //! Navigation families: seeded layouts built around one kind of difficulty (a U trap, nested
-//! traps, spirals, combs, dead-end corridors, doorways, corners, pole fields, a mix), so a
-//! suite can tell *which* situations a method fails in rather than one success rate over
-//! random clutter. `clutter` is today's random generator ([`super::generate`]) unchanged.
+//! traps, spirals, combs, dead-end corridors, doorways, corners, pole fields, a mix) or like
+//! the places robots are tested in (a floor plan as a scan maps it, a warehouse, ground strewn
+//! with specks), so a suite can tell *which* situations a method fails in rather than one
+//! success rate over random clutter. `clutter` is today's random generator
+//! ([`super::generate`]) unchanged.
 //!
 //! Every layout is a pure function of the family, the parameters and the seed (PCG64 seeded
 //! from both), rounded to the millimetre before it is checked, valid by
@@ -13,12 +15,15 @@ mod comb;
 mod corner;
 mod dead_end;
 mod doorway;
+mod floorplan;
 mod geometry;
 mod mixed;
 mod nested_u;
 mod poles;
+mod specks;
 mod spiral;
 mod u_trap;
+mod warehouse;
 
 use glam::DVec2;
 use rand::SeedableRng;
@@ -48,15 +53,23 @@ pub enum Family {
     Doorway,
     /// L and V corners with the apex towards the target.
     Corner,
-    /// A corridor filled with small round poles.
+    /// A corridor filled with a dense field of small round poles, at six levels.
     Poles,
     /// Two or three of the above in one larger arena.
     Mixed,
+    /// Rooms, corridors and doors of a building, drawn as an occupancy map.
+    Floorplan,
+    /// Aisles of shelving with cross aisles, pillars and pallets.
+    Warehouse,
+    /// Open ground strewn with obstacles of 2–6 cm.
+    Specks,
 }
 
 impl Family {
     /// Every family, in the order tables and charts list them.
-    pub const ALL: [Family; 10] = [
+    /// New families are appended: a family's random stream is salted with its index here, so
+    /// the others keep their layouts.
+    pub const ALL: [Family; 13] = [
         Family::Clutter,
         Family::UTrap,
         Family::NestedU,
@@ -67,6 +80,9 @@ impl Family {
         Family::Corner,
         Family::Poles,
         Family::Mixed,
+        Family::Floorplan,
+        Family::Warehouse,
+        Family::Specks,
     ];
 
     /// One line on what the family draws, for help texts and tables.
@@ -80,8 +96,11 @@ impl Family {
             Family::DeadEnd => "closed corridors pointing at the target, possibly branching",
             Family::Doorway => "a wall across the arena with doorways",
             Family::Corner => "L and V corners with the apex towards the target",
-            Family::Poles => "a corridor filled with small round poles",
+            Family::Poles => "a corridor filled with a dense field of small poles (levels 1-6)",
             Family::Mixed => "two or three of the above in one larger arena",
+            Family::Floorplan => "rooms, corridors and doors of a scanned building (an occupancy map)",
+            Family::Warehouse => "aisles of shelving with cross aisles, pillars and pallets",
+            Family::Specks => "open ground strewn with obstacles of 2-6 cm",
         }
     }
 
@@ -98,6 +117,9 @@ impl Family {
             Family::Corner => "corner",
             Family::Poles => "poles",
             Family::Mixed => "mixed",
+            Family::Floorplan => "floorplan",
+            Family::Warehouse => "warehouse",
+            Family::Specks => "specks",
         }
     }
 
@@ -121,10 +143,40 @@ impl Family {
         0x6661_6d69_6c79_0000 ^ (index.wrapping_mul(0x9e37_79b9_7f4a_7c15))
     }
 
-    /// One attempt of this family (not clutter), in arena coordinates.
-    fn draw(self, rng: &mut Pcg64Mcg, body_radius: f64) -> Option<Layout> {
+    /// How many difficulty levels the family has: 6 for `poles`, 1 for the others.
+    pub fn levels(self) -> u8 {
         match self {
-            Family::Clutter => None,
+            Family::Poles => poles::LEVEL_COUNT,
+            _ => 1,
+        }
+    }
+
+    /// The difficulty level of the layout drawn for `seed` (1 ..= [`Family::levels`]), `None`
+    /// for a family without levels. A function of the seed, so any `levels()` consecutive
+    /// seeds hold every level once and a suite can report success per level.
+    pub fn level_of(self, seed: u64) -> Option<u8> {
+        match self {
+            Family::Poles => Some(poles::level_of_seed(seed)),
+            _ => None,
+        }
+    }
+
+    /// The extra clearance (m, beyond the body radius) with which the generator checks that a
+    /// layout of this family at `level` is reachable: the parameters' margin, except for the
+    /// densest pole fields, whose way may be only [`DENSE_POLES_MARGIN`] wider than the disc.
+    pub fn reachability_margin(self, params: &GeneratorParams, level: Option<u8>) -> f64 {
+        match (self, level) {
+            (Family::Poles, Some(level)) if level >= poles::LEVEL_COUNT => {
+                params.reachability_margin.min(DENSE_POLES_MARGIN)
+            }
+            _ => params.reachability_margin,
+        }
+    }
+
+    /// One attempt of this family (not clutter), in arena coordinates.
+    fn draw(self, rng: &mut Pcg64Mcg, body_radius: f64, level: u8) -> Option<Layout> {
+        match self {
+            Family::Clutter | Family::Floorplan => None,
             Family::UTrap => u_trap::draw(rng, body_radius),
             Family::NestedU => nested_u::draw(rng, body_radius),
             Family::Spiral => spiral::draw(rng, body_radius),
@@ -132,20 +184,18 @@ impl Family {
             Family::DeadEnd => dead_end::draw(rng, body_radius),
             Family::Doorway => doorway::draw(rng, body_radius),
             Family::Corner => corner::draw(rng, body_radius),
-            Family::Poles => poles::draw(rng, body_radius),
+            Family::Poles => poles::draw(rng, body_radius, level),
             Family::Mixed => mixed::draw(rng, body_radius),
+            Family::Warehouse => warehouse::draw(rng, body_radius),
+            Family::Specks => specks::draw(rng, body_radius),
         }
     }
 
-    /// Extra reachability clearance of this family (m, beyond the parameters' margin): the pole
-    /// field must leave a way whose gaps are at least two body diameters.
-    fn extra_margin(self, body_radius: f64) -> f64 {
-        match self {
-            Family::Poles => body_radius,
-            _ => 0.0,
-        }
-    }
 }
+
+/// Reachability margin (m) of the densest pole level: the way through may be just the body
+/// disc plus 3 cm wide on each side.
+pub const DENSE_POLES_MARGIN: f64 = 0.03;
 
 impl std::fmt::Display for Family {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -207,21 +257,48 @@ pub fn generate_family(
     params: &GeneratorParams,
     seed: u64,
 ) -> Result<Scenario, GenerateError> {
+    generate_family_level(family, params, seed, None)
+}
+
+/// [`generate_family`] at a chosen difficulty level instead of the seed's own
+/// ([`Family::level_of`]); the same random stream, so `Some(family.level_of(seed))` draws the
+/// very layout `generate_family` does. A level outside `1..=family.levels()` is refused.
+pub fn generate_family_level(
+    family: Family,
+    params: &GeneratorParams,
+    seed: u64,
+    level: Option<u8>,
+) -> Result<Scenario, GenerateError> {
+    if let Some(level) = level
+        && !(1..=family.levels()).contains(&level)
+    {
+        return Err(GenerateError::InvalidParams(format!(
+            "{family} has levels 1..={}, not {level}",
+            family.levels()
+        )));
+    }
     if family == Family::Clutter {
         return generate(params, seed);
     }
     params.validate()?;
+    let level = level.or(family.level_of(seed));
     let mut rng = Pcg64Mcg::seed_from_u64(seed ^ family.salt());
     let r = params.robot.body_radius;
     let reference = ReferenceOptions {
-        margin: params.reachability_margin + family.extra_margin(r),
+        margin: family.reachability_margin(params, level),
         ..ReferenceOptions::default()
     };
     for _ in 0..params.max_attempts {
-        let Some(layout) = family.draw(&mut rng, r) else {
+        let drawn = if family == Family::Floorplan {
+            floorplan::draw(&mut rng, r).map(|plan| map_scenario(family, params, seed, plan))
+        } else {
+            family
+                .draw(&mut rng, r, level.unwrap_or(1))
+                .map(|layout| to_scenario(family, params, seed, level, layout))
+        };
+        let Some(mut scenario) = drawn else {
             continue;
         };
-        let mut scenario = to_scenario(family, params, seed, layout);
         let start = scenario.start.position();
         let start_clear = scenario
             .obstacles
@@ -242,7 +319,13 @@ pub fn generate_family(
 }
 
 /// The scenario of a layout: millimetre-rounded, heading towards the target.
-fn to_scenario(family: Family, params: &GeneratorParams, seed: u64, layout: Layout) -> Scenario {
+fn to_scenario(
+    family: Family,
+    params: &GeneratorParams,
+    seed: u64,
+    level: Option<u8>,
+    layout: Layout,
+) -> Scenario {
     let Layout {
         arena,
         piece,
@@ -266,10 +349,58 @@ fn to_scenario(family: Family, params: &GeneratorParams, seed: u64, layout: Layo
     );
     Scenario {
         name: family.scenario_name(seed),
-        description: format!("fuzzynav generate --family {family}: seed {seed}"),
+        description: match level {
+            Some(level) => format!(
+                "fuzzynav generate --family {family}: seed {seed}, level {level} of {}",
+                family.levels()
+            ),
+            None => format!("fuzzynav generate --family {family}: seed {seed}"),
+        },
         max_time_s: scenario.max_time_s * time_scale(arena),
         loop_timeout_s: scenario.loop_timeout_s.map(|t| t * time_scale(arena)),
         ..scenario
+    }
+}
+
+/// The scenario of a drawn floor plan, made as `fuzzynav import-map` makes one
+/// ([`crate::scenario::map::OccupancyMap::to_scenario`]: the map's arena and its cells merged into rectangles), with
+/// the generator's robot, sonar, seed and time limits written in.
+fn map_scenario(
+    family: Family,
+    params: &GeneratorParams,
+    seed: u64,
+    plan: floorplan::FloorPlan,
+) -> Scenario {
+    let floorplan::FloorPlan { map, start, target } = plan;
+    let (start, target) = (
+        DVec2::new(mm(start.x), mm(start.y)),
+        DVec2::new(mm(target.x), mm(target.y)),
+    );
+    let imported = map.to_scenario(
+        &family.scenario_name(seed),
+        crate::scenario::StartSpec {
+            x: start.x,
+            y: start.y,
+            heading_deg: mm((target - start).to_angle().to_degrees()),
+        },
+        crate::scenario::PointSpec {
+            x: target.x,
+            y: target.y,
+        },
+    );
+    let size = map.corner(map.width, map.height) - map.origin;
+    Scenario {
+        description: format!(
+            "fuzzynav generate --family {family}: seed {seed}, an occupancy map of {} x {} cells \
+             at {} m",
+            map.width, map.height, map.resolution_m
+        ),
+        robot: params.robot,
+        sonar: params.sonar.clone(),
+        seed,
+        max_time_s: (params.max_time_s * time_scale(size)).min(crate::scenario::MAX_TIME_S),
+        loop_timeout_s: params.loop_timeout_s.map(|t| t * time_scale(size)),
+        ..imported
     }
 }
 

@@ -1,33 +1,89 @@
-//! `poles`: a corridor 3–6 m wide between two walls that span the arena, filled with small
-//! round poles; the start is at one end, the target at the other. The poles come from a
-//! cellular automaton on 0.15 m cells (random fill 40–47 %, 2–4 smoothing steps of the
-//! 4-5 rule); each connected blob becomes poles of radius 0.07–0.3 m (from its area): one at its
-//! centroid, then one on each of its cells that keeps 0.5 m from every pole so far (a small
-//! blob gives one pole, a large one a cluster); 8–150 poles. The layout must be
-//! reachable for a disc twice the body's size, so there is always a way with gaps of at least
-//! two body diameters. Tests dense, noisy sonar returns and narrow gaps.
+//! `poles`: a dense pole field in a corridor between two walls, at one of six difficulty
+//! levels. The field comes from a cellular automaton on 0.15 m cells: a random fill, then k
+//! smoothing passes of the 4-5 rule; every occupied cell becomes one pole of diameter 0.15 m at
+//! the cell's centre, so neighbouring cells give touching poles and blobs become scalloped
+//! walls. The start is 1–1.5 m before the field, the target 1–1.5 m after it (the shortest
+//! path is 9–12 m, 18–24 s at full speed). The level sets the corridor width, the fill and
+//! the passes together ([`LEVELS`]); it is a function of the layout seed
+//! ([`level_of_seed`]), so any six consecutive seeds hold every level once. Tests dense,
+//! noisy sonar returns, gaps barely wider than the body and walls made of many small arcs.
 
 use glam::DVec2;
 use rand::Rng;
 use rand_pcg::Pcg64Mcg;
 
-use super::geometry::{Piece, uniform};
+use super::geometry::{Piece, mm, uniform};
 use super::{Layout, interior};
 
-const ARENA: DVec2 = DVec2::new(18.0, 8.0);
+/// The arena (m): the corridor's walls span its length.
+const ARENA: DVec2 = DVec2::new(12.0, 8.0);
 
-/// Cell size of the automaton (m).
-const CELL: f64 = 0.15;
+/// Cell size of the automaton and diameter of a pole (m).
+pub(super) const CELL: f64 = 0.15;
 
-/// Fewest and most poles of a layout (the reference is a visibility graph: keep it small).
-const MIN_POLES: usize = 8;
-const MAX_POLES: usize = 150;
+/// The field spans x = 2.5 … 9.5 m.
+const FIELD_X: (f64, f64) = (2.5, 9.5);
 
-/// Smallest gap between two poles (m).
-const MIN_GAP: f64 = 0.5;
+/// The field keeps this far (m) from the corridor walls.
+const FIELD_INSET: f64 = 0.2;
+
+/// How many difficulty levels the family has.
+pub(super) const LEVEL_COUNT: u8 = 6;
+
+/// One difficulty level: what the automaton is given.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Level {
+    /// Clear width of the corridor (m).
+    pub corridor: f64,
+    /// Probability that a cell starts occupied.
+    pub fill: f64,
+    /// Smoothing passes of the 4-5 rule.
+    pub passes: u32,
+}
+
+/// The levels, easiest first. Each fill is the highest (in steps of 0.01) at which most
+/// draws still leave a way for the disc with the level's margin (measured by drawing; see
+/// `docs/batch.md`).
+pub(super) const LEVELS: [Level; LEVEL_COUNT as usize] = [
+    Level {
+        corridor: 6.0,
+        fill: 0.03,
+        passes: 0,
+    },
+    Level {
+        corridor: 5.7,
+        fill: 0.05,
+        passes: 0,
+    },
+    Level {
+        corridor: 5.4,
+        fill: 0.07,
+        passes: 0,
+    },
+    Level {
+        corridor: 5.1,
+        fill: 0.40,
+        passes: 2,
+    },
+    Level {
+        corridor: 4.8,
+        fill: 0.42,
+        passes: 1,
+    },
+    Level {
+        corridor: 4.5,
+        fill: 0.45,
+        passes: 1,
+    },
+];
+
+/// The level (1 ..= 6) of the layout drawn for `seed`: consecutive seeds cycle through them.
+pub(super) fn level_of_seed(seed: u64) -> u8 {
+    (seed % u64::from(LEVEL_COUNT)) as u8 + 1
+}
 
 /// An occupancy grid, row-major.
-struct Grid {
+pub(super) struct Grid {
     columns: usize,
     rows: usize,
     cells: Vec<bool>,
@@ -35,6 +91,7 @@ struct Grid {
 
 impl Grid {
     fn random(columns: usize, rows: usize, fill: f64, rng: &mut Pcg64Mcg) -> Grid {
+        let fill = fill.clamp(0.0, 1.0);
         let cells = (0..columns * rows).map(|_| rng.random_bool(fill)).collect();
         Grid {
             columns,
@@ -79,45 +136,28 @@ impl Grid {
         }
     }
 
-    /// The 8-connected blobs, each as its cells (column, row) in flood order, in scan order.
-    fn blobs(&self) -> Vec<Vec<DVec2>> {
-        let mut seen = vec![false; self.cells.len()];
-        let mut blobs = Vec::new();
-        for start in 0..self.cells.len() {
-            if !self.cells[start] || seen[start] {
-                continue;
-            }
-            seen[start] = true;
-            let mut stack = vec![start];
-            let mut cells = Vec::new();
-            while let Some(index) = stack.pop() {
-                let (column, row) = (index % self.columns, index / self.columns);
-                cells.push(DVec2::new(column as f64, row as f64));
-                for dr in -1..=1isize {
-                    for dc in -1..=1isize {
-                        let (c, r) = (column as isize + dc, row as isize + dr);
-                        if self.get(c, r) {
-                            let next = r as usize * self.columns + c as usize;
-                            if !seen[next] {
-                                seen[next] = true;
-                                stack.push(next);
-                            }
-                        }
-                    }
-                }
-            }
-            blobs.push(cells);
-        }
-        blobs
+    /// The occupied cells as (column, row), in scan order.
+    fn occupied(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
+        self.cells
+            .iter()
+            .enumerate()
+            .filter(|(_, occupied)| **occupied)
+            .map(|(i, _)| (i % self.columns, i / self.columns))
     }
 }
 
-/// One attempt, drawn directly in the arena.
-pub(super) fn draw(rng: &mut Pcg64Mcg, body_radius: f64) -> Option<Layout> {
+/// One attempt at `level` (1 ..= 6), drawn directly in the arena.
+pub(super) fn draw(rng: &mut Pcg64Mcg, body_radius: f64, level: u8) -> Option<Layout> {
+    let index = usize::from(level.clamp(1, LEVEL_COUNT) - 1);
+    draw_with(rng, body_radius, LEVELS[index])
+}
+
+/// One attempt with the automaton's parameters given.
+pub(super) fn draw_with(rng: &mut Pcg64Mcg, body_radius: f64, level: Level) -> Option<Layout> {
     let (lo, hi) = interior(ARENA);
-    let width = uniform(rng, 3.0, 6.0);
+    let width = level.corridor;
     let t = uniform(rng, 0.1, 0.3);
-    let room = (hi.y - lo.y - width) / 2.0 - t - 0.2;
+    let room = ((hi.y - lo.y - width) / 2.0 - t - 0.2).max(0.0);
     let middle = ARENA.y / 2.0 + uniform(rng, -room, room);
     let (low, high) = (
         middle - width / 2.0 - t / 2.0,
@@ -127,42 +167,30 @@ pub(super) fn draw(rng: &mut Pcg64Mcg, body_radius: f64) -> Option<Layout> {
     piece.wall(DVec2::new(0.0, low), DVec2::new(ARENA.x, low), t);
     piece.wall(DVec2::new(0.0, high), DVec2::new(ARENA.x, high), t);
 
-    // The field: between 2.5 m from either end, 0.2 m off the walls.
-    let field_lo = DVec2::new(2.5, middle - width / 2.0 + 0.2);
-    let field_hi = DVec2::new(ARENA.x - 2.5, middle + width / 2.0 - 0.2);
-    let size = field_hi - field_lo;
+    // The field's lower-left corner on the millimetre grid, so every pole centre is too.
+    let field_lo = DVec2::new(FIELD_X.0, mm(middle - width / 2.0 + FIELD_INSET));
+    let size = DVec2::new(FIELD_X.1 - FIELD_X.0, width - 2.0 * FIELD_INSET);
     let (columns, rows) = ((size.x / CELL) as usize, (size.y / CELL) as usize);
-    let mut grid = Grid::random(columns, rows, uniform(rng, 0.40, 0.47), rng);
-    for _ in 0..rng.random_range(2..=4u32) {
+    let mut grid = Grid::random(columns, rows, level.fill, rng);
+    for _ in 0..level.passes {
         grid = grid.smooth();
     }
-    let mut poles: Vec<(DVec2, f64)> = Vec::new();
-    for cells in grid.blobs() {
-        let area = cells.len() as f64 * CELL * CELL;
-        let radius = (0.6 * (area / std::f64::consts::PI).sqrt()).clamp(0.07, 0.3);
-        let centroid = cells.iter().copied().sum::<DVec2>() / cells.len() as f64;
-        // The centroid first, then every cell of the blob, each kept when it is apart from
-        // the poles kept so far: a small blob becomes one pole, a large one a cluster.
-        for cell in std::iter::once(centroid).chain(cells) {
-            let center = field_lo + (cell + DVec2::splat(0.5)) * CELL;
-            let apart = poles
-                .iter()
-                .all(|(c, r)| c.distance(center) - r - radius >= MIN_GAP);
-            if apart {
-                poles.push((center, radius));
-            }
-        }
+    let mut poles = 0;
+    for (column, row) in grid.occupied() {
+        let center = field_lo + (DVec2::new(column as f64, row as f64) + 0.5) * CELL;
+        piece.circle(center, CELL / 2.0);
+        poles += 1;
     }
-    if !(MIN_POLES..=MAX_POLES).contains(&poles.len()) {
+    if poles == 0 {
         return None;
     }
-    for (center, radius) in poles {
-        piece.circle(center, radius);
-    }
     let lane = width / 2.0 - body_radius - 0.4;
-    let near = DVec2::new(uniform(rng, 0.8, 1.5), middle + uniform(rng, -lane, lane));
+    let near = DVec2::new(
+        FIELD_X.0 - uniform(rng, 1.0, 1.5),
+        middle + uniform(rng, -lane, lane),
+    );
     let far = DVec2::new(
-        ARENA.x - uniform(rng, 0.8, 1.5),
+        FIELD_X.1 + uniform(rng, 1.0, 1.5),
         middle + uniform(rng, -lane, lane),
     );
     (piece.start, piece.target) = if rng.random_bool(0.5) {
@@ -175,4 +203,18 @@ pub(super) fn draw(rng: &mut Pcg64Mcg, body_radius: f64) -> Option<Layout> {
         piece,
         extra: Vec::new(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn levels_cycle_with_the_seed() {
+        let levels: Vec<u8> = (1000..1012).map(level_of_seed).collect();
+        assert_eq!(levels[..6], levels[6..]);
+        let mut sorted = levels[..6].to_vec();
+        sorted.sort_unstable();
+        assert_eq!(sorted, vec![1, 2, 3, 4, 5, 6]);
+    }
 }
