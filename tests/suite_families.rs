@@ -30,6 +30,12 @@ const FLOORS: &[(Family, f64)] = &[
     (Family::Corner, 0.95),  // measured 1.00
     (Family::Poles, 0.90),   // measured 0.95
     (Family::Mixed, 0.90),   // measured 0.95
+    // TODO(floor): provisional, to be set after the navigation method changes.
+    (Family::Floorplan, 0.0),
+    // TODO(floor): provisional, to be set after the navigation method changes.
+    (Family::Warehouse, 0.0),
+    // TODO(floor): provisional, to be set after the navigation method changes.
+    (Family::Specks, 0.0),
 ];
 
 /// Layouts per family and the first layout seed (the same as `fuzzynav suite`'s default).
@@ -93,14 +99,15 @@ fn every_family_meets_its_floor_without_collisions() {
 #[test]
 fn generators_are_deterministic_valid_reachable_and_distinct() {
     let params = GeneratorParams::default();
-    let reference = ReferenceOptions {
-        margin: params.reachability_margin,
-        ..ReferenceOptions::default()
-    };
-    for seed in 0..5 {
+    for seed in 0..6 {
         let layouts: Vec<Scenario> = Family::ALL
             .iter()
             .map(|&family| {
+                // The densest pole level (seed 5) is checked with its own, smaller margin.
+                let reference = ReferenceOptions {
+                    margin: family.reachability_margin(&params, family.level_of(seed)),
+                    ..ReferenceOptions::default()
+                };
                 let a = generate_family(family, &params, seed).unwrap();
                 let b = generate_family(family, &params, seed).unwrap();
                 assert_eq!(a, b, "{family} seed {seed} is not deterministic");

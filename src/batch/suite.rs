@@ -257,7 +257,11 @@ pub fn write_suite_csv(runs: &[SuiteRun], out: impl Write) -> csv::Result<()> {
     for run in runs {
         let cells = csv_record(&run.summary);
         let level = run.level.map(|l| l.to_string()).unwrap_or_default();
-        writer.write_record([run.family.name().to_string(), level].into_iter().chain(cells))?;
+        writer.write_record(
+            [run.family.name().to_string(), level]
+                .into_iter()
+                .chain(cells),
+        )?;
     }
     writer.flush()?;
     Ok(())
@@ -563,14 +567,26 @@ mod tests {
                 .unwrap()
                 .starts_with("u-trap,,u-trap 1,proposed,0,reached")
         );
-        assert!(level_table(&summarize_levels(&runs, &[Family::UTrap], &[Method::Proposed])).is_empty());
+        assert!(
+            level_table(&summarize_levels(
+                &runs,
+                &[Family::UTrap],
+                &[Method::Proposed]
+            ))
+            .is_empty()
+        );
     }
 
     #[test]
     fn levels_are_summarized_per_level() {
         let mut runs = vec![
             run(Family::Poles, Method::Proposed, "reached", None),
-            run(Family::Poles, Method::Proposed, "collided", Some("obstacle 3")),
+            run(
+                Family::Poles,
+                Method::Proposed,
+                "collided",
+                Some("obstacle 3"),
+            ),
             run(Family::Poles, Method::Proposed, "reached", None),
         ];
         runs[1].level = Some(6);

@@ -19,8 +19,7 @@ use crate::batch::runner::BatchConfig;
 use crate::batch::shard::{OutputFormat, Shard, ShardManifest, WorkList, write_manifest};
 use crate::batch::suite::{
     SuiteConfig, SuiteLayout, SuiteReport, batch_scenarios, level_table, run_file_stem,
-    run_scenario_file, run_suite, suite_table, summarize_levels, summarize_suite,
-    write_suite_csv,
+    run_scenario_file, run_suite, suite_table, summarize_levels, summarize_suite, write_suite_csv,
 };
 use crate::experiment::{RunSummary, build_simulation};
 use crate::nav::Controllers;

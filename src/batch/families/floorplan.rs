@@ -162,7 +162,10 @@ pub(super) fn draw(rng: &mut Pcg64Mcg, body_radius: f64) -> Option<FloorPlan> {
     // The corridor and the strips beside it.
     let corridor = uniform(rng, 1.2, 2.0);
     let middle = size.y / 2.0 + uniform(rng, -1.0, 1.0);
-    let (c_lo, c_hi) = (middle - corridor / 2.0 - half, middle + corridor / 2.0 + half);
+    let (c_lo, c_hi) = (
+        middle - corridor / 2.0 - half,
+        middle + corridor / 2.0 + half,
+    );
     canvas.ragged_wall(true, c_lo, (edge, size.x - edge), thickness, rng);
     canvas.ragged_wall(true, c_hi, (edge, size.x - edge), thickness, rng);
     let mut doors: Vec<(bool, f64, f64, f64)> = Vec::new();

@@ -98,7 +98,9 @@ impl Family {
             Family::Corner => "L and V corners with the apex towards the target",
             Family::Poles => "a corridor filled with a dense field of small poles (levels 1-6)",
             Family::Mixed => "two or three of the above in one larger arena",
-            Family::Floorplan => "rooms, corridors and doors of a scanned building (an occupancy map)",
+            Family::Floorplan => {
+                "rooms, corridors and doors of a scanned building (an occupancy map)"
+            }
             Family::Warehouse => "aisles of shelving with cross aisles, pillars and pallets",
             Family::Specks => "open ground strewn with obstacles of 2-6 cm",
         }
@@ -190,7 +192,6 @@ impl Family {
             Family::Specks => specks::draw(rng, body_radius),
         }
     }
-
 }
 
 /// Reachability margin (m) of the densest pole level: the way through may be just the body
@@ -429,6 +430,201 @@ fn time_scale(arena: DVec2) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Tuning aid, not a check: `POLES_SWEEP="corridor,fill,passes,margin;..." cargo test
+    /// --release --lib poles_sweep -- --ignored --nocapture` prints, per setting, how many of
+    /// 30 draws are reachable, their pole count, L* and the reference's time.
+    #[test]
+    #[ignore]
+    fn poles_sweep() {
+        let params = GeneratorParams::default();
+        let sweep = std::env::var("POLES_SWEEP").unwrap_or_default();
+        for setting in sweep.split(';').filter(|s| !s.is_empty()) {
+            let v: Vec<f64> = setting.split(',').map(|x| x.parse().unwrap()).collect();
+            let level = poles::Level {
+                corridor: v[0],
+                fill: v[1],
+                passes: v[2] as u32,
+            };
+            let reference = ReferenceOptions {
+                margin: v[3],
+                ..ReferenceOptions::default()
+            };
+            let mut rng = Pcg64Mcg::seed_from_u64(7);
+            let (mut ok, mut poles, mut length, mut time, mut fail_time) = (0, 0, 0.0, 0.0, 0.0);
+            for _ in 0..30 {
+                let layout = poles::draw_with(&mut rng, 0.2, level).unwrap();
+                let scenario = to_scenario(Family::Poles, &params, 0, Some(1), layout);
+                let started = std::time::Instant::now();
+                let path = scenario_shortest_path(&scenario, &reference);
+                let t = started.elapsed().as_secs_f64();
+                if let Some(path) = path {
+                    ok += 1;
+                    poles += scenario.obstacles.len() - 2;
+                    length += path.length;
+                    time += t;
+                } else {
+                    fail_time += t;
+                }
+            }
+            let n = ok.max(1) as f64;
+            println!(
+                "{setting}: reachable {ok}/30, poles {:.0}, L* {:.2} m, reference {:.3} s (failed {:.3} s)",
+                poles as f64 / n,
+                length / n,
+                time / n,
+                fail_time / (30 - ok).max(1) as f64
+            );
+        }
+    }
+
+    use crate::scenario::ObstacleSpec;
+
+    /// The families added after the first ten, for the checks below.
+    const PLACES: [Family; 4] = [
+        Family::Poles,
+        Family::Floorplan,
+        Family::Warehouse,
+        Family::Specks,
+    ];
+
+    #[test]
+    fn new_families_are_deterministic_valid_reachable_and_distinct() {
+        let params = GeneratorParams::default();
+        for family in PLACES {
+            for seed in 1000..1006 {
+                let a = generate_family(family, &params, seed).unwrap();
+                assert_eq!(a, generate_family(family, &params, seed).unwrap());
+                assert!(a.validate().is_ok(), "{family} {seed}: {:?}", a.issues());
+                let reference = ReferenceOptions {
+                    margin: family.reachability_margin(&params, family.level_of(seed)),
+                    ..ReferenceOptions::default()
+                };
+                let path = scenario_shortest_path(&a, &reference)
+                    .unwrap_or_else(|| panic!("{family} {seed} unreachable"));
+                let config = a.simulation_config();
+                let world = crate::sim::World::new(config.arena, config.obstacles.clone());
+                for pair in path.waypoints.windows(2) {
+                    assert!(world.cast_body(pair[0], pair[1], 0.2).is_none());
+                }
+                let b = generate_family(family, &params, seed + 1).unwrap();
+                assert_ne!(a.obstacles, b.obstacles, "{family} {seed}");
+            }
+        }
+    }
+
+    #[test]
+    fn poles_get_denser_with_the_level_and_level_six_stays_reachable() {
+        let params = GeneratorParams::default();
+        let mut densities = Vec::new();
+        for level in 1..=Family::Poles.levels() {
+            let mut poles = 0;
+            for seed in 0..12 {
+                let s = generate_family_level(Family::Poles, &params, seed, Some(level)).unwrap();
+                assert!(s.description.contains(&format!("level {level} of 6")));
+                poles += s
+                    .obstacles
+                    .iter()
+                    .filter(
+                        |o| matches!(o, ObstacleSpec::Circle { radius, .. } if *radius == 0.075),
+                    )
+                    .count();
+                if level == 6 {
+                    // The body disc itself (no margin) has a way, and so has the disc plus
+                    // the level's margin.
+                    for margin in [0.0, DENSE_POLES_MARGIN] {
+                        let reference = ReferenceOptions {
+                            margin,
+                            ..ReferenceOptions::default()
+                        };
+                        assert!(scenario_shortest_path(&s, &reference).is_some());
+                    }
+                }
+            }
+            let field = 7.0 * (poles::LEVELS[usize::from(level) - 1].corridor - 0.4);
+            densities.push(poles as f64 / 12.0 / field);
+        }
+        assert!(
+            densities.windows(2).all(|w| w[0] < w[1]),
+            "poles per m² by level: {densities:?}"
+        );
+        // The seed's own level is the one drawn without --level.
+        let s = generate_family(Family::Poles, &params, 1005).unwrap();
+        let level = Family::Poles.level_of(1005);
+        assert_eq!(
+            s,
+            generate_family_level(Family::Poles, &params, 1005, level).unwrap()
+        );
+        assert!(generate_family_level(Family::Poles, &params, 1, Some(7)).is_err());
+        assert!(generate_family_level(Family::Comb, &params, 1, Some(2)).is_err());
+        assert_eq!((Family::Comb.levels(), Family::Comb.level_of(3)), (1, None));
+    }
+
+    #[test]
+    fn floorplan_is_an_occupancy_map_with_specks() {
+        let params = GeneratorParams::default();
+        let mut rng = Pcg64Mcg::seed_from_u64(3);
+        let plan = std::iter::repeat_with(|| floorplan::draw(&mut rng, 0.2))
+            .flatten()
+            .next()
+            .unwrap();
+        // Specks: 8-connected groups of one to three occupied cells.
+        let map = &plan.map;
+        let mut seen = vec![false; map.occupied.len()];
+        let mut specks = 0;
+        for start in 0..map.occupied.len() {
+            if !map.occupied[start] || seen[start] {
+                continue;
+            }
+            seen[start] = true;
+            let (mut stack, mut size) = (vec![start], 0);
+            while let Some(i) = stack.pop() {
+                size += 1;
+                let (c, r) = ((i % map.width) as isize, (i / map.width) as isize);
+                for (dc, dr) in (-1..=1).flat_map(|a| (-1..=1).map(move |b| (a, b))) {
+                    let (nc, nr) = (c + dc, r + dr);
+                    if nc >= 0 && nr >= 0 && map.is_occupied(nc as usize, nr as usize) {
+                        let n = nr as usize * map.width + nc as usize;
+                        if !seen[n] {
+                            seen[n] = true;
+                            stack.push(n);
+                        }
+                    }
+                }
+            }
+            specks += usize::from(size <= 3);
+        }
+        assert!(specks >= 10, "{specks} specks");
+        let obstacles = map.obstacles();
+        let arena = map.arena();
+        let s = map_scenario(Family::Floorplan, &params, 3, plan);
+        assert_eq!((s.obstacles, s.arena), (obstacles, arena));
+        let g = generate_family(Family::Floorplan, &params, 1000).unwrap();
+        assert!(g.obstacles.len() > 100, "{}", g.obstacles.len());
+    }
+
+    #[test]
+    fn specks_are_two_to_six_centimetres() {
+        let params = GeneratorParams::default();
+        for seed in 1000..1010 {
+            let s = generate_family(Family::Specks, &params, seed).unwrap();
+            let sizes: Vec<f64> = s
+                .obstacles
+                .iter()
+                .filter_map(|o| match o {
+                    ObstacleSpec::Circle { radius, .. } => Some(2.0 * radius),
+                    ObstacleSpec::Rectangle { min, max, .. } => Some(max.0 - min.0),
+                    _ => None,
+                })
+                .filter(|size| *size < 0.1)
+                .collect();
+            assert!((20..=120).contains(&sizes.len()), "{seed}: {}", sizes.len());
+            assert!(
+                sizes.iter().all(|d| (0.0199..=0.0601).contains(d)),
+                "{sizes:?}"
+            );
+        }
+    }
 
     #[test]
     fn clutter_is_the_original_generator() {

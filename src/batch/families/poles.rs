@@ -41,9 +41,14 @@ pub(super) struct Level {
     pub passes: u32,
 }
 
-/// The levels, easiest first. Each fill is the highest (in steps of 0.01) at which most
-/// draws still leave a way for the disc with the level's margin (measured by drawing; see
-/// `docs/batch.md`).
+/// The levels, easiest first, found by drawing (30 draws each, the reachable share in
+/// brackets, with the level's margin): 1 a forest of single poles (raw fill 3 %, no smoothing,
+/// 52 poles, 100 %); 2–6 blobs from 2–4 passes at a rising fill in a narrowing corridor (125,
+/// 176, 203, 228 and 359 poles; 100, 70, 83, 33 and 40 %). Every cell is a pole, so a raw
+/// fill above ≈ 5 % without smoothing already closes the field for the body disc: density
+/// comes from smoothing, which gathers the cells into blobs and opens channels between them.
+/// Level 6 is the densest that leaves a way in a useful share of draws, for a margin of
+/// [`super::DENSE_POLES_MARGIN`].
 pub(super) const LEVELS: [Level; LEVEL_COUNT as usize] = [
     Level {
         corridor: 6.0,
@@ -52,28 +57,28 @@ pub(super) const LEVELS: [Level; LEVEL_COUNT as usize] = [
     },
     Level {
         corridor: 5.7,
-        fill: 0.05,
-        passes: 0,
+        fill: 0.34,
+        passes: 2,
     },
     Level {
         corridor: 5.4,
-        fill: 0.07,
-        passes: 0,
+        fill: 0.37,
+        passes: 2,
     },
     Level {
         corridor: 5.1,
         fill: 0.40,
-        passes: 2,
+        passes: 3,
     },
     Level {
         corridor: 4.8,
-        fill: 0.42,
-        passes: 1,
+        fill: 0.43,
+        passes: 3,
     },
     Level {
         corridor: 4.5,
-        fill: 0.45,
-        passes: 1,
+        fill: 0.47,
+        passes: 4,
     },
 ];
 

@@ -41,9 +41,8 @@ pub(super) fn draw(rng: &mut Pcg64Mcg, body_radius: f64) -> Option<Layout> {
     };
     // Keeps every obstacle off the start and the target by this much beyond its own size.
     let keep = body_radius + 0.4;
-    let clear_of_ends = |p: DVec2, size: f64| {
-        p.distance(start) >= keep + size && p.distance(target) >= keep + size
-    };
+    let clear_of_ends =
+        |p: DVec2, size: f64| p.distance(start) >= keep + size && p.distance(target) >= keep + size;
     for _ in 0..rng.random_range(0..=2u32) {
         let size = uniform(rng, 0.3, 0.6);
         let p = start.lerp(target, uniform(rng, 0.3, 0.7))
@@ -63,7 +62,13 @@ pub(super) fn draw(rng: &mut Pcg64Mcg, body_radius: f64) -> Option<Layout> {
     }
     let count = rng.random_range(SPECKS.0..=SPECKS.1);
     let axis = (target - start).normalize_or_zero();
-    for _ in 0..count {
+    let mut placed = 0;
+    // Draws until `count` specks stand clear of the start and the target (a bounded number
+    // of tries, so a bad draw cannot loop).
+    for _ in 0..4 * count {
+        if placed == count {
+            break;
+        }
         let p = if rng.random_bool(1.0 / 3.0) {
             start.lerp(target, uniform(rng, 0.1, 0.9)) + axis.perp() * uniform(rng, -0.6, 0.6)
         } else {
@@ -76,7 +81,7 @@ pub(super) fn draw(rng: &mut Pcg64Mcg, body_radius: f64) -> Option<Layout> {
             continue;
         }
         if rng.random_bool(0.8) {
-            // Diameter 2–6 cm, to the millimetre.
+            // Diameter 2–6 cm.
             piece.circle(p, uniform(rng, 0.010, 0.030));
         } else {
             let side = mm_side(uniform(rng, 0.02, 0.05));
@@ -86,6 +91,10 @@ pub(super) fn draw(rng: &mut Pcg64Mcg, body_radius: f64) -> Option<Layout> {
                 angle: 0.0,
             });
         }
+        placed += 1;
+    }
+    if placed < count {
+        return None;
     }
     Some(Layout {
         arena: ARENA,

@@ -29,7 +29,9 @@ struct Box2 {
 impl Box2 {
     /// The gap between two boxes (0 when they overlap).
     fn gap(&self, other: &Box2) -> f64 {
-        let d = (other.lo - self.hi).max(self.lo - other.hi).max(DVec2::ZERO);
+        let d = (other.lo - self.hi)
+            .max(self.lo - other.hi)
+            .max(DVec2::ZERO);
         d.length()
     }
 }
@@ -57,11 +59,7 @@ pub(super) fn draw(rng: &mut Pcg64Mcg, _body_radius: f64) -> Option<Layout> {
     let mut x = x0;
     for k in 0..blocks {
         let length = shelf_length * uniform(rng, 0.9, 1.1);
-        let end = if k + 1 == blocks {
-            x1
-        } else {
-            x + length
-        };
+        let end = if k + 1 == blocks { x1 } else { x + length };
         spans.push((x, end));
         x = end + cross.get(k).copied().unwrap_or(0.0);
     }
@@ -156,9 +154,7 @@ pub(super) fn draw(rng: &mut Pcg64Mcg, _body_radius: f64) -> Option<Layout> {
                 hi: c + size / 2.0,
             };
             let inside = b.lo.cmpge(lo + CLEAR).all() && b.hi.cmple(hi - CLEAR).all();
-            if inside
-                && taken.iter().chain(&ends).all(|t| t.gap(&b) >= CLEAR)
-            {
+            if inside && taken.iter().chain(&ends).all(|t| t.gap(&b) >= CLEAR) {
                 rectangle(&mut piece, &mut taken, b);
                 break;
             }
