@@ -626,6 +626,41 @@ mod tests {
         }
     }
 
+    /// FNV-1a of the RON text of seeds 1000..1005 of each family drawn before the pole
+    /// levels and the three appended families, the same as of the files main's
+    /// `generate --seed 1000` wrote then (compared file by file for 40 seeds): appending a
+    /// family must leave the others' layouts byte for byte.
+    const OLD_FAMILY_DIGESTS: [(Family, u64); 9] = [
+        (Family::Clutter, 0xeff7_33b8_87e8_9fde),
+        (Family::UTrap, 0xe91b_e52b_8a2b_e935),
+        (Family::NestedU, 0xc2c4_c8cd_31c3_3ef8),
+        (Family::Spiral, 0x948e_12ac_f15a_a6fe),
+        (Family::Comb, 0x7442_5ad0_a464_d391),
+        (Family::DeadEnd, 0xdc96_a31b_c765_d12b),
+        (Family::Doorway, 0xac32_ca90_884c_882a),
+        (Family::Corner, 0xd21b_11df_6523_237f),
+        (Family::Mixed, 0x6f93_5bd0_e1b5_654c),
+    ];
+
+    #[test]
+    fn families_drawn_before_stay_byte_identical() {
+        let params = GeneratorParams::default();
+        let mut actual = Vec::new();
+        for (family, _) in OLD_FAMILY_DIGESTS {
+            let mut hash = 0xcbf2_9ce4_8422_2325u64;
+            for seed in 1000..1005 {
+                let text = generate_family(family, &params, seed)
+                    .unwrap()
+                    .to_ron_string();
+                for byte in text.bytes() {
+                    hash = (hash ^ u64::from(byte)).wrapping_mul(0x0100_0000_01b3);
+                }
+            }
+            actual.push((family, hash));
+        }
+        assert_eq!(actual, OLD_FAMILY_DIGESTS.to_vec());
+    }
+
     #[test]
     fn clutter_is_the_original_generator() {
         let params = GeneratorParams::default();
