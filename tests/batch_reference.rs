@@ -8,6 +8,7 @@ use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 use std::path::Path;
 
+use fuzzynav::batch::families::{Family, generate_family_level};
 use fuzzynav::batch::generate::{GeneratorParams, generate};
 use fuzzynav::batch::shortest_path::{ReferenceOptions, scenario_shortest_path};
 use fuzzynav::scenario::Scenario;
@@ -132,5 +133,20 @@ fn reference_brackets_a_fine_grid_search_on_generated_layouts() {
     for seed in 0..12 {
         let s = generate(&params, seed).unwrap();
         check(&s, &format!("generated seed {seed}"));
+    }
+}
+
+/// The families like the places robots are tested in: a pole field of every level (hundreds of
+/// poles at the top levels), a floor plan of ragged walls, a warehouse and a field of specks.
+#[test]
+fn reference_brackets_a_fine_grid_search_on_the_dense_families() {
+    let params = GeneratorParams::default();
+    for level in 1..=Family::Poles.levels() {
+        let s = generate_family_level(Family::Poles, &params, 1000, Some(level)).unwrap();
+        check(&s, &format!("poles level {level}"));
+    }
+    for family in [Family::Floorplan, Family::Warehouse, Family::Specks] {
+        let s = generate_family_level(family, &params, 1000, None).unwrap();
+        check(&s, &s.name.clone());
     }
 }

@@ -29,8 +29,8 @@ const FLOORS: &[(Family, f64)] = &[
     (Family::Doorway, 0.90), // measured 0.95
     (Family::Corner, 0.95),  // measured 1.00
     // The pole fields of six levels (2026-12-23) replaced the sparse blobs (measured 0.95
-    // there): measured 0.70, the floor one run below. TODO(floor): re-set with the new method.
-    (Family::Poles, 0.65),
+    // there): measured 0.65, the floor one run below. TODO(floor): re-set with the new method.
+    (Family::Poles, 0.60),
     (Family::Mixed, 0.90), // measured 0.95
     // TODO(floor): provisional, to be set after the navigation method changes.
     (Family::Floorplan, 0.0),

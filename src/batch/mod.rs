@@ -18,7 +18,7 @@ pub mod shortest_path;
 pub mod suite;
 pub mod throughput;
 
-pub use families::{Family, generate_family};
+pub use families::{Family, generate_family, generate_family_level};
 pub use generate::{GenerateError, GeneratorParams, generate};
 pub use jitter::{Jitter, Jittered};
 pub use output::{CSV_COLUMNS, SummaryRow, summarize, summary_table, write_csv, write_json_lines};

@@ -44,7 +44,7 @@ pub(super) struct Level {
 /// The levels, easiest first, found by drawing (30 draws each, the reachable share in
 /// brackets, with the level's margin): 1 a forest of single poles (raw fill 3 %, no smoothing,
 /// 52 poles, 100 %); 2–6 blobs from 2–4 passes at a rising fill in a narrowing corridor (125,
-/// 176, 203, 228 and 359 poles; 100, 70, 83, 33 and 40 %). Every cell is a pole, so a raw
+/// 176, 243, 253 and 359 poles; 100, 70, 53, 30 and 40 %). Every cell is a pole, so a raw
 /// fill above ≈ 5 % without smoothing already closes the field for the body disc: density
 /// comes from smoothing, which gathers the cells into blobs and opens channels between them.
 /// Level 6 is the densest that leaves a way in a useful share of draws, for a margin of
@@ -67,12 +67,12 @@ pub(super) const LEVELS: [Level; LEVEL_COUNT as usize] = [
     },
     Level {
         corridor: 5.1,
-        fill: 0.40,
+        fill: 0.42,
         passes: 3,
     },
     Level {
         corridor: 4.8,
-        fill: 0.43,
+        fill: 0.44,
         passes: 3,
     },
     Level {
