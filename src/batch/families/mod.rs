@@ -1,7 +1,9 @@
 //! Navigation families: seeded layouts built around one kind of difficulty (a U trap, nested
-//! traps, spirals, combs, dead-end corridors, doorways, corners, pole fields, a mix), so a
-//! suite can tell *which* situations a method fails in rather than one success rate over
-//! random clutter. `clutter` is today's random generator ([`super::generate`]) unchanged.
+//! traps, spirals, combs, dead-end corridors, doorways, corners, pole fields, a mix) or like
+//! the places robots are tested in (a floor plan as a scan maps it, a warehouse, ground strewn
+//! with specks), so a suite can tell *which* situations a method fails in rather than one
+//! success rate over random clutter. `clutter` is today's random generator
+//! ([`super::generate`]) unchanged.
 //!
 //! Every layout is a pure function of the family, the parameters and the seed (PCG64 seeded
 //! from both), rounded to the millimetre before it is checked, valid by
@@ -13,12 +15,15 @@ mod comb;
 mod corner;
 mod dead_end;
 mod doorway;
+mod floorplan;
 mod geometry;
 mod mixed;
 mod nested_u;
 mod poles;
+mod specks;
 mod spiral;
 mod u_trap;
+mod warehouse;
 
 use glam::DVec2;
 use rand::SeedableRng;
@@ -48,15 +53,23 @@ pub enum Family {
     Doorway,
     /// L and V corners with the apex towards the target.
     Corner,
-    /// A corridor filled with small round poles.
+    /// A corridor filled with a dense field of small round poles, at six levels.
     Poles,
     /// Two or three of the above in one larger arena.
     Mixed,
+    /// Rooms, corridors and doors of a building, drawn as an occupancy map.
+    Floorplan,
+    /// Aisles of shelving with cross aisles, pillars and pallets.
+    Warehouse,
+    /// Open ground strewn with obstacles of 2–6 cm.
+    Specks,
 }
 
 impl Family {
     /// Every family, in the order tables and charts list them.
-    pub const ALL: [Family; 10] = [
+    /// New families are appended: a family's random stream is salted with its index here, so
+    /// the others keep their layouts.
+    pub const ALL: [Family; 13] = [
         Family::Clutter,
         Family::UTrap,
         Family::NestedU,
@@ -67,6 +80,9 @@ impl Family {
         Family::Corner,
         Family::Poles,
         Family::Mixed,
+        Family::Floorplan,
+        Family::Warehouse,
+        Family::Specks,
     ];
 
     /// One line on what the family draws, for help texts and tables.
@@ -80,8 +96,13 @@ impl Family {
             Family::DeadEnd => "closed corridors pointing at the target, possibly branching",
             Family::Doorway => "a wall across the arena with doorways",
             Family::Corner => "L and V corners with the apex towards the target",
-            Family::Poles => "a corridor filled with small round poles",
+            Family::Poles => "a corridor filled with a dense field of small poles (levels 1-6)",
             Family::Mixed => "two or three of the above in one larger arena",
+            Family::Floorplan => {
+                "rooms, corridors and doors of a scanned building (an occupancy map)"
+            }
+            Family::Warehouse => "aisles of shelving with cross aisles, pillars and pallets",
+            Family::Specks => "open ground strewn with obstacles of 2-6 cm",
         }
     }
 
@@ -98,6 +119,9 @@ impl Family {
             Family::Corner => "corner",
             Family::Poles => "poles",
             Family::Mixed => "mixed",
+            Family::Floorplan => "floorplan",
+            Family::Warehouse => "warehouse",
+            Family::Specks => "specks",
         }
     }
 
@@ -121,10 +145,40 @@ impl Family {
         0x6661_6d69_6c79_0000 ^ (index.wrapping_mul(0x9e37_79b9_7f4a_7c15))
     }
 
-    /// One attempt of this family (not clutter), in arena coordinates.
-    fn draw(self, rng: &mut Pcg64Mcg, body_radius: f64) -> Option<Layout> {
+    /// How many difficulty levels the family has: 6 for `poles`, 1 for the others.
+    pub fn levels(self) -> u8 {
         match self {
-            Family::Clutter => None,
+            Family::Poles => poles::LEVEL_COUNT,
+            _ => 1,
+        }
+    }
+
+    /// The difficulty level of the layout drawn for `seed` (1 ..= [`Family::levels`]), `None`
+    /// for a family without levels. A function of the seed, so any `levels()` consecutive
+    /// seeds hold every level once and a suite can report success per level.
+    pub fn level_of(self, seed: u64) -> Option<u8> {
+        match self {
+            Family::Poles => Some(poles::level_of_seed(seed)),
+            _ => None,
+        }
+    }
+
+    /// The extra clearance (m, beyond the body radius) with which the generator checks that a
+    /// layout of this family at `level` is reachable: the parameters' margin, except for the
+    /// densest pole fields, whose way may be only [`DENSE_POLES_MARGIN`] wider than the disc.
+    pub fn reachability_margin(self, params: &GeneratorParams, level: Option<u8>) -> f64 {
+        match (self, level) {
+            (Family::Poles, Some(level)) if level >= poles::LEVEL_COUNT => {
+                params.reachability_margin.min(DENSE_POLES_MARGIN)
+            }
+            _ => params.reachability_margin,
+        }
+    }
+
+    /// One attempt of this family (not clutter), in arena coordinates.
+    fn draw(self, rng: &mut Pcg64Mcg, body_radius: f64, level: u8) -> Option<Layout> {
+        match self {
+            Family::Clutter | Family::Floorplan => None,
             Family::UTrap => u_trap::draw(rng, body_radius),
             Family::NestedU => nested_u::draw(rng, body_radius),
             Family::Spiral => spiral::draw(rng, body_radius),
@@ -132,20 +186,17 @@ impl Family {
             Family::DeadEnd => dead_end::draw(rng, body_radius),
             Family::Doorway => doorway::draw(rng, body_radius),
             Family::Corner => corner::draw(rng, body_radius),
-            Family::Poles => poles::draw(rng, body_radius),
+            Family::Poles => poles::draw(rng, body_radius, level),
             Family::Mixed => mixed::draw(rng, body_radius),
-        }
-    }
-
-    /// Extra reachability clearance of this family (m, beyond the parameters' margin): the pole
-    /// field must leave a way whose gaps are at least two body diameters.
-    fn extra_margin(self, body_radius: f64) -> f64 {
-        match self {
-            Family::Poles => body_radius,
-            _ => 0.0,
+            Family::Warehouse => warehouse::draw(rng, body_radius),
+            Family::Specks => specks::draw(rng, body_radius),
         }
     }
 }
+
+/// Reachability margin (m) of the densest pole level: the way through may be just the body
+/// disc plus 3 cm wide on each side.
+pub const DENSE_POLES_MARGIN: f64 = 0.03;
 
 impl std::fmt::Display for Family {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -207,21 +258,48 @@ pub fn generate_family(
     params: &GeneratorParams,
     seed: u64,
 ) -> Result<Scenario, GenerateError> {
+    generate_family_level(family, params, seed, None)
+}
+
+/// [`generate_family`] at a chosen difficulty level instead of the seed's own
+/// ([`Family::level_of`]); the same random stream, so `Some(family.level_of(seed))` draws the
+/// very layout `generate_family` does. A level outside `1..=family.levels()` is refused.
+pub fn generate_family_level(
+    family: Family,
+    params: &GeneratorParams,
+    seed: u64,
+    level: Option<u8>,
+) -> Result<Scenario, GenerateError> {
+    if let Some(level) = level
+        && !(1..=family.levels()).contains(&level)
+    {
+        return Err(GenerateError::InvalidParams(format!(
+            "{family} has levels 1..={}, not {level}",
+            family.levels()
+        )));
+    }
     if family == Family::Clutter {
         return generate(params, seed);
     }
     params.validate()?;
+    let level = level.or(family.level_of(seed));
     let mut rng = Pcg64Mcg::seed_from_u64(seed ^ family.salt());
     let r = params.robot.body_radius;
     let reference = ReferenceOptions {
-        margin: params.reachability_margin + family.extra_margin(r),
+        margin: family.reachability_margin(params, level),
         ..ReferenceOptions::default()
     };
     for _ in 0..params.max_attempts {
-        let Some(layout) = family.draw(&mut rng, r) else {
+        let drawn = if family == Family::Floorplan {
+            floorplan::draw(&mut rng, r).map(|plan| map_scenario(family, params, seed, plan))
+        } else {
+            family
+                .draw(&mut rng, r, level.unwrap_or(1))
+                .map(|layout| to_scenario(family, params, seed, level, layout))
+        };
+        let Some(mut scenario) = drawn else {
             continue;
         };
-        let mut scenario = to_scenario(family, params, seed, layout);
         let start = scenario.start.position();
         let start_clear = scenario
             .obstacles
@@ -242,7 +320,13 @@ pub fn generate_family(
 }
 
 /// The scenario of a layout: millimetre-rounded, heading towards the target.
-fn to_scenario(family: Family, params: &GeneratorParams, seed: u64, layout: Layout) -> Scenario {
+fn to_scenario(
+    family: Family,
+    params: &GeneratorParams,
+    seed: u64,
+    level: Option<u8>,
+    layout: Layout,
+) -> Scenario {
     let Layout {
         arena,
         piece,
@@ -266,10 +350,58 @@ fn to_scenario(family: Family, params: &GeneratorParams, seed: u64, layout: Layo
     );
     Scenario {
         name: family.scenario_name(seed),
-        description: format!("fuzzynav generate --family {family}: seed {seed}"),
+        description: match level {
+            Some(level) => format!(
+                "fuzzynav generate --family {family}: seed {seed}, level {level} of {}",
+                family.levels()
+            ),
+            None => format!("fuzzynav generate --family {family}: seed {seed}"),
+        },
         max_time_s: scenario.max_time_s * time_scale(arena),
         loop_timeout_s: scenario.loop_timeout_s.map(|t| t * time_scale(arena)),
         ..scenario
+    }
+}
+
+/// The scenario of a drawn floor plan, made as `fuzzynav import-map` makes one
+/// ([`crate::scenario::map::OccupancyMap::to_scenario`]: the map's arena and its cells merged into rectangles), with
+/// the generator's robot, sonar, seed and time limits written in.
+fn map_scenario(
+    family: Family,
+    params: &GeneratorParams,
+    seed: u64,
+    plan: floorplan::FloorPlan,
+) -> Scenario {
+    let floorplan::FloorPlan { map, start, target } = plan;
+    let (start, target) = (
+        DVec2::new(mm(start.x), mm(start.y)),
+        DVec2::new(mm(target.x), mm(target.y)),
+    );
+    let imported = map.to_scenario(
+        &family.scenario_name(seed),
+        crate::scenario::StartSpec {
+            x: start.x,
+            y: start.y,
+            heading_deg: mm((target - start).to_angle().to_degrees()),
+        },
+        crate::scenario::PointSpec {
+            x: target.x,
+            y: target.y,
+        },
+    );
+    let size = map.corner(map.width, map.height) - map.origin;
+    Scenario {
+        description: format!(
+            "fuzzynav generate --family {family}: seed {seed}, an occupancy map of {} x {} cells \
+             at {} m",
+            map.width, map.height, map.resolution_m
+        ),
+        robot: params.robot,
+        sonar: params.sonar.clone(),
+        seed,
+        max_time_s: (params.max_time_s * time_scale(size)).min(crate::scenario::MAX_TIME_S),
+        loop_timeout_s: params.loop_timeout_s.map(|t| t * time_scale(size)),
+        ..imported
     }
 }
 
@@ -298,6 +430,236 @@ fn time_scale(arena: DVec2) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Tuning aid, not a check: `POLES_SWEEP="corridor,fill,passes,margin;..." cargo test
+    /// --release --lib poles_sweep -- --ignored --nocapture` prints, per setting, how many of
+    /// 30 draws are reachable, their pole count, L* and the reference's time.
+    #[test]
+    #[ignore]
+    fn poles_sweep() {
+        let params = GeneratorParams::default();
+        let sweep = std::env::var("POLES_SWEEP").unwrap_or_default();
+        for setting in sweep.split(';').filter(|s| !s.is_empty()) {
+            let v: Vec<f64> = setting.split(',').map(|x| x.parse().unwrap()).collect();
+            let level = poles::Level {
+                corridor: v[0],
+                fill: v[1],
+                passes: v[2] as u32,
+            };
+            let reference = ReferenceOptions {
+                margin: v[3],
+                ..ReferenceOptions::default()
+            };
+            let mut rng = Pcg64Mcg::seed_from_u64(7);
+            let (mut ok, mut poles, mut length, mut time, mut fail_time) = (0, 0, 0.0, 0.0, 0.0);
+            for _ in 0..30 {
+                let layout = poles::draw_with(&mut rng, 0.2, level).unwrap();
+                let scenario = to_scenario(Family::Poles, &params, 0, Some(1), layout);
+                let started = std::time::Instant::now();
+                let path = scenario_shortest_path(&scenario, &reference);
+                let t = started.elapsed().as_secs_f64();
+                if let Some(path) = path {
+                    ok += 1;
+                    poles += scenario.obstacles.len() - 2;
+                    length += path.length;
+                    time += t;
+                } else {
+                    fail_time += t;
+                }
+            }
+            let n = ok.max(1) as f64;
+            println!(
+                "{setting}: reachable {ok}/30, poles {:.0}, L* {:.2} m, reference {:.3} s (failed {:.3} s)",
+                poles as f64 / n,
+                length / n,
+                time / n,
+                fail_time / (30 - ok).max(1) as f64
+            );
+        }
+    }
+
+    use crate::scenario::ObstacleSpec;
+
+    /// The families added after the first ten, for the checks below.
+    const PLACES: [Family; 4] = [
+        Family::Poles,
+        Family::Floorplan,
+        Family::Warehouse,
+        Family::Specks,
+    ];
+
+    #[test]
+    fn new_families_are_deterministic_valid_reachable_and_distinct() {
+        let params = GeneratorParams::default();
+        for family in PLACES {
+            for seed in 1000..1006 {
+                let a = generate_family(family, &params, seed).unwrap();
+                assert_eq!(a, generate_family(family, &params, seed).unwrap());
+                assert!(a.validate().is_ok(), "{family} {seed}: {:?}", a.issues());
+                let reference = ReferenceOptions {
+                    margin: family.reachability_margin(&params, family.level_of(seed)),
+                    ..ReferenceOptions::default()
+                };
+                let path = scenario_shortest_path(&a, &reference)
+                    .unwrap_or_else(|| panic!("{family} {seed} unreachable"));
+                let config = a.simulation_config();
+                let world = crate::sim::World::new(config.arena, config.obstacles.clone());
+                for pair in path.waypoints.windows(2) {
+                    assert!(world.cast_body(pair[0], pair[1], 0.2).is_none());
+                }
+                let b = generate_family(family, &params, seed + 1).unwrap();
+                assert_ne!(a.obstacles, b.obstacles, "{family} {seed}");
+            }
+        }
+    }
+
+    #[test]
+    fn poles_get_denser_with_the_level_and_level_six_stays_reachable() {
+        let params = GeneratorParams::default();
+        let mut densities = Vec::new();
+        for level in 1..=Family::Poles.levels() {
+            let mut poles = 0;
+            for seed in 0..12 {
+                let s = generate_family_level(Family::Poles, &params, seed, Some(level)).unwrap();
+                assert!(s.description.contains(&format!("level {level} of 6")));
+                poles += s
+                    .obstacles
+                    .iter()
+                    .filter(
+                        |o| matches!(o, ObstacleSpec::Circle { radius, .. } if *radius == 0.075),
+                    )
+                    .count();
+                if level == 6 {
+                    // The body disc itself (no margin) has a way, and so has the disc plus
+                    // the level's margin.
+                    for margin in [0.0, DENSE_POLES_MARGIN] {
+                        let reference = ReferenceOptions {
+                            margin,
+                            ..ReferenceOptions::default()
+                        };
+                        assert!(scenario_shortest_path(&s, &reference).is_some());
+                    }
+                }
+            }
+            let field = 7.0 * (poles::LEVELS[usize::from(level) - 1].corridor - 0.4);
+            densities.push(poles as f64 / 12.0 / field);
+        }
+        assert!(
+            densities.windows(2).all(|w| w[0] < w[1]),
+            "poles per m² by level: {densities:?}"
+        );
+        // The seed's own level is the one drawn without --level.
+        let s = generate_family(Family::Poles, &params, 1005).unwrap();
+        let level = Family::Poles.level_of(1005);
+        assert_eq!(
+            s,
+            generate_family_level(Family::Poles, &params, 1005, level).unwrap()
+        );
+        assert!(generate_family_level(Family::Poles, &params, 1, Some(7)).is_err());
+        assert!(generate_family_level(Family::Comb, &params, 1, Some(2)).is_err());
+        assert_eq!((Family::Comb.levels(), Family::Comb.level_of(3)), (1, None));
+    }
+
+    #[test]
+    fn floorplan_is_an_occupancy_map_with_specks() {
+        let params = GeneratorParams::default();
+        let mut rng = Pcg64Mcg::seed_from_u64(3);
+        let plan = std::iter::repeat_with(|| floorplan::draw(&mut rng, 0.2))
+            .flatten()
+            .next()
+            .unwrap();
+        // Specks: 8-connected groups of one to three occupied cells.
+        let map = &plan.map;
+        let mut seen = vec![false; map.occupied.len()];
+        let mut specks = 0;
+        for start in 0..map.occupied.len() {
+            if !map.occupied[start] || seen[start] {
+                continue;
+            }
+            seen[start] = true;
+            let (mut stack, mut size) = (vec![start], 0);
+            while let Some(i) = stack.pop() {
+                size += 1;
+                let (c, r) = ((i % map.width) as isize, (i / map.width) as isize);
+                for (dc, dr) in (-1..=1).flat_map(|a| (-1..=1).map(move |b| (a, b))) {
+                    let (nc, nr) = (c + dc, r + dr);
+                    if nc >= 0 && nr >= 0 && map.is_occupied(nc as usize, nr as usize) {
+                        let n = nr as usize * map.width + nc as usize;
+                        if !seen[n] {
+                            seen[n] = true;
+                            stack.push(n);
+                        }
+                    }
+                }
+            }
+            specks += usize::from(size <= 3);
+        }
+        assert!(specks >= 10, "{specks} specks");
+        let obstacles = map.obstacles();
+        let arena = map.arena();
+        let s = map_scenario(Family::Floorplan, &params, 3, plan);
+        assert_eq!((s.obstacles, s.arena), (obstacles, arena));
+        let g = generate_family(Family::Floorplan, &params, 1000).unwrap();
+        assert!(g.obstacles.len() > 100, "{}", g.obstacles.len());
+    }
+
+    #[test]
+    fn specks_are_two_to_six_centimetres() {
+        let params = GeneratorParams::default();
+        for seed in 1000..1010 {
+            let s = generate_family(Family::Specks, &params, seed).unwrap();
+            let sizes: Vec<f64> = s
+                .obstacles
+                .iter()
+                .filter_map(|o| match o {
+                    ObstacleSpec::Circle { radius, .. } => Some(2.0 * radius),
+                    ObstacleSpec::Rectangle { min, max, .. } => Some(max.0 - min.0),
+                    _ => None,
+                })
+                .filter(|size| *size < 0.1)
+                .collect();
+            assert!((20..=120).contains(&sizes.len()), "{seed}: {}", sizes.len());
+            assert!(
+                sizes.iter().all(|d| (0.0199..=0.0601).contains(d)),
+                "{sizes:?}"
+            );
+        }
+    }
+
+    /// FNV-1a of the RON text of seeds 1000..1005 of each family drawn before the pole
+    /// levels and the three appended families, the same as of the files main's
+    /// `generate --seed 1000` wrote then (compared file by file for 40 seeds): appending a
+    /// family must leave the others' layouts byte for byte.
+    const OLD_FAMILY_DIGESTS: [(Family, u64); 9] = [
+        (Family::Clutter, 0xeff7_33b8_87e8_9fde),
+        (Family::UTrap, 0xe91b_e52b_8a2b_e935),
+        (Family::NestedU, 0xc2c4_c8cd_31c3_3ef8),
+        (Family::Spiral, 0x948e_12ac_f15a_a6fe),
+        (Family::Comb, 0x7442_5ad0_a464_d391),
+        (Family::DeadEnd, 0xdc96_a31b_c765_d12b),
+        (Family::Doorway, 0xac32_ca90_884c_882a),
+        (Family::Corner, 0xd21b_11df_6523_237f),
+        (Family::Mixed, 0x6f93_5bd0_e1b5_654c),
+    ];
+
+    #[test]
+    fn families_drawn_before_stay_byte_identical() {
+        let params = GeneratorParams::default();
+        let mut actual = Vec::new();
+        for (family, _) in OLD_FAMILY_DIGESTS {
+            let mut hash = 0xcbf2_9ce4_8422_2325u64;
+            for seed in 1000..1005 {
+                let text = generate_family(family, &params, seed)
+                    .unwrap()
+                    .to_ron_string();
+                for byte in text.bytes() {
+                    hash = (hash ^ u64::from(byte)).wrapping_mul(0x0100_0000_01b3);
+                }
+            }
+            actual.push((family, hash));
+        }
+        assert_eq!(actual, OLD_FAMILY_DIGESTS.to_vec());
+    }
 
     #[test]
     fn clutter_is_the_original_generator() {
