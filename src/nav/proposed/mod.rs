@@ -2,6 +2,7 @@
 //! virtual obstacle algorithm behind the emergency situation preventing behaviour.
 
 pub mod behaviour;
+pub mod echoes;
 pub mod guidance;
 pub mod motion;
 pub mod safety;
@@ -114,6 +115,8 @@ pub struct ProposedNavigator {
     turning_around: bool,
     /// The emergency layer's turn on the spot, kept from step to step.
     spin: safety::SpinLatch,
+    /// Near echoes the ring has lost sight of, for the emergency layer.
+    recent_echoes: echoes::RecentEchoes,
     /// The sonar ring's geometry, from the first step's ring.
     ring: Option<RingFrame>,
     /// The target the controllers steered to at the last step.
@@ -164,6 +167,7 @@ impl ProposedNavigator {
             leave_when_open: config.leave_when_open,
             turning_around: false,
             spin: safety::SpinLatch::default(),
+            recent_echoes: echoes::RecentEchoes::default(),
             ring: None,
             steering_target: None,
             previous_behaviour_value: 0.0,
@@ -322,6 +326,20 @@ impl Navigator for ProposedNavigator {
         };
         let behaviour_value = self.behaviour.evaluate(&perception);
         let ring = &*self.ring.get_or_insert_with(|| RingFrame::new(input.sonar));
+        let mut recent = [DVec2::ZERO; echoes::MAX_RECENT];
+        let recent_count = if self.safety.is_some() {
+            self.recent_echoes.update(
+                pose,
+                input.time,
+                &readings,
+                ring,
+                self.guidance.as_ref().and_then(Guidance::memory),
+            );
+            self.recent_echoes.in_robot_frame(pose, &mut recent)
+        } else {
+            0
+        };
+        let recent = &recent[..recent_count];
         let motion_perception = match &self.safety {
             Some(safety) => {
                 let mut clearance = perception;
@@ -331,6 +349,7 @@ impl Navigator for ProposedNavigator {
                     body_radius,
                     safety.margin,
                     memory.map(|memory| (memory, pose)),
+                    recent,
                 );
                 clearance
             }
@@ -352,6 +371,7 @@ impl Navigator for ProposedNavigator {
                 ring,
                 input.robot,
                 memory,
+                recent,
                 pose,
                 &mut self.spin,
             );

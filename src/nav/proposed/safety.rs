@@ -68,6 +68,7 @@ pub fn limit(
     frame: &RingFrame,
     robot: &RobotParams,
     memory: Option<&OccupancyMemory>,
+    recent: &[DVec2],
     pose: Pose,
     spin: &mut SpinLatch,
 ) -> WheelSpeeds {
@@ -78,6 +79,7 @@ pub fn limit(
         frame,
         robot,
         memory,
+        recent,
         pose,
         spin.direction,
     );
@@ -100,6 +102,7 @@ fn limit_once(
     frame: &RingFrame,
     robot: &RobotParams,
     memory: Option<&OccupancyMemory>,
+    recent: &[DVec2],
     pose: Pose,
     spin: Option<f64>,
 ) -> WheelSpeeds {
@@ -114,7 +117,13 @@ fn limit_once(
         let clear = memory.is_some_and(|m| {
             m.segment_clear(pose.position, behind)
                 && rear_clear(m, pose, robot.body_radius, 0.1 + v.abs())
-        });
+        }) && path_clear(
+            recent,
+            v,
+            w,
+            params.horizon,
+            robot.body_radius + params.margin,
+        );
         // While the robot spins on the spot, backing up turning the other way undoes the spin
         // (it rocked between two poles, and backed into one the memory line test misses).
         let against_spin = spin.is_some_and(|d| w * d < 0.0);
@@ -132,14 +141,22 @@ fn limit_once(
     let near = readings
         .ranges
         .iter()
-        .any(|&range| range + frame.body_radius < reach + NEAR_SLACK);
+        .any(|&range| range + frame.body_radius < reach + NEAR_SLACK)
+        || recent.iter().any(|p| p.length() < reach + NEAR_SLACK);
     let remembered = |v: f64, w: f64| {
         memory.is_some_and(|m| hits_memory(m, pose, v, w, params.horizon, robot.body_radius))
     };
     if !near && !remembered(v, w) {
         return speeds;
     }
-    let (points, count) = candidate_points(readings, frame, reach, memory.map(|m| (m, pose)));
+    let (mut points, mut count) =
+        candidate_points(readings, frame, reach, memory.map(|m| (m, pose)));
+    for p in recent {
+        if count < points.len() && p.length() < reach + 0.3 {
+            points[count] = *p;
+            count += 1;
+        }
+    }
     let obstacle_points = &points[..count];
     let clearance = robot.body_radius + params.margin;
     let clear = |v: f64, w: f64| {
@@ -290,10 +307,16 @@ pub fn free_travel_ahead(
     body_radius: f64,
     margin: f64,
     memory: Option<(&OccupancyMemory, Pose)>,
+    recent: &[DVec2],
 ) -> f64 {
     let half_width = body_radius + margin;
     let memory = memory.map(|(m, pose)| (m, pose.position, pose.direction()));
     let mut travel = frame.max_range;
+    for p in recent {
+        if p.x > 0.0 && p.y.abs() < half_width {
+            travel = travel.min(p.x - (half_width * half_width - p.y * p.y).sqrt());
+        }
+    }
     for (i, &range) in readings.ranges.iter().enumerate() {
         if range >= frame.max_range {
             continue;
@@ -346,8 +369,11 @@ fn counted(
 /// arc's edge and in the strips between cones lie nearer the body than the reading itself.
 const NEAR_SLACK: f64 = 0.1;
 
-/// At most this many candidate points (every arc sample of every cone).
-const MAX_POINTS: usize = crate::sim::SONAR_COUNT * ARC_SAMPLES.len() + crate::sim::SONAR_COUNT;
+/// At most this many candidate points (every arc sample of every cone, the strips, and the
+/// recent echoes the ring lost sight of).
+const MAX_POINTS: usize = crate::sim::SONAR_COUNT * ARC_SAMPLES.len()
+    + crate::sim::SONAR_COUNT
+    + super::echoes::MAX_RECENT;
 
 /// Points on each near cone's arc at its reading, in the robot frame (x ahead, y left). A
 /// sonar does not tell where on its arc the echo came from, so every sample counts, except
@@ -467,9 +493,14 @@ fn path_clear(points: &[DVec2], v: f64, w: f64, horizon: f64, clearance: f64) ->
         } else {
             DVec2::new(v / w * heading.sin(), v / w * (1.0 - heading.cos()))
         };
-        points
-            .iter()
-            .all(|p| p.distance_squared(centre) >= clearance * clearance)
+        // A point already inside the clearance (a pole that slipped in through a blind strip,
+        // sonar noise) must not come nearer, but the robot may leave it: asking for the full
+        // clearance there left only spins on the spot, and a robot beside a 4 cm speck turned
+        // in place until the loop timeout.
+        points.iter().all(|p| {
+            let limit = (clearance * clearance).min(p.length_squared() - 1e-9);
+            p.distance_squared(centre) >= limit
+        })
     })
 }
 
@@ -536,7 +567,17 @@ mod tests {
         let mut spin = SpinLatch::default();
         let pose = Pose::new(DVec2::ZERO, 0.0);
         let run = |speeds: WheelSpeeds, readings: &SonarReadings, spin: &mut SpinLatch| {
-            limit(&params, speeds, readings, &frame, &robot, None, pose, spin)
+            limit(
+                &params,
+                speeds,
+                readings,
+                &frame,
+                &robot,
+                None,
+                &[],
+                pose,
+                spin,
+            )
         };
         let first = run(WheelSpeeds::new(9.0, 9.5), &readings, &mut spin);
         // The motion rules now ask to turn the other way: the spin goes on as it was.
@@ -577,6 +618,7 @@ mod tests {
                 &RingFrame::new(&sonar),
                 &robot,
                 Some(memory),
+                &[],
                 pose,
                 &mut SpinLatch::default(),
             )
