@@ -8,7 +8,6 @@
 
 use glam::DVec2;
 
-use crate::nav::memory::OccupancyMemory;
 use crate::nav::ring::{ARC_FRACTIONS, RingFrame};
 use crate::sim::{Pose, SonarReadings};
 
@@ -19,10 +18,12 @@ const KEEP_RANGE: f64 = 0.45;
 const KEEP_RADIUS: f64 = 0.9;
 /// Points older than this (s) are dropped, so the samples of an arc that were not the echo do
 /// not stand in the way for ever.
-const MAX_AGE: f64 = 6.0;
+const MAX_AGE: f64 = 15.0;
 /// A cone shows a point free when it reads at least this much farther (m): sonar noise of a
 /// few centimetres, and the arc's own samples, must not clear an echo.
 const FREE_SLACK: f64 = 0.06;
+/// An echo is kept when a neighbouring cone reads at least this much farther (m).
+const STAND_OUT: f64 = 0.3;
 /// New samples are taken when the robot has moved or turned this much since the last ones.
 const MOVE: f64 = 0.03;
 const TURN: f64 = 0.05;
@@ -45,17 +46,9 @@ pub struct RecentEchoes {
 
 impl RecentEchoes {
     /// Folds in this step's readings: drops what the ring now shows free, what is far or old,
-    /// and adds the arcs of the near echoes once the robot has moved or turned a little. A
-    /// sample in a cell `memory` holds occupied is not added: the emergency layer keeps the
-    /// body's edge out of those cells already, and walls would otherwise fill the list.
-    pub fn update(
-        &mut self,
-        pose: Pose,
-        time: f64,
-        readings: &SonarReadings,
-        frame: &RingFrame,
-        memory: Option<&OccupancyMemory>,
-    ) {
+    /// and adds the arcs of the near echoes that stand out from a neighbouring cone's reading,
+    /// once the robot has moved or turned a little.
+    pub fn update(&mut self, pose: Pose, time: f64, readings: &SonarReadings, frame: &RingFrame) {
         let due = self.sampled_at.is_none_or(|last| {
             last.position.distance(pose.position) >= MOVE
                 || crate::sim::robot::wrap_angle(last.heading - pose.heading).abs() >= TURN
@@ -96,15 +89,18 @@ impl RecentEchoes {
             }
             true
         });
-        for (i, &range) in readings.ranges.iter().enumerate() {
-            if !(range < KEEP_RANGE) {
+        let ranges = &readings.ranges;
+        for (i, &range) in ranges.iter().enumerate() {
+            // Only an echo that stands out from a neighbour's reading: a small obstacle, an
+            // end or a corner, what can slip into a strip. A wall read alike by neighbouring
+            // cones is in memory, and its samples slowed the robot in narrow pockets.
+            let stands_out = (i > 0 && ranges[i - 1] >= range + STAND_OUT)
+                || (i + 1 < ranges.len() && ranges[i + 1] >= range + STAND_OUT);
+            if !(range < KEEP_RANGE && stands_out) {
                 continue;
             }
             for direction in frame.arc[i] {
                 let point = pose.position + rotation.rotate(frame.apex[i] + range * direction);
-                if memory.is_some_and(|m| m.is_occupied(m.cell_of(point))) {
-                    continue;
-                }
                 if self
                     .points
                     .iter()
@@ -168,15 +164,15 @@ mod tests {
         let mut near = far;
         near[3] = 0.3; // the front cone reads something 0.3 m ahead of its apex
         let pose = Pose::new(DVec2::ZERO, 0.0);
-        echoes.update(pose, 0.0, &SonarReadings::new(near), &frame, None);
+        echoes.update(pose, 0.0, &SonarReadings::new(near), &frame);
         assert_eq!(echoes.len(), ARC_FRACTIONS.len());
         // The robot turned a little and no cone sees it any more: the echo may be in a strip.
         let turned = Pose::new(DVec2::ZERO, 0.25);
-        echoes.update(turned, 0.1, &SonarReadings::new([3.0; 7]), &frame, None);
+        echoes.update(turned, 0.1, &SonarReadings::new([3.0; 7]), &frame);
         let kept = echoes.len();
         assert!(kept > 0, "samples outside every cone now stay");
         // A cone that holds the samples and reads far past them shows them free.
-        echoes.update(pose, 0.2, &SonarReadings::new(far), &frame, None);
+        echoes.update(pose, 0.2, &SonarReadings::new(far), &frame);
         assert!(echoes.len() < kept, "{} of {kept}", echoes.len());
         let mut out = [DVec2::ZERO; MAX_RECENT];
         let n = echoes.in_robot_frame(pose, &mut out);
@@ -198,7 +194,6 @@ mod tests {
             0.0,
             &SonarReadings::new(near),
             &frame,
-            None,
         );
         assert!(!echoes.is_empty());
         // Driven 2 m away.
@@ -207,7 +202,6 @@ mod tests {
             1.0,
             &SonarReadings::new([3.0; 7]),
             &frame,
-            None,
         );
         assert!(echoes.is_empty());
         echoes.update(
@@ -215,7 +209,6 @@ mod tests {
             2.0,
             &SonarReadings::new(near),
             &frame,
-            None,
         );
         assert!(!echoes.is_empty());
         echoes.update(
@@ -223,7 +216,6 @@ mod tests {
             2.0 + MAX_AGE + 0.1,
             &SonarReadings::new([0.01; 7]),
             &frame,
-            None,
         );
         assert!(echoes.points.iter().all(|(_, at)| *at > 2.0 + MAX_AGE));
     }

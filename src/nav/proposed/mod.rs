@@ -328,13 +328,7 @@ impl Navigator for ProposedNavigator {
         let ring = &*self.ring.get_or_insert_with(|| RingFrame::new(input.sonar));
         let mut recent = [DVec2::ZERO; echoes::MAX_RECENT];
         let recent_count = if self.safety.is_some() {
-            self.recent_echoes.update(
-                pose,
-                input.time,
-                &readings,
-                ring,
-                self.guidance.as_ref().and_then(Guidance::memory),
-            );
+            self.recent_echoes.update(pose, input.time, &readings, ring);
             self.recent_echoes.in_robot_frame(pose, &mut recent)
         } else {
             0

@@ -522,12 +522,53 @@ mod tests {
             &RingFrame::new(&sonar),
             &robot,
             None,
+            &[],
             Pose::new(DVec2::ZERO, 0.0),
             &mut SpinLatch::default(),
         );
         let v = 0.5 * robot.wheel_radius * (out.left + out.right);
         assert!(v.abs() < 1e-9, "forward speed {v}");
         assert!((out.right - out.left).abs() > 1.0, "it turns: {out:?}");
+    }
+
+    #[test]
+    fn cruise_scales_both_wheels_to_the_limit_only_in_open_space() {
+        let params = SafetyParams::default();
+        let robot = RobotParams::default();
+        let speeds = WheelSpeeds::new(7.5, 6.0);
+        let open = SonarReadings::new([3.0; 7]);
+        let out = cruise(&params, speeds, 3.0, &open, &robot);
+        assert!((out.left - robot.max_wheel_speed).abs() < 1e-12, "{out:?}");
+        // The turn radius is kept: both wheels by one factor.
+        assert!((out.right / out.left - 0.8).abs() < 1e-12);
+        // Near a wall ahead, or with a pole beside the robot, nothing changes.
+        assert_eq!(cruise(&params, speeds, 0.5, &open, &robot), speeds);
+        let mut beside = [3.0; 7];
+        beside[0] = 0.3;
+        let beside = SonarReadings::new(beside);
+        assert_eq!(cruise(&params, speeds, 3.0, &beside, &robot), speeds);
+        // A wheel driving backwards (a turn on the spot) is left alone.
+        let spin = WheelSpeeds::new(-3.0, 3.0);
+        assert_eq!(cruise(&params, spin, 3.0, &open, &robot), spin);
+    }
+
+    #[test]
+    fn a_point_inside_the_clearance_may_be_left_but_not_approached() {
+        let clearance = 0.25;
+        // A speck 0.22 m ahead and slightly right: inside the clearance already.
+        let speck = [DVec2::new(0.2, -0.09)];
+        assert!(
+            !path_clear(&speck, 0.3, 0.0, 0.5, clearance),
+            "straight on comes nearer"
+        );
+        assert!(
+            path_clear(&speck, 0.0, 1.0, 0.5, clearance),
+            "a spin keeps the distance"
+        );
+        assert!(
+            path_clear(&speck, -0.2, 0.0, 0.5, clearance),
+            "backing away is allowed"
+        );
     }
 
     #[test]
@@ -543,6 +584,7 @@ mod tests {
             &RingFrame::new(&sonar),
             &robot,
             None,
+            &[],
             Pose::new(DVec2::ZERO, 0.0),
             &mut SpinLatch::default(),
         );
