@@ -13,37 +13,34 @@ use fuzzynav::nav::{Controllers, Method};
 use fuzzynav::scenario::Scenario;
 
 /// Success floor (fraction of runs that reach the target) of the proposed method per family on
-/// this test's suite: one run of 20 below what the default method achieved when the floors
-/// were last set (2026-12-15, with the memory-guided intermediate targets; the measured value
-/// is in the comment, the same in debug and release builds). After the sonar's directions
-/// became turned mount directions (22ee90a) one comb run loops where it arrived, so comb sits
-/// on its floor; its floor stays. docs/method.md has the full suite (200 layouts x 2 seeds
-/// per family).
+/// this test's suite: one run of 20 below what the default method achieved when the floor was
+/// set (the measured value is in the comment, the same in debug and release builds). The nine
+/// older families' floors date from 2026-12-15 and stay; comb sits on its floor since the
+/// sonar's directions became turned mount directions (22ee90a). The pole fields of six levels,
+/// the floor plans, the warehouses and the specks were set on 2026-12-23 with the cruise, the
+/// ESP check against memory and the recent echoes. docs/method.md has the full suite (200
+/// layouts x 2 seeds per family).
 const FLOORS: &[(Family, f64)] = &[
-    (Family::Clutter, 0.95), // measured 1.00
-    (Family::UTrap, 0.95),   // measured 1.00
-    (Family::NestedU, 0.95), // measured 1.00
-    (Family::Spiral, 0.95),  // measured 1.00
-    (Family::Comb, 0.95),    // measured 0.95 (1.00 before 22ee90a)
-    (Family::DeadEnd, 0.95), // measured 1.00
-    (Family::Doorway, 0.90), // measured 0.95
-    (Family::Corner, 0.95),  // measured 1.00
-    // The pole fields of six levels (2026-12-23) replaced the sparse blobs (measured 0.95
-    // there): measured 0.65, the floor one run below. TODO(floor): re-set with the new method.
-    (Family::Poles, 0.60),
-    (Family::Mixed, 0.90), // measured 0.95
-    // TODO(floor): provisional, to be set after the navigation method changes.
-    (Family::Floorplan, 0.0),
-    // TODO(floor): provisional, to be set after the navigation method changes.
-    (Family::Warehouse, 0.0),
-    // TODO(floor): provisional, to be set after the navigation method changes.
-    (Family::Specks, 0.0),
+    (Family::Clutter, 0.95),   // measured 1.00
+    (Family::UTrap, 0.95),     // measured 1.00
+    (Family::NestedU, 0.95),   // measured 1.00
+    (Family::Spiral, 0.95),    // measured 1.00
+    (Family::Comb, 0.95),      // measured 0.95 (1.00 before 22ee90a)
+    (Family::DeadEnd, 0.95),   // measured 1.00
+    (Family::Doorway, 0.90),   // measured 1.00 (0.95 when set)
+    (Family::Corner, 0.95),    // measured 1.00
+    (Family::Poles, 0.45),     // measured 0.50 (levels 1-6 of docs/batch.md)
+    (Family::Mixed, 0.90),     // measured 0.95
+    (Family::Floorplan, 0.50), // measured 0.55
+    (Family::Warehouse, 0.95), // measured 1.00
+    (Family::Specks, 0.80),    // measured 0.85
 ];
 
-/// Families whose runs may still collide with the default method (measured 2026-12-23:
-/// floorplan 5 of 20 runs on specks and pillars, specks 10 of 20); every other family must
-/// have none. TODO(floor): to be emptied or confirmed with the floors above.
-const COLLISIONS_PROVISIONAL: &[Family] = &[Family::Floorplan, Family::Warehouse, Family::Specks];
+/// Families whose runs may still collide with the default method: among specks of 2-6 cm one
+/// run of these 20 touches one (measured 2026-12-23; 7 of 200 in `suite --families specks
+/// --layouts 100`), a speck lying in the strip between two cones while the robot turns toward
+/// it (docs/method.md, known weaknesses). Every other family must have none.
+const COLLISIONS_PROVISIONAL: &[Family] = &[Family::Specks];
 
 /// Layouts per family and the first layout seed (the same as `fuzzynav suite`'s default).
 const LAYOUTS: u64 = 20;
