@@ -431,53 +431,6 @@ fn time_scale(arena: DVec2) -> f64 {
 mod tests {
     use super::*;
 
-    /// Tuning aid, not a check: `POLES_SWEEP="corridor,fill,passes,margin;..." cargo test
-    /// --release --lib poles_sweep -- --ignored --nocapture` prints, per setting, how many of
-    /// 30 draws are reachable, their pole count, L* and the reference's time.
-    #[test]
-    #[ignore]
-    fn poles_sweep() {
-        let params = GeneratorParams::default();
-        let sweep = std::env::var("POLES_SWEEP").unwrap_or_default();
-        for setting in sweep.split(';').filter(|s| !s.is_empty()) {
-            let v: Vec<f64> = setting.split(',').map(|x| x.parse().unwrap()).collect();
-            let level = poles::Level {
-                corridor: v[0],
-                fill: v[1],
-                passes: v[2] as u32,
-            };
-            let reference = ReferenceOptions {
-                margin: v[3],
-                ..ReferenceOptions::default()
-            };
-            let mut rng = Pcg64Mcg::seed_from_u64(7);
-            let (mut ok, mut poles, mut length, mut time, mut fail_time) = (0, 0, 0.0, 0.0, 0.0);
-            for _ in 0..30 {
-                let layout = poles::draw_with(&mut rng, 0.2, level).unwrap();
-                let scenario = to_scenario(Family::Poles, &params, 0, Some(1), layout);
-                let started = std::time::Instant::now();
-                let path = scenario_shortest_path(&scenario, &reference);
-                let t = started.elapsed().as_secs_f64();
-                if let Some(path) = path {
-                    ok += 1;
-                    poles += scenario.obstacles.len() - 2;
-                    length += path.length;
-                    time += t;
-                } else {
-                    fail_time += t;
-                }
-            }
-            let n = ok.max(1) as f64;
-            println!(
-                "{setting}: reachable {ok}/30, poles {:.0}, L* {:.2} m, reference {:.3} s (failed {:.3} s)",
-                poles as f64 / n,
-                length / n,
-                time / n,
-                fail_time / (30 - ok).max(1) as f64
-            );
-        }
-    }
-
     use crate::scenario::ObstacleSpec;
 
     /// The families added after the first ten, for the checks below.
