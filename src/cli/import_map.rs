@@ -16,11 +16,22 @@ pub struct ImportMapArgs {
     /// Metres per pixel: required for a bare image, overrides the YAML's `resolution`.
     #[arg(long, value_name = "M")]
     pub resolution: Option<f64>,
-    /// The start pose as X,Y,HEADING_DEG (m, m, degrees counter-clockwise from +x).
-    #[arg(long, value_name = "X,Y,HEADING_DEG", value_parser = parse_start)]
+    /// The start pose as X,Y,HEADING_DEG (m, m, degrees counter-clockwise from +x). A value
+    /// may start with a minus (`--start -12,-20,90`): real maps usually have a negative origin.
+    #[arg(
+        long,
+        value_name = "X,Y,HEADING_DEG",
+        value_parser = parse_start,
+        allow_hyphen_values = true
+    )]
     pub start: Option<StartSpec>,
-    /// The target as X,Y (m).
-    #[arg(long, value_name = "X,Y", value_parser = parse_target)]
+    /// The target as X,Y (m); may start with a minus (`--target -3,4`).
+    #[arg(
+        long,
+        value_name = "X,Y",
+        value_parser = parse_target,
+        allow_hyphen_values = true
+    )]
     pub target: Option<PointSpec>,
     /// Count unknown cells (between free_thresh and occupied_thresh, or transparent) as
     /// obstacles; by default they are free.
@@ -116,5 +127,44 @@ mod tests {
         let t = parse_target("3,-4").unwrap();
         assert_eq!((t.x, t.y), (3.0, -4.0));
         assert!(parse_target("3").is_err());
+    }
+
+    #[test]
+    fn coordinates_may_start_with_a_minus() {
+        use clap::Parser;
+        let cli = crate::cli::Cli::try_parse_from([
+            "fuzzynav",
+            "import-map",
+            "warehouse.yaml",
+            "--start",
+            "-12,-20,90",
+            "--target",
+            "-3,4",
+            "-o",
+            "w.ron",
+        ])
+        .unwrap_or_else(|e| panic!("{e}"));
+        let Some(crate::cli::Command::ImportMap(args)) = cli.command else {
+            panic!("not import-map");
+        };
+        let (start, target) = (args.start.unwrap(), args.target.unwrap());
+        assert_eq!((start.x, start.y, start.heading_deg), (-12.0, -20.0, 90.0));
+        assert_eq!((target.x, target.y), (-3.0, 4.0));
+        // A flag after it is still a flag.
+        let cli = crate::cli::Cli::try_parse_from([
+            "fuzzynav",
+            "import-map",
+            "m.png",
+            "--target",
+            "1,2",
+            "--unknown-occupied",
+            "-o",
+            "m.ron",
+        ])
+        .unwrap_or_else(|e| panic!("{e}"));
+        let Some(crate::cli::Command::ImportMap(args)) = cli.command else {
+            panic!("not import-map");
+        };
+        assert!(args.unknown_occupied);
     }
 }
