@@ -32,9 +32,10 @@ pub struct RenderArgs {
     /// Never draw the animation's progress bar (drawn only when standard error is a terminal).
     #[arg(long)]
     pub no_progress: bool,
-    /// Navigation method that drives the robot.
-    #[arg(long, value_enum, default_value_t = Method::Proposed)]
-    pub method: Method,
+    /// Navigation method that drives the robot; defaults to the scenario's `method` (so a
+    /// failure written by `suite --render-failures` renders the method that failed).
+    #[arg(long, value_enum)]
+    pub method: Option<Method>,
     /// Render the state at this simulated time (s).
     #[arg(long = "time-s", value_name = "T", conflicts_with = "until_end")]
     pub time_s: Option<f64>,
@@ -117,14 +118,15 @@ fn animate(
     AnimationFormat::from_path(path)?;
     let scenario = crate::scenario::Scenario::load(&args.scenario)?;
     let controllers = crate::nav::Controllers::defaults().context("the embedded controllers")?;
+    let method = args.method.unwrap_or(scenario.method);
     // Fail on a bad controller binding here, not inside the recording's closure.
-    crate::experiment::build_simulation(&scenario, args.method, None, &controllers)?;
+    crate::experiment::build_simulation(&scenario, method, None, &controllers)?;
     let make = || {
         let mut config = scenario.simulation_config();
         if let Some(t) = args.time_s {
             config.max_time = config.max_time.min(t);
         }
-        let navigator = crate::nav::build_navigator(args.method, &controllers, config.seed)
+        let navigator = crate::nav::build_navigator(method, &controllers, config.seed)
             .expect("the binding succeeded a moment ago with the same controllers");
         Simulation::new(config, navigator)
     };
@@ -174,9 +176,10 @@ fn progress_bar(wanted: bool) -> indicatif::ProgressBar {
 fn build_simulation(args: &RenderArgs) -> anyhow::Result<Simulation> {
     let scenario = crate::scenario::Scenario::load(&args.scenario)?;
     let controllers = crate::nav::Controllers::defaults().context("the embedded controllers")?;
+    let method = args.method.unwrap_or(scenario.method);
     Ok(crate::experiment::build_simulation(
         &scenario,
-        args.method,
+        method,
         None,
         &controllers,
     )?)
@@ -185,6 +188,32 @@ fn build_simulation(args: &RenderArgs) -> anyhow::Result<Simulation> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_scenarios_method_drives_unless_one_is_named() {
+        use clap::Parser;
+        let dir = std::env::temp_dir().join(format!("fuzzynav-render-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("baseline.ron");
+        let text = std::fs::read_to_string("scenarios/u_trap.ron").unwrap();
+        let with_method = text.replacen("seed:", "method: baseline,\n    seed:", 1);
+        std::fs::write(&path, with_method).unwrap();
+        let args = |extra: &[&str]| {
+            let mut argv = vec!["fuzzynav", "render", path.to_str().unwrap()];
+            argv.extend_from_slice(extra);
+            match crate::cli::Cli::try_parse_from(argv).unwrap_or_else(|e| panic!("{e}")) {
+                crate::cli::Cli {
+                    command: Some(crate::cli::Command::Render(args)),
+                } => args,
+                other => panic!("{other:?}"),
+            }
+        };
+        let sim = build_simulation(&args(&[])).unwrap();
+        assert_eq!(sim.navigator().name(), "baseline");
+        let sim = build_simulation(&args(&["--method", "proposed"])).unwrap();
+        assert_eq!(sim.navigator().name(), "proposed");
+        std::fs::remove_dir_all(&dir).ok();
+    }
 
     #[test]
     fn sizes_parse() {
