@@ -5,6 +5,7 @@
 use std::sync::{Arc, OnceLock};
 use std::time::{Duration, Instant};
 
+use crate::experiment::RunSummary;
 use crate::nav::{BindError, Controllers, Method};
 use crate::scenario::Scenario;
 use crate::sim::{Outcome, Simulation};
@@ -210,23 +211,16 @@ impl Arrival {
 
 impl Run {
     /// The arrival summary of this run once it has reached the target and `optimal_length_m`
-    /// is known.
+    /// is known: the ratios [`RunSummary::set_optimal_length`] computes for a batch row.
     pub fn arrival(&self, optimal_length_m: Option<f64>) -> Option<Arrival> {
-        if self.sim.outcome() != Some(Outcome::ReachedTarget) {
-            return None;
-        }
-        let metrics = self.sim.metrics();
-        let speed = self.sim.robot().params.max_linear_speed();
-        let optimal = optimal_length_m.filter(|l| *l > 0.0)?;
-        (speed > 0.0 && metrics.course_length > 0.0).then(|| {
-            let fastest = optimal / speed;
-            Arrival {
-                time_s: metrics.course_duration,
-                optimal_length_m: optimal,
-                fastest_time_s: fastest,
-                time_ratio: metrics.course_duration / fastest,
-                path_efficiency: optimal / metrics.course_length,
-            }
+        let mut summary = RunSummary::from_simulation("", self.method, 0, &self.sim, 0.0);
+        summary.set_optimal_length(optimal_length_m);
+        Some(Arrival {
+            time_s: summary.course_duration_s,
+            optimal_length_m: summary.optimal_length_m?,
+            fastest_time_s: summary.fastest_time_s?,
+            time_ratio: summary.arrival_time_ratio?,
+            path_efficiency: summary.path_efficiency?,
         })
     }
 }

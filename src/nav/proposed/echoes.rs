@@ -41,6 +41,8 @@ pub struct RecentEchoes {
     /// layer needs, since a point a cone holds is at or beyond that cone's arc, which the layer
     /// checks anyway.
     unseen: Vec<DVec2>,
+    /// `unseen` in the robot frame of the current step (see [`RecentEchoes::in_robot_frame`]).
+    local: Vec<DVec2>,
     sampled_at: Option<Pose>,
 }
 
@@ -117,25 +119,16 @@ impl RecentEchoes {
     }
 
     /// The kept points no cone held at the last update, in the robot frame at `pose` (x
-    /// ahead, y left), into `out`; returns how many were written.
-    pub fn in_robot_frame(&self, pose: Pose, out: &mut [DVec2]) -> usize {
+    /// ahead, y left).
+    pub fn in_robot_frame(&mut self, pose: Pose) -> &[DVec2] {
         let rotation = pose.direction();
-        let mut count = 0;
-        for (point, slot) in self.unseen.iter().zip(out.iter_mut()) {
-            *slot = unrotate(rotation, *point - pose.position);
-            count += 1;
-        }
-        count
-    }
-
-    /// How many points are kept.
-    pub fn len(&self) -> usize {
-        self.points.len()
-    }
-
-    /// Whether none is kept.
-    pub fn is_empty(&self) -> bool {
-        self.points.is_empty()
+        self.local.clear();
+        self.local.extend(
+            self.unseen
+                .iter()
+                .map(|point| unrotate(rotation, *point - pose.position)),
+        );
+        &self.local
     }
 }
 
@@ -165,18 +158,20 @@ mod tests {
         near[3] = 0.3; // the front cone reads something 0.3 m ahead of its apex
         let pose = Pose::new(DVec2::ZERO, 0.0);
         echoes.update(pose, 0.0, &SonarReadings::new(near), &frame);
-        assert_eq!(echoes.len(), ARC_FRACTIONS.len());
+        assert_eq!(echoes.points.len(), ARC_FRACTIONS.len());
         // The robot turned a little and no cone sees it any more: the echo may be in a strip.
         let turned = Pose::new(DVec2::ZERO, 0.25);
         echoes.update(turned, 0.1, &SonarReadings::new([3.0; 7]), &frame);
-        let kept = echoes.len();
+        let kept = echoes.points.len();
         assert!(kept > 0, "samples outside every cone now stay");
         // A cone that holds the samples and reads far past them shows them free.
         echoes.update(pose, 0.2, &SonarReadings::new(far), &frame);
-        assert!(echoes.len() < kept, "{} of {kept}", echoes.len());
-        let mut out = [DVec2::ZERO; MAX_RECENT];
-        let n = echoes.in_robot_frame(pose, &mut out);
-        for p in &out[..n] {
+        assert!(
+            echoes.points.len() < kept,
+            "{} of {kept}",
+            echoes.points.len()
+        );
+        for p in echoes.in_robot_frame(pose) {
             // What stays is outside the front cone's wedge (its edges at ±15°).
             let offset = *p - frame.apex[3];
             assert!(offset.dot(frame.arc[3][2]) < offset.length() * frame.half_aperture.cos());
@@ -195,7 +190,7 @@ mod tests {
             &SonarReadings::new(near),
             &frame,
         );
-        assert!(!echoes.is_empty());
+        assert!(!echoes.points.is_empty());
         // Driven 2 m away.
         echoes.update(
             Pose::new(DVec2::new(2.0, 0.0), 0.0),
@@ -203,14 +198,14 @@ mod tests {
             &SonarReadings::new([3.0; 7]),
             &frame,
         );
-        assert!(echoes.is_empty());
+        assert!(echoes.points.is_empty());
         echoes.update(
             Pose::new(DVec2::ZERO, 0.0),
             2.0,
             &SonarReadings::new(near),
             &frame,
         );
-        assert!(!echoes.is_empty());
+        assert!(!echoes.points.is_empty());
         echoes.update(
             Pose::new(DVec2::new(0.0, 0.05), 0.0),
             2.0 + MAX_AGE + 0.1,

@@ -420,12 +420,16 @@ fn route_still_open(memory: &OccupancyMemory, route: &Route, from: usize) -> boo
         .all(|&p| !memory.is_occupied(memory.cell_of(p)))
 }
 
-/// The direction from the robot to the first point of the route at least a lookahead's
-/// minimum away (from `progress` on): which way following it starts.
+/// How far along a route (m) the direction it starts in is judged: past the grid's first
+/// staircase step, well short of a turn round a pole.
+const LEADING_DISTANCE: f64 = 0.6;
+
+/// The direction from the robot to the first point of the route at least
+/// [`LEADING_DISTANCE`] away (from `progress` on): which way following it starts.
 fn leading_direction(route: &Route, progress: usize, position: DVec2) -> Option<DVec2> {
     route.points[progress.min(route.points.len() - 1)..]
         .iter()
-        .find(|p| p.distance(position) >= 0.6)
+        .find(|p| p.distance(position) >= LEADING_DISTANCE)
         .map(|p| (*p - position).normalize_or_zero())
 }
 

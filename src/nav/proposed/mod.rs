@@ -326,14 +326,12 @@ impl Navigator for ProposedNavigator {
         };
         let behaviour_value = self.behaviour.evaluate(&perception);
         let ring = &*self.ring.get_or_insert_with(|| RingFrame::new(input.sonar));
-        let mut recent = [DVec2::ZERO; echoes::MAX_RECENT];
-        let recent_count = if self.safety.is_some() {
+        let recent: &[DVec2] = if self.safety.is_some() {
             self.recent_echoes.update(pose, input.time, &readings, ring);
-            self.recent_echoes.in_robot_frame(pose, &mut recent)
+            self.recent_echoes.in_robot_frame(pose)
         } else {
-            0
+            &[]
         };
-        let recent = &recent[..recent_count];
         let motion_perception = match &self.safety {
             Some(safety) => {
                 let mut clearance = perception;
