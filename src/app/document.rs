@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 
 use crate::nav::Method;
 use crate::scenario::map::MapError;
-use crate::scenario::{Scenario, ScenarioError};
+use crate::scenario::{ControllersSpec, Scenario, ScenarioError};
 
 use super::editor::Editor;
 
@@ -19,6 +19,10 @@ pub struct Document {
     pub path: Option<PathBuf>,
     /// The scenario as on disk, to tell whether there are unsaved changes.
     saved: Scenario,
+    /// The controller files the scene names, kept beside the editor's scenario rather than
+    /// in it: editing obstacles never touches them, and a new reference (Save with the
+    /// controllers) does not rebuild the runs.
+    pub controllers: ControllersSpec,
 }
 
 /// Why a file did not open or save; its text is what the status line shows (file, line,
@@ -52,15 +56,27 @@ pub struct Opened {
 
 impl Document {
     /// `scenario`, loaded from `path` if it came from a file, with nothing unsaved.
-    pub fn new(scenario: Scenario, path: Option<PathBuf>) -> Document {
+    pub fn new(mut scenario: Scenario, path: Option<PathBuf>) -> Document {
+        let controllers = std::mem::take(&mut scenario.controllers);
         Document {
             editor: Editor::new(scenario.clone()),
             path,
             saved: scenario,
+            controllers,
         }
     }
 
-    /// The scenario being edited (and run).
+    /// The folder the scene's relative controller paths start from (the working folder for
+    /// a scene without a file).
+    pub fn dir(&self) -> &Path {
+        self.path
+            .as_deref()
+            .and_then(Path::parent)
+            .unwrap_or(Path::new(""))
+    }
+
+    /// The scenario being edited (and run), without its `controllers` (see
+    /// [`Document::controllers`]).
     pub fn scenario(&self) -> &Scenario {
         self.editor.scenario()
     }
@@ -90,15 +106,21 @@ impl Document {
         if crate::scenario::map::is_map_file(path) {
             return self.import_map(path);
         }
-        let scenario = Scenario::load(path).map_err(DocumentError::Open)?;
+        let (mut scenario, source) = Scenario::open(path).map_err(DocumentError::Open)?;
         let method = scenario.method;
+        self.controllers = std::mem::take(&mut scenario.controllers);
         self.editor.replace_scenario(scenario.clone());
-        self.path = Some(path.to_path_buf());
+        // A built-in scenario has no file: Save asks where.
+        self.path = source.path().map(Path::to_path_buf);
         self.saved = scenario;
         Ok(Opened {
             method,
-            path_field: path.display().to_string(),
-            message: format!("opened {}", path.display()),
+            path_field: self
+                .path
+                .as_ref()
+                .map(|p| p.display().to_string())
+                .unwrap_or_default(),
+            message: format!("opened {source}"),
         })
     }
 
@@ -127,6 +149,7 @@ impl Document {
         });
         let scenario = imported.map_err(DocumentError::Import)?;
         let method = scenario.method;
+        self.controllers = ControllersSpec::default();
         self.editor.replace_scenario(scenario.clone());
         // No file behind it yet, and unsaved: Save asks where.
         self.path = None;
@@ -153,10 +176,11 @@ impl Document {
         if path.as_os_str().is_empty() {
             return Err(DocumentError::NoFileName);
         }
-        self.editor
-            .scenario()
-            .save(path)
-            .map_err(DocumentError::Save)?;
+        let file = Scenario {
+            controllers: self.controllers.clone(),
+            ..self.editor.scenario().clone()
+        };
+        file.save(path).map_err(DocumentError::Save)?;
         self.path = Some(path.to_path_buf());
         self.saved = self.editor.scenario().clone();
         Ok(format!("saved {}", path.display()))

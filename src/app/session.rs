@@ -24,6 +24,9 @@ pub enum StartError {
     /// The navigator cannot use the controllers.
     #[error("{0}")]
     Bind(#[from] crate::nav::BindError),
+    /// A controller file (from the command line or named by the scenario) cannot be used.
+    #[error("{0}")]
+    ControllerFile(#[from] crate::nav::ControllerFileError),
 }
 
 /// The runs of the scenario being edited and the controllers they use.
@@ -47,11 +50,22 @@ impl Session {
     pub fn new(scenario: &Scenario) -> Result<Session, StartError> {
         let defaults =
             Controllers::defaults().map_err(|e| StartError::Controllers(e.to_string()))?;
+        Session::with_controllers(scenario, defaults)
+    }
+
+    /// A paused run of `scenario` with its own method and `controllers` (a user's files in
+    /// place of some built-in ones).
+    pub fn with_controllers(
+        scenario: &Scenario,
+        controllers: Controllers,
+    ) -> Result<Session, StartError> {
+        let defaults =
+            Controllers::defaults().map_err(|e| StartError::Controllers(e.to_string()))?;
         let method = scenario.method;
-        let runner = Runner::new(scenario, method, false, &defaults)?;
+        let runner = Runner::new(scenario, method, false, &controllers)?;
         Ok(Session {
             runner,
-            controllers: defaults.clone(),
+            controllers,
             defaults,
             controller_history: ControllerHistory::default(),
             method,

@@ -7,6 +7,7 @@
 
 use std::path::{Path, PathBuf};
 
+use crate::nav::{ControllerFileError, ControllerFiles, ControllerKind, Controllers};
 use crate::scenario::Scenario;
 
 use super::change::Change;
@@ -23,20 +24,38 @@ pub struct App {
     pub session: Session,
     /// The camera, panels and dialogs.
     pub view: View,
+    /// The controller files the command line gave: they win over those a scene names, in
+    /// every scene opened.
+    controller_files: ControllerFiles,
 }
 
 impl App {
-    /// The window's state on `scenario` (from `path`, if it came from a file), paused.
+    /// The window's state on `scenario` (from `path`, if it came from a file), paused, with
+    /// the controllers the scenario names (else the built-in ones).
     pub fn new(scenario: Scenario, path: Option<PathBuf>) -> Result<App, StartError> {
-        let session = Session::new(&scenario)?;
+        App::with_controller_files(scenario, path, ControllerFiles::default())
+    }
+
+    /// [`App::new`] with the command line's controller files in place of the scene's own
+    /// and the built-in ones.
+    pub fn with_controller_files(
+        scenario: Scenario,
+        path: Option<PathBuf>,
+        controller_files: ControllerFiles,
+    ) -> Result<App, StartError> {
         let path_field = path
             .as_ref()
             .map(|p| p.display().to_string())
             .unwrap_or_default();
+        let document = Document::new(scenario, path);
+        let named = document.controllers.files(Some(document.dir()));
+        let controllers = Controllers::resolve(&controller_files, &named)?;
+        let session = Session::with_controllers(document.scenario(), controllers)?;
         Ok(App {
-            document: Document::new(scenario, path),
+            document,
             session,
             view: View::new(path_field),
+            controller_files,
         })
     }
 
@@ -79,11 +98,26 @@ impl App {
             Ok(opened) => {
                 self.view.files.path_field = opened.path_field;
                 self.view.fit_requested = true;
+                let controllers = self.install_scene_controllers();
                 let problem = self
                     .session
                     .restart_with(opened.method, &self.document.editor);
+                match controllers {
+                    Ok(kinds) if kinds.is_empty() => self.view.inform(opened.message),
+                    Ok(kinds) => {
+                        let names: Vec<&str> = kinds.iter().map(|k| k.name()).collect();
+                        self.view.inform(format!(
+                            "{} with the scene's {} controller",
+                            opened.message,
+                            names.join(" and ")
+                        ));
+                    }
+                    Err(e) => self.view.report(format!(
+                        "{}, but the controllers it names cannot be used: {e}",
+                        opened.message
+                    )),
+                }
                 self.view.notify(problem);
-                self.view.inform(opened.message);
                 true
             }
             Err(problem) => {
@@ -91,6 +125,28 @@ impl App {
                 false
             }
         }
+    }
+
+    /// Puts the controllers the opened scene names in use (the command line's files first),
+    /// each change one undoable step. A scene that names none keeps the controllers in use.
+    /// Returns the controllers that changed.
+    fn install_scene_controllers(&mut self) -> Result<Vec<ControllerKind>, ControllerFileError> {
+        let named = self.document.controllers.files(Some(self.document.dir()));
+        if named.is_empty() {
+            return Ok(Vec::new());
+        }
+        let files = self.controller_files.or(&named);
+        let resolved = self.session.controllers.with_files(&files)?;
+        let mut changed = Vec::new();
+        for kind in ControllerKind::ALL {
+            if files.get(kind).is_some() && resolved.get(kind) != self.session.controllers.get(kind)
+            {
+                self.session
+                    .set_controller(kind, resolved.get(kind).as_ref().clone());
+                changed.push(kind);
+            }
+        }
+        Ok(changed)
     }
 
     /// Opens the file named in the path field (Enter in it).
@@ -113,19 +169,81 @@ impl App {
         self.save_as(&path)
     }
 
-    /// Saves atomically to `path` and makes it the document's file.
+    /// Saves atomically to `path` and makes it the document's file; with "save controllers
+    /// with the scene" on, the controllers that are not the built-in ones are written beside
+    /// it first and the scene names them.
     pub fn save_as(&mut self, path: &Path) -> bool {
+        let mut written = Vec::new();
+        let named_before = self.document.controllers.clone();
+        if self.view.files.save_controllers && !path.as_os_str().is_empty() {
+            match self.write_controllers_beside(path) {
+                Ok(names) => written = names,
+                Err(problem) => {
+                    self.view.report(problem);
+                    return false;
+                }
+            }
+        }
         match self.document.save_as(path) {
             Ok(message) => {
                 self.view.files.path_field = path.display().to_string();
-                self.view.inform(message);
+                if written.is_empty() {
+                    self.view.inform(message);
+                } else {
+                    self.view
+                        .inform(format!("{message} with {}", written.join(", ")));
+                }
                 true
             }
             Err(problem) => {
+                self.document.controllers = named_before;
                 self.view.report(problem.to_string());
                 false
             }
         }
+    }
+
+    /// Writes each controller in use that is not the built-in one beside the scene file
+    /// `path` as `STEM.KIND.fll` (atomically) and points the scene at it; a built-in one
+    /// loses its entry. An entry whose file, seen from `path`'s folder, already holds the
+    /// controller in use is kept as it is. Returns the files written.
+    fn write_controllers_beside(&mut self, path: &Path) -> Result<Vec<String>, String> {
+        let dir = path.parent().unwrap_or(Path::new(""));
+        let stem = path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "scenario".to_owned());
+        let mut spec = self.document.controllers.clone();
+        let mut written = Vec::new();
+        for kind in ControllerKind::ALL {
+            let engine = self.session.controllers.get(kind);
+            let entry = spec.get_mut(kind);
+            if engine == self.session.default_controller(kind) {
+                entry.clear();
+                continue;
+            }
+            if !entry.is_empty() {
+                let file = dir.join(entry.as_str());
+                let same = crate::nav::controller_files::read_engine(&file)
+                    .is_ok_and(|on_disk| &on_disk == engine.as_ref());
+                if same {
+                    continue;
+                }
+            }
+            let name = format!("{stem}.{}.fll", kind.name());
+            let target = dir.join(&name);
+            crate::files::write_atomically(&target, engine.to_fll().as_bytes()).map_err(|e| {
+                format!(
+                    "not saved: {}: {}",
+                    target.display(),
+                    crate::error_chain(&e)
+                )
+            })?;
+            *entry = name.clone();
+            written.push(name);
+        }
+        self.document.controllers = spec;
+        Ok(written)
     }
 
     /// Save (Ctrl+S): to the document's file, or through the Save As dialog when the

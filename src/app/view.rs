@@ -64,6 +64,9 @@ pub struct FilesPanel {
     pub path_field: String,
     /// The bundled scenarios (`scenarios/*.ron`), listed for one-click opening.
     pub bundled: Vec<PathBuf>,
+    /// Whether saving writes the controllers that differ from the built-in ones beside the
+    /// scene and names them in it (on by default: a scene carries what it was tuned with).
+    pub save_controllers: bool,
 }
 
 /// The modal questions and the file browser; at most one waits for the user at a time.
@@ -137,6 +140,7 @@ impl View {
             files: FilesPanel {
                 path_field,
                 bundled: bundled_scenarios(Path::new("scenarios")),
+                save_controllers: true,
             },
             dialogs: Dialogs::default(),
             designer: TuningState::default(),
@@ -170,10 +174,14 @@ impl View {
     }
 }
 
-/// The `.ron` files in `dir`, sorted by name; empty when the folder is missing.
+/// The `.ron` files in `dir`, sorted by name; when the folder is missing (the binary runs
+/// outside a checkout), the built-in scenarios by name, which open without a file.
 pub fn bundled_scenarios(dir: &Path) -> Vec<PathBuf> {
     let Ok(entries) = std::fs::read_dir(dir) else {
-        return Vec::new();
+        return crate::scenario::BUNDLED
+            .iter()
+            .map(|b| PathBuf::from(b.name))
+            .collect();
     };
     let mut list: Vec<PathBuf> = entries
         .filter_map(Result::ok)

@@ -305,6 +305,7 @@ pub(crate) fn layout_scenario(
         robot: params.robot,
         sonar: params.sonar.clone(),
         method: Method::default(),
+        controllers: Default::default(),
         seed,
         max_time_s: params.max_time_s,
         dt_s: DEFAULT_DT_S,

@@ -3,6 +3,7 @@
 //! own, and the rows come back in a fixed order (scenario, method, seed) whatever the thread
 //! count. A [`Shard`] keeps a slice of that work list (see [`shard`](super::shard)).
 
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -13,7 +14,7 @@ use super::jitter::{Jitter, JitterError, Jittered};
 use super::shard::{Shard, ShardError};
 use super::shortest_path::optimal_length;
 use crate::experiment::{RunSummary, build_simulation};
-use crate::nav::{Controllers, Method};
+use crate::nav::{ControllerFileError, ControllerFiles, Controllers, Method};
 use crate::scenario::{Scenario, ScenarioError};
 
 /// Why a batch could not start. Problems of single runs do not stop a batch; they are
@@ -61,6 +62,10 @@ pub struct BatchScenario {
     /// Where it was read from, if from a file.
     pub source: Option<PathBuf>,
     pub scenario: Scenario,
+    /// The controllers its runs use, when not the batch's own: set by
+    /// [`attach_controllers`] for a scenario that names controller files, or for every
+    /// scenario when the command line gives some.
+    pub controllers: Option<Controllers>,
 }
 
 /// What to run; see `docs/batch.md`.
@@ -149,8 +154,8 @@ impl BatchReport {
     }
 }
 
-/// Loads scenario files and every `*.ron` file under the given folders (recursively, sorted by
-/// path), in the order given. Labels are the scenario names; a repeated name gets its file stem
+/// Loads scenario files (or built-in scenarios by name) and every `*.ron` file under the
+/// given folders (recursively, sorted by path), in the order given. Labels are the scenario names; a repeated name gets its file stem
 /// appended so every label is unique.
 pub fn collect_scenarios(paths: &[PathBuf]) -> Result<Vec<BatchScenario>, BatchError> {
     let mut files = Vec::new();
@@ -172,15 +177,46 @@ pub fn collect_scenarios(paths: &[PathBuf]) -> Result<Vec<BatchScenario>, BatchE
     }
     let mut scenarios = Vec::with_capacity(files.len());
     for file in files {
-        let scenario = Scenario::load(&file)?;
+        let (scenario, source) = Scenario::open(&file)?;
         scenarios.push(BatchScenario {
             label: scenario.name.clone(),
-            source: Some(file),
+            source: source.path().map(Path::to_path_buf),
             scenario,
+            controllers: None,
         });
     }
     make_labels_unique(&mut scenarios);
     Ok(scenarios)
+}
+
+/// Gives each scenario the controllers its runs use: `overrides` (the command line's files),
+/// else the files the scenario names (relative to its file), else none, so the batch's own
+/// apply. Each set of files is read once however many scenarios share it.
+pub fn attach_controllers(
+    scenarios: &mut [BatchScenario],
+    overrides: &ControllerFiles,
+) -> Result<(), ControllerFileError> {
+    let mut loaded: HashMap<ControllerFiles, Controllers> = HashMap::new();
+    for s in scenarios {
+        let dir = s
+            .source
+            .as_deref()
+            .map(|p| p.parent().unwrap_or(Path::new("")));
+        let files = overrides.or(&s.scenario.controllers.files(dir));
+        if files.is_empty() {
+            continue;
+        }
+        let controllers = match loaded.get(&files) {
+            Some(c) => c.clone(),
+            None => {
+                let c = Controllers::resolve(&files, &ControllerFiles::default())?;
+                loaded.insert(files, c.clone());
+                c
+            }
+        };
+        s.controllers = Some(controllers);
+    }
+    Ok(())
 }
 
 fn find_ron_files(dir: &Path, out: &mut Vec<PathBuf>) -> std::io::Result<()> {
@@ -339,6 +375,7 @@ fn run_in_pool(
                         .par_iter()
                         .with_max_len(1)
                         .map(|&(m, method)| {
+                            let controllers = base.controllers.as_ref().unwrap_or(controllers);
                             let row = run_one(&base.label, &layout, method, controllers);
                             progress.inc(1);
                             (m, row)

@@ -131,7 +131,8 @@ impl FromStr for Shard {
 pub struct WorkScenario {
     /// The `scenario` column of its rows.
     pub label: String,
-    /// FNV-1a (64 bits, hex) of the scenario's RON text.
+    /// FNV-1a (64 bits, hex) of the scenario's RON text (and of its controllers' FLL when
+    /// they are not the batch's own).
     pub digest: String,
 }
 
@@ -157,9 +158,18 @@ impl WorkList {
         Self {
             scenarios: scenarios
                 .iter()
-                .map(|s| WorkScenario {
-                    label: s.label.clone(),
-                    digest: format!("{:016x}", fnv1a(s.scenario.to_ron_string().as_bytes())),
+                .map(|s| {
+                    // Runs with other controllers are other work: their FLL joins the digest.
+                    let mut text = s.scenario.to_ron_string();
+                    if let Some(controllers) = &s.controllers {
+                        for kind in crate::nav::ControllerKind::ALL {
+                            text.push_str(&controllers.get(kind).to_fll());
+                        }
+                    }
+                    WorkScenario {
+                        label: s.label.clone(),
+                        digest: format!("{:016x}", fnv1a(text.as_bytes())),
+                    }
                 })
                 .collect(),
             methods: config.methods.clone(),

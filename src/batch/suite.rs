@@ -210,6 +210,7 @@ pub fn batch_scenarios(layouts: &[SuiteLayout]) -> Vec<BatchScenario> {
             label: layout.scenario.name.clone(),
             source: None,
             scenario: layout.scenario.clone(),
+            controllers: None,
         })
         .collect()
 }

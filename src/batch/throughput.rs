@@ -79,7 +79,7 @@ pub fn scenario_throughput_with(
     let controllers = Controllers::defaults().map_err(ThroughputError::Controllers)?;
     let mut rows = Vec::new();
     for path in paths {
-        let scenario = Scenario::load(path.as_ref())?;
+        let (scenario, _) = Scenario::open(path.as_ref())?;
         for &method in &options.methods {
             rows.push(measure(&scenario, method, &controllers, options.min_wall)?);
         }

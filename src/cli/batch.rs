@@ -9,14 +9,15 @@ use anyhow::Context;
 use super::MethodsArg;
 use crate::batch::jitter::{DEFAULT_MAX_DRAWS, Jitter};
 use crate::batch::output::{summarize, summary_table, write_csv, write_json_lines};
-use crate::batch::runner::{BatchConfig, collect_scenarios, run_batch};
+use crate::batch::runner::{BatchConfig, attach_controllers, collect_scenarios, run_batch};
 use crate::batch::shard::{OutputFormat, Shard, ShardManifest, WorkList, write_manifest};
 use crate::nav::Controllers;
 
 /// Arguments of `fuzzynav batch`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct BatchArgs {
-    /// Scenario files and/or folders (every `*.ron` below a folder, recursively).
+    /// Scenario files, built-in names (`fuzzynav scenarios`) and/or folders (every `*.ron`
+    /// below a folder, recursively).
     #[arg(required = true)]
     pub paths: Vec<PathBuf>,
     #[command(flatten)]
@@ -60,6 +61,8 @@ pub struct BatchArgs {
     /// `fuzzynav merge`.
     #[arg(long, value_name = "K/N")]
     pub shard: Option<Shard>,
+    #[command(flatten)]
+    pub controllers: super::ControllerArgs,
 }
 
 /// Parses `A..B`, `A..=B` or `N` into a half-open range of seeds.
@@ -115,8 +118,9 @@ pub(crate) fn save(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
 
 /// Runs the subcommand.
 pub fn run(args: &BatchArgs) -> anyhow::Result<()> {
-    let scenarios = collect_scenarios(&args.paths)?;
-    let controllers = Controllers::defaults().context("the embedded controllers")?;
+    let mut scenarios = collect_scenarios(&args.paths)?;
+    attach_controllers(&mut scenarios, &args.controllers.files())?;
+    let controllers = Controllers::defaults().context("the built-in controllers")?;
     let config = BatchConfig {
         methods: args.methods.list.clone(),
         seeds: args.seeds.clone(),

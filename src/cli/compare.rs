@@ -6,23 +6,25 @@ use std::path::PathBuf;
 use anyhow::Context;
 use rayon::prelude::*;
 
-use super::MethodsArg;
+use super::{ControllerArgs, ScenarioMethodsArg};
 use crate::experiment::{RunSummary, run_scenario};
 use crate::nav::{Controllers, Method};
 use crate::scenario::Scenario;
 
-/// The paper's four experiments (Fig. 7a, 7b, 9a, 9b), compared when no scenario is named.
+/// The paper's four experiments (Fig. 7a, 7b, 9a, 9b), built in, compared when no scenario is
+/// named.
 pub const PAPER_SCENARIOS: [&str; 4] = [
-    "scenarios/simple_field.ron",
-    "scenarios/deep_u_trap.ron",
-    "scenarios/complex_field.ron",
-    "scenarios/complex_field_deep_trap.ron",
+    "simple_field",
+    "deep_u_trap",
+    "complex_field",
+    "complex_field_deep_trap",
 ];
 
 /// Arguments of `fuzzynav compare`.
 #[derive(Debug, clap::Args)]
 pub struct CompareArgs {
-    /// Scenario files; the paper's four when none are given.
+    /// Scenario files or built-in names (`fuzzynav scenarios`); the paper's four when none
+    /// are given.
     pub scenarios: Vec<PathBuf>,
     /// Override every scenario's seed.
     #[arg(long)]
@@ -34,7 +36,9 @@ pub struct CompareArgs {
     #[arg(long)]
     pub csv: bool,
     #[command(flatten)]
-    pub methods: MethodsArg,
+    pub methods: ScenarioMethodsArg,
+    #[command(flatten)]
+    pub controllers: ControllerArgs,
 }
 
 /// Runs the subcommand.
@@ -44,13 +48,19 @@ pub fn run(args: &CompareArgs) -> anyhow::Result<()> {
     } else {
         args.scenarios.clone()
     };
-    let scenarios = paths
+    let items = paths
         .iter()
-        .map(|path| Scenario::load(path).map_err(anyhow::Error::from))
+        .map(|path| {
+            let (scenario, source) = Scenario::open(path)?;
+            Ok(Compared {
+                methods: args.methods.for_scenario(&scenario),
+                controllers: args.controllers.for_scenario(&scenario, &source)?,
+                scenario,
+            })
+        })
         .collect::<anyhow::Result<Vec<_>>>()?;
-    let controllers = Controllers::defaults().context("the embedded controllers")?;
     let started = std::time::Instant::now();
-    let summaries = compare(&scenarios, &args.methods.list, args.seed, &controllers)?;
+    let summaries = compare(&items, args.seed)?;
     let elapsed = started.elapsed().as_secs_f64();
     if args.json {
         super::print_out(&format!("{}\n", serde_json::to_string_pretty(&summaries)?))?;
@@ -96,20 +106,24 @@ pub fn run(args: &CompareArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Runs every scenario with every method (in parallel), in scenario then method order.
-pub fn compare(
-    scenarios: &[Scenario],
-    methods: &[Method],
-    seed: Option<u64>,
-    controllers: &Controllers,
-) -> anyhow::Result<Vec<RunSummary>> {
-    let jobs: Vec<(&Scenario, Method)> = scenarios
+/// One scenario of a comparison, with the methods it is run with and their controllers.
+#[derive(Debug, Clone)]
+pub struct Compared {
+    pub scenario: Scenario,
+    pub methods: Vec<Method>,
+    pub controllers: Controllers,
+}
+
+/// Runs every scenario with each of its methods (in parallel), in scenario then method order.
+pub fn compare(items: &[Compared], seed: Option<u64>) -> anyhow::Result<Vec<RunSummary>> {
+    let jobs: Vec<(&Compared, Method)> = items
         .iter()
-        .flat_map(|s| methods.iter().map(move |&m| (s, m)))
+        .flat_map(|item| item.methods.iter().map(move |&m| (item, m)))
         .collect();
     jobs.par_iter()
-        .map(|(scenario, method)| {
-            run_scenario(scenario, *method, seed, controllers)
+        .map(|(item, method)| {
+            let scenario = &item.scenario;
+            run_scenario(scenario, *method, seed, &item.controllers)
                 .map(|(summary, _)| summary)
                 .with_context(|| format!("running {} with {}", scenario.name, method))
         })

@@ -5,35 +5,37 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 
-use super::MethodsArg;
+use super::{ControllerArgs, ScenarioMethodsArg};
 use crate::experiment::run_scenario;
 use crate::figure::{FigureFormat, FigureRun, write_figure};
-use crate::nav::Controllers;
 use crate::scenario::Scenario;
 
 /// Arguments of `fuzzynav figure`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct FigureArgs {
-    /// The scenario file (RON).
+    /// The scenario file (RON) or a built-in name (`fuzzynav scenarios`).
     pub scenario: PathBuf,
     #[command(flatten)]
-    pub methods: MethodsArg,
+    pub methods: ScenarioMethodsArg,
     /// Override the scenario's seed.
     #[arg(long)]
     pub seed: Option<u64>,
     /// Where to write the figure: `.svg` (vector) or `.png`.
     #[arg(short = 'o', long = "output", value_name = "FIG.svg|FIG.png")]
     pub output: PathBuf,
+    #[command(flatten)]
+    pub controllers: ControllerArgs,
 }
 
 /// Runs the subcommand.
 pub fn run(args: &FigureArgs) -> anyhow::Result<()> {
     // Refuse a wrong extension before running anything.
     FigureFormat::from_path(&args.output)?;
-    let scenario = Scenario::load(&args.scenario)?;
-    let controllers = Controllers::defaults().context("the embedded controllers")?;
-    let mut sims = Vec::with_capacity(args.methods.list.len());
-    for &method in &args.methods.list {
+    let (scenario, source) = Scenario::open(&args.scenario)?;
+    let controllers = args.controllers.for_scenario(&scenario, &source)?;
+    let methods = args.methods.for_scenario(&scenario);
+    let mut sims = Vec::with_capacity(methods.len());
+    for &method in &methods {
         let (_, sim) = run_scenario(&scenario, method, args.seed, &controllers)?;
         sims.push((method, sim));
     }

@@ -13,7 +13,8 @@ use crate::scenario::Scenario;
 /// Arguments of the window.
 #[derive(Debug, Clone, clap::Args)]
 pub struct GuiArgs {
-    /// The scenario to open; the default scenario when omitted.
+    /// The scenario file or built-in name (`fuzzynav scenarios`) to open; the default
+    /// scenario when omitted.
     pub scenario: Option<PathBuf>,
     /// Simulated seconds per real second at start (e.g. 0.5, 10); 0 means as fast as possible.
     #[arg(long, default_value_t = 1.0)]
@@ -45,6 +46,8 @@ pub struct GuiArgs {
     /// Print frame-time statistics every few seconds (or FUZZYNAV_FRAME_STATS=1).
     #[arg(long)]
     pub frame_stats: bool,
+    #[command(flatten)]
+    pub controllers: super::ControllerArgs,
 }
 
 impl GuiArgs {
@@ -90,6 +93,7 @@ impl Default for GuiArgs {
             no_feathering: false,
             dithering: false,
             frame_stats: false,
+            controllers: super::ControllerArgs::default(),
         }
     }
 }
@@ -100,8 +104,13 @@ pub fn run(args: GuiArgs) -> anyhow::Result<()> {
     let path = args
         .scenario
         .unwrap_or_else(|| PathBuf::from(super::DEFAULT_SCENARIO));
-    let scenario = Scenario::load(&path).context("cannot open the window")?;
-    let mut app = App::new(scenario, Some(path)).context("cannot start the simulation")?;
+    let (scenario, source) = Scenario::open(&path).context("cannot open the window")?;
+    let mut app = App::with_controller_files(
+        scenario,
+        source.path().map(PathBuf::from),
+        args.controllers.files(),
+    )
+    .context("cannot start the simulation")?;
     app.session.runner.speed = if args.speed > 0.0 && args.speed.is_finite() {
         Speed::Factor(args.speed)
     } else {

@@ -12,6 +12,7 @@ pub mod import_map;
 pub mod merge;
 pub mod render;
 pub mod run;
+pub mod scenarios;
 pub mod suite;
 pub mod tune;
 mod values;
@@ -56,13 +57,16 @@ pub enum Command {
     Suite(suite::SuiteArgs),
     /// Measure sonar reads, steps and whole scenarios per second.
     Bench(bench::BenchArgs),
+    /// List the scenarios built into the binary (every command takes their names in place of
+    /// a file), or write them out with --write DIR.
+    Scenarios(scenarios::ScenariosArgs),
     /// Tune a controller's terms (and rule weights) with CMA-ES on training runs, checked on
     /// validation runs; writes the tuned FLL, a CSV, a convergence plot and a checkpoint.
     Tune(tune::TuneArgs),
 }
 
 /// The scenario opened when none is named.
-pub const DEFAULT_SCENARIO: &str = "scenarios/complex_field_deep_trap.ron";
+pub const DEFAULT_SCENARIO: &str = "complex_field_deep_trap";
 
 /// Runs the parsed command line.
 pub fn dispatch(cli: Cli) -> anyhow::Result<()> {
@@ -79,6 +83,7 @@ pub fn dispatch(cli: Cli) -> anyhow::Result<()> {
         Some(Command::Suite(args)) => suite::run(&args),
         Some(Command::Bench(args)) => bench::run(&args),
         Some(Command::Tune(args)) => tune::run(&args),
+        Some(Command::Scenarios(args)) => scenarios::run(&args),
         #[cfg(feature = "window")]
         Some(Command::Gui(args)) => gui::run(args),
         #[cfg(feature = "window")]
@@ -118,6 +123,78 @@ impl DisturbanceArgs {
     }
 }
 
+/// `--behaviour`, `--motion`, `--virtual-targets`: a user's controller files in place of the
+/// built-in ones, on every command that runs the robot. A file given here wins over one the
+/// scenario names, which wins over the built-in controller.
+#[derive(Debug, Clone, Default, clap::Args)]
+pub struct ControllerArgs {
+    /// Behaviour controller (FLL or .fis) for `proposed` and `paper`; see docs/controllers.md.
+    #[arg(long, value_name = "FILE", help_heading = "Controllers")]
+    pub behaviour: Option<std::path::PathBuf>,
+    /// Motion controller (FLL or .fis) for `proposed` and `paper`.
+    #[arg(long, value_name = "FILE", help_heading = "Controllers")]
+    pub motion: Option<std::path::PathBuf>,
+    /// Virtual-target controller (FLL or .fis) for `baseline`.
+    #[arg(long, value_name = "FILE", help_heading = "Controllers")]
+    pub virtual_targets: Option<std::path::PathBuf>,
+}
+
+impl ControllerArgs {
+    /// The files these flags name.
+    pub fn files(&self) -> crate::nav::ControllerFiles {
+        crate::nav::ControllerFiles {
+            behaviour: self.behaviour.clone(),
+            motion: self.motion.clone(),
+            virtual_targets: self.virtual_targets.clone(),
+        }
+    }
+
+    /// These files as a scenario's `controllers` field, as absolute paths, so a scenario
+    /// written for a run (`suite --render-failures`) reruns with them from anywhere.
+    pub fn spec(&self) -> anyhow::Result<crate::scenario::ControllersSpec> {
+        let absolute = |path: &Option<std::path::PathBuf>| -> anyhow::Result<String> {
+            Ok(match path {
+                Some(path) => std::path::absolute(path)
+                    .map_err(|e| anyhow::Error::new(e).context(format!("{}", path.display())))?
+                    .display()
+                    .to_string(),
+                None => String::new(),
+            })
+        };
+        Ok(crate::scenario::ControllersSpec {
+            behaviour: absolute(&self.behaviour)?,
+            motion: absolute(&self.motion)?,
+            virtual_targets: absolute(&self.virtual_targets)?,
+        })
+    }
+
+    /// The built-in controllers with these flags' files in place (scenarios' own ignored).
+    pub fn controllers(&self) -> anyhow::Result<crate::nav::Controllers> {
+        Ok(crate::nav::Controllers::resolve(
+            &self.files(),
+            &crate::nav::ControllerFiles::default(),
+        )?)
+    }
+
+    /// The controllers a run of `scenario` (read from `source`) uses: these flags' files,
+    /// else the scenario's, else the built-in ones.
+    pub fn for_scenario(
+        &self,
+        scenario: &crate::scenario::Scenario,
+        source: &crate::scenario::ScenarioSource,
+    ) -> anyhow::Result<crate::nav::Controllers> {
+        let named = scenario.controllers.files(source.dir());
+        crate::nav::Controllers::resolve(&self.files(), &named).map_err(|e| {
+            let e = anyhow::Error::new(e);
+            if named.is_empty() {
+                e
+            } else {
+                e.context(format!("the controllers {source} names"))
+            }
+        })
+    }
+}
+
 /// `--methods`, shared by `compare`, `batch` and `suite`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct MethodsArg {
@@ -131,6 +208,33 @@ pub struct MethodsArg {
         default_value = "proposed,baseline"
     )]
     pub list: Vec<crate::nav::Method>,
+}
+
+/// `--methods` of the commands that take one scenario's view (`compare`, `figure`): by
+/// default the scenario's own `method` beside the baseline.
+#[derive(Debug, Clone, clap::Args)]
+pub struct ScenarioMethodsArg {
+    /// Methods to run, comma-separated; by default the scenario's `method` and the baseline
+    /// (`compare --methods paper,baseline` reproduces README's table).
+    #[arg(
+        long = "methods",
+        value_name = "METHODS",
+        value_enum,
+        value_delimiter = ','
+    )]
+    pub list: Option<Vec<crate::nav::Method>>,
+}
+
+impl ScenarioMethodsArg {
+    /// The methods `scenario` is run with.
+    pub fn for_scenario(&self, scenario: &crate::scenario::Scenario) -> Vec<crate::nav::Method> {
+        use crate::nav::Method;
+        match &self.list {
+            Some(list) => list.clone(),
+            None if scenario.method == Method::Baseline => vec![Method::Proposed, Method::Baseline],
+            None => vec![scenario.method, Method::Baseline],
+        }
+    }
 }
 
 /// Standard output was closed before everything was written (`fuzzynav run X --json | head -1`).

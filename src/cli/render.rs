@@ -11,7 +11,7 @@ use crate::sim::{Simulation, StepStatus};
 /// Arguments of `fuzzynav render`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct RenderArgs {
-    /// The scenario file (RON).
+    /// The scenario file (RON) or a built-in name (`fuzzynav scenarios`).
     pub scenario: PathBuf,
     /// Where to write the PNG of the final state (default scene.png, unless --animate is
     /// given alone).
@@ -46,6 +46,8 @@ pub struct RenderArgs {
     /// FUZZYNAV_SOFTWARE_RENDER=1.
     #[arg(long)]
     pub software: bool,
+    #[command(flatten)]
+    pub controllers: super::ControllerArgs,
 }
 
 /// Parses "1280x800" (also "1280X800") into (width, height).
@@ -116,8 +118,7 @@ fn animate(
 ) -> anyhow::Result<()> {
     use crate::render::animation::{AnimationFormat, AnimationOptions, record_animation};
     AnimationFormat::from_path(path)?;
-    let scenario = crate::scenario::Scenario::load(&args.scenario)?;
-    let controllers = crate::nav::Controllers::defaults().context("the embedded controllers")?;
+    let (scenario, controllers) = load(args)?;
     let method = args.method.unwrap_or(scenario.method);
     // Fail on a bad controller binding here, not inside the recording's closure.
     crate::experiment::build_simulation(&scenario, method, None, &controllers)?;
@@ -172,10 +173,16 @@ fn progress_bar(wanted: bool) -> indicatif::ProgressBar {
     bar
 }
 
+/// The scenario and the controllers it runs with.
+fn load(args: &RenderArgs) -> anyhow::Result<(crate::scenario::Scenario, crate::nav::Controllers)> {
+    let (scenario, source) = crate::scenario::Scenario::open(&args.scenario)?;
+    let controllers = args.controllers.for_scenario(&scenario, &source)?;
+    Ok((scenario, controllers))
+}
+
 /// Loads the scenario and builds its simulation with the requested method.
 fn build_simulation(args: &RenderArgs) -> anyhow::Result<Simulation> {
-    let scenario = crate::scenario::Scenario::load(&args.scenario)?;
-    let controllers = crate::nav::Controllers::defaults().context("the embedded controllers")?;
+    let (scenario, controllers) = load(args)?;
     let method = args.method.unwrap_or(scenario.method);
     Ok(crate::experiment::build_simulation(
         &scenario,

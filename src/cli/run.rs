@@ -9,14 +9,14 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use crate::experiment::{RunSummary, run_scenario_observed};
 use crate::nav::Behaviour;
-use crate::nav::{Controllers, Method};
+use crate::nav::Method;
 use crate::scenario::Scenario;
 use crate::sim::{SONAR_COUNT, Simulation};
 
 /// Arguments of `fuzzynav run`.
 #[derive(Debug, clap::Args)]
 pub struct RunArgs {
-    /// The scenario file (RON).
+    /// The scenario file (RON) or a built-in name (`fuzzynav scenarios`).
     pub scenario: PathBuf,
     /// Navigation method; defaults to the scenario's `method`.
     #[arg(long, value_enum)]
@@ -33,12 +33,14 @@ pub struct RunArgs {
     /// Never draw the progress bar (it is drawn only when standard error is a terminal).
     #[arg(long)]
     pub no_progress: bool,
+    #[command(flatten)]
+    pub controllers: super::ControllerArgs,
 }
 
 /// Runs the subcommand.
 pub fn run(args: &RunArgs) -> anyhow::Result<()> {
-    let scenario = Scenario::load(&args.scenario)?;
-    let controllers = Controllers::defaults().context("the embedded controllers")?;
+    let (scenario, source) = Scenario::open(&args.scenario)?;
+    let controllers = args.controllers.for_scenario(&scenario, &source)?;
     let method = args.method.unwrap_or(scenario.method);
     let bar = progress_bar(!args.no_progress, scenario.max_time_s);
     let (summary, sim) =

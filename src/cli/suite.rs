@@ -82,6 +82,8 @@ pub struct SuiteArgs {
     /// then cover this shard only.
     #[arg(long, value_name = "K/N")]
     pub shard: Option<Shard>,
+    #[command(flatten)]
+    pub controllers: super::ControllerArgs,
 }
 
 impl SuiteArgs {
@@ -127,7 +129,7 @@ fn create_parent(path: &Path) -> anyhow::Result<()> {
 /// Runs the subcommand.
 pub fn run(args: &SuiteArgs) -> anyhow::Result<()> {
     let config = args.config();
-    let controllers = Controllers::defaults().context("the embedded controllers")?;
+    let controllers = args.controllers.controllers()?;
     let report = run_suite(&config, &controllers)?;
     let summary = summarize_suite(&report.runs, &config.families, &config.batch.methods);
     super::print_out(&suite_table(&summary))?;
@@ -245,6 +247,11 @@ fn render_failures(
             continue;
         };
         let stem = run_file_stem(run);
+        // The file names the command line's controllers, so rerunning it reruns this run.
+        let scenario = crate::scenario::Scenario {
+            controllers: args.controllers.spec()?,
+            ..scenario
+        };
         scenario.save(&dir.join(format!("{stem}.ron")))?;
         let mut sim = build_simulation(&scenario, method, None, controllers)?;
         sim.run_to_end();

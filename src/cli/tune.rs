@@ -40,9 +40,10 @@ pub struct TuneArgs {
     /// Tune every rule's weight too, in [0, 1].
     #[arg(long)]
     pub rule_weights: bool,
-    /// Start from this FLL (a tuned controller) instead of the built-in one: the search goes
-    /// on from it, and "before" is its score.
-    #[arg(long, value_name = "FILE.fll")]
+    /// Start from this FLL or .fis file (a tuned controller) instead of the built-in one: the
+    /// search goes on from it, and "before" is its score. The same as the tuned controller's
+    /// own flag (`--motion FILE` when tuning `motion`).
+    #[arg(long, value_name = "FILE")]
     pub initial: Option<PathBuf>,
     /// Families to generate when no scenario file is named (default: u-trap,comb,doorway).
     #[arg(long, value_enum, value_delimiter = ',')]
@@ -107,6 +108,8 @@ pub struct TuneArgs {
     /// Never draw the progress bar.
     #[arg(long)]
     pub no_progress: bool,
+    #[command(flatten)]
+    pub controllers: super::ControllerArgs,
 }
 
 /// `--pick`.
@@ -279,16 +282,34 @@ fn score_line(name: &str, before: &SetScore, after: &SetScore) -> String {
     format!("{name:<11} {}  ->  {}\n", part(before), part(after))
 }
 
+impl TuneArgs {
+    /// The controllers the search starts from: the built-in ones with the controller flags'
+    /// files in place, and `--initial` as the tuned controller's file. Scenarios' own
+    /// `controllers` play no part: one controller set is tuned over all of them.
+    fn start_controllers(&self) -> anyhow::Result<Controllers> {
+        let mut files = self.controllers.files();
+        if let Some(path) = &self.initial {
+            let slot = match self.controller {
+                ControllerKind::Behaviour => &mut files.behaviour,
+                ControllerKind::Motion => &mut files.motion,
+                ControllerKind::VirtualTargets => &mut files.virtual_targets,
+            };
+            if slot.is_some() {
+                anyhow::bail!(
+                    "--initial and --{} both name the {} controller; give one",
+                    self.controller.name().replace('_', "-"),
+                    self.controller.name()
+                );
+            }
+            *slot = Some(path.clone());
+        }
+        Ok(Controllers::resolve(&files, &Default::default())?)
+    }
+}
+
 /// Runs the subcommand.
 pub fn run(args: &TuneArgs) -> anyhow::Result<()> {
-    let mut controllers = Controllers::defaults().context("the embedded controllers")?;
-    if let Some(path) = &args.initial {
-        let text =
-            std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
-        let engine = crate::fuzzy::Engine::from_fll(&text)
-            .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
-        controllers.set(args.controller, std::sync::Arc::new(engine));
-    }
+    let controllers = args.start_controllers()?;
     let config = args.config(&controllers);
     let (train, validation) = args.cases()?;
     let problem = TuneProblem {

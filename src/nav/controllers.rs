@@ -49,7 +49,7 @@ impl ControllerKind {
 
 /// The controller definitions a run uses. Cheap to clone (shared, immutable engines); the
 /// tuning panel swaps one `Arc` for an edited engine and the run goes on.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Controllers {
     pub behaviour: Arc<Engine>,
     pub motion: Arc<Engine>,

@@ -3,6 +3,7 @@
 //! targets). Both read the world only through the sonar readings.
 
 pub mod baseline;
+pub mod controller_files;
 pub mod controllers;
 pub mod memory;
 pub mod perception;
@@ -13,6 +14,7 @@ pub mod ring;
 use serde::{Deserialize, Serialize};
 
 pub use baseline::BaselineNavigator;
+pub use controller_files::{ControllerFileError, ControllerFiles};
 pub use controllers::{BindError, ControllerKind, Controllers};
 pub use perception::Perception;
 pub use proposed::{Behaviour, ProposedNavigator};

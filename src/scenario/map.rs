@@ -395,6 +395,7 @@ impl OccupancyMap {
             robot: RobotSpec::default(),
             sonar: super::SonarSpec::default(),
             method: crate::nav::Method::default(),
+            controllers: Default::default(),
             seed: 0,
             max_time_s,
             dt_s: super::DEFAULT_DT_S,

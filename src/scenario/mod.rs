@@ -6,6 +6,7 @@
 //! the file uses degrees only where the field name says so (`heading_deg`, `angle_deg`,
 //! `mounting_angles_deg`, `half_aperture_deg`).
 
+mod bundled;
 mod error;
 mod locate;
 pub mod map;
@@ -20,9 +21,12 @@ use serde::{Deserialize, Serialize};
 use crate::nav::Method;
 use crate::sim::{Obstacle, SimulationConfig};
 
+pub use bundled::{BUNDLED, BundledScenario, ScenarioSource};
 pub use error::{Diagnostic, ScenarioError};
 pub use locate::{FieldPath, LineCol, PathSeg};
-pub use spec::{ArenaSpec, Coord, ObstacleSpec, PointSpec, RobotSpec, SonarSpec, StartSpec};
+pub use spec::{
+    ArenaSpec, ControllersSpec, Coord, ObstacleSpec, PointSpec, RobotSpec, SonarSpec, StartSpec,
+};
 pub use validate::{Issue, MAX_DT_S, MAX_POLYGON_VERTICES, MAX_TIME_S, signed_distance};
 
 /// Default `max_time_s` (s): long enough for the paper's trap scenarios.
@@ -68,6 +72,10 @@ pub struct Scenario {
     /// Navigation method; default `proposed`.
     #[serde(default)]
     pub method: Method,
+    /// Controller files in place of the built-in ones, relative to the scenario file;
+    /// default none, and then not written back.
+    #[serde(default, skip_serializing_if = "ControllersSpec::is_empty")]
+    pub controllers: ControllersSpec,
     /// Seed of the simulation's RNG; default 0.
     #[serde(default)]
     pub seed: u64,

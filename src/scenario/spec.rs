@@ -1,8 +1,12 @@
 //! The serde types that mirror the RON text one to one, and their conversion into the SI sim
 //! types. Angles are degrees here (the field names say so); everything else is SI already.
 
+use std::path::{Path, PathBuf};
+
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
+
+use crate::nav::{ControllerFiles, ControllerKind};
 
 use crate::sim::{Arena, Obstacle, ObstacleShape, Pose, RobotParams, SONAR_COUNT, SonarParams};
 
@@ -322,6 +326,54 @@ impl RobotSpec {
             half_track: self.half_track,
             body_radius: self.body_radius,
             max_wheel_speed: self.max_wheel_speed_rad_s,
+        }
+    }
+}
+
+/// The controller files a scenario runs with, each relative to the scenario file; an empty
+/// (or absent) entry keeps the built-in controller. A scene tuned with its own controller
+/// carries it, so whoever opens the scene runs what it was tuned with.
+#[derive(Debug, Clone, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ControllersSpec {
+    /// The behaviour controller (FLL or `.fis`).
+    #[serde(skip_serializing_if = "String::is_empty")]
+    pub behaviour: String,
+    /// The motion controller (FLL or `.fis`).
+    #[serde(skip_serializing_if = "String::is_empty")]
+    pub motion: String,
+    /// The baseline's virtual-target controller (FLL or `.fis`).
+    #[serde(skip_serializing_if = "String::is_empty")]
+    pub virtual_targets: String,
+}
+
+impl ControllersSpec {
+    /// Whether every controller is the built-in one (the field is then not written).
+    pub fn is_empty(&self) -> bool {
+        self.behaviour.is_empty() && self.motion.is_empty() && self.virtual_targets.is_empty()
+    }
+
+    /// The files as paths, relative ones joined to `dir` (the scenario file's folder).
+    pub fn files(&self, dir: Option<&Path>) -> ControllerFiles {
+        let resolve = |name: &str| {
+            (!name.is_empty()).then(|| match dir {
+                Some(dir) if Path::new(name).is_relative() => dir.join(name),
+                _ => PathBuf::from(name),
+            })
+        };
+        ControllerFiles {
+            behaviour: resolve(&self.behaviour),
+            motion: resolve(&self.motion),
+            virtual_targets: resolve(&self.virtual_targets),
+        }
+    }
+
+    /// The entry of one controller (empty for the built-in one).
+    pub fn get_mut(&mut self, kind: ControllerKind) -> &mut String {
+        match kind {
+            ControllerKind::Behaviour => &mut self.behaviour,
+            ControllerKind::Motion => &mut self.motion,
+            ControllerKind::VirtualTargets => &mut self.virtual_targets,
         }
     }
 }

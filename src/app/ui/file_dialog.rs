@@ -30,11 +30,13 @@ impl Purpose {
         }
     }
 
-    /// Whether the dialog lists `path`: its own extension, and for Open also the ROS maps
-    /// (`.yaml`, `.yml`, `.pgm`, `.png`) that it imports.
+    /// Whether the dialog lists `path`: its own extension, for Open also the ROS maps
+    /// (`.yaml`, `.yml`, `.pgm`, `.png`) that it imports, and for a controller import also
+    /// MATLAB `.fis` files.
     pub fn lists(self, path: &Path) -> bool {
         has_extension(path, self.extension())
             || (self == Purpose::Open && crate::scenario::map::is_map_file(path))
+            || (matches!(self, Purpose::ImportFll(_)) && has_extension(path, "fis"))
     }
 
     /// Whether it writes a file (a save dialog) rather than reads one.
@@ -46,7 +48,9 @@ impl Purpose {
         match self {
             Purpose::Open => "Open scenario".to_owned(),
             Purpose::SaveAs => "Save scenario as".to_owned(),
-            Purpose::ImportFll(kind) => format!("Import the {} controller (FLL)", kind.name()),
+            Purpose::ImportFll(kind) => {
+                format!("Import the {} controller (FLL or .fis)", kind.name())
+            }
             Purpose::ExportFll(kind) => format!("Export the {} controller (FLL)", kind.name()),
         }
     }

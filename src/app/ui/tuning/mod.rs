@@ -45,12 +45,9 @@ pub enum DesignError {
     /// The navigator cannot drive the edited controller (a variable it feeds is missing).
     #[error(transparent)]
     Navigator(#[from] crate::nav::BindError),
-    /// An FLL file could not be read.
-    #[error("{0}")]
-    Read(#[from] std::io::Error),
-    /// An FLL file did not parse.
+    /// A controller file could not be read, did not parse, or lacks a variable.
     #[error(transparent)]
-    Fll(#[from] crate::fuzzy::FllError),
+    File(#[from] crate::nav::ControllerFileError),
 }
 
 /// Which field of the panel a key names.
@@ -180,13 +177,7 @@ impl TuningState {
 
 /// Which controllers `method` runs.
 pub fn used_by(kind: ControllerKind, method: Method) -> bool {
-    matches!(
-        (kind, method),
-        (
-            ControllerKind::Behaviour | ControllerKind::Motion,
-            Method::Proposed | Method::Paper
-        ) | (ControllerKind::VirtualTargets, Method::Baseline)
-    )
+    kind.is_used_by(method)
 }
 
 /// A controller's tab label, shared with the Tune window so both name it alike.
@@ -405,7 +396,7 @@ fn drivable(
 ) -> Result<(), DesignError> {
     let mut trial = current.clone();
     trial.set(kind, Arc::new(engine.clone()));
-    for method in Method::ALL {
+    for method in Method::EVERY {
         if used_by(kind, method) {
             crate::nav::build_navigator(method, &trial, 0)?;
         }
@@ -420,7 +411,11 @@ fn fll_files_ui(ui: &mut Ui, kind: ControllerKind) -> Option<Change> {
         if ui.button("Export FLL…").clicked() {
             asked = Some(Change::Browse(Purpose::ExportFll(kind)));
         }
-        if ui.button("Import FLL…").clicked() {
+        if ui
+            .button("Import FLL…")
+            .on_hover_text("replace this controller with an FLL or MATLAB .fis file")
+            .clicked()
+        {
             asked = Some(Change::Browse(Purpose::ImportFll(kind)));
         }
         asked
@@ -464,18 +459,18 @@ pub fn import_fll_file(
             designer.fll_path = Some(path.to_path_buf());
             Notice::info(format!("imported {}", path.display()))
         }
-        Err(e) => Notice::error(format!("cannot import {}: {e}", path.display())),
+        Err(e) => Notice::error(format!("cannot import: {e}")),
     }
 }
 
-/// Reads an FLL file and checks that the navigators can drive it before it is used.
+/// Reads an FLL or `.fis` file and checks that the navigators can drive it before it is
+/// used.
 fn import_fll(
     path: &Path,
     kind: ControllerKind,
     current: &Controllers,
 ) -> Result<Engine, DesignError> {
-    let text = std::fs::read_to_string(path)?;
-    let engine = Engine::from_fll(&text)?;
+    let engine = crate::nav::controller_files::load_controller(kind, path)?;
     drivable(kind, current, &engine)?;
     Ok(engine)
 }
