@@ -48,6 +48,15 @@ pub fn files_ui(ui: &mut Ui, document: &Document, files: &mut FilesPanel) -> Vec
             changes.push(Change::Browse(Purpose::SaveAs));
         }
     });
+    ui.checkbox(
+        &mut files.save_controllers,
+        "Save controllers with the scene",
+    )
+    .on_hover_text(
+        "on saving, each controller that is not the built-in one is written beside the \
+             scene as NAME.KIND.fll and the scene names it, so whoever opens the scene runs \
+             what it was tuned with",
+    );
     changes
 }
 
