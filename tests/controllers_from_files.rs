@@ -214,3 +214,53 @@ fn compare_and_run_need_no_checkout() {
     assert_eq!(std::fs::read_dir(&empty).expect("dir").count(), 0);
     let _ = std::fs::remove_dir_all(&empty);
 }
+
+/// docs/controllers.md lists each controller's variables as the navigators bind them: same
+/// names, order, roles, units and ranges, so the page cannot drift from the code.
+#[test]
+fn the_controllers_page_lists_every_variable_the_navigators_bind() {
+    use fuzzynav::nav::ControllerKind;
+    use fuzzynav::nav::controller_files::contract;
+    let page = include_str!("../docs/controllers.md");
+    let number = |x: f64| {
+        if x.fract() == 0.0 {
+            format!("{x:.0}")
+        } else {
+            format!("{x}")
+        }
+    };
+    for kind in ControllerKind::ALL {
+        let heading = format!("### `{}`\n", kind.name());
+        let (_, section) = page
+            .split_once(&heading)
+            .unwrap_or_else(|| panic!("no section {heading:?}"));
+        let rows: Vec<Vec<String>> = section
+            .lines()
+            .skip_while(|l| !l.starts_with('|'))
+            .take_while(|l| l.starts_with('|'))
+            .skip(2)
+            .map(|l| {
+                l.trim_matches('|')
+                    .split('|')
+                    .map(|c| c.trim().to_owned())
+                    .collect()
+            })
+            .collect();
+        let (inputs, outputs) = contract(kind);
+        let expected: Vec<Vec<String>> = inputs
+            .iter()
+            .map(|v| ("input", v))
+            .chain(outputs.iter().map(|v| ("output", v)))
+            .map(|(role, v)| {
+                vec![
+                    format!("`{}`", v.name),
+                    role.to_owned(),
+                    v.unit.to_owned(),
+                    format!("{} to {}", number(v.range.0), number(v.range.1)),
+                    v.meaning.to_owned(),
+                ]
+            })
+            .collect();
+        assert_eq!(rows, expected, "docs/controllers.md, {}", kind.name());
+    }
+}

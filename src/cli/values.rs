@@ -14,9 +14,14 @@ impl ValueEnum for Method {
 
     fn to_possible_value(&self) -> Option<PossibleValue> {
         let help = match self {
-            Method::Proposed => "fuzzy behaviour control with the virtual obstacle algorithm",
+            Method::Proposed => {
+                "fuzzy behaviour control with the virtual obstacle algorithm, plus an evidence \
+                 grid of the readings that intermediate targets are planned over (the default)"
+            }
             Method::Baseline => "the fuzzy virtual-targets method with random escape",
-            Method::Paper => "the proposed method as the paper describes it",
+            Method::Paper => {
+                "the proposed method as the paper describes it: no memory, no emergency layer"
+            }
         };
         Some(PossibleValue::new(self.name()).help(help))
     }
