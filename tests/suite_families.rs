@@ -18,7 +18,7 @@ use fuzzynav::scenario::Scenario;
 /// older families' floors date from 2026-12-15 and stay; comb sits on its floor since the
 /// sonar's directions became turned mount directions (22ee90a). The pole fields of six levels,
 /// the floor plans, the warehouses and the specks were set on 2026-12-23 with the cruise, the
-/// ESP check against memory and the recent echoes. docs/method.md has the full suite (200
+/// ESP check against memory and the recent echoes. docs/results.md has the full suite (200
 /// layouts x 2 seeds per family).
 const FLOORS: &[(Family, f64)] = &[
     (Family::Clutter, 0.95),   // measured 1.00

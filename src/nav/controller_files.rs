@@ -519,7 +519,8 @@ mod tests {
     #[test]
     fn a_misspelt_input_names_the_file_the_line_and_the_right_name() {
         let dir = temp_dir("misspelt");
-        let text = MOTION_FLL.replace("InputVariable: phi_it_deg", "InputVariable: phi_it_dg");
+        // Renamed everywhere, rules included: the engine parses, the navigator cannot bind it.
+        let text = MOTION_FLL.replace("phi_it_deg", "phi_it_dg");
         let path = write(&dir, "motion.fll", &text);
         let err = load_controller(ControllerKind::Motion, &path).expect_err("misspelt");
         let line = text
