@@ -49,6 +49,10 @@ pub enum FisCommand {
         /// Use fuzzylite-style sampling instead of exact integration.
         #[arg(long)]
         sampled: bool,
+        /// Reproduce another tool's arithmetic: `fuzzylite` samples at the declared
+        /// resolution and ignores activations below 1e-6, as fuzzylite 6 does.
+        #[arg(long, value_enum, conflicts_with = "sampled")]
+        compat: Option<Compat>,
     },
     /// Measure inferences per second of an FLL or .fis engine.
     Bench {
@@ -93,6 +97,13 @@ pub struct SurfaceArgs {
     /// The file written: `.png` draws the chart, `.csv` writes the samples.
     #[arg(short, long)]
     pub output: PathBuf,
+}
+
+/// Another tool whose arithmetic `fis eval --compat` reproduces.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Compat {
+    /// fuzzylite 6: its 1e-6 activation floor and sampled defuzzification.
+    Fuzzylite,
 }
 
 /// A controller file format.
@@ -184,8 +195,12 @@ pub fn run(args: &FisArgs) -> anyhow::Result<()> {
             fll,
             inputs,
             sampled,
+            compat,
         } => {
-            let engine = load(fll, *sampled)?;
+            let mut engine = load(fll, *sampled)?;
+            if *compat == Some(Compat::Fuzzylite) {
+                engine = engine.with_integration(crate::fuzzy::Integration::Fuzzylite);
+            }
             let file = std::fs::File::open(inputs)
                 .with_context(|| format!("reading {}", inputs.display()))?;
             eval_csv(&engine, file, std::io::stdout().lock())

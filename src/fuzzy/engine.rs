@@ -1,6 +1,7 @@
 //! The engine: immutable controller definition, allocation-free evaluation, explanation.
 
 use super::integrate::{self, ExactBuf, SampledKind};
+use super::maximum::MaxKind;
 use super::ops::{SNorm, TNorm};
 use super::program::{Literal, Program};
 use super::quadrature::{OutputSet, QuadBuf};
@@ -92,7 +93,17 @@ pub enum Integration {
     Exact,
     /// Always sample at the defuzzifier's resolution, midpoint rule, as fuzzylite 6 does.
     Sampled,
+    /// fuzzylite 6 compatibility: sampled as [`Integration::Sampled`], and a rule fires only
+    /// when its activation is at least fuzzylite's `1e-6` (below it fuzzylite counts it as
+    /// zero); an output whose rules fired but whose set is zero gives what fuzzylite's
+    /// defuzzifier gives (NaN for Centroid and Bisector) instead of the default. For
+    /// checking a controller moved over from fuzzylite row for row against its outputs.
+    Fuzzylite,
 }
+
+/// The smallest activation fuzzylite 6 fires a rule with: `Op::isGt(a, 0)` is false below
+/// `1e-6`.
+const FUZZYLITE_FLOOR: f64 = 1e-6;
 
 /// The read accessors both kinds of variable share (the fields they have in common), written
 /// once; `$lock` documents what the range lock means for the kind.
@@ -962,6 +973,12 @@ impl Engine {
         and: impl Fn(f64, f64) -> f64 + Copy,
     ) {
         let p = &self.program;
+        // Activations at or below `floor` do not fire: 0 unless fuzzylite's floor is asked for.
+        let floor = if self.integration == Integration::Fuzzylite {
+            f64::from_bits(FUZZYLITE_FLOOR.to_bits() - 1)
+        } else {
+            0.0
+        };
         for (ri, rp) in p.rules.iter().enumerate() {
             let antecedent = match &rp.chain {
                 Some(lits) => chain_value(&p.literals[lits.clone()], &s.memb, &s.nan_input, and),
@@ -975,7 +992,7 @@ impl Engine {
                 ),
             };
             let a = rp.weight * antecedent;
-            let a = if a > 0.0 { a } else { 0.0 };
+            let a = if a > floor { a } else { 0.0 };
             s.act[ri] = a;
             if a <= 0.0 {
                 continue;
@@ -1104,7 +1121,7 @@ impl Engine {
                         Defuzzifier::LargestOfMaximum { .. } => integrate::largest_of_maximum(p),
                         _ => integrate::mean_of_maximum(p),
                     }
-                } else if self.is_quadrature(o) {
+                } else if self.is_quadrature(o) || self.integration == Integration::Exact {
                     let q = &mut s.quad;
                     q.contribs.clear();
                     if agg == SNorm::Maximum {
@@ -1128,10 +1145,12 @@ impl Engine {
                         lo,
                         hi,
                     };
-                    if matches!(d, Defuzzifier::Centroid { .. }) {
-                        set.centroid(q)
-                    } else {
-                        set.bisector(q)
+                    match d {
+                        Defuzzifier::Centroid { .. } => set.centroid(q),
+                        Defuzzifier::Bisector { .. } => set.bisector(q),
+                        Defuzzifier::SmallestOfMaximum { .. } => set.maximum(q, MaxKind::Smallest),
+                        Defuzzifier::LargestOfMaximum { .. } => set.maximum(q, MaxKind::Largest),
+                        _ => set.maximum(q, MaxKind::Mean),
                     }
                 } else {
                     let kind = match d {
@@ -1142,7 +1161,7 @@ impl Engine {
                         _ => SampledKind::MeanOfMaximum,
                     };
                     let res = d.resolution().unwrap_or(1000);
-                    if agg == SNorm::Maximum {
+                    let value = if agg == SNorm::Maximum {
                         let active = &s.exact.active;
                         integrate::sampled(kind, lo, hi, res, |x| {
                             let mut mu: f64 = 0.0;
@@ -1156,6 +1175,11 @@ impl Engine {
                         integrate::sampled(kind, lo, hi, res, |x| {
                             self.per_rule_membership(o, act, x)
                         })
+                    };
+                    if self.integration == Integration::Fuzzylite {
+                        value.or_else(|| Some(integrate::sampled_of_zero(kind, lo, hi, res)))
+                    } else {
+                        value
                     }
                 }
             }
@@ -1167,6 +1191,8 @@ impl Engine {
                 }
                 (value, Outcome::Defuzzified)
             }
+            // fuzzylite writes what its defuzzifier gives, NaN included.
+            Some(value) if self.integration == Integration::Fuzzylite => (value, Outcome::EmptySet),
             _ => (v.default, Outcome::EmptySet),
         }
     }

@@ -379,3 +379,20 @@ pub(crate) fn sampled(
         }
     }
 }
+
+/// What fuzzylite 6's sampled defuzzifiers give for a set that is zero at every sample
+/// (rules fired, but not within the range): NaN for Centroid and Bisector (`0 / 0`), the first
+/// sample for SmallestOfMaximum, the last for LargestOfMaximum and the middle of the two for
+/// MeanOfMaximum (every sample ties with the maximum 0).
+pub(crate) fn sampled_of_zero(kind: SampledKind, lo: f64, hi: f64, resolution: u32) -> f64 {
+    let n = resolution.max(1);
+    let dx = (hi - lo) / f64::from(n);
+    let first = lo + 0.5 * dx;
+    let last = lo + (f64::from(n - 1) + 0.5) * dx;
+    match kind {
+        SampledKind::Centroid | SampledKind::Bisector => f64::NAN,
+        SampledKind::SmallestOfMaximum => first,
+        SampledKind::LargestOfMaximum => last,
+        SampledKind::MeanOfMaximum => 0.5 * (first + last),
+    }
+}

@@ -13,6 +13,7 @@ mod fis;
 mod fll;
 mod hedge;
 mod integrate;
+mod maximum;
 mod ops;
 mod program;
 mod quadrature;

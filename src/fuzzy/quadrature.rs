@@ -82,7 +82,10 @@ pub(crate) struct Leaf {
 pub(crate) struct QuadBuf {
     /// `(term index, degree)` of each contribution, in aggregation order; set by the caller.
     pub contribs: Vec<(usize, f64)>,
-    knots: Vec<f64>,
+    /// The knots of the last [`OutputSet::collect_knots`].
+    pub(crate) knots: Vec<f64>,
+    /// Candidate stretches `(start, end, value)` of the maximum search (`maximum.rs`).
+    pub(crate) stretches: Vec<(f64, f64, f64)>,
     term_knots: Vec<f64>,
     live: Vec<usize>,
     bounds: Vec<f64>,
@@ -97,6 +100,7 @@ impl QuadBuf {
         QuadBuf {
             contribs: Vec::with_capacity(contribs),
             knots: Vec::with_capacity(knots),
+            stretches: Vec::with_capacity(2 * knots),
             term_knots: Vec::with_capacity(knots),
             live: Vec::with_capacity(contribs),
             bounds: Vec::with_capacity(contribs),
@@ -486,12 +490,12 @@ impl OutputSet<'_> {
         })
     }
 
-    /// Integrates the set over the range into `buf.leaves`; returns the total area and first
-    /// moment about the range's middle.
-    fn integrate(&self, buf: &mut QuadBuf) -> (f64, f64) {
+    /// Collects into `buf.knots` (sorted, without duplicates) the range's ends, every
+    /// contribution's knots and the points where a term crosses the level at which the
+    /// implication bends it: between two of them every contribution is smooth.
+    pub(crate) fn collect_knots(&self, buf: &mut QuadBuf) {
         let (lo, hi) = (self.lo, self.hi);
         buf.knots.clear();
-        buf.leaves.clear();
         buf.knots.push(lo);
         buf.knots.push(hi);
         for &(t, h) in &buf.contribs {
@@ -520,6 +524,14 @@ impl OutputSet<'_> {
         }
         buf.knots.sort_unstable_by(f64::total_cmp);
         buf.knots.dedup();
+    }
+
+    /// Integrates the set over the range into `buf.leaves`; returns the total area and first
+    /// moment about the range's middle.
+    fn integrate(&self, buf: &mut QuadBuf) -> (f64, f64) {
+        let (lo, hi) = (self.lo, self.hi);
+        buf.leaves.clear();
+        self.collect_knots(buf);
         for k in 0..buf.knots.len() - 1 {
             let (u, v) = (buf.knots[k], buf.knots[k + 1]);
             self.piece(buf, u, v, 0);

@@ -13,6 +13,7 @@ mod knots;
 pub(crate) use knots::root;
 mod membership;
 mod piecewise;
+mod slope;
 mod validate;
 
 pub use geometry::TAIL_LEVEL;
