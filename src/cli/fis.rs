@@ -327,6 +327,69 @@ fn surface(args: &SurfaceArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// Rows `fis eval` reads before evaluating them in parallel.
+const EVAL_BLOCK: usize = 4096;
+
+/// Rows evaluated per parallel task (one scratch each).
+const EVAL_TASK: usize = 256;
+
+/// Evaluates the rows `xs` (engine input order, one row after the other) into `ys` (engine
+/// output order), in parallel over chunks of rows; the same values as one row at a time.
+fn evaluate_rows(engine: &Engine, xs: &[f64], ys: &mut [f64]) {
+    use rayon::prelude::*;
+    let (n_in, n_out) = (engine.inputs().len(), engine.outputs().len());
+    if n_out == 0 {
+        return;
+    }
+    ys.par_chunks_mut(EVAL_TASK * n_out)
+        .enumerate()
+        .for_each(|(task, y)| {
+            let mut scratch = engine.scratch();
+            for (k, out) in y.chunks_mut(n_out).enumerate() {
+                let r = task * EVAL_TASK + k;
+                engine.evaluate(&xs[r * n_in..(r + 1) * n_in], out, &mut scratch);
+            }
+        });
+}
+
+/// Reads CSV row `row` (0-based, after the header) into the end of `xs` in engine input
+/// order (missing inputs NaN); `false` at the end of the file.
+fn read_row<R: std::io::Read>(
+    rdr: &mut csv::Reader<R>,
+    rec: &mut csv::StringRecord,
+    map: &[usize],
+    row: usize,
+    n_in: usize,
+    xs: &mut Vec<f64>,
+) -> anyhow::Result<bool> {
+    if !rdr
+        .read_record(rec)
+        .with_context(|| format!("CSV row {}", row + 2))?
+    {
+        return Ok(false);
+    }
+    let start = xs.len();
+    xs.resize(start + n_in, f64::NAN);
+    for (col, field) in rec.iter().enumerate() {
+        let Some(&i) = map.get(col) else {
+            xs.truncate(start);
+            bail!("CSV row {}: more fields than header columns", row + 2)
+        };
+        match field.trim().parse::<f64>() {
+            Ok(v) => xs[start + i] = v,
+            Err(e) => {
+                xs.truncate(start);
+                return Err(anyhow::Error::from(e).context(format!(
+                    "CSV row {}: '{}' is not a number",
+                    row + 2,
+                    field
+                )));
+            }
+        }
+    }
+    Ok(true)
+}
+
 /// Evaluates `engine` on a CSV (header of input names, any order; missing inputs are NaN)
 /// and writes a CSV of outputs (header of output names, Rust `{}` floats). Separate from
 /// `run` so it can be tested and reused.
@@ -350,36 +413,51 @@ pub fn eval_csv(
     let mut out = std::io::BufWriter::with_capacity(1 << 16, out);
     let names: Vec<&str> = engine.outputs().iter().map(|o| o.name()).collect();
     writeln!(out, "{}", names.join(","))?;
-    let mut x = vec![f64::NAN; engine.inputs().len()];
-    let mut y = vec![f64::NAN; engine.outputs().len()];
-    let mut scratch = engine.scratch();
+    let (n_in, n_out) = (engine.inputs().len(), engine.outputs().len());
+    // Rows are read and parsed in order, a block at a time; the block's rows are evaluated in
+    // parallel (each row is independent; one scratch per task) and written in input order.
+    let mut xs: Vec<f64> = Vec::with_capacity(EVAL_BLOCK * n_in);
+    let mut ys: Vec<f64> = vec![f64::NAN; EVAL_BLOCK * n_out];
     let mut rec = csv::StringRecord::new();
     let mut row = 0;
-    // One record buffer reused for every row.
-    while rdr
-        .read_record(&mut rec)
-        .with_context(|| format!("CSV row {}", row + 2))?
-    {
-        x.iter_mut().for_each(|v| *v = f64::NAN);
-        for (col, field) in rec.iter().enumerate() {
-            let Some(&i) = map.get(col) else {
-                bail!("CSV row {}: more fields than header columns", row + 2)
-            };
-            x[i] = field
-                .trim()
-                .parse::<f64>()
-                .with_context(|| format!("CSV row {}: '{}' is not a number", row + 2, field))?;
-        }
-        engine.evaluate(&x, &mut y, &mut scratch);
-        // Written cell by cell into the buffered writer: no string per row.
-        for (k, v) in y.iter().enumerate() {
-            if k > 0 {
-                out.write_all(b",")?;
+    let mut done = false;
+    while !done {
+        xs.clear();
+        let mut rows_in_block = 0;
+        // One record buffer reused for every row; a bad row still lets the rows before it
+        // through, as when rows were written one by one.
+        let mut failed = None;
+        while rows_in_block < EVAL_BLOCK {
+            match read_row(&mut rdr, &mut rec, &map, row, n_in, &mut xs) {
+                Ok(true) => {
+                    rows_in_block += 1;
+                    row += 1;
+                }
+                Ok(false) => {
+                    done = true;
+                    break;
+                }
+                Err(e) => {
+                    failed = Some(e);
+                    break;
+                }
             }
-            write!(out, "{v}")?;
         }
-        out.write_all(b"\n")?;
-        row += 1;
+        evaluate_rows(engine, &xs, &mut ys[..rows_in_block * n_out]);
+        // Written cell by cell into the buffered writer: no string per row.
+        for y in ys[..rows_in_block * n_out].chunks(n_out.max(1)) {
+            for (k, v) in y.iter().enumerate() {
+                if k > 0 {
+                    out.write_all(b",")?;
+                }
+                write!(out, "{v}")?;
+            }
+            out.write_all(b"\n")?;
+        }
+        if let Some(e) = failed {
+            out.flush()?;
+            return Err(e);
+        }
     }
     out.flush()?;
     Ok(())

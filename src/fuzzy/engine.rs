@@ -912,7 +912,15 @@ impl Engine {
             contribs = contribs.max(c);
             knots = knots.max(2 + c * per_term);
         }
-        QuadBuf::with_capacity(contribs, knots)
+        let maximum_based = self.outputs.iter().any(|v| {
+            matches!(
+                v.defuzzifier,
+                Defuzzifier::MeanOfMaximum { .. }
+                    | Defuzzifier::SmallestOfMaximum { .. }
+                    | Defuzzifier::LargestOfMaximum { .. }
+            )
+        });
+        QuadBuf::with_capacity(contribs, knots, maximum_based)
     }
 
     fn fit(&self, s: &mut Scratch) {

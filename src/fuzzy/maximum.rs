@@ -28,6 +28,10 @@ use super::terms::root;
 /// Scan intervals per piece between knots.
 const SCAN: usize = 16;
 
+/// The most candidates one piece and its left knot add (one per scan interval, two limits
+/// at its ends, the knot): what the buffers are sized for, so that a search allocates nothing.
+pub(crate) const CANDIDATES_PER_PIECE: usize = SCAN + 3;
+
 /// fuzzylite's tolerance inside the drastic and nilpotent norms (`ops.rs`).
 const MACHEPS: f64 = 1e-6;
 
@@ -313,11 +317,11 @@ impl OutputSet<'_> {
         self.collect_knots(buf);
         let mut cands = std::mem::take(&mut buf.stretches);
         cands.clear();
+        let mut piece = std::mem::take(&mut buf.piece_stretches);
         let contribs = &buf.contribs;
         let knots = &buf.knots;
         // The last scan point of the piece left of the current knot.
         let mut left: Option<(f64, f64, f64)> = None;
-        let mut piece = Vec::with_capacity(SCAN);
         for k in 0..knots.len() {
             let u = knots[k];
             piece.clear();
@@ -363,6 +367,7 @@ impl OutputSet<'_> {
             None
         };
         buf.stretches = cands;
+        buf.piece_stretches = piece;
         result
     }
 }

@@ -26,6 +26,10 @@ use super::terms::{Shape, Term, root};
 /// the output range (see the module comment).
 pub(crate) const REL_TOL: f64 = 1e-11;
 
+/// Outputs with at most this many terms share membership evaluations between the rules
+/// that conclude the same term (`OutputSet::value`).
+const MEMO_TERMS: usize = 16;
+
 /// Deepest bisection of one piece (widths down to `range * 2^-50`).
 const MAX_DEPTH: u8 = 50;
 
@@ -84,8 +88,10 @@ pub(crate) struct QuadBuf {
     pub contribs: Vec<(usize, f64)>,
     /// The knots of the last [`OutputSet::collect_knots`].
     pub(crate) knots: Vec<f64>,
-    /// Candidate stretches `(start, end, value)` of the maximum search (`maximum.rs`).
+    /// Candidate stretches `(start, end, value)` of the maximum search (`maximum.rs`), and
+    /// those of the piece being scanned.
     pub(crate) stretches: Vec<(f64, f64, f64)>,
+    pub(crate) piece_stretches: Vec<(f64, f64, f64)>,
     term_knots: Vec<f64>,
     live: Vec<usize>,
     bounds: Vec<f64>,
@@ -95,12 +101,19 @@ pub(crate) struct QuadBuf {
 
 impl QuadBuf {
     /// Buffers that hold `contribs` contributions, `knots` knots and the usual number of
-    /// pieces without growing (only pathological sets that need thousands of pieces grow them).
-    pub(crate) fn with_capacity(contribs: usize, knots: usize) -> QuadBuf {
+    /// pieces without growing (only pathological sets that need thousands of pieces grow them),
+    /// and, for `maximum_based` outputs, the candidates of the maximum search.
+    pub(crate) fn with_capacity(contribs: usize, knots: usize, maximum_based: bool) -> QuadBuf {
+        let per_piece = if maximum_based {
+            super::maximum::CANDIDATES_PER_PIECE
+        } else {
+            0
+        };
         QuadBuf {
             contribs: Vec::with_capacity(contribs),
             knots: Vec::with_capacity(knots),
-            stretches: Vec::with_capacity(2 * knots),
+            stretches: Vec::with_capacity(per_piece * knots),
+            piece_stretches: Vec::with_capacity(per_piece),
             term_knots: Vec::with_capacity(knots),
             live: Vec::with_capacity(contribs),
             bounds: Vec::with_capacity(contribs),
@@ -151,8 +164,23 @@ impl OutputSet<'_> {
         let mut best = usize::MAX;
         let mut top = f64::NEG_INFINITY;
         let mut sum = 0.0;
+        // Several rules concluding the same term (per-rule aggregation) share one membership
+        // evaluation per point: the same numbers, computed once.
+        let mut memo = [f64::NAN; MEMO_TERMS];
+        let memoize = self.aggregation != SNorm::Maximum && self.terms.len() <= MEMO_TERMS;
         for &j in live {
-            let c = self.contribution(contribs[j], x);
+            let (t, h) = contribs[j];
+            let c = if memoize {
+                let m = if memo[t].is_nan() {
+                    memo[t] = self.terms[t].shape.membership(x);
+                    memo[t]
+                } else {
+                    memo[t]
+                };
+                self.implication.compute(m, h)
+            } else {
+                self.contribution(contribs[j], x)
+            };
             if self.aggregation == SNorm::Maximum {
                 if c > top {
                     top = c;
@@ -220,6 +248,13 @@ impl OutputSet<'_> {
         let h = 0.5 * (v - u);
         let xm = self.mid();
         let track = (self.aggregation == SNorm::Maximum && live.len() > 1) || self.saturates();
+        // Between knots every contribution is analytic; so is their aggregation when it has
+        // no kink of its own (one contribution, or a smooth S-norm).
+        let smooth = live.len() == 1
+            || matches!(
+                self.aggregation,
+                SNorm::AlgebraicSum | SNorm::EinsteinSum | SNorm::HamacherSum | SNorm::UnboundedSum
+            );
         let mut fx = [0.0; 15];
         let mut xs = [0.0; 15];
         let mut change = None;
@@ -289,9 +324,26 @@ impl OutputSet<'_> {
                 rg += weight_g(k) * y;
                 rabs += weight_k(k) * y.abs();
             }
-            // |K15 - G7|, not QUADPACK's (200 |K15 - G7| / resasc)^1.5 scaling: that scaling
-            // assumes a smooth integrand and would hide a kink the node scan missed.
-            let err = ((rk - rg) * h).abs().max(50.0 * f64::EPSILON * rabs * h);
+            let diff = ((rk - rg) * h).abs();
+            // |K15 - G7| where a kink may hide between the nodes; QUADPACK's
+            // `resasc min(1, (200 |K15 - G7| / resasc)^1.5)` where the integrand is known to
+            // be analytic on the piece (that scaling assumes it, and would hide a missed kink).
+            let err = if smooth {
+                let mean = 0.5 * rk;
+                let resasc = (0..15)
+                    .map(|k| weight_k(k) * (g(k) - mean).abs())
+                    .sum::<f64>()
+                    * h;
+                if resasc > 0.0 && diff > 0.0 {
+                    let r = 200.0 * diff / resasc;
+                    resasc * (r * r.sqrt()).min(1.0)
+                } else {
+                    diff
+                }
+            } else {
+                diff
+            };
+            let err = err.max(50.0 * f64::EPSILON * rabs * h);
             *s = [rk * h, err, 0.0, 0.0];
         }
         (
@@ -461,12 +513,60 @@ impl OutputSet<'_> {
     }
 
     /// Closed-form area and moment of one contribution on `[u, v]` where one exists:
-    /// a clipped (constant) or scaled Gaussian.
+    /// a clipped term (a constant: between knots a term that is monotone there is above its
+    /// clip level everywhere or nowhere), a clipped or scaled piecewise-linear term (linear
+    /// between knots) or a scaled Gaussian.
     fn closed_form(&self, (t, h): (usize, f64), u: f64, v: f64, depth: u8) -> Option<Leaf> {
-        let Shape::Gaussian { mean, sigma } = self.terms[t].shape else {
+        let leaf = |(area, moment): (f64, f64)| Leaf {
+            u,
+            v,
+            area,
+            moment,
+            err_area: 0.0,
+            err_moment: 0.0,
+            depth,
+        };
+        let shape = &self.terms[t].shape;
+        let xm = self.mid();
+        let w = v - u;
+        let clipped = self.implication == TNorm::Minimum
+            && shape.monotone_between_knots()
+            && shape.membership(0.5 * (u + v)) >= h;
+        if clipped {
+            let area = h * w;
+            return Some(leaf((area, area * (0.5 * (u + v) - xm))));
+        }
+        let scale = match self.implication {
+            TNorm::Minimum => 1.0,
+            TNorm::AlgebraicProduct => h,
+            _ => return None,
+        };
+        let linear = matches!(
+            shape,
+            Shape::Triangle { .. }
+                | Shape::Trapezoid { .. }
+                | Shape::Rectangle { .. }
+                | Shape::Ramp { .. }
+                | Shape::Binary { .. }
+                | Shape::Discrete { .. }
+        );
+        if linear {
+            // The line through two inner points (a jump at a knot is no part of the piece).
+            let (p, q) = (u + 0.25 * w, v - 0.25 * w);
+            let (yp, yq) = (shape.membership(p), shape.membership(q));
+            let slope = (yq - yp) / (q - p);
+            let (ya, yb) = (
+                scale * (yp - slope * (p - u)),
+                scale * (yq + slope * (v - q)),
+            );
+            let area = 0.5 * (ya + yb) * w;
+            let (a, b) = (u - xm, v - xm);
+            let moment = w / 6.0 * (ya * (2.0 * a + b) + yb * (a + 2.0 * b));
+            return Some(leaf((area, moment)));
+        }
+        let Shape::Gaussian { mean, sigma } = *shape else {
             return None;
         };
-        let xm = self.mid();
         let (area, moment) = match self.implication {
             TNorm::Minimum => {
                 if self.terms[t].shape.membership(0.5 * (u + v)) >= h {
@@ -479,15 +579,7 @@ impl OutputSet<'_> {
             TNorm::AlgebraicProduct => gauss_piece(h, mean, sigma, u, v, xm),
             _ => return None,
         };
-        Some(Leaf {
-            u,
-            v,
-            area,
-            moment,
-            err_area: 0.0,
-            err_moment: 0.0,
-            depth,
-        })
+        Some(leaf((area, moment)))
     }
 
     /// Collects into `buf.knots` (sorted, without duplicates) the range's ends, every

@@ -141,6 +141,7 @@ impl Shape {
     /// `knots` are this shape's sorted knots on the range (from [`Shape::knots`], with `lo`
     /// and `hi`). Closed form for the Gaussian; a bracketing root search on each monotone
     /// piece otherwise (16 sub-pieces for the shapes that are not monotone between knots).
+    /// Closed forms also for the Bell, Sigmoid and Cosine.
     pub(crate) fn crossings(&self, level: f64, knots: &[f64], out: &mut Vec<f64>) {
         if !(level > 0.0 && level < 1.0) {
             return;
@@ -148,9 +149,32 @@ impl Shape {
         let (Some(&lo), Some(&hi)) = (knots.first(), knots.last()) else {
             return;
         };
-        if let Shape::Gaussian { mean, sigma } = *self {
-            let r = sigma * (-2.0 * level.ln()).sqrt();
-            for x in [mean - r, mean + r] {
+        // Closed forms where the membership inverts simply; a root search otherwise.
+        let closed: Option<[f64; 2]> = match *self {
+            Shape::Gaussian { mean, sigma } => {
+                let r = sigma * (-2.0 * level.ln()).sqrt();
+                Some([mean - r, mean + r])
+            }
+            Shape::Bell {
+                center,
+                width,
+                slope,
+            } => {
+                let r = width.abs() * (1.0 / level - 1.0).powf(0.5 / slope);
+                Some([center - r, center + r])
+            }
+            Shape::Sigmoid { inflection, slope } => {
+                let x = inflection - (1.0 / level - 1.0).ln() / slope;
+                Some([x, f64::NAN])
+            }
+            Shape::Cosine { center, width } => {
+                let r = (2.0 * level - 1.0).acos() * width / (2.0 * std::f64::consts::PI);
+                Some([center - r, center + r])
+            }
+            _ => None,
+        };
+        if let Some(xs) = closed {
+            for x in xs {
                 if x > lo && x < hi {
                     out.push(x);
                 }

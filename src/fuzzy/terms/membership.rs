@@ -102,7 +102,19 @@ impl Shape {
                 center,
                 width,
                 slope,
-            } => 1.0 / (1.0 + ((x - center) / width).abs().powf(2.0 * slope)),
+            } => {
+                let u = ((x - center) / width).abs();
+                let e = 2.0 * slope;
+                // Integer exponents (the usual slopes) by multiplication: within an ulp or two
+                // of `powf`, several times cheaper.
+                let n = e as i32;
+                let p = if (1..=16).contains(&n) && f64::from(n) == e {
+                    u.powi(n)
+                } else {
+                    u.powf(e)
+                };
+                1.0 / (1.0 + p)
+            }
             Shape::Binary { start, direction } => {
                 if (direction > start && x >= start) || (direction < start && x <= start) {
                     1.0
