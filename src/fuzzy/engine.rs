@@ -11,7 +11,7 @@ use super::terms::{Segment, Shape, Term, segments};
 /// How an output's aggregated set is turned into a number.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Defuzzifier {
-    /// Centre of area. `resolution` is only used in sampled mode (or for Gaussian terms).
+    /// Centre of area. `resolution` is only used when sampling (sampled or fuzzylite mode).
     Centroid {
         /// Number of midpoint samples in sampled mode.
         resolution: u32,
@@ -88,7 +88,7 @@ pub enum Integration {
     /// Exact integration (default): closed form for piecewise-linear terms under max
     /// aggregation, closed forms and adaptive Gauss–Kronrod quadrature (error below 1e-11 of
     /// the range) for centroid and bisector of every other output; the maximum-based
-    /// defuzzifiers of curved or non-max outputs are sampled at their resolution.
+    /// defuzzifiers of every other output by the derivative search of `maximum.rs`.
     #[default]
     Exact,
     /// Always sample at the defuzzifier's resolution, midpoint rule, as fuzzylite 6 does.

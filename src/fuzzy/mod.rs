@@ -5,7 +5,10 @@
 //! reusable [`Scratch`] and allocates nothing; [`Engine::explain`] exposes memberships, rule
 //! activations and the aggregated output set for plotting. Centroid, bisector and mean of
 //! maximum are integrated exactly for piecewise-linear terms; centroid and bisector of curved
-//! sets by closed forms and adaptive Gauss–Kronrod quadrature (`quadrature.rs`). See `docs/fuzzy-engine.md`.
+//! sets by closed forms and adaptive Gauss–Kronrod quadrature (`quadrature.rs`); smallest,
+//! mean and largest of maximum of any set by a derivative search (`maximum.rs`).
+//! `Integration::Fuzzylite` reproduces fuzzylite 6's arithmetic instead. See
+//! `docs/fuzzy-engine.md`.
 
 mod edit;
 mod engine;

@@ -624,9 +624,30 @@ impl OutputSet<'_> {
         let (lo, hi) = (self.lo, self.hi);
         buf.leaves.clear();
         self.collect_knots(buf);
+        // Under a sum of several contributions, a piece wider than an eighth of the range
+        // nearly always needs bisecting: it starts in parts of at most that width (the same
+        // rule on each, without first integrating the whole piece once for nothing).
+        let widest = if self.aggregation != SNorm::Maximum && buf.contribs.len() > 1 {
+            (hi - lo) / 8.0
+        } else {
+            f64::INFINITY
+        };
         for k in 0..buf.knots.len() - 1 {
             let (u, v) = (buf.knots[k], buf.knots[k + 1]);
-            self.piece(buf, u, v, 0);
+            let parts = ((v - u) / widest).ceil().clamp(1.0, 8.0);
+            if parts > 1.0 {
+                for i in 0..parts as usize {
+                    let a = u + (v - u) * (i as f64 / parts);
+                    let b = if i + 1 == parts as usize {
+                        v
+                    } else {
+                        u + (v - u) * ((i + 1) as f64 / parts)
+                    };
+                    self.piece(buf, a, b, 1);
+                }
+            } else {
+                self.piece(buf, u, v, 0);
+            }
         }
         let area0: f64 = buf.leaves.iter().map(|l| l.area).sum();
         if !(area0 > 0.0 && area0.is_finite()) {
