@@ -118,39 +118,18 @@ pub enum Format {
 impl Format {
     /// The format a path names by its extension, if it does.
     fn of_path(path: &std::path::Path) -> Option<Format> {
-        match path.extension()?.to_str()?.to_ascii_lowercase().as_str() {
-            "fis" => Some(Format::Fis),
-            "fll" => Some(Format::Fll),
-            _ => None,
-        }
-    }
-
-    /// The format of a file: its extension, else its first meaningful line (`[System]`
-    /// starts a .fis file).
-    fn detect(path: &std::path::Path, text: &str) -> Format {
-        Format::of_path(path).unwrap_or_else(|| {
-            let first = text
-                .lines()
-                .map(str::trim)
-                .find(|l| !l.is_empty() && !l.starts_with('#') && !l.starts_with('%'));
-            if first.is_some_and(|l| l.starts_with('[')) {
-                Format::Fis
-            } else {
-                Format::Fll
-            }
+        use crate::nav::controller_files::ControllerFormat;
+        ControllerFormat::of_path(path).map(|format| match format {
+            ControllerFormat::Fll => Format::Fll,
+            ControllerFormat::Fis => Format::Fis,
         })
     }
 }
 
-/// Imports an FLL or .fis file, whichever it is.
+/// Imports an FLL or .fis file, whichever it is (by extension, else by content); errors name
+/// the file and the line.
 pub fn import(path: &std::path::Path) -> anyhow::Result<Engine> {
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
-    let imported = match Format::detect(path, &text) {
-        Format::Fll => Engine::from_fll(&text).map_err(anyhow::Error::from),
-        Format::Fis => Engine::from_fis(&text).map_err(anyhow::Error::from),
-    };
-    imported.with_context(|| format!("importing {}", path.display()))
+    Ok(crate::nav::controller_files::read_engine(path)?)
 }
 
 fn load(path: &std::path::Path, sampled: bool) -> anyhow::Result<Engine> {
