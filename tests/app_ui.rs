@@ -979,3 +979,34 @@ fn a_finished_tuning_compares_and_applies_to_the_controller() {
     );
     assert_eq!(app.view.tuner.status.as_deref(), Some("applied"));
 }
+
+#[test]
+fn f_makes_the_camera_follow_the_robot_and_a_pan_stops_it() {
+    let mut harness = harness(app());
+    harness.run_steps(3);
+    let fitted = harness.state().view.camera;
+    harness.key_press(egui::Key::F);
+    harness.get_by_label("Play").click();
+    harness.run_steps(40);
+    let state = harness.state();
+    assert!(state.view.follow_robot);
+    let robot = state.session.runner.primary.sim.robot().pose.position;
+    let camera = state.view.camera;
+    assert!(
+        camera.center_in_world.distance(robot) < 1e-9,
+        "{camera:?} {robot}"
+    );
+    assert!(
+        robot.distance(fitted.center_in_world) > 0.05,
+        "the robot moved"
+    );
+    // At least as close as before, and never wider than the follow span.
+    assert!(camera.pixels_per_metre >= fitted.pixels_per_metre);
+    assert!(
+        camera.viewport_size.x / camera.pixels_per_metre
+            <= fuzzynav::app::view::FOLLOW_SPAN_M + 1e-9
+    );
+    harness.key_press(egui::Key::F);
+    harness.run_steps(2);
+    assert!(!harness.state().view.follow_robot);
+}

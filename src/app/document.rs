@@ -112,6 +112,7 @@ impl Document {
                 .is_some_and(|e| e.eq_ignore_ascii_case("yaml") || e.eq_ignore_ascii_case("yml")))
             .then_some(0.05),
             unknown_occupied: false,
+            drop_specks: false,
         };
         let clearance = crate::scenario::RobotSpec::default().body_radius * 2.0;
         let imported = OccupancyMap::load(path, options).and_then(|map| {

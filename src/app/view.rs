@@ -77,6 +77,9 @@ pub struct Dialogs {
     pub pending: Option<PendingAction>,
 }
 
+/// How many metres across the scene shows at most when following the robot starts.
+pub const FOLLOW_SPAN_M: f64 = 12.0;
+
 /// Everything about the window that is neither the document nor the runs.
 pub struct View {
     /// The view of the central area, in egui points.
@@ -84,6 +87,10 @@ pub struct View {
     /// While set, the camera keeps the whole arena in view (after opening a file, or the Fit
     /// button); panning or zooming clears it.
     pub fit_requested: bool,
+    /// While set, the camera keeps the robot at the centre of the scene (key `F`, or the
+    /// follow toggle), at the zoom the user picks: on a map of tens of metres the robot is
+    /// otherwise a few pixels. Panning clears it.
+    pub follow_robot: bool,
     /// Whether the fuzzy designer (right panel) is shown.
     pub show_tuning: bool,
     /// Whether the telemetry panel is shown.
@@ -131,6 +138,7 @@ impl View {
                 crate::sim::DVec2::ZERO,
             ),
             fit_requested: true,
+            follow_robot: false,
             show_tuning: true,
             show_telemetry: true,
             notice: None,
@@ -148,6 +156,26 @@ impl View {
             lean_plots: false,
             space_pan_used: false,
             quit_confirmed: false,
+        }
+    }
+
+    /// Turns following the robot on or off. Turned on over a view wider than
+    /// [`FOLLOW_SPAN_M`], it zooms in to that span, so the robot is large enough to watch.
+    pub fn toggle_follow(&mut self) {
+        self.follow_robot = !self.follow_robot;
+        if self.follow_robot {
+            self.fit_requested = false;
+            let camera = &mut self.camera;
+            let shown = camera.viewport_size.x / camera.pixels_per_metre;
+            if camera.viewport_size.x > 1.0 && shown > FOLLOW_SPAN_M {
+                *camera = crate::render::Camera {
+                    pixels_per_metre: camera.viewport_size.x / FOLLOW_SPAN_M,
+                    ..*camera
+                };
+            }
+            self.inform("following the robot (F or a pan stops)");
+        } else {
+            self.inform("camera free (F follows the robot)");
         }
     }
 

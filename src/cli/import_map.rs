@@ -37,6 +37,10 @@ pub struct ImportMapArgs {
     /// obstacles; by default they are free.
     #[arg(long)]
     pub unknown_occupied: bool,
+    /// Leave out specks (occupied regions that fit in a 0.15 m square) instead of keeping
+    /// them as small circles: only for maps whose specks are known to be scan noise.
+    #[arg(long)]
+    pub drop_specks: bool,
     /// Where to write the scenario (RON).
     #[arg(short = 'o', long = "output", value_name = "FILE.ron")]
     pub output: PathBuf,
@@ -77,6 +81,7 @@ pub fn run(args: &ImportMapArgs) -> anyhow::Result<()> {
     let options = MapOptions {
         resolution_m: args.resolution,
         unknown_occupied: args.unknown_occupied,
+        drop_specks: args.drop_specks,
     };
     let (start, target) = match (args.start, args.target) {
         (Some(start), Some(target)) => (start, target),

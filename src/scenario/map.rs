@@ -1,7 +1,8 @@
 //! Real maps as scenarios: a ROS `map_server` map (an occupancy image, PGM or PNG, and a YAML
 //! file with `image`, `resolution`, `origin`, `occupied_thresh`, `free_thresh`, `negate`) read
-//! into an [`OccupancyMap`], whose occupied cells are merged into a few axis-aligned rectangles
-//! so that the world's BVH holds tens of shapes instead of thousands of cells.
+//! into an [`OccupancyMap`], whose occupied regions are traced into outlines (polygons,
+//! rectangles, circles for specks; [`super::outline`]) so that a wall is one shape an editor
+//! can select and the world's BVH holds tens of shapes instead of thousands of cells.
 //!
 //! Conventions of `map_server`, kept here: the image's top row is the map's highest y; `origin`
 //! is the world pose of the lower-left pixel's lower-left corner; a pixel's occupancy is
@@ -18,6 +19,7 @@ use serde::Deserialize;
 
 use super::error::Diagnostic;
 use super::locate::LineCol;
+use super::outline::{Outline, TraceOptions, trace};
 use super::spec::{ArenaSpec, Coord, ObstacleSpec, PointSpec, StartSpec};
 use super::{RobotSpec, Scenario, ScenarioError};
 
@@ -103,6 +105,9 @@ pub struct MapOptions {
     pub resolution_m: Option<f64>,
     /// Count unknown cells as obstacles (by default they are free).
     pub unknown_occupied: bool,
+    /// Leave out specks (regions that fit in a [`super::outline::SPECK_M`] square) instead of
+    /// keeping them as small circles.
+    pub drop_specks: bool,
 }
 
 /// An occupancy grid in world units, row 0 at the bottom (lowest y).
@@ -118,20 +123,6 @@ pub struct OccupancyMap {
     pub origin: DVec2,
     /// `width × height` flags, row-major from the bottom row.
     pub occupied: Vec<bool>,
-}
-
-/// A block of cells: columns `column..column + columns`, rows `row..row + rows` (row 0 at the
-/// bottom).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct CellRect {
-    /// First column (from the left).
-    pub column: usize,
-    /// First row (from the bottom).
-    pub row: usize,
-    /// Width in cells.
-    pub columns: usize,
-    /// Height in cells.
-    pub rows: usize,
 }
 
 /// Rounds to micrometres, so that `0.05 × 3` is written as `0.15` in the scenario file.
@@ -300,51 +291,6 @@ impl OccupancyMap {
         self.origin + DVec2::new(column as f64, row as f64) * self.resolution_m
     }
 
-    /// The occupied cells merged into rectangles: each unclaimed occupied cell, bottom row
-    /// first, starts a rectangle that grows right as far as the row allows, then up while the
-    /// whole span above is occupied and unclaimed. Every occupied cell lies in exactly one
-    /// rectangle; walls and blocks of a floor plan come out as one rectangle each.
-    pub fn rectangles(&self) -> Vec<CellRect> {
-        let mut claimed = vec![false; self.occupied.len()];
-        let free_at = |claimed: &[bool], column: usize, row: usize| {
-            let index = row * self.width + column;
-            self.occupied[index] && !claimed[index]
-        };
-        let mut rects = Vec::new();
-        for row in 0..self.height {
-            let mut column = 0;
-            while column < self.width {
-                if !free_at(&claimed, column, row) {
-                    column += 1;
-                    continue;
-                }
-                let mut columns = 1;
-                while column + columns < self.width && free_at(&claimed, column + columns, row) {
-                    columns += 1;
-                }
-                let mut rows = 1;
-                while row + rows < self.height
-                    && (column..column + columns).all(|c| free_at(&claimed, c, row + rows))
-                {
-                    rows += 1;
-                }
-                for r in row..row + rows {
-                    for c in column..column + columns {
-                        claimed[r * self.width + c] = true;
-                    }
-                }
-                rects.push(CellRect {
-                    column,
-                    row,
-                    columns,
-                    rows,
-                });
-                column += columns;
-            }
-        }
-        rects
-    }
-
     /// The arena of the map: its bounding rectangle, walls one cell thick.
     pub fn arena(&self) -> ArenaSpec {
         let min = self.origin;
@@ -356,26 +302,46 @@ impl OccupancyMap {
         }
     }
 
-    /// The merged rectangles as scenario obstacles (world metres, rounded to micrometres).
-    pub fn obstacles(&self) -> Vec<ObstacleSpec> {
-        self.rectangles()
+    /// The occupied cells traced into outlines ([`super::outline`]) as scenario obstacles
+    /// (world metres, rounded to micrometres): polygons, rectangles, and circles for specks
+    /// unless `drop_specks`.
+    pub fn obstacles(&self, drop_specks: bool) -> Vec<ObstacleSpec> {
+        let options = TraceOptions {
+            resolution_m: self.resolution_m,
+            origin: self.origin,
+            drop_specks,
+        };
+        trace(self.width, self.height, &self.occupied, options)
             .into_iter()
-            .map(|r| {
-                let min = self.corner(r.column, r.row);
-                let max = self.corner(r.column + r.columns, r.row + r.rows);
-                ObstacleSpec::Rectangle {
+            .map(|outline| match outline {
+                Outline::Rectangle { min, max } => ObstacleSpec::Rectangle {
                     name: String::new(),
-                    min: Coord(micro(min.x), micro(min.y)),
-                    max: Coord(micro(max.x), micro(max.y)),
+                    min: Coord(min.x, min.y),
+                    max: Coord(max.x, max.y),
                     angle_deg: 0.0,
-                }
+                },
+                Outline::Circle { center, radius } => ObstacleSpec::Circle {
+                    name: String::new(),
+                    center: Coord(center.x, center.y),
+                    radius,
+                },
+                Outline::Polygon { vertices } => ObstacleSpec::Polygon {
+                    name: String::new(),
+                    vertices: vertices.iter().map(|v| Coord(v.x, v.y)).collect(),
+                },
             })
             .collect()
     }
 
     /// A scenario of this map (not yet validated): the arena, the rectangles, the given start
     /// and target, the default robot and sonar, and a time limit for the map's size.
-    pub fn to_scenario(&self, name: &str, start: StartSpec, target: PointSpec) -> Scenario {
+    pub fn to_scenario(
+        &self,
+        name: &str,
+        start: StartSpec,
+        target: PointSpec,
+        drop_specks: bool,
+    ) -> Scenario {
         let size = self.corner(self.width, self.height) - self.origin;
         // As the generator does for large arenas: the paper's 120 s for its 12 × 8 m arena,
         // scaled by the diagonal, never above the format's bound.
@@ -391,7 +357,7 @@ impl OccupancyMap {
             arena: self.arena(),
             start,
             target,
-            obstacles: self.obstacles(),
+            obstacles: self.obstacles(drop_specks),
             robot: RobotSpec::default(),
             sonar: super::SonarSpec::default(),
             method: crate::nav::Method::default(),
@@ -602,7 +568,7 @@ pub fn import_map(
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| "imported map".to_owned());
-    let scenario = map.to_scenario(&name, start, target);
+    let scenario = map.to_scenario(&name, start, target, options.drop_specks);
     scenario.validate().map_err(|error| match error {
         ScenarioError::Invalid(mut diagnostic) => {
             diagnostic.origin = format!("{} (imported)", path.display());
@@ -646,28 +612,9 @@ mod tests {
     }
 
     #[test]
-    fn every_occupied_cell_is_in_exactly_one_rectangle() {
-        let m = map(&["#..##", "#..##", "####.", "....#"]);
-        let rects = m.rectangles();
-        let mut count = vec![0; m.occupied.len()];
-        for r in &rects {
-            for row in r.row..r.row + r.rows {
-                for column in r.column..r.column + r.columns {
-                    count[row * m.width + column] += 1;
-                }
-            }
-        }
-        for (i, &occupied) in m.occupied.iter().enumerate() {
-            assert_eq!(count[i], usize::from(occupied), "cell {i}");
-        }
-        // The bottom-right cell, the row of four, the column above it and the 2 x 2 block.
-        assert_eq!(rects.len(), 4, "{rects:?}");
-    }
-
-    #[test]
     fn a_filled_block_is_one_rectangle_in_world_units() {
         let m = map(&["....", ".##.", ".##.", "...."]);
-        let obstacles = m.obstacles();
+        let obstacles = m.obstacles(false);
         assert_eq!(
             obstacles,
             vec![ObstacleSpec::Rectangle {

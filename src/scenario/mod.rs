@@ -9,6 +9,7 @@
 mod error;
 mod locate;
 pub mod map;
+pub mod outline;
 mod spec;
 mod validate;
 

@@ -145,12 +145,17 @@ fn edit_tools_ui(ui: &mut Ui, editor: &mut Editor) -> Vec<Change> {
     changes
 }
 
-/// Which side panels are shown, and Fit.
+/// Which side panels are shown, and Fit (its hover names `F`, following the robot).
 fn panel_toggles_ui(ui: &mut Ui, view: &mut View) {
     ui.checkbox(&mut view.show_tuning, "tuning");
     ui.checkbox(&mut view.show_telemetry, "telemetry");
-    if ui.button("Fit").clicked() {
+    if ui
+        .button("Fit")
+        .on_hover_text("the whole arena in view; F follows the robot (F again, or a pan, stops)")
+        .clicked()
+    {
         view.fit_requested = true;
+        view.follow_robot = false;
     }
 }
 

@@ -245,5 +245,8 @@ impl App {
         if keys.step {
             self.session.step();
         }
+        if keys.follow {
+            self.view.toggle_follow();
+        }
     }
 }

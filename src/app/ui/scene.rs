@@ -82,6 +82,11 @@ pub fn scene_ui(ui: &mut Ui, view: &mut View, editor: &mut Editor, runner: &Runn
         view.camera
             .frame(arena.min.to_dvec2(), arena.max.to_dvec2());
     }
+    if view.follow_robot {
+        view.fit_requested = false;
+        view.camera = SceneFrame::new(view.camera, rect).camera;
+        view.camera.center_in_world = runner.primary.sim.robot().pose.position;
+    }
     view.scene_rect = Some(rect);
     let pixels_per_point = ui.ctx().pixels_per_point();
     view.scene_request = Some(SceneRequest {
@@ -164,6 +169,7 @@ fn handle_pointer(
             view.space_pan_used = true;
         }
         view.fit_requested = false;
+        view.follow_robot = false;
     }
     if response.hovered() {
         let factor = f64::from(zoom) * (f64::from(scroll) * 0.0025).exp();

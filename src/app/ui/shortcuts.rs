@@ -24,6 +24,8 @@ pub struct Keys {
     pub enter: bool,
     /// `.`: one fixed step.
     pub step: bool,
+    /// `F`: follow the robot with the camera, or stop.
+    pub follow: bool,
     /// Space went down (panning may follow).
     pub space_pressed: bool,
     /// Space came up (play/pause, unless it was held to pan).
@@ -56,6 +58,7 @@ impl Keys {
                 escape: i.consume_key(Modifiers::NONE, Key::Escape),
                 enter: i.consume_key(Modifiers::NONE, Key::Enter),
                 step: i.consume_key(Modifiers::NONE, Key::Period),
+                follow: i.consume_key(Modifiers::NONE, Key::F),
                 ..Keys::default()
             }
         });

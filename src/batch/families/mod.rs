@@ -364,7 +364,7 @@ fn to_scenario(
 }
 
 /// The scenario of a drawn floor plan, made as `fuzzynav import-map` makes one
-/// ([`crate::scenario::map::OccupancyMap::to_scenario`]: the map's arena and its cells merged into rectangles), with
+/// ([`crate::scenario::map::OccupancyMap::to_scenario`]: the map's arena and its occupied regions traced into outlines), with
 /// the generator's robot, sonar, seed and time limits written in.
 fn map_scenario(
     family: Family,
@@ -388,6 +388,7 @@ fn map_scenario(
             x: target.x,
             y: target.y,
         },
+        false,
     );
     let size = map.corner(map.width, map.height) - map.origin;
     Scenario {
@@ -548,12 +549,19 @@ mod tests {
             specks += usize::from(size <= 3);
         }
         assert!(specks >= 10, "{specks} specks");
-        let obstacles = map.obstacles();
+        let obstacles = map.obstacles(false);
         let arena = map.arena();
         let s = map_scenario(Family::Floorplan, &params, 3, plan);
         assert_eq!((s.obstacles, s.arena), (obstacles, arena));
         let g = generate_family(Family::Floorplan, &params, 1000).unwrap();
-        assert!(g.obstacles.len() > 100, "{}", g.obstacles.len());
+        // The walls traced into a few outlines, each speck a small circle.
+        let circles = g
+            .obstacles
+            .iter()
+            .filter(|o| matches!(o, ObstacleSpec::Circle { radius, .. } if *radius < 0.11))
+            .count();
+        assert!(circles >= 10, "{circles} of {}", g.obstacles.len());
+        assert!(g.obstacles.len() - circles < 60, "{}", g.obstacles.len());
     }
 
     #[test]
