@@ -91,6 +91,8 @@ pub struct View {
     /// follow toggle), at the zoom the user picks: on a map of tens of metres the robot is
     /// otherwise a few pixels. Panning clears it.
     pub follow_robot: bool,
+    /// Set when following starts: the next frame may zoom in (see [`View::follow`]).
+    pub follow_zoom_pending: bool,
     /// Whether the fuzzy designer (right panel) is shown.
     pub show_tuning: bool,
     /// Whether the telemetry panel is shown.
@@ -139,6 +141,7 @@ impl View {
             ),
             fit_requested: true,
             follow_robot: false,
+            follow_zoom_pending: false,
             show_tuning: true,
             show_telemetry: true,
             notice: None,
@@ -160,23 +163,31 @@ impl View {
     }
 
     /// Turns following the robot on or off. Turned on over a view wider than
-    /// [`FOLLOW_SPAN_M`], it zooms in to that span, so the robot is large enough to watch.
+    /// [`FOLLOW_SPAN_M`], the scene zooms in to that span on its next frame, so the robot is
+    /// large enough to watch.
     pub fn toggle_follow(&mut self) {
         self.follow_robot = !self.follow_robot;
+        self.follow_zoom_pending = self.follow_robot;
         if self.follow_robot {
             self.fit_requested = false;
-            let camera = &mut self.camera;
-            let shown = camera.viewport_size.x / camera.pixels_per_metre;
-            if camera.viewport_size.x > 1.0 && shown > FOLLOW_SPAN_M {
-                *camera = crate::render::Camera {
-                    pixels_per_metre: camera.viewport_size.x / FOLLOW_SPAN_M,
-                    ..*camera
-                };
-            }
             self.inform("following the robot (F or a pan stops)");
         } else {
             self.inform("camera free (F follows the robot)");
         }
+    }
+
+    /// Where the camera looks this frame when following: centred on `robot`, and zoomed in
+    /// to [`FOLLOW_SPAN_M`] across on the first frame of following if it showed more.
+    pub fn follow(&mut self, robot: crate::sim::DVec2) {
+        let camera = &mut self.camera;
+        if std::mem::take(&mut self.follow_zoom_pending) && camera.viewport_size.x > 1.0 {
+            let shown = camera.viewport_size.x / camera.pixels_per_metre;
+            if shown > FOLLOW_SPAN_M {
+                camera.pixels_per_metre = camera.viewport_size.x / FOLLOW_SPAN_M;
+            }
+        }
+        camera.center_in_world = robot;
+        self.fit_requested = false;
     }
 
     /// Shows `notice` if there is one; an operation that may fail returns its message for

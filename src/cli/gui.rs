@@ -21,6 +21,9 @@ pub struct GuiArgs {
     /// Open paused instead of driving at once.
     #[arg(long)]
     pub paused: bool,
+    /// Follow the robot with the camera from the first frame (as the key F does).
+    #[arg(long)]
+    pub follow: bool,
     /// How the scene is drawn (default composited, or FUZZYNAV_SCENE): the wgpu image
     /// composited into the frame, always as an egui image, or painted with egui shapes.
     #[arg(long, value_parser = ["composited", "image", "egui"])]
@@ -83,6 +86,7 @@ impl Default for GuiArgs {
             scenario: None,
             speed: 1.0,
             paused: false,
+            follow: false,
             scene: None,
             lean_plots: None,
             msaa: None,
@@ -108,6 +112,9 @@ pub fn run(args: GuiArgs) -> anyhow::Result<()> {
         Speed::Fastest
     };
     app.session.runner.playing = !args.paused;
+    if args.follow {
+        app.view.toggle_follow();
+    }
     crate::app::window::run(app, options)?;
     Ok(())
 }

@@ -83,9 +83,8 @@ pub fn scene_ui(ui: &mut Ui, view: &mut View, editor: &mut Editor, runner: &Runn
             .frame(arena.min.to_dvec2(), arena.max.to_dvec2());
     }
     if view.follow_robot {
-        view.fit_requested = false;
         view.camera = SceneFrame::new(view.camera, rect).camera;
-        view.camera.center_in_world = runner.primary.sim.robot().pose.position;
+        view.follow(runner.primary.sim.robot().pose.position);
     }
     view.scene_rect = Some(rect);
     let pixels_per_point = ui.ctx().pixels_per_point();
