@@ -148,6 +148,19 @@ impl Document {
         })
     }
 
+    /// Puts a recovered scenario in the editor as unsaved edits of `source` (compared with
+    /// that file as it is on disk now; without a file, or if it no longer loads, everything
+    /// counts as unsaved).
+    pub fn restore(&mut self, scenario: Scenario, source: Option<PathBuf>) {
+        let on_disk = source.as_deref().and_then(|p| Scenario::load(p).ok());
+        self.editor.replace_scenario(scenario.clone());
+        self.saved = on_disk.unwrap_or_else(|| Scenario {
+            name: format!("{} (not saved)", scenario.name),
+            ..scenario
+        });
+        self.path = source;
+    }
+
     /// Saves atomically to `path` and makes it the document's file. Returns the message
     /// that says so, or why it was not saved.
     pub fn save_as(&mut self, path: &Path) -> Result<String, DocumentError> {

@@ -11,6 +11,7 @@ use crate::scenario::Scenario;
 
 use super::change::Change;
 use super::document::Document;
+use super::recovery::{Recovered, Recovery};
 use super::session::{Session, StartError};
 use super::ui::file_dialog::{FileBrowser, Purpose};
 use super::view::{PendingAction, PendingAnswer, View};
@@ -23,6 +24,9 @@ pub struct App {
     pub session: Session,
     /// The camera, panels and dialogs.
     pub view: View,
+    /// The recovery copy of unsaved edits ([`Recovery::disabled`] until the window or a
+    /// test sets one).
+    pub recovery: Recovery,
 }
 
 impl App {
@@ -37,7 +41,52 @@ impl App {
             document: Document::new(scenario, path),
             session,
             view: View::new(path_field),
+            recovery: Recovery::disabled(),
         })
+    }
+
+    /// Uses `recovery` from now on, and offers to restore what a previous session left in
+    /// its folder, if anything (the window's start).
+    pub fn set_recovery(&mut self, recovery: Recovery) {
+        self.view.dialogs.recovered = recovery.pending();
+        self.recovery = recovery;
+    }
+
+    /// Once a frame: keeps the recovery copy up to date (not while the offer to restore a
+    /// previous one waits: that one must not be overwritten first).
+    pub fn keep_recovery(&mut self, now_s: f64) {
+        if self.view.dialogs.recovered.is_some() {
+            return;
+        }
+        self.recovery.tick(now_s, &self.document);
+        if let Some(why) = self.recovery.failure.take() {
+            self.view.report(why);
+        }
+    }
+
+    /// The answer to the offer of a previous session's edits: restore them into the editor
+    /// (unsaved, on their file if they had one), or discard them. Either way the old copy
+    /// is gone afterwards (a restored scenario gets its own copy at once).
+    pub fn answer_recovery(&mut self, restore: bool) {
+        let offered = self.view.dialogs.recovered.take();
+        if restore && let Some(Ok(Recovered { scenario, source })) = offered {
+            let method = scenario.method;
+            self.document.restore(scenario, source.clone());
+            self.view.files.path_field =
+                source.map(|p| p.display().to_string()).unwrap_or_default();
+            self.view.fit_requested = true;
+            let problem = self.session.restart_with(method, &self.document.editor);
+            self.view.notify(problem);
+            self.view
+                .inform("restored the unsaved edits of the last session");
+            self.recovery.write(&self.document);
+        } else {
+            self.recovery.remove();
+            if restore {
+                self.view
+                    .report("the recovery copy does not load; discarded");
+            }
+        }
     }
 
     /// Carries out what a panel reported, in order.
@@ -117,6 +166,7 @@ impl App {
     pub fn save_as(&mut self, path: &Path) -> bool {
         match self.document.save_as(path) {
             Ok(message) => {
+                self.recovery.remove();
                 self.view.files.path_field = path.display().to_string();
                 self.view.inform(message);
                 true
@@ -192,7 +242,11 @@ impl App {
             Some(PendingAction::Open(path)) => {
                 self.open_now(&path);
             }
-            Some(PendingAction::Quit) => self.view.quit_confirmed = true,
+            Some(PendingAction::Quit) => {
+                // Closing without saving on purpose: nothing is left to recover.
+                self.recovery.remove();
+                self.view.quit_confirmed = true;
+            }
             None => {}
         }
     }

@@ -75,6 +75,9 @@ pub struct Dialogs {
     pub replace_prompt: Option<(Purpose, PathBuf)>,
     /// An action waiting for "discard unsaved changes?".
     pub pending: Option<PendingAction>,
+    /// Edits a previous session left unsaved, waiting for "restore or discard?" (or why
+    /// the copy it left does not load).
+    pub recovered: Option<Result<super::recovery::Recovered, String>>,
 }
 
 /// How many metres across the scene shows at most when following the robot starts.

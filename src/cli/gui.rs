@@ -115,6 +115,7 @@ pub fn run(args: GuiArgs) -> anyhow::Result<()> {
     if args.follow {
         app.view.toggle_follow();
     }
+    app.set_recovery(crate::app::recovery::Recovery::from_env());
     crate::app::window::run(app, options)?;
     Ok(())
 }

@@ -146,3 +146,43 @@ pub fn pending_ui(ui: &mut Ui, pending: Option<&PendingAction>) -> Option<Pendin
     });
     answer
 }
+
+/// The offer to restore the unsaved edits a previous session left (or the notice that its
+/// copy does not load); returns `Some(true)` for Restore, `Some(false)` for Discard.
+pub fn recovery_ui(
+    ui: &mut Ui,
+    recovered: Option<&Result<crate::app::recovery::Recovered, String>>,
+) -> Option<bool> {
+    let recovered = recovered?;
+    let mut answer = None;
+    egui::Modal::new(egui::Id::unique("recover unsaved edits")).show(ui.ctx(), |ui| {
+        ui.heading("Unsaved edits from the last session");
+        match recovered {
+            Ok(found) => {
+                let what = found
+                    .source
+                    .as_ref()
+                    .map(|p| p.display().to_string())
+                    .unwrap_or_else(|| format!("\"{}\" (no file yet)", found.scenario.name));
+                ui.label(format!(
+                    "The window closed with unsaved edits of {what}. Restore them?"
+                ));
+                ui.horizontal(|ui| {
+                    if ui.button("Restore").clicked() {
+                        answer = Some(true);
+                    }
+                    if ui.button("Discard").clicked() {
+                        answer = Some(false);
+                    }
+                });
+            }
+            Err(why) => {
+                ui.label(format!("A recovery copy was left but does not load: {why}"));
+                if ui.button("Discard").clicked() {
+                    answer = Some(false);
+                }
+            }
+        }
+    });
+    answer
+}

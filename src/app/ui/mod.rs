@@ -160,6 +160,11 @@ impl App {
         if let Some(answer) = files::pending_ui(ui, self.view.dialogs.pending.as_ref()) {
             self.answer_pending(answer);
         }
+        if let Some(restore) = files::recovery_ui(ui, self.view.dialogs.recovered.as_ref()) {
+            self.answer_recovery(restore);
+        }
+        let now = ui.input(|i| i.time);
+        self.keep_recovery(now);
         self.sync_simulation();
         if self.session.runner.playing {
             ui.ctx().request_repaint();
