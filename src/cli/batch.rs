@@ -25,16 +25,31 @@ pub struct BatchArgs {
     #[arg(long, value_parser = parse_seeds, default_value = "0..10")]
     pub seeds: Range<u64>,
     /// Move the start by up to this much (m, uniform in a disc), per run.
-    #[arg(long, default_value_t = 0.0, value_name = "M")]
+    #[arg(
+        long,
+        default_value_t = 0.0,
+        value_name = "M",
+        allow_negative_numbers = true
+    )]
     pub start_jitter: f64,
     /// Move the target by up to this much (m), per run.
-    #[arg(long, default_value_t = 0.0, value_name = "M")]
+    #[arg(
+        long,
+        default_value_t = 0.0,
+        value_name = "M",
+        allow_negative_numbers = true
+    )]
     pub target_jitter: f64,
     /// Translate each obstacle by up to this much (m), per run.
-    #[arg(long, default_value_t = 0.0, value_name = "M")]
+    #[arg(
+        long,
+        default_value_t = 0.0,
+        value_name = "M",
+        allow_negative_numbers = true
+    )]
     pub obstacle_jitter: f64,
     /// Sonar range noise standard deviation (m); overrides the scenarios' own.
-    #[arg(long, value_name = "M")]
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
     pub sonar_noise: Option<f64>,
     /// Draws of a jittered layout before it is skipped.
     #[arg(long, default_value_t = DEFAULT_MAX_DRAWS)]

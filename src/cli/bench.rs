@@ -21,7 +21,7 @@ use crate::sim::{Navigator, Outcome, Simulation, SonarRing, StepStatus, TimeoutR
 #[derive(Debug, Clone, clap::Args)]
 pub struct BenchArgs {
     /// Seconds spent on each measurement in the first scene (a quarter of it in the others).
-    #[arg(long, default_value_t = 2.0)]
+    #[arg(long, default_value_t = 2.0, allow_negative_numbers = true)]
     pub seconds: f64,
     /// Obstacle counts of the generated scenes, comma-separated. Every scene measures the ring
     /// read, go-to-goal, proposed and baseline; the first also the paper variant.

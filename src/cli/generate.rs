@@ -33,16 +33,21 @@ pub struct GenerateArgs {
     #[arg(long, default_value_t = 2)]
     pub concave: usize,
     /// Arena width (m; `clutter` only, the other families have their own arenas).
-    #[arg(long, default_value_t = 12.0)]
+    #[arg(long, default_value_t = 12.0, allow_negative_numbers = true)]
     pub width: f64,
     /// Arena height (m; `clutter` only).
-    #[arg(long, default_value_t = 8.0)]
+    #[arg(long, default_value_t = 8.0, allow_negative_numbers = true)]
     pub height: f64,
     /// Extra clearance (m) beyond the body radius that the reachability check demands.
-    #[arg(long, default_value_t = 0.1, value_name = "M")]
+    #[arg(
+        long,
+        default_value_t = 0.1,
+        value_name = "M",
+        allow_negative_numbers = true
+    )]
     pub margin: f64,
     /// Time limit written to each scenario (s).
-    #[arg(long, default_value_t = 300.0)]
+    #[arg(long, default_value_t = 300.0, allow_negative_numbers = true)]
     pub max_time: f64,
     /// Output folder; files are named `FAMILY_SEED.ron` (`generated_SEED.ron` for clutter).
     #[arg(long, default_value = "out/generated")]

@@ -16,7 +16,7 @@ pub struct GuiArgs {
     /// The scenario to open; the default scenario when omitted.
     pub scenario: Option<PathBuf>,
     /// Simulated seconds per real second at start (e.g. 0.5, 10); 0 means as fast as possible.
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     pub speed: f64,
     /// Open paused instead of driving at once.
     #[arg(long)]

@@ -14,7 +14,7 @@ pub struct ImportMapArgs {
     /// The map: a map_server YAML file (naming its image), or a PGM/PNG image.
     pub map: PathBuf,
     /// Metres per pixel: required for a bare image, overrides the YAML's `resolution`.
-    #[arg(long, value_name = "M")]
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
     pub resolution: Option<f64>,
     /// The start pose as X,Y,HEADING_DEG (m, m, degrees counter-clockwise from +x). A value
     /// may start with a minus (`--start -12,-20,90`): real maps usually have a negative origin.
@@ -171,5 +171,66 @@ mod tests {
             panic!("not import-map");
         };
         assert!(args.unknown_occupied);
+    }
+
+    #[test]
+    fn every_number_flag_takes_a_leading_minus_for_its_own_check_to_refuse() {
+        use clap::Parser;
+        let parse = |args: &[&str]| {
+            let mut all = vec!["fuzzynav"];
+            all.extend_from_slice(args);
+            crate::cli::Cli::try_parse_from(all).unwrap_or_else(|e| panic!("{args:?}: {e}"))
+        };
+        let Some(crate::cli::Command::Batch(batch)) = parse(&[
+            "batch",
+            "s.ron",
+            "--start-jitter",
+            "-0.1",
+            "--seeds",
+            "0..1",
+        ])
+        .command
+        else {
+            panic!("not batch");
+        };
+        assert_eq!(batch.start_jitter, -0.1);
+        let Some(crate::cli::Command::Generate(generate)) =
+            parse(&["generate", "--width", "-3", "--margin", "-0.5"]).command
+        else {
+            panic!("not generate");
+        };
+        assert_eq!((generate.width, generate.margin), (-3.0, -0.5));
+        let Some(crate::cli::Command::Render(render)) =
+            parse(&["render", "s.ron", "--time-s", "-1"]).command
+        else {
+            panic!("not render");
+        };
+        assert_eq!(render.time_s, Some(-1.0));
+        let Some(crate::cli::Command::ImportMap(import)) = parse(&[
+            "import-map",
+            "m.png",
+            "--resolution",
+            "-0.05",
+            "--drop-specks",
+            "-o",
+            "m.ron",
+        ])
+        .command
+        else {
+            panic!("not import-map");
+        };
+        assert_eq!(import.resolution, Some(-0.05));
+        assert!(import.drop_specks);
+        // A flag name is still not a value.
+        assert!(
+            crate::cli::Cli::try_parse_from([
+                "fuzzynav",
+                "batch",
+                "s.ron",
+                "--start-jitter",
+                "--seeds"
+            ])
+            .is_err()
+        );
     }
 }

@@ -95,13 +95,28 @@ pub fn dispatch(cli: Cli) -> anyhow::Result<()> {
 #[derive(Debug, Clone, clap::Args)]
 pub struct DisturbanceArgs {
     /// Sonar range noise standard deviation (m).
-    #[arg(long, default_value_t = 0.02, value_name = "M")]
+    #[arg(
+        long,
+        default_value_t = 0.02,
+        value_name = "M",
+        allow_negative_numbers = true
+    )]
     pub sonar_noise: f64,
     /// Move the start by up to this much (m, uniform in a disc), per run.
-    #[arg(long, default_value_t = 0.2, value_name = "M")]
+    #[arg(
+        long,
+        default_value_t = 0.2,
+        value_name = "M",
+        allow_negative_numbers = true
+    )]
     pub start_jitter: f64,
     /// Move the target by up to this much (m), per run.
-    #[arg(long, default_value_t = 0.2, value_name = "M")]
+    #[arg(
+        long,
+        default_value_t = 0.2,
+        value_name = "M",
+        allow_negative_numbers = true
+    )]
     pub target_jitter: f64,
 }
 

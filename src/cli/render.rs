@@ -37,7 +37,12 @@ pub struct RenderArgs {
     #[arg(long, value_enum)]
     pub method: Option<Method>,
     /// Render the state at this simulated time (s).
-    #[arg(long = "time-s", value_name = "T", conflicts_with = "until_end")]
+    #[arg(
+        long = "time-s",
+        value_name = "T",
+        conflicts_with = "until_end",
+        allow_negative_numbers = true
+    )]
     pub time_s: Option<f64>,
     /// Run until the simulation ends (the default when --time-s is not given).
     #[arg(long)]

@@ -44,13 +44,18 @@ pub struct SuiteArgs {
     #[command(flatten)]
     pub disturbance: DisturbanceArgs,
     /// Translate each obstacle by up to this much (m), per run.
-    #[arg(long, default_value_t = 0.0, value_name = "M")]
+    #[arg(
+        long,
+        default_value_t = 0.0,
+        value_name = "M",
+        allow_negative_numbers = true
+    )]
     pub obstacle_jitter: f64,
     /// Draws of a jittered layout before it is skipped.
     #[arg(long, default_value_t = DEFAULT_MAX_DRAWS)]
     pub max_draws: u32,
     /// Time limit of every run (s).
-    #[arg(long, default_value_t = 300.0)]
+    #[arg(long, default_value_t = 300.0, allow_negative_numbers = true)]
     pub max_time: f64,
     /// Worker threads (default: one per core).
     #[arg(long)]

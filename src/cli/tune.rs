@@ -73,7 +73,7 @@ pub struct TuneArgs {
     #[arg(long)]
     pub population: Option<usize>,
     /// Initial step size in the search space's coordinates (a term's mean gap is 1).
-    #[arg(long, default_value_t = 0.3)]
+    #[arg(long, default_value_t = 0.3, allow_negative_numbers = true)]
     pub sigma: f64,
     /// Seed of CMA-ES's sampling.
     #[arg(long, default_value_t = 0)]
@@ -82,18 +82,18 @@ pub struct TuneArgs {
     #[arg(long, value_enum, default_value = "mean")]
     pub pick: PickArg,
     /// Weight of the failure rate in the score.
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     pub weight_failure: f64,
     /// Weight of the path-efficiency shortfall 1 - Lopt/Lt.
-    #[arg(long, default_value_t = 0.5)]
+    #[arg(long, default_value_t = 0.5, allow_negative_numbers = true)]
     pub weight_efficiency: f64,
     /// Weight of Ro (rad/s).
-    #[arg(long, default_value_t = 0.1)]
+    #[arg(long, default_value_t = 0.1, allow_negative_numbers = true)]
     pub weight_ro: f64,
     #[command(flatten)]
     pub disturbance: super::DisturbanceArgs,
     /// Time limit of the generated layouts (s).
-    #[arg(long, default_value_t = 300.0)]
+    #[arg(long, default_value_t = 300.0, allow_negative_numbers = true)]
     pub max_time: f64,
     /// Worker threads (default: one per core).
     #[arg(long)]
