@@ -104,3 +104,38 @@ fn saving_removes_the_copy_and_discarding_drops_it() {
     assert!(!h2.state().document.is_dirty());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn the_open_dialog_offers_the_recent_files_of_this_and_earlier_sessions() {
+    let dir = temp_dir("recent-files");
+    // A file away from the folder the dialog starts in (the current file's), so only the
+    // recent list can offer it.
+    let elsewhere = dir.join("from-earlier.ron");
+    std::fs::copy("scenarios/u_trap.ron", &elsewhere).expect("copy");
+    let mut earlier = app();
+    earlier.set_recovery(Recovery::in_dir(&dir));
+    assert!(earlier.open_now(&elsewhere));
+    drop(earlier);
+
+    let mut later = app();
+    later.set_recovery(Recovery::in_dir(&dir));
+    assert!(later.open_now(Path::new(SCENARIO)));
+    let mut h = harness(later);
+    h.run_steps(2);
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::O);
+    h.run_steps(3);
+    assert!(h.state().view.dialogs.file_browser.is_some());
+    h.get_by_label("from-earlier.ron").click();
+    h.run_steps(3);
+    let state = h.state();
+    assert!(
+        state.view.dialogs.file_browser.is_none(),
+        "the dialog closes"
+    );
+    let opened = state.document.path.as_deref().expect("a file");
+    assert_eq!(opened, std::path::absolute(&elsewhere).unwrap());
+    let kept = fuzzynav::app::recent::RecentFiles::load(Some(&dir));
+    assert!(kept.paths()[0].ends_with("from-earlier.ron"));
+    assert!(kept.paths()[1].ends_with(SCENARIO));
+    let _ = std::fs::remove_dir_all(&dir);
+}

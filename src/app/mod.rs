@@ -12,6 +12,7 @@ pub mod document;
 pub mod editor;
 pub mod live;
 pub mod options;
+pub mod recent;
 pub mod recovery;
 pub mod runner;
 pub mod scene_layer;

@@ -11,6 +11,7 @@ use crate::scenario::Scenario;
 
 use super::change::Change;
 use super::document::Document;
+use super::recent::RecentFiles;
 use super::recovery::{Recovered, Recovery};
 use super::session::{Session, StartError};
 use super::ui::file_dialog::{FileBrowser, Purpose};
@@ -27,6 +28,9 @@ pub struct App {
     /// The recovery copy of unsaved edits ([`Recovery::disabled`] until the window or a
     /// test sets one).
     pub recovery: Recovery,
+    /// The files opened or saved lately, for the Open dialog (kept in the recovery's
+    /// folder; in memory only without one).
+    pub recent: RecentFiles,
 }
 
 impl App {
@@ -42,6 +46,7 @@ impl App {
             session,
             view: View::new(path_field),
             recovery: Recovery::disabled(),
+            recent: RecentFiles::default(),
         })
     }
 
@@ -49,6 +54,7 @@ impl App {
     /// its folder, if anything (the window's start).
     pub fn set_recovery(&mut self, recovery: Recovery) {
         self.view.dialogs.recovered = recovery.pending();
+        self.recent = RecentFiles::load(recovery.dir());
         self.recovery = recovery;
     }
 
@@ -126,6 +132,7 @@ impl App {
     pub fn open_now(&mut self, path: &Path) -> bool {
         match self.document.open(path) {
             Ok(opened) => {
+                self.recent.add(path);
                 self.view.files.path_field = opened.path_field;
                 self.view.fit_requested = true;
                 let problem = self
@@ -167,6 +174,7 @@ impl App {
         match self.document.save_as(path) {
             Ok(message) => {
                 self.recovery.remove();
+                self.recent.add(path);
                 self.view.files.path_field = path.display().to_string();
                 self.view.inform(message);
                 true

@@ -148,11 +148,13 @@ impl FileBrowser {
 
 /// Shows the file browser while one is open and returns the choices made this frame, each
 /// with what it is for. A save asks first before it replaces an existing file other than the
-/// document's own (`document`); Open goes through the caller's unsaved-changes prompt.
+/// document's own (`document`); Open goes through the caller's unsaved-changes prompt. Beside
+/// an Open dialog, the `recent` files (newest first) are one click each.
 pub fn file_browser_ui(
     ctx: &egui::Context,
     dialogs: &mut Dialogs,
     document: Option<&Path>,
+    recent: &[PathBuf],
 ) -> Vec<(Purpose, PathBuf)> {
     let mut choices: Vec<_> = replace_prompt_ui(ctx, &mut dialogs.replace_prompt)
         .into_iter()
@@ -161,6 +163,13 @@ pub fn file_browser_ui(
         return choices;
     };
     browser.dialog.show(ctx);
+    if browser.purpose == Purpose::Open
+        && let Some(path) = recent_ui(ctx, recent)
+    {
+        dialogs.file_browser = None;
+        choices.push((Purpose::Open, path));
+        return choices;
+    }
     if browser.dialog.visible() {
         return choices;
     }
@@ -186,6 +195,36 @@ pub fn file_browser_ui(
         choices.push((purpose, path));
     }
     choices
+}
+
+/// The recent files as a list beside the Open dialog (nothing when there are none); returns
+/// the one clicked.
+fn recent_ui(ctx: &egui::Context, recent: &[PathBuf]) -> Option<PathBuf> {
+    if recent.is_empty() {
+        return None;
+    }
+    let mut clicked = None;
+    egui::Window::new("Recent files")
+        .id(egui::Id::unique("recent files"))
+        .collapsible(false)
+        .resizable(false)
+        .anchor(egui::Align2::CENTER_CENTER, egui::vec2(-400.0, 0.0))
+        .show(ctx, |ui| {
+            for path in recent {
+                let name = path
+                    .file_name()
+                    .map(|n| n.to_string_lossy().into_owned())
+                    .unwrap_or_else(|| path.display().to_string());
+                if ui
+                    .button(name)
+                    .on_hover_text(path.display().to_string())
+                    .clicked()
+                {
+                    clicked = Some(path.clone());
+                }
+            }
+        });
+    clicked
 }
 
 /// "Replace this file?" before a save overwrites an existing file; returns the save once

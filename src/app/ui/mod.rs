@@ -146,6 +146,7 @@ impl App {
             ui.ctx(),
             &mut self.view.dialogs,
             self.document.path.as_deref(),
+            self.recent.paths(),
         );
         for (purpose, path) in chosen {
             self.carry_out(purpose, &path);
