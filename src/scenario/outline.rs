@@ -9,13 +9,14 @@
 //!    around each hole.
 //! 3. A region that fits in a [`SPECK_M`] square becomes a circle around its cells (or is left
 //!    out when asked).
-//! 4. Any other region with a hole is cut straight across its largest hole, and the parts are
-//!    traced again: a hole becomes a notch of the parts around it and stays free.
+//! 4. Any other region with a hole is cut straight across its longer side through the hole
+//!    nearest its middle, and the parts are traced again until none has a hole: a hole becomes
+//!    a notch of the parts around it and stays free.
 //! 5. An outer loop is simplified by a one-sided Douglas–Peucker: its chords run outside the
 //!    cells, never through them, by at most [`TOLERANCE_CELLS`];
-//!    one still above [`MAX_VERTICES`] corners, or one longer than [`SPARSE_SPAN_M`] that
-//!    fills less than [`MIN_FILL`] of its bounding box (an L or a U of walls), is cut in two
-//!    across its longer side. Four corners at right angles come out as a rectangle.
+//!    one still above [`MAX_VERTICES`] corners, or one of more than [`SPARSE_MIN_VERTICES`]
+//!    corners longer than [`SPARSE_SPAN_M`] that fills less than [`MIN_FILL`] of its bounding
+//!    box (a ragged L or U of walls), is cut in two across its longer side. Four corners at right angles come out as a rectangle.
 
 use std::collections::VecDeque;
 
@@ -36,6 +37,8 @@ pub const MAX_VERTICES: usize = 48;
 pub const SPARSE_SPAN_M: f64 = 2.0;
 /// See [`SPARSE_SPAN_M`].
 pub const MIN_FILL: f64 = 0.3;
+/// A sprawling piece of at most this many corners is not cut (see [`SPARSE_SPAN_M`]).
+pub const SPARSE_MIN_VERTICES: usize = 16;
 
 /// One traced shape, in world metres.
 #[derive(Debug, Clone, PartialEq)]
@@ -379,13 +382,27 @@ fn pieces(region: Grid, to_world: &impl Fn(IVec2) -> DVec2, out: &mut Vec<Outlin
         return;
     };
     let outer = all.swap_remove(outer_index);
-    // The remaining loops are holes (clockwise); cut across the largest.
-    if let Some(hole) = all.iter().min_by_key(|l| doubled_area(l)) {
-        let (lo, hi) = hole
-            .iter()
-            .fold((hole[0], hole[0]), |(lo, hi), &p| (lo.min(p), hi.max(p)));
-        let size = hi - lo;
-        let vertical = size.x >= size.y;
+    // The remaining loops are holes (clockwise). Cut across the region's longer side through
+    // the hole nearest its middle, so that the parts come out about even and a region with
+    // many holes (a floor of rooms) is split in few rounds.
+    let boxes: Vec<(IVec2, IVec2)> = all
+        .iter()
+        .map(|hole| {
+            hole.iter()
+                .fold((hole[0], hole[0]), |(lo, hi), &p| (lo.min(p), hi.max(p)))
+        })
+        .collect();
+    let twice_middle = IVec2::new(region.width as i32, region.height as i32);
+    let vertical = region.width >= region.height;
+    let off_middle = |(lo, hi): &(IVec2, IVec2)| {
+        let twice_centre = *lo + *hi;
+        if vertical {
+            (twice_centre.x - twice_middle.x).abs()
+        } else {
+            (twice_centre.y - twice_middle.y).abs()
+        }
+    };
+    if let Some(&(lo, hi)) = boxes.iter().min_by_key(|b| off_middle(b)) {
         let at = if vertical {
             (lo.x + hi.x) / 2
         } else {
@@ -408,9 +425,13 @@ fn pieces(region: Grid, to_world: &impl Fn(IVec2) -> DVec2, out: &mut Vec<Outlin
             break;
         }
     }
-    // A sprawling piece (an L or a U of walls) is cut too: its box is mostly free floor, and
-    // every sonar cone that meets the box reads all of its edges.
+    // A sprawling ragged piece (an L or a U of scanned walls) is cut too: its box is mostly
+    // free floor, and every sonar cone that meets the box reads all of its edges. A clean one
+    // of few corners stays whole: it costs the sonar little and the editor keeps it as one.
     let sparse = |vertices: &Vec<DVec2>| {
+        if vertices.len() <= SPARSE_MIN_VERTICES {
+            return false;
+        }
         let (lo, hi) = vertices
             .iter()
             .fold((vertices[0], vertices[0]), |(lo, hi), &v| {
@@ -472,7 +493,7 @@ fn douglas_peucker(points: &[IVec2], tolerance: f64) -> Vec<usize> {
         for i in a + 1..b {
             let outside = (pb - pa).perp_dot(p(i) - pa) < 0.0;
             let score = (outside, point_segment_distance(p(i), pa, pb));
-            if score.0 > best_score.0 || (score.0 == best_score.0 && score.1 > best_score.1) {
+            if (score.0 && !best_score.0) || (score.0 == best_score.0 && score.1 > best_score.1) {
                 (best, best_score) = (i, score);
             }
         }
