@@ -265,8 +265,18 @@ fn the_open_dialog_lists_a_ros_map_and_imports_it_into_the_editor() {
     );
     let scenario = app.document.scenario();
     assert_eq!(scenario.name, "room");
-    // Four walls and the pillar.
-    assert_eq!(scenario.obstacles.len(), 5, "{:?}", scenario.obstacles);
+    // The walls (one region around the room, traced and cut in two across it) and the pillar.
+    assert_eq!(scenario.obstacles.len(), 3, "{:?}", scenario.obstacles);
+    assert!(
+        scenario
+            .obstacles
+            .contains(&fuzzynav::scenario::ObstacleSpec::Rectangle {
+                name: String::new(),
+                min: fuzzynav::scenario::Coord(2.8, 1.8),
+                max: fuzzynav::scenario::Coord(3.2, 2.2),
+                angle_deg: 0.0,
+            })
+    );
     assert_eq!(app.document.path, None, "an import has no file until saved");
     assert!(
         app.document.is_dirty(),
