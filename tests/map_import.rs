@@ -475,8 +475,9 @@ fn a_warehouse_scan_imports_to_few_outlines_that_cover_it() {
     assert!(obstacles.len() <= 400, "{} obstacles", obstacles.len());
     assert!(covered >= 0.98, "{covered}");
     assert!(intruded <= 0.005, "{intruded}");
-    // Every speck is kept (as a circle): a robot must not drive through one.
-    assert!(circles >= 150, "{circles} circles");
+    // The specks are kept, as circles (the coverage above holds their cells too): a robot
+    // must not drive through one. A few lie within 0.12 m of another and merge with it.
+    assert!(circles >= 140, "{circles} circles");
     let dropped = MapOptions {
         drop_specks: true,
         ..MapOptions::default()

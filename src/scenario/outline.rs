@@ -2,8 +2,8 @@
 //! the sonar can read quickly, instead of one rectangle per run of cells.
 //!
 //! The steps, all on the cell grid:
-//! 1. A closing by one cell fills gaps of one or two cells between occupied cells (nothing a
-//!    robot fits through), and a diagonal pair of occupied cells gets one of its free corners
+//! 1. A closing by [`CLOSING_M`] (at least one cell) fills the narrow gaps between occupied
+//!    cells and the notches of ragged faces (nothing a robot fits through), and a diagonal pair of occupied cells gets one of its free corners
 //!    filled, so that every region's boundary is a set of simple loops that never touch.
 //! 2. Each 4-connected region is traced along its cell edges: one loop around it, one loop
 //!    around each hole.
@@ -24,6 +24,10 @@ use glam::{DVec2, IVec2};
 
 use crate::sim::geometry::{doubled_signed_area, point_segment_distance, polygon_fault};
 
+/// The reach of the closing (m, rounded down to whole cells, at least one): gaps up to twice
+/// this wide are filled, and no cell farther than this (in cells along both axes) from an
+/// occupied one is.
+pub const CLOSING_M: f64 = 0.06;
 /// A region whose cells fit in a square this wide (m) is a speck: a circle, or nothing.
 pub const SPECK_M: f64 = 0.15;
 /// How far (in cells) a simplified outline may depart from the cell edges it replaces.
@@ -96,7 +100,12 @@ pub fn trace(
         width,
         height,
         origin: IVec2::ZERO,
-        cells: close(width, height, occupied),
+        cells: close(
+            width,
+            height,
+            occupied,
+            ((CLOSING_M / options.resolution_m + 1e-9).floor() as isize).max(1),
+        ),
     };
     split_saddles(&mut grid);
     let to_world = |p: IVec2| {
@@ -128,18 +137,19 @@ fn micro(value: f64) -> f64 {
     (value * 1e6).round() / 1e6
 }
 
-/// Morphological closing with a 3 × 3 square: a free cell becomes occupied when every cell of
-/// its neighbourhood has an occupied cell next to it. Every cell it adds touches an occupied
-/// one (corners included), so no free cell farther than one cell from an obstacle changes.
-fn close(width: usize, height: usize, occupied: &[bool]) -> Vec<bool> {
-    // Separable: a 3-wide pass along rows, then along columns (OR to dilate, AND to erode);
-    // cells beyond the map count as free, so nothing is added along the map's edge.
+/// Morphological closing with a square of side `2 reach + 1` cells: a free cell becomes
+/// occupied when every cell of its square has an occupied cell in its own square. Every cell
+/// it adds has an occupied cell within `reach` cells along both axes, so no free cell farther
+/// than that from an obstacle changes.
+fn close(width: usize, height: usize, occupied: &[bool], reach: isize) -> Vec<bool> {
+    // Separable: a pass along rows, then along columns (OR to dilate, AND to erode); cells
+    // beyond the map count as free, so nothing is added along the map's edge.
     let pass = |cells: &[bool], along_rows: bool, any: bool| -> Vec<bool> {
         let mut out = vec![false; cells.len()];
         for row in 0..height {
             for column in 0..width {
                 let mut value = !any;
-                for d in [-1isize, 0, 1] {
+                for d in -reach..=reach {
                     let (c, r) = if along_rows {
                         (column as isize + d, row as isize)
                     } else {
