@@ -265,8 +265,18 @@ fn the_open_dialog_lists_a_ros_map_and_imports_it_into_the_editor() {
     );
     let scenario = app.document.scenario();
     assert_eq!(scenario.name, "room");
-    // Four walls and the pillar.
-    assert_eq!(scenario.obstacles.len(), 5, "{:?}", scenario.obstacles);
+    // The walls (one region around the room, traced and cut in two across it) and the pillar.
+    assert_eq!(scenario.obstacles.len(), 3, "{:?}", scenario.obstacles);
+    assert!(
+        scenario
+            .obstacles
+            .contains(&fuzzynav::scenario::ObstacleSpec::Rectangle {
+                name: String::new(),
+                min: fuzzynav::scenario::Coord(2.8, 1.8),
+                max: fuzzynav::scenario::Coord(3.2, 2.2),
+                angle_deg: 0.0,
+            })
+    );
     assert_eq!(app.document.path, None, "an import has no file until saved");
     assert!(
         app.document.is_dirty(),
@@ -978,4 +988,35 @@ fn a_finished_tuning_compares_and_applies_to_the_controller() {
         finished.engine.to_fll()
     );
     assert_eq!(app.view.tuner.status.as_deref(), Some("applied"));
+}
+
+#[test]
+fn f_makes_the_camera_follow_the_robot_and_a_pan_stops_it() {
+    let mut harness = harness(app());
+    harness.run_steps(3);
+    let fitted = harness.state().view.camera;
+    harness.key_press(egui::Key::F);
+    harness.get_by_label("Play").click();
+    harness.run_steps(40);
+    let state = harness.state();
+    assert!(state.view.follow_robot);
+    let robot = state.session.runner.primary.sim.robot().pose.position;
+    let camera = state.view.camera;
+    assert!(
+        camera.center_in_world.distance(robot) < 1e-9,
+        "{camera:?} {robot}"
+    );
+    assert!(
+        robot.distance(fitted.center_in_world) > 0.05,
+        "the robot moved"
+    );
+    // At least as close as before, and never wider than the follow span.
+    assert!(camera.pixels_per_metre >= fitted.pixels_per_metre);
+    assert!(
+        camera.viewport_size.x / camera.pixels_per_metre
+            <= fuzzynav::app::view::FOLLOW_SPAN_M + 1e-9
+    );
+    harness.key_press(egui::Key::F);
+    harness.run_steps(2);
+    assert!(!harness.state().view.follow_robot);
 }

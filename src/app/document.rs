@@ -134,6 +134,7 @@ impl Document {
                 .is_some_and(|e| e.eq_ignore_ascii_case("yaml") || e.eq_ignore_ascii_case("yml")))
             .then_some(0.05),
             unknown_occupied: false,
+            drop_specks: false,
         };
         let clearance = crate::scenario::RobotSpec::default().body_radius * 2.0;
         let imported = OccupancyMap::load(path, options).and_then(|map| {
@@ -168,6 +169,19 @@ impl Document {
                 scenario.obstacles.len()
             ),
         })
+    }
+
+    /// Puts a recovered scenario in the editor as unsaved edits of `source` (compared with
+    /// that file as it is on disk now; without a file, or if it no longer loads, everything
+    /// counts as unsaved).
+    pub fn restore(&mut self, scenario: Scenario, source: Option<PathBuf>) {
+        let on_disk = source.as_deref().and_then(|p| Scenario::load(p).ok());
+        self.editor.replace_scenario(scenario.clone());
+        self.saved = on_disk.unwrap_or_else(|| Scenario {
+            name: format!("{} (not saved)", scenario.name),
+            ..scenario
+        });
+        self.path = source;
     }
 
     /// Saves atomically to `path` and makes it the document's file. Returns the message

@@ -12,6 +12,8 @@ use crate::scenario::Scenario;
 
 use super::change::Change;
 use super::document::Document;
+use super::recent::RecentFiles;
+use super::recovery::{Recovered, Recovery};
 use super::session::{Session, StartError};
 use super::ui::file_dialog::{FileBrowser, Purpose};
 use super::view::{PendingAction, PendingAnswer, View};
@@ -27,6 +29,12 @@ pub struct App {
     /// The controller files the command line gave: they win over those a scene names, in
     /// every scene opened.
     controller_files: ControllerFiles,
+    /// The recovery copy of unsaved edits ([`Recovery::disabled`] until the window or a
+    /// test sets one).
+    pub recovery: Recovery,
+    /// The files opened or saved lately, for the Open dialog (kept in the recovery's
+    /// folder; in memory only without one).
+    pub recent: RecentFiles,
 }
 
 impl App {
@@ -56,7 +64,54 @@ impl App {
             session,
             view: View::new(path_field),
             controller_files,
+            recovery: Recovery::disabled(),
+            recent: RecentFiles::default(),
         })
+    }
+
+    /// Uses `recovery` from now on, and offers to restore what a previous session left in
+    /// its folder, if anything (the window's start).
+    pub fn set_recovery(&mut self, recovery: Recovery) {
+        self.view.dialogs.recovered = recovery.pending();
+        self.recent = RecentFiles::load(recovery.dir());
+        self.recovery = recovery;
+    }
+
+    /// Once a frame: keeps the recovery copy up to date (not while the offer to restore a
+    /// previous one waits: that one must not be overwritten first).
+    pub fn keep_recovery(&mut self, now_s: f64) {
+        if self.view.dialogs.recovered.is_some() {
+            return;
+        }
+        self.recovery.tick(now_s, &self.document);
+        if let Some(why) = self.recovery.failure.take() {
+            self.view.report(why);
+        }
+    }
+
+    /// The answer to the offer of a previous session's edits: restore them into the editor
+    /// (unsaved, on their file if they had one), or discard them. Either way the old copy
+    /// is gone afterwards (a restored scenario gets its own copy at once).
+    pub fn answer_recovery(&mut self, restore: bool) {
+        let offered = self.view.dialogs.recovered.take();
+        if restore && let Some(Ok(Recovered { scenario, source })) = offered {
+            let method = scenario.method;
+            self.document.restore(scenario, source.clone());
+            self.view.files.path_field =
+                source.map(|p| p.display().to_string()).unwrap_or_default();
+            self.view.fit_requested = true;
+            let problem = self.session.restart_with(method, &self.document.editor);
+            self.view.notify(problem);
+            self.view
+                .inform("restored the unsaved edits of the last session");
+            self.recovery.write(&self.document);
+        } else {
+            self.recovery.remove();
+            if restore {
+                self.view
+                    .report("the recovery copy does not load; discarded");
+            }
+        }
     }
 
     /// Carries out what a panel reported, in order.
@@ -96,6 +151,7 @@ impl App {
     pub fn open_now(&mut self, path: &Path) -> bool {
         match self.document.open(path) {
             Ok(opened) => {
+                self.recent.add(path);
                 self.view.files.path_field = opened.path_field;
                 self.view.fit_requested = true;
                 let controllers = self.install_scene_controllers();
@@ -186,6 +242,8 @@ impl App {
         }
         match self.document.save_as(path) {
             Ok(message) => {
+                self.recovery.remove();
+                self.recent.add(path);
                 self.view.files.path_field = path.display().to_string();
                 if written.is_empty() {
                     self.view.inform(message);
@@ -310,7 +368,11 @@ impl App {
             Some(PendingAction::Open(path)) => {
                 self.open_now(&path);
             }
-            Some(PendingAction::Quit) => self.view.quit_confirmed = true,
+            Some(PendingAction::Quit) => {
+                // Closing without saving on purpose: nothing is left to recover.
+                self.recovery.remove();
+                self.view.quit_confirmed = true;
+            }
             None => {}
         }
     }

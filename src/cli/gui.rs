@@ -13,15 +13,18 @@ use crate::scenario::Scenario;
 /// Arguments of the window.
 #[derive(Debug, Clone, clap::Args)]
 pub struct GuiArgs {
-    /// The scenario file or built-in name (`fuzzynav scenarios`) to open; the default
-    /// scenario when omitted.
+    /// The scenario file, built-in name (`fuzzynav scenarios`) or ROS map (`.yaml`, `.pgm`,
+    /// `.png`, imported as Open does) to open; the default scenario when omitted.
     pub scenario: Option<PathBuf>,
     /// Simulated seconds per real second at start (e.g. 0.5, 10); 0 means as fast as possible.
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     pub speed: f64,
     /// Open paused instead of driving at once.
     #[arg(long)]
     pub paused: bool,
+    /// Follow the robot with the camera from the first frame (as the key F does).
+    #[arg(long)]
+    pub follow: bool,
     /// How the scene is drawn (default composited, or FUZZYNAV_SCENE): the wgpu image
     /// composited into the frame, always as an egui image, or painted with egui shapes.
     #[arg(long, value_parser = ["composited", "image", "egui"])]
@@ -86,6 +89,7 @@ impl Default for GuiArgs {
             scenario: None,
             speed: 1.0,
             paused: false,
+            follow: false,
             scene: None,
             lean_plots: None,
             msaa: None,
@@ -104,19 +108,36 @@ pub fn run(args: GuiArgs) -> anyhow::Result<()> {
     let path = args
         .scenario
         .unwrap_or_else(|| PathBuf::from(super::DEFAULT_SCENARIO));
-    let (scenario, source) = Scenario::open(&path).context("cannot open the window")?;
+    // A ROS map opens as the window's Open imports it: over the default scene, unsaved.
+    let map = crate::scenario::map::is_map_file(&path).then(|| path.clone());
+    let first = if map.is_some() {
+        PathBuf::from(super::DEFAULT_SCENARIO)
+    } else {
+        path
+    };
+    let (scenario, source) = Scenario::open(&first).context("cannot open the window")?;
     let mut app = App::with_controller_files(
         scenario,
         source.path().map(PathBuf::from),
         args.controllers.files(),
     )
     .context("cannot start the simulation")?;
+    if let Some(map) = map
+        && !app.open_now(&map)
+    {
+        let why = app.view.notice.as_ref().map(|n| n.text.clone());
+        anyhow::bail!("cannot open the window: {}", why.unwrap_or_default());
+    }
     app.session.runner.speed = if args.speed > 0.0 && args.speed.is_finite() {
         Speed::Factor(args.speed)
     } else {
         Speed::Fastest
     };
     app.session.runner.playing = !args.paused;
+    if args.follow {
+        app.view.toggle_follow();
+    }
+    app.set_recovery(crate::app::recovery::Recovery::from_env());
     crate::app::window::run(app, options)?;
     Ok(())
 }

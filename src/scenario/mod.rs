@@ -10,6 +10,7 @@ mod bundled;
 mod error;
 mod locate;
 pub mod map;
+pub mod outline;
 mod spec;
 mod validate;
 

@@ -146,6 +146,7 @@ impl App {
             ui.ctx(),
             &mut self.view.dialogs,
             self.document.path.as_deref(),
+            self.recent.paths(),
         );
         for (purpose, path) in chosen {
             self.carry_out(purpose, &path);
@@ -160,6 +161,11 @@ impl App {
         if let Some(answer) = files::pending_ui(ui, self.view.dialogs.pending.as_ref()) {
             self.answer_pending(answer);
         }
+        if let Some(restore) = files::recovery_ui(ui, self.view.dialogs.recovered.as_ref()) {
+            self.answer_recovery(restore);
+        }
+        let now = ui.input(|i| i.time);
+        self.keep_recovery(now);
         self.sync_simulation();
         if self.session.runner.playing {
             ui.ctx().request_repaint();
@@ -244,6 +250,9 @@ impl App {
         }
         if keys.step {
             self.session.step();
+        }
+        if keys.follow {
+            self.view.toggle_follow();
         }
     }
 }
