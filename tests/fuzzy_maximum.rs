@@ -165,8 +165,25 @@ fn refine_peak(f: &dyn Fn(f64) -> f64, mut a: f64, mut b: f64, lo: f64, hi: f64)
     if h <= 1e-13 * w {
         return (if x - lo < hi - x { lo } else { hi }, 0.0);
     }
-    if (f(x + h) - f(x - h)).abs() > 1e-4 || f(x) - f(x + h).max(f(x - h)) > 1e-4 {
-        return (x, 0.0); // a jump: the search has converged onto it
+    if f(x) - f(x + h).max(f(x - h)) > 1e-4 {
+        return (x, 0.0); // a spike of width below h
+    }
+    let step = (f(x + h) - f(x - h)).abs();
+    if step > 1e-4 && (f(x + 0.01 * h) - f(x - 0.01 * h)).abs() > 0.5 * step {
+        // A jump (the step does not shrink with h): the search has converged near it;
+        // bisection between the two levels finds it, and the maximum is on its high side.
+        let (yl, yr) = (f(x - h), f(x + h));
+        let mid_level = 0.5 * (yl + yr);
+        let (mut high, mut low) = if yl > yr {
+            (x - h, x + h)
+        } else {
+            (x + h, x - h)
+        };
+        for _ in 0..100 {
+            let m = 0.5 * (high + low);
+            if f(m) > mid_level { high = m } else { low = m }
+        }
+        return (high, 0.0);
     }
     // The zero of the symmetric difference f(x + h) - f(x - h) near x: the peak itself
     // where the peak is symmetric (any power), within O(h^2) where it is smooth.
@@ -192,7 +209,13 @@ fn refine_peak(f: &dyn Fn(f64) -> f64, mut a: f64, mut b: f64, lo: f64, hi: f64)
         let x = v2 - (v1 - v2) / 99.0;
         // Next to a knot (a jump of the curvature) the bias is not O(h^2): the spread of
         // the estimates bounds what this model can tell.
-        return (x, (v3 - x).abs().max((v2 - x).abs() / 10.0));
+        return (
+            x,
+            (v3 - x)
+                .abs()
+                .max((v2 - x).abs() / 10.0)
+                .max((v1 - v2).abs() / 10.0),
+        );
     }
     // A kink: the lines through two points on each side meet at it.
     let k = 0.1 * h;
@@ -200,7 +223,12 @@ fn refine_peak(f: &dyn Fn(f64) -> f64, mut a: f64, mut b: f64, lo: f64, hi: f64)
     let sr = (f(x + 2.0 * k) - f(x + k)) / k;
     let (yl, yr) = (f(x - k), f(x + k));
     // yl + sl (t - (x - k)) = yr + sr (t - (x + k))
-    if sl > 1e-6 && sr < -1e-6 {
+    // A kink jumps the slope by much more than the curvature turns it over 3 k (else it is
+    // a smooth peak beside a knot, placed only to about k).
+    let sll = (f(x - 2.0 * k) - f(x - 3.0 * k)) / k;
+    let srr = (f(x + 3.0 * k) - f(x + 2.0 * k)) / k;
+    let turn = 3.0 * (sll - sl).abs().max((sr - srr).abs());
+    if sl > 1e-6 && sr < -1e-6 && sl - sr > 10.0 * turn {
         ((yr - yl + sl * (x - k) - sr * (x + k)) / (sl - sr), 0.0)
     } else {
         // Flat on a side (a jump of the curvature only): no line to meet.
@@ -212,9 +240,9 @@ fn refine_peak(f: &dyn Fn(f64) -> f64, mut a: f64, mut b: f64, lo: f64, hi: f64)
 /// point `next` (and beyond while the set has not dropped enough): the last point with
 /// `f >= y`, or, where the set leaves tangentially (as an S-shape meets its top), the edges
 /// `x(t)` of `f >= y - t` for `t`, `4 t` and `16 t` extrapolated to `t = 0` (`x(t) - x(0)`
-/// goes as `sqrt(t)` there).
+/// goes as `sqrt(t)` there, plus a term in `t`).
 fn plateau_edge(f: &dyn Fn(f64) -> f64, y: f64, inside: f64, next: f64, lo: f64, hi: f64) -> f64 {
-    let t = 1e-7 * y;
+    let t = 1e-9 * y;
     let mut outside = next;
     let mut k = next - inside;
     while f(outside) >= y - 16.0 * t && outside > lo && outside < hi {
@@ -235,7 +263,8 @@ fn plateau_edge(f: &dyn Fn(f64) -> f64, y: f64, inside: f64, next: f64, lo: f64,
     // tangential one (ratio 2) is found by the extrapolation, as the set stays within
     // rounding of y for a while beyond it.
     if d1 != 0.0 && d2 / d1 < 2.5 {
-        x1 - d1
+        // x(t) = x(0) + a sqrt(t) + b t: the three edges give a and b.
+        x1 - d1 + (d2 - 2.0 * d1) / 3.0
     } else {
         edge(y * (1.0 - 4.0 * f64::EPSILON))
     }
@@ -352,8 +381,9 @@ proptest! {
             let want = wants[k];
             if uncs[k] > 0.0 && k != 1 {
                 // Where the reference cannot place the peak to 1e-9, the answer must be
-                // within its spread and at least as high as the reference's point.
-                prop_assert!(f(got) >= ymax * (1.0 - 4.0 * f64::EPSILON), "{} {:?}: f({}) = {} below {}", defuzz, shapes, got, f(got), ymax);
+                // within its spread and as high as the reference's point (to the rounding of
+                // the memberships' products, 1e-13).
+                prop_assert!(f(got) >= ymax * (1.0 - 1e-13), "{} {:?}: f({}) = {} below {}", defuzz, shapes, got, f(got), ymax);
             }
             prop_assert!(
                 (got - want).abs() <= 1e-9 * width + 2.0 * uncs[k],

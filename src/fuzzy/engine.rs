@@ -1,5 +1,6 @@
 //! The engine: immutable controller definition, allocation-free evaluation, explanation.
 
+use super::fixed_rule::FixedRule;
 use super::integrate::{self, ExactBuf, SampledKind};
 use super::maximum::MaxKind;
 use super::ops::{SNorm, TNorm};
@@ -344,6 +345,8 @@ pub struct Engine {
     has_linear: bool,
     sizes: [usize; 3],
     program: Program,
+    /// Per output, the quadrature rule fixed at build time where its set allows one.
+    fixed: Vec<Option<FixedRule>>,
 }
 
 /// The value of a conjunction chain, folded left as the tree would be, stopping at the first
@@ -750,7 +753,9 @@ impl Engine {
             has_linear,
             sizes: [0; 3],
             program: Program::default(),
+            fixed: Vec::new(),
         };
+        e.fixed = FixedRule::for_outputs(&e.outputs, e.block.implication);
         e.sizes = [
             e.inputs.iter().map(|v| v.terms.len()).sum(),
             e.outputs.iter().map(|v| v.terms.len()).sum(),
@@ -1154,8 +1159,8 @@ impl Engine {
                         hi,
                     };
                     match d {
-                        Defuzzifier::Centroid { .. } => set.centroid(q),
-                        Defuzzifier::Bisector { .. } => set.bisector(q),
+                        Defuzzifier::Centroid { .. } => set.centroid(q, self.fixed[o].as_ref()),
+                        Defuzzifier::Bisector { .. } => set.bisector(q, self.fixed[o].as_ref()),
                         Defuzzifier::SmallestOfMaximum { .. } => set.maximum(q, MaxKind::Smallest),
                         Defuzzifier::LargestOfMaximum { .. } => set.maximum(q, MaxKind::Largest),
                         _ => set.maximum(q, MaxKind::Mean),

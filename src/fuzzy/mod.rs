@@ -13,6 +13,7 @@
 mod edit;
 mod engine;
 mod fis;
+mod fixed_rule;
 mod fll;
 mod hedge;
 mod integrate;

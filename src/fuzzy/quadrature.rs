@@ -19,6 +19,7 @@
 //! `REL_TOL * area` and `REL_TOL * area * range / 2`, which bounds the centroid's error by
 //! `REL_TOL * range`; the bisector is found by safeguarded Newton on the same pieces.
 
+use super::fixed_rule::FixedRule;
 use super::ops::{SNorm, TNorm};
 use super::terms::{Shape, Term, root};
 
@@ -38,7 +39,7 @@ const MAX_LEAVES: usize = 20_000;
 
 /// Gauss–Kronrod 15 abscissae (descending; the last is the centre) and weights, and the
 /// weights of the embedded 7-point Gauss rule on abscissae 1, 3, 5 and 7.
-const XGK: [f64; 8] = [
+pub(crate) const XGK: [f64; 8] = [
     0.991_455_371_120_812_6,
     0.949_107_912_342_758_5,
     0.864_864_423_359_769_1,
@@ -48,7 +49,7 @@ const XGK: [f64; 8] = [
     0.207_784_955_007_898_5,
     0.0,
 ];
-const WGK: [f64; 8] = [
+pub(crate) const WGK: [f64; 8] = [
     0.022_935_322_010_529_22,
     0.063_092_092_629_978_55,
     0.104_790_010_322_250_2,
@@ -58,7 +59,7 @@ const WGK: [f64; 8] = [
     0.204_432_940_075_298_9,
     0.209_482_141_084_727_8,
 ];
-const WG: [f64; 4] = [
+pub(crate) const WG: [f64; 4] = [
     0.129_484_966_168_869_7,
     0.279_705_391_489_276_7,
     0.381_830_050_505_118_9,
@@ -382,6 +383,19 @@ impl OutputSet<'_> {
                 buf.leaves.push(leaf);
                 continue;
             }
+            // Two monotone contributions under Maximum whose order flips between the ends
+            // cross inside: split there first (each side then has one on top, often in
+            // closed form), instead of integrating the whole piece to find the crossing.
+            if self.aggregation == SNorm::Maximum
+                && buf.live.len() >= 2
+                && top + 2 <= stack.len()
+                && let Some(r) = self.flip_crossing(buf, u, v)
+            {
+                stack[top] = (u, r, depth);
+                stack[top + 1] = (r, v, depth);
+                top += 2;
+                continue;
+            }
             // All Gaussians under Maximum: crossings in closed form, no quadrature at all.
             match self.gauss_top(buf, u, v) {
                 Some(Ok(i)) => {
@@ -469,6 +483,52 @@ impl OutputSet<'_> {
         buf.live.truncate(kept);
     }
 
+    /// Where the live contribution on top at the start of `(u, v)` and the one on top at its
+    /// end cross inside, when they differ and both are monotone there (closed form for two
+    /// Gaussians, else a root search). Any split is correct; this one falls on a kink when
+    /// only those two take turns on top.
+    fn flip_crossing(&self, buf: &QuadBuf, u: f64, v: f64) -> Option<f64> {
+        let eps = 1e-12 * (v - u);
+        let (xl, xr) = (u + eps, v - eps);
+        let top_at = |x: f64| {
+            let mut best = (f64::NEG_INFINITY, usize::MAX);
+            for &j in &buf.live {
+                let c = self.contribution(buf.contribs[j], x);
+                if c > best.0 {
+                    best = (c, j);
+                }
+            }
+            best.1
+        };
+        let (i, k) = (top_at(xl), top_at(xr));
+        if i == k || i == usize::MAX || k == usize::MAX {
+            return None;
+        }
+        let (p, q) = (buf.contribs[i], buf.contribs[k]);
+        if !(self.terms[p.0].shape.monotone_between_knots()
+            && self.terms[q.0].shape.monotone_between_knots())
+        {
+            return None;
+        }
+        let dl = self.contribution(p, xl) - self.contribution(q, xl);
+        let dr = self.contribution(p, xr) - self.contribution(q, xr);
+        if !((dl > 0.0 && dr < 0.0) || (dl < 0.0 && dr > 0.0)) {
+            return None;
+        }
+        let mid = 0.5 * (u + v);
+        if let (Some(fp), Some(fq)) = (self.gauss_form(p, mid), self.gauss_form(q, mid))
+            && let Some(x) = gauss_crossing(fp, fq, u, v)
+        {
+            return Some(x);
+        }
+        let r = root(
+            |x| self.contribution(p, x) - self.contribution(q, x),
+            xl,
+            xr,
+        );
+        (r > u && r < v).then_some(r)
+    }
+
     /// Under Maximum, when every live contribution is a clipped or scaled Gaussian: the one
     /// on top of the whole of `(u, v)` (`Ok`), or the first point inside where two of them
     /// cross (`Err`); `None` otherwise.
@@ -515,7 +575,7 @@ impl OutputSet<'_> {
     /// Closed-form area and moment of one contribution on `[u, v]` where one exists:
     /// a clipped term (a constant: between knots a term that is monotone there is above its
     /// clip level everywhere or nowhere), a clipped or scaled piecewise-linear term (linear
-    /// between knots) or a scaled Gaussian.
+    /// between knots), a scaled Cosine or a scaled Gaussian.
     fn closed_form(&self, (t, h): (usize, f64), u: f64, v: f64, depth: u8) -> Option<Leaf> {
         let leaf = |(area, moment): (f64, f64)| Leaf {
             u,
@@ -563,6 +623,9 @@ impl OutputSet<'_> {
             let (a, b) = (u - xm, v - xm);
             let moment = w / 6.0 * (ya * (2.0 * a + b) + yb * (a + 2.0 * b));
             return Some(leaf((area, moment)));
+        }
+        if let Shape::Cosine { center, width } = *shape {
+            return Some(leaf(cosine_piece(scale, center, width, u, v, xm)));
         }
         let Shape::Gaussian { mean, sigma } = *shape else {
             return None;
@@ -680,15 +743,41 @@ impl OutputSet<'_> {
         (area, moment)
     }
 
+    /// Area and moment by the output's fixed rule when it has one, else by the adaptive
+    /// quadrature; the pieces in `buf.leaves` either way.
+    fn area_moment(&self, buf: &mut QuadBuf, rule: Option<&FixedRule>) -> (f64, f64) {
+        match rule {
+            Some(rule) => {
+                buf.leaves.clear();
+                let leaves = &mut buf.leaves;
+                rule.integrate(
+                    &buf.contribs,
+                    self.aggregation,
+                    self.mid(),
+                    |u, v, area, moment| {
+                        leaves.push(Leaf {
+                            u,
+                            v,
+                            area,
+                            moment,
+                            ..Leaf::default()
+                        })
+                    },
+                )
+            }
+            None => self.integrate(buf),
+        }
+    }
+
     /// The centroid of the set, `None` if its area is zero.
-    pub(crate) fn centroid(&self, buf: &mut QuadBuf) -> Option<f64> {
-        let (area, moment) = self.integrate(buf);
+    pub(crate) fn centroid(&self, buf: &mut QuadBuf, rule: Option<&FixedRule>) -> Option<f64> {
+        let (area, moment) = self.area_moment(buf, rule);
         (area > 0.0 && area.is_finite() && moment.is_finite()).then(|| self.mid() + moment / area)
     }
 
     /// The bisector (leftmost x with half the area on each side), `None` for zero area.
-    pub(crate) fn bisector(&self, buf: &mut QuadBuf) -> Option<f64> {
-        let (area, _) = self.integrate(buf);
+    pub(crate) fn bisector(&self, buf: &mut QuadBuf, rule: Option<&FixedRule>) -> Option<f64> {
+        let (area, _) = self.area_moment(buf, rule);
         if !(area > 0.0 && area.is_finite()) {
             return None;
         }
@@ -790,6 +879,27 @@ fn gauss_crossing(p: GaussForm, q: GaussForm, a: f64, b: f64) -> Option<f64> {
             pick([r1, r2])
         }
     }
+}
+
+/// Area and first moment about `xm` of `s * 0.5 (1 + cos(2 pi (x - c) / width))` on
+/// `[u, v]`, zero where `[u, v]` lies outside the support (knots sit at its ends); differences
+/// of sines and cosines in product form, so that a narrow piece keeps its precision.
+fn cosine_piece(s: f64, c: f64, width: f64, u: f64, v: f64, xm: f64) -> (f64, f64) {
+    let mid = 0.5 * (u + v);
+    if mid < c - 0.5 * width || mid > c + 0.5 * width {
+        return (0.0, 0.0);
+    }
+    let k = 2.0 * std::f64::consts::PI / width;
+    let (a, b) = (k * (u - c), k * (v - c));
+    let (half_sum, half_diff) = (0.5 * (a + b), 0.5 * (b - a));
+    let sin_diff = 2.0 * half_sum.cos() * half_diff.sin();
+    let cos_diff = -2.0 * half_sum.sin() * half_diff.sin();
+    let w = v - u;
+    let area = 0.5 * s * (w + sin_diff / k);
+    // int (x - xm) cos(k (x - c)) = [(x - xm) sin / k + cos / k^2]
+    let lin = ((v - xm) * b.sin() - (u - xm) * a.sin()) / k + cos_diff / (k * k);
+    let moment = 0.5 * s * (w * (mid - xm) + lin);
+    (area, moment)
 }
 
 /// Area and first moment about `xm` of `s * exp(-(x - m)^2 / (2 sigma^2))` on `[u, v]`,
