@@ -342,7 +342,13 @@ fn reference(
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 300, .. ProptestConfig::default() })]
+    // A fixed seed: the same 300 cases on every run, so a run fails only on a change (the
+    // file of regressions adds the hard cases found so far).
+    #![proptest_config(ProptestConfig {
+        cases: 300,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(25),
+        .. ProptestConfig::default()
+    })]
     /// Smallest, mean and largest of maximum of random sets of every term kind under every
     /// aggregation (and min or product implication) lie within 1e-9 of the range of the
     /// reference maximum. Sampling at the declared resolution (100 here) misses by up to

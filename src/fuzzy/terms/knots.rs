@@ -68,8 +68,20 @@ impl Shape {
             }
             Shape::Binary { start, .. } => push(start),
             Shape::Discrete { ref points } => points.iter().for_each(|p| push(p.0)),
-            Shape::Gaussian { mean, .. } => push(mean),
-            Shape::Bell { center, .. } | Shape::Spike { center, .. } => push(center),
+            // The flanks' inflection points too: a narrow bell beside another term's slope
+            // can put a dip and a peak of their aggregate inside one scan interval of a wide
+            // piece, where the maximum search would miss the peak.
+            Shape::Gaussian { mean, sigma } => {
+                push(mean);
+                push(mean - sigma);
+                push(mean + sigma);
+            }
+            Shape::Bell { center, width, .. } => {
+                push(center);
+                push(center - width);
+                push(center + width);
+            }
+            Shape::Spike { center, .. } => push(center),
             Shape::Cosine { center, width } => {
                 push(center - 0.5 * width);
                 push(center);
@@ -105,6 +117,8 @@ impl Shape {
             } => {
                 push(mean_a);
                 push(mean_b);
+                push(mean_a - sigma_a);
+                push(mean_b + sigma_b);
                 if mean_a > mean_b {
                     let (va, vb) = (sigma_a * sigma_a, sigma_b * sigma_b);
                     push((mean_a * vb + mean_b * va) / (va + vb));
@@ -117,15 +131,20 @@ impl Shape {
                 falling,
                 right,
             } => {
-                // |a - b| has a kink where the two logistics are equal.
+                // |a - b| has a kink where the two logistics are equal; the logistics'
+                // inflections bound its steep flanks.
                 if rising != falling {
                     push((rising * left - falling * right) / (rising - falling));
                 }
+                push(left);
+                push(right);
             }
-            Shape::Sigmoid { .. }
-            | Shape::SigmoidProduct { .. }
-            | Shape::Constant { .. }
-            | Shape::Linear { .. } => {}
+            Shape::Sigmoid { inflection, .. } => push(inflection),
+            Shape::SigmoidProduct { left, right, .. } => {
+                push(left);
+                push(right);
+            }
+            Shape::Constant { .. } | Shape::Linear { .. } => {}
         }
     }
 
