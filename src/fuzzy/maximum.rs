@@ -25,6 +25,9 @@ use super::ops::{SNorm, TNorm};
 use super::quadrature::{OutputSet, QuadBuf};
 use super::terms::root;
 
+/// A scan point of a piece: position, value and slope.
+type ScanPoint = (f64, f64, f64);
+
 /// Scan intervals per piece between knots.
 const SCAN: usize = 16;
 
@@ -233,7 +236,7 @@ impl OutputSet<'_> {
         u: f64,
         v: f64,
         out: &mut Vec<(f64, f64, f64)>,
-    ) -> Option<((f64, f64, f64), (f64, f64, f64))> {
+    ) -> Option<(ScanPoint, ScanPoint)> {
         let delta = 1e-10 * (v - u);
         let (x0, x1) = (u + delta, v - delta);
         if !(x0 > u && x1 < v && x1 > x0) {
@@ -347,7 +350,7 @@ impl OutputSet<'_> {
             let mut tops = cands.iter().filter(|c| is_top(c.2));
             match kind {
                 MaxKind::Smallest => tops.next().map(|c| c.0),
-                MaxKind::Largest => tops.last().map(|c| c.1),
+                MaxKind::Largest => tops.next_back().map(|c| c.1),
                 MaxKind::Mean => tops.next().map(|first| {
                     let (s, mut e) = (first.0, first.1);
                     // Touching top candidates (up to the bisections' last steps) continue the
