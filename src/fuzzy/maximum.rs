@@ -39,6 +39,9 @@ fn is_eq(a: f64, b: f64) -> bool {
     a == b || (a - b).abs() < MACHEPS
 }
 
+/// A scan point `(x, value, slope)`.
+type ScanPoint = (f64, f64, f64);
+
 /// Which maximum-based defuzzifier.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum MaxKind {
@@ -233,7 +236,7 @@ impl OutputSet<'_> {
         u: f64,
         v: f64,
         out: &mut Vec<(f64, f64, f64)>,
-    ) -> Option<((f64, f64, f64), (f64, f64, f64))> {
+    ) -> Option<(ScanPoint, ScanPoint)> {
         let delta = 1e-10 * (v - u);
         let (x0, x1) = (u + delta, v - delta);
         if !(x0 > u && x1 < v && x1 > x0) {
@@ -321,7 +324,7 @@ impl OutputSet<'_> {
         let contribs = &buf.contribs;
         let knots = &buf.knots;
         // The last scan point of the piece left of the current knot.
-        let mut left: Option<(f64, f64, f64)> = None;
+        let mut left: Option<ScanPoint> = None;
         for k in 0..knots.len() {
             let u = knots[k];
             piece.clear();
@@ -347,7 +350,7 @@ impl OutputSet<'_> {
             let mut tops = cands.iter().filter(|c| is_top(c.2));
             match kind {
                 MaxKind::Smallest => tops.next().map(|c| c.0),
-                MaxKind::Largest => tops.last().map(|c| c.1),
+                MaxKind::Largest => tops.next_back().map(|c| c.1),
                 MaxKind::Mean => tops.next().map(|first| {
                     let (s, mut e) = (first.0, first.1);
                     // Touching top candidates (up to the bisections' last steps) continue the
