@@ -276,13 +276,14 @@ impl OutputSet<'_> {
                 out.push((a, b, ya));
             } else if db == 0.0 && yb > ya {
                 // A plateau begins (unless the set is only rising too slowly to show).
+                // (Judged inside the plateau: at its edge the rising side's slope shows.)
                 let x = leftmost_at_least(f, a, b, yb);
-                if flat_at(x) {
+                if flat_at(0.5 * (x + b)) {
                     out.push((x, b, yb));
                 }
             } else if da == 0.0 && ya > yb {
                 let x = rightmost_at_least(f, a, b, ya);
-                if flat_at(x) {
+                if flat_at(0.5 * (a + x)) {
                     out.push((a, x, ya));
                 }
             } else if da > 0.0 && db <= 0.0 {
