@@ -42,6 +42,9 @@ fn is_eq(a: f64, b: f64) -> bool {
     a == b || (a - b).abs() < MACHEPS
 }
 
+/// A scan point `(x, value, slope)`.
+type ScanPoint = (f64, f64, f64);
+
 /// Which maximum-based defuzzifier.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum MaxKind {
@@ -276,13 +279,14 @@ impl OutputSet<'_> {
                 out.push((a, b, ya));
             } else if db == 0.0 && yb > ya {
                 // A plateau begins (unless the set is only rising too slowly to show).
+                // (Judged inside the plateau: at its edge the rising side's slope shows.)
                 let x = leftmost_at_least(f, a, b, yb);
-                if flat_at(x) {
+                if flat_at(0.5 * (x + b)) {
                     out.push((x, b, yb));
                 }
             } else if da == 0.0 && ya > yb {
                 let x = rightmost_at_least(f, a, b, ya);
-                if flat_at(x) {
+                if flat_at(0.5 * (a + x)) {
                     out.push((a, x, ya));
                 }
             } else if da > 0.0 && db <= 0.0 {
@@ -324,7 +328,7 @@ impl OutputSet<'_> {
         let contribs = &buf.contribs;
         let knots = &buf.knots;
         // The last scan point of the piece left of the current knot.
-        let mut left: Option<(f64, f64, f64)> = None;
+        let mut left: Option<ScanPoint> = None;
         for k in 0..knots.len() {
             let u = knots[k];
             piece.clear();
