@@ -361,7 +361,6 @@ proptest! {
     /// reference maximum. Sampling at the declared resolution (100 here) misses by up to
     /// half a sample, 5e-3 of the range.
     #[test]
-    #[ignore = "flaky: about one run in four of 300 random cases finds a set whose top is flat only to 1e-13 (curved tails on a plateau) where the engine's and the reference's treatment of rounding differ; run with --ignored"]
     fn maximum_defuzzifiers_are_exact(
         lo in -5.0f64..5.0,
         width in 0.5f64..20.0,

@@ -25,9 +25,6 @@ use super::ops::{SNorm, TNorm};
 use super::quadrature::{OutputSet, QuadBuf};
 use super::terms::root;
 
-/// A scan point of a piece: position, value and slope.
-type ScanPoint = (f64, f64, f64);
-
 /// Scan intervals per piece between knots.
 const SCAN: usize = 16;
 
