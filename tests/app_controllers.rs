@@ -6,6 +6,8 @@
 
 mod common;
 
+use common::temp_dir;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -13,13 +15,6 @@ use common::window::{app, harness, type_into};
 use fuzzynav::app::App;
 use fuzzynav::nav::{ControllerKind, Controllers};
 use fuzzynav::scenario::Scenario;
-
-fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("fuzzynav-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    dir
-}
 
 /// `u_trap.ron` naming `motion.fll` beside it: the built-in motion controller with the left
 /// wheel's NM term peaking at -4 rad/s instead of -5.

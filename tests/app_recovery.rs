@@ -6,20 +6,15 @@
 
 mod common;
 
-use std::path::{Path, PathBuf};
+use common::temp_dir;
+
+use std::path::Path;
 
 use common::window::{SCENARIO, app, harness};
 use egui_kittest::kittest::Queryable;
 use fuzzynav::app::App;
 use fuzzynav::app::recovery::Recovery;
 use fuzzynav::scenario::Scenario;
-
-fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("fuzzynav-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    dir
-}
 
 /// Moves the start by 0.3 m, as a drag in the editor would.
 fn edit(app: &mut App) {

@@ -2,18 +2,15 @@
 //! `--motion`; named by a scenario file; and the commands that need no checkout working from
 //! an empty folder.
 
+mod common;
+
+use common::temp_dir;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 fn fuzzynav() -> Command {
     Command::new(env!("CARGO_BIN_EXE_fuzzynav"))
-}
-
-fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("fuzzynav-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    dir
 }
 
 fn succeed(command: &mut Command) -> Output {

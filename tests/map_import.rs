@@ -3,6 +3,10 @@
 //! robot drives through, and a warehouse-sized scan made here (walls, shelving, pillars,
 //! ragged faces, specks) held to an obstacle count and to its cells.
 
+mod common;
+
+use common::temp_dir;
+
 use std::path::{Path, PathBuf};
 
 use fuzzynav::experiment::run_scenario;
@@ -11,13 +15,6 @@ use fuzzynav::scenario::map::{MapError, MapOptions, OccupancyMap, import_map};
 use fuzzynav::scenario::{Coord, ObstacleSpec, PointSpec, Scenario, StartSpec};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64Mcg;
-
-fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("fuzzynav-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    dir
-}
 
 /// Writes `name.pgm` (first row the top of the map, as map_server's are) and `name.yaml` from
 /// pixels given bottom row first; returns the YAML's path.

@@ -66,15 +66,6 @@ impl Document {
         }
     }
 
-    /// The folder the scene's relative controller paths start from (the working folder for
-    /// a scene without a file).
-    pub fn dir(&self) -> &Path {
-        self.path
-            .as_deref()
-            .and_then(Path::parent)
-            .unwrap_or(Path::new(""))
-    }
-
     /// The scenario being edited (and run), without its `controllers` (see
     /// [`Document::controllers`]).
     pub fn scenario(&self) -> &Scenario {

@@ -56,7 +56,7 @@ impl App {
             .map(|p| p.display().to_string())
             .unwrap_or_default();
         let document = Document::new(scenario, path);
-        let named = document.controllers.files(Some(document.dir()));
+        let named = document.controllers.files(document.path.as_deref());
         let controllers = Controllers::resolve(&controller_files, &named)?;
         let session = Session::with_controllers(document.scenario(), controllers)?;
         Ok(App {
@@ -187,7 +187,10 @@ impl App {
     /// each change one undoable step. A scene that names none keeps the controllers in use.
     /// Returns the controllers that changed.
     fn install_scene_controllers(&mut self) -> Result<Vec<ControllerKind>, ControllerFileError> {
-        let named = self.document.controllers.files(Some(self.document.dir()));
+        let named = self
+            .document
+            .controllers
+            .files(self.document.path.as_deref());
         if named.is_empty() {
             return Ok(Vec::new());
         }

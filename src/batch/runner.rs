@@ -198,11 +198,7 @@ pub fn attach_controllers(
 ) -> Result<(), ControllerFileError> {
     let mut loaded: HashMap<ControllerFiles, Controllers> = HashMap::new();
     for s in scenarios {
-        let dir = s
-            .source
-            .as_deref()
-            .map(|p| p.parent().unwrap_or(Path::new("")));
-        let files = overrides.or(&s.scenario.controllers.files(dir));
+        let files = overrides.or(&s.scenario.controllers.files(s.source.as_deref()));
         if files.is_empty() {
             continue;
         }

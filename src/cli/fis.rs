@@ -8,6 +8,7 @@ use anyhow::{Context, bail};
 
 use crate::fuzzy::Engine;
 use crate::nav::ControllerKind;
+use crate::nav::controller_files::ControllerFormat;
 
 /// Arguments of `fuzzynav fis`: tools for FLL and `.fis` controllers.
 #[derive(Debug, clap::Args)]
@@ -38,7 +39,7 @@ pub enum FisCommand {
         output: Option<PathBuf>,
         /// Format to write; by default the output file's extension (.fis or .fll), else FLL.
         #[arg(long, value_enum)]
-        format: Option<Format>,
+        format: Option<ControllerFormat>,
     },
     /// Evaluate an FLL or .fis engine on every row of a CSV of inputs (header = input names).
     Eval {
@@ -106,26 +107,6 @@ pub enum Compat {
     Fuzzylite,
 }
 
-/// A controller file format.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum Format {
-    /// fuzzylite language.
-    Fll,
-    /// MATLAB Fuzzy Logic Toolbox.
-    Fis,
-}
-
-impl Format {
-    /// The format a path names by its extension, if it does.
-    fn of_path(path: &std::path::Path) -> Option<Format> {
-        use crate::nav::controller_files::ControllerFormat;
-        ControllerFormat::of_path(path).map(|format| match format {
-            ControllerFormat::Fll => Format::Fll,
-            ControllerFormat::Fis => Format::Fis,
-        })
-    }
-}
-
 /// Imports an FLL or .fis file, whichever it is (by extension, else by content); errors name
 /// the file and the line.
 pub fn import(path: &std::path::Path) -> anyhow::Result<Engine> {
@@ -157,11 +138,11 @@ pub fn run(args: &FisArgs) -> anyhow::Result<()> {
                 (None, None) => bail!("give --controller NAME or --input FILE.fll"),
             };
             let format = format
-                .or_else(|| output.as_deref().and_then(Format::of_path))
-                .unwrap_or(Format::Fll);
+                .or_else(|| output.as_deref().and_then(ControllerFormat::of_path))
+                .unwrap_or(ControllerFormat::Fll);
             let fll = match format {
-                Format::Fll => engine.to_fll(),
-                Format::Fis => engine.to_fis()?,
+                ControllerFormat::Fll => engine.to_fll(),
+                ControllerFormat::Fis => engine.to_fis()?,
             };
             match output {
                 Some(p) => crate::files::write_atomically(p, fll.as_bytes())

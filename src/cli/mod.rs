@@ -198,7 +198,7 @@ impl ControllerArgs {
         scenario: &crate::scenario::Scenario,
         source: &crate::scenario::ScenarioSource,
     ) -> anyhow::Result<crate::nav::Controllers> {
-        let named = scenario.controllers.files(source.dir());
+        let named = scenario.controllers.files(source.path());
         crate::nav::Controllers::resolve(&self.files(), &named).map_err(|e| {
             let e = anyhow::Error::new(e);
             if named.is_empty() {

@@ -289,11 +289,7 @@ impl TuneArgs {
     fn start_controllers(&self) -> anyhow::Result<Controllers> {
         let mut files = self.controllers.files();
         if let Some(path) = &self.initial {
-            let slot = match self.controller {
-                ControllerKind::Behaviour => &mut files.behaviour,
-                ControllerKind::Motion => &mut files.motion,
-                ControllerKind::VirtualTargets => &mut files.virtual_targets,
-            };
+            let slot = files.get_mut(self.controller);
             if slot.is_some() {
                 anyhow::bail!(
                     "--initial and --{} both name the {} controller; give one",

@@ -5,6 +5,7 @@ use clap::ValueEnum;
 use clap::builder::PossibleValue;
 
 use crate::batch::families::Family;
+use crate::nav::controller_files::ControllerFormat;
 use crate::nav::{ControllerKind, Method};
 
 impl ValueEnum for Method {
@@ -52,6 +53,19 @@ impl ValueEnum for Family {
 
     fn to_possible_value(&self) -> Option<PossibleValue> {
         Some(PossibleValue::new(self.name()).help(self.description()))
+    }
+}
+
+impl ValueEnum for ControllerFormat {
+    fn value_variants<'a>() -> &'a [Self] {
+        &[ControllerFormat::Fll, ControllerFormat::Fis]
+    }
+
+    fn to_possible_value(&self) -> Option<PossibleValue> {
+        Some(match self {
+            ControllerFormat::Fll => PossibleValue::new("fll").help("fuzzylite language"),
+            ControllerFormat::Fis => PossibleValue::new("fis").help("MATLAB Fuzzy Logic Toolbox"),
+        })
     }
 }
 

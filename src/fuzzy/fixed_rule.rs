@@ -12,7 +12,7 @@
 
 use super::engine::{Defuzzifier, OutputVariable};
 use super::ops::{SNorm, TNorm};
-use super::quadrature::{WG, WGK, XGK};
+use super::quadrature::{WG, WGK, kronrod_offset};
 use super::terms::Term;
 
 /// Accuracy asked of every term's area and moment, relative to the term's area.
@@ -43,13 +43,7 @@ fn nodes(u: f64, v: f64) -> [(f64, f64, f64); 15] {
     let mut out = [(0.0, 0.0, 0.0); 15];
     for (k, o) in out.iter_mut().enumerate() {
         let j = if k < 8 { k } else { 14 - k };
-        let off = if k < 7 {
-            -XGK[k]
-        } else if k == 7 {
-            0.0
-        } else {
-            XGK[14 - k]
-        };
+        let off = kronrod_offset(k);
         let wg = if j % 2 == 1 { WG[j / 2] } else { 0.0 };
         *o = (c + h * off, WGK[j] * h, wg * h);
     }

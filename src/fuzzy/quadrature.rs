@@ -49,6 +49,18 @@ pub(crate) const XGK: [f64; 8] = [
     0.207_784_955_007_898_5,
     0.0,
 ];
+/// The offset from the centre, in half-widths, of node `k` of 15 in ascending order: the
+/// abscissae mirrored to the left, the centre, then the abscissae on the right.
+pub(crate) fn kronrod_offset(k: usize) -> f64 {
+    if k < 7 {
+        -XGK[k]
+    } else if k == 7 {
+        0.0
+    } else {
+        XGK[14 - k]
+    }
+}
+
 pub(crate) const WGK: [f64; 8] = [
     0.022_935_322_010_529_22,
     0.063_092_092_629_978_55,
@@ -268,14 +280,7 @@ impl OutputSet<'_> {
             prev = Some(self.value(contribs, live, prev_x).1);
         }
         for k in 0..15 {
-            let off = if k < 7 {
-                -XGK[k]
-            } else if k == 7 {
-                0.0
-            } else {
-                XGK[14 - k]
-            };
-            let x = c + h * off;
+            let x = c + h * kronrod_offset(k);
             let (y, arg) = self.value(contribs, live, x);
             xs[k] = x;
             fx[k] = y;

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use crate::fuzzy::Engine;
-use crate::nav::controllers::{ControllerKind, Controllers};
+use crate::nav::controllers::{BindError, ControllerKind, Controllers};
 use crate::nav::{Method, baseline, build_navigator, proposed};
 
 /// A file format the fuzzy engine reads.
@@ -78,6 +78,9 @@ pub enum ControllerFileError {
         line: Option<usize>,
         problem: String,
     },
+    /// The file declares every variable, and still a navigator that runs it cannot bind it.
+    #[error("{}: {cause}", path.display())]
+    Binding { path: PathBuf, cause: BindError },
 }
 
 /// What one variable of a controller means to the navigators: the contract a user's
@@ -419,6 +422,15 @@ impl ControllerFiles {
         }
     }
 
+    /// The file entry of one controller, to set or clear.
+    pub fn get_mut(&mut self, kind: ControllerKind) -> &mut Option<PathBuf> {
+        match kind {
+            ControllerKind::Behaviour => &mut self.behaviour,
+            ControllerKind::Motion => &mut self.motion,
+            ControllerKind::VirtualTargets => &mut self.virtual_targets,
+        }
+    }
+
     /// Whether no controller is replaced.
     pub fn is_empty(&self) -> bool {
         ControllerKind::ALL.iter().all(|k| self.get(*k).is_none())
@@ -453,13 +465,12 @@ impl Controllers {
             if let Some(path) = files.get(kind) {
                 let engine = load_controller(kind, path)?;
                 controllers.set(kind, Arc::new(engine));
-                controllers.check_drivable(kind).map_err(|problem| {
-                    ControllerFileError::Interface {
+                controllers
+                    .check_drivable(kind)
+                    .map_err(|cause| ControllerFileError::Binding {
                         path: path.to_path_buf(),
-                        line: None,
-                        problem,
-                    }
-                })?;
+                        cause,
+                    })?;
             }
         }
         Ok(controllers)
@@ -467,10 +478,10 @@ impl Controllers {
 
     /// Builds every navigator that runs `kind`, so a definition that binds but cannot drive
     /// is refused before a run starts.
-    pub fn check_drivable(&self, kind: ControllerKind) -> Result<(), String> {
+    pub fn check_drivable(&self, kind: ControllerKind) -> Result<(), BindError> {
         for method in Method::EVERY {
             if kind.is_used_by(method) {
-                build_navigator(method, self, 0).map_err(|e| e.to_string())?;
+                build_navigator(method, self, 0)?;
             }
         }
         Ok(())

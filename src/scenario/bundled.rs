@@ -72,7 +72,7 @@ impl BundledScenario {
 }
 
 /// Where a scenario came from: a file (whose folder relative controller paths start from), or
-/// the binary itself.
+/// the binary itself (its relative paths, if it had any, would start from the working folder).
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum ScenarioSource {
     /// A file on disk, as given.
@@ -88,12 +88,6 @@ impl ScenarioSource {
             ScenarioSource::File(path) => Some(path),
             ScenarioSource::Bundled(_) => None,
         }
-    }
-
-    /// The folder the scenario's relative paths are relative to; `None` for a built-in one
-    /// (its paths, if it had any, would be relative to the current folder).
-    pub fn dir(&self) -> Option<&Path> {
-        self.path().map(|p| p.parent().unwrap_or(Path::new("")))
     }
 }
 

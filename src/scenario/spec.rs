@@ -353,8 +353,10 @@ impl ControllersSpec {
         self.behaviour.is_empty() && self.motion.is_empty() && self.virtual_targets.is_empty()
     }
 
-    /// The files as paths, relative ones joined to `dir` (the scenario file's folder).
-    pub fn files(&self, dir: Option<&Path>) -> ControllerFiles {
+    /// The files as paths, relative ones taken from the folder of `scenario_file` (from the
+    /// working folder for a scenario without a file).
+    pub fn files(&self, scenario_file: Option<&Path>) -> ControllerFiles {
+        let dir = scenario_file.and_then(Path::parent);
         let resolve = |name: &str| {
             (!name.is_empty()).then(|| match dir {
                 Some(dir) if Path::new(name).is_relative() => dir.join(name),

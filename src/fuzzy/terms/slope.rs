@@ -42,36 +42,9 @@ impl Shape {
             return 0.0;
         }
         let d = match *self {
-            Shape::Triangle { a, b, c } => {
-                if x < a || x > c || x == b {
-                    0.0
-                } else if x < b {
-                    if a == f64::NEG_INFINITY {
-                        0.0
-                    } else {
-                        1.0 / (b - a)
-                    }
-                } else if c == f64::INFINITY {
-                    0.0
-                } else {
-                    -1.0 / (c - b)
-                }
-            }
-            Shape::Trapezoid { a, b, c, d } => {
-                if x < a || x > d || (x >= b && x <= c) {
-                    0.0
-                } else if x < b {
-                    if a == f64::NEG_INFINITY {
-                        0.0
-                    } else {
-                        1.0 / (b - a)
-                    }
-                } else if d == f64::INFINITY {
-                    0.0
-                } else {
-                    -1.0 / (d - c)
-                }
-            }
+            // A triangle is a trapezoid whose top is one point (slope 0 there, the kink).
+            Shape::Triangle { a, b, c } => trapezoid_slope(x, a, b, b, c),
+            Shape::Trapezoid { a, b, c, d } => trapezoid_slope(x, a, b, c, d),
             Shape::Ramp { start, end } => {
                 if x > start.min(end) && x < start.max(end) {
                     1.0 / (end - start)
@@ -207,6 +180,24 @@ fn gaussian_slope(x: f64, mean: f64, sigma: f64) -> f64 {
     let z = x - mean;
     let v = sigma * sigma;
     -z / v * (-(z * z) / (2.0 * v)).exp()
+}
+
+/// The slope of the trapezoid `a <= b <= c <= d` at `x`: zero outside it and on its top,
+/// and zero on a flank that starts at infinity.
+fn trapezoid_slope(x: f64, a: f64, b: f64, c: f64, d: f64) -> f64 {
+    if x < a || x > d || (x >= b && x <= c) {
+        0.0
+    } else if x < b {
+        if a == f64::NEG_INFINITY {
+            0.0
+        } else {
+            1.0 / (b - a)
+        }
+    } else if d == f64::INFINITY {
+        0.0
+    } else {
+        -1.0 / (d - c)
+    }
 }
 
 #[cfg(test)]

@@ -21,7 +21,7 @@ use crate::app::runner::Runner;
 use crate::app::session::Session;
 use crate::app::view::Notice;
 use crate::fuzzy::{Engine, Explanation};
-use crate::nav::{ControllerKind, Controllers, Method};
+use crate::nav::{ControllerKind, Controllers};
 
 pub use rules::{RuleView, TableRule};
 pub use surface_view::SurfaceState;
@@ -175,11 +175,6 @@ impl TuningState {
     }
 }
 
-/// Which controllers `method` runs.
-pub fn used_by(kind: ControllerKind, method: Method) -> bool {
-    kind.is_used_by(method)
-}
-
 /// A controller's tab label, shared with the Tune window so both name it alike.
 pub(crate) fn kind_label(kind: ControllerKind) -> &'static str {
     match kind {
@@ -250,7 +245,7 @@ fn header_ui(ui: &mut Ui, designer: &mut TuningState, session: &mut Session) -> 
         }
     });
     let kind = designer.kind;
-    let running = session.runner.runs().any(|run| used_by(kind, run.method));
+    let running = session.runner.runs().any(|run| kind.is_used_by(run.method));
     if !running {
         ui.weak("(not used by the method running now)");
     }
@@ -396,12 +391,7 @@ fn drivable(
 ) -> Result<(), DesignError> {
     let mut trial = current.clone();
     trial.set(kind, Arc::new(engine.clone()));
-    for method in Method::EVERY {
-        if used_by(kind, method) {
-            crate::nav::build_navigator(method, &trial, 0)?;
-        }
-    }
-    Ok(())
+    Ok(trial.check_drivable(kind)?)
 }
 
 /// Export and import of the shown controller as FLL, through the file dialogs.
