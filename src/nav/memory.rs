@@ -51,6 +51,11 @@ pub struct MemoryParams {
     /// Cells within this of an occupied cell carry a cost that falls off with distance, so
     /// routes keep off walls and through the middle of gaps.
     pub soft_radius: f64,
+    /// A remembered obstacle is *placed* only where echoes from different directions agree
+    /// (bins of this many around the circle, by the bearing from the sonar to the cell).
+    /// Routes never cross a placed cell; an occupied cell that is not placed only costs
+    /// `PlannerParams::unplaced_cost` to cross. See [`OccupancyMemory::is_placed`].
+    pub view_bins: u32,
 }
 
 impl Default for MemoryParams {
@@ -71,6 +76,7 @@ impl Default for MemoryParams {
             update_period: 0.25,
             hard_radius: 0.22,
             soft_radius: 0.7,
+            view_bins: 16,
         }
     }
 }
@@ -78,9 +84,17 @@ impl Default for MemoryParams {
 /// A cell index in the grid.
 pub type Cell = (i32, i32);
 
+/// What one cell holds, saved to be put back (see [`OccupancyMemory::evidence_at`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Evidence {
+    all: f32,
+    placed: f32,
+}
+
 /// Borrowed layers of an [`OccupancyMemory`], indexed `y * width + x` (see `size`).
 pub(crate) struct Layers<'a> {
     pub occupied: &'a [bool],
+    pub placed: &'a [bool],
     pub hard: &'a [u16],
     pub soft: &'a [u16],
     pub evidence: &'a [f32],
@@ -95,6 +109,12 @@ pub struct OccupancyMemory {
     height: i32,
     evidence: Vec<f32>,
     occupied: Vec<bool>,
+    /// The evidence counting repeated views from one direction once (see
+    /// [`Self::is_placed`]), and the directions (bits of `view_bins`) echoes came into each
+    /// cell from since a cone last looked through it.
+    placed_evidence: Vec<f32>,
+    views: Vec<u32>,
+    placed: Vec<bool>,
     /// How many occupied cells lie within `hard_radius` (the body cannot be here).
     hard: Vec<u16>,
     /// Summed proximity weights of the occupied cells within `soft_radius`.
@@ -146,6 +166,9 @@ impl OccupancyMemory {
             height,
             evidence: vec![0.0; count],
             occupied: vec![false; count],
+            placed_evidence: vec![0.0; count],
+            views: vec![0; count],
+            placed: vec![false; count],
             hard: vec![0; count],
             soft: vec![0; count],
             stamp: vec![0; count],
@@ -205,6 +228,39 @@ impl OccupancyMemory {
         self.index(cell).is_some_and(|i| self.occupied[i])
     }
 
+    /// Whether the obstacle of an occupied cell is placed there: by echoes from at least two
+    /// directions, by one echo narrow enough to fill the cell alone, or by the robot itself (a
+    /// virtual obstacle). A sonar does not tell where on its 30° arc an echo came from, and an
+    /// arc seen again and again from one place fills every cell of the arc: among poles the
+    /// robot remembered a closed ring of wall around itself at the range its cones read, and
+    /// turned back. Such cells stay occupied (the emergency layer and the way-open checks
+    /// keep off them, and a speck seen head-on keeps its wide berth), but a route may cross
+    /// them at a price, and the cones then see what is there.
+    pub fn is_placed(&self, cell: Cell) -> bool {
+        self.index(cell).is_some_and(|i| self.placed[i])
+    }
+
+    /// Whether a route may never cross the cell: its obstacle is placed, or the cell is
+    /// occupied and lies between two placed cells (opposite neighbours), a gap of one cell in a
+    /// wall, which the body could not pass even if the cell were free. Without the second
+    /// rule, routes crossed real walls at a cell an echo happened to reach from one direction
+    /// only.
+    pub fn is_impassable(&self, cell: Cell) -> bool {
+        let Some(i) = self.index(cell) else {
+            return false;
+        };
+        if self.placed[i] {
+            return true;
+        }
+        if !self.occupied[i] {
+            return false;
+        }
+        let placed = |dx: i32, dy: i32| self.is_placed((cell.0 + dx, cell.1 + dy));
+        [(1, 0), (0, 1), (1, 1), (1, -1)]
+            .iter()
+            .any(|&(dx, dy)| placed(dx, dy) && placed(-dx, -dy))
+    }
+
     /// Whether the body's centre cannot be in this cell (an obstacle within the hard radius).
     pub fn is_blocked(&self, cell: Cell) -> bool {
         self.index(cell)
@@ -233,6 +289,7 @@ impl OccupancyMemory {
     pub(crate) fn layers(&self) -> Layers<'_> {
         Layers {
             occupied: &self.occupied,
+            placed: &self.placed,
             hard: &self.hard,
             soft: &self.soft,
             evidence: &self.evidence,
@@ -292,6 +349,7 @@ impl OccupancyMemory {
                 if self.center_of(cell).distance(pose.position) <= frame.body_radius
                     && let Some(i) = self.index(cell)
                 {
+                    self.set_placed(i, -self.params.evidence_floor);
                     self.set_evidence(cell, i, -self.params.evidence_floor);
                 }
             }
@@ -331,6 +389,9 @@ impl OccupancyMemory {
             self.stamp[i] = self.scan;
             let value =
                 (self.evidence[i] - self.params.free_weight).max(-self.params.evidence_floor);
+            let placed = (self.placed_evidence[i] - self.params.free_weight)
+                .max(-self.params.evidence_floor);
+            self.set_placed(i, placed);
             self.set_evidence(cell, i, value);
         }
     }
@@ -342,15 +403,21 @@ impl OccupancyMemory {
         let samples = ((arc / (0.5 * self.params.cell)).ceil() as usize).max(1);
         let step = DVec2::from_angle(2.0 * half / samples as f64);
         let mut direction = edge;
-        let mut cells: [Cell; 64] = [(0, 0); 64];
+        let mut cells: [(Cell, u32); 64] = [((0, 0), 0); 64];
         let mut count = 0;
-        for _ in 0..=samples {
+        // The bearing of each sample picks its direction bin: one arctangent per echo.
+        let bins = self.params.view_bins.clamp(1, 32);
+        let bin_width = std::f64::consts::TAU / f64::from(bins);
+        let first = edge.y.atan2(edge.x).rem_euclid(std::f64::consts::TAU);
+        let sample_angle = 2.0 * half / samples as f64;
+        for k in 0..=samples {
             let cell = self.cell_of(apex + range * direction);
             direction = step.rotate(direction);
             let Some(i) = self.index(cell) else { continue };
             if self.stamp[i] != self.scan && count < cells.len() {
                 self.stamp[i] = self.scan;
-                cells[count] = cell;
+                let bin = ((first + k as f64 * sample_angle) / bin_width) as u32 % bins;
+                cells[count] = (cell, 1 << bin);
                 count += 1;
             }
         }
@@ -358,33 +425,77 @@ impl OccupancyMemory {
             return;
         }
         let weight = (self.params.hit_weight * 2.0 / count as f32).min(self.params.hit_weight);
-        for &cell in &cells[..count] {
+        // A cell some cone has already looked through is free: the echo came from another
+        // part of the arc. Only a fraction of the weight goes there, so a cell wrongly
+        // cleared by noise still fills up when it keeps echoing.
+        let share = |evidence: f32| if evidence < 0.0 { 0.25 } else { 1.0 };
+        for &(cell, view) in &cells[..count] {
             if let Some(i) = self.index(cell) {
-                // A cell some cone has already looked through is free: the echo came from
-                // another part of the arc. Only a fraction of the weight goes there, so a
-                // cell wrongly cleared by noise still fills up when it keeps echoing.
-                let share = if self.evidence[i] < 0.0 { 0.25 } else { 1.0 };
-                let value = (self.evidence[i] + share * weight).min(self.params.evidence_cap);
+                let value = (self.evidence[i] + share(self.evidence[i]) * weight)
+                    .min(self.params.evidence_cap);
+                // Seen again from a direction it was already seen from, an echo says nothing
+                // new about where on the arc the obstacle is: the cell rises to this echo's
+                // own weight (a nearer, narrower arc weighs more) but does not add up.
+                let added = share(self.placed_evidence[i]) * weight;
+                let placed = if self.views[i] & view == 0 {
+                    self.placed_evidence[i] + added
+                } else {
+                    self.placed_evidence[i].max(added)
+                };
+                self.views[i] |= view;
+                self.set_placed(i, placed.min(self.params.evidence_cap));
                 self.set_evidence(cell, i, value);
             }
         }
     }
 
+    /// Sets the direction-aware evidence of a cell (call before [`Self::set_evidence`],
+    /// which bumps the revision).
+    fn set_placed(&mut self, i: usize, value: f32) {
+        self.placed_evidence[i] = value;
+        if value < 0.0 {
+            // Looked through: the directions the cell's echoes came from no longer count.
+            self.views[i] = 0;
+        }
+        let placed = value >= self.params.occupied_threshold;
+        // No revision bump: a cell's obstacle is placed only where the cell is occupied
+        // already, and the revision moved when it turned occupied. The routes that cross such a
+        // cell are checked again at the next change of the grid, which comes with nearly every
+        // scan; a bump here as well re-ran the periodic search for a better route after every
+        // placing, and routes flipped between ways round.
+        self.placed[i] = placed;
+    }
+
     /// The evidence of the cell holding `point`, if it is in the grid (to restore it later).
-    pub fn evidence_at(&self, point: DVec2) -> Option<f32> {
-        self.index(self.cell_of(point)).map(|i| self.evidence[i])
+    pub fn evidence_at(&self, point: DVec2) -> Option<Evidence> {
+        self.index(self.cell_of(point)).map(|i| Evidence {
+            all: self.evidence[i],
+            placed: self.placed_evidence[i],
+        })
     }
 
     /// Sets the evidence of the cell holding `point` (undoing a [`Self::mark_occupied`]).
-    pub fn restore_evidence(&mut self, point: DVec2, value: f32) {
+    pub fn restore_evidence(&mut self, point: DVec2, value: Evidence) {
         let cell = self.cell_of(point);
         if let Some(i) = self.index(cell) {
-            self.set_evidence(cell, i, value);
+            self.set_placed(i, value.placed);
+            self.set_evidence(cell, i, value.all);
         }
     }
 
     /// Marks a cell occupied outright (a virtual obstacle, which the robot built itself).
     pub fn mark_occupied(&mut self, point: DVec2) {
+        let cell = self.cell_of(point);
+        if let Some(i) = self.index(cell) {
+            self.set_placed(i, self.params.evidence_cap);
+            self.set_evidence(cell, i, self.params.evidence_cap);
+        }
+    }
+
+    /// Marks a cell occupied as an arc seen from one direction would, without placing an
+    /// obstacle there.
+    #[cfg(test)]
+    pub(crate) fn mark_unplaced(&mut self, point: DVec2) {
         let cell = self.cell_of(point);
         if let Some(i) = self.index(cell) {
             self.set_evidence(cell, i, self.params.evidence_cap);
@@ -557,5 +668,54 @@ mod tests {
         }
         assert!(!memory.is_occupied(memory.cell_of(phantom)));
         assert!(memory.revision() > before);
+    }
+
+    /// One pole, 1.5 m ahead: the cells its 30° arc spreads over.
+    fn pole_ahead() -> (World, SonarRing, DVec2) {
+        let arena = Arena {
+            min: DVec2::splat(-10.0),
+            max: DVec2::splat(10.0),
+            wall_thickness: 0.1,
+        };
+        let pole = DVec2::new(1.6, 0.0);
+        let shape = ObstacleShape::Circle {
+            center: pole,
+            radius: 0.05,
+        };
+        let sonar = SonarRing::with_body_radius(SonarParams::default(), 0.2);
+        (World::new(arena, vec![Obstacle::new(shape)]), sonar, pole)
+    }
+
+    #[test]
+    fn an_arc_seen_again_from_one_direction_is_occupied_but_not_placed() {
+        let (world, sonar, pole) = pole_ahead();
+        let mut memory = OccupancyMemory::new(MemoryParams::default(), DVec2::ZERO, DVec2::X * 5.0);
+        // Creeping straight at the pole from 1.4 m to 1.0 m: the same bearing every scan.
+        for k in 0..5 {
+            let pose = Pose::new(DVec2::new(0.1 * k as f64, 0.0), 0.0);
+            let readings = sonar.read_exact(&world, pose);
+            assert!(memory.observe(pose, k as f64, &readings, &sonar));
+        }
+        let edge = memory.cell_of(pole + DVec2::new(0.1, 0.3));
+        assert!(memory.is_occupied(edge), "the arc's edge is remembered");
+        assert!(
+            !memory.is_placed(edge),
+            "but nothing places an obstacle there"
+        );
+        assert!(!memory.is_placed(memory.cell_of(pole)));
+    }
+
+    #[test]
+    fn echoes_from_two_directions_place_the_obstacle() {
+        let (world, sonar, pole) = pole_ahead();
+        let mut memory = OccupancyMemory::new(MemoryParams::default(), DVec2::ZERO, DVec2::X * 5.0);
+        // Passing the pole sideways at 1 m: the bearing to it turns through 60°.
+        for k in 0..12 {
+            let position = DVec2::new(1.0 + 0.1 * k as f64, -1.0);
+            let pose = Pose::new(position, (pole - position).to_angle());
+            let readings = sonar.read_exact(&world, pose);
+            assert!(memory.observe(pose, k as f64, &readings, &sonar));
+        }
+        assert!(memory.is_placed(memory.cell_of(pole + DVec2::new(0.0, 0.06))));
     }
 }

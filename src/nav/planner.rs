@@ -29,6 +29,10 @@ pub struct PlannerParams {
     /// fewer pockets on the way along a comb or a wall of dead ends; the heuristic stays
     /// admissible because seen cells still cost 1.
     pub unknown_cost: f64,
+    /// Extra cost (m) of entering an occupied cell whose obstacle is not placed (see
+    /// `OccupancyMemory::is_placed`): such a cell may be an arc's guess, so a route may cross
+    /// it where the way round is longer by more than this and the hard cost together.
+    pub unplaced_cost: f64,
 }
 
 impl Default for PlannerParams {
@@ -38,6 +42,7 @@ impl Default for PlannerParams {
             hard_cost: 6.0,
             max_expansions: 60_000,
             unknown_cost: 1.3,
+            unplaced_cost: 4.0,
         }
     }
 }
@@ -64,6 +69,9 @@ pub struct Route {
     pub revision: u64,
     /// Its cost (m, proximity included).
     pub cost: f64,
+    /// Per point: whether it lay in an occupied cell when the route was planned (a cell
+    /// whose obstacle is not placed, which the route crosses on purpose).
+    pub crossed: Vec<bool>,
 }
 
 /// A* search state, kept between searches so nothing is allocated per plan.
@@ -212,10 +220,14 @@ impl Planner {
                 }
                 let ni = index(n);
                 let nu = ni as usize;
-                if layers.occupied[nu] && n != goal {
+                if layers.occupied[nu]
+                    && n != goal
+                    && (layers.placed[nu] || memory.is_impassable(n))
+                {
                     continue;
                 }
-                // No corner cutting past an occupied cell (both corners are inside the grid).
+                // No corner cutting past an occupied cell (both corners are inside the grid),
+                // placed or not: a ring of arcs is crossed through a cell, at its price.
                 if dx != 0
                     && dy != 0
                     && (layers.occupied[index((c.0 + dx, c.1)) as usize]
@@ -236,6 +248,9 @@ impl Planner {
                 let mut step = length * cell_size * per_metre;
                 if (layers.occupied[nu] || layers.hard[nu] > 0) && !current_blocked {
                     step += self.params.hard_cost;
+                }
+                if layers.occupied[nu] && !layers.occupied[ci] {
+                    step += self.params.unplaced_cost;
                 }
                 let candidate = self.cells[ci].cost + step;
                 let cell = &mut self.cells[nu];
@@ -274,10 +289,15 @@ impl Planner {
         if let Some(last) = points.last_mut() {
             *last = to;
         }
+        let crossed = points
+            .iter()
+            .map(|&p| memory.is_occupied(memory.cell_of(p)))
+            .collect();
         Route {
             points,
             revision: memory.revision(),
             cost: self.cells[goal as usize].cost,
+            crossed,
         }
     }
 }
@@ -303,6 +323,34 @@ mod tests {
         for pair in route.points.windows(2) {
             assert!(!memory.is_occupied(memory.cell_of(pair[1])));
         }
+    }
+
+    #[test]
+    fn a_route_crosses_a_ring_no_echo_placed_but_never_a_placed_wall() {
+        let target = DVec2::new(6.0, 0.0);
+        let ring = |memory: &mut OccupancyMemory, placed: bool| {
+            for k in 0..120 {
+                let point = 1.5 * DVec2::from_angle(f64::from(k) * std::f64::consts::TAU / 120.0);
+                if placed {
+                    memory.mark_occupied(point);
+                } else {
+                    memory.mark_unplaced(point);
+                }
+            }
+        };
+        let mut planner = Planner::new(PlannerParams::default());
+        let mut memory = OccupancyMemory::new(MemoryParams::default(), DVec2::ZERO, target);
+        ring(&mut memory, false);
+        let route = planner
+            .plan(&memory, DVec2::ZERO, target)
+            .expect("across the ring");
+        assert!(
+            route.crossed.iter().any(|&c| c),
+            "the route crosses the ring"
+        );
+        let mut memory = OccupancyMemory::new(MemoryParams::default(), DVec2::ZERO, target);
+        ring(&mut memory, true);
+        assert!(planner.plan(&memory, DVec2::ZERO, target).is_none());
     }
 
     #[test]

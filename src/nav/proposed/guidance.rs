@@ -8,7 +8,7 @@
 
 use glam::DVec2;
 
-use crate::nav::memory::{MemoryParams, OccupancyMemory};
+use crate::nav::memory::{Evidence, MemoryParams, OccupancyMemory};
 use crate::nav::planner::{Planner, PlannerParams, Route};
 use crate::sim::{Pose, SonarReadings, SonarRing};
 
@@ -112,7 +112,7 @@ pub struct Guidance {
 pub struct Closure {
     /// The closing segment across the way (m, world frame).
     pub segment: [DVec2; 2],
-    restore: Vec<(DVec2, f32)>,
+    restore: Vec<(DVec2, Evidence)>,
 }
 
 impl Guidance {
@@ -401,6 +401,7 @@ fn remaining_cost(
 ) -> f64 {
     let from = progress.min(route.points.len() - 1);
     let mut previous = position;
+    let mut previous_occupied = memory.is_occupied(memory.cell_of(position));
     let mut cost = 0.0;
     for &point in &route.points[from..] {
         let cell = memory.cell_of(point);
@@ -408,16 +409,28 @@ fn remaining_cost(
         if memory.is_blocked(cell) {
             cost += params.hard_cost;
         }
+        let occupied = memory.is_occupied(cell);
+        if occupied && !previous_occupied {
+            cost += params.unplaced_cost;
+        }
         previous = point;
+        previous_occupied = occupied;
     }
     cost
 }
 
-/// Whether no point of the route ahead of `from` has become occupied.
+/// Whether no point of the route ahead of `from` has become occupied (a route may cross an
+/// occupied cell that is not placed, when it was planned so; see
+/// [`OccupancyMemory::is_placed`]).
 fn route_still_open(memory: &OccupancyMemory, route: &Route, from: usize) -> bool {
-    route.points[from.min(route.points.len() - 1)..]
+    let from = from.min(route.points.len() - 1);
+    route.points[from..]
         .iter()
-        .all(|&p| !memory.is_occupied(memory.cell_of(p)))
+        .zip(&route.crossed[from..])
+        .all(|(&p, &crossed)| {
+            let cell = memory.cell_of(p);
+            !memory.is_occupied(cell) || (crossed && !memory.is_impassable(cell))
+        })
 }
 
 /// How far along a route (m) the direction it starts in is judged: past the grid's first

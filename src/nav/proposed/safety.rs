@@ -85,14 +85,22 @@ pub fn limit(
     );
     // The latch follows whoever turns on the spot (the motion rules' own spins included, or
     // the layer's spin would undo theirs every other step), and lets go once the robot moves.
-    let (v, w) = (limited.left + limited.right, limited.right - limited.left);
-    if v > 0.0 {
+    // The motion rules' spins are not exact: a wheel a hundredth of a rad/s faster than the
+    // other is still a turn on the spot, and taken as moving on it let the latch go, so a
+    // robot wedged among poles rocked between their right spin and the layer's left one.
+    let v = 0.5 * robot.wheel_radius * (limited.left + limited.right);
+    let w = limited.right - limited.left;
+    if v > ON_THE_SPOT {
         spin.direction = None;
-    } else if v == 0.0 && w != 0.0 {
+    } else if v >= 0.0 && w != 0.0 {
         spin.direction = Some(w.signum());
     }
     limited
 }
+
+/// Below this forward speed (m/s) a turn counts as on the spot: it sweeps less than a
+/// millimetre ahead in the emergency layer's horizon.
+const ON_THE_SPOT: f64 = 0.002;
 
 #[allow(clippy::too_many_arguments)]
 fn limit_once(
