@@ -1,6 +1,7 @@
 //! Defuzzification of the aggregated output set: exact integration of piecewise-linear sets
 //! and fuzzylite-compatible midpoint sampling.
 
+use super::maximum::TOP_TOL;
 use super::ops::TNorm;
 use super::terms::Segment;
 
@@ -208,7 +209,7 @@ pub(crate) fn mean_of_maximum(pieces: &[Segment]) -> Option<f64> {
     if ymax <= 0.0 || ymax.is_nan() {
         return None;
     }
-    let tol = 1e-12 * ymax;
+    let tol = TOP_TOL * ymax;
     let top = |y: f64| y >= ymax - tol;
     let mut start: Option<f64> = None;
     let mut end = 0.0;
@@ -247,7 +248,7 @@ pub(crate) fn smallest_of_maximum(pieces: &[Segment]) -> Option<f64> {
     if ymax <= 0.0 || ymax.is_nan() {
         return None;
     }
-    let top = |y: f64| y >= ymax - 1e-12 * ymax;
+    let top = |y: f64| y >= ymax - TOP_TOL * ymax;
     pieces.iter().find_map(|s| {
         if top(s.y0) {
             Some(s.x0)
@@ -265,7 +266,7 @@ pub(crate) fn largest_of_maximum(pieces: &[Segment]) -> Option<f64> {
     if ymax <= 0.0 || ymax.is_nan() {
         return None;
     }
-    let top = |y: f64| y >= ymax - 1e-12 * ymax;
+    let top = |y: f64| y >= ymax - TOP_TOL * ymax;
     pieces.iter().rev().find_map(|s| {
         if top(s.y1) {
             Some(s.x1)

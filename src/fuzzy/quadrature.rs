@@ -101,10 +101,8 @@ pub(crate) struct QuadBuf {
     pub contribs: Vec<(usize, f64)>,
     /// The knots of the last [`OutputSet::collect_knots`].
     pub(crate) knots: Vec<f64>,
-    /// Candidate stretches `(start, end, value)` of the maximum search (`maximum.rs`), and
-    /// those of the piece being scanned.
+    /// Candidate stretches `(start, end, value)` of the maximum search (`maximum.rs`).
     pub(crate) stretches: Vec<(f64, f64, f64)>,
-    pub(crate) piece_stretches: Vec<(f64, f64, f64)>,
     term_knots: Vec<f64>,
     live: Vec<usize>,
     bounds: Vec<f64>,
@@ -126,7 +124,6 @@ impl QuadBuf {
             contribs: Vec::with_capacity(contribs),
             knots: Vec::with_capacity(knots),
             stretches: Vec::with_capacity(per_piece * knots),
-            piece_stretches: Vec::with_capacity(per_piece),
             term_knots: Vec::with_capacity(knots),
             live: Vec::with_capacity(contribs),
             bounds: Vec::with_capacity(contribs),
@@ -654,6 +651,20 @@ impl OutputSet<'_> {
     /// contribution's knots and the points where a term crosses the level at which the
     /// implication bends it: between two of them every contribution is smooth.
     pub(crate) fn collect_knots(&self, buf: &mut QuadBuf) {
+        self.collect(buf, false);
+    }
+
+    /// [`collect_knots`](Self::collect_knots) for the maximum search, which takes every clip
+    /// crossing as a candidate: the sigmoid combinations are not monotone between their
+    /// knots, and the two crossings of a top clipped just below its peak can fall in one of
+    /// the 16 parts the crossing search tries, so their extrema (where the slope changes sign)
+    /// split the pieces first. The quadrature does without: it subdivides where a piece is
+    /// not smooth.
+    pub(crate) fn collect_all_knots(&self, buf: &mut QuadBuf) {
+        self.collect(buf, true);
+    }
+
+    fn collect(&self, buf: &mut QuadBuf, extrema: bool) {
         let (lo, hi) = (self.lo, self.hi);
         buf.knots.clear();
         buf.knots.push(lo);
@@ -676,6 +687,21 @@ impl OutputSet<'_> {
                 buf.term_knots.push(hi);
                 buf.term_knots.sort_unstable_by(f64::total_cmp);
                 buf.term_knots.dedup();
+                if extrema && !shape.monotone_between_knots() {
+                    for i in 0..buf.term_knots.len() - 1 {
+                        let (p, q) = (buf.term_knots[i], buf.term_knots[i + 1]);
+                        let at = |k: usize| p + (q - p) * (k as f64 / 16.0);
+                        for k in 0..16 {
+                            let (a, b) = (at(k), at(k + 1));
+                            if (shape.slope(a) > 0.0) != (shape.slope(b) > 0.0) {
+                                let x = root(|x| shape.slope(x), a, b);
+                                buf.term_knots.push(x);
+                            }
+                        }
+                    }
+                    buf.term_knots.sort_unstable_by(f64::total_cmp);
+                    buf.term_knots.dedup();
+                }
                 shape.crossings(level, &buf.term_knots, &mut buf.knots);
                 if self.implication == TNorm::NilpotentMinimum {
                     shape.crossings(h, &buf.term_knots, &mut buf.knots);
