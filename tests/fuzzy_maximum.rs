@@ -675,7 +675,14 @@ fn check(
             .iter()
             .zip(&acts)
             .map(|(s, &h)| {
-                probe_engine(&[s.clone()], (lo, hi), imp, "Maximum", "Centroid").explain(&[h])
+                probe_engine(
+                    std::slice::from_ref(s),
+                    (lo, hi),
+                    imp,
+                    "Maximum",
+                    "Centroid",
+                )
+                .explain(&[h])
             })
             .collect();
         let c = |p: usize, x: f64| whys[p].outputs[0].aggregated.membership(x);
