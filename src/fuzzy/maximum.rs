@@ -207,16 +207,22 @@ fn rightmost_at_least(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64, level: f64
 }
 
 impl OutputSet<'_> {
+    /// Term `t`'s implied membership at `x`, fired at `h`, and its derivative: what each
+    /// contribution brings to the aggregation.
+    fn contribution_slope(&self, t: usize, h: f64, x: f64) -> (f64, f64) {
+        let shape = &self.terms[t].shape;
+        let m = shape.membership(x);
+        (
+            self.implication.compute(m, h),
+            implication_slope(self.implication, m, shape.slope(x), h),
+        )
+    }
+
     /// The aggregated membership of `contribs` at `x` and its derivative.
     fn value_slope(&self, contribs: &[(usize, f64)], x: f64) -> (f64, f64) {
         let mut acc = (0.0, 0.0);
         for &(t, h) in contribs {
-            let shape = &self.terms[t].shape;
-            let m = shape.membership(x);
-            let c = (
-                self.implication.compute(m, h),
-                implication_slope(self.implication, m, shape.slope(x), h),
-            );
+            let c = self.contribution_slope(t, h, x);
             acc = (
                 self.aggregation.compute(acc.0, c.0),
                 aggregation_slope(self.aggregation, acc, c),
@@ -255,12 +261,7 @@ impl OutputSet<'_> {
         // to 1, the drastic sum where the smaller one is not zero (to fuzzylite's 1e-6).
         let mut top = [(0.0, 0.0); 2];
         for &(t, h) in contribs {
-            let shape = &self.terms[t].shape;
-            let m = shape.membership(x);
-            let c = (
-                self.implication.compute(m, h),
-                implication_slope(self.implication, m, shape.slope(x), h),
-            );
+            let c = self.contribution_slope(t, h, x);
             sum = (sum.0 + c.0, sum.1 + c.1);
             if c.0 > top[0].0 {
                 top = [c, top[0]];
