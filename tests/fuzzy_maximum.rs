@@ -275,10 +275,12 @@ fn plateau_edge(
     knots: &[f64],
 ) -> Option<f64> {
     let level = y * (1.0 - 4.0 * f64::EPSILON);
+    // Where the set rises above the level on the way out, this side is no plateau's.
+    let above = |x: f64| f(x) > y * (1.0 + 8.0 * f64::EPSILON);
     let mut outside = next;
     let mut k = next - inside;
     while f(outside) >= level {
-        if outside <= lo || outside >= hi {
+        if outside <= lo || outside >= hi || above(outside) {
             return None;
         }
         k *= 2.0;
@@ -290,6 +292,9 @@ fn plateau_edge(
         if f(m) >= level { a = m } else { b = m }
     }
     let x = a;
+    if above(0.5 * (inside + x)) {
+        return None;
+    }
     let dir = (next - inside).signum();
     // A knot just inside that edge, which the set leaves (linearly or tangentially) as
     // slowly as it falls to the edge: the edge is the knot. (Only 4 ulps tell the edge from
