@@ -26,7 +26,7 @@ pub enum FisCommand {
         /// Built-in controller (the embedded default definition).
         #[arg(
             long,
-            value_enum,
+            value_parser = super::values::controller_kind(),
             conflicts_with = "input",
             required_unless_present = "input"
         )]
@@ -38,7 +38,7 @@ pub enum FisCommand {
         #[arg(short, long)]
         output: Option<PathBuf>,
         /// Format to write; by default the output file's extension (.fis or .fll), else FLL.
-        #[arg(long, value_enum)]
+        #[arg(long, value_parser = super::values::controller_format())]
         format: Option<ControllerFormat>,
     },
     /// Evaluate an FLL or .fis engine on every row of a CSV of inputs (header = input names).

@@ -14,7 +14,7 @@ use crate::batch::generate::GeneratorParams;
 #[derive(Debug, Clone, clap::Args)]
 pub struct GenerateArgs {
     /// The kind of layout; `clutter` is the original random generator.
-    #[arg(long, value_enum, default_value_t = Family::Clutter)]
+    #[arg(long, value_parser = super::values::family(), default_value = "clutter")]
     pub family: Family,
     /// How many scenarios to write.
     #[arg(long, default_value_t = 10)]

@@ -218,7 +218,7 @@ pub struct MethodsArg {
     #[arg(
         long = "methods",
         value_name = "METHODS",
-        value_enum,
+        value_parser = values::method(),
         value_delimiter = ',',
         default_value = "proposed,baseline"
     )]
@@ -234,7 +234,7 @@ pub struct ScenarioMethodsArg {
     #[arg(
         long = "methods",
         value_name = "METHODS",
-        value_enum,
+        value_parser = values::method(),
         value_delimiter = ','
     )]
     pub list: Option<Vec<crate::nav::Method>>,

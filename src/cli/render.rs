@@ -34,7 +34,7 @@ pub struct RenderArgs {
     pub no_progress: bool,
     /// Navigation method that drives the robot; defaults to the scenario's `method` (so a
     /// failure written by `suite --render-failures` renders the method that failed).
-    #[arg(long, value_enum)]
+    #[arg(long, value_parser = super::values::method())]
     pub method: Option<Method>,
     /// Render the state at this simulated time (s).
     #[arg(

@@ -19,7 +19,7 @@ pub struct RunArgs {
     /// The scenario file (RON) or a built-in name (`fuzzynav scenarios`).
     pub scenario: PathBuf,
     /// Navigation method; defaults to the scenario's `method`.
-    #[arg(long, value_enum)]
+    #[arg(long, value_parser = super::values::method())]
     pub method: Option<Method>,
     /// Override the scenario's seed.
     #[arg(long)]

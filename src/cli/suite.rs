@@ -28,7 +28,7 @@ use crate::nav::Controllers;
 #[derive(Debug, Clone, clap::Args)]
 pub struct SuiteArgs {
     /// Families to run, comma-separated (default: all).
-    #[arg(long, value_enum, value_delimiter = ',')]
+    #[arg(long, value_parser = super::values::family(), value_delimiter = ',')]
     pub families: Vec<Family>,
     /// Layouts per family.
     #[arg(long, default_value_t = 200)]

@@ -29,10 +29,10 @@ pub struct TuneArgs {
     #[arg(long, value_name = "FILES", value_delimiter = ',')]
     pub validation_scenarios: Vec<PathBuf>,
     /// The controller to tune.
-    #[arg(long, value_enum, default_value = "virtual-targets")]
+    #[arg(long, value_parser = super::values::controller_kind(), default_value = "virtual-targets")]
     pub controller: ControllerKind,
     /// The method the runs use; default: baseline for virtual-targets, proposed otherwise.
-    #[arg(long, value_enum)]
+    #[arg(long, value_parser = super::values::method())]
     pub method: Option<Method>,
     /// Variables whose terms are tuned, comma-separated (default: every input variable).
     #[arg(long, value_delimiter = ',', value_name = "NAMES")]
@@ -46,7 +46,7 @@ pub struct TuneArgs {
     #[arg(long, value_name = "FILE")]
     pub initial: Option<PathBuf>,
     /// Families to generate when no scenario file is named (default: u-trap,comb,doorway).
-    #[arg(long, value_enum, value_delimiter = ',')]
+    #[arg(long, value_parser = super::values::family(), value_delimiter = ',')]
     pub families: Vec<Family>,
     /// Training layouts per family.
     #[arg(long, default_value_t = 8)]
