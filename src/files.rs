@@ -21,21 +21,6 @@ impl WriteError {
     }
 }
 
-/// An RGB8 image (row-major, `size` pixels) encoded as PNG: what the chart writers (the
-/// suite's success chart, the paper figure, the tuning plot, the control surface) produce
-/// before they write it with [`write_atomically`].
-pub fn png_from_rgb(pixels: &[u8], size: (u32, u32)) -> Result<Vec<u8>, image::ImageError> {
-    use image::ImageEncoder;
-    let mut png = Vec::new();
-    image::codecs::png::PngEncoder::new(&mut png).write_image(
-        pixels,
-        size.0,
-        size.1,
-        image::ExtendedColorType::Rgb8,
-    )?;
-    Ok(png)
-}
-
 /// Temp file + fsync + rename + directory fsync. On failure the temp file is removed and the
 /// target is untouched.
 pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {

@@ -1,12 +1,10 @@
 //! The control surface of a fuzzy controller: one output over two inputs, the other inputs
 //! held at given values. The designer panel draws it as a heat map with contours under the
-//! robot's live operating point, and `fuzzynav fis surface` writes it as PNG or CSV; both
-//! read the same [`Surface`], so the window and the file always agree.
+//! robot's live operating point, and `fuzzynav fis surface` writes it as PNG (drawn by
+//! `plot::surface_chart`) or CSV; both read the same [`Surface`], so the window and the file
+//! always agree. Pure computation over [`crate::fuzzy`]: nothing here draws.
 
 use std::io::Write;
-use std::path::Path;
-
-use plotters::prelude::*;
 
 use crate::fuzzy::Engine;
 
@@ -25,21 +23,12 @@ pub struct SurfaceSpec {
     pub samples: (usize, usize),
 }
 
-/// Why a surface could not be computed or written.
+/// Why a surface could not be computed or written as CSV.
 #[derive(Debug, thiserror::Error)]
 pub enum SurfaceError {
     /// The spec names a variable the engine does not have, or is otherwise unusable.
     #[error("{0}")]
     Spec(String),
-    /// Plotters failed while drawing.
-    #[error("drawing the surface: {0}")]
-    Draw(String),
-    /// PNG encoding failed.
-    #[error("encoding the surface: {0}")]
-    Encode(#[from] image::ImageError),
-    /// Writing the file failed.
-    #[error(transparent)]
-    Write(#[from] crate::files::WriteError),
     /// Writing CSV to a stream failed.
     #[error("writing the surface: {0}")]
     Io(#[from] std::io::Error),
@@ -71,23 +60,6 @@ pub struct Contour {
     pub level: f64,
     /// Segments `[[x0, y0], [x1, y1]]`.
     pub segments: Vec<[[f64; 2]; 2]>,
-}
-
-/// The named parts of a `WxH` size argument.
-pub fn parse_size(text: &str) -> Result<(usize, usize), String> {
-    let (w, h) = text
-        .split_once(['x', 'X'])
-        .ok_or_else(|| format!("size '{text}' is not WxH (for example 101x101)"))?;
-    let parse = |s: &str| {
-        s.trim()
-            .parse::<usize>()
-            .ok()
-            .filter(|n| (2..=4096).contains(n))
-            .ok_or_else(|| {
-                format!("size '{text}': each side must be a whole number from 2 to 4096")
-            })
-    };
-    Ok((parse(w)?, parse(h)?))
 }
 
 impl Surface {
@@ -252,116 +224,6 @@ impl Surface {
         }
         Ok(())
     }
-
-    /// Draws the heat map with contours, axes and a colour bar, `size` pixels, as RGB.
-    pub fn chart_pixels(&self, size: (u32, u32), title: &str) -> Result<Vec<u8>, SurfaceError> {
-        const FONT: &str = "sans-serif";
-        plotters::style::register_font(FONT, FontStyle::Normal, epaint_default_fonts::UBUNTU_LIGHT)
-            .map_err(|_| SurfaceError::Draw("the chart font could not be loaded".into()))?;
-        let draw = |e: &dyn std::fmt::Display| SurfaceError::Draw(e.to_string());
-        let mut pixels = vec![255u8; size.0 as usize * size.1 as usize * 3];
-        {
-            let root = BitMapBackend::<plotters::backend::RGBPixel>::with_buffer_and_format(
-                &mut pixels,
-                size,
-            )
-            .map_err(|e| draw(&e))?
-            .into_drawing_area();
-            root.fill(&WHITE).map_err(|e| draw(&e))?;
-            let (main, bar) = root.split_horizontally(size.0.saturating_sub(130));
-            let (x0, x1) = self.x_range;
-            let (y0, y1) = self.y_range;
-            let mut chart = ChartBuilder::on(&main)
-                .caption(title, (FONT, 24))
-                .margin(16)
-                .x_label_area_size(48)
-                .y_label_area_size(64)
-                .build_cartesian_2d(x0..x1, y0..y1)
-                .map_err(|e| draw(&e))?;
-            chart
-                .configure_mesh()
-                .disable_mesh()
-                .x_desc(self.names[0].as_str())
-                .y_desc(self.names[1].as_str())
-                .axis_desc_style((FONT, 20))
-                .label_style((FONT, 16))
-                .draw()
-                .map_err(|e| draw(&e))?;
-            let (nx, ny) = self.samples;
-            let (dx, dy) = (
-                (x1 - x0) / (nx - 1) as f64 * 0.5,
-                (y1 - y0) / (ny - 1) as f64 * 0.5,
-            );
-            chart
-                .draw_series((0..ny).flat_map(|j| {
-                    (0..nx).map(move |i| {
-                        let (x, y) = (self.x_of(i), self.y_of(j));
-                        let [r, g, b] = self.colour(self.at(i, j));
-                        Rectangle::new(
-                            [
-                                ((x - dx).max(x0), (y - dy).max(y0)),
-                                ((x + dx).min(x1), (y + dy).min(y1)),
-                            ],
-                            RGBColor(r, g, b).filled(),
-                        )
-                    })
-                }))
-                .map_err(|e| draw(&e))?;
-            for contour in self.contours(&self.levels(9)) {
-                chart
-                    .draw_series(contour.segments.iter().map(|[a, b]| {
-                        PathElement::new(
-                            vec![(a[0], a[1]), (b[0], b[1])],
-                            RGBColor(255, 255, 255).mix(0.8).stroke_width(1),
-                        )
-                    }))
-                    .map_err(|e| draw(&e))?;
-            }
-            self.draw_colour_bar(&bar, FONT).map_err(|e| draw(&e))?;
-        }
-        Ok(pixels)
-    }
-
-    fn draw_colour_bar(
-        &self,
-        area: &DrawingArea<BitMapBackend<'_, plotters::backend::RGBPixel>, plotters::coord::Shift>,
-        font: &str,
-    ) -> Result<(), Box<dyn std::error::Error + '_>> {
-        let (z0, z1) = self.z_range;
-        let mut bar = ChartBuilder::on(area)
-            .margin_top(56)
-            .margin_bottom(64)
-            .margin_right(12)
-            .y_label_area_size(70)
-            .caption(self.names[2].as_str(), (font, 18))
-            .build_cartesian_2d(0.0..1.0, z0..z1)?;
-        bar.configure_mesh()
-            .disable_mesh()
-            .disable_x_axis()
-            .label_style((font, 14))
-            .draw()?;
-        let steps = 128;
-        bar.draw_series((0..steps).map(|k| {
-            let a = z0 + (z1 - z0) * k as f64 / steps as f64;
-            let b = z0 + (z1 - z0) * (k + 1) as f64 / steps as f64;
-            let [r, g, bl] = self.colour(0.5 * (a + b));
-            Rectangle::new([(0.0, a), (1.0, b)], RGBColor(r, g, bl).filled())
-        }))?;
-        Ok(())
-    }
-
-    /// Writes the chart as a PNG file, atomically.
-    pub fn write_png(
-        &self,
-        path: &Path,
-        size: (u32, u32),
-        title: &str,
-    ) -> Result<(), SurfaceError> {
-        let pixels = self.chart_pixels(size, title)?;
-        let png = crate::files::png_from_rgb(&pixels, size)?;
-        crate::files::write_atomically(path, &png)?;
-        Ok(())
-    }
 }
 
 /// The `k`-th of `n` evenly spaced points from one end of `range` to the other.
@@ -483,16 +345,13 @@ RuleBlock:
     }
 
     #[test]
-    fn bad_specs_and_sizes_are_refused() {
+    fn bad_specs_are_refused() {
         let mut bad = spec(0.5);
         bad.y = 0;
         assert!(Surface::compute(&engine(), &bad).is_err());
         bad = spec(0.5);
         bad.output = 3;
         assert!(Surface::compute(&engine(), &bad).is_err());
-        assert_eq!(parse_size("64x32"), Ok((64, 32)));
-        assert!(parse_size("64").is_err());
-        assert!(parse_size("1x9").is_err());
     }
 
     #[test]

@@ -4,8 +4,8 @@
 use std::path::Path;
 
 use fuzzynav::experiment::run_scenario;
-use fuzzynav::figure::{FigureFormat, FigureRun, draw_figure};
 use fuzzynav::nav::{Controllers, Method};
+use fuzzynav::plot::figure::{FigureFormat, FigureRun, draw_figure};
 use fuzzynav::scenario::Scenario;
 use fuzzynav::sim::Simulation;
 use glam::DVec2;

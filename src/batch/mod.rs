@@ -7,7 +7,6 @@
 //! See `docs/batch.md`.
 
 pub mod bench_scene;
-pub mod chart;
 pub mod families;
 pub mod generate;
 pub mod jitter;

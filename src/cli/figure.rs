@@ -7,7 +7,7 @@ use anyhow::Context;
 
 use super::{ControllerArgs, ScenarioMethodsArg};
 use crate::experiment::run_scenario;
-use crate::figure::{FigureFormat, FigureRun, write_figure};
+use crate::plot::figure::{FigureFormat, FigureRun, write_figure};
 use crate::scenario::Scenario;
 
 /// Arguments of `fuzzynav figure`.

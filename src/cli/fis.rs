@@ -6,6 +6,7 @@ use std::time::Instant;
 
 use anyhow::{Context, bail};
 
+use super::render::{SizeError, parse_wxh};
 use crate::fuzzy::Engine;
 use crate::nav::ControllerKind;
 use crate::nav::controller_files::ControllerFormat;
@@ -219,7 +220,8 @@ pub fn run(args: &FisArgs) -> anyhow::Result<()> {
 
 /// `fis surface`: resolves the names, computes the surface and writes it.
 fn surface(args: &SurfaceArgs) -> anyhow::Result<()> {
-    use crate::surface::{Surface, SurfaceSpec, parse_size};
+    use crate::plot::surface_chart::write_surface_png;
+    use crate::surface::{Surface, SurfaceSpec};
     let engine = load(&args.file, false)?;
     let input = |name: &str| {
         engine.input_index(name).with_context(|| {
@@ -252,8 +254,8 @@ fn surface(args: &SurfaceArgs) -> anyhow::Result<()> {
             .with_context(|| format!("--at '{item}': '{value}' is not a number"))?;
         held[input(name.trim())?] = value;
     }
-    let samples = parse_size(&args.size).map_err(|e| anyhow::anyhow!("--size: {e}"))?;
-    let image = parse_size(&args.image).map_err(|e| anyhow::anyhow!("--image: {e}"))?;
+    let samples = surface_size(&args.size).map_err(|e| anyhow::anyhow!("--size: {e}"))?;
+    let image = surface_size(&args.image).map_err(|e| anyhow::anyhow!("--image: {e}"))?;
     let spec = SurfaceSpec {
         output,
         x,
@@ -269,8 +271,7 @@ fn surface(args: &SurfaceArgs) -> anyhow::Result<()> {
     match extension.as_deref() {
         Some("png") => {
             let title = format!("{}: {}", engine.name(), surface.names[2]);
-            surface
-                .write_png(&args.output, (image.0 as u32, image.1 as u32), &title)
+            write_surface_png(&surface, &args.output, image, &title)
                 .with_context(|| format!("writing {}", args.output.display()))?;
         }
         Some("csv") => {
@@ -285,6 +286,18 @@ fn surface(args: &SurfaceArgs) -> anyhow::Result<()> {
         ),
     }
     Ok(())
+}
+
+/// A `WxH` of `fis surface` (samples or pixels), 2 to 4096 a side.
+fn surface_size<T: std::str::FromStr + PartialOrd + From<u16>>(
+    text: &str,
+) -> Result<(T, T), String> {
+    parse_wxh(text, T::from(2)..=T::from(4096)).map_err(|e| match e {
+        SizeError::NotWxH => format!("size '{text}' is not WxH (for example 101x101)"),
+        SizeError::Side(_) => {
+            format!("size '{text}': each side must be a whole number from 2 to 4096")
+        }
+    })
 }
 
 /// Rows `fis eval` reads before evaluating them in parallel.
@@ -442,6 +455,16 @@ RuleBlock:
   rule: if x is lo then z is L
   rule: if x is hi then z is H
 ";
+
+    #[test]
+    fn surface_sizes_parse_from_2_to_4096() {
+        assert_eq!(surface_size::<usize>("64x32"), Ok((64, 32)));
+        assert!(surface_size::<usize>("64").is_err());
+        assert_eq!(
+            surface_size::<u32>("1x9"),
+            Err("size '1x9': each side must be a whole number from 2 to 4096".into())
+        );
+    }
 
     #[test]
     fn eval_csv_prints_header_and_rows() {

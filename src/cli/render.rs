@@ -1,7 +1,9 @@
 //! `fuzzynav render SCENARIO -o out.png`: run a scenario headless and save the final frame;
 //! `--animate out.gif|out.apng` saves the whole run as an animation.
 
+use std::ops::RangeInclusive;
 use std::path::PathBuf;
+use std::str::FromStr;
 
 use anyhow::Context;
 
@@ -55,19 +57,38 @@ pub struct RenderArgs {
     pub controllers: super::ControllerArgs,
 }
 
-/// Parses "1280x800" (also "1280X800") into (width, height).
-pub fn parse_size(text: &str) -> Result<(u32, u32), String> {
-    let (w, h) = text
-        .split_once(['x', 'X'])
-        .ok_or_else(|| format!("expected WIDTHxHEIGHT, e.g. 1280x800, got {text:?}"))?;
+/// Which part of a `WxH` argument was refused, so that each option words it its own way.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum SizeError {
+    /// There is no `x` (or `X`) between two sides.
+    NotWxH,
+    /// A side, as written, that is no whole number in the allowed range.
+    Side(String),
+}
+
+/// Parses "1280x800" (also "1280X800") into (width, height), each side in `sides`: the one
+/// `WxH` parser of the image sizes (`u32`) and the surface's sample counts (`usize`).
+pub fn parse_wxh<T: FromStr + PartialOrd>(
+    text: &str,
+    sides: RangeInclusive<T>,
+) -> Result<(T, T), SizeError> {
+    let (w, h) = text.split_once(['x', 'X']).ok_or(SizeError::NotWxH)?;
     let parse = |s: &str| {
         s.trim()
-            .parse::<u32>()
+            .parse::<T>()
             .ok()
-            .filter(|v| (1..=16384).contains(v))
-            .ok_or_else(|| format!("{s:?} is not a size between 1 and 16384 px"))
+            .filter(|v| sides.contains(v))
+            .ok_or_else(|| SizeError::Side(s.to_owned()))
     };
     Ok((parse(w)?, parse(h)?))
+}
+
+/// The image size of `render` and `suite --render-failures`, 1 to 16384 px a side.
+pub fn parse_size(text: &str) -> Result<(u32, u32), String> {
+    parse_wxh(text, 1..=16384).map_err(|e| match e {
+        SizeError::NotWxH => format!("expected WIDTHxHEIGHT, e.g. 1280x800, got {text:?}"),
+        SizeError::Side(s) => format!("{s:?} is not a size between 1 and 16384 px"),
+    })
 }
 
 /// Steps `sim` to the requested time, or to its end.

@@ -11,7 +11,6 @@ use anyhow::Context;
 use super::batch::parse_seeds;
 use super::render::parse_size;
 use super::{DisturbanceArgs, MethodsArg};
-use crate::batch::chart::write_success_chart;
 use crate::batch::families::Family;
 use crate::batch::generate::GeneratorParams;
 use crate::batch::jitter::{DEFAULT_MAX_DRAWS, Jitter};
@@ -23,6 +22,7 @@ use crate::batch::suite::{
 };
 use crate::experiment::{RunSummary, build_simulation};
 use crate::nav::Controllers;
+use crate::plot::suite_chart::write_success_chart;
 
 /// Arguments of `fuzzynav suite`.
 #[derive(Debug, Clone, clap::Args)]

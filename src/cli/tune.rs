@@ -13,11 +13,11 @@ use crate::batch::families::Family;
 use crate::batch::generate::GeneratorParams;
 use crate::batch::jitter::DEFAULT_MAX_DRAWS;
 use crate::nav::{ControllerKind, Controllers, Method};
+use crate::plot::convergence::write_convergence_chart;
 use crate::scenario::Scenario;
 use crate::tune::{
     Case, Checkpoint, GenerationRow, Observer, Pick, ScoreWeights, SetScore, TuneConfig,
     TuneProblem, cases_from_families, cases_from_scenarios, generations_csv, tune,
-    write_convergence_chart,
 };
 
 /// Arguments of `fuzzynav tune`.

@@ -16,7 +16,7 @@ pub mod space;
 pub use cases::{
     Case, CaseResult, ScoreWeights, SetScore, cases_from_families, cases_from_scenarios, score_set,
 };
-pub use report::{generations_csv, write_convergence_chart};
+pub use report::generations_csv;
 pub use search::{
     Checkpoint, GenerationRow, Observer, Pick, Quiet, TuneConfig, TuneProblem, TuneResult, tune,
 };

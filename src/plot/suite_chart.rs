@@ -1,22 +1,16 @@
-//! The suite's bar chart: success rate per family, one bar per method, as a PNG. Drawn with
-//! plotters' bitmap backend into an RGB buffer that `image` (already a dependency) encodes, so
-//! plotters brings no second `image` version; text is rasterised by ab_glyph from egui's
-//! bundled Ubuntu-Light font (`epaint_default_fonts`, already built for the window), so no
-//! system font or font file is needed.
+//! The suite's bar chart: success rate per family, one bar per method, as a PNG.
 
 use std::path::Path;
 
 use plotters::prelude::*;
 
-use super::families::Family;
-use super::suite::SuiteSummaryRow;
+use super::{FONT, PlotError, bitmap, draw_boxed_legend, write_png};
+use crate::batch::families::Family;
+use crate::batch::suite::SuiteSummaryRow;
 use crate::nav::Method;
 
 /// The chart's size in pixels.
 pub const CHART_SIZE: (u32, u32) = (1400, 700);
-
-/// The font family name the chart registers its font under.
-pub(crate) const FONT: &str = "sans-serif";
 
 /// Bar colours of the methods, in order (repeating for more methods).
 const COLOURS: [RGBColor; 6] = [
@@ -28,28 +22,23 @@ const COLOURS: [RGBColor; 6] = [
     RGBColor(140, 86, 75),
 ];
 
+/// What the suite chart and the convergence plot call themselves in errors.
+pub(crate) const SUBJECT: &str = "chart";
+
 /// Why the chart was not written.
 #[derive(Debug, thiserror::Error)]
 pub enum ChartError {
     /// Nothing to draw.
     #[error("the chart needs at least one family and one method")]
     Empty,
-    /// The embedded font could not be read.
-    #[error("the chart font could not be loaded")]
-    Font,
-    /// Plotters failed while drawing.
-    #[error("drawing the chart: {0}")]
-    Draw(String),
-    /// PNG encoding failed.
-    #[error("encoding the chart: {0}")]
-    Encode(#[from] image::ImageError),
-    /// The file could not be written.
+    /// Drawing, encoding or writing failed.
     #[error(transparent)]
-    Write(#[from] crate::files::WriteError),
+    Plot(#[from] PlotError),
 }
 
+/// A plotters failure while drawing a chart, for `map_err`.
 pub(crate) fn draw_error(error: impl std::fmt::Display) -> ChartError {
-    ChartError::Draw(error.to_string())
+    PlotError::drawing(SUBJECT, error).into()
 }
 
 /// Success rate (%) of `method` on `family` from the summary rows, `None` without runs.
@@ -69,7 +58,7 @@ pub fn success_chart_pixels(
     if families.is_empty() || methods.is_empty() {
         return Err(ChartError::Empty);
     }
-    bitmap_chart(CHART_SIZE, |root| {
+    let (pixels, ()) = bitmap(SUBJECT, CHART_SIZE, |root| {
         // x in thousandths of a family slot: integer coordinates take a label formatter with
         // key points, f64 ones do not in plotters 0.3.
         let slot = |x: f64| (x * 1000.0).round() as i32;
@@ -138,52 +127,9 @@ pub fn success_chart_pixels(
                 }))
                 .map_err(draw_error)?;
         }
-        draw_legend(&mut chart)
-    })
-}
-
-/// The RGB pixels (row-major, white background) of a chart that `draw` puts on the drawing
-/// area of a `size` bitmap, with the chart font registered: what the suite chart and the
-/// tuner's convergence plot share.
-pub(crate) fn bitmap_chart(
-    size: (u32, u32),
-    draw: impl FnOnce(
-        &DrawingArea<BitMapBackend<'_, plotters::backend::RGBPixel>, plotters::coord::Shift>,
-    ) -> Result<(), ChartError>,
-) -> Result<Vec<u8>, ChartError> {
-    plotters::style::register_font(FONT, FontStyle::Normal, epaint_default_fonts::UBUNTU_LIGHT)
-        .map_err(|_| ChartError::Font)?;
-    let (width, height) = size;
-    let mut pixels = vec![255u8; width as usize * height as usize * 3];
-    {
-        let backend =
-            BitMapBackend::<plotters::backend::RGBPixel>::with_buffer_and_format(&mut pixels, size)
-                .map_err(draw_error)?;
-        let root = backend.into_drawing_area();
-        root.fill(&WHITE).map_err(draw_error)?;
-        draw(&root)?;
-        root.present().map_err(draw_error)?;
-    }
+        draw_boxed_legend(&mut chart).map_err(draw_error)
+    })?;
     Ok(pixels)
-}
-
-/// The series legend in the upper right corner, on a translucent white box, as both charts
-/// draw it.
-pub(crate) fn draw_legend<'a, DB, CT>(
-    chart: &mut ChartContext<'a, DB, CT>,
-) -> Result<(), ChartError>
-where
-    DB: DrawingBackend + 'a,
-    CT: CoordTranslate,
-{
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.9))
-        .border_style(BLACK)
-        .label_font((FONT, 18))
-        .draw()
-        .map_err(draw_error)
 }
 
 /// Writes the chart as a PNG at `path` (atomically).
@@ -194,7 +140,5 @@ pub fn write_success_chart(
     path: &Path,
 ) -> Result<(), ChartError> {
     let pixels = success_chart_pixels(rows, families, methods)?;
-    let png = crate::files::png_from_rgb(&pixels, CHART_SIZE)?;
-    crate::files::write_atomically(path, &png)?;
-    Ok(())
+    Ok(write_png(SUBJECT, &pixels, CHART_SIZE, path)?)
 }

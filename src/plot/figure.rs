@@ -13,15 +13,12 @@ use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
+use super::{FONT, PlotError, bitmap, png_from_rgb, register_font};
 use crate::nav::Method;
 use crate::sim::{Arena, NavOverlay, Simulation, SimulationConfig, TraceRow, World};
 
 /// The map panel's chart, in metres.
 type MapChart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
-
-/// The font family name the figure registers its font under (egui's bundled Ubuntu-Light, as
-/// the suite chart does; SVG viewers substitute their own sans-serif).
-const FONT: &str = "sans-serif";
 
 /// The figure's width (px, also the SVG's user units).
 pub const FIGURE_WIDTH: u32 = 1000;
@@ -60,22 +57,16 @@ pub enum FigureError {
     /// The output's extension names no format this writes.
     #[error("{0}: the figure is written as .svg or .png (from the file name)")]
     Format(String),
-    /// The embedded font could not be loaded.
-    #[error("the figure font could not be loaded")]
-    Font,
-    /// Plotters failed while drawing.
-    #[error("drawing the figure: {0}")]
-    Draw(String),
-    /// PNG encoding failed.
-    #[error("encoding the figure: {0}")]
-    Encode(#[from] image::ImageError),
-    /// The file could not be written.
+    /// Drawing, encoding or writing failed.
     #[error(transparent)]
-    Write(#[from] crate::files::WriteError),
+    Plot(#[from] PlotError),
 }
 
+/// What the figure calls itself in errors.
+const SUBJECT: &str = "figure";
+
 fn draw_error(error: impl std::fmt::Display) -> FigureError {
-    FigureError::Draw(error.to_string())
+    PlotError::drawing(SUBJECT, error).into()
 }
 
 /// The two formats, chosen by the output's extension.
@@ -169,8 +160,7 @@ pub fn draw_figure(
     format: FigureFormat,
 ) -> Result<Figure, FigureError> {
     let first = runs.first().ok_or(FigureError::Empty)?;
-    plotters::style::register_font(FONT, FontStyle::Normal, epaint_default_fonts::UBUNTU_LIGHT)
-        .map_err(|_| FigureError::Font)?;
+    register_font(SUBJECT)?;
     let arena = *first.sim.world().arena();
     let (map_height, height) = layout(arena.max - arena.min, runs.len());
     let size = (FIGURE_WIDTH, height);
@@ -190,19 +180,10 @@ pub fn draw_figure(
             })
         }
         FigureFormat::Png => {
-            let mut pixels = vec![255u8; size.0 as usize * size.1 as usize * 3];
-            let map = {
-                let backend = BitMapBackend::<plotters::backend::RGBPixel>::with_buffer_and_format(
-                    &mut pixels,
-                    size,
-                )
-                .map_err(draw_error)?;
-                let root = backend.into_drawing_area();
-                let map = draw_on(&root, runs, title, map_height, Lines::Segments)?;
-                root.present().map_err(draw_error)?;
-                map
-            };
-            let bytes = crate::files::png_from_rgb(&pixels, size)?;
+            let (pixels, map) = bitmap(SUBJECT, size, |root| {
+                draw_on(root, runs, title, map_height, Lines::Segments)
+            })?;
+            let bytes = png_from_rgb(&pixels, size).map_err(|e| PlotError::Encode(SUBJECT, e))?;
             Ok(Figure { bytes, size, map })
         }
     }
@@ -216,7 +197,7 @@ pub fn write_figure(
 ) -> Result<Figure, FigureError> {
     let format = FigureFormat::from_path(path)?;
     let figure = draw_figure(runs, title, format)?;
-    crate::files::write_atomically(path, &figure.bytes)?;
+    crate::files::write_atomically(path, &figure.bytes).map_err(PlotError::from)?;
     Ok(figure)
 }
 
