@@ -122,16 +122,17 @@ fn small_noisy_batch_writes_one_row_per_run_and_counts_right() {
     // The summary: 2 scenarios × 2 methods, 3 runs each, outcomes adding up.
     let summary = summarize(&report.rows);
     assert_eq!(summary.len(), 4);
-    for s in &summary {
+    for row in &summary {
+        let s = &row.stats;
         assert_eq!(s.runs, 3);
         assert_eq!(s.reached + s.collided + s.timed_out, 3);
         let reached = report
             .rows
             .iter()
-            .filter(|r| r.scenario == s.scenario && r.method == s.method && r.reached())
+            .filter(|r| r.scenario == row.scenario && r.method == row.method && r.reached())
             .count();
         assert_eq!(s.reached, reached);
-        assert_eq!(s.median_lt_m.is_some(), reached > 0);
+        assert_eq!(s.lt_m.median.is_some(), reached > 0);
     }
     let table = summary_table(&summary);
     println!("{table}");

@@ -90,14 +90,18 @@ fn every_family_meets_its_floor_without_collisions() {
             .iter()
             .find(|r| r.family == Some(family))
             .unwrap_or_else(|| panic!("{family}: no runs\n{table}"));
-        assert_eq!(row.runs as u64, LAYOUTS, "{family}: runs skipped\n{table}");
+        let stats = &row.stats;
+        assert_eq!(
+            stats.runs as u64, LAYOUTS,
+            "{family}: runs skipped\n{table}"
+        );
         if !COLLISIONS_PROVISIONAL.contains(&family) {
-            assert_eq!(row.collided, 0, "{family}: collisions\n{table}");
+            assert_eq!(stats.collided, 0, "{family}: collisions\n{table}");
         }
         assert!(
-            row.success_rate() >= floor,
+            stats.success_rate() >= floor,
             "{family}: success {:.2} below the floor {floor}\n{table}",
-            row.success_rate()
+            stats.success_rate()
         );
     }
 }

@@ -15,6 +15,7 @@ pub mod runner;
 pub mod shard;
 pub mod shortest_path;
 pub mod suite;
+pub mod summary;
 pub mod throughput;
 
 pub use families::{Family, generate_family, generate_family_level};
@@ -29,4 +30,5 @@ pub use shortest_path::{
     ReferenceOptions, ShortestPath, optimal_length, scenario_shortest_path, shortest_path,
 };
 pub use suite::{SuiteConfig, SuiteReport, SuiteRun, run_suite, suite_table, summarize_suite};
+pub use summary::{RunStats, Statistic};
 pub use throughput::{Throughput, ThroughputError, scenario_throughput, throughput_table};

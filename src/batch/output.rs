@@ -5,6 +5,7 @@
 use std::collections::BTreeMap;
 use std::io::Write;
 
+use super::summary::RunStats;
 use crate::experiment::RunSummary;
 use crate::nav::Method;
 
@@ -93,41 +94,12 @@ pub fn write_json_lines(rows: &[RunSummary], mut out: impl Write) -> std::io::Re
 /// The summary of one scenario with one method.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SummaryRow {
+    /// The scenario's label.
     pub scenario: String,
+    /// The method of these runs.
     pub method: Method,
-    pub runs: usize,
-    pub reached: usize,
-    pub collided: usize,
-    pub timed_out: usize,
-    /// Medians over the runs that reached the target (`None` when none did).
-    pub median_lt_m: Option<f64>,
-    pub median_dc_s: Option<f64>,
-    pub median_ro_rad_s: Option<f64>,
-    pub median_efficiency: Option<f64>,
-    /// Median arrival-time ratio Dc / (L_optimal / v_max) over the runs that reached the target.
-    pub median_arrival_ratio: Option<f64>,
-}
-
-impl SummaryRow {
-    /// Reached / runs, on [0, 1].
-    pub fn success_rate(&self) -> f64 {
-        success_rate(self.reached, self.runs)
-    }
-}
-
-/// The median of finite values (mean of the middle two for an even count).
-pub fn median(mut values: Vec<f64>) -> Option<f64> {
-    values.retain(|v| v.is_finite());
-    if values.is_empty() {
-        return None;
-    }
-    values.sort_by(f64::total_cmp);
-    let n = values.len();
-    Some(if n % 2 == 1 {
-        values[n / 2]
-    } else {
-        (values[n / 2 - 1] + values[n / 2]) / 2.0
-    })
+    /// Counts and statistics of the runs (the table prints the medians).
+    pub stats: RunStats,
 }
 
 /// Groups the rows by scenario (in first-seen order) and method (in [`Method::EVERY`] order).
@@ -150,29 +122,10 @@ pub fn summarize(rows: &[RunSummary]) -> Vec<SummaryRow> {
     }
     groups
         .into_iter()
-        .map(|((scenario, _), runs)| {
-            let reached: Vec<&&RunSummary> = runs.iter().filter(|r| r.reached()).collect();
-            let med = |f: fn(&RunSummary) -> f64| median(reached.iter().map(|r| f(r)).collect());
-            SummaryRow {
-                scenario: order[scenario].to_string(),
-                method: runs[0].method,
-                runs: runs.len(),
-                reached: reached.len(),
-                collided: runs.iter().filter(|r| r.outcome == "collided").count(),
-                timed_out: runs.iter().filter(|r| r.outcome == "timed_out").count(),
-                median_lt_m: med(|r| r.course_length_m),
-                median_dc_s: med(|r| r.course_duration_s),
-                median_ro_rad_s: med(|r| r.rate_of_oscillations_rad_s),
-                median_efficiency: median(
-                    reached.iter().filter_map(|r| r.path_efficiency).collect(),
-                ),
-                median_arrival_ratio: median(
-                    reached
-                        .iter()
-                        .filter_map(|r| r.arrival_time_ratio)
-                        .collect(),
-                ),
-            }
+        .map(|((scenario, _), runs)| SummaryRow {
+            scenario: order[scenario].to_string(),
+            method: runs[0].method,
+            stats: RunStats::of(runs),
         })
         .collect()
 }
@@ -196,20 +149,21 @@ pub fn summary_table(summary: &[SummaryRow]) -> String {
     ];
     let body: Vec<[String; 12]> = summary
         .iter()
-        .map(|s| {
+        .map(|row| {
+            let s = &row.stats;
             [
-                s.scenario.clone(),
-                s.method.name().to_string(),
+                row.scenario.clone(),
+                row.method.name().to_string(),
                 s.runs.to_string(),
                 s.reached.to_string(),
                 format!("{:.1} %", 100.0 * s.success_rate()),
                 s.collided.to_string(),
                 s.timed_out.to_string(),
-                fmt(s.median_lt_m, 2),
-                fmt(s.median_dc_s, 2),
-                fmt(s.median_ro_rad_s, 3),
-                fmt(s.median_efficiency, 3),
-                fmt(s.median_arrival_ratio, 2),
+                fmt(s.lt_m.median, 2),
+                fmt(s.dc_s.median, 2),
+                fmt(s.ro_rad_s.median, 3),
+                fmt(s.efficiency.median, 3),
+                fmt(s.arrival_ratio.median, 2),
             ]
         })
         .collect();
@@ -262,27 +216,5 @@ pub fn optional_cell(value: Option<f64>, decimals: usize) -> String {
     match value {
         Some(v) => format!("{v:.decimals$}"),
         None => "-".to_string(),
-    }
-}
-
-/// Reached / runs on [0, 1]; 0 for no runs: what both summaries print as "success".
-pub fn success_rate(reached: usize, runs: usize) -> f64 {
-    if runs == 0 {
-        0.0
-    } else {
-        reached as f64 / runs as f64
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn medians() {
-        assert_eq!(median(vec![]), None);
-        assert_eq!(median(vec![3.0, 1.0, 2.0]), Some(2.0));
-        assert_eq!(median(vec![4.0, 1.0, 2.0, 3.0]), Some(2.5));
-        assert_eq!(median(vec![f64::NAN, 1.0]), Some(1.0));
     }
 }

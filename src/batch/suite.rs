@@ -16,6 +16,7 @@ use super::generate::{GenerateError, GeneratorParams};
 use super::output::{CSV_COLUMNS, csv_record};
 use super::runner::{BatchConfig, BatchReport, BatchScenario, run_batch, run_layout};
 use super::shortest_path::optimal_length;
+use super::summary::RunStats;
 use crate::experiment::RunSummary;
 use crate::nav::{Controllers, Method};
 use crate::scenario::Scenario;
@@ -275,75 +276,10 @@ pub struct SuiteSummaryRow {
     pub family: Option<Family>,
     /// The method of these runs.
     pub method: Method,
-    /// Runs in the group.
-    pub runs: usize,
-    /// Runs that reached the target.
-    pub reached: usize,
-    /// Runs that ended in a collision.
-    pub collided: usize,
-    /// Timed out because the loop detector fired.
-    pub loops: usize,
-    /// Timed out at the time limit.
-    pub time_limits: usize,
-    /// Mean path efficiency L_optimal / Lt over the runs that reached the target (`None`
-    /// when none did).
-    pub mean_efficiency: Option<f64>,
-    /// Mean Ro (rad/s) over the runs that reached the target.
-    pub mean_ro_rad_s: Option<f64>,
-    /// Mean Lt (m) over the runs that reached the target.
-    pub mean_lt_m: Option<f64>,
-    /// Median arrival-time ratio Dc / (L_optimal / v_max) over the runs that reached the
-    /// target: a median, because one long detour should not hide how fast the method usually
-    /// arrives.
-    pub median_arrival_ratio: Option<f64>,
-}
-
-impl SuiteSummaryRow {
-    /// Reached / runs on [0, 1]; 0 for no runs.
-    pub fn success_rate(&self) -> f64 {
-        super::output::success_rate(self.reached, self.runs)
-    }
-
-    fn of<'a>(
-        family: Option<Family>,
-        method: Method,
-        runs: impl Iterator<Item = &'a RunSummary>,
-    ) -> Self {
-        let runs: Vec<&RunSummary> = runs.collect();
-        let reached: Vec<&RunSummary> = runs.iter().copied().filter(|r| r.reached()).collect();
-        let mean = |values: Vec<f64>| {
-            let finite: Vec<f64> = values.into_iter().filter(|v| v.is_finite()).collect();
-            (!finite.is_empty()).then(|| finite.iter().sum::<f64>() / finite.len() as f64)
-        };
-        let timed_out = |reason: &str| {
-            runs.iter()
-                .filter(|r| r.outcome == "timed_out" && r.reason.as_deref() == Some(reason))
-                .count()
-        };
-        SuiteSummaryRow {
-            family,
-            method,
-            runs: runs.len(),
-            reached: reached.len(),
-            collided: runs.iter().filter(|r| r.outcome == "collided").count(),
-            loops: timed_out("loop"),
-            time_limits: timed_out("time_limit"),
-            mean_efficiency: mean(reached.iter().filter_map(|r| r.path_efficiency).collect()),
-            mean_ro_rad_s: mean(
-                reached
-                    .iter()
-                    .map(|r| r.rate_of_oscillations_rad_s)
-                    .collect(),
-            ),
-            mean_lt_m: mean(reached.iter().map(|r| r.course_length_m).collect()),
-            median_arrival_ratio: super::output::median(
-                reached
-                    .iter()
-                    .filter_map(|r| r.arrival_time_ratio)
-                    .collect(),
-            ),
-        }
-    }
+    /// Counts and statistics of the runs. The table prints the means of efficiency, Ro and
+    /// Lt, and the median arrival-time ratio: a median, because one long detour should not
+    /// hide how fast the method usually arrives.
+    pub stats: RunStats,
 }
 
 /// One row per family × method (families and methods in the given order, empty groups left
@@ -359,15 +295,23 @@ pub fn summarize_suite(
             let group = runs
                 .iter()
                 .filter(|r| r.family == family && r.summary.method == method);
-            let row = SuiteSummaryRow::of(Some(family), method, group.map(|r| &r.summary));
-            if row.runs > 0 {
-                rows.push(row);
+            let stats = RunStats::of(group.map(|r| &r.summary));
+            if stats.runs > 0 {
+                rows.push(SuiteSummaryRow {
+                    family: Some(family),
+                    method,
+                    stats,
+                });
             }
         }
     }
     for &method in methods {
         let group = runs.iter().filter(|r| r.summary.method == method);
-        rows.push(SuiteSummaryRow::of(None, method, group.map(|r| &r.summary)));
+        rows.push(SuiteSummaryRow {
+            family: None,
+            method,
+            stats: RunStats::of(group.map(|r| &r.summary)),
+        });
     }
     rows
 }
@@ -390,19 +334,20 @@ pub fn suite_table(rows: &[SuiteSummaryRow]) -> String {
     ];
     let body: Vec<[String; 11]> = rows
         .iter()
-        .map(|s| {
+        .map(|row| {
+            let s = &row.stats;
             [
-                s.family.map_or("all", Family::name).to_string(),
-                s.method.name().to_string(),
+                row.family.map_or("all", Family::name).to_string(),
+                row.method.name().to_string(),
                 s.runs.to_string(),
                 format!("{:.1} %", 100.0 * s.success_rate()),
                 s.collided.to_string(),
                 s.loops.to_string(),
                 s.time_limits.to_string(),
-                fmt(s.mean_efficiency, 3),
-                fmt(s.mean_ro_rad_s, 3),
-                fmt(s.mean_lt_m, 2),
-                fmt(s.median_arrival_ratio, 2),
+                fmt(s.efficiency.mean, 3),
+                fmt(s.ro_rad_s.mean, 3),
+                fmt(s.lt_m.mean, 2),
+                fmt(s.arrival_ratio.median, 2),
             ]
         })
         .collect();
@@ -423,19 +368,8 @@ pub struct SuiteLevelRow {
     pub level: u8,
     /// The method of these runs.
     pub method: Method,
-    /// Runs at this level.
-    pub runs: usize,
-    /// Runs that reached the target.
-    pub reached: usize,
-    /// Runs that ended in a collision.
-    pub collided: usize,
-}
-
-impl SuiteLevelRow {
-    /// Reached / runs on [0, 1]; 0 for no runs.
-    pub fn success_rate(&self) -> f64 {
-        super::output::success_rate(self.reached, self.runs)
-    }
+    /// Counts of the runs at this level (the table prints success and collisions).
+    pub stats: RunStats,
 }
 
 /// One row per family with levels × level × method (in the given orders; empty groups left
@@ -449,23 +383,18 @@ pub fn summarize_levels(
     for &family in families.iter().filter(|f| f.levels() > 1) {
         for level in 1..=family.levels() {
             for &method in methods {
-                let group: Vec<&RunSummary> = runs
-                    .iter()
-                    .filter(|r| {
-                        r.family == family && r.level == Some(level) && r.summary.method == method
-                    })
-                    .map(|r| &r.summary)
-                    .collect();
-                if group.is_empty() {
+                let group = runs.iter().filter(|r| {
+                    r.family == family && r.level == Some(level) && r.summary.method == method
+                });
+                let stats = RunStats::of(group.map(|r| &r.summary));
+                if stats.runs == 0 {
                     continue;
                 }
                 rows.push(SuiteLevelRow {
                     family,
                     level,
                     method,
-                    runs: group.len(),
-                    reached: group.iter().filter(|r| r.reached()).count(),
-                    collided: group.iter().filter(|r| r.outcome == "collided").count(),
+                    stats,
                 });
             }
         }
@@ -481,11 +410,12 @@ pub fn level_table(rows: &[SuiteLevelRow]) -> String {
     let header = ["family", "level", "method", "runs", "success", "collided"];
     let body: Vec<[String; 6]> = rows
         .iter()
-        .map(|s| {
+        .map(|row| {
+            let s = &row.stats;
             [
-                s.family.name().to_string(),
-                s.level.to_string(),
-                s.method.name().to_string(),
+                row.family.name().to_string(),
+                row.level.to_string(),
+                row.method.name().to_string(),
                 s.runs.to_string(),
                 format!("{:.1} %", 100.0 * s.success_rate()),
                 s.collided.to_string(),
@@ -563,15 +493,16 @@ mod tests {
         );
         // u-trap × 2 methods, comb × proposed (baseline has no runs there), 2 overall rows.
         assert_eq!(rows.len(), 5);
-        assert_eq!((rows[0].runs, rows[0].reached, rows[0].loops), (2, 1, 1));
-        assert_eq!(rows[0].mean_efficiency, Some(0.8));
+        let s = &rows[0].stats;
+        assert_eq!((s.runs, s.reached, s.loops), (2, 1, 1));
+        assert_eq!(s.efficiency.mean, Some(0.8));
         // 30 s against 8 m at 0.5 m/s.
-        assert_eq!(rows[0].median_arrival_ratio, Some(30.0 / 16.0));
-        assert_eq!(rows[1].collided, 1);
-        assert_eq!(rows[2].time_limits, 1);
+        assert_eq!(s.arrival_ratio.median, Some(30.0 / 16.0));
+        assert_eq!(rows[1].stats.collided, 1);
+        assert_eq!(rows[2].stats.time_limits, 1);
         assert_eq!(rows[3].family, None);
-        assert_eq!(rows[3].runs, 3);
-        assert!((rows[3].success_rate() - 1.0 / 3.0).abs() < 1e-12);
+        assert_eq!(rows[3].stats.runs, 3);
+        assert!((rows[3].stats.success_rate() - 1.0 / 3.0).abs() < 1e-12);
         let table = suite_table(&rows);
         assert!(table.contains("u-trap") && table.contains("all"));
         let mut csv = Vec::new();
@@ -611,9 +542,15 @@ mod tests {
         runs[2].level = Some(6);
         let rows = summarize_levels(&runs, &[Family::UTrap, Family::Poles], &[Method::Proposed]);
         assert_eq!(rows.len(), 2);
-        assert_eq!((rows[0].level, rows[0].runs, rows[0].reached), (2, 1, 1));
-        assert_eq!((rows[1].level, rows[1].runs, rows[1].collided), (6, 2, 1));
-        assert!((rows[1].success_rate() - 0.5).abs() < 1e-12);
+        assert_eq!(
+            (rows[0].level, rows[0].stats.runs, rows[0].stats.reached),
+            (2, 1, 1)
+        );
+        assert_eq!(
+            (rows[1].level, rows[1].stats.runs, rows[1].stats.collided),
+            (6, 2, 1)
+        );
+        assert!((rows[1].stats.success_rate() - 0.5).abs() < 1e-12);
         let table = level_table(&rows);
         assert!(table.contains("poles") && table.contains("50.0 %"));
         let mut csv = Vec::new();

@@ -45,7 +45,7 @@ pub(crate) fn draw_error(error: impl std::fmt::Display) -> ChartError {
 fn success(rows: &[SuiteSummaryRow], family: Family, method: Method) -> Option<f64> {
     rows.iter()
         .find(|r| r.family == Some(family) && r.method == method)
-        .map(|r| 100.0 * r.success_rate())
+        .map(|r| 100.0 * r.stats.success_rate())
 }
 
 /// Draws the chart of `rows` (from `summarize_suite`) for `families` × `methods` and returns
