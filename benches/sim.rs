@@ -2,7 +2,7 @@
 //! sonar-ring read, one full simulation step of each method, and one whole paper scenario of
 //! each method — on the paper's complex field (`scenarios/complex_field.ron`) unless named;
 //! the ring read and the step again in the generated scenes of 50, 500 and 5,000 obstacles
-//! (`batch::bench_scene`, one density); and one small batch on 1 and 2 threads. These are the
+//! (`bench::scene`, one density); and one small batch on 1 and 2 threads. These are the
 //! figures of issue 15; `fuzzynav bench` prints the same ones without criterion.
 
 use std::hint::black_box;
@@ -10,8 +10,8 @@ use std::path::Path;
 use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use fuzzynav::batch::bench_scene::{BENCH_SCENE_SIZES, BenchScene};
 use fuzzynav::batch::{BatchConfig, collect_scenarios, run_batch};
+use fuzzynav::bench::scene::{BENCH_SCENE_SIZES, BenchScene};
 use fuzzynav::experiment::build_simulation;
 use fuzzynav::nav::{ControllerKind, Controllers, Method};
 use fuzzynav::scenario::Scenario;

@@ -9,14 +9,17 @@
 #[cfg(feature = "window")]
 pub mod app;
 pub mod batch;
+pub mod bench;
 pub mod cli;
 pub mod experiment;
 pub mod files;
 pub mod fuzzy;
+pub mod generate;
 pub mod nav;
 pub mod plot;
 pub mod render;
 pub mod scenario;
+pub mod shortest_path;
 pub mod sim;
 pub mod surface;
 pub mod tune;

@@ -1,8 +1,8 @@
 //! The generator's layouts are valid scenario files and reachable, over many seeds.
 
-use fuzzynav::batch::generate::{GeneratorParams, generate};
-use fuzzynav::batch::shortest_path::{ReferenceOptions, scenario_shortest_path};
+use fuzzynav::generate::{GeneratorParams, generate};
 use fuzzynav::scenario::{ObstacleSpec, Scenario};
+use fuzzynav::shortest_path::{ReferenceOptions, scenario_shortest_path};
 
 /// Property: for 200 seeds, every layout validates, survives a RON round trip, has the asked
 /// number of obstacles with at least one concave, and its target is reachable by the

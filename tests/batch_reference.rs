@@ -8,10 +8,10 @@ use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 use std::path::Path;
 
-use fuzzynav::batch::families::{Family, generate_family_level};
-use fuzzynav::batch::generate::{GeneratorParams, generate};
-use fuzzynav::batch::shortest_path::{ReferenceOptions, scenario_shortest_path};
+use fuzzynav::generate::families::{Family, generate_family_level};
+use fuzzynav::generate::{GeneratorParams, generate};
 use fuzzynav::scenario::Scenario;
+use fuzzynav::shortest_path::{ReferenceOptions, scenario_shortest_path};
 use fuzzynav::sim::{DVec2, World};
 
 /// Cell size of the grid (m).

@@ -215,7 +215,7 @@ fn folders_are_collected_sorted_and_bad_input_is_refused() {
 
 #[test]
 fn throughput_reports_steps_and_realtime_factor() {
-    use fuzzynav::batch::throughput::{
+    use fuzzynav::bench::throughput::{
         ThroughputOptions, scenario_throughput_with, throughput_table,
     };
     let options = ThroughputOptions {

@@ -3,14 +3,14 @@
 //! per-family success floor without a single collision; and every family's generator must be
 //! deterministic and give valid, reachable layouts that differ from the other families'.
 
-use fuzzynav::batch::families::{Family, generate_family};
-use fuzzynav::batch::generate::GeneratorParams;
 use fuzzynav::batch::jitter::Jitter;
 use fuzzynav::batch::runner::BatchConfig;
-use fuzzynav::batch::shortest_path::{ReferenceOptions, scenario_shortest_path};
 use fuzzynav::batch::suite::{SuiteConfig, run_suite, suite_table, summarize_suite};
+use fuzzynav::generate::GeneratorParams;
+use fuzzynav::generate::families::{Family, generate_family};
 use fuzzynav::nav::{Controllers, Method};
 use fuzzynav::scenario::Scenario;
+use fuzzynav::shortest_path::{ReferenceOptions, scenario_shortest_path};
 
 /// Success floor (fraction of runs that reach the target) of the proposed method per family on
 /// this test's suite: one run of 20 below what the default method achieved when the floor was

@@ -170,7 +170,7 @@ impl Reference {
         let spawned = std::thread::Builder::new()
             .name("shortest-path reference".into())
             .spawn(move || {
-                let _ = length.set(crate::batch::shortest_path::optimal_length(&scenario));
+                let _ = length.set(crate::shortest_path::optimal_length(&scenario));
             });
         if spawned.is_err() {
             // No thread to be had: the summary goes without L*.

@@ -12,10 +12,10 @@ use rayon::prelude::*;
 
 use super::jitter::{Jitter, JitterError, Jittered};
 use super::shard::{Shard, ShardError};
-use super::shortest_path::optimal_length;
 use crate::experiment::{RunSummary, build_simulation};
 use crate::nav::{ControllerFileError, ControllerFiles, Controllers, Method};
 use crate::scenario::{Scenario, ScenarioError};
+use crate::shortest_path::optimal_length;
 
 /// Why a batch could not start. Problems of single runs do not stop a batch; they are
 /// reported in its rows.

@@ -11,15 +11,15 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
-use super::families::{Family, generate_family};
-use super::generate::{GenerateError, GeneratorParams};
 use super::output::{CSV_COLUMNS, csv_record};
 use super::runner::{BatchConfig, BatchReport, BatchScenario, run_batch, run_layout};
-use super::shortest_path::optimal_length;
 use super::summary::RunStats;
 use crate::experiment::RunSummary;
+use crate::generate::families::{Family, generate_family};
+use crate::generate::{GenerateError, GeneratorParams};
 use crate::nav::{Controllers, Method};
 use crate::scenario::Scenario;
+use crate::shortest_path::optimal_length;
 
 /// What a suite runs; see `docs/batch.md`.
 #[derive(Debug, Clone, PartialEq)]

@@ -1,21 +1,22 @@
 //! `fuzzynav bench`: how fast the hot paths are, in generated scenes of 50, 500 and 5,000
-//! obstacles (`batch::bench_scene`, one density), on one core, and how a batch scales from one
+//! obstacles (`bench::scene`, one density), on one core, and how a batch scales from one
 //! thread to two. Every figure of issue 15 has a line here and a criterion bench in
 //! `benches/sim.rs`.
 //!
 //! Each measurement is one [`measure`] call, so adding a navigation method is one more line in
-//! [`run`] through [`measure_navigator`].
+//! [`run`] through [`measure_navigator`]; the measuring itself is the library's
+//! ([`crate::bench`]), this prints it.
 
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use anyhow::Context;
 
-pub use crate::batch::bench_scene::bench_scene;
-use crate::batch::bench_scene::{BENCH_SCENE_SIZES, BenchScene};
-use crate::batch::throughput::{ScalingRow, batch_scaling, load_average};
+use crate::bench::scene::{BENCH_SCENE_SIZES, BenchScene};
+use crate::bench::throughput::{ScalingRow, batch_scaling, load_average, scenario_throughput};
+use crate::bench::{Measurement, measure, measure_navigator};
 use crate::nav::{Controllers, Method};
+use crate::sim::SonarRing;
 use crate::sim::reference::GoToGoal;
-use crate::sim::{Navigator, Outcome, Simulation, SonarRing, StepStatus, TimeoutReason};
 
 /// Options of `fuzzynav bench`.
 #[derive(Debug, Clone, clap::Args)]
@@ -36,118 +37,6 @@ pub struct BenchArgs {
     /// Skip the batch scaling measurement (1 thread, then 2).
     #[arg(long)]
     pub no_scaling: bool,
-}
-
-/// One measured rate: `count` units of work in `elapsed`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Measurement {
-    /// What was measured.
-    pub name: String,
-    /// What one unit is ("ring reads", "steps"), for the printout.
-    pub unit: &'static str,
-    /// Units done.
-    pub count: u64,
-    /// Time they took (for steps: stepping only, building the next run left out).
-    pub elapsed: Duration,
-    /// Extra context for the printout (e.g. how the runs ended); empty when none.
-    pub note: String,
-}
-
-impl Measurement {
-    /// Units per second (0 when nothing was timed).
-    pub fn per_second(&self) -> f64 {
-        let seconds = self.elapsed.as_secs_f64();
-        if seconds > 0.0 {
-            self.count as f64 / seconds
-        } else {
-            0.0
-        }
-    }
-
-    /// Nanoseconds per unit (0 when nothing was counted).
-    pub fn nanos_per_unit(&self) -> f64 {
-        if self.count > 0 {
-            self.elapsed.as_secs_f64() * 1e9 / self.count as f64
-        } else {
-            0.0
-        }
-    }
-}
-
-/// Calls `batch` (which returns how many units it did) until `budget` has passed.
-pub fn measure(
-    name: &str,
-    unit: &'static str,
-    budget: Duration,
-    mut batch: impl FnMut() -> u64,
-) -> Measurement {
-    let start = Instant::now();
-    let mut count = 0;
-    while start.elapsed() < budget {
-        count += batch();
-    }
-    Measurement {
-        name: name.to_owned(),
-        unit,
-        count,
-        elapsed: start.elapsed(),
-        note: String::new(),
-    }
-}
-
-/// Simulation steps per second of a navigator in the scene, restarting from the next
-/// start/target pair whenever a run ends (trace off, loop detection after 20 s). Only the
-/// stepping is timed: building the next run (the world's BVH, the navigator's memory grid)
-/// is left out, so large scenes measure the step and not their set-up. `budget` bounds the
-/// wall time, set-ups included.
-pub fn measure_navigator(
-    name: &str,
-    budget: Duration,
-    scene: &BenchScene,
-    make: impl Fn() -> Box<dyn Navigator>,
-) -> Measurement {
-    let mut runs = 0;
-    let mut tally = [0_u64; 4]; // reached, collided, time limit, loop
-    let mut sim = Simulation::new(scene.run_config(runs), make());
-    let mut stepping = Duration::ZERO;
-    let mut steps = 0;
-    let started = Instant::now();
-    while started.elapsed() < budget {
-        let chunk = Instant::now();
-        let mut finished = None;
-        for _ in 0..100 {
-            steps += 1;
-            if let StepStatus::Finished(outcome) = sim.step() {
-                finished = Some(outcome);
-                break;
-            }
-        }
-        stepping += chunk.elapsed();
-        if let Some(outcome) = finished {
-            tally[match outcome {
-                Outcome::ReachedTarget => 0,
-                Outcome::Collided { .. } => 1,
-                Outcome::TimedOut {
-                    reason: TimeoutReason::TimeLimit,
-                } => 2,
-                Outcome::TimedOut {
-                    reason: TimeoutReason::Loop,
-                } => 3,
-            }] += 1;
-            runs += 1;
-            sim = Simulation::new(scene.run_config(runs), make());
-        }
-    }
-    Measurement {
-        name: name.to_owned(),
-        unit: "steps",
-        count: steps,
-        elapsed: stepping,
-        note: format!(
-            "{runs} runs ended: {} reached, {} collided, {} time limit, {} loop",
-            tally[0], tally[1], tally[2], tally[3]
-        ),
-    }
 }
 
 /// Ring reads per second at the scene's free poses, in turn.
@@ -345,8 +234,8 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     }
     if !args.no_scenarios {
         out!("\nthe paper's scenarios, one core:");
-        let rows = crate::batch::scenario_throughput(&crate::cli::compare::PAPER_SCENARIOS)?;
-        crate::cli::print_out(&crate::batch::throughput_table(&rows))?;
+        let rows = scenario_throughput(&crate::cli::compare::PAPER_SCENARIOS)?;
+        crate::cli::print_out(&crate::bench::throughput::throughput_table(&rows))?;
     }
     Ok(())
 }

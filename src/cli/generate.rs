@@ -7,8 +7,8 @@ use std::path::PathBuf;
 use anyhow::Context;
 use rayon::prelude::*;
 
-use crate::batch::families::{Family, generate_family_level};
-use crate::batch::generate::GeneratorParams;
+use crate::generate::GeneratorParams;
+use crate::generate::families::{Family, generate_family_level};
 
 /// Arguments of `fuzzynav generate`.
 #[derive(Debug, Clone, clap::Args)]

@@ -11,8 +11,6 @@ use anyhow::Context;
 use super::batch::parse_seeds;
 use super::render::parse_size;
 use super::{DisturbanceArgs, MethodsArg};
-use crate::batch::families::Family;
-use crate::batch::generate::GeneratorParams;
 use crate::batch::jitter::{DEFAULT_MAX_DRAWS, Jitter};
 use crate::batch::runner::BatchConfig;
 use crate::batch::shard::{OutputFormat, Shard, ShardManifest, WorkList, write_manifest};
@@ -21,6 +19,8 @@ use crate::batch::suite::{
     run_scenario_file, run_suite, suite_table, summarize_levels, summarize_suite, write_suite_csv,
 };
 use crate::experiment::{RunSummary, build_simulation};
+use crate::generate::GeneratorParams;
+use crate::generate::families::Family;
 use crate::nav::Controllers;
 use crate::plot::suite_chart::write_success_chart;
 

@@ -9,9 +9,9 @@ use anyhow::Context;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use super::batch::parse_seeds;
-use crate::batch::families::Family;
-use crate::batch::generate::GeneratorParams;
 use crate::batch::jitter::DEFAULT_MAX_DRAWS;
+use crate::generate::GeneratorParams;
+use crate::generate::families::Family;
 use crate::nav::{ControllerKind, Controllers, Method};
 use crate::plot::convergence::write_convergence_chart;
 use crate::scenario::Scenario;

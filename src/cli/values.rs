@@ -4,7 +4,7 @@
 use clap::ValueEnum;
 use clap::builder::PossibleValue;
 
-use crate::batch::families::Family;
+use crate::generate::families::Family;
 use crate::nav::controller_files::ControllerFormat;
 use crate::nav::{ControllerKind, Method};
 

@@ -5,8 +5,8 @@ use std::path::Path;
 use plotters::prelude::*;
 
 use super::{FONT, PlotError, bitmap, draw_boxed_legend, write_png};
-use crate::batch::families::Family;
 use crate::batch::suite::SuiteSummaryRow;
+use crate::generate::families::Family;
 use crate::nav::Method;
 
 /// The chart's size in pixels.

@@ -7,14 +7,14 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use rayon::prelude::*;
 
-use crate::batch::families::{Family, generate_family};
-use crate::batch::generate::GeneratorParams;
 use crate::batch::jitter::Jitter;
 use crate::batch::runner::{BatchConfig, run_layout};
-use crate::batch::shortest_path::optimal_length;
 use crate::experiment::build_simulation;
+use crate::generate::GeneratorParams;
+use crate::generate::families::{Family, generate_family};
 use crate::nav::{Controllers, Method};
 use crate::scenario::Scenario;
+use crate::shortest_path::optimal_length;
 
 use super::TuneError;
 

@@ -30,9 +30,9 @@ use rand::SeedableRng;
 use rand_pcg::Pcg64Mcg;
 
 use self::geometry::{Piece, mm};
-use super::generate::{GenerateError, GeneratorParams, generate, layout_scenario};
-use super::shortest_path::{ReferenceOptions, scenario_shortest_path};
+use super::{GenerateError, GeneratorParams, generate, layout_scenario};
 use crate::scenario::{Scenario, signed_distance};
+use crate::shortest_path::{ReferenceOptions, scenario_shortest_path};
 
 /// The kinds of layout `fuzzynav generate --family` and `fuzzynav suite` draw.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]

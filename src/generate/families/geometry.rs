@@ -6,7 +6,7 @@
 use glam::DVec2;
 use rand::Rng;
 
-pub(super) use crate::batch::generate::mm;
+pub(super) use crate::generate::mm;
 use crate::scenario::ObstacleSpec;
 use crate::sim::ObstacleShape;
 

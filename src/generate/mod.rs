@@ -5,7 +5,10 @@
 //!
 //! Each layout is a pure function of the parameters and the seed (PCG64 seeded from it), so a
 //! seed names a layout. Coordinates are rounded to the millimetre before the checks, so the
-//! file written is exactly the layout that was checked.
+//! file written is exactly the layout that was checked. The navigation families (U traps,
+//! combs, pole fields, …) are in [`families`].
+
+pub mod families;
 
 use std::f64::consts::{PI, TAU};
 
@@ -13,12 +16,12 @@ use glam::DVec2;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64Mcg;
 
-use super::shortest_path::{ReferenceOptions, scenario_shortest_path};
 use crate::nav::Method;
 use crate::scenario::{
     ArenaSpec, Coord, DEFAULT_ARRIVAL_RADIUS, DEFAULT_DT_S, ObstacleSpec, PointSpec, RobotSpec,
     Scenario, SonarSpec, StartSpec,
 };
+use crate::shortest_path::{ReferenceOptions, scenario_shortest_path};
 
 /// Largest body radius (m) the obstacle size ranges are made for (U shapes must let it in).
 pub const MAX_BODY_RADIUS: f64 = 0.6;

@@ -3,8 +3,9 @@
 //! `fuzzynav bench` and the 1,000,000 steps/s per core goal.
 
 use std::path::Path;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
+use super::repeat_for;
 use crate::experiment::build_simulation;
 use crate::nav::{Controllers, Method};
 use crate::scenario::Scenario;
@@ -103,8 +104,7 @@ pub fn measure(
         sim_time_s: 0.0,
         wall_time_s: 0.0,
     };
-    let started = Instant::now();
-    while row.runs == 0 || started.elapsed() < min_wall {
+    let repeated = repeat_for(min_wall, 1, || -> Result<(), ThroughputError> {
         let mut sim = build_simulation(scenario, method, None, controllers)?;
         sim.set_record_trace(false);
         sim.run_to_end();
@@ -117,8 +117,9 @@ pub fn measure(
             Some(crate::sim::Outcome::TimedOut { .. }) => "timed_out",
             None => "running",
         };
-    }
-    row.wall_time_s = started.elapsed().as_secs_f64();
+        Ok(())
+    })?;
+    row.wall_time_s = repeated.elapsed.as_secs_f64();
     Ok(row)
 }
 
@@ -189,7 +190,7 @@ pub enum ThroughputError {
 pub enum ScalingError {
     /// The batch refused its configuration.
     #[error(transparent)]
-    Batch(#[from] super::runner::BatchError),
+    Batch(#[from] crate::batch::runner::BatchError),
     /// Two thread counts gave different rows: the batch is not deterministic.
     #[error("the batch on {threads} threads gave other rows than on {first} threads")]
     RowsDiffer { threads: usize, first: usize },
@@ -222,21 +223,21 @@ impl ScalingRow {
 /// this fails. The speed-up of `n` threads is `rows[0].wall_time_s / rows[i].wall_time_s`; the
 /// CPU time tells how much of it the machine's other load took away.
 pub fn batch_scaling(
-    scenarios: &[super::runner::BatchScenario],
-    config: &super::runner::BatchConfig,
+    scenarios: &[crate::batch::runner::BatchScenario],
+    config: &crate::batch::runner::BatchConfig,
     controllers: &Controllers,
     threads: &[usize],
 ) -> Result<Vec<ScalingRow>, ScalingError> {
     let mut rows = Vec::with_capacity(threads.len());
     let mut first: Option<Vec<crate::experiment::RunSummary>> = None;
     for &n in threads {
-        let config = super::runner::BatchConfig {
+        let config = crate::batch::runner::BatchConfig {
             threads: Some(n),
             progress: false,
             ..config.clone()
         };
         let cpu_before = process_cpu_time();
-        let report = super::runner::run_batch(scenarios, &config, controllers)
+        let report = crate::batch::runner::run_batch(scenarios, &config, controllers)
             .map_err(ScalingError::Batch)?;
         let cpu = process_cpu_time()
             .zip(cpu_before)

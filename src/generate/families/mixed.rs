@@ -11,7 +11,7 @@ use rand_pcg::Pcg64Mcg;
 use super::doorway::{doorway_count, doorway_wall};
 use super::geometry::{Piece, uniform};
 use super::{Layout, corner, dead_end, interior, spiral, u_trap};
-use crate::batch::generate::convex_shape;
+use crate::generate::convex_shape;
 use crate::scenario::{ObstacleSpec, signed_distance};
 
 const ARENA: DVec2 = DVec2::new(24.0, 16.0);
