@@ -12,33 +12,22 @@ use std::time::{Duration, Instant};
 use crate::sim::{Navigator, Outcome, Simulation, StepStatus, TimeoutReason};
 use scene::BenchScene;
 
-/// How often a timed body ran and how long all of it took.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Repeated {
-    /// Calls made.
-    pub calls: u64,
-    /// Wall-clock time from the first call's start to the last call's end.
-    pub elapsed: Duration,
-}
-
 /// Calls `body` until `budget` has passed since the first call began, and at least
-/// `min_calls` times: the one timing loop of every measurement, so they all stop the same way.
-/// The first error ends the loop and is returned.
+/// `min_calls` times, and returns the wall-clock time all the calls took: the one timing loop
+/// of every measurement, so they all stop the same way. The first error ends the loop and is
+/// returned.
 pub fn repeat_for<E>(
     budget: Duration,
     min_calls: u64,
     mut body: impl FnMut() -> Result<(), E>,
-) -> Result<Repeated, E> {
+) -> Result<Duration, E> {
     let started = Instant::now();
     let mut calls = 0;
     while calls < min_calls || started.elapsed() < budget {
         body()?;
         calls += 1;
     }
-    Ok(Repeated {
-        calls,
-        elapsed: started.elapsed(),
-    })
+    Ok(started.elapsed())
 }
 
 /// One measured rate: `count` units of work in `elapsed`.
@@ -85,7 +74,7 @@ pub fn measure(
     mut batch: impl FnMut() -> u64,
 ) -> Measurement {
     let mut count = 0;
-    let Ok(repeated) = repeat_for(budget, 0, || -> Result<(), Infallible> {
+    let Ok(elapsed) = repeat_for(budget, 0, || -> Result<(), Infallible> {
         count += batch();
         Ok(())
     });
@@ -93,7 +82,7 @@ pub fn measure(
         name: name.to_owned(),
         unit,
         count,
-        elapsed: repeated.elapsed,
+        elapsed,
         note: String::new(),
     }
 }

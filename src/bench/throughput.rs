@@ -104,7 +104,7 @@ pub fn measure(
         sim_time_s: 0.0,
         wall_time_s: 0.0,
     };
-    let repeated = repeat_for(min_wall, 1, || -> Result<(), ThroughputError> {
+    let elapsed = repeat_for(min_wall, 1, || -> Result<(), ThroughputError> {
         let mut sim = build_simulation(scenario, method, None, controllers)?;
         sim.set_record_trace(false);
         sim.run_to_end();
@@ -119,7 +119,7 @@ pub fn measure(
         };
         Ok(())
     })?;
-    row.wall_time_s = repeated.elapsed.as_secs_f64();
+    row.wall_time_s = elapsed.as_secs_f64();
     Ok(row)
 }
 
