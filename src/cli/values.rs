@@ -5,7 +5,7 @@
 
 use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 
-use crate::batch::families::Family;
+use crate::generate::families::Family;
 use crate::nav::controller_files::ControllerFormat;
 use crate::nav::{ControllerKind, Method};
 
