@@ -29,14 +29,6 @@ impl Scripted {
 }
 
 impl Navigator for Scripted {
-    fn as_any(&self) -> &dyn std::any::Any {
-        self
-    }
-
-    fn as_any_mut(&mut self) -> &mut dyn std::any::Any {
-        self
-    }
-
     fn name(&self) -> &str {
         "scripted"
     }
@@ -446,14 +438,6 @@ fn the_default_time_limit_is_exactly_n_steps() {
 struct Broken;
 
 impl Navigator for Broken {
-    fn as_any(&self) -> &dyn std::any::Any {
-        self
-    }
-
-    fn as_any_mut(&mut self) -> &mut dyn std::any::Any {
-        self
-    }
-
     fn name(&self) -> &str {
         "broken"
     }
@@ -518,14 +502,6 @@ fn simulations_can_move_to_worker_threads() {
 struct Undeclared;
 
 impl Navigator for Undeclared {
-    fn as_any(&self) -> &dyn std::any::Any {
-        self
-    }
-
-    fn as_any_mut(&mut self) -> &mut dyn std::any::Any {
-        self
-    }
-
     fn name(&self) -> &str {
         "undeclared"
     }

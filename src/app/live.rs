@@ -10,9 +10,7 @@ use std::sync::{Arc, Mutex, MutexGuard, PoisonError};
 
 use crate::fuzzy::Engine;
 use crate::nav::proposed::{behaviour, motion};
-use crate::nav::{
-    BaselineNavigator, BindError, ControllerKind, Controllers, Method, ProposedNavigator, baseline,
-};
+use crate::nav::{BindError, ControllerKind, Controllers, Method, MethodNavigator, baseline};
 use crate::sim::{Decision, Mode, NavInput, NavOverlay, Navigator};
 
 /// The inputs one controller saw at the last step, with the names the navigator feeds them
@@ -85,16 +83,10 @@ fn kind_index(kind: ControllerKind) -> usize {
     }
 }
 
-#[derive(Debug, Clone)]
-enum Inner {
-    Proposed(Box<ProposedNavigator>),
-    Baseline(Box<BaselineNavigator>),
-}
-
 /// The method's navigator plus the live link (see the module doc).
 #[derive(Debug, Clone)]
 pub struct LiveNavigator {
-    inner: Inner,
+    inner: MethodNavigator,
     link: LinkHandle,
 }
 
@@ -105,13 +97,7 @@ impl LiveNavigator {
         controllers: &Controllers,
         seed: u64,
     ) -> Result<(LiveNavigator, LinkHandle), BindError> {
-        let inner = match method {
-            Method::Proposed => Inner::Proposed(Box::new(ProposedNavigator::new(controllers)?)),
-            Method::Paper => Inner::Proposed(Box::new(ProposedNavigator::paper(controllers)?)),
-            Method::Baseline => {
-                Inner::Baseline(Box::new(BaselineNavigator::new(controllers, seed)?))
-            }
-        };
+        let inner = MethodNavigator::new(method, controllers, seed)?;
         let link = LinkHandle::default();
         Ok((
             LiveNavigator {
@@ -126,11 +112,13 @@ impl LiveNavigator {
         let pending = std::mem::take(&mut self.link.lock().pending);
         for (kind, engine) in pending {
             let result = match (&mut self.inner, kind) {
-                (Inner::Proposed(nav), ControllerKind::Behaviour) => {
+                (MethodNavigator::Proposed(nav), ControllerKind::Behaviour) => {
                     nav.set_behaviour_engine(engine)
                 }
-                (Inner::Proposed(nav), ControllerKind::Motion) => nav.set_motion_engine(engine),
-                (Inner::Baseline(nav), ControllerKind::VirtualTargets) => {
+                (MethodNavigator::Proposed(nav), ControllerKind::Motion) => {
+                    nav.set_motion_engine(engine)
+                }
+                (MethodNavigator::Baseline(nav), ControllerKind::VirtualTargets) => {
                     nav.set_generator_engine(engine)
                 }
                 // A controller this method does not use: nothing to swap.
@@ -145,7 +133,7 @@ impl LiveNavigator {
     fn publish_inputs(&self) {
         let mut published: [Option<ControllerInputs>; 3] = [None; 3];
         match &self.inner {
-            Inner::Proposed(nav) => {
+            MethodNavigator::Proposed(nav) => {
                 if let Some(p) = nav.last_perception() {
                     published[0] = Some(ControllerInputs {
                         names: behaviour::INPUTS,
@@ -157,7 +145,7 @@ impl LiveNavigator {
                     });
                 }
             }
-            Inner::Baseline(nav) => {
+            MethodNavigator::Baseline(nav) => {
                 if let Some(p) = nav.last_perception() {
                     published[2] = Some(ControllerInputs {
                         names: baseline::INPUTS,
@@ -172,70 +160,33 @@ impl LiveNavigator {
 
 impl Navigator for LiveNavigator {
     fn name(&self) -> &str {
-        match &self.inner {
-            Inner::Proposed(nav) => nav.name(),
-            Inner::Baseline(nav) => nav.name(),
-        }
+        self.inner.navigator().name()
     }
 
     fn decide(&mut self, input: &NavInput<'_>) -> Decision {
         self.apply_pending();
-        let decision = match &mut self.inner {
-            Inner::Proposed(nav) => nav.decide(input),
-            Inner::Baseline(nav) => nav.decide(input),
-        };
+        let decision = self.inner.navigator_mut().decide(input);
         self.publish_inputs();
         decision
     }
 
     fn overlay(&self) -> NavOverlay {
-        match &self.inner {
-            Inner::Proposed(nav) => nav.overlay(),
-            Inner::Baseline(nav) => nav.overlay(),
-        }
+        self.inner.navigator().overlay()
     }
 
     fn escapes(&self) -> u32 {
-        match &self.inner {
-            Inner::Proposed(nav) => nav.escapes(),
-            Inner::Baseline(nav) => nav.escapes(),
-        }
+        self.inner.navigator().escapes()
     }
 
     fn current_target(&self) -> Option<crate::sim::DVec2> {
-        match &self.inner {
-            Inner::Proposed(nav) => Navigator::current_target(nav.as_ref()),
-            Inner::Baseline(nav) => Navigator::current_target(nav.as_ref()),
-        }
+        self.inner.navigator().current_target()
     }
 
     fn active_polyline_count(&self) -> u32 {
-        match &self.inner {
-            Inner::Proposed(nav) => nav.active_polyline_count(),
-            Inner::Baseline(nav) => nav.active_polyline_count(),
-        }
+        self.inner.navigator().active_polyline_count()
     }
 
     fn modes(&self) -> &'static [Mode] {
-        match &self.inner {
-            Inner::Proposed(nav) => nav.modes(),
-            Inner::Baseline(nav) => nav.modes(),
-        }
-    }
-
-    /// The wrapped navigator, so a downcast to `ProposedNavigator` or `BaselineNavigator`
-    /// works as it does without the wrapper.
-    fn as_any(&self) -> &dyn std::any::Any {
-        match &self.inner {
-            Inner::Proposed(nav) => nav.as_ref(),
-            Inner::Baseline(nav) => nav.as_ref(),
-        }
-    }
-
-    fn as_any_mut(&mut self) -> &mut dyn std::any::Any {
-        match &mut self.inner {
-            Inner::Proposed(nav) => nav.as_mut(),
-            Inner::Baseline(nav) => nav.as_mut(),
-        }
+        self.inner.navigator().modes()
     }
 }

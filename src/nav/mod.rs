@@ -58,17 +58,71 @@ impl std::fmt::Display for Method {
     }
 }
 
-/// Builds the navigator of a method. `seed` drives the baseline's random escape; the proposed
-/// method is deterministic without it. Fails only when a (tuned) controller lacks a variable
-/// the method feeds.
+/// A method's navigator as its concrete type. The one place that decides which navigator a
+/// method gets: [`build_navigator`] boxes it for the simulation, and the window wraps it to
+/// reach method-specific state (swap a tuned controller in, read what a controller saw)
+/// without a downcast. A new method is added here and nowhere else.
+#[derive(Debug, Clone)]
+pub enum MethodNavigator {
+    /// The proposed method, with or without its additions ([`Method::Proposed`],
+    /// [`Method::Paper`]).
+    Proposed(Box<ProposedNavigator>),
+    /// The baseline ([`Method::Baseline`]).
+    Baseline(Box<BaselineNavigator>),
+}
+
+impl MethodNavigator {
+    /// Builds the navigator of a method. `seed` drives the baseline's random escape; the
+    /// proposed method is deterministic without it. Fails only when a (tuned) controller lacks
+    /// a variable the method feeds.
+    pub fn new(
+        method: Method,
+        controllers: &Controllers,
+        seed: u64,
+    ) -> Result<MethodNavigator, BindError> {
+        Ok(match method {
+            Method::Proposed => {
+                MethodNavigator::Proposed(Box::new(ProposedNavigator::new(controllers)?))
+            }
+            Method::Baseline => {
+                MethodNavigator::Baseline(Box::new(BaselineNavigator::new(controllers, seed)?))
+            }
+            Method::Paper => {
+                MethodNavigator::Proposed(Box::new(ProposedNavigator::paper(controllers)?))
+            }
+        })
+    }
+
+    /// The navigator behind the trait, for callers that only need what every method offers.
+    pub fn navigator(&self) -> &dyn Navigator {
+        match self {
+            MethodNavigator::Proposed(nav) => nav.as_ref(),
+            MethodNavigator::Baseline(nav) => nav.as_ref(),
+        }
+    }
+
+    /// Mutable access to the navigator behind the trait; see [`MethodNavigator::navigator`].
+    pub fn navigator_mut(&mut self) -> &mut dyn Navigator {
+        match self {
+            MethodNavigator::Proposed(nav) => nav.as_mut(),
+            MethodNavigator::Baseline(nav) => nav.as_mut(),
+        }
+    }
+
+    /// The navigator boxed for the simulation, without a wrapper around it.
+    pub fn into_boxed(self) -> Box<dyn Navigator> {
+        match self {
+            MethodNavigator::Proposed(nav) => nav,
+            MethodNavigator::Baseline(nav) => nav,
+        }
+    }
+}
+
+/// Builds the navigator of a method, boxed for the simulation (see [`MethodNavigator::new`]).
 pub fn build_navigator(
     method: Method,
     controllers: &Controllers,
     seed: u64,
 ) -> Result<Box<dyn Navigator>, BindError> {
-    Ok(match method {
-        Method::Proposed => Box::new(ProposedNavigator::new(controllers)?),
-        Method::Baseline => Box::new(BaselineNavigator::new(controllers, seed)?),
-        Method::Paper => Box::new(ProposedNavigator::paper(controllers)?),
-    })
+    MethodNavigator::new(method, controllers, seed).map(MethodNavigator::into_boxed)
 }

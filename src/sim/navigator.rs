@@ -9,10 +9,10 @@ use glam::DVec2;
 use super::mode::Mode;
 use super::robot::{Pose, RobotParams, WheelSpeeds};
 use super::sonar::{SonarReadings, SonarRing};
-use super::world::World;
 
-/// What a navigator sees at one step. Everything is borrowed from the simulation for the
-/// duration of `decide`.
+/// What a navigator sees at one step: only what the robot can know (its sensors, its pose, its
+/// target, its own constants), never the real world, so a method cannot cheat by looking at
+/// the obstacles. Everything is borrowed from the simulation for the duration of `decide`.
 #[derive(Debug, Clone, Copy)]
 pub struct NavInput<'a> {
     /// Sonar readings of the real world this step (noise included).
@@ -29,9 +29,6 @@ pub struct NavInput<'a> {
     pub robot: &'a RobotParams,
     /// The sonar ring, so a navigator can run a virtual sonar pass over its own shapes.
     pub sonar: &'a SonarRing,
-    /// The real world. A navigator must sense it only through `readings` (it is "unknown" to
-    /// the method); it is here for reference navigators and debugging overlays.
-    pub world: &'a World,
 }
 
 /// What a navigator decided at one step: the speeds the simulation acts on, plus a label and a
@@ -71,14 +68,15 @@ pub struct OverlayPolyline {
 }
 
 /// A navigation method. Implementations are deterministic given their construction seed.
-pub trait Navigator: Send + std::any::Any {
+pub trait Navigator: Send {
     /// Short machine name, e.g. "proposed", "baseline", "go-to-goal".
     fn name(&self) -> &str;
     /// Decide the wheel speeds for this step. Must return finite speeds.
     fn decide(&mut self, input: &NavInput<'_>) -> Decision;
-    /// Every mode [`Decision::mode`] may carry, in index order, so tables and legends can list
-    /// them before any step; the simulation checks in debug builds that reported modes are
-    /// declared here. The default, no modes, suits methods that report none.
+    /// Every mode [`Decision::mode`] may carry, in index order: the per-mode time of the run
+    /// summaries and the legends of the renderer are built from this list, so they show a
+    /// method's own modes before any step; the simulation checks in debug builds that reported
+    /// modes are declared here. The default, no modes, suits methods that report none.
     fn modes(&self) -> &'static [Mode] {
         &[]
     }
@@ -93,11 +91,6 @@ pub trait Navigator: Send + std::any::Any {
     fn current_target(&self) -> Option<DVec2> {
         self.overlay().current_target
     }
-    /// The concrete navigator, so the window can reach method-specific state (swap a tuned
-    /// controller in, read its memory) without the simulation knowing it.
-    fn as_any(&self) -> &dyn std::any::Any;
-    /// Mutable access to the concrete navigator; see [`Navigator::as_any`].
-    fn as_any_mut(&mut self) -> &mut dyn std::any::Any;
     /// How many of the overlay's polylines are active, for the per-step trace (the proposed
     /// method's virtual obstacles). The default goes through [`Navigator::overlay`]; override it
     /// when the overlay is costly to build.

@@ -28,14 +28,6 @@ impl Default for GoToGoal {
 }
 
 impl Navigator for GoToGoal {
-    fn as_any(&self) -> &dyn std::any::Any {
-        self
-    }
-
-    fn as_any_mut(&mut self) -> &mut dyn std::any::Any {
-        self
-    }
-
     fn name(&self) -> &str {
         "go-to-goal"
     }

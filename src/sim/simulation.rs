@@ -318,7 +318,6 @@ impl Simulation {
             dt,
             robot: &self.config.robot,
             sonar: &self.sonar,
-            world: &self.world,
         };
         let mut decision = self.navigator.decide(&input);
         if !decision.speeds.is_finite() {

@@ -190,14 +190,6 @@ impl BaselineNavigator {
 }
 
 impl Navigator for BaselineNavigator {
-    fn as_any(&self) -> &dyn std::any::Any {
-        self
-    }
-
-    fn as_any_mut(&mut self) -> &mut dyn std::any::Any {
-        self
-    }
-
     fn current_target(&self) -> Option<DVec2> {
         self.virtual_target
     }
@@ -284,14 +276,13 @@ impl Navigator for BaselineNavigator {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::{Pose, SimulationConfig, SonarReadings, SonarRing, World};
+    use crate::sim::{Pose, SimulationConfig, SonarReadings, SonarRing};
 
     /// Drives `decide` with the robot pinned in place (as if blocked) for `seconds`.
     fn pinned_escapes(seed: u64, seconds: f64) -> (u32, Vec<DVec2>) {
         let config = SimulationConfig::default();
         let controllers = Controllers::defaults().expect("embedded controllers parse");
         let mut navigator = BaselineNavigator::new(&controllers, seed).expect("binds");
-        let world = World::new(config.arena, Vec::new());
         let sonar = SonarRing::with_body_radius(config.sonar, config.robot.body_radius);
         let pose = Pose::new(DVec2::new(4.0, 4.0), 0.0);
         let readings = SonarReadings::new([3.0; 7]);
@@ -306,7 +297,6 @@ mod tests {
                 dt: config.dt,
                 robot: &config.robot,
                 sonar: &sonar,
-                world: &world,
             };
             let decision = navigator.decide(&input);
             assert!(decision.speeds.is_finite());

@@ -221,14 +221,6 @@ impl ProposedNavigator {
 }
 
 impl Navigator for ProposedNavigator {
-    fn as_any(&self) -> &dyn std::any::Any {
-        self
-    }
-
-    fn as_any_mut(&mut self) -> &mut dyn std::any::Any {
-        self
-    }
-
     fn current_target(&self) -> Option<DVec2> {
         self.steering_target
     }
