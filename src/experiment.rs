@@ -4,11 +4,89 @@
 use std::time::Instant;
 
 use serde::Serialize;
+use serde::ser::SerializeMap;
 
-use crate::nav::Behaviour;
 use crate::nav::{BindError, Controllers, Method, build_navigator};
 use crate::scenario::Scenario;
-use crate::sim::{Metrics, Outcome, Simulation, TimeoutReason};
+use crate::sim::{Metrics, Mode, Outcome, Simulation, TimeoutReason};
+
+/// How a run ended, as the tables, CSV and JSON name it. Typed so that callers match on it
+/// instead of comparing words; [`Display`](std::fmt::Display) and serde write the words
+/// (`reached`, `collided`, `timed_out`, `running`) the files have always had.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RunOutcome {
+    /// The robot reached the target.
+    Reached,
+    /// The robot touched an obstacle or an arena wall.
+    Collided,
+    /// The time limit ran out or loop detection ended the run.
+    TimedOut,
+    /// The run was summarised before it ended.
+    Running,
+}
+
+impl RunOutcome {
+    /// The outcome of a simulation's end, `None` while it runs.
+    pub fn of(outcome: Option<Outcome>) -> RunOutcome {
+        match outcome {
+            Some(Outcome::ReachedTarget) => RunOutcome::Reached,
+            Some(Outcome::Collided { .. }) => RunOutcome::Collided,
+            Some(Outcome::TimedOut { .. }) => RunOutcome::TimedOut,
+            None => RunOutcome::Running,
+        }
+    }
+
+    /// The word written in tables and files.
+    pub fn name(self) -> &'static str {
+        match self {
+            RunOutcome::Reached => "reached",
+            RunOutcome::Collided => "collided",
+            RunOutcome::TimedOut => "timed_out",
+            RunOutcome::Running => "running",
+        }
+    }
+}
+
+impl std::fmt::Display for RunOutcome {
+    /// The word of [`RunOutcome::name`], padded as the format asks (the tables align it).
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.pad(self.name())
+    }
+}
+
+/// Seconds spent in each mode the run's navigator declares, in its declaration order, so
+/// tables list a method's own modes (none for a method without modes). Serialized as a map
+/// from each mode's tag to its seconds, e.g. `{"TR": 12.3, "WF": 4.0, ...}`.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct ModeTimes(Vec<(Mode, f64)>);
+
+impl ModeTimes {
+    /// The time in each of `modes`, read from `metrics`.
+    pub fn of(modes: &[Mode], metrics: &Metrics) -> ModeTimes {
+        ModeTimes(
+            modes
+                .iter()
+                .map(|&mode| (mode, metrics.time_in(mode)))
+                .collect(),
+        )
+    }
+
+    /// Each declared mode with its seconds, in declaration order.
+    pub fn iter(&self) -> impl Iterator<Item = (Mode, f64)> + '_ {
+        self.0.iter().copied()
+    }
+}
+
+impl Serialize for ModeTimes {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut map = serializer.serialize_map(Some(self.0.len()))?;
+        for (mode, seconds) in &self.0 {
+            map.serialize_entry(mode.abbreviation(), seconds)?;
+        }
+        map.end()
+    }
+}
 
 /// The outcome and metrics of one finished run, in the units the tables print.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -16,8 +94,8 @@ pub struct RunSummary {
     pub scenario: String,
     pub method: Method,
     pub seed: u64,
-    /// `reached`, `collided` or `timed_out`.
-    pub outcome: &'static str,
+    /// How the run ended.
+    pub outcome: RunOutcome,
     /// For `timed_out`: `time_limit` or `loop`; for `collided`: what was hit.
     pub reason: Option<String>,
     /// Lt = Σ|v_k|τ (m).
@@ -38,8 +116,10 @@ pub struct RunSummary {
     /// ESP episodes (proposed) or random VT perturbations (baseline).
     pub escapes: u32,
     pub virtual_obstacles: usize,
-    /// Seconds in TR, WF, OA, ESP.
-    pub time_per_behaviour_s: [f64; 4],
+    /// Seconds in each mode the navigator declares (TR, WF, OA, ESP for the proposed method,
+    /// none for the baseline). Its JSON key is the one the four-behaviour array had.
+    #[serde(rename = "time_per_behaviour_s")]
+    pub time_per_mode_s: ModeTimes,
     /// Wall-clock time of the run (s); the only non-deterministic field.
     pub wall_time_s: f64,
     /// L_optimal (m): the shortest-path reference from the start to the arrival circle
@@ -70,29 +150,22 @@ impl RunSummary {
         wall_time_s: f64,
     ) -> Self {
         let metrics: &Metrics = sim.metrics();
-        let (outcome, reason) = match sim.outcome() {
-            Some(Outcome::ReachedTarget) => ("reached", None),
-            Some(Outcome::Collided { obstacle }) => (
-                "collided",
-                Some(match obstacle {
-                    Some(index) => format!("obstacle {index}"),
-                    None => "arena wall".to_string(),
-                }),
-            ),
-            Some(Outcome::TimedOut { reason }) => (
-                "timed_out",
-                Some(match reason {
-                    TimeoutReason::TimeLimit => "time_limit".to_string(),
-                    TimeoutReason::Loop => "loop".to_string(),
-                }),
-            ),
-            None => ("running", None),
+        let reason = match sim.outcome() {
+            Some(Outcome::Collided { obstacle }) => Some(match obstacle {
+                Some(index) => format!("obstacle {index}"),
+                None => "arena wall".to_string(),
+            }),
+            Some(Outcome::TimedOut { reason }) => Some(match reason {
+                TimeoutReason::TimeLimit => "time_limit".to_string(),
+                TimeoutReason::Loop => "loop".to_string(),
+            }),
+            Some(Outcome::ReachedTarget) | None => None,
         };
         RunSummary {
             scenario: scenario.to_string(),
             method,
             seed,
-            outcome,
+            outcome: RunOutcome::of(sim.outcome()),
             reason,
             course_length_m: metrics.course_length,
             path_length_m: metrics.path_length,
@@ -105,7 +178,7 @@ impl RunSummary {
             escapes: sim.navigator().escapes(),
             // The proposed method's active polylines are its virtual obstacles.
             virtual_obstacles: sim.navigator().active_polyline_count() as usize,
-            time_per_behaviour_s: Behaviour::ALL.map(|b| metrics.time_in(b.mode())),
+            time_per_mode_s: ModeTimes::of(sim.navigator().modes(), metrics),
             wall_time_s,
             optimal_length_m: None,
             path_efficiency: None,
@@ -138,7 +211,7 @@ impl RunSummary {
 
     /// Whether the robot reached the target.
     pub fn reached(&self) -> bool {
-        self.outcome == "reached"
+        self.outcome == RunOutcome::Reached
     }
 }
 

@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use fuzzynav::experiment::{RunSummary, run_scenario};
+use fuzzynav::experiment::{RunOutcome, RunSummary, run_scenario};
 use fuzzynav::nav::{Controllers, Method};
 use fuzzynav::scenario::Scenario;
 
@@ -37,7 +37,8 @@ fn assert_baseline_trapped(name: &str) {
         .filter(|&seed| {
             let summary = run(&scenario, Method::Baseline, seed);
             assert_ne!(
-                summary.outcome, "collided",
+                summary.outcome,
+                RunOutcome::Collided,
                 "{name} seed {seed}: baseline collided"
             );
             !summary.reached()
@@ -91,7 +92,7 @@ fn loop_detection_ends_a_trapped_baseline_early() {
         .loop_timeout_s
         .expect("the deep trap scenario enables loop detection");
     let summary = run(&scenario, Method::Baseline, 1);
-    assert_eq!(summary.outcome, "timed_out");
+    assert_eq!(summary.outcome, RunOutcome::TimedOut);
     assert_eq!(summary.reason.as_deref(), Some("loop"));
     assert!(
         summary.course_duration_s < scenario.max_time_s,

@@ -102,7 +102,7 @@ fn small_noisy_batch_writes_one_row_per_run_and_counts_right() {
         assert_eq!(&record[0], row.scenario);
         assert_eq!(&record[1], row.method.name());
         assert_eq!(record[2].parse::<u64>().unwrap(), row.seed);
-        assert_eq!(&record[3], row.outcome);
+        assert_eq!(record[3], row.outcome.to_string());
         assert_eq!(record[5].parse::<f64>().unwrap(), row.course_length_m);
         assert_eq!(record[8].parse::<u64>().unwrap(), row.steps);
     }

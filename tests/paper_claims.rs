@@ -5,7 +5,7 @@
 
 use std::path::Path;
 
-use fuzzynav::experiment::{RunSummary, run_scenario};
+use fuzzynav::experiment::{RunOutcome, RunSummary, run_scenario};
 use fuzzynav::nav::{Controllers, Method};
 use fuzzynav::scenario::Scenario;
 
@@ -70,8 +70,8 @@ fn readme_table(heading_marker: &str) -> Vec<Row> {
 
 fn outcome_text(summary: &RunSummary) -> String {
     match (summary.outcome, summary.reason.as_deref()) {
-        ("reached", _) => "reached".to_string(),
-        ("timed_out", Some(reason)) => format!(
+        (RunOutcome::Reached, _) => "reached".to_string(),
+        (RunOutcome::TimedOut, Some(reason)) => format!(
             "timed out ({})",
             if reason == "loop" {
                 "loop"

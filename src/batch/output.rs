@@ -5,7 +5,7 @@
 use std::collections::BTreeMap;
 use std::io::Write;
 
-use crate::experiment::RunSummary;
+use crate::experiment::{RunOutcome, RunSummary};
 use crate::nav::Method;
 
 /// The CSV header, in column order. Units are in the names; empty cells mean "not available"
@@ -158,8 +158,14 @@ pub fn summarize(rows: &[RunSummary]) -> Vec<SummaryRow> {
                 method: runs[0].method,
                 runs: runs.len(),
                 reached: reached.len(),
-                collided: runs.iter().filter(|r| r.outcome == "collided").count(),
-                timed_out: runs.iter().filter(|r| r.outcome == "timed_out").count(),
+                collided: runs
+                    .iter()
+                    .filter(|r| r.outcome == RunOutcome::Collided)
+                    .count(),
+                timed_out: runs
+                    .iter()
+                    .filter(|r| r.outcome == RunOutcome::TimedOut)
+                    .count(),
                 median_lt_m: med(|r| r.course_length_m),
                 median_dc_s: med(|r| r.course_duration_s),
                 median_ro_rad_s: med(|r| r.rate_of_oscillations_rad_s),

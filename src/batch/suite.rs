@@ -16,7 +16,7 @@ use super::generate::{GenerateError, GeneratorParams};
 use super::output::{CSV_COLUMNS, csv_record};
 use super::runner::{BatchConfig, BatchReport, BatchScenario, run_batch, run_layout};
 use super::shortest_path::optimal_length;
-use crate::experiment::RunSummary;
+use crate::experiment::{RunOutcome, RunSummary};
 use crate::nav::{Controllers, Method};
 use crate::scenario::Scenario;
 
@@ -317,7 +317,9 @@ impl SuiteSummaryRow {
         };
         let timed_out = |reason: &str| {
             runs.iter()
-                .filter(|r| r.outcome == "timed_out" && r.reason.as_deref() == Some(reason))
+                .filter(|r| {
+                    r.outcome == RunOutcome::TimedOut && r.reason.as_deref() == Some(reason)
+                })
                 .count()
         };
         SuiteSummaryRow {
@@ -325,7 +327,10 @@ impl SuiteSummaryRow {
             method,
             runs: runs.len(),
             reached: reached.len(),
-            collided: runs.iter().filter(|r| r.outcome == "collided").count(),
+            collided: runs
+                .iter()
+                .filter(|r| r.outcome == RunOutcome::Collided)
+                .count(),
             loops: timed_out("loop"),
             time_limits: timed_out("time_limit"),
             mean_efficiency: mean(reached.iter().filter_map(|r| r.path_efficiency).collect()),
@@ -465,7 +470,10 @@ pub fn summarize_levels(
                     method,
                     runs: group.len(),
                     reached: group.iter().filter(|r| r.reached()).count(),
-                    collided: group.iter().filter(|r| r.outcome == "collided").count(),
+                    collided: group
+                        .iter()
+                        .filter(|r| r.outcome == RunOutcome::Collided)
+                        .count(),
                 });
             }
         }
@@ -499,12 +507,7 @@ pub fn level_table(rows: &[SuiteLevelRow]) -> String {
 mod tests {
     use super::*;
 
-    fn run(
-        family: Family,
-        method: Method,
-        outcome: &'static str,
-        reason: Option<&str>,
-    ) -> SuiteRun {
+    fn run(family: Family, method: Method, outcome: RunOutcome, reason: Option<&str>) -> SuiteRun {
         let mut summary = RunSummary {
             scenario: format!("{family} 1"),
             method,
@@ -521,7 +524,7 @@ mod tests {
             min_clearance_m: 0.3,
             escapes: 0,
             virtual_obstacles: 0,
-            time_per_behaviour_s: [0.0; 4],
+            time_per_mode_s: Default::default(),
             wall_time_s: 0.0,
             optimal_length_m: None,
             path_efficiency: None,
@@ -541,18 +544,23 @@ mod tests {
     #[test]
     fn summary_counts_outcomes_per_family_and_overall() {
         let runs = vec![
-            run(Family::UTrap, Method::Proposed, "reached", None),
-            run(Family::UTrap, Method::Proposed, "timed_out", Some("loop")),
+            run(Family::UTrap, Method::Proposed, RunOutcome::Reached, None),
+            run(
+                Family::UTrap,
+                Method::Proposed,
+                RunOutcome::TimedOut,
+                Some("loop"),
+            ),
             run(
                 Family::UTrap,
                 Method::Baseline,
-                "collided",
+                RunOutcome::Collided,
                 Some("obstacle 1"),
             ),
             run(
                 Family::Comb,
                 Method::Proposed,
-                "timed_out",
+                RunOutcome::TimedOut,
                 Some("time_limit"),
             ),
         ];
@@ -598,14 +606,14 @@ mod tests {
     #[test]
     fn levels_are_summarized_per_level() {
         let mut runs = vec![
-            run(Family::Poles, Method::Proposed, "reached", None),
+            run(Family::Poles, Method::Proposed, RunOutcome::Reached, None),
             run(
                 Family::Poles,
                 Method::Proposed,
-                "collided",
+                RunOutcome::Collided,
                 Some("obstacle 3"),
             ),
-            run(Family::Poles, Method::Proposed, "reached", None),
+            run(Family::Poles, Method::Proposed, RunOutcome::Reached, None),
         ];
         runs[1].level = Some(6);
         runs[2].level = Some(6);

@@ -5,7 +5,7 @@
 use std::path::Path;
 use std::time::{Duration, Instant};
 
-use crate::experiment::build_simulation;
+use crate::experiment::{RunOutcome, build_simulation};
 use crate::nav::{Controllers, Method};
 use crate::scenario::Scenario;
 
@@ -34,8 +34,8 @@ impl Default for ThroughputOptions {
 pub struct Throughput {
     pub scenario: String,
     pub method: Method,
-    /// How the (deterministic) run ends: `reached`, `collided` or `timed_out`.
-    pub outcome: &'static str,
+    /// How the (deterministic) run ends.
+    pub outcome: RunOutcome,
     pub runs: u32,
     /// Steps over all runs.
     pub steps: u64,
@@ -97,7 +97,7 @@ pub fn measure(
     let mut row = Throughput {
         scenario: scenario.name.clone(),
         method,
-        outcome: "running",
+        outcome: RunOutcome::Running,
         runs: 0,
         steps: 0,
         sim_time_s: 0.0,
@@ -111,12 +111,7 @@ pub fn measure(
         row.runs += 1;
         row.steps += sim.steps();
         row.sim_time_s += sim.time();
-        row.outcome = match sim.outcome() {
-            Some(crate::sim::Outcome::ReachedTarget) => "reached",
-            Some(crate::sim::Outcome::Collided { .. }) => "collided",
-            Some(crate::sim::Outcome::TimedOut { .. }) => "timed_out",
-            None => "running",
-        };
+        row.outcome = RunOutcome::of(sim.outcome());
     }
     row.wall_time_s = started.elapsed().as_secs_f64();
     Ok(row)

@@ -7,7 +7,7 @@ use anyhow::Context;
 use rayon::prelude::*;
 
 use super::{ControllerArgs, ScenarioMethodsArg};
-use crate::experiment::{RunSummary, run_scenario};
+use crate::experiment::{RunOutcome, RunSummary, run_scenario};
 use crate::nav::{Controllers, Method};
 use crate::scenario::Scenario;
 
@@ -145,8 +145,10 @@ pub fn comparison_table(summaries: &[RunSummary]) -> String {
     );
     for s in summaries {
         let outcome = match (s.outcome, &s.reason) {
-            ("timed_out", Some(reason)) => format!("timed out ({})", reason.replace('_', " ")),
-            ("reached", _) => "reached".to_string(),
+            (RunOutcome::TimedOut, Some(reason)) => {
+                format!("timed out ({})", reason.replace('_', " "))
+            }
+            (RunOutcome::Reached, _) => "reached".to_string(),
             (other, _) => other.to_string(),
         };
         out.push_str(&format!(

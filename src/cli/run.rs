@@ -7,8 +7,7 @@ use anyhow::Context;
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
-use crate::experiment::{RunSummary, run_scenario_observed};
-use crate::nav::Behaviour;
+use crate::experiment::{RunOutcome, RunSummary, run_scenario_observed};
 use crate::nav::Method;
 use crate::scenario::Scenario;
 use crate::sim::{SONAR_COUNT, Simulation};
@@ -82,9 +81,11 @@ fn progress_bar(wanted: bool, max_time_s: f64) -> ProgressBar {
 pub fn summary_table(summary: &RunSummary, path: &Path) -> String {
     use super::fixed;
     let outcome = match (summary.outcome, &summary.reason) {
-        ("reached", _) => "reached the target".to_string(),
-        ("collided", Some(what)) => format!("collided with {what}"),
-        ("timed_out", Some(reason)) => format!("timed out ({})", reason.replace('_', " ")),
+        (RunOutcome::Reached, _) => "reached the target".to_string(),
+        (RunOutcome::Collided, Some(what)) => format!("collided with {what}"),
+        (RunOutcome::TimedOut, Some(reason)) => {
+            format!("timed out ({})", reason.replace('_', " "))
+        }
         (other, _) => other.to_string(),
     };
     let mut rows: Vec<(String, String, &str)> = vec![
@@ -150,14 +151,11 @@ pub fn summary_table(summary: &RunSummary, path: &Path) -> String {
             "virtual obstacles built",
         ),
     ];
-    if summary.time_per_behaviour_s.iter().any(|t| *t > 0.0) {
-        for behaviour in Behaviour::ALL {
+    if summary.time_per_mode_s.iter().any(|(_, t)| t > 0.0) {
+        for (mode, seconds) in summary.time_per_mode_s.iter() {
             rows.push((
-                format!("time {}", behaviour.abbreviation()),
-                format!(
-                    "{} s",
-                    fixed(summary.time_per_behaviour_s[behaviour.index()], 2)
-                ),
+                format!("time {}", mode.abbreviation()),
+                format!("{} s", fixed(seconds, 2)),
                 "",
             ));
         }

@@ -8,6 +8,7 @@ use crate::app::editor::{Editor, Selection, Tool};
 use crate::app::runner::{Runner, Speed};
 use crate::app::session::Session;
 use crate::app::view::{Notice, View};
+use crate::experiment::RunOutcome;
 use crate::nav::Method;
 use crate::sim::{Mode, Outcome, TimeoutReason};
 
@@ -170,7 +171,7 @@ pub fn status_ui(ui: &mut Ui, runner: &Runner, editor: &Editor, notice: &mut Opt
             .map(Mode::abbreviation)
             .unwrap_or("-");
         let outcome = match sim.outcome() {
-            None if runner.playing => "running".to_owned(),
+            None if runner.playing => RunOutcome::Running.to_string(),
             None => "paused".to_owned(),
             Some(outcome) => match runner.primary.arrival(runner.optimal_length()) {
                 Some(arrival) => format!("{} in {}", outcome_text(outcome), arrival.text()),
@@ -190,7 +191,7 @@ pub fn status_ui(ui: &mut Ui, runner: &Runner, editor: &Editor, notice: &mut Opt
                 .sim
                 .outcome()
                 .map(outcome_text)
-                .unwrap_or_else(|| "running".to_owned());
+                .unwrap_or_else(|| RunOutcome::Running.to_string());
             ui.separator();
             ui.label(format!("ghost {}: {}", ghost.method, ghost_outcome));
         }
