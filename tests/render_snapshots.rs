@@ -268,6 +268,7 @@ impl HandMade {
             trail: &self.trail,
             target: DVec2::new(10.5, 4.0),
             overlay: &self.overlay,
+            modes: &Behaviour::MODES,
             ghost: None,
             options: &self.options,
             edit_generation: 0,
@@ -362,6 +363,7 @@ fn close_up_shows_cones_intermediate_target_and_virtual_obstacle() {
         trail: &trail,
         target: DVec2::new(10.5, 4.0),
         overlay: &overlay,
+        modes: &Behaviour::MODES,
         ghost: None,
         options: &options,
         edit_generation: 0,
@@ -388,6 +390,8 @@ fn compare_mode_draws_the_ghost_faded() {
     view.ghost = Some(GhostView {
         pose: Pose::new(DVec2::new(7.0, 4.0), 0.3),
         trail: &ghost_trail,
+        label: "baseline",
+        modes: &[],
     });
     snapshot("compare_ghost", &view, (1280, 800));
 }
@@ -470,7 +474,12 @@ fn go_to_goal_on_paper_arena_a() {
     let sim = paper_a_simulation(20.0);
     let overlay = sim.navigator_overlay();
     let options = RenderOptions::default();
-    let view = SceneView::from_simulation(&sim, &overlay, &options);
+    // Go-to-goal declares no modes (its trail is grey); the legend keys the paper's behaviours
+    // as the other pictures of the paper's arenas do.
+    let view = SceneView {
+        modes: &Behaviour::MODES,
+        ..SceneView::from_simulation(&sim, &overlay, &options)
+    };
     snapshot("go_to_goal_paper_a", &view, (1280, 800));
 }
 

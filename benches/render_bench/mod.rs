@@ -231,6 +231,7 @@ pub fn run_render_bench(
         trail: &trail[..config.trail_points],
         target: DVec2::new(10.5, 4.0),
         overlay: &overlay,
+        modes: &Behaviour::MODES,
         ghost: None,
         options: &render_options,
         edit_generation: 0,

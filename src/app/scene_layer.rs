@@ -318,6 +318,8 @@ pub fn scene_view<'a>(
         view.ghost = Some(GhostView {
             pose: ghost.sim.robot().pose,
             trail: ghost.sim.trace(),
+            label: ghost.method.name(),
+            modes: ghost.sim.navigator().modes(),
         });
     }
     view

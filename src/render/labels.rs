@@ -10,7 +10,6 @@ use glam::DVec2;
 use super::SceneView;
 use super::camera::Camera;
 use super::palette::{self, Rgba};
-use crate::nav::Behaviour;
 
 /// Height of the legend strip at the bottom of the viewport (px); the default camera keeps the
 /// arena clear of it.
@@ -225,34 +224,42 @@ fn paint_swatch(painter: &egui::Painter, swatch: &Swatch, rect: Rect) {
     }
 }
 
-/// The legend's entries for a view, in order.
-fn legend_entries(view: &SceneView<'_>) -> Vec<(Swatch, &'static str)> {
-    let mut entries: Vec<(Swatch, &'static str)> = Behaviour::ALL
+/// The legend's entries for a view, in order: the modes the view's navigator declares (then
+/// any more the ghost's declares), in the colours the trail draws them in, then the markers.
+fn legend_entries(view: &SceneView<'_>) -> Vec<(Swatch, String)> {
+    let ghost_modes = view.ghost.map_or(&[][..], |ghost| ghost.modes);
+    let extra = ghost_modes.iter().filter(|mode| !view.modes.contains(mode));
+    let mut entries: Vec<(Swatch, String)> = view
+        .modes
         .iter()
-        .map(|b| {
+        .chain(extra)
+        .map(|mode| {
             (
-                Swatch::Line(palette::mode_color(Some(b.mode()))),
-                b.abbreviation(),
+                Swatch::Line(palette::mode_color(Some(*mode))),
+                mode.abbreviation().to_string(),
             )
         })
         .collect();
-    entries.push((Swatch::Target, "target"));
+    entries.push((Swatch::Target, "target".to_string()));
     entries.push((
         Swatch::Diamond(palette::INTERMEDIATE_TARGET),
-        "intermediate target",
+        "intermediate target".to_string(),
     ));
     entries.push((
         Swatch::Dashed(palette::VIRTUAL_OBSTACLE),
-        "virtual obstacle",
+        "virtual obstacle".to_string(),
     ));
     if view.options.cones {
-        entries.push((Swatch::Cone(palette::CONE_SENSING), "sonar: obstacle"));
-        entries.push((Swatch::Cone(palette::CONE_CLEAR), "clear"));
+        entries.push((
+            Swatch::Cone(palette::CONE_SENSING),
+            "sonar: obstacle".to_string(),
+        ));
+        entries.push((Swatch::Cone(palette::CONE_CLEAR), "clear".to_string()));
     }
-    if view.ghost.is_some() {
+    if let Some(ghost) = &view.ghost {
         entries.push((
             Swatch::Line(palette::ghost_mode_color(None)),
-            "baseline (faded)",
+            format!("{} (faded)", ghost.label),
         ));
     }
     entries
@@ -260,10 +267,7 @@ fn legend_entries(view: &SceneView<'_>) -> Vec<(Swatch, &'static str)> {
 
 /// The legend's texts: one per entry, then the simulation time if shown.
 fn legend_texts(view: &SceneView<'_>) -> Vec<String> {
-    let mut texts: Vec<String> = legend_entries(view)
-        .iter()
-        .map(|(_, t)| (*t).to_string())
-        .collect();
+    let mut texts: Vec<String> = legend_entries(view).into_iter().map(|(_, t)| t).collect();
     if let Some(t) = view.time_s {
         texts.push(format!("t = {t:.2} s"));
     }

@@ -117,6 +117,7 @@ impl<'a> SceneView<'a> {
             trail: sim.trace(),
             target: sim.target(),
             overlay,
+            modes: sim.navigator().modes(),
             ghost: None,
             options,
             edit_generation: 0,

@@ -2,8 +2,7 @@
 //! agree. Colours are sRGB bytes with straight (not premultiplied) alpha; the shader converts
 //! them to linear light before blending.
 
-use crate::nav::Behaviour;
-use crate::sim::Mode;
+use crate::sim::{MAX_MODES, Mode};
 
 /// An sRGB colour with straight alpha, as stored in vertices.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, bytemuck::Pod, bytemuck::Zeroable)]
@@ -102,16 +101,24 @@ pub const GHOST_FADE: f32 = 0.6;
 /// Text on the floor (grid labels, names).
 pub const LABEL_TEXT: Rgba = Rgba::hex(0x30353c);
 
-/// The trail colour of one recorded mode: the proposed method's behaviours TR blue, WF green,
-/// OA orange, ESP red; no mode (or a mode that is not a behaviour) grey.
+/// The colour of a navigator's mode by its position in [`crate::sim::Navigator::modes`], so a
+/// navigator chooses its colours by the order it declares its modes in, and the trail, the
+/// robot's heading mark and the legend all read this one table. The proposed method declares
+/// TR, WF, OA, ESP first to fourth: blue, green, orange, red.
+pub const MODE_COLORS: [Rgba; MAX_MODES] = [
+    Rgba::hex(0x1f6fd1),
+    Rgba::hex(0x23a34a),
+    Rgba::hex(0xf08c00),
+    Rgba::hex(0xe0242b),
+    Rgba::hex(0x8c564b),
+    Rgba::hex(0x17becf),
+    Rgba::hex(0xbcbd22),
+    Rgba::hex(0xe377c2),
+];
+
+/// The trail colour of one recorded mode ([`MODE_COLORS`] by its index); no mode grey.
 pub fn mode_color(mode: Option<Mode>) -> Rgba {
-    match mode.and_then(Behaviour::from_mode) {
-        Some(Behaviour::TargetReaching) => Rgba::hex(0x1f6fd1),
-        Some(Behaviour::WallFollowing) => Rgba::hex(0x23a34a),
-        Some(Behaviour::ObstacleAvoiding) => Rgba::hex(0xf08c00),
-        Some(Behaviour::EmergencyPreventing) => Rgba::hex(0xe0242b),
-        None => TRAIL_NO_MODE,
-    }
+    mode.map_or(TRAIL_NO_MODE, |mode| MODE_COLORS[mode.index()])
 }
 
 /// The colour of a trail point of the compare-mode ghost (the baseline run drawn faded).

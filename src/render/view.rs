@@ -44,6 +44,11 @@ impl Default for RenderOptions {
 pub struct GhostView<'a> {
     pub pose: Pose,
     pub trail: &'a [TraceRow],
+    /// The ghost run's name in the legend ("baseline" shows as "baseline (faded)").
+    pub label: &'a str,
+    /// The modes the ghost's navigator declares, so the legend keys a ghost whose modes the
+    /// main run lacks (the window can run the baseline with the proposed method as its ghost).
+    pub modes: &'a [Mode],
 }
 
 /// Everything one frame of the scene shows, borrowed for the duration of one draw.
@@ -63,6 +68,9 @@ pub struct SceneView<'a> {
     pub target: DVec2,
     /// The navigator's memory as display primitives (markers, polylines).
     pub overlay: &'a NavOverlay,
+    /// The modes the navigator declares ([`crate::sim::Navigator::modes`]): the legend lists
+    /// them, coloured as the trail colours them, so it keys this method and no other.
+    pub modes: &'a [Mode],
     pub ghost: Option<GhostView<'a>>,
     pub options: &'a RenderOptions,
     /// Bumped by the editor whenever obstacles or the arena change. The renderer also hashes
@@ -74,8 +82,8 @@ pub struct SceneView<'a> {
 
 impl<'a> SceneView<'a> {
     /// A hand-made scene (tests, benches, previews): `obstacles` in `arena`, the default robot
-    /// and sonar at the arena's lower-left quarter heading +x, no readings, no trail, the
-    /// target near the right wall. Override fields with struct update syntax.
+    /// and sonar at the arena's lower-left quarter heading +x, no readings, no trail, no
+    /// modes, the target near the right wall. Override fields with struct update syntax.
     pub fn hand_made(
         arena: Arena,
         obstacles: &'a [Obstacle],
@@ -93,6 +101,7 @@ impl<'a> SceneView<'a> {
             trail: &[],
             target: arena.min + size * DVec2::new(0.9, 0.5),
             overlay,
+            modes: &[],
             ghost: None,
             options,
             edit_generation: 0,

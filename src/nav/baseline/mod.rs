@@ -11,8 +11,9 @@ use rand_pcg::Pcg64Mcg;
 
 use crate::nav::controllers::{BindError, BoundController, Controllers};
 use crate::nav::perception::{Perception, perceive};
+use crate::nav::proposed::Behaviour;
 use crate::sim::robot::wrap_angle;
-use crate::sim::{BodyVelocity, Decision, NavInput, NavOverlay, Navigator};
+use crate::sim::{BodyVelocity, Decision, Mode, NavInput, NavOverlay, Navigator};
 
 /// Input names the VT generator must declare, in the order we feed them.
 pub const INPUTS: [&str; 4] = ["d_left", "d_front", "d_right", "phi_target_deg"];
@@ -196,6 +197,14 @@ impl Navigator for BaselineNavigator {
 
     fn active_polyline_count(&self) -> u32 {
         0
+    }
+
+    /// The proposed method's behaviours, though the baseline reports no mode (its trail is
+    /// grey): the baseline is drawn and tabled beside the method it is compared with, and its
+    /// legend keys the same behaviours as that method's, as the paper's figures and every
+    /// picture so far do. Its time in each is zero.
+    fn modes(&self) -> &'static [Mode] {
+        &Behaviour::MODES
     }
 
     fn name(&self) -> &str {
