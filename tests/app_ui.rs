@@ -19,7 +19,9 @@ use fuzzynav::app::scene_layer::SceneLayer;
 use fuzzynav::app::ui::file_dialog::{FileBrowser, Purpose};
 use fuzzynav::fuzzy::Shape;
 use fuzzynav::nav::{ControllerKind, Method};
+use fuzzynav::render::Camera;
 use fuzzynav::scenario::Scenario;
+use fuzzynav::sim::DVec2;
 
 /// The S term of n_left (Triangle 0 1 3) in the default behaviour controller.
 fn n_left_s(app: &App) -> Shape {
@@ -610,6 +612,36 @@ fn snapshot_of_the_window_driving_in_compare_mode() {
     harness.run_steps(2);
     render_scene(&mut harness, &mut gpu);
     harness.snapshot("app_window_compare");
+}
+
+/// The window's legend beside a trail through all four behaviours of the deep trap (target
+/// reaching, wall following, the emergency layer, obstacle avoiding), zoomed in: the legend is
+/// the renderer's, in the renderer's palette, so each swatch is the colour of its stretch of
+/// trail.
+#[test]
+fn snapshot_of_the_window_legend_beside_a_trail_of_every_behaviour() {
+    let mut app = app();
+    app.view.show_tuning = false;
+    app.view.show_telemetry = false;
+    app.view.fit_requested = false;
+    app.view.camera = Camera::centered(DVec2::new(7.95, 4.1), 560.0, DVec2::ZERO);
+    // 30 simulated seconds: into the trap (WF, ESP, OA between 13 and 17 s) and back out
+    // towards the start (TR), so the robot and its cones have left the picture.
+    for _ in 0..3000 {
+        app.session.runner.step_once();
+    }
+    let mut modes: Vec<_> = (app.session.runner.primary.sim.trace().iter())
+        .filter_map(|row| row.mode)
+        .collect();
+    modes.sort_by_key(|mode| mode.index());
+    modes.dedup();
+    assert_eq!(modes.len(), 4, "the trail shows every behaviour: {modes:?}");
+    let (mut harness, mut gpu) = gpu_harness(app);
+    harness.run_steps(3);
+    render_scene(&mut harness, &mut gpu);
+    harness.run_steps(2);
+    render_scene(&mut harness, &mut gpu);
+    harness.snapshot("app_window_legend_trail");
 }
 
 #[test]

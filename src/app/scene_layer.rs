@@ -293,12 +293,12 @@ impl SceneLayer {
     }
 }
 
-/// The options the window draws its scene with: the legend and labels are painted by egui
-/// over the image (crisper text, and the window's own legend shows the methods).
+/// The options the window draws its scene with: what `fuzzynav render` draws, except that
+/// the labels and the legend are painted by the window's own egui pass over the image (crisper
+/// text, one egui context) with the renderer's [`crate::render::labels::paint_labels`].
 pub fn window_render_options() -> RenderOptions {
     RenderOptions {
         builtin_labels: false,
-        legend: false,
         ..RenderOptions::default()
     }
 }

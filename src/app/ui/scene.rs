@@ -9,8 +9,7 @@ use crate::app::editor::{self, Editor, Handle, Selection, Tool, shapes};
 use crate::app::runner::Runner;
 use crate::app::scene_layer::{SceneImage, SceneRequest, scene_view, window_render_options};
 use crate::app::view::{Notice, View};
-use crate::nav::Behaviour;
-use crate::render::Camera;
+use crate::render::{Camera, palette};
 use crate::scenario::{ObstacleSpec, Scenario};
 use crate::sim::DVec2;
 
@@ -20,19 +19,6 @@ const PICK_POINTS: f64 = 8.0;
 const BACKGROUND: Color32 = Color32::from_rgb(24, 26, 30);
 const OBSTACLE: Color32 = Color32::from_rgb(96, 106, 124);
 const SELECTED: Color32 = Color32::from_rgb(255, 210, 60);
-const ROBOT: Color32 = Color32::from_rgb(70, 150, 255);
-const GHOST: Color32 = Color32::from_rgba_premultiplied(150, 90, 20, 150);
-
-/// Colour of a behaviour on the trail and in the legend.
-pub fn behaviour_colour(behaviour: Option<Behaviour>) -> Color32 {
-    match behaviour {
-        Some(Behaviour::TargetReaching) => Color32::from_rgb(70, 150, 255),
-        Some(Behaviour::WallFollowing) => Color32::from_rgb(90, 210, 200),
-        Some(Behaviour::ObstacleAvoiding) => Color32::from_rgb(255, 160, 60),
-        Some(Behaviour::EmergencyPreventing) => Color32::from_rgb(235, 70, 90),
-        None => Color32::from_rgb(200, 200, 200),
-    }
-}
 
 /// The camera placed on the scene's rectangle for one frame, in egui's screen points.
 #[derive(Clone, Copy)]
@@ -115,7 +101,14 @@ pub fn scene_ui(ui: &mut Ui, view: &mut View, editor: &mut Editor, runner: &Runn
                     Color32::WHITE,
                 );
             }
-            paint_gpu_labels(&painter, rect, pixels_per_point, runner, &view.camera);
+            paint_gpu_labels(
+                &painter,
+                rect,
+                pixels_per_point,
+                runner,
+                editor,
+                &view.camera,
+            );
             draw_edit_markers(&painter, &frame, editor.scenario(), editor.selection());
         }
         None => {
@@ -127,12 +120,19 @@ pub fn scene_ui(ui: &mut Ui, view: &mut View, editor: &mut Editor, runner: &Runn
             let overlay = runner.primary.sim.navigator_overlay();
             let scene = scene_view(runner, editor.revision(), &overlay, &options);
             crate::render::egui_paint::paint_scene(&painter, &scene, &frame.camera);
-            paint_gpu_labels(&painter, rect, pixels_per_point, runner, &view.camera);
+            paint_gpu_labels(
+                &painter,
+                rect,
+                pixels_per_point,
+                runner,
+                editor,
+                &view.camera,
+            );
             draw_edit_markers(&painter, &frame, editor.scenario(), editor.selection());
         }
     }
     draw_editor_overlay(&painter, &frame, editor, pointer_in_world);
-    draw_legend(&painter, rect, runner);
+    draw_run_names(&painter, rect, runner);
     changes
 }
 
@@ -269,22 +269,21 @@ fn draw_obstacle(
     }
 }
 
-/// Grid labels and obstacle names over the GPU image (the renderer leaves text to egui).
+/// Grid labels, obstacle names and the legend over the GPU image (the renderer leaves text to
+/// egui): the renderer's own label code and palette, so the window shows what `fuzzynav
+/// render` writes.
 fn paint_gpu_labels(
     painter: &egui::Painter,
     rect: Rect,
     pixels_per_point: f32,
     runner: &Runner,
+    editor: &Editor,
     camera: &Camera,
 ) {
-    let options = crate::render::RenderOptions {
-        builtin_labels: false,
-        legend: false,
-        ..crate::render::RenderOptions::default()
-    };
-    let sim = &runner.primary.sim;
+    let options = window_render_options();
+    // Labels draw no overlay; an empty one spares building the navigator's.
     let overlay = crate::sim::NavOverlay::default();
-    let view = crate::render::SceneView::from_simulation(sim, &overlay, &options);
+    let view = scene_view(runner, editor.revision(), &overlay, &options);
     let mut camera = crate::app::scene_layer::render_camera(
         camera,
         pixels_per_point,
@@ -406,8 +405,10 @@ fn draw_editor_overlay(
     }
 }
 
-fn draw_legend(painter: &egui::Painter, rect: Rect, runner: &Runner) {
-    let rows = if runner.ghost.is_some() { 3.0 } else { 2.0 };
+/// Which run is the robot and which the ghost, at the scene's top-left corner, in the
+/// renderer's colours: the robot's white body and the ghost's faded trail.
+fn draw_run_names(painter: &egui::Painter, rect: Rect, runner: &Runner) {
+    let rows = if runner.ghost.is_some() { 2.0 } else { 1.0 };
     painter.rect_filled(
         Rect::from_min_size(
             rect.min + Vec2::new(4.0, 4.0),
@@ -416,37 +417,23 @@ fn draw_legend(painter: &egui::Painter, rect: Rect, runner: &Runner) {
         4.0,
         Color32::from_black_alpha(215),
     );
-    let mut y = rect.min.y + 8.0;
+    let y = rect.min.y + 8.0;
     let x = rect.min.x + 10.0;
     let font = egui::FontId::proportional(12.0);
-    let primary = format!("{} (robot)", runner.primary.method);
     painter.text(
         Pos2::new(x, y),
         egui::Align2::LEFT_TOP,
-        primary,
+        format!("{} (robot)", runner.primary.method),
         font.clone(),
-        ROBOT,
+        palette::ROBOT_FILL.to_egui(),
     );
-    y += 16.0;
     if let Some(ghost) = &runner.ghost {
         painter.text(
-            Pos2::new(x, y),
+            Pos2::new(x, y + 16.0),
             egui::Align2::LEFT_TOP,
             format!("{} (ghost)", ghost.method),
-            font.clone(),
-            GHOST,
+            font,
+            palette::ghost_mode_color(None).to_egui(),
         );
-        y += 16.0;
-    }
-    let mut lx = x;
-    for behaviour in Behaviour::ALL {
-        let galley = painter.layout_no_wrap(
-            behaviour.abbreviation().to_owned(),
-            font.clone(),
-            behaviour_colour(Some(behaviour)),
-        );
-        let width = galley.size().x;
-        painter.galley(Pos2::new(lx, y), galley, Color32::WHITE);
-        lx += width + 10.0;
     }
 }
