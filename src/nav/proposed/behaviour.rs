@@ -34,18 +34,15 @@ impl Behaviour {
     ];
 
     /// The behaviours as the simulation's mode labels, index `i` for `ALL[i]`, tagged with the
-    /// paper's abbreviations (TR, WF, OA, ESP) that tables, traces and legends print.
+    /// paper's abbreviations (TR, WF, OA, ESP) that tables, traces and legends print. The index
+    /// also picks each one's colour in `render::palette::MODE_COLORS` (TR blue, WF green, OA
+    /// orange, ESP red).
     pub const MODES: [Mode; 4] = [
         Mode::new(0, "TR"),
         Mode::new(1, "WF"),
         Mode::new(2, "OA"),
         Mode::new(3, "ESP"),
     ];
-
-    /// The paper's abbreviation (TR, WF, OA, ESP), used in tables, traces and legends.
-    pub fn abbreviation(self) -> &'static str {
-        self.mode().abbreviation()
-    }
 
     /// Index into [`Behaviour::ALL`], for per-behaviour arrays.
     pub fn index(self) -> usize {
@@ -55,12 +52,6 @@ impl Behaviour {
     /// The label the simulation records for this behaviour.
     pub fn mode(self) -> Mode {
         Self::MODES[self.index()]
-    }
-
-    /// The behaviour a recorded label stands for; `None` for another method's label (index
-    /// and tag must both match, so a label that merely shares an index is not taken for one).
-    pub fn from_mode(mode: Mode) -> Option<Behaviour> {
-        Self::ALL.into_iter().find(|b| b.mode() == mode)
     }
 }
 
@@ -135,16 +126,15 @@ pub fn dominant_behaviour(behaviour_value: f64) -> Behaviour {
 mod tests {
     use super::*;
 
-    /// The labels the trace, the metrics and the trail colours carry map back to the same
-    /// behaviours, in B_v order, with the paper's abbreviations.
+    /// The labels the trace, the metrics and the trail colours carry are the behaviours in
+    /// B_v order (the index picks the trail colour), with the paper's abbreviations.
     #[test]
-    fn every_behaviour_round_trips_through_its_label_and_no_foreign_label_does() {
+    fn every_behaviour_is_labelled_by_its_position_and_abbreviation() {
         for (i, behaviour) in Behaviour::ALL.into_iter().enumerate() {
             assert_eq!(behaviour.mode().index(), i);
-            assert_eq!(Behaviour::from_mode(behaviour.mode()), Some(behaviour));
+            assert_eq!(behaviour.mode(), Behaviour::MODES[i]);
         }
-        let tags = Behaviour::ALL.map(Behaviour::abbreviation);
+        let tags = Behaviour::ALL.map(|b| b.mode().abbreviation());
         assert_eq!(tags, ["TR", "WF", "OA", "ESP"]);
-        assert_eq!(Behaviour::from_mode(Mode::new(0, "GO")), None);
     }
 }
