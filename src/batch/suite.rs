@@ -428,13 +428,9 @@ pub fn level_table(rows: &[SuiteLevelRow]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::experiment::RunOutcome;
 
-    fn run(
-        family: Family,
-        method: Method,
-        outcome: &'static str,
-        reason: Option<&str>,
-    ) -> SuiteRun {
+    fn run(family: Family, method: Method, outcome: RunOutcome, reason: Option<&str>) -> SuiteRun {
         let mut summary = RunSummary {
             scenario: format!("{family} 1"),
             method,
@@ -451,7 +447,7 @@ mod tests {
             min_clearance_m: 0.3,
             escapes: 0,
             virtual_obstacles: 0,
-            time_per_behaviour_s: [0.0; 4],
+            time_per_mode_s: Default::default(),
             wall_time_s: 0.0,
             optimal_length_m: None,
             path_efficiency: None,
@@ -471,18 +467,23 @@ mod tests {
     #[test]
     fn summary_counts_outcomes_per_family_and_overall() {
         let runs = vec![
-            run(Family::UTrap, Method::Proposed, "reached", None),
-            run(Family::UTrap, Method::Proposed, "timed_out", Some("loop")),
+            run(Family::UTrap, Method::Proposed, RunOutcome::Reached, None),
+            run(
+                Family::UTrap,
+                Method::Proposed,
+                RunOutcome::TimedOut,
+                Some("loop"),
+            ),
             run(
                 Family::UTrap,
                 Method::Baseline,
-                "collided",
+                RunOutcome::Collided,
                 Some("obstacle 1"),
             ),
             run(
                 Family::Comb,
                 Method::Proposed,
-                "timed_out",
+                RunOutcome::TimedOut,
                 Some("time_limit"),
             ),
         ];
@@ -529,14 +530,14 @@ mod tests {
     #[test]
     fn levels_are_summarized_per_level() {
         let mut runs = vec![
-            run(Family::Poles, Method::Proposed, "reached", None),
+            run(Family::Poles, Method::Proposed, RunOutcome::Reached, None),
             run(
                 Family::Poles,
                 Method::Proposed,
-                "collided",
+                RunOutcome::Collided,
                 Some("obstacle 3"),
             ),
-            run(Family::Poles, Method::Proposed, "reached", None),
+            run(Family::Poles, Method::Proposed, RunOutcome::Reached, None),
         ];
         runs[1].level = Some(6);
         runs[2].level = Some(6);

@@ -3,7 +3,7 @@
 //! medians) and the suite tables (per family and method, means; per level) group the runs
 //! their own way and read these same numbers, so the two can never count differently.
 
-use crate::experiment::RunSummary;
+use crate::experiment::{RunOutcome, RunSummary};
 
 /// The mean and median of one metric's finite values (`None` when there are none).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -59,18 +59,15 @@ enum Ending {
 impl Ending {
     /// The one place the summaries read a run's outcome.
     fn of(run: &RunSummary) -> Self {
-        if run.reached() {
-            Ending::Reached
-        } else if run.outcome == "collided" {
-            Ending::Collided
-        } else if run.outcome == "timed_out" {
-            match run.reason.as_deref() {
+        match run.outcome {
+            RunOutcome::Reached => Ending::Reached,
+            RunOutcome::Collided => Ending::Collided,
+            RunOutcome::TimedOut => match run.reason.as_deref() {
                 Some("loop") => Ending::Loop,
                 Some("time_limit") => Ending::TimeLimit,
                 _ => Ending::TimedOut,
-            }
-        } else {
-            Ending::Other
+            },
+            RunOutcome::Running => Ending::Other,
         }
     }
 }

@@ -11,8 +11,9 @@ use rand_pcg::Pcg64Mcg;
 
 use crate::nav::controllers::{BindError, BoundController, Controllers};
 use crate::nav::perception::{Perception, perceive};
+use crate::nav::proposed::Behaviour;
 use crate::sim::robot::wrap_angle;
-use crate::sim::{BodyVelocity, Decision, NavInput, NavOverlay, Navigator};
+use crate::sim::{BodyVelocity, Decision, Mode, NavInput, NavOverlay, Navigator};
 
 /// Input names the VT generator must declare, in the order we feed them.
 pub const INPUTS: [&str; 4] = ["d_left", "d_front", "d_right", "phi_target_deg"];
@@ -190,20 +191,20 @@ impl BaselineNavigator {
 }
 
 impl Navigator for BaselineNavigator {
-    fn as_any(&self) -> &dyn std::any::Any {
-        self
-    }
-
-    fn as_any_mut(&mut self) -> &mut dyn std::any::Any {
-        self
-    }
-
     fn current_target(&self) -> Option<DVec2> {
         self.virtual_target
     }
 
     fn active_polyline_count(&self) -> u32 {
         0
+    }
+
+    /// The proposed method's behaviours, though the baseline reports no mode (its trail is
+    /// grey): the baseline is drawn and tabled beside the method it is compared with, and its
+    /// legend keys the same behaviours as that method's, as the paper's figures and every
+    /// picture so far do. Its time in each is zero.
+    fn modes(&self) -> &'static [Mode] {
+        &Behaviour::MODES
     }
 
     fn name(&self) -> &str {
@@ -284,14 +285,13 @@ impl Navigator for BaselineNavigator {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::{Pose, SimulationConfig, SonarReadings, SonarRing, World};
+    use crate::sim::{Pose, SimulationConfig, SonarReadings, SonarRing};
 
     /// Drives `decide` with the robot pinned in place (as if blocked) for `seconds`.
     fn pinned_escapes(seed: u64, seconds: f64) -> (u32, Vec<DVec2>) {
         let config = SimulationConfig::default();
         let controllers = Controllers::defaults().expect("embedded controllers parse");
         let mut navigator = BaselineNavigator::new(&controllers, seed).expect("binds");
-        let world = World::new(config.arena, Vec::new());
         let sonar = SonarRing::with_body_radius(config.sonar, config.robot.body_radius);
         let pose = Pose::new(DVec2::new(4.0, 4.0), 0.0);
         let readings = SonarReadings::new([3.0; 7]);
@@ -306,7 +306,6 @@ mod tests {
                 dt: config.dt,
                 robot: &config.robot,
                 sonar: &sonar,
-                world: &world,
             };
             let decision = navigator.decide(&input);
             assert!(decision.speeds.is_finite());
