@@ -33,4 +33,4 @@ pub use fll::FllError;
 pub use hedge::{HEDGES, Hedge, Hedges, MAX_HEDGES};
 pub use ops::{SNORMS, SNorm, TNORMS, TNorm};
 pub use rule::{Consequent, Node, Rule, RuleError};
-pub use terms::{Segment, Shape, TAIL_LEVEL, Term, fmt_num};
+pub use terms::{AxisPlaces, Segment, Shape, TAIL_LEVEL, Term, fmt_num};

@@ -142,12 +142,16 @@ impl SearchSpace {
                 continue;
             }
             for (i, term) in terms.iter().enumerate() {
-                if !tunable(&term.shape) {
-                    // Kept as it is: its parameters are not all places on the axis.
+                let gaussian = matches!(term.shape, Shape::Gaussian { .. });
+                // Searched as ordered places on the axis when its parameters all are (plus a
+                // Gaussian's width, which has a coordinate of its own). Terms whose parameters
+                // are widths, slopes, coefficients or (x, y) pairs (Bell, Sigmoid, Cosine,
+                // Spike, Discrete, Linear, ...) stay as they are: moving them as places would
+                // give shapes that mean something else.
+                if !(term.shape.axis_places().all() || gaussian) {
                     continue;
                 }
                 let params = term.shape.params();
-                let gaussian = matches!(term.shape, Shape::Gaussian { .. });
                 let ordered: &[f64] = if gaussian { &params[..1] } else { &params };
                 let mut distinct: Vec<f64> =
                     ordered.iter().copied().filter(|v| v.is_finite()).collect();
@@ -365,24 +369,4 @@ impl SearchSpace {
         }
         lines
     }
-}
-
-/// Whether a term's parameters can be searched as ordered places on its variable's axis
-/// (plus a Gaussian's width). Terms whose parameters are widths, slopes, coefficients or
-/// (x, y) pairs (Bell, Sigmoid, Cosine, Spike, Discrete, Linear, ...) stay as they are: moving
-/// them as places would give shapes that mean something else.
-fn tunable(shape: &Shape) -> bool {
-    matches!(
-        shape.kind(),
-        "Triangle"
-            | "Trapezoid"
-            | "Rectangle"
-            | "Ramp"
-            | "SShape"
-            | "ZShape"
-            | "PiShape"
-            | "Concave"
-            | "Gaussian"
-            | "Constant"
-    )
 }

@@ -4,7 +4,8 @@
 //!
 //! Split by concern: `membership.rs` (the formulas), `validate.rs`, `geometry.rs` (support,
 //! core, [`Shape::with_kind`]), `piecewise.rs` (segments for exact integration), `knots.rs`
-//! (breakpoints and level crossings for the quadrature of curved terms).
+//! (breakpoints and level crossings for the quadrature of curved terms), `places.rs` (which
+//! parameters are places on the axis).
 
 use std::fmt;
 
@@ -13,12 +14,14 @@ mod knots;
 pub(crate) use knots::root;
 mod membership;
 mod piecewise;
+mod places;
 mod slope;
 mod validate;
 
 pub use geometry::TAIL_LEVEL;
 pub use piecewise::Segment;
 pub(crate) use piecewise::segments;
+pub use places::AxisPlaces;
 
 /// The shape of a membership function. Kept as plain data so a controller definition is
 /// immutable and comparable; [`Shape::membership`] is the single source of truth for its value.

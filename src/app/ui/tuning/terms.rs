@@ -8,7 +8,7 @@ use egui_plot::{Line, Plot, PlotPoints, VLine};
 
 use super::{DesignError, ParamKey, TuningState};
 use crate::app::controller_history::ControllerHistory;
-use crate::fuzzy::{Engine, EngineError, Shape, Term, fmt_num};
+use crate::fuzzy::{AxisPlaces, Engine, EngineError, Shape, Term, fmt_num};
 use crate::nav::ControllerKind;
 
 /// Points per plotted membership curve.
@@ -58,48 +58,44 @@ fn term_curve(shape: &Shape, range: (f64, f64)) -> Vec<[f64; 2]> {
     xs.into_iter().map(|x| [x, shape.membership(x)]).collect()
 }
 
-/// Kinds whose parameters are all positions on the axis, in order: a dragged vertex stops
-/// at its neighbours.
-fn ordered_positions(kind: &str) -> bool {
-    matches!(
-        kind,
-        "Triangle" | "Trapezoid" | "Rectangle" | "SShape" | "ZShape" | "PiShape"
-    )
-}
-
-/// The draggable handles of a shape: (parameter index, x, height drawn at). Parameters that
-/// are widths, slopes or coefficients have no handle; they are typed.
+/// The draggable handles of a shape: (parameter index, x, height drawn at), one per place on
+/// the axis ([`Shape::axis_places`]). Parameters that are widths, slopes or coefficients have
+/// no handle; they are typed.
 fn handles(shape: &Shape) -> Vec<(usize, f64, f64)> {
     let p = shape.params();
-    let fixed = |heights: &[f64]| -> Vec<(usize, f64, f64)> {
-        p.iter()
-            .zip(heights)
-            .enumerate()
-            .map(|(k, (x, y))| (k, *x, *y))
-            .collect()
-    };
-    let at = |indices: &[usize]| -> Vec<(usize, f64, f64)> {
-        indices
-            .iter()
-            .filter_map(|&k| p.get(k).map(|&x| (k, x, shape.membership(x))))
-            .collect()
-    };
-    let all = match shape.kind() {
-        "Triangle" => fixed(&[0.0, 1.0, 0.0]),
-        "Trapezoid" => fixed(&[0.0, 1.0, 1.0, 0.0]),
-        "Rectangle" => fixed(&[1.0, 1.0]),
-        "Ramp" | "SShape" | "ZShape" | "Concave" => fixed(&[0.0, 1.0]),
-        "PiShape" => fixed(&[0.0, 1.0, 1.0, 0.0]),
-        "Constant" => fixed(&[1.0]),
-        "Gaussian" | "Bell" | "Cosine" | "Spike" | "Sigmoid" | "Binary" => at(&[0]),
-        "GaussianProduct" => at(&[0, 2]),
-        "SigmoidDifference" | "SigmoidProduct" => at(&[0, 3]),
-        "Discrete" => (0..p.len() / 2)
-            .map(|k| (2 * k, p[2 * k], p[2 * k + 1]))
-            .collect(),
-        _ => Vec::new(),
-    };
-    all.into_iter().filter(|(_, x, _)| x.is_finite()).collect()
+    shape
+        .axis_places()
+        .indices(p.len())
+        .into_iter()
+        .map(|k| (k, p[k], handle_height(shape, &p, k)))
+        .filter(|(_, x, _)| x.is_finite())
+        .collect()
+}
+
+/// The height handle `k` is drawn at: a vertex's nominal level for kinds whose parameters are
+/// all places, the point's own height for Discrete, the curve elsewhere.
+fn handle_height(shape: &Shape, p: &[f64], k: usize) -> f64 {
+    match shape {
+        Shape::Triangle { .. } => [0.0, 1.0, 0.0][k],
+        Shape::Trapezoid { .. } | Shape::PiShape { .. } => [0.0, 1.0, 1.0, 0.0][k],
+        Shape::Rectangle { .. } => 1.0,
+        Shape::Ramp { .. }
+        | Shape::SShape { .. }
+        | Shape::ZShape { .. }
+        | Shape::Concave { .. } => [0.0, 1.0][k],
+        Shape::Constant { .. } => 1.0,
+        Shape::Discrete { .. } => p[k + 1],
+        Shape::Gaussian { .. }
+        | Shape::Bell { .. }
+        | Shape::Cosine { .. }
+        | Shape::Spike { .. }
+        | Shape::Sigmoid { .. }
+        | Shape::Binary { .. }
+        | Shape::GaussianProduct { .. }
+        | Shape::SigmoidDifference { .. }
+        | Shape::SigmoidProduct { .. }
+        | Shape::Linear { .. } => shape.membership(p[k]),
+    }
 }
 
 /// `shape` with parameter `param` set to `value`, if the result is a valid shape.
@@ -273,7 +269,7 @@ fn plot_ui(
         && let Some(term) = view.terms.get(key.term)
     {
         let x = x.clamp(lo, hi);
-        let x = if ordered_positions(term.shape.kind()) {
+        let x = if term.shape.axis_places() == AxisPlaces::Ordered {
             let params = term.shape.params();
             let below = params[..key.param]
                 .iter()
