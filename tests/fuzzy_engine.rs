@@ -187,7 +187,8 @@ fn term_validation() {
         c: 3.0,
     }
     .validate(range)
-    .unwrap_err();
+    .unwrap_err()
+    .to_string();
     assert!(e.contains("ordered"), "{e}");
     let e = Shape::Triangle {
         a: 11.0,
@@ -195,7 +196,8 @@ fn term_validation() {
         c: 13.0,
     }
     .validate(range)
-    .unwrap_err();
+    .unwrap_err()
+    .to_string();
     assert!(e.contains("outside the range"), "{e}");
     let e = Shape::Trapezoid {
         a: 0.0,
@@ -204,21 +206,24 @@ fn term_validation() {
         d: 4.0,
     }
     .validate(range)
-    .unwrap_err();
+    .unwrap_err()
+    .to_string();
     assert!(e.contains("ordered"), "{e}");
     let e = Shape::Gaussian {
         mean: 5.0,
         sigma: 0.0,
     }
     .validate(range)
-    .unwrap_err();
+    .unwrap_err()
+    .to_string();
     assert!(e.contains("sigma must be positive"), "{e}");
     let e = Shape::Gaussian {
         mean: 5.0,
         sigma: -1.0,
     }
     .validate(range)
-    .unwrap_err();
+    .unwrap_err()
+    .to_string();
     assert!(e.contains("sigma"), "{e}");
     assert!(
         Shape::Rectangle {

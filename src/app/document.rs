@@ -41,6 +41,15 @@ pub enum DocumentError {
     /// The scenario could not be written; the file on disk is as it was.
     #[error("not saved: {}", crate::error_chain(.0))]
     Save(ScenarioError),
+    /// A controller file beside the scenario could not be written; the scenario is not saved
+    /// either.
+    #[error("not saved: {}: {}", path.display(), crate::error_chain(cause))]
+    Controller {
+        /// The controller file.
+        path: std::path::PathBuf,
+        /// Why it could not be written.
+        cause: crate::files::WriteError,
+    },
 }
 
 /// What opening a file put in the editor, for the parts of the window that follow it.

@@ -12,7 +12,8 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::scenario::Scenario;
+use crate::files::{WriteError, write_atomically};
+use crate::scenario::{Scenario, ScenarioError};
 
 use super::document::Document;
 
@@ -33,6 +34,33 @@ pub struct Recovered {
     pub scenario: Scenario,
     /// The file it was opened from or last saved to; `None` for a new or imported scenario.
     pub source: Option<PathBuf>,
+}
+
+/// Why the recovery copy could not be written; reported once as `no recovery copy: …`, with
+/// its cause (through [`crate::error_chain`]).
+#[derive(Debug, thiserror::Error)]
+pub enum RecoveryError {
+    /// The state folder could not be created.
+    #[error("{}: cannot create the folder", dir.display())]
+    Folder {
+        /// The state folder.
+        dir: PathBuf,
+        /// What the file system said.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The file naming the scenario's source could not be written.
+    #[error("{}", path.display())]
+    Source {
+        /// The file.
+        path: PathBuf,
+        /// What failed.
+        #[source]
+        source: WriteError,
+    },
+    /// The scenario could not be written.
+    #[error(transparent)]
+    Scenario(#[from] ScenarioError),
 }
 
 /// Writes and removes the recovery copy of one window's document.
@@ -91,7 +119,7 @@ impl Recovery {
     /// The copy a previous session left, if there is one that loads. One that does not load
     /// (cut short, or from an incompatible version) is `Err` with why, so it can be shown
     /// and discarded.
-    pub fn pending(&self) -> Option<Result<Recovered, String>> {
+    pub fn pending(&self) -> Option<Result<Recovered, ScenarioError>> {
         let dir = self.dir.as_ref()?;
         let path = dir.join(SCENARIO_FILE);
         if !path.is_file() {
@@ -102,11 +130,7 @@ impl Recovery {
             .map(|s| s.trim_end_matches('\n').to_owned())
             .filter(|s| !s.is_empty())
             .map(PathBuf::from);
-        Some(
-            Scenario::load(&path)
-                .map(|scenario| Recovered { scenario, source })
-                .map_err(|e| crate::error_chain(&e)),
-        )
+        Some(Scenario::load(&path).map(|scenario| Recovered { scenario, source }))
     }
 
     /// Removes the copy (after a save, a discard, or with nothing unsaved).
@@ -158,20 +182,25 @@ impl Recovery {
             return;
         };
         let result = std::fs::create_dir_all(dir)
-            .map_err(|e| format!("{}: cannot create the folder: {e}", dir.display()))
+            .map_err(|source| RecoveryError::Folder {
+                dir: dir.clone(),
+                source,
+            })
             .and_then(|()| {
                 let source = document
                     .path
                     .as_ref()
                     .map(|p| p.display().to_string())
                     .unwrap_or_default();
-                write_atomically(&dir.join(SOURCE_FILE), source.as_bytes())
+                let path = dir.join(SOURCE_FILE);
+                write_atomically(&path, source.as_bytes())
+                    .map_err(|source| RecoveryError::Source { path, source })
             })
             .and_then(|()| {
                 document
                     .scenario()
                     .save(&dir.join(SCENARIO_FILE))
-                    .map_err(|e| crate::error_chain(&e))
+                    .map_err(RecoveryError::from)
             });
         match result {
             Ok(()) => {
@@ -179,25 +208,11 @@ impl Recovery {
                 self.unwritten_since = None;
                 self.failure = None;
             }
-            Err(why) => self.failure = Some(format!("no recovery copy: {why}")),
+            Err(why) => {
+                self.failure = Some(format!("no recovery copy: {}", crate::error_chain(&why)));
+            }
         }
     }
-}
-
-/// `contents` to `path` through a temporary file in the same folder and a rename.
-fn write_atomically(path: &Path, contents: &[u8]) -> Result<(), String> {
-    use std::io::Write as _;
-    let temp = path.with_extension("tmp");
-    let result = std::fs::File::create(&temp)
-        .and_then(|mut f| {
-            f.write_all(contents)?;
-            f.sync_all()
-        })
-        .and_then(|()| std::fs::rename(&temp, path));
-    result.map_err(|e| {
-        let _ = std::fs::remove_file(&temp);
-        format!("{}: {e}", path.display())
-    })
 }
 
 /// The state folder: [`STATE_DIR_ENV`], or the platform's.

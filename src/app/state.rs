@@ -11,7 +11,7 @@ use crate::nav::{ControllerFileError, ControllerFiles, ControllerKind, Controlle
 use crate::scenario::Scenario;
 
 use super::change::Change;
-use super::document::Document;
+use super::document::{Document, DocumentError};
 use super::recent::RecentFiles;
 use super::recovery::{Recovered, Recovery};
 use super::session::{Session, StartError};
@@ -238,7 +238,7 @@ impl App {
             match self.write_controllers_beside(path) {
                 Ok(names) => written = names,
                 Err(problem) => {
-                    self.view.report(problem);
+                    self.view.report(problem.to_string());
                     return false;
                 }
             }
@@ -268,7 +268,7 @@ impl App {
     /// `path` as `STEM.KIND.fll` (atomically) and points the scene at it; a built-in one
     /// loses its entry. An entry whose file, seen from `path`'s folder, already holds the
     /// controller in use is kept as it is. Returns the files written.
-    fn write_controllers_beside(&mut self, path: &Path) -> Result<Vec<String>, String> {
+    fn write_controllers_beside(&mut self, path: &Path) -> Result<Vec<String>, DocumentError> {
         let dir = path.parent().unwrap_or(Path::new(""));
         let stem = path
             .file_stem()
@@ -293,13 +293,12 @@ impl App {
             }
             let name = format!("{stem}.{}.fll", kind.name());
             let target = dir.join(&name);
-            crate::files::write_atomically(&target, engine.to_fll().as_bytes()).map_err(|e| {
-                format!(
-                    "not saved: {}: {}",
-                    target.display(),
-                    crate::error_chain(&e)
-                )
-            })?;
+            crate::files::write_atomically(&target, engine.to_fll().as_bytes()).map_err(
+                |cause| DocumentError::Controller {
+                    path: target.clone(),
+                    cause,
+                },
+            )?;
             *entry = name.clone();
             written.push(name);
         }

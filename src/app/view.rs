@@ -80,7 +80,7 @@ pub struct Dialogs {
     pub pending: Option<PendingAction>,
     /// Edits a previous session left unsaved, waiting for "restore or discard?" (or why
     /// the copy it left does not load).
-    pub recovered: Option<Result<super::recovery::Recovered, String>>,
+    pub recovered: Option<Result<super::recovery::Recovered, crate::scenario::ScenarioError>>,
 }
 
 /// How many metres across the scene shows at most when following the robot starts.

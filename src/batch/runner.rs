@@ -14,7 +14,7 @@ use super::jitter::{Jitter, JitterError, Jittered};
 use super::shard::{Shard, ShardError};
 use super::shortest_path::optimal_length;
 use crate::experiment::{RunSummary, build_simulation};
-use crate::nav::{ControllerFileError, ControllerFiles, Controllers, Method};
+use crate::nav::{BindError, ControllerFileError, ControllerFiles, Controllers, Method};
 use crate::scenario::{Scenario, ScenarioError};
 
 /// Why a batch could not start. Problems of single runs do not stop a batch; they are
@@ -246,8 +246,20 @@ pub fn make_labels_unique(scenarios: &mut [BatchScenario]) {
     }
 }
 
+/// Why one run of a batch could not be built: which run, and the controller problem as the
+/// source (the report lists it through [`crate::error_chain`]).
+#[derive(Debug, thiserror::Error)]
+#[error("{label} / {method} / seed {seed}")]
+struct RunError {
+    label: String,
+    method: Method,
+    seed: u64,
+    #[source]
+    cause: BindError,
+}
+
 /// One run's summary, or why it could not be built.
-type RunResult = Result<RunSummary, String>;
+type RunResult = Result<RunSummary, RunError>;
 
 /// What one layout task gives: its runs by method index, or the layout skipped.
 type LayoutRuns = Result<Vec<(usize, RunResult)>, SkippedLayout>;
@@ -404,7 +416,7 @@ fn run_in_pool(
                 if let Some(at) = runs.iter().position(|(method, _)| *method == m) {
                     match runs.swap_remove(at).1 {
                         Ok(row) => rows.push(row),
-                        Err(error) => errors.push(error),
+                        Err(error) => errors.push(crate::error_chain(&error)),
                     }
                 }
             }
@@ -452,15 +464,15 @@ pub fn run_layout(
 }
 
 /// One run with the trace off (a batch only keeps the summary).
-fn run_one(
-    label: &str,
-    layout: &Layout,
-    method: Method,
-    controllers: &Controllers,
-) -> Result<RunSummary, String> {
+fn run_one(label: &str, layout: &Layout, method: Method, controllers: &Controllers) -> RunResult {
     let started = Instant::now();
     let mut sim = build_simulation(&layout.definition, method, Some(layout.seed), controllers)
-        .map_err(|e| format!("{label} / {method} / seed {}: {e}", layout.seed))?;
+        .map_err(|cause| RunError {
+            label: label.to_owned(),
+            method,
+            seed: layout.seed,
+            cause,
+        })?;
     sim.set_record_trace(false);
     sim.run_to_end();
     let wall = started.elapsed().as_secs_f64();

@@ -28,9 +28,9 @@ pub use engine::{
     AggregatedSet, Defuzzifier, Engine, EngineError, EngineParts, Explanation, InputVariable,
     Integration, Outcome, OutputExplanation, OutputVariable, RuleBlock, Scratch, valid_name,
 };
-pub use fis::{FIS_RESOLUTION, FisError, FisExportError};
+pub use fis::{FIS_RESOLUTION, FisError, FisExportError, FisRuleError};
 pub use fll::FllError;
 pub use hedge::{HEDGES, Hedge, Hedges, MAX_HEDGES};
 pub use ops::{SNORMS, SNorm, TNORMS, TNorm};
 pub use rule::{Consequent, Node, Rule, RuleError};
-pub use terms::{AxisPlaces, Segment, Shape, TAIL_LEVEL, Term, fmt_num};
+pub use terms::{AxisPlaces, Segment, Shape, ShapeError, TAIL_LEVEL, Term, fmt_num};

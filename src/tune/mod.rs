@@ -51,8 +51,17 @@ pub enum TuneError {
     /// The observer asked to stop.
     #[error("cancelled")]
     Cancelled,
-    /// A candidate engine did not build; the search space makes this impossible, so it is a
+    /// A candidate's term did not build; the search space makes this impossible, so it is a
     /// defect worth reporting.
-    #[error("internal error (please report): {0}")]
-    Internal(String),
+    #[error("internal error (please report): a candidate term does not build")]
+    CandidateTerm(#[source] crate::fuzzy::ShapeError),
+    /// A candidate engine did not build; as impossible as [`TuneError::CandidateTerm`].
+    #[error("internal error (please report): a candidate engine does not build")]
+    CandidateEngine(#[source] crate::fuzzy::EngineError),
+    /// CMA-ES ended a generation without a best candidate.
+    #[error("internal error (please report): CMA-ES gave no best candidate")]
+    NoBestCandidate,
+    /// The search ended before a generation ran.
+    #[error("internal error (please report): no generation ran")]
+    NoGeneration,
 }

@@ -481,7 +481,7 @@ fn search(
         let best = cmaes
             .current_best_individual()
             .map(|individual| (individual.point.as_slice().to_vec(), individual.value))
-            .ok_or_else(|| TuneError::Internal("CMA-ES gave no best candidate".into()))?;
+            .ok_or(TuneError::NoBestCandidate)?;
         let best_bits = bits(&best.0);
         let mean = cmaes.mean().as_slice().to_vec();
         let mean_bits = bits(&mean);
@@ -651,7 +651,7 @@ fn chosen_generation(
             Some((_, score)) if score <= row.best_train => acc,
             _ => Some((i, row.best_train)),
         })
-        .ok_or_else(|| TuneError::Internal("no generation ran".into()))?;
+        .ok_or(TuneError::NoGeneration)?;
     Ok(match pick {
         Pick::Best => (best_index, generations[best_index].best.clone()),
         Pick::Mean => {

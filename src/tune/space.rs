@@ -263,10 +263,10 @@ impl SearchSpace {
                         Slot::Sigma(at) => (hi - lo) * (softplus(sanitize(z[at])) + MIN_GAP) / 4.0,
                     })
                     .collect();
-                let shape = Shape::from_kind(kind, &params).map_err(TuneError::Internal)?;
+                let shape = Shape::from_kind(kind, &params).map_err(TuneError::CandidateTerm)?;
                 engine = engine
                     .with_term(&group.variable, *index, Term::new(name.clone(), shape))
-                    .map_err(|e| TuneError::Internal(e.to_string()))?;
+                    .map_err(TuneError::CandidateEngine)?;
             }
         }
         Ok(engine.with_integration(self.base.integration()))
@@ -303,7 +303,7 @@ impl SearchSpace {
             block: self.base.rule_block().clone(),
             rules,
         })
-        .map_err(|e| TuneError::Internal(e.to_string()))
+        .map_err(TuneError::CandidateEngine)
     }
 
     /// A vector whose engine is the base engine (up to rounding; vertices outside their range

@@ -160,7 +160,7 @@ pub fn pending_ui(ui: &mut Ui, pending: Option<&PendingAction>) -> Option<Pendin
 /// copy does not load); returns `Some(true)` for Restore, `Some(false)` for Discard.
 pub fn recovery_ui(
     ui: &mut Ui,
-    recovered: Option<&Result<crate::app::recovery::Recovered, String>>,
+    recovered: Option<&Result<crate::app::recovery::Recovered, crate::scenario::ScenarioError>>,
 ) -> Option<bool> {
     let recovered = recovered?;
     let mut answer = None;
@@ -186,7 +186,10 @@ pub fn recovery_ui(
                 });
             }
             Err(why) => {
-                ui.label(format!("A recovery copy was left but does not load: {why}"));
+                ui.label(format!(
+                    "A recovery copy was left but does not load: {}",
+                    crate::error_chain(why)
+                ));
                 if ui.button("Discard").clicked() {
                     answer = Some(false);
                 }

@@ -62,7 +62,7 @@ pub(super) fn check_variables(
             if terms[..ti].iter().any(|o| o.name == t.name) {
                 return Err(terr("duplicate term name".into()));
             }
-            t.shape.validate(range).map_err(terr)?;
+            t.shape.validate(range).map_err(|e| terr(e.to_string()))?;
         }
     }
     Ok(())

@@ -1,7 +1,7 @@
 //! `.fis` membership functions: MATLAB's and fuzzylite's names and parameter orders, and the
 //! engine's shapes they stand for.
 
-use super::super::terms::{Shape, Term};
+use super::super::terms::{Shape, ShapeError, Term};
 use super::read::numbers;
 use super::{FisError, err};
 
@@ -59,8 +59,40 @@ pub(super) fn mf_of(shape: &Shape) -> Option<(&'static str, Vec<f64>)> {
     })
 }
 
-/// The shape of a `.fis` membership function, or a message naming what is wrong.
-pub(super) fn shape_of(mf: &str, p: &[f64]) -> Result<Shape, String> {
+/// Why a `.fis` membership function has no shape; its text becomes the message of the
+/// [`FisError`] that places it on its line.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub(super) enum MfError {
+    /// A name neither MATLAB nor fuzzylite uses.
+    #[error(
+        "unsupported membership function '{mf}' (supported: trimf, trapmf, gaussmf, gauss2mf, gbellmf, sigmf, dsigmf, psigmf, smf, zmf, pimf, constant, linear, rampmf, rectmf, spikemf, binarymf, concavemf, cosinemf, discretemf)"
+    )]
+    Unsupported {
+        /// The name as written.
+        mf: String,
+    },
+    /// A function whose parameters are reordered, given the wrong number of them.
+    #[error("{mf} takes {expected} parameters, got {actual}")]
+    Arity {
+        /// The `.fis` name.
+        mf: String,
+        /// How many it takes.
+        expected: usize,
+        /// How many were given.
+        actual: usize,
+    },
+    /// The parameters make no valid term of the kind the name stands for.
+    #[error("{mf}: {shape}")]
+    Shape {
+        /// The `.fis` name.
+        mf: String,
+        /// What the term's kind refused.
+        shape: ShapeError,
+    },
+}
+
+/// The shape of a `.fis` membership function, or what is wrong with it.
+pub(super) fn shape_of(mf: &str, p: &[f64]) -> Result<Shape, MfError> {
     let (kind, params): (&str, Vec<f64>) = match mf {
         "trimf" => ("Triangle", p.to_vec()),
         "trapmf" => ("Trapezoid", p.to_vec()),
@@ -96,23 +128,28 @@ pub(super) fn shape_of(mf: &str, p: &[f64]) -> Result<Shape, String> {
         "cosinemf" => ("Cosine", p.to_vec()),
         "discretemf" => ("Discrete", p.to_vec()),
         other => {
-            return Err(format!(
-                "unsupported membership function '{other}' (supported: trimf, trapmf, gaussmf, gauss2mf, gbellmf, sigmf, dsigmf, psigmf, smf, zmf, pimf, constant, linear, rampmf, rectmf, spikemf, binarymf, concavemf, cosinemf, discretemf)"
-            ));
+            return Err(MfError::Unsupported { mf: other.into() });
         }
     };
-    Shape::from_kind(kind, &params).map_err(|e| format!("{mf}: {e}"))
+    Shape::from_kind(kind, &params).map_err(|shape| MfError::Shape {
+        mf: mf.into(),
+        shape,
+    })
 }
 
-fn need(p: &[f64], n: usize, mf: &str) -> Result<(), String> {
+fn need(p: &[f64], n: usize, mf: &str) -> Result<(), MfError> {
     if p.len() == n {
         Ok(())
     } else {
-        Err(format!("{mf} takes {n} parameters, got {}", p.len()))
+        Err(MfError::Arity {
+            mf: mf.into(),
+            expected: n,
+            actual: p.len(),
+        })
     }
 }
 
-fn swap2(p: &[f64], n: usize, mf: &str) -> Result<Vec<f64>, String> {
+fn swap2(p: &[f64], n: usize, mf: &str) -> Result<Vec<f64>, MfError> {
     need(p, n, mf)?;
     Ok(vec![p[1], p[0]])
 }
@@ -161,6 +198,6 @@ pub(super) fn parse_mf(value: &str, line: usize, key: &str) -> Result<Term, FisE
         .strip_prefix(',')
         .ok_or_else(|| bad("expected ',' after the type"))?;
     let params = numbers(rest, line, key)?;
-    let shape = shape_of(mf, &params).map_err(|m| err(line, key, m))?;
+    let shape = shape_of(mf, &params).map_err(|m| err(line, key, m.to_string()))?;
     Ok(Term::new(valid(name), shape))
 }

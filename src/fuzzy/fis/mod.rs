@@ -29,10 +29,41 @@ pub struct FisError {
     pub message: String,
 }
 
-/// Why an engine cannot be written as `.fis`.
+pub use rules::FisRuleError;
+
+/// Why an engine cannot be written as `.fis`: what in it the format cannot say.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("cannot write as .fis: {0}")]
-pub struct FisExportError(pub String);
+pub enum FisExportError {
+    /// `.fis` needs at least one output.
+    #[error("cannot write as .fis: the engine has no output")]
+    NoOutput,
+    /// Two outputs with different defuzzifiers or aggregations.
+    #[error(
+        "cannot write as .fis: outputs '{first}' and '{other}' differ in defuzzifier or aggregation (.fis has one for the system)"
+    )]
+    OutputsDiffer {
+        /// The first output.
+        first: String,
+        /// The one that differs from it.
+        other: String,
+    },
+    /// A term kind without a `.fis` membership function.
+    #[error("cannot write as .fis: term '{term}' has no .fis form")]
+    Term {
+        /// The term's name.
+        term: String,
+    },
+    /// A rule that is not a flat `and` or `or` of `x is [not] t`.
+    #[error("cannot write as .fis: rule {number} ('{text}'): {problem}")]
+    Rule {
+        /// 1-based rule number.
+        number: usize,
+        /// The rule's text.
+        text: String,
+        /// What has no `.fis` form.
+        problem: FisRuleError,
+    },
+}
 
 /// The resolution given to integral defuzzifiers of imported systems (fuzzylite's default).
 pub const FIS_RESOLUTION: u32 = 100;

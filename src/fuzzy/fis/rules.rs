@@ -10,13 +10,27 @@ use super::super::terms::fmt_num;
 use super::read::parse_f64;
 use super::{FisError, err};
 
+/// Why a rule has no `.fis` form.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+pub enum FisRuleError {
+    /// A hedge other than `not` (`.fis` indices only carry a sign).
+    #[error("hedges other than 'not' have no .fis form")]
+    Hedges,
+    /// One input named twice (`.fis` has one index per input).
+    #[error("an input appears twice")]
+    InputTwice,
+    /// Both connectives in one rule.
+    #[error("mixes 'and' and 'or' (.fis rules use one connective)")]
+    MixedConnectives,
+}
+
 /// Collects a flat `and` / `or` tree into `.fis` antecedent indices (negative for `not`).
 pub(super) fn flat(
     nodes: &[Node],
     idx: usize,
     or: &mut Option<bool>,
     ante: &mut [i64],
-) -> Result<(), String> {
+) -> Result<(), FisRuleError> {
     match nodes[idx] {
         Node::Is {
             input,
@@ -26,10 +40,10 @@ pub(super) fn flat(
             let negated = match hedges.as_slice() {
                 [] => false,
                 [Hedge::Not] => true,
-                _ => return Err("hedges other than 'not' have no .fis form".into()),
+                _ => return Err(FisRuleError::Hedges),
             };
             if ante[input] != 0 {
-                return Err("an input appears twice".into());
+                return Err(FisRuleError::InputTwice);
             }
             let k = term as i64 + 1;
             ante[input] = if negated { -k } else { k };
@@ -38,7 +52,7 @@ pub(super) fn flat(
         Node::And(l, r) | Node::Or(l, r) => {
             let this = matches!(nodes[idx], Node::Or(..));
             if or.is_some_and(|o| o != this) {
-                return Err("mixes 'and' and 'or' (.fis rules use one connective)".into());
+                return Err(FisRuleError::MixedConnectives);
             }
             *or = Some(this);
             flat(nodes, l, or, ante)?;

@@ -13,18 +13,17 @@ impl Engine {
     /// different defuzzifiers or aggregations, rules that are not a flat `and` or `or` of
     /// `x is [not] t` propositions (one per input), hedges other than `not`.
     pub fn to_fis(&self) -> Result<String, FisExportError> {
-        let fail = |m: String| Err(FisExportError(m));
         let Some(first) = self.outputs.first() else {
-            return fail("the engine has no output".into());
+            return Err(FisExportError::NoOutput);
         };
         for o in &self.outputs {
             if o.defuzzifier.name() != first.defuzzifier.name()
                 || o.aggregation != first.aggregation
             {
-                return fail(format!(
-                    "outputs '{}' and '{}' differ in defuzzifier or aggregation (.fis has one for the system)",
-                    first.name, o.name
-                ));
+                return Err(FisExportError::OutputsDiffer {
+                    first: first.name.clone(),
+                    other: o.name.clone(),
+                });
             }
         }
         let sugeno = first.defuzzifier.is_weighted();
@@ -78,7 +77,9 @@ impl Engine {
             let _ = writeln!(s, "NumMFs={}", terms.len());
             for (k, t) in terms.iter().enumerate() {
                 let Some((mf, p)) = mf_of(&t.shape) else {
-                    return fail(format!("term '{}' has no .fis form", t.name));
+                    return Err(FisExportError::Term {
+                        term: t.name.clone(),
+                    });
                 };
                 let p: Vec<String> = p.iter().map(|v| fmt_num(*v)).collect();
                 let _ = writeln!(s, "MF{}='{}':'{mf}',[{}]", k + 1, t.name, p.join(" "));
@@ -89,8 +90,13 @@ impl Engine {
             let mut ante = vec![0i64; self.inputs.len()];
             let mut or = None;
             if let Some(root) = r.nodes.len().checked_sub(1) {
-                flat(&r.nodes, root, &mut or, &mut ante)
-                    .map_err(|m| FisExportError(format!("rule {} ('{}'): {m}", ri + 1, r.text)))?;
+                flat(&r.nodes, root, &mut or, &mut ante).map_err(|problem| {
+                    FisExportError::Rule {
+                        number: ri + 1,
+                        text: r.text.clone(),
+                        problem,
+                    }
+                })?;
             }
             let mut cons = vec![0i64; self.outputs.len()];
             for c in &r.consequents {

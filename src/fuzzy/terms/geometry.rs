@@ -1,7 +1,7 @@
 //! Where a term lives: its support and core, and the same term as another type
 //! ([`Shape::with_kind`]), for a designer that changes a term's type in place.
 
-use super::Shape;
+use super::{Shape, ShapeError};
 
 /// The membership below which the infinite tails of curved terms (Gaussian, Bell, sigmoids,
 /// ...) count as outside their support; [`Shape::with_kind`] gives curved terms this value at
@@ -227,12 +227,10 @@ impl Shape {
     /// is centred on the core and reaches the edge farther from it. `Constant`
     /// becomes the core's middle (the singleton of a weighted-average output). `Linear`
     /// cannot be made from a membership function.
-    pub fn with_kind(&self, kind: &str, range: (f64, f64)) -> Result<Shape, String> {
+    pub fn with_kind(&self, kind: &str, range: (f64, f64)) -> Result<Shape, ShapeError> {
         let (lo, hi) = range;
         if !(lo.is_finite() && hi.is_finite() && lo < hi) {
-            return Err(format!(
-                "range must be finite with minimum < maximum, got {lo} {hi}"
-            ));
+            return Err(ShapeError::BadRange { range });
         }
         if kind == self.kind() {
             return Ok(self.clone());
@@ -327,14 +325,12 @@ impl Shape {
             }
             "Constant" => p(&[c]),
             "Linear" => {
-                return Err(
-                    "a Linear term depends on the engine's inputs; it cannot be made from a membership function".into(),
-                );
+                return Err(ShapeError::LinearFromMembership);
             }
             other => {
                 return Err(match Shape::from_kind(other, &[]) {
                     Err(e) => e,
-                    Ok(_) => format!("cannot convert a term to '{other}'"),
+                    Ok(_) => ShapeError::CannotConvert { kind: other.into() },
                 });
             }
         };

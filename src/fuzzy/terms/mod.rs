@@ -9,6 +9,7 @@
 
 use std::fmt;
 
+mod error;
 mod geometry;
 mod knots;
 pub(crate) use knots::root;
@@ -18,6 +19,7 @@ mod places;
 mod slope;
 mod validate;
 
+pub use error::ShapeError;
 pub use geometry::TAIL_LEVEL;
 pub use piecewise::Segment;
 pub(crate) use piecewise::segments;
@@ -232,7 +234,7 @@ impl Shape {
 
     /// Builds a shape from its FLL class name and parameters; why: one place knows the arity.
     /// `Function` is refused (it needs an expression parser this engine does not have).
-    pub fn from_kind(kind: &str, p: &[f64]) -> Result<Shape, String> {
+    pub fn from_kind(kind: &str, p: &[f64]) -> Result<Shape, ShapeError> {
         let want = match kind {
             "Triangle" | "Bell" => 3,
             "Trapezoid" | "GaussianProduct" | "PiShape" | "SigmoidDifference"
@@ -242,10 +244,7 @@ impl Shape {
             "Constant" => 1,
             "Discrete" => {
                 if p.is_empty() || !p.len().is_multiple_of(2) {
-                    return Err(format!(
-                        "Discrete takes pairs 'x y', got {} numbers (a trailing height parameter is not supported)",
-                        p.len()
-                    ));
+                    return Err(ShapeError::DiscreteNotPairs { actual: p.len() });
                 }
                 return Ok(Shape::Discrete {
                     points: p.chunks_exact(2).map(|c| (c[0], c[1])).collect(),
@@ -257,27 +256,18 @@ impl Shape {
                 });
             }
             "Function" => {
-                return Err(
-                    "term type 'Function' is not supported (no formula parser); use a Linear or Constant term, or a membership function".into(),
-                );
+                return Err(ShapeError::Function);
             }
             _ => {
-                return Err(format!(
-                    "unsupported term type '{kind}' (supported: {})",
-                    KINDS.join(", ")
-                ));
+                return Err(ShapeError::UnknownKind { kind: kind.into() });
             }
         };
         if p.len() != want {
-            let extra = if p.len() == want + 1 {
-                " (a trailing height parameter is not supported)"
-            } else {
-                ""
-            };
-            return Err(format!(
-                "{kind} takes {want} parameters, got {}{extra}",
-                p.len()
-            ));
+            return Err(ShapeError::Arity {
+                kind: kind.into(),
+                expected: want,
+                actual: p.len(),
+            });
         }
         Ok(match kind {
             "Triangle" => Shape::Triangle {
@@ -432,6 +422,7 @@ mod tests {
         assert!(
             Shape::from_kind("Function", &[])
                 .unwrap_err()
+                .to_string()
                 .contains("Function")
         );
     }

@@ -1,26 +1,26 @@
 //! Parameter validation against a variable's range.
 
-use super::{Shape, fmt_params};
+use super::{Shape, ShapeError};
 
 impl Shape {
     /// Checks the parameters (ordered vertices, positive widths, no NaN) and that the term
-    /// lies inside or touches `range`. Returns a human-readable reason on failure.
-    pub fn validate(&self, range: (f64, f64)) -> Result<(), String> {
+    /// lies inside or touches `range`; the error names the rule broken and the values.
+    pub fn validate(&self, range: (f64, f64)) -> Result<(), ShapeError> {
         let (lo, hi) = range;
         let p = self.params();
         let kind = self.kind();
         if p.iter().any(|v| v.is_nan()) {
-            return Err(format!("{kind} parameters must not be NaN"));
+            return Err(ShapeError::NotANumber { kind });
         }
         let Some((s_lo, s_hi)) = self.checked_support()? else {
             return Ok(());
         };
         if s_hi < lo || s_lo > hi {
-            return Err(format!(
-                "{} {} lies outside the range [{lo}, {hi}]",
+            return Err(ShapeError::OutsideRange {
                 kind,
-                fmt_params(&p)
-            ));
+                params: p,
+                range,
+            });
         }
         Ok(())
     }
@@ -29,23 +29,25 @@ impl Shape {
     /// centres) and returns the interval where the term can be non-zero, which `validate`
     /// compares with the variable's range; `None` for Sugeno outputs (constant, linear), which
     /// have no range to lie in. One arm per kind: the rules differ per kind.
-    fn checked_support(&self) -> Result<Option<(f64, f64)>, String> {
+    fn checked_support(&self) -> Result<Option<(f64, f64)>, ShapeError> {
         let p = self.params();
         let kind = self.kind();
-        let finite = |v: f64, what: &str| -> Result<(), String> {
+        let finite = |v: f64, what: &'static str| -> Result<(), ShapeError> {
             if v.is_finite() {
                 Ok(())
             } else {
-                Err(format!("{kind} {what} must be finite"))
+                Err(ShapeError::NotFinite { kind, what })
             }
         };
-        let positive = |v: f64, what: &str| -> Result<(), String> {
+        let positive = |v: f64, what: &'static str| -> Result<(), ShapeError> {
             if v > 0.0 && v.is_finite() {
                 Ok(())
             } else {
-                Err(format!(
-                    "{kind} {what} must be positive and finite, got {v}"
-                ))
+                Err(ShapeError::NotPositive {
+                    kind,
+                    what,
+                    value: v,
+                })
             }
         };
         let everywhere = (f64::NEG_INFINITY, f64::INFINITY);
@@ -53,15 +55,13 @@ impl Shape {
             Shape::Triangle { a, b, c } => {
                 finite(b, "vertex b")?;
                 if a == f64::INFINITY || c == f64::NEG_INFINITY {
-                    return Err("Triangle vertices out of order".into());
+                    return Err(ShapeError::TriangleInfinite);
                 }
                 if !(a <= b && b <= c) {
-                    return Err(format!(
-                        "Triangle vertices must be ordered a <= b <= c, got {a} {b} {c}"
-                    ));
+                    return Err(ShapeError::Unordered { kind, params: p });
                 }
                 if a >= c {
-                    return Err(format!("Triangle has zero width ({a} {b} {c})"));
+                    return Err(ShapeError::ZeroWidth { kind, params: p });
                 }
                 (a, c)
             }
@@ -69,12 +69,10 @@ impl Shape {
                 finite(b, "vertex b")?;
                 finite(c, "vertex c")?;
                 if !(a <= b && b <= c && c <= d) {
-                    return Err(format!(
-                        "Trapezoid vertices must be ordered a <= b <= c <= d, got {a} {b} {c} {d}"
-                    ));
+                    return Err(ShapeError::Unordered { kind, params: p });
                 }
                 if a >= d {
-                    return Err(format!("Trapezoid has zero width ({a} {b} {c} {d})"));
+                    return Err(ShapeError::ZeroWidth { kind, params: p });
                 }
                 (a, d)
             }
@@ -82,14 +80,14 @@ impl Shape {
                 finite(start, "start")?;
                 finite(end, "end")?;
                 if start >= end {
-                    return Err(format!("Rectangle needs start < end, got {start} {end}"));
+                    return Err(ShapeError::StartNotBeforeEnd { kind, start, end });
                 }
                 (start, end)
             }
             Shape::Gaussian { mean, sigma } => {
                 finite(mean, "mean")?;
                 if !(sigma > 0.0 && sigma.is_finite()) {
-                    return Err(format!("Gaussian sigma must be positive, got {sigma}"));
+                    return Err(ShapeError::GaussianSigma { sigma });
                 }
                 (mean, mean)
             }
@@ -99,7 +97,10 @@ impl Shape {
             }
             Shape::Linear { ref coefficients } => {
                 if coefficients.iter().any(|c| !c.is_finite()) {
-                    return Err("Linear coefficients must be finite".into());
+                    return Err(ShapeError::NotFinite {
+                        kind,
+                        what: "coefficients",
+                    });
                 }
                 return Ok(None);
             }
@@ -107,7 +108,13 @@ impl Shape {
                 finite(start, "start")?;
                 finite(end, "end")?;
                 if start == end {
-                    return Err(format!("Ramp needs start != end, got {start} {end}"));
+                    return Err(ShapeError::Coincide {
+                        kind,
+                        first: "start",
+                        second: "end",
+                        a: start,
+                        b: end,
+                    });
                 }
                 if start < end {
                     (start, f64::INFINITY)
@@ -123,7 +130,7 @@ impl Shape {
                 finite(center, "center")?;
                 finite(width, "width")?;
                 if width == 0.0 {
-                    return Err("Bell width must not be zero".into());
+                    return Err(ShapeError::BellWidthZero);
                 }
                 positive(slope, "slope")?;
                 everywhere
@@ -131,9 +138,7 @@ impl Shape {
             Shape::Binary { start, direction } => {
                 finite(start, "start")?;
                 if direction == start {
-                    return Err(format!(
-                        "Binary direction must differ from start (use inf or -inf), got {direction}"
-                    ));
+                    return Err(ShapeError::BinaryDirection { direction });
                 }
                 if direction > start {
                     (start, f64::INFINITY)
@@ -145,9 +150,13 @@ impl Shape {
                 finite(inflection, "inflection")?;
                 finite(end, "end")?;
                 if inflection == end {
-                    return Err(format!(
-                        "Concave needs inflection != end, got {inflection} {end}"
-                    ));
+                    return Err(ShapeError::Coincide {
+                        kind,
+                        first: "inflection",
+                        second: "end",
+                        a: inflection,
+                        b: end,
+                    });
                 }
                 everywhere
             }
@@ -158,19 +167,22 @@ impl Shape {
             }
             Shape::Discrete { ref points } => {
                 if points.is_empty() {
-                    return Err("Discrete needs at least one point".into());
+                    return Err(ShapeError::DiscreteEmpty);
                 }
                 if points
                     .iter()
                     .any(|&(x, y)| !(x.is_finite() && y.is_finite()))
                 {
-                    return Err("Discrete points must be finite".into());
+                    return Err(ShapeError::NotFinite {
+                        kind,
+                        what: "points",
+                    });
                 }
                 if points.windows(2).any(|w| w[0].0 >= w[1].0) {
-                    return Err("Discrete x values must be strictly increasing".into());
+                    return Err(ShapeError::DiscreteUnsorted);
                 }
                 if points.iter().any(|&(_, y)| !(0.0..=1.0).contains(&y)) {
-                    return Err("Discrete y values must lie in [0, 1]".into());
+                    return Err(ShapeError::DiscreteHeight);
                 }
                 let first_pos = points.iter().position(|p| p.1 > 0.0);
                 let last_pos = points.iter().rposition(|p| p.1 > 0.0);
@@ -187,7 +199,7 @@ impl Shape {
                             points[j + 1].0
                         },
                     ),
-                    _ => return Err("Discrete term is zero everywhere".into()),
+                    _ => return Err(ShapeError::DiscreteZero),
                 }
             }
             Shape::GaussianProduct {
@@ -213,13 +225,10 @@ impl Shape {
                 }
                 if !(bottom_left <= top_left && top_left <= top_right && top_right <= bottom_right)
                 {
-                    return Err(format!(
-                        "PiShape vertices must be ordered, got {}",
-                        fmt_params(&p)
-                    ));
+                    return Err(ShapeError::Unordered { kind, params: p });
                 }
                 if bottom_left >= bottom_right {
-                    return Err(format!("PiShape has zero width ({})", fmt_params(&p)));
+                    return Err(ShapeError::ZeroWidth { kind, params: p });
                 }
                 (bottom_left, bottom_right)
             }
@@ -243,7 +252,7 @@ impl Shape {
                 finite(start, "start")?;
                 finite(end, "end")?;
                 if start >= end {
-                    return Err(format!("{kind} needs start < end, got {start} {end}"));
+                    return Err(ShapeError::StartNotBeforeEnd { kind, start, end });
                 }
                 if matches!(self, Shape::SShape { .. }) {
                     (start, f64::INFINITY)

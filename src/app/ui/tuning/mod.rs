@@ -34,11 +34,22 @@ const CURVE_SAMPLES: usize = 160;
 #[derive(Debug, thiserror::Error)]
 pub enum DesignError {
     /// A typed value that is not a number.
-    #[error("'{0}' is not a number")]
-    NotANumber(String),
+    #[error("'{text}' is not a number")]
+    NotANumber {
+        /// The text as typed, trimmed.
+        text: String,
+    },
+    /// A parameter index the term's kind does not have.
+    #[error("{kind} has no parameter {param}")]
+    NoParameter {
+        /// The term's kind.
+        kind: &'static str,
+        /// The index asked for.
+        param: usize,
+    },
     /// The term's parameters break its shape's rules (order, widths).
-    #[error("{0}")]
-    Shape(String),
+    #[error(transparent)]
+    Shape(#[from] crate::fuzzy::ShapeError),
     /// The engine refused the edited definition (names, ranges, rules).
     #[error(transparent)]
     Engine(#[from] crate::fuzzy::EngineError),

@@ -104,13 +104,13 @@ fn with_param(shape: &Shape, param: usize, value: f64) -> Result<Shape, DesignEr
     match params.get_mut(param) {
         Some(slot) => *slot = value,
         None => {
-            return Err(DesignError::Shape(format!(
-                "{} has no parameter {param}",
-                shape.kind()
-            )));
+            return Err(DesignError::NoParameter {
+                kind: shape.kind(),
+                param,
+            });
         }
     }
-    Shape::from_kind(shape.kind(), &params).map_err(DesignError::Shape)
+    Ok(Shape::from_kind(shape.kind(), &params)?)
 }
 
 /// Draws one variable; returns an edited engine when something changed.
@@ -381,7 +381,7 @@ fn term_row_ui(
         let result = term
             .shape
             .with_kind(chosen, view.range)
-            .map_err(DesignError::Shape)
+            .map_err(DesignError::from)
             .and_then(|shape| set_term(engine, view.name, t, &term.name, shape));
         edited = accept(state, result);
     }
@@ -425,7 +425,7 @@ fn parse_number(text: &str) -> Result<f64, DesignError> {
     t.parse::<f64>()
         .ok()
         .filter(|v| !v.is_nan())
-        .ok_or_else(|| DesignError::NotANumber(t.to_owned()))
+        .ok_or_else(|| DesignError::NotANumber { text: t.to_owned() })
 }
 
 /// One parameter's text field. Returns the typed text when the user commits it (Enter or
