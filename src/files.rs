@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 /// A failed atomic write: what was being done and the I/O error. The original file, if any, is
 /// untouched.
 #[derive(Debug, thiserror::Error)]
-#[error("{action}: {source}")]
+#[error("{action}")]
 pub struct WriteError {
     pub action: &'static str,
     #[source]
@@ -78,4 +78,24 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
         let _ = d.sync_all();
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A wrapped write failure names each step once: the cause is in `source()` only, so the
+    /// chain printers (`crate::error_chain`, anyhow's `{:#}`) show it exactly once.
+    #[test]
+    fn chain_shows_the_cause_once() {
+        let error = crate::tune::TuneError::Write(WriteError::new(
+            "cannot replace",
+            std::io::Error::other("disk full"),
+        ));
+        let chain = crate::error_chain(&error);
+        assert_eq!(chain, "writing the checkpoint: cannot replace: disk full");
+        assert_eq!(chain.matches("disk full").count(), 1);
+        let anyhow = format!("{:#}", anyhow::Error::new(error));
+        assert_eq!(anyhow.matches("disk full").count(), 1, "{anyhow}");
+    }
 }

@@ -20,12 +20,12 @@ use super::view::Notice;
 pub enum StartError {
     /// The built-in controllers failed to parse (a build defect).
     #[error("the built-in controller definitions do not load: {0}")]
-    Controllers(String),
+    Controllers(crate::fuzzy::FllError),
     /// The navigator cannot use the controllers.
-    #[error("{0}")]
+    #[error(transparent)]
     Bind(#[from] crate::nav::BindError),
     /// A controller file (from the command line or named by the scenario) cannot be used.
-    #[error("{0}")]
+    #[error(transparent)]
     ControllerFile(#[from] crate::nav::ControllerFileError),
 }
 
@@ -48,8 +48,7 @@ pub struct Session {
 impl Session {
     /// A paused run of `scenario` with its own method and the built-in controllers.
     pub fn new(scenario: &Scenario) -> Result<Session, StartError> {
-        let defaults =
-            Controllers::defaults().map_err(|e| StartError::Controllers(e.to_string()))?;
+        let defaults = Controllers::defaults().map_err(StartError::Controllers)?;
         Session::with_controllers(scenario, defaults)
     }
 
@@ -59,8 +58,7 @@ impl Session {
         scenario: &Scenario,
         controllers: Controllers,
     ) -> Result<Session, StartError> {
-        let defaults =
-            Controllers::defaults().map_err(|e| StartError::Controllers(e.to_string()))?;
+        let defaults = Controllers::defaults().map_err(StartError::Controllers)?;
         let method = scenario.method;
         let runner = Runner::new(scenario, method, false, &controllers)?;
         Ok(Session {
@@ -96,7 +94,10 @@ impl Session {
                 self.runner = runner.with_clock_of(&self.runner);
                 None
             }
-            Err(error) => Some(Notice::error(format!("cannot start the run: {error}"))),
+            Err(error) => Some(Notice::error(format!(
+                "cannot start the run: {}",
+                crate::error_chain(&error)
+            ))),
         };
         self.built_revision = editor.revision();
         problem

@@ -169,8 +169,9 @@ impl App {
                         ));
                     }
                     Err(e) => self.view.report(format!(
-                        "{}, but the controllers it names cannot be used: {e}",
-                        opened.message
+                        "{}, but the controllers it names cannot be used: {}",
+                        opened.message,
+                        crate::error_chain(&e)
                     )),
                 }
                 self.view.notify(problem);

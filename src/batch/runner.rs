@@ -22,7 +22,7 @@ use crate::scenario::{Scenario, ScenarioError};
 #[derive(Debug, thiserror::Error)]
 pub enum BatchError {
     /// A folder of scenarios could not be listed.
-    #[error("listing {}: {source}", path.display())]
+    #[error("listing {}", path.display())]
     List {
         /// The folder.
         path: PathBuf,
@@ -46,7 +46,7 @@ pub enum BatchError {
     #[error("{0}")]
     Config(String),
     /// The worker threads could not be started.
-    #[error("starting the worker threads: {0}")]
+    #[error("starting the worker threads")]
     Threads(#[from] rayon::ThreadPoolBuildError),
 }
 

@@ -323,7 +323,7 @@ pub enum MergeError {
     #[error("no shard files given")]
     NoInputs,
     /// A file or its manifest could not be read.
-    #[error("{}: {source}", path.display())]
+    #[error("{}", path.display())]
     Read {
         path: PathBuf,
         #[source]
@@ -376,7 +376,7 @@ pub enum MergeError {
         expected: u64,
     },
     /// The merged (or a manifest) file could not be written.
-    #[error("{}: {source}", path.display())]
+    #[error("{}", path.display())]
     Write {
         path: PathBuf,
         #[source]

@@ -49,16 +49,19 @@ impl Engine {
         let mut parts = self.to_parts();
         let terms = terms_of(&mut parts, var)?;
         if index >= terms.len() {
-            return Err(EngineError::NoSuch(format!("{var} term {index}")));
+            return Err(EngineError::NoSuchTerm {
+                variable: var.to_owned(),
+                index,
+            });
         }
         let removed = terms.remove(index);
         match self.rebuilt(parts.clone()) {
-            Err(EngineError::Rule { index: rule, .. }) => Err(EngineError::Engine(format!(
-                "term '{}' of '{var}' is used by rule {} ({}); edit or remove that rule first",
-                removed.name,
-                rule + 1,
-                parts.rules[rule]
-            ))),
+            Err(EngineError::Rule { index: rule, .. }) => Err(EngineError::TermInUse {
+                variable: var.to_owned(),
+                term: removed.name,
+                rule: rule + 1,
+                text: parts.rules[rule].clone(),
+            }),
             other => other,
         }
     }
@@ -72,7 +75,9 @@ impl Engine {
         } else if let Some(v) = parts.outputs.iter_mut().find(|v| v.name == var) {
             v.range = range;
         } else {
-            return Err(EngineError::NoSuch(var.to_owned()));
+            return Err(EngineError::NoSuchVariable {
+                variable: var.to_owned(),
+            });
         }
         self.rebuilt(parts)
     }
@@ -140,7 +145,9 @@ fn terms_of<'a>(parts: &'a mut EngineParts, var: &str) -> Result<&'a mut Vec<Ter
     if let Some(v) = parts.outputs.iter_mut().find(|v| v.name == var) {
         return Ok(&mut v.terms);
     }
-    Err(EngineError::NoSuch(var.to_owned()))
+    Err(EngineError::NoSuchVariable {
+        variable: var.to_owned(),
+    })
 }
 
 #[cfg(test)]

@@ -68,7 +68,7 @@ pub enum ControllerFileError {
         message: String,
     },
     /// The built-in controllers did not parse (a build defect; the tests check them).
-    #[error("the built-in controllers: {0}")]
+    #[error("the built-in controllers do not load")]
     BuiltIn(#[from] crate::fuzzy::FllError),
     /// The file is a valid engine, but not one the navigators can drive as this controller.
     #[error("{}{}: {problem}", path.display(), line.map(|l| format!(":{l}")).unwrap_or_default())]

@@ -80,10 +80,10 @@ pub enum AnimationError {
     #[error(transparent)]
     Render(#[from] RenderError),
     /// The GIF encoder failed.
-    #[error("encoding the GIF: {0}")]
+    #[error("encoding the GIF")]
     Gif(#[from] gif::EncodingError),
     /// The APNG encoder failed.
-    #[error("encoding the APNG: {0}")]
+    #[error("encoding the APNG")]
     Apng(#[from] png::EncodingError),
     /// The file could not be written.
     #[error(transparent)]

@@ -61,7 +61,7 @@ pub enum RenderError {
     /// No graphics adapter (not even a software one) could be created.
     #[error("no graphics adapter found ({details}); {hint}", hint = headless::INSTALL_HINT)]
     NoAdapter { details: String },
-    #[error("could not create the GPU device: {0}")]
+    #[error("could not create the GPU device")]
     RequestDevice(#[from] wgpu::RequestDeviceError),
     #[error("image size {width}x{height} is not drawable (each side must be 1..={max} px)")]
     InvalidSize { width: u32, height: u32, max: u32 },
@@ -69,7 +69,7 @@ pub enum RenderError {
     Gpu(String),
     #[error("reading the rendered pixels back failed: {0}")]
     Readback(String),
-    #[error("writing {path}: {source}")]
+    #[error("writing {path}")]
     Image {
         path: PathBuf,
         #[source]

@@ -35,7 +35,7 @@ pub const MAX_CELLS: usize = 16_000_000;
 #[derive(Debug, thiserror::Error)]
 pub enum MapError {
     /// A file could not be read.
-    #[error("{origin}: {action}: {cause}")]
+    #[error("{origin}: {action}")]
     Io {
         origin: String,
         action: &'static str,
@@ -49,7 +49,7 @@ pub enum MapError {
     #[error("{0}")]
     Invalid(Diagnostic),
     /// The image could not be decoded.
-    #[error("{origin}: cannot decode the image: {source}")]
+    #[error("{origin}: cannot decode the image")]
     Image {
         origin: String,
         #[source]

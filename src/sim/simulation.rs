@@ -93,8 +93,8 @@ impl Default for SimulationConfig {
 pub enum ConfigError {
     #[error("arena: {0}")]
     Arena(ShapeError),
-    #[error("obstacle {index}: {source}")]
-    Obstacle { index: usize, source: ShapeError },
+    #[error("obstacle {index}: {shape}")]
+    Obstacle { index: usize, shape: ShapeError },
     #[error("{what} must be finite and positive, got {value}")]
     NotPositive { what: &'static str, value: f64 },
     #[error("the {what} is not finite")]
@@ -123,7 +123,7 @@ impl SimulationConfig {
             obstacle
                 .shape
                 .validate()
-                .map_err(|source| ConfigError::Obstacle { index, source })?;
+                .map_err(|shape| ConfigError::Obstacle { index, shape })?;
         }
         let positive = [
             ("dt", self.dt),

@@ -46,7 +46,7 @@ pub enum TuneError {
     #[error("checkpoint: {0}")]
     Checkpoint(String),
     /// The checkpoint could not be written.
-    #[error("writing the checkpoint: {0}")]
+    #[error("writing the checkpoint")]
     Write(#[from] crate::files::WriteError),
     /// The observer asked to stop.
     #[error("cancelled")]

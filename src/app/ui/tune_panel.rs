@@ -183,7 +183,7 @@ pub fn start(tuner: &mut TunePanel, session: &Session, scenario: &Scenario) {
     let (train, validation) = match cases {
         Ok(cases) => cases,
         Err(error) => {
-            tuner.status = Some(format!("cannot tune: {error}"));
+            tuner.status = Some(format!("cannot tune: {}", crate::error_chain(&error)));
             return;
         }
     };
@@ -285,7 +285,9 @@ pub fn poll(tuner: &mut TunePanel) {
         Ok(Err(TuneError::Cancelled)) => {
             tuner.status = Some("cancelled: the controller is unchanged".into());
         }
-        Ok(Err(error)) => tuner.status = Some(format!("tuning failed: {error}")),
+        Ok(Err(error)) => {
+            tuner.status = Some(format!("tuning failed: {}", crate::error_chain(&error)));
+        }
         Err(_) => tuner.status = Some("the tuning thread failed".into()),
     }
 }

@@ -42,10 +42,32 @@ pub enum EngineError {
         /// The parse error, pointing at the word.
         error: RuleError,
     },
-    /// Missing rule block operator or other whole-engine problem.
-    #[error("{0}")]
-    Engine(String),
-    /// An index passed to an editing method is out of bounds.
-    #[error("no such variable or term: {0}")]
-    NoSuch(String),
+    /// A term removal refused because a rule still names the term.
+    #[error(
+        "term '{term}' of '{variable}' is used by rule {rule} ({text}); edit or remove that rule first"
+    )]
+    TermInUse {
+        /// Variable name.
+        variable: String,
+        /// Term name.
+        term: String,
+        /// 1-based number of the rule that names it.
+        rule: usize,
+        /// That rule's text.
+        text: String,
+    },
+    /// A variable name passed to an editing method is not in the engine.
+    #[error("no such variable or term: {variable}")]
+    NoSuchVariable {
+        /// The name asked for.
+        variable: String,
+    },
+    /// A term index passed to an editing method is out of bounds.
+    #[error("no such variable or term: {variable} term {index}")]
+    NoSuchTerm {
+        /// The variable's name (which may itself be unknown).
+        variable: String,
+        /// The index asked for.
+        index: usize,
+    },
 }

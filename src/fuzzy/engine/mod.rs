@@ -306,7 +306,12 @@ impl Engine {
         };
         match slot {
             Some(s) => *s = term,
-            None => return Err(EngineError::NoSuch(format!("{var} term {term_idx}"))),
+            None => {
+                return Err(EngineError::NoSuchTerm {
+                    variable: var.to_owned(),
+                    index: term_idx,
+                });
+            }
         }
         Engine::assemble(
             self.name.clone(),

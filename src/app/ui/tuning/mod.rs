@@ -232,7 +232,7 @@ pub fn tuning_ui(ui: &mut Ui, designer: &mut TuningState, session: &mut Session)
                 session.set_controller(kind, new);
                 designer.error = None;
             }
-            Err(problem) => designer.error = Some(problem.to_string()),
+            Err(problem) => designer.error = Some(crate::error_chain(&problem)),
         }
     }
     changes
@@ -460,7 +460,7 @@ pub fn import_fll_file(
             designer.fll_path = Some(path.to_path_buf());
             Notice::info(format!("imported {}", path.display()))
         }
-        Err(e) => Notice::error(format!("cannot import: {e}")),
+        Err(e) => Notice::error(format!("cannot import: {}", crate::error_chain(&e))),
     }
 }
 

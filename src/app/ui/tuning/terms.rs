@@ -332,7 +332,9 @@ fn term_rows_ui(
     if add.clicked() {
         let result = engine
             .new_term_for(view.name)
-            .ok_or_else(|| EngineError::NoSuch(view.name.to_owned()))
+            .ok_or_else(|| EngineError::NoSuchVariable {
+                variable: view.name.to_owned(),
+            })
             .and_then(|term| engine.with_term_added(view.name, term))
             .map_err(DesignError::from);
         edited = accept(state, result);
@@ -414,7 +416,7 @@ fn accept(state: &mut TuningState, result: Result<Engine, DesignError>) -> Optio
     match result {
         Ok(engine) => Some(engine),
         Err(problem) => {
-            state.error = Some(problem.to_string());
+            state.error = Some(crate::error_chain(&problem));
             None
         }
     }
