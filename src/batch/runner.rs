@@ -13,7 +13,7 @@ use rayon::prelude::*;
 use super::jitter::{Jitter, JitterError, Jittered};
 use super::shard::{Shard, ShardError};
 use crate::experiment::{RunSummary, build_simulation};
-use crate::nav::{ControllerFileError, ControllerFiles, Controllers, Method};
+use crate::nav::{BindError, ControllerFileError, ControllerFiles, Controllers, Method};
 use crate::scenario::{Scenario, ScenarioError};
 use crate::shortest_path::optimal_length;
 
@@ -22,7 +22,7 @@ use crate::shortest_path::optimal_length;
 #[derive(Debug, thiserror::Error)]
 pub enum BatchError {
     /// A folder of scenarios could not be listed.
-    #[error("listing {}: {source}", path.display())]
+    #[error("listing {}", path.display())]
     List {
         /// The folder.
         path: PathBuf,
@@ -46,7 +46,7 @@ pub enum BatchError {
     #[error("{0}")]
     Config(String),
     /// The worker threads could not be started.
-    #[error("starting the worker threads: {0}")]
+    #[error("starting the worker threads")]
     Threads(#[from] rayon::ThreadPoolBuildError),
 }
 
@@ -246,8 +246,20 @@ pub fn make_labels_unique(scenarios: &mut [BatchScenario]) {
     }
 }
 
+/// Why one run of a batch could not be built: which run, and the controller problem as the
+/// source (the report lists it through [`crate::error_chain`]).
+#[derive(Debug, thiserror::Error)]
+#[error("{label} / {method} / seed {seed}")]
+struct RunError {
+    label: String,
+    method: Method,
+    seed: u64,
+    #[source]
+    cause: BindError,
+}
+
 /// One run's summary, or why it could not be built.
-type RunResult = Result<RunSummary, String>;
+type RunResult = Result<RunSummary, RunError>;
 
 /// What one layout task gives: its runs by method index, or the layout skipped.
 type LayoutRuns = Result<Vec<(usize, RunResult)>, SkippedLayout>;
@@ -404,7 +416,7 @@ fn run_in_pool(
                 if let Some(at) = runs.iter().position(|(method, _)| *method == m) {
                     match runs.swap_remove(at).1 {
                         Ok(row) => rows.push(row),
-                        Err(error) => errors.push(error),
+                        Err(error) => errors.push(crate::error_chain(&error)),
                     }
                 }
             }
@@ -452,15 +464,15 @@ pub fn run_layout(
 }
 
 /// One run with the trace off (a batch only keeps the summary).
-fn run_one(
-    label: &str,
-    layout: &Layout,
-    method: Method,
-    controllers: &Controllers,
-) -> Result<RunSummary, String> {
+fn run_one(label: &str, layout: &Layout, method: Method, controllers: &Controllers) -> RunResult {
     let started = Instant::now();
     let mut sim = build_simulation(&layout.definition, method, Some(layout.seed), controllers)
-        .map_err(|e| format!("{label} / {method} / seed {}: {e}", layout.seed))?;
+        .map_err(|cause| RunError {
+            label: label.to_owned(),
+            method,
+            seed: layout.seed,
+            cause,
+        })?;
     sim.set_record_trace(false);
     sim.run_to_end();
     let wall = started.elapsed().as_secs_f64();

@@ -4,21 +4,26 @@
 //!
 //! Split by concern: `membership.rs` (the formulas), `validate.rs`, `geometry.rs` (support,
 //! core, [`Shape::with_kind`]), `piecewise.rs` (segments for exact integration), `knots.rs`
-//! (breakpoints and level crossings for the quadrature of curved terms).
+//! (breakpoints and level crossings for the quadrature of curved terms), `places.rs` (which
+//! parameters are places on the axis).
 
 use std::fmt;
 
+mod error;
 mod geometry;
 mod knots;
 pub(crate) use knots::root;
 mod membership;
 mod piecewise;
+mod places;
 mod slope;
 mod validate;
 
+pub use error::ShapeError;
 pub use geometry::TAIL_LEVEL;
 pub use piecewise::Segment;
 pub(crate) use piecewise::segments;
+pub use places::AxisPlaces;
 
 /// The shape of a membership function. Kept as plain data so a controller definition is
 /// immutable and comparable; [`Shape::membership`] is the single source of truth for its value.
@@ -229,7 +234,7 @@ impl Shape {
 
     /// Builds a shape from its FLL class name and parameters; why: one place knows the arity.
     /// `Function` is refused (it needs an expression parser this engine does not have).
-    pub fn from_kind(kind: &str, p: &[f64]) -> Result<Shape, String> {
+    pub fn from_kind(kind: &str, p: &[f64]) -> Result<Shape, ShapeError> {
         let want = match kind {
             "Triangle" | "Bell" => 3,
             "Trapezoid" | "GaussianProduct" | "PiShape" | "SigmoidDifference"
@@ -239,10 +244,7 @@ impl Shape {
             "Constant" => 1,
             "Discrete" => {
                 if p.is_empty() || !p.len().is_multiple_of(2) {
-                    return Err(format!(
-                        "Discrete takes pairs 'x y', got {} numbers (a trailing height parameter is not supported)",
-                        p.len()
-                    ));
+                    return Err(ShapeError::DiscreteNotPairs { actual: p.len() });
                 }
                 return Ok(Shape::Discrete {
                     points: p.chunks_exact(2).map(|c| (c[0], c[1])).collect(),
@@ -254,27 +256,18 @@ impl Shape {
                 });
             }
             "Function" => {
-                return Err(
-                    "term type 'Function' is not supported (no formula parser); use a Linear or Constant term, or a membership function".into(),
-                );
+                return Err(ShapeError::Function);
             }
             _ => {
-                return Err(format!(
-                    "unsupported term type '{kind}' (supported: {})",
-                    KINDS.join(", ")
-                ));
+                return Err(ShapeError::UnknownKind { kind: kind.into() });
             }
         };
         if p.len() != want {
-            let extra = if p.len() == want + 1 {
-                " (a trailing height parameter is not supported)"
-            } else {
-                ""
-            };
-            return Err(format!(
-                "{kind} takes {want} parameters, got {}{extra}",
-                p.len()
-            ));
+            return Err(ShapeError::Arity {
+                kind: kind.into(),
+                expected: want,
+                actual: p.len(),
+            });
         }
         Ok(match kind {
             "Triangle" => Shape::Triangle {
@@ -429,6 +422,7 @@ mod tests {
         assert!(
             Shape::from_kind("Function", &[])
                 .unwrap_err()
+                .to_string()
                 .contains("Function")
         );
     }
