@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Reference data for `Integration::Fuzzylite` (`fis eval --compat fuzzylite`,
-# tests/fuzzy_compat.rs): fuzzylite 6's own outputs where tests/fll/ does not have them yet.
+# crates/fuzzy/tests/fuzzy_compat.rs): fuzzylite 6's own outputs where tests/fll/ does not have them yet.
 #   tests/fll/features/NAME.fis.compat.fld    fuzzylite 6 on NAME.fis as its .fis importer
 #                                             reads it (resolution 100) over NAME.in.fld
 #   tests/fll/controllers/NAME.fis            the bundled controller exported as .fis

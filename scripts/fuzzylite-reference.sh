@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates the fuzzylite 6 reference data under tests/fll/ used by tests/fuzzy_parity.rs.
+# Regenerates the fuzzylite 6 reference data under tests/fll/ used by crates/fuzzy/tests/fuzzy_parity.rs.
 #
 # For each engine tests/fll/NAME.fll:
 #   NAME.export.fll  our exporter's output (written by `UPDATE_SNAPSHOTS=1 cargo test --test fuzzy_parity`)
@@ -38,7 +38,7 @@ for f in "$DIR"/*.export.fll; do
   echo "$name: $(wc -l < "$DIR/$name.in.fld") rows"
 done
 
-# Feature engines (tests/fll/features/, tests/fuzzy_features.rs): every term, hedge, norm,
+# Feature engines (tests/fll/features/, crates/fuzzy/tests/fuzzy_features.rs): every term, hedge, norm,
 # defuzzifier, Takagi-Sugeno, and MATLAB .fis files read by fuzzylite's own .fis importer.
 #   NAME.in.fld   input grid;   NAME.ref.fld   fuzzylite 6 on NAME.fll (or NAME.fis)
 # The .fis references raise fuzzylite's import resolution (100) to 100000, so that they

@@ -221,7 +221,7 @@ pub fn run(args: &FisArgs) -> anyhow::Result<()> {
 /// `fis surface`: resolves the names, computes the surface and writes it.
 fn surface(args: &SurfaceArgs) -> anyhow::Result<()> {
     use crate::plot::surface_chart::write_surface_png;
-    use crate::surface::{Surface, SurfaceSpec};
+    use fuzzynav_fuzzy::surface::{Surface, SurfaceSpec};
     let engine = load(&args.file, false)?;
     let input = |name: &str| {
         engine.input_index(name).with_context(|| {

@@ -9,7 +9,7 @@ use std::sync::Arc;
 use egui::{Color32, Pos2, Rect, Stroke, Ui, Vec2};
 
 use crate::fuzzy::Engine;
-use crate::surface::{Surface, SurfaceSpec};
+use fuzzynav_fuzzy::surface::{Surface, SurfaceSpec};
 
 /// Samples along each axis in the window (the texture is stretched, linearly filtered).
 const SAMPLES: usize = 48;

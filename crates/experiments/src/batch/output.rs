@@ -1,0 +1,220 @@
+//! What a batch writes: one CSV row and one JSON Lines object per run, and the summary table
+//! per scenario and method. The CSV columns are fixed and documented in `docs/batch.md`; the
+//! JSON objects are the full [`RunSummary`] serialised by serde (one object per line).
+
+use std::collections::BTreeMap;
+use std::io::Write;
+
+use super::summary::RunStats;
+use crate::experiment::RunSummary;
+use fuzzynav_nav::Method;
+
+/// The CSV header, in column order. Units are in the names; empty cells mean "not available"
+/// (e.g. no path efficiency for a run that did not reach the target).
+pub const CSV_COLUMNS: [&str; 19] = [
+    "scenario",
+    "method",
+    "seed",
+    "outcome",
+    "reason",
+    "lt_m",
+    "dc_s",
+    "ro_rad_s",
+    "n_steps",
+    "min_clearance_m",
+    "escapes",
+    "virtual_obstacles",
+    "wall_time_s",
+    "optimal_length_m",
+    "path_efficiency",
+    "path_length_m",
+    "total_turning_rad",
+    "fastest_time_s",
+    "arrival_time_ratio",
+];
+
+fn cell(value: f64) -> String {
+    if value.is_finite() {
+        format!("{value}")
+    } else {
+        String::new()
+    }
+}
+
+fn optional(value: Option<f64>) -> String {
+    value.map(cell).unwrap_or_default()
+}
+
+/// Writes the header and one row per run.
+pub fn write_csv(rows: &[RunSummary], out: impl Write) -> csv::Result<()> {
+    let mut writer = csv::Writer::from_writer(out);
+    writer.write_record(CSV_COLUMNS)?;
+    for r in rows {
+        writer.write_record(csv_record(r))?;
+    }
+    writer.flush()?;
+    Ok(())
+}
+
+/// One run's cells in [`CSV_COLUMNS`] order, shared by `batch` and `suite` (which adds its
+/// `family` column in front).
+pub fn csv_record(r: &RunSummary) -> [String; 19] {
+    [
+        r.scenario.clone(),
+        r.method.name().to_string(),
+        r.seed.to_string(),
+        r.outcome.to_string(),
+        r.reason.clone().unwrap_or_default(),
+        cell(r.course_length_m),
+        cell(r.course_duration_s),
+        cell(r.rate_of_oscillations_rad_s),
+        r.steps.to_string(),
+        cell(r.min_clearance_m),
+        r.escapes.to_string(),
+        r.virtual_obstacles.to_string(),
+        cell(r.wall_time_s),
+        optional(r.optimal_length_m),
+        optional(r.path_efficiency),
+        cell(r.path_length_m),
+        cell(r.total_turning_rad),
+        optional(r.fastest_time_s),
+        optional(r.arrival_time_ratio),
+    ]
+}
+
+/// Writes one JSON object per line (JSON Lines), each a whole [`RunSummary`].
+pub fn write_json_lines(rows: &[RunSummary], mut out: impl Write) -> std::io::Result<()> {
+    for r in rows {
+        serde_json::to_writer(&mut out, r)?;
+        out.write_all(b"\n")?;
+    }
+    out.flush()
+}
+
+/// The summary of one scenario with one method.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SummaryRow {
+    /// The scenario's label.
+    pub scenario: String,
+    /// The method of these runs.
+    pub method: Method,
+    /// Counts and statistics of the runs (the table prints the medians).
+    pub stats: RunStats,
+}
+
+/// Groups the rows by scenario (in first-seen order) and method (in [`Method::EVERY`] order).
+pub fn summarize(rows: &[RunSummary]) -> Vec<SummaryRow> {
+    let mut order: Vec<&str> = Vec::new();
+    let mut groups: BTreeMap<(usize, usize), Vec<&RunSummary>> = BTreeMap::new();
+    for r in rows {
+        let scenario = match order.iter().position(|s| *s == r.scenario) {
+            Some(i) => i,
+            None => {
+                order.push(&r.scenario);
+                order.len() - 1
+            }
+        };
+        let method = Method::EVERY
+            .iter()
+            .position(|m| *m == r.method)
+            .unwrap_or(Method::EVERY.len());
+        groups.entry((scenario, method)).or_default().push(r);
+    }
+    groups
+        .into_iter()
+        .map(|((scenario, _), runs)| SummaryRow {
+            scenario: order[scenario].to_string(),
+            method: runs[0].method,
+            stats: RunStats::of(runs),
+        })
+        .collect()
+}
+
+/// The summary as an aligned text table.
+pub fn summary_table(summary: &[SummaryRow]) -> String {
+    let fmt = optional_cell;
+    let header = [
+        "scenario",
+        "method",
+        "runs",
+        "reached",
+        "success",
+        "collided",
+        "timed out",
+        "med Lt (m)",
+        "med Dc (s)",
+        "med Ro (rad/s)",
+        "med Lopt/Lt",
+        "med T/T*",
+    ];
+    let body: Vec<[String; 12]> = summary
+        .iter()
+        .map(|row| {
+            let s = &row.stats;
+            [
+                row.scenario.clone(),
+                row.method.name().to_string(),
+                s.runs.to_string(),
+                s.reached.to_string(),
+                format!("{:.1} %", 100.0 * s.success_rate()),
+                s.collided.to_string(),
+                s.timed_out.to_string(),
+                fmt(s.lt_m.median, 2),
+                fmt(s.dc_s.median, 2),
+                fmt(s.ro_rad_s.median, 3),
+                fmt(s.efficiency.median, 3),
+                fmt(s.arrival_ratio.median, 2),
+            ]
+        })
+        .collect();
+    aligned_table(&header, &body, &[])
+}
+
+/// Text columns padded to their widest cell: the first two (names) left-aligned, the numbers
+/// right-aligned, two spaces apart, a dashed rule under the header and before each row index in
+/// `rules_before`. What the batch and suite summaries print, so they line up the same way.
+pub fn aligned_table<const N: usize>(
+    header: &[&str; N],
+    body: &[[String; N]],
+    rules_before: &[usize],
+) -> String {
+    let mut widths = header.map(|h| h.chars().count());
+    for row in body {
+        for (w, cell) in widths.iter_mut().zip(row) {
+            *w = (*w).max(cell.chars().count());
+        }
+    }
+    let line = |cells: &[String]| {
+        let mut text = String::new();
+        for (i, (cell, width)) in cells.iter().zip(widths).enumerate() {
+            let pad = " ".repeat(width - cell.chars().count());
+            if i < 2 {
+                text.push_str(cell);
+                text.push_str(&pad);
+            } else {
+                text.push_str(&pad);
+                text.push_str(cell);
+            }
+            text.push_str("  ");
+        }
+        text.trim_end().to_string() + "\n"
+    };
+    let rule = "-".repeat(widths.iter().sum::<usize>() + 2 * (N.max(1) - 1)) + "\n";
+    let mut table = line(&header.map(String::from));
+    table.push_str(&rule);
+    for (i, row) in body.iter().enumerate() {
+        if rules_before.contains(&i) {
+            table.push_str(&rule);
+        }
+        table.push_str(&line(row));
+    }
+    table
+}
+
+/// A missing statistic prints as "-", a present one with `decimals` places.
+pub fn optional_cell(value: Option<f64>, decimals: usize) -> String {
+    match value {
+        Some(v) => format!("{v:.decimals$}"),
+        None => "-".to_string(),
+    }
+}

@@ -1,0 +1,217 @@
+//! Near echoes the ring has lost sight of. Adjacent cones leave a strip about 0.1 m wide
+//! between their parallel edges that no sonar sees, and the rear half of the body sees nothing
+//! at all. A pole of a few centimetres that one cone read a moment ago can slip into such a
+//! strip as the robot turns, and the evidence grid, whose 0.2 m cells spread each echo over its
+//! arc, holds too little of it to keep the body off. This keeps the arc samples of the recent
+//! near echoes in the world frame until a cone shows the place free (it reads past them), the
+//! robot has moved away, or they are old; the emergency layer treats them as possibly there.
+
+use glam::DVec2;
+
+use crate::ring::{ARC_FRACTIONS, RingFrame};
+use fuzzynav_sim::{Pose, SonarReadings};
+
+/// Echoes read nearer than this (m, from the cone's apex) are kept.
+const KEEP_RANGE: f64 = 0.45;
+/// Points farther than this from the robot's centre (m) are dropped: the emergency layer looks
+/// half a second ahead, well within it.
+const KEEP_RADIUS: f64 = 0.9;
+/// Points older than this (s) are dropped, so the samples of an arc that were not the echo do
+/// not stand in the way for ever.
+const MAX_AGE: f64 = 15.0;
+/// A cone shows a point free when it reads at least this much farther (m): sonar noise of a
+/// few centimetres, and the arc's own samples, must not clear an echo.
+const FREE_SLACK: f64 = 0.06;
+/// An echo is kept when a neighbouring cone reads at least this much farther (m).
+const STAND_OUT: f64 = 0.3;
+/// New samples are taken when the robot has moved or turned this much since the last ones.
+const MOVE: f64 = 0.03;
+const TURN: f64 = 0.05;
+/// A new sample this close to a kept one (m) is not added.
+const DUPLICATE: f64 = 0.03;
+/// At most this many points are kept (the oldest go first).
+const CAPACITY: usize = 48;
+
+/// The recent near echoes (see the module documentation).
+#[derive(Debug, Clone, Default)]
+pub struct RecentEchoes {
+    /// World position and the time it was read.
+    points: Vec<(DVec2, f64)>,
+    /// The kept points that no cone held at the last update: the only ones the emergency
+    /// layer needs, since a point a cone holds is at or beyond that cone's arc, which the layer
+    /// checks anyway.
+    unseen: Vec<DVec2>,
+    /// `unseen` in the robot frame of the current step (see [`RecentEchoes::in_robot_frame`]).
+    local: Vec<DVec2>,
+    sampled_at: Option<Pose>,
+}
+
+impl RecentEchoes {
+    /// Folds in this step's readings: drops what the ring now shows free, what is far or old,
+    /// and adds the arcs of the near echoes that stand out from a neighbouring cone's reading,
+    /// once the robot has moved or turned a little.
+    pub fn update(&mut self, pose: Pose, time: f64, readings: &SonarReadings, frame: &RingFrame) {
+        let due = self.sampled_at.is_none_or(|last| {
+            last.position.distance(pose.position) >= MOVE
+                || fuzzynav_sim::robot::wrap_angle(last.heading - pose.heading).abs() >= TURN
+        });
+        if !due {
+            return;
+        }
+        self.sampled_at = Some(pose);
+        let rotation = pose.direction();
+        let cos_half = frame.half_aperture.cos();
+        let axis = ARC_FRACTIONS.len() / 2;
+        // One pass: drop what is old, far or shown free; note what no cone holds.
+        self.unseen.clear();
+        let unseen = &mut self.unseen;
+        self.points.retain(|&(point, read_at)| {
+            let local = unrotate(rotation, point - pose.position);
+            if time - read_at > MAX_AGE || local.length_squared() > KEEP_RADIUS * KEEP_RADIUS {
+                return false;
+            }
+            let mut held = false;
+            for i in 0..readings.ranges.len() {
+                let offset = local - frame.apex[i];
+                let along = offset.dot(frame.arc[i][axis]);
+                if along <= 0.0 {
+                    continue;
+                }
+                let distance = offset.length();
+                if along >= distance * cos_half {
+                    // Shown free by a cone that holds it and reads past it.
+                    if readings.ranges[i] >= distance + FREE_SLACK {
+                        return false;
+                    }
+                    held = true;
+                }
+            }
+            if !held {
+                unseen.push(point);
+            }
+            true
+        });
+        let ranges = &readings.ranges;
+        for (i, &range) in ranges.iter().enumerate() {
+            // Only an echo that stands out from a neighbour's reading: a small obstacle, an
+            // end or a corner, what can slip into a strip. A wall read alike by neighbouring
+            // cones is in memory, and its samples slowed the robot in narrow pockets.
+            let stands_out = (i > 0 && ranges[i - 1] >= range + STAND_OUT)
+                || (i + 1 < ranges.len() && ranges[i + 1] >= range + STAND_OUT);
+            if !(range < KEEP_RANGE && stands_out) {
+                continue;
+            }
+            for direction in frame.arc[i] {
+                let point = pose.position + rotation.rotate(frame.apex[i] + range * direction);
+                if self
+                    .points
+                    .iter()
+                    .all(|(kept, _)| kept.distance_squared(point) > DUPLICATE * DUPLICATE)
+                {
+                    self.points.push((point, time));
+                }
+            }
+        }
+        if self.points.len() > CAPACITY {
+            let excess = self.points.len() - CAPACITY;
+            self.points.drain(..excess);
+        }
+    }
+
+    /// The kept points no cone held at the last update, in the robot frame at `pose` (x
+    /// ahead, y left).
+    pub fn in_robot_frame(&mut self, pose: Pose) -> &[DVec2] {
+        let rotation = pose.direction();
+        self.local.clear();
+        self.local.extend(
+            self.unseen
+                .iter()
+                .map(|point| unrotate(rotation, *point - pose.position)),
+        );
+        &self.local
+    }
+}
+
+/// `v` turned back by the unit vector `rotation` (world frame into the robot's).
+fn unrotate(rotation: DVec2, v: DVec2) -> DVec2 {
+    DVec2::new(rotation.x, -rotation.y).rotate(v)
+}
+
+/// Room for every kept point.
+pub const MAX_RECENT: usize = CAPACITY;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use fuzzynav_sim::{SonarParams, SonarRing};
+
+    fn frame() -> RingFrame {
+        RingFrame::new(&SonarRing::with_body_radius(SonarParams::default(), 0.2))
+    }
+
+    #[test]
+    fn a_near_echo_is_kept_after_the_ring_loses_it_and_dropped_once_a_cone_reads_past_it() {
+        let frame = frame();
+        let mut echoes = RecentEchoes::default();
+        let far = [3.0; 7];
+        let mut near = far;
+        near[3] = 0.3; // the front cone reads something 0.3 m ahead of its apex
+        let pose = Pose::new(DVec2::ZERO, 0.0);
+        echoes.update(pose, 0.0, &SonarReadings::new(near), &frame);
+        assert_eq!(echoes.points.len(), ARC_FRACTIONS.len());
+        // The robot turned a little and no cone sees it any more: the echo may be in a strip.
+        let turned = Pose::new(DVec2::ZERO, 0.25);
+        echoes.update(turned, 0.1, &SonarReadings::new([3.0; 7]), &frame);
+        let kept = echoes.points.len();
+        assert!(kept > 0, "samples outside every cone now stay");
+        // A cone that holds the samples and reads far past them shows them free.
+        echoes.update(pose, 0.2, &SonarReadings::new(far), &frame);
+        assert!(
+            echoes.points.len() < kept,
+            "{} of {kept}",
+            echoes.points.len()
+        );
+        for p in echoes.in_robot_frame(pose) {
+            // What stays is outside the front cone's wedge (its edges at ±15°).
+            let offset = *p - frame.apex[3];
+            assert!(offset.dot(frame.arc[3][2]) < offset.length() * frame.half_aperture.cos());
+        }
+    }
+
+    #[test]
+    fn old_and_distant_points_go() {
+        let frame = frame();
+        let mut echoes = RecentEchoes::default();
+        let mut near = [3.0; 7];
+        near[0] = 0.2;
+        echoes.update(
+            Pose::new(DVec2::ZERO, 0.0),
+            0.0,
+            &SonarReadings::new(near),
+            &frame,
+        );
+        assert!(!echoes.points.is_empty());
+        // Driven 2 m away.
+        echoes.update(
+            Pose::new(DVec2::new(2.0, 0.0), 0.0),
+            1.0,
+            &SonarReadings::new([3.0; 7]),
+            &frame,
+        );
+        assert!(echoes.points.is_empty());
+        echoes.update(
+            Pose::new(DVec2::ZERO, 0.0),
+            2.0,
+            &SonarReadings::new(near),
+            &frame,
+        );
+        assert!(!echoes.points.is_empty());
+        echoes.update(
+            Pose::new(DVec2::new(0.0, 0.05), 0.0),
+            2.0 + MAX_AGE + 0.1,
+            &SonarReadings::new([0.01; 7]),
+            &frame,
+        );
+        assert!(echoes.points.iter().all(|(_, at)| *at > 2.0 + MAX_AGE));
+    }
+}
