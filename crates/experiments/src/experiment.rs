@@ -130,7 +130,7 @@ pub struct RunSummary {
     pub path_efficiency: Option<f64>,
     /// v_max = R·ω_max of the run's robot (m/s): what the fastest possible arrival is measured
     /// against.
-    pub max_speed_m_s: f64,
+    pub(crate) max_speed_m_s: f64,
     /// The fastest possible arrival, L_optimal / v_max (s): the shortest path driven at full
     /// speed all the way; filled with `optimal_length_m`.
     pub fastest_time_s: Option<f64>,
@@ -244,7 +244,7 @@ pub fn run_scenario(
 
 /// How often (in steps) [`run_scenario_observed`] reports: 10 simulated seconds at τ = 0.01 s,
 /// a few times per wall-clock second.
-pub const PROGRESS_EVERY_STEPS: u64 = 1000;
+pub(crate) const PROGRESS_EVERY_STEPS: u64 = 1000;
 
 /// [`run_scenario`], calling `progress` with the simulation every [`PROGRESS_EVERY_STEPS`]
 /// steps, so that a long run can show how far it got. Steps exactly as `run_scenario` does:

@@ -29,7 +29,7 @@ use fuzzynav_sim::{Arena, Obstacle, ObstacleShape, World};
 
 /// Default largest angle (rad) of one piece of an inflated corner: 10°, so a right-angled
 /// corner gets 9 nodes and the outline is at most 0.38 % of `r` outside the exact arc.
-pub const DEFAULT_ARC_STEP_RAD: f64 = std::f64::consts::PI / 18.0;
+pub(crate) const DEFAULT_ARC_STEP_RAD: f64 = std::f64::consts::PI / 18.0;
 
 /// Numerical slack (m) of the clearance tests; tangent edges touch the inflated arcs exactly.
 const TOLERANCE: f64 = 1e-7;
@@ -121,7 +121,7 @@ pub fn optimal_length(scenario: &Scenario) -> Option<f64> {
 /// polygon of the shape grown by `radius`, counter-clockwise, with arc pieces of at most
 /// `arc_step` rad at convex corners (concave corners contribute no vertex). For drawing and
 /// tests.
-pub fn inflated_outline(shape: &ObstacleShape, radius: f64, arc_step: f64) -> Vec<DVec2> {
+pub(crate) fn inflated_outline(shape: &ObstacleShape, radius: f64, arc_step: f64) -> Vec<DVec2> {
     outline_nodes(shape, radius, arc_step.max(MIN_ARC_STEP_RAD))
         .into_iter()
         .map(|node| node.position)

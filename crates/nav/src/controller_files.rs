@@ -34,7 +34,7 @@ impl ControllerFormat {
 
     /// The file name's format, else the content's: a `.fis` file opens with a `[System]`
     /// section, an FLL file with `Engine:`.
-    pub fn detect(path: &Path, text: &str) -> ControllerFormat {
+    pub(crate) fn detect(path: &Path, text: &str) -> ControllerFormat {
         ControllerFormat::of_path(path).unwrap_or_else(|| {
             let first = text
                 .lines()
@@ -251,7 +251,7 @@ impl ControllerKind {
 
 /// Parses FLL or `.fis` text (by the file name, else by content); syntax errors name `path`
 /// and the line.
-pub fn parse_engine(path: &Path, text: &str) -> Result<Engine, ControllerFileError> {
+pub(crate) fn parse_engine(path: &Path, text: &str) -> Result<Engine, ControllerFileError> {
     let syntax = |line, message| ControllerFileError::Syntax {
         path: path.to_path_buf(),
         line,
@@ -293,7 +293,7 @@ pub fn load_controller(kind: ControllerKind, path: &Path) -> Result<Engine, Cont
 
 /// `Err((line, problem))` when `engine` lacks a variable of `kind`'s contract or has inputs
 /// the navigators would not feed. `text` is the file, searched for declaration lines.
-pub fn check_contract(
+pub(crate) fn check_contract(
     kind: ControllerKind,
     engine: &Engine,
     text: &str,

@@ -10,7 +10,7 @@ pub const BEHAVIOUR_FLL: &str = include_str!("../../../assets/controllers/behavi
 /// The default motion controller (paper-spec §4): B_v, d_it, φ_it, d_F → ω_l, ω_r, centroid.
 pub const MOTION_FLL: &str = include_str!("../../../assets/controllers/motion.fll");
 /// The baseline's virtual-target generator (paper-spec §6): d_L, d_F, d_R, φ_t → β, ρ.
-pub const VIRTUAL_TARGETS_FLL: &str = include_str!("../../../assets/controllers/virtual_targets.fll");
+pub(crate) const VIRTUAL_TARGETS_FLL: &str = include_str!("../../../assets/controllers/virtual_targets.fll");
 
 /// Names one of the controllers, for the CLI (`fis export --controller`) and the tuning panel.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -106,7 +106,7 @@ pub enum BindError {
 /// An engine bound to the variable names a navigator feeds and reads, with its scratch, so a
 /// step evaluates it with no lookups and no allocation.
 #[derive(Debug, Clone)]
-pub struct BoundController {
+pub(crate) struct BoundController {
     engine: Arc<Engine>,
     scratch: fuzzynav_fuzzy::Scratch,
     /// engine input index of the navigator's i-th input.
@@ -182,7 +182,7 @@ impl BoundController {
     }
 
     /// The inputs of the last evaluation, in the engine's order (for the explanation panel).
-    pub fn last_engine_inputs(&self) -> &[f64] {
+    pub(crate) fn last_engine_inputs(&self) -> &[f64] {
         &self.engine_inputs
     }
 }

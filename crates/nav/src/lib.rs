@@ -110,7 +110,7 @@ impl MethodNavigator {
     }
 
     /// The navigator boxed for the simulation, without a wrapper around it.
-    pub fn into_boxed(self) -> Box<dyn Navigator> {
+    pub(crate) fn into_boxed(self) -> Box<dyn Navigator> {
         match self {
             MethodNavigator::Proposed(nav) => nav,
             MethodNavigator::Baseline(nav) => nav,

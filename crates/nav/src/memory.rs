@@ -26,36 +26,36 @@ pub struct MemoryParams {
     /// The window reaches this far beyond the start–target box on every side.
     pub margin: f64,
     /// Evidence one echo spreads over its arc's cells (each cell gets at most `hit_weight`).
-    pub hit_weight: f32,
+    pub(crate) hit_weight: f32,
     /// Evidence one free sighting removes from a cell.
-    pub free_weight: f32,
+    pub(crate) free_weight: f32,
     /// A cell with at least this much evidence is occupied.
-    pub occupied_threshold: f32,
+    pub(crate) occupied_threshold: f32,
     /// Evidence is clamped to [-evidence_floor, evidence_cap].
-    pub evidence_cap: f32,
-    pub evidence_floor: f32,
+    pub(crate) evidence_cap: f32,
+    pub(crate) evidence_floor: f32,
     /// Readings at or beyond `max_range − this` are "nothing in range" (noise included).
-    pub max_range_slack: f64,
+    pub(crate) max_range_slack: f64,
     /// Echo evidence is placed this far beyond the reading (inside the obstacle).
-    pub echo_depth: f64,
+    pub(crate) echo_depth: f64,
     /// The free part of a cone ends this short of the reading, so the echo's own cells are not
     /// cleared by the noise of the next reading.
-    pub free_clearance: f64,
+    pub(crate) free_clearance: f64,
     /// A new scan is folded in when the robot has moved or turned this much since the last.
-    pub update_distance: f64,
-    pub update_turn: f64,
+    pub(crate) update_distance: f64,
+    pub(crate) update_turn: f64,
     /// ... or at the latest after this long (s), so a robot turning slowly in place still sees.
-    pub update_period: f64,
+    pub(crate) update_period: f64,
     /// Cells whose centre lies within this of an occupied cell's centre cannot hold the body.
-    pub hard_radius: f64,
+    pub(crate) hard_radius: f64,
     /// Cells within this of an occupied cell carry a cost that falls off with distance, so
     /// routes keep off walls and through the middle of gaps.
-    pub soft_radius: f64,
+    pub(crate) soft_radius: f64,
     /// A remembered obstacle is *placed* only where echoes from different directions agree
     /// (bins of this many around the circle, by the bearing from the sonar to the cell).
     /// Routes never cross a placed cell; an occupied cell that is not placed only costs
     /// `PlannerParams::unplaced_cost` to cross. See [`OccupancyMemory::is_placed`].
-    pub view_bins: u32,
+    pub(crate) view_bins: u32,
 }
 
 impl Default for MemoryParams {
@@ -86,7 +86,7 @@ pub type Cell = (i32, i32);
 
 /// What one cell holds, saved to be put back (see [`OccupancyMemory::evidence_at`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Evidence {
+pub(crate) struct Evidence {
     all: f32,
     placed: f32,
 }
@@ -96,7 +96,7 @@ pub(crate) struct Layers<'a> {
     pub occupied: &'a [bool],
     pub placed: &'a [bool],
     pub hard: &'a [u16],
-    pub soft: &'a [u16],
+    pub(crate) soft: &'a [u16],
     pub evidence: &'a [f32],
 }
 
@@ -198,7 +198,7 @@ impl OccupancyMemory {
     }
 
     /// How many cells are occupied now.
-    pub fn occupied_count(&self) -> usize {
+    pub(crate) fn occupied_count(&self) -> usize {
         self.occupied_count
     }
 
@@ -209,7 +209,7 @@ impl OccupancyMemory {
     }
 
     /// The centre of a cell in the world frame.
-    pub fn center_of(&self, cell: Cell) -> DVec2 {
+    pub(crate) fn center_of(&self, cell: Cell) -> DVec2 {
         self.origin + (DVec2::new(f64::from(cell.0), f64::from(cell.1)) + 0.5) * self.params.cell
     }
 
@@ -236,7 +236,7 @@ impl OccupancyMemory {
     /// turned back. Such cells stay occupied (the emergency layer and the way-open checks
     /// keep off them, and a speck seen head-on keeps its wide berth), but a route may cross
     /// them at a price, and the cones then see what is there.
-    pub fn is_placed(&self, cell: Cell) -> bool {
+    pub(crate) fn is_placed(&self, cell: Cell) -> bool {
         self.index(cell).is_some_and(|i| self.placed[i])
     }
 
@@ -245,7 +245,7 @@ impl OccupancyMemory {
     /// wall, which the body could not pass even if the cell were free. Without the second
     /// rule, routes crossed real walls at a cell an echo happened to reach from one direction
     /// only.
-    pub fn is_impassable(&self, cell: Cell) -> bool {
+    pub(crate) fn is_impassable(&self, cell: Cell) -> bool {
         let Some(i) = self.index(cell) else {
             return false;
         };
@@ -262,25 +262,25 @@ impl OccupancyMemory {
     }
 
     /// Whether the body's centre cannot be in this cell (an obstacle within the hard radius).
-    pub fn is_blocked(&self, cell: Cell) -> bool {
+    pub(crate) fn is_blocked(&self, cell: Cell) -> bool {
         self.index(cell)
             .is_some_and(|i| self.occupied[i] || self.hard[i] > 0)
     }
 
     /// Whether some cone has looked through the cell more often than echoes put something
     /// there: an echo cannot have come from it.
-    pub fn is_seen_free(&self, point: DVec2) -> bool {
+    pub(crate) fn is_seen_free(&self, point: DVec2) -> bool {
         self.index(self.cell_of(point))
             .is_some_and(|i| self.evidence[i] < 0.0)
     }
 
     /// Whether no reading has ever told anything about the cell.
-    pub fn is_unknown(&self, cell: Cell) -> bool {
+    pub(crate) fn is_unknown(&self, cell: Cell) -> bool {
         self.index(cell).is_none_or(|i| self.evidence[i] == 0.0)
     }
 
     /// The proximity cost of a cell (0 far from every remembered obstacle).
-    pub fn proximity(&self, cell: Cell) -> u16 {
+    pub(crate) fn proximity(&self, cell: Cell) -> u16 {
         self.index(cell).map_or(0, |i| self.soft[i])
     }
 
@@ -297,7 +297,7 @@ impl OccupancyMemory {
     }
 
     /// Cells occupied now, for display and tests.
-    pub fn occupied_cells(&self) -> impl Iterator<Item = Cell> + '_ {
+    pub(crate) fn occupied_cells(&self) -> impl Iterator<Item = Cell> + '_ {
         (0..self.height)
             .flat_map(move |y| (0..self.width).map(move |x| (x, y)))
             .filter(|&c| self.is_occupied(c))
@@ -305,7 +305,7 @@ impl OccupancyMemory {
 
     /// Folds a scan in when the robot has moved or turned enough since the last one (or the
     /// update period has passed). Returns whether it did.
-    pub fn observe(
+    pub(crate) fn observe(
         &mut self,
         pose: Pose,
         time: f64,
@@ -467,7 +467,7 @@ impl OccupancyMemory {
     }
 
     /// The evidence of the cell holding `point`, if it is in the grid (to restore it later).
-    pub fn evidence_at(&self, point: DVec2) -> Option<Evidence> {
+    pub(crate) fn evidence_at(&self, point: DVec2) -> Option<Evidence> {
         self.index(self.cell_of(point)).map(|i| Evidence {
             all: self.evidence[i],
             placed: self.placed_evidence[i],
@@ -475,7 +475,7 @@ impl OccupancyMemory {
     }
 
     /// Sets the evidence of the cell holding `point` (undoing a [`Self::mark_occupied`]).
-    pub fn restore_evidence(&mut self, point: DVec2, value: Evidence) {
+    pub(crate) fn restore_evidence(&mut self, point: DVec2, value: Evidence) {
         let cell = self.cell_of(point);
         if let Some(i) = self.index(cell) {
             self.set_placed(i, value.placed);
@@ -484,7 +484,7 @@ impl OccupancyMemory {
     }
 
     /// Marks a cell occupied outright (a virtual obstacle, which the robot built itself).
-    pub fn mark_occupied(&mut self, point: DVec2) {
+    pub(crate) fn mark_occupied(&mut self, point: DVec2) {
         let cell = self.cell_of(point);
         if let Some(i) = self.index(cell) {
             self.set_placed(i, self.params.evidence_cap);
@@ -542,7 +542,7 @@ impl OccupancyMemory {
 
     /// Whether the straight segment between two points crosses no occupied cell: what the
     /// robot could see along, which is looser than what its body could drive.
-    pub fn sight_clear(&self, from: DVec2, to: DVec2) -> bool {
+    pub(crate) fn sight_clear(&self, from: DVec2, to: DVec2) -> bool {
         let length = from.distance(to);
         let step = 0.5 * self.params.cell;
         let samples = (length / step).ceil().max(1.0) as usize;
@@ -552,7 +552,7 @@ impl OccupancyMemory {
 
     /// Whether the straight segment between two points keeps well off every remembered
     /// obstacle: no blocked cell and no cell with a proximity above `max_proximity`.
-    pub fn segment_open(&self, from: DVec2, to: DVec2, max_proximity: u16) -> bool {
+    pub(crate) fn segment_open(&self, from: DVec2, to: DVec2, max_proximity: u16) -> bool {
         self.segment_clear(from, to) && {
             let length = from.distance(to);
             let step = 0.5 * self.params.cell;
@@ -567,13 +567,13 @@ impl OccupancyMemory {
 
     /// Whether the straight segment between two points crosses no blocked cell (the body could
     /// drive it, as far as the robot knows). Cells outside the grid count as free.
-    pub fn segment_clear(&self, from: DVec2, to: DVec2) -> bool {
+    pub(crate) fn segment_clear(&self, from: DVec2, to: DVec2) -> bool {
         self.first_blocked_on(from, to).is_none()
     }
 
     /// The first blocked cell on a segment, walking from `from`; cells the segment starts in
     /// are skipped while they are blocked, so a robot hugging a wall can still look ahead.
-    pub fn first_blocked_on(&self, from: DVec2, to: DVec2) -> Option<Cell> {
+    pub(crate) fn first_blocked_on(&self, from: DVec2, to: DVec2) -> Option<Cell> {
         let length = from.distance(to);
         let step = 0.5 * self.params.cell;
         let samples = (length / step).ceil() as usize;

@@ -32,13 +32,13 @@ pub struct Perception {
     /// φ_t = α − θ, the target's bearing relative to the heading, wrapped to (−π, π] (rad).
     pub phi_target: f64,
     /// d_T, distance from P to the target (m).
-    pub d_target: f64,
+    pub(crate) d_target: f64,
 }
 
 impl Perception {
     /// The same perception with `senses` replaced (e.g. held by a hysteresis band) and the
     /// counts n_L, n_F, n_R recomputed from them.
-    pub fn with_senses(mut self, senses: [bool; SONAR_COUNT]) -> Self {
+    pub(crate) fn with_senses(mut self, senses: [bool; SONAR_COUNT]) -> Self {
         let count = |first: usize, last: usize| senses[first..=last].iter().filter(|s| **s).count();
         self.senses = senses;
         self.n_left = count(0, 2);
@@ -70,12 +70,12 @@ impl Perception {
 
 /// The cap of paper-spec §2: a sensor senses an obstacle when its reading is at most
 /// min(d_th, d_it), so obstacles beyond the current target do not count.
-pub fn sensing_threshold(detection_threshold: f64, distance_to_target: f64) -> f64 {
+pub(crate) fn sensing_threshold(detection_threshold: f64, distance_to_target: f64) -> f64 {
     detection_threshold.min(distance_to_target)
 }
 
 /// Perception relative to `current_target`, with the d_it cap on the sensing threshold.
-pub fn perceive(
+pub(crate) fn perceive(
     readings: &SonarReadings,
     pose: Pose,
     current_target: DVec2,
@@ -95,7 +95,7 @@ pub fn perceive(
 /// Without it a reading hovering at d_th toggles the counts every step, and the behaviour
 /// controller alternates between target reaching (spin toward the target) and wall following
 /// (drive straight) at 100 Hz, which crawls and inflates Ro (a proposal beyond paper-spec §2).
-pub fn perceive_with_hysteresis(
+pub(crate) fn perceive_with_hysteresis(
     readings: &SonarReadings,
     pose: Pose,
     current_target: DVec2,
@@ -114,9 +114,9 @@ pub fn perceive_with_hysteresis(
 
 /// How far along the way to the current target the corridor must be clear (m); nearer
 /// targets need only be clear up to them.
-pub const OPEN_WAY_LENGTH: f64 = 0.8;
+pub(crate) const OPEN_WAY_LENGTH: f64 = 0.8;
 /// Clearance the corridor keeps beyond the body radius (m).
-pub const OPEN_WAY_MARGIN: f64 = 0.05;
+pub(crate) const OPEN_WAY_MARGIN: f64 = 0.05;
 
 /// Whether the way to the current target is open for the body: the target's bearing lies in
 /// the sonars' field, and the disc translated toward it by min(d_it, 0.8 m) keeps its radius
@@ -124,7 +124,7 @@ pub const OPEN_WAY_MARGIN: f64 = 0.05;
 /// with the target beside it then *leaves* the wall, as Bug2 and TangentBug leave a boundary;
 /// without this the paper's wall following drives straight past a doorway, because the wall
 /// keeps n_R (or n_L) above zero until the doorway is behind (a proposal beyond paper-spec §3).
-pub fn way_open_toward_target(
+pub(crate) fn way_open_toward_target(
     perception: &Perception,
     sonar: &fuzzynav_sim::SonarRing,
     body_radius: f64,
@@ -137,7 +137,7 @@ pub fn way_open_toward_target(
 /// 30° arc an echo came from, so the arc test alone calls a doorway closed whenever a door post
 /// sits at the edge of a neighbouring cone; memory, built from many poses, knows where the
 /// post is. The cone facing the target must still read past the corridor.
-pub fn way_open_with_memory(
+pub(crate) fn way_open_with_memory(
     perception: &Perception,
     sonar: &fuzzynav_sim::SonarRing,
     body_radius: f64,

@@ -17,22 +17,22 @@ pub struct PlannerParams {
     /// Extra cost per metre for each unit of proximity (see `MemoryParams::soft_radius`): at
     /// 0.03, a cell next to a wall (proximity ≈ 20–30) costs about twice a free one, so routes
     /// run through the middle of gaps without detours around every pole.
-    pub proximity_cost: f64,
+    pub(crate) proximity_cost: f64,
     /// Extra cost (m) of entering a cell within the hard radius of an obstacle but not on it:
     /// allowed, so that a robot already there can leave and a passage the grid rounds shut is
     /// still tried, but only when nothing else is open.
-    pub hard_cost: f64,
+    pub(crate) hard_cost: f64,
     /// At most this many cells are expanded per search.
-    pub max_expansions: usize,
+    pub(crate) max_expansions: usize,
     /// Cost factor of a cell no reading has covered yet. Above 1, a route prefers the way
     /// the robot has seen open to an equally short guess through unseen space, so it probes
     /// fewer pockets on the way along a comb or a wall of dead ends; the heuristic stays
     /// admissible because seen cells still cost 1.
-    pub unknown_cost: f64,
+    pub(crate) unknown_cost: f64,
     /// Extra cost (m) of entering an occupied cell whose obstacle is not placed (see
     /// `OccupancyMemory::is_placed`): such a cell may be an arc's guess, so a route may cross
     /// it where the way round is longer by more than this and the hard cost together.
-    pub unplaced_cost: f64,
+    pub(crate) unplaced_cost: f64,
 }
 
 impl Default for PlannerParams {
@@ -51,7 +51,7 @@ impl PlannerParams {
     /// What a metre through `cell` costs: 1, or `unknown_cost` for a cell no reading has
     /// covered, plus the proximity term. The search and the re-pricing of a route being
     /// followed (`guidance`) both use it, so the two compare like with like.
-    pub fn cost_per_metre(&self, memory: &OccupancyMemory, cell: Cell) -> f64 {
+    pub(crate) fn cost_per_metre(&self, memory: &OccupancyMemory, cell: Cell) -> f64 {
         let unknown = if memory.is_unknown(cell) {
             self.unknown_cost
         } else {
@@ -63,7 +63,7 @@ impl PlannerParams {
 
 /// A route from the robot to the target, as world points (cell centres), start first.
 #[derive(Debug, Clone, PartialEq, Default)]
-pub struct Route {
+pub(crate) struct Route {
     pub points: Vec<DVec2>,
     /// The grid revision it was planned on.
     pub revision: u64,
@@ -71,12 +71,12 @@ pub struct Route {
     pub cost: f64,
     /// Per point: whether it lay in an occupied cell when the route was planned (a cell
     /// whose obstacle is not placed, which the route crosses on purpose).
-    pub crossed: Vec<bool>,
+    pub(crate) crossed: Vec<bool>,
 }
 
 /// A* search state, kept between searches so nothing is allocated per plan.
 #[derive(Debug, Clone, Default)]
-pub struct Planner {
+pub(crate) struct Planner {
     params: PlannerParams,
     /// One record per cell: a search touches a cell's cost, parent and stamps together, and
     /// over a 40 × 40 m window four separate arrays missed the cache four times.
@@ -140,7 +140,7 @@ impl Planner {
     /// the cheapest open cell lies beyond the bound, so does every route still to be found.
     /// Any route cheaper than the bound is found exactly as `plan` finds it. The check allows
     /// two micrometres for the rounding of the keys.
-    pub fn plan_below(
+    pub(crate) fn plan_below(
         &mut self,
         memory: &OccupancyMemory,
         from: DVec2,

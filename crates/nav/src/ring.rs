@@ -8,13 +8,13 @@ use glam::DVec2;
 use fuzzynav_sim::{Pose, SONAR_COUNT, SonarRing};
 
 /// Angular samples of each cone's arc, as fractions of the half aperture.
-pub const ARC_FRACTIONS: [f64; 5] = [-1.0, -0.5, 0.0, 0.5, 1.0];
+pub(crate) const ARC_FRACTIONS: [f64; 5] = [-1.0, -0.5, 0.0, 0.5, 1.0];
 /// Rays per cone when carving free space.
-pub const RAYS_PER_CONE: usize = 5;
+pub(crate) const RAYS_PER_CONE: usize = 5;
 
 /// Unit vectors and apexes of the ring, robot frame (x ahead, y left).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RingFrame {
+pub(crate) struct RingFrame {
     /// Each cone's apex (on the body's edge).
     pub apex: [DVec2; SONAR_COUNT],
     /// Each cone's right edge (mounting angle minus the half aperture).

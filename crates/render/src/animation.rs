@@ -65,7 +65,7 @@ pub struct AnimationOptions {
 }
 
 /// The most frames one animation may have; past it, ask for a larger `every`.
-pub const MAX_FRAMES: usize = 5000;
+pub(crate) const MAX_FRAMES: usize = 5000;
 
 /// Why the animation was not written.
 #[derive(Debug, thiserror::Error)]

@@ -11,7 +11,7 @@ use glam::DVec2;
 
 /// Smallest and largest zoom the camera accepts (pixels per metre), so a runaway scroll wheel
 /// can never produce a degenerate (zero or infinite) transform.
-pub const ZOOM_LIMITS: (f64, f64) = (1.0, 100_000.0);
+pub(crate) const ZOOM_LIMITS: (f64, f64) = (1.0, 100_000.0);
 
 /// A pan-and-zoom view of the world onto a rectangular viewport.
 ///
@@ -49,7 +49,7 @@ impl Camera {
 
     /// Like [`Camera::fit`] with a separate free space on each side, `[left, top, right,
     /// bottom]` in pixels (e.g. a taller bottom inset keeps the legend strip clear).
-    pub fn fit_with_insets(min: DVec2, max: DVec2, viewport_size: DVec2, insets: [f64; 4]) -> Self {
+    pub(crate) fn fit_with_insets(min: DVec2, max: DVec2, viewport_size: DVec2, insets: [f64; 4]) -> Self {
         let [left, top, right, bottom] = insets;
         let extent = (max - min).max(DVec2::splat(1e-6));
         let usable =
@@ -139,7 +139,7 @@ impl Camera {
     }
 
     /// The world box visible in the viewport, `(min, max)`.
-    pub fn visible_world(&self) -> (DVec2, DVec2) {
+    pub(crate) fn visible_world(&self) -> (DVec2, DVec2) {
         let half = self.viewport_size * 0.5 / self.pixels_per_metre;
         (self.center_in_world - half, self.center_in_world + half)
     }

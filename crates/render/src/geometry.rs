@@ -20,15 +20,15 @@ use fuzzynav_sim::ObstacleShape;
 /// The one vertex layout of the scene pipeline (`shaders/scene.wgsl`, `VertexInput`).
 #[derive(Debug, Clone, Copy, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
 #[repr(C)]
-pub struct Vertex {
+pub(crate) struct Vertex {
     /// Anchor in world coordinates (m).
     pub position: [f32; 2],
     /// Extrusion direction; multiplied by `extrude_px` pixels.
     pub offset: [f32; 2],
     /// How many pixels one unit of `offset` spans (0 for world-sized fills).
-    pub extrude_px: f32,
+    pub(crate) extrude_px: f32,
     /// Distance along a dashed path (m); negative for solid geometry.
-    pub dash: f32,
+    pub(crate) dash: f32,
     /// sRGB colour with straight alpha.
     pub color: Rgba,
 }
@@ -37,7 +37,7 @@ const _: () = assert!(std::mem::size_of::<Vertex>() == 28);
 
 impl Vertex {
     /// The wgpu description of [`Vertex`], matching `VertexInput` in `scene.wgsl`.
-    pub const ATTRIBUTES: [wgpu::VertexAttribute; 5] = wgpu::vertex_attr_array![
+    pub(crate) const ATTRIBUTES: [wgpu::VertexAttribute; 5] = wgpu::vertex_attr_array![
         0 => Float32x2,
         1 => Float32x2,
         2 => Float32,
@@ -68,7 +68,7 @@ const NOMINAL_STROKE_WIDTH: f32 = 0.001;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Stroke {
     /// Line width in pixels, whatever the zoom.
-    pub width_px: f32,
+    pub(crate) width_px: f32,
     pub color: Rgba,
     pub dashed: bool,
 }
@@ -154,7 +154,7 @@ impl Mesh {
     }
 
     /// Appends one trail segment (see [`trail_segment`]); a zero-length one adds nothing.
-    pub fn push_trail_segment(&mut self, from: DVec2, to: DVec2, width_px: f32, color: Rgba) {
+    pub(crate) fn push_trail_segment(&mut self, from: DVec2, to: DVec2, width_px: f32, color: Rgba) {
         let base = self.buffers.vertices.len() as u32;
         if let Some((v, i)) = trail_segment(from, to, width_px, color, base) {
             self.buffers.vertices.extend_from_slice(&v);
@@ -216,41 +216,41 @@ impl Mesh {
     }
 
     /// Fills a simple polygon (convex or concave, either winding) given in world coordinates.
-    pub fn fill_polygon(&mut self, points: &[DVec2], color: Rgba) {
+    pub(crate) fn fill_polygon(&mut self, points: &[DVec2], color: Rgba) {
         if let Some(path) = polygon_path(points, true) {
             self.fill_path(&path, WORLD_TOLERANCE, Self::world_fill(color));
         }
     }
 
     /// Strokes a polyline (closed or open) in world coordinates with a width in pixels.
-    pub fn stroke_polyline(&mut self, points: &[DVec2], closed: bool, stroke: Stroke) {
+    pub(crate) fn stroke_polyline(&mut self, points: &[DVec2], closed: bool, stroke: Stroke) {
         if let Some(path) = polygon_path(points, closed) {
             self.stroke_path(&path, WORLD_TOLERANCE, Self::world_stroke(stroke));
         }
     }
 
     /// Fills a world-sized disc.
-    pub fn fill_circle(&mut self, center: DVec2, radius: f64, color: Rgba) {
+    pub(crate) fn fill_circle(&mut self, center: DVec2, radius: f64, color: Rgba) {
         let path = circle_path(to_point(center), radius as f32);
         self.fill_path(&path, WORLD_TOLERANCE, Self::world_fill(color));
     }
 
     /// Strokes a world-sized circle with a width in pixels.
-    pub fn stroke_circle(&mut self, center: DVec2, radius: f64, stroke: Stroke) {
+    pub(crate) fn stroke_circle(&mut self, center: DVec2, radius: f64, stroke: Stroke) {
         let path = circle_path(to_point(center), radius as f32);
         self.stroke_path(&path, WORLD_TOLERANCE, Self::world_stroke(stroke));
     }
 
     /// Fills a shape given in pixels around a world anchor (y up), e.g. a target marker that
     /// keeps its on-screen size at any zoom.
-    pub fn marker_fill(&mut self, anchor: DVec2, points_px: &[DVec2], color: Rgba) {
+    pub(crate) fn marker_fill(&mut self, anchor: DVec2, points_px: &[DVec2], color: Rgba) {
         if let Some(path) = polygon_path(points_px, true) {
             self.fill_marker_path(&path, anchor, color);
         }
     }
 
     /// Fills a disc of a radius in pixels around a world anchor.
-    pub fn marker_disc(&mut self, anchor: DVec2, radius_px: f32, color: Rgba) {
+    pub(crate) fn marker_disc(&mut self, anchor: DVec2, radius_px: f32, color: Rgba) {
         let path = circle_path(point(0.0, 0.0), radius_px);
         self.fill_marker_path(&path, anchor, color);
     }
@@ -269,13 +269,13 @@ impl Mesh {
     }
 
     /// Strokes a circle of a radius in pixels around a world anchor.
-    pub fn marker_ring(&mut self, anchor: DVec2, radius_px: f32, width_px: f32, color: Rgba) {
+    pub(crate) fn marker_ring(&mut self, anchor: DVec2, radius_px: f32, width_px: f32, color: Rgba) {
         let path = circle_path(point(0.0, 0.0), radius_px);
         self.stroke_marker_path(&path, anchor, width_px, color);
     }
 
     /// Strokes a polyline given in pixels around a world anchor.
-    pub fn marker_polyline(
+    pub(crate) fn marker_polyline(
         &mut self,
         anchor: DVec2,
         points_px: &[DVec2],
@@ -303,7 +303,7 @@ impl Mesh {
     }
 
     /// Fills a rectangle band between an outer and an inner axis-aligned box (the arena walls).
-    pub fn fill_frame(&mut self, outer: (DVec2, DVec2), inner: (DVec2, DVec2), color: Rgba) {
+    pub(crate) fn fill_frame(&mut self, outer: (DVec2, DVec2), inner: (DVec2, DVec2), color: Rgba) {
         let mut builder = Path::builder();
         for ((min, max), reversed) in [(outer, false), (inner, true)] {
             let mut corners =
@@ -324,7 +324,7 @@ impl Mesh {
 
 /// A representative centre of an obstacle (for its name label): the shape's centre, or the
 /// mean of its vertices.
-pub fn shape_center(shape: &ObstacleShape) -> DVec2 {
+pub(crate) fn shape_center(shape: &ObstacleShape) -> DVec2 {
     match shape {
         ObstacleShape::Rectangle { center, .. } | ObstacleShape::Circle { center, .. } => *center,
         ObstacleShape::Polygon { vertices } => {
@@ -339,7 +339,7 @@ pub fn shape_center(shape: &ObstacleShape) -> DVec2 {
 }
 
 /// Fills and outlines one obstacle.
-pub fn add_obstacle(mesh: &mut Mesh, shape: &ObstacleShape, fill: Rgba, outline: Stroke) {
+pub(crate) fn add_obstacle(mesh: &mut Mesh, shape: &ObstacleShape, fill: Rgba, outline: Stroke) {
     match shape {
         ObstacleShape::Circle { center, radius } => {
             mesh.fill_circle(*center, *radius, fill);
@@ -358,7 +358,7 @@ pub fn add_obstacle(mesh: &mut Mesh, shape: &ObstacleShape, fill: Rgba, outline:
 /// The four vertices and six indices of one trail segment: a quad along `from → to`, extruded in
 /// the shader by `width_px / 2` and extended by half the width at both ends so consecutive
 /// segments overlap at turns without gaps. `None` for a zero-length segment.
-pub fn trail_segment(
+pub(crate) fn trail_segment(
     from: DVec2,
     to: DVec2,
     width_px: f32,

@@ -11,11 +11,11 @@ use super::renderer::{FrameStats, RenderTarget, SceneRenderer};
 use super::view::SceneView;
 
 /// The offscreen colour format: sRGB bytes, as PNG files want them.
-pub const HEADLESS_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+pub(crate) const HEADLESS_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
 
 /// Environment variable that asks for the software (CPU) adapter, e.g. for reproducible images
 /// on a machine that also has a GPU.
-pub const SOFTWARE_RENDER_ENV: &str = "FUZZYNAV_SOFTWARE_RENDER";
+pub(crate) const SOFTWARE_RENDER_ENV: &str = "FUZZYNAV_SOFTWARE_RENDER";
 
 /// How to pick the adapter.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -39,7 +39,7 @@ impl HeadlessOptions {
 }
 
 /// What to install when there is no adapter at all.
-pub const INSTALL_HINT: &str = "install the software Vulkan driver: apt-get install mesa-vulkan-drivers libvulkan1 \
+pub(crate) const INSTALL_HINT: &str = "install the software Vulkan driver: apt-get install mesa-vulkan-drivers libvulkan1 \
      (or for GL: apt-get install libegl1 libegl-mesa0 libgl1-mesa-dri)";
 
 struct Target {

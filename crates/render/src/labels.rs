@@ -13,7 +13,7 @@ use super::palette::{self, Rgba};
 
 /// Height of the legend strip at the bottom of the viewport (px); the default camera keeps the
 /// arena clear of it.
-pub const LEGEND_HEIGHT_PX: f64 = 30.0;
+pub(crate) const LEGEND_HEIGHT_PX: f64 = 30.0;
 /// Font size of the legend and the grid labels (px).
 const FONT_SIZE: f32 = 13.0;
 /// Smallest spacing between two grid labels (px).
@@ -25,7 +25,7 @@ fn to_pos(p: DVec2, pixels_per_point: f32) -> Pos2 {
 
 /// The label step (m) for a zoom: the smallest of 1, 2, 5, 10, 20, 50 … m that keeps labels
 /// [`MIN_LABEL_SPACING_PX`] apart.
-pub fn label_step(pixels_per_metre: f64) -> f64 {
+pub(crate) fn label_step(pixels_per_metre: f64) -> f64 {
     let mut step = 1.0;
     for factor in [2.0, 2.5, 2.0].iter().cycle().take(30) {
         if step * pixels_per_metre >= MIN_LABEL_SPACING_PX {
@@ -303,7 +303,7 @@ fn legend_rows(texts: &[&str], width_px: f32) -> Vec<usize> {
 
 /// Height of the legend for a view on a viewport `width_px` wide (px), so the default camera
 /// can keep the arena clear of it.
-pub fn legend_height(view: &SceneView<'_>, width_px: f64) -> f64 {
+pub(crate) fn legend_height(view: &SceneView<'_>, width_px: f64) -> f64 {
     if !view.options.legend {
         return 0.0;
     }

@@ -78,7 +78,7 @@ pub enum RenderError {
 }
 
 /// Free margin around the fitted arena (px), room for the grid labels.
-pub const FIT_MARGIN_PX: f64 = 28.0;
+pub(crate) const FIT_MARGIN_PX: f64 = 28.0;
 
 /// The start view: the whole arena, as large as fits, clear of the legend strip.
 pub fn default_camera(view: &SceneView<'_>, size: (u32, u32)) -> Camera {

@@ -16,7 +16,7 @@ impl Rgba {
     }
 
     /// The same colour with another alpha (0..=255).
-    pub const fn with_alpha(self, alpha: u8) -> Self {
+    pub(crate) const fn with_alpha(self, alpha: u8) -> Self {
         Self([self.0[0], self.0[1], self.0[2], alpha])
     }
 
@@ -40,7 +40,7 @@ impl Rgba {
     }
 
     /// As a wgpu clear colour (linear light, as wgpu expects for sRGB targets).
-    pub fn to_wgpu_linear(self) -> wgpu::Color {
+    pub(crate) fn to_wgpu_linear(self) -> wgpu::Color {
         let linear = |c: u8| {
             let c = f64::from(c) / 255.0;
             if c <= 0.04045 {
@@ -61,45 +61,45 @@ impl Rgba {
 /// Outside the arena.
 pub const BACKGROUND: Rgba = Rgba::hex(0xdfe3e8);
 /// The arena floor.
-pub const FLOOR: Rgba = Rgba::hex(0xfbfaf6);
+pub(crate) const FLOOR: Rgba = Rgba::hex(0xfbfaf6);
 /// Metre grid lines on the floor.
-pub const GRID: Rgba = Rgba::hex(0xe4e4de);
+pub(crate) const GRID: Rgba = Rgba::hex(0xe4e4de);
 /// Grid lines every 5 m.
-pub const GRID_MAJOR: Rgba = Rgba::hex(0xcfcfc6);
+pub(crate) const GRID_MAJOR: Rgba = Rgba::hex(0xcfcfc6);
 /// The arena's boundary walls.
-pub const ARENA_WALL: Rgba = Rgba::hex(0x3d434c);
+pub(crate) const ARENA_WALL: Rgba = Rgba::hex(0x3d434c);
 /// Real obstacles: fill and outline.
-pub const OBSTACLE_FILL: Rgba = Rgba::hex(0x9aa3b0);
+pub(crate) const OBSTACLE_FILL: Rgba = Rgba::hex(0x9aa3b0);
 /// Outline of real obstacles.
-pub const OBSTACLE_OUTLINE: Rgba = Rgba::hex(0x414954);
+pub(crate) const OBSTACLE_OUTLINE: Rgba = Rgba::hex(0x414954);
 /// Virtual obstacles once active (sensed by the virtual sonar).
-pub const VIRTUAL_OBSTACLE: Rgba = Rgba::hex(0x8e3fd1);
+pub(crate) const VIRTUAL_OBSTACLE: Rgba = Rgba::hex(0x8e3fd1);
 /// Virtual obstacles still pending (built but not yet sensed).
-pub const VIRTUAL_OBSTACLE_PENDING: Rgba = Rgba::hex(0x8e3fd1).with_alpha(150);
+pub(crate) const VIRTUAL_OBSTACLE_PENDING: Rgba = Rgba::hex(0x8e3fd1).with_alpha(150);
 /// Intermediate targets (G) and the current target ring.
-pub const INTERMEDIATE_TARGET: Rgba = Rgba::hex(0x8e3fd1);
+pub(crate) const INTERMEDIATE_TARGET: Rgba = Rgba::hex(0x8e3fd1);
 /// The final target T.
 pub const TARGET: Rgba = Rgba::hex(0xd81b60);
 /// A sonar cone that senses an obstacle (reading ≤ d_th).
-pub const CONE_SENSING: Rgba = Rgba::hex(0xff5722);
+pub(crate) const CONE_SENSING: Rgba = Rgba::hex(0xff5722);
 /// A sonar cone that senses nothing within d_th.
-pub const CONE_CLEAR: Rgba = Rgba::hex(0x29a3d6);
+pub(crate) const CONE_CLEAR: Rgba = Rgba::hex(0x29a3d6);
 /// Alpha of the cone fans that sense an obstacle.
-pub const CONE_FILL_ALPHA: u8 = 80;
+pub(crate) const CONE_FILL_ALPHA: u8 = 80;
 /// Alpha of the clear cone fans: lighter, so long clear cones do not dominate the scene.
-pub const CONE_CLEAR_FILL_ALPHA: u8 = 40;
+pub(crate) const CONE_CLEAR_FILL_ALPHA: u8 = 40;
 /// Alpha of the cone outlines.
-pub const CONE_OUTLINE_ALPHA: u8 = 170;
+pub(crate) const CONE_OUTLINE_ALPHA: u8 = 170;
 /// The robot body.
 pub const ROBOT_FILL: Rgba = Rgba::hex(0xffffff);
 /// Robot outline, heading mark and wheels.
-pub const ROBOT_INK: Rgba = Rgba::hex(0x1d2127);
+pub(crate) const ROBOT_INK: Rgba = Rgba::hex(0x1d2127);
 /// Trail points recorded without a behaviour (methods without behaviours).
-pub const TRAIL_NO_MODE: Rgba = Rgba::hex(0x5b6570);
+pub(crate) const TRAIL_NO_MODE: Rgba = Rgba::hex(0x5b6570);
 /// How far the compare-mode ghost is faded towards the floor colour.
-pub const GHOST_FADE: f32 = 0.6;
+pub(crate) const GHOST_FADE: f32 = 0.6;
 /// Text on the floor (grid labels, names).
-pub const LABEL_TEXT: Rgba = Rgba::hex(0x30353c);
+pub(crate) const LABEL_TEXT: Rgba = Rgba::hex(0x30353c);
 
 /// The colour of a navigator's mode by its position in [`fuzzynav_sim::Navigator::modes`], so a
 /// navigator chooses its colours by the order it declares its modes in, and the trail, the
@@ -117,7 +117,7 @@ pub const MODE_COLORS: [Rgba; MAX_MODES] = [
 ];
 
 /// The trail colour of one recorded mode ([`MODE_COLORS`] by its index); no mode grey.
-pub fn mode_color(mode: Option<Mode>) -> Rgba {
+pub(crate) fn mode_color(mode: Option<Mode>) -> Rgba {
     mode.map_or(TRAIL_NO_MODE, |mode| MODE_COLORS[mode.index()])
 }
 

@@ -4,12 +4,12 @@ use super::camera::Camera;
 use super::geometry::Vertex;
 
 /// The scene shader, loaded at compile time.
-pub const SCENE_SHADER: &str = include_str!("../../../shaders/scene.wgsl");
+pub(crate) const SCENE_SHADER: &str = include_str!("../../../shaders/scene.wgsl");
 
 /// Dash pattern of dashed strokes (virtual obstacles): on-length and period in pixels.
-pub const DASH_ON_PX: f32 = 9.0;
+pub(crate) const DASH_ON_PX: f32 = 9.0;
 /// Period of the dash pattern in pixels.
-pub const DASH_PERIOD_PX: f32 = 15.0;
+pub(crate) const DASH_PERIOD_PX: f32 = 15.0;
 
 /// A render pass on one colour attachment (optionally resolved) that starts with `load` and
 /// keeps what it draws: the only kind of pass the scene, the window and its tests record,
@@ -42,13 +42,13 @@ pub fn colour_pass<'e>(
 /// The uniform block of `scene.wgsl` (`Globals`); declared once per side, size asserted.
 #[derive(Debug, Clone, Copy, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
 #[repr(C)]
-pub struct Globals {
+pub(crate) struct Globals {
     pub center_in_world: [f32; 2],
-    pub clip_from_world_scale: [f32; 2],
+    pub(crate) clip_from_world_scale: [f32; 2],
     pub pixels_per_metre: f32,
-    pub decode_srgb: u32,
-    pub dash_period_px: f32,
-    pub dash_on_px: f32,
+    pub(crate) decode_srgb: u32,
+    pub(crate) dash_period_px: f32,
+    pub(crate) dash_on_px: f32,
 }
 
 const _: () = assert!(std::mem::size_of::<Globals>() == 32);
@@ -71,10 +71,10 @@ impl Globals {
 
 /// The scene's render pipeline and uniform binding.
 #[derive(Debug)]
-pub struct ScenePipeline {
+pub(crate) struct ScenePipeline {
     pub pipeline: wgpu::RenderPipeline,
-    pub globals_buffer: wgpu::Buffer,
-    pub bind_group: wgpu::BindGroup,
+    pub(crate) globals_buffer: wgpu::Buffer,
+    pub(crate) bind_group: wgpu::BindGroup,
 }
 
 impl ScenePipeline {
@@ -160,7 +160,7 @@ impl ScenePipeline {
 /// A GPU buffer that grows by doubling. `append` keeps the old contents with a GPU-side copy,
 /// so appending n bytes uploads n bytes, whatever is already there.
 #[derive(Debug)]
-pub struct GrowableBuffer {
+pub(crate) struct GrowableBuffer {
     label: &'static str,
     usage: wgpu::BufferUsages,
     buffer: Option<wgpu::Buffer>,
@@ -219,7 +219,7 @@ impl GrowableBuffer {
     }
 
     /// Appends bytes after the current contents; returns the bytes uploaded.
-    pub fn append(
+    pub(crate) fn append(
         &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,

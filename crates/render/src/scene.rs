@@ -24,7 +24,7 @@ fn hash_vec(hasher: &mut impl Hasher, v: DVec2) {
 
 /// A content key of the static world layer: when it changes, the layer is re-tessellated and
 /// re-uploaded. Hashing 200 obstacles takes microseconds, far less than re-uploading them.
-pub fn world_key(view: &SceneView<'_>) -> u64 {
+pub(crate) fn world_key(view: &SceneView<'_>) -> u64 {
     let mut hasher = std::hash::DefaultHasher::new();
     view.edit_generation.hash(&mut hasher);
     view.options.grid.hash(&mut hasher);
@@ -72,7 +72,7 @@ pub fn world_key(view: &SceneView<'_>) -> u64 {
 }
 
 /// The floor, the grid, the obstacles and the arena walls.
-pub fn build_world(mesh: &mut Mesh, view: &SceneView<'_>) {
+pub(crate) fn build_world(mesh: &mut Mesh, view: &SceneView<'_>) {
     let arena = view.arena;
     let inner = (
         arena.min + DVec2::splat(arena.wall_thickness),
@@ -132,7 +132,7 @@ pub fn build_world(mesh: &mut Mesh, view: &SceneView<'_>) {
 }
 
 /// A content key of the navigator overlay (polylines, markers).
-pub fn overlay_key(view: &SceneView<'_>) -> u64 {
+pub(crate) fn overlay_key(view: &SceneView<'_>) -> u64 {
     let mut hasher = std::hash::DefaultHasher::new();
     let overlay = view.overlay;
     overlay.markers.len().hash(&mut hasher);
@@ -162,7 +162,7 @@ fn diamond_px(radius: f64) -> [DVec2; 4] {
 /// The overlay's polylines, the proposed method's virtual obstacles (dashed purple, thinner and
 /// faded while pending), and its markers, the intermediate targets (purple diamonds): clearly
 /// not real obstacles.
-pub fn build_overlay(mesh: &mut Mesh, view: &SceneView<'_>) {
+pub(crate) fn build_overlay(mesh: &mut Mesh, view: &SceneView<'_>) {
     for vo in &view.overlay.polylines {
         let (stroke, end_color) = if vo.active {
             (
@@ -187,7 +187,7 @@ pub fn build_overlay(mesh: &mut Mesh, view: &SceneView<'_>) {
 }
 
 /// The seven sonar fans, each as long as its reading, coloured by whether it senses an obstacle.
-pub fn build_cones(mesh: &mut Mesh, view: &SceneView<'_>) {
+pub(crate) fn build_cones(mesh: &mut Mesh, view: &SceneView<'_>) {
     let Some(ranges) = view.ranges else { return };
     if !view.options.cones {
         return;
@@ -268,7 +268,7 @@ fn robot_shapes(
 }
 
 /// The robot (and the ghost's robot), the final target and the current target's ring.
-pub fn build_top(mesh: &mut Mesh, view: &SceneView<'_>) {
+pub(crate) fn build_top(mesh: &mut Mesh, view: &SceneView<'_>) {
     // Final target T: a bullseye that stays 20 px wide at any zoom.
     mesh.marker_disc(view.target, 10.0, Rgba::hex(0xffffff));
     mesh.marker_ring(view.target, 9.0, 2.5, palette::TARGET);

@@ -15,15 +15,15 @@ use fuzzynav_sim::geometry::point_segment_distance;
 
 /// Largest distance of a merged trace point from its drawn segment (m): 1 mm, under a pixel
 /// up to 1000 px/m.
-pub const TRAIL_TOLERANCE_M: f64 = 0.001;
+pub(crate) const TRAIL_TOLERANCE_M: f64 = 0.001;
 /// Longest merged segment (m), so a long straight run still gets finished segments.
-pub const TRAIL_MAX_SEGMENT_M: f64 = 0.5;
+pub(crate) const TRAIL_MAX_SEGMENT_M: f64 = 0.5;
 /// Most points held in the open run, which bounds the work per appended point.
 const MAX_OPEN_POINTS: usize = 256;
 
 /// One finished segment of the trail, coloured by the mode at its end.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TrailSegment {
+pub(crate) struct TrailSegment {
     pub from: DVec2,
     pub to: DVec2,
     pub mode: Option<Mode>,
@@ -31,7 +31,7 @@ pub struct TrailSegment {
 
 /// The append-only simplifier state.
 #[derive(Debug, Clone, Default)]
-pub struct TrailSimplifier {
+pub(crate) struct TrailSimplifier {
     /// The last finished point (start of the open run).
     anchor: Option<DVec2>,
     /// Points after the anchor not yet part of a finished segment; all share `open_mode`.

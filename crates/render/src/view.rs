@@ -84,7 +84,7 @@ impl<'a> SceneView<'a> {
     /// A hand-made scene (tests, benches, previews): `obstacles` in `arena`, the default robot
     /// and sonar at the arena's lower-left quarter heading +x, no readings, no trail, no
     /// modes, the target near the right wall. Override fields with struct update syntax.
-    pub fn hand_made(
+    pub(crate) fn hand_made(
         arena: Arena,
         obstacles: &'a [Obstacle],
         overlay: &'a NavOverlay,
@@ -110,7 +110,7 @@ impl<'a> SceneView<'a> {
     }
 
     /// The mode at the end of the trail, used to colour the robot's heading mark.
-    pub fn current_mode(&self) -> Option<Mode> {
+    pub(crate) fn current_mode(&self) -> Option<Mode> {
         self.trail.last().and_then(|row| row.mode)
     }
 }

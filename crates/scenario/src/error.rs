@@ -73,7 +73,7 @@ pub enum ScenarioError {
 
 impl ScenarioError {
     /// The position/field/message triple, for every error but I/O ones.
-    pub fn diagnostic(&self) -> Option<&Diagnostic> {
+    pub(crate) fn diagnostic(&self) -> Option<&Diagnostic> {
         match self {
             ScenarioError::Syntax(d) | ScenarioError::Invalid(d) => Some(d),
             ScenarioError::Io { .. } => None,

@@ -31,7 +31,7 @@ pub use spec::{
 pub use validate::{Issue, MAX_DT_S, MAX_POLYGON_VERTICES, MAX_TIME_S, signed_distance};
 
 /// Default `max_time_s` (s): long enough for the paper's trap scenarios.
-pub const DEFAULT_MAX_TIME_S: f64 = 300.0;
+pub(crate) const DEFAULT_MAX_TIME_S: f64 = 300.0;
 /// Default `dt_s` (s): the paper's 10 ms control period.
 pub const DEFAULT_DT_S: f64 = 0.01;
 /// Default `arrival_radius` (m).

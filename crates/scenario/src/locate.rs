@@ -70,7 +70,7 @@ impl fmt::Display for LineCol {
 }
 
 /// Byte offset → line/column.
-pub fn line_col(text: &str, offset: usize) -> LineCol {
+pub(crate) fn line_col(text: &str, offset: usize) -> LineCol {
     let offset = floor_char_boundary(text, offset);
     let before = &text[..offset];
     let line = 1 + before.matches('\n').count();
@@ -80,7 +80,7 @@ pub fn line_col(text: &str, offset: usize) -> LineCol {
 }
 
 /// Line/column → byte offset (clamped to the text).
-pub fn offset_of(text: &str, pos: LineCol) -> usize {
+pub(crate) fn offset_of(text: &str, pos: LineCol) -> usize {
     let mut offset = 0;
     for _ in 1..pos.line {
         match text[offset..].find('\n') {
@@ -498,7 +498,7 @@ impl<'a> Outline<'a> {
 
     /// Where the value at `path` starts, or where its deepest existing ancestor starts when
     /// the value is not written out (e.g. a defaulted field); `None` without any outline.
-    pub fn position_of(&self, path: &FieldPath) -> Option<LineCol> {
+    pub(crate) fn position_of(&self, path: &FieldPath) -> Option<LineCol> {
         let mut node = self.root.as_ref()?;
         for seg in &path.0 {
             let next = match seg {
@@ -519,7 +519,7 @@ impl<'a> Outline<'a> {
     /// The path of the innermost element whose text contains `pos`, for naming the field a
     /// parse error happened in. A position on a group's closing bracket belongs to the group,
     /// which is where ron reports a missing field.
-    pub fn path_at(&self, pos: LineCol) -> FieldPath {
+    pub(crate) fn path_at(&self, pos: LineCol) -> FieldPath {
         let offset = offset_of(self.text, pos);
         let mut path = FieldPath::root();
         let Some(mut node) = self.root.as_ref() else {

@@ -24,11 +24,11 @@ use super::spec::{ArenaSpec, Coord, ObstacleSpec, PointSpec, StartSpec};
 use super::{RobotSpec, Scenario, ScenarioError};
 
 /// `map_server`'s default `occupied_thresh`, used for a bare image.
-pub const DEFAULT_OCCUPIED_THRESH: f64 = 0.65;
+pub(crate) const DEFAULT_OCCUPIED_THRESH: f64 = 0.65;
 /// `map_server`'s default `free_thresh`, used for a bare image.
-pub const DEFAULT_FREE_THRESH: f64 = 0.196;
+pub(crate) const DEFAULT_FREE_THRESH: f64 = 0.196;
 /// The largest image imported (cells); a 4000 × 4000 map is a 200 m square at 5 cm.
-pub const MAX_CELLS: usize = 16_000_000;
+pub(crate) const MAX_CELLS: usize = 16_000_000;
 
 /// Why a map could not be imported. Each message names the file, and where it can, the line,
 /// column and field.

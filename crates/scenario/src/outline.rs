@@ -27,22 +27,22 @@ use fuzzynav_sim::geometry::{doubled_signed_area, point_segment_distance, polygo
 /// The reach of the closing (m, rounded down to whole cells, at least one): gaps up to twice
 /// this wide are filled, and no cell farther than this (in cells along both axes) from an
 /// occupied one is.
-pub const CLOSING_M: f64 = 0.06;
+pub(crate) const CLOSING_M: f64 = 0.06;
 /// A region whose cells fit in a square this wide (m) is a speck: a circle, or nothing.
-pub const SPECK_M: f64 = 0.15;
+pub(crate) const SPECK_M: f64 = 0.15;
 /// How far (in cells) a simplified outline may depart from the cell edges it replaces.
-pub const TOLERANCE_CELLS: f64 = 1.0;
+pub(crate) const TOLERANCE_CELLS: f64 = 1.0;
 /// The most corners of one traced polygon: every sonar cone that meets its box reads every
 /// edge, so long ragged outlines are cut into pieces of at most this many.
-pub const MAX_VERTICES: usize = 48;
+pub(crate) const MAX_VERTICES: usize = 48;
 
 /// A piece longer than this (m) whose outline fills less than [`MIN_FILL`] of its bounding
 /// box is cut in two across its longer side.
-pub const SPARSE_SPAN_M: f64 = 2.0;
+pub(crate) const SPARSE_SPAN_M: f64 = 2.0;
 /// See [`SPARSE_SPAN_M`].
-pub const MIN_FILL: f64 = 0.3;
+pub(crate) const MIN_FILL: f64 = 0.3;
 /// A sprawling piece of at most this many corners is not cut (see [`SPARSE_SPAN_M`]).
-pub const SPARSE_MIN_VERTICES: usize = 16;
+pub(crate) const SPARSE_MIN_VERTICES: usize = 16;
 
 /// One traced shape, in world metres.
 #[derive(Debug, Clone, PartialEq)]

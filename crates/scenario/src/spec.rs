@@ -49,7 +49,7 @@ fn default_wall_thickness() -> f64 {
 
 impl ArenaSpec {
     /// The sim's arena; no unit conversion is needed.
-    pub fn to_arena(&self) -> Arena {
+    pub(crate) fn to_arena(&self) -> Arena {
         Arena {
             min: self.min.to_dvec2(),
             max: self.max.to_dvec2(),
@@ -78,7 +78,7 @@ impl StartSpec {
     }
 
     /// The sim's pose: heading converted to radians and wrapped to (−π, π].
-    pub fn to_pose(&self) -> Pose {
+    pub(crate) fn to_pose(&self) -> Pose {
         Pose {
             position: self.position(),
             heading: wrap_angle(self.heading_deg.to_radians()),
@@ -277,7 +277,7 @@ impl ObstacleSpec {
     }
 
     /// The sim's obstacle: shape plus the name (`None` when empty).
-    pub fn to_obstacle(&self) -> Obstacle {
+    pub(crate) fn to_obstacle(&self) -> Obstacle {
         let name = self.name();
         Obstacle {
             name: if name.is_empty() {
@@ -320,7 +320,7 @@ impl Default for RobotSpec {
 
 impl RobotSpec {
     /// The sim's parameters; already SI.
-    pub fn to_params(&self) -> RobotParams {
+    pub(crate) fn to_params(&self) -> RobotParams {
         RobotParams {
             wheel_radius: self.wheel_radius,
             half_track: self.half_track,
@@ -390,7 +390,7 @@ pub struct SonarSpec {
     /// readable validation error; default `[90, 60, 30, 0, -30, -60, -90]`.
     pub mounting_angles_deg: Vec<f64>,
     /// Half of each cone's aperture (degrees); default 15.
-    pub half_aperture_deg: f64,
+    pub(crate) half_aperture_deg: f64,
     /// d_max (m): a reading with nothing in range; default 3.
     pub max_range: f64,
     /// d_th (m): a sensor "senses an obstacle" at or below this; default 1.1 (see
@@ -416,7 +416,7 @@ impl Default for SonarSpec {
 impl SonarSpec {
     /// The sim's parameters in radians. Only meaningful after validation (seven angles); extra
     /// angles are ignored and missing ones read as 0 so that this never panics.
-    pub fn to_params(&self) -> SonarParams {
+    pub(crate) fn to_params(&self) -> SonarParams {
         let mut mounting_angles = [0.0; SONAR_COUNT];
         for (dst, src) in mounting_angles.iter_mut().zip(&self.mounting_angles_deg) {
             *dst = src.to_radians();
@@ -493,7 +493,7 @@ pub(crate) mod plain_option {
     }
 
     /// Reads `x`, `Some(x)` or `None`.
-    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+    pub(crate) fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
         d.deserialize_any(PlainOptionVisitor)
     }
 }

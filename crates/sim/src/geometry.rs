@@ -13,7 +13,7 @@ pub fn doubled_signed_area(vertices: &[DVec2]) -> f64 {
 }
 
 /// Whether two closed segments share a point (touching counts).
-pub fn segments_intersect(a0: DVec2, a1: DVec2, b0: DVec2, b1: DVec2) -> bool {
+pub(crate) fn segments_intersect(a0: DVec2, a1: DVec2, b0: DVec2, b1: DVec2) -> bool {
     let d1 = (a1 - a0).perp_dot(b0 - a0);
     let d2 = (a1 - a0).perp_dot(b1 - a0);
     let d3 = (b1 - b0).perp_dot(a0 - b0);

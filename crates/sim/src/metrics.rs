@@ -90,7 +90,7 @@ pub struct StepSample {
 
 impl Metrics {
     /// Metrics before the first step, with the clearance of the start pose.
-    pub fn starting_at(clearance: f64) -> Self {
+    pub(crate) fn starting_at(clearance: f64) -> Self {
         Self {
             min_clearance: clearance,
             ..Self::default()
@@ -100,7 +100,7 @@ impl Metrics {
     /// Adds one step: N += 1, Lt += |v|·duration, path += displacement, Σ|w|·duration,
     /// Dc = N·τ (`dt`, so it does not drift with summation), clearance minimum and the time in
     /// the step's mode.
-    pub fn record_step(&mut self, sample: &StepSample, dt: f64) {
+    pub(crate) fn record_step(&mut self, sample: &StepSample, dt: f64) {
         debug_assert!(sample.linear.is_finite() && sample.angular.is_finite());
         self.steps += 1;
         self.course_length += sample.linear.abs() * sample.duration;

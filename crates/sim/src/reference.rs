@@ -11,9 +11,9 @@ pub struct GoToGoal {
     /// w per radian of heading error (1/s).
     pub heading_gain: f64,
     /// Front clearance (m) below which the robot starts slowing down.
-    pub slowdown_distance: f64,
+    pub(crate) slowdown_distance: f64,
     /// Front clearance (m) at which the robot stops advancing.
-    pub stop_distance: f64,
+    pub(crate) stop_distance: f64,
 }
 
 impl Default for GoToGoal {

@@ -60,7 +60,7 @@ impl Pose {
     }
 
     /// The same transform as a parry2d pose, for shape queries.
-    pub fn to_parry(&self) -> parry2d::math::Pose {
+    pub(crate) fn to_parry(&self) -> parry2d::math::Pose {
         parry2d::math::Pose::new(self.position, self.heading)
     }
 }
@@ -228,7 +228,7 @@ impl Robot {
 
     /// The body velocity the given wheel speeds would produce after the motor limits.
     /// Non-finite speeds count as zero, so NaN never reaches the pose.
-    pub fn body_velocity(&self, speeds: WheelSpeeds) -> BodyVelocity {
+    pub(crate) fn body_velocity(&self, speeds: WheelSpeeds) -> BodyVelocity {
         let speeds = if speeds.is_finite() {
             speeds
         } else {

@@ -486,7 +486,7 @@ impl Simulation {
     }
 
     /// The nearest obstacle point seen by each sensor in the last reading, for drawing echoes.
-    pub fn sonar_hits(&self) -> &[Option<DVec2>; SONAR_COUNT] {
+    pub(crate) fn sonar_hits(&self) -> &[Option<DVec2>; SONAR_COUNT] {
         &self.sonar_hits
     }
 

@@ -87,7 +87,7 @@ impl SonarReadings {
     }
 
     /// Element-wise minimum with another set of ranges: real and virtual sonar combined.
-    pub fn merged_min(&self, other: &[f64; SONAR_COUNT]) -> Self {
+    pub(crate) fn merged_min(&self, other: &[f64; SONAR_COUNT]) -> Self {
         let mut ranges = self.ranges;
         for (r, o) in ranges.iter_mut().zip(other) {
             *r = r.min(*o);
@@ -290,12 +290,12 @@ impl Cone {
     }
 
     /// The nearest point of a segment inside the sector, if any.
-    pub fn nearest_on_segment(&self, a: DVec2, b: DVec2) -> Option<ConeHit> {
+    pub(crate) fn nearest_on_segment(&self, a: DVec2, b: DVec2) -> Option<ConeHit> {
         self.sector().nearest_on_segment(a, b)
     }
 
     /// The nearest point of a solid disc inside the sector, if any (exact, no polygon).
-    pub fn nearest_on_disc(&self, center: DVec2, radius: f64) -> Option<ConeHit> {
+    pub(crate) fn nearest_on_disc(&self, center: DVec2, radius: f64) -> Option<ConeHit> {
         self.sector().nearest_on_disc(center, radius)
     }
 
@@ -311,7 +311,7 @@ impl Cone {
 
     /// The sector's axis-aligned bounding box (apex, the two rim corners and any axis-extreme
     /// point of the arc), to cull obstacles through the world's BVH.
-    pub fn aabb(&self) -> Aabb {
+    pub(crate) fn aabb(&self) -> Aabb {
         let a = self.apex_in_world;
         let r = self.max_range;
         let half = self.half_angle.clamp(0.0, std::f64::consts::PI);
@@ -364,7 +364,7 @@ impl Cone {
     }
 
     /// The exact nearest obstacle point of the real world inside this sector.
-    pub fn nearest_in_world(&self, world: &World) -> Option<ConeHit> {
+    pub(crate) fn nearest_in_world(&self, world: &World) -> Option<ConeHit> {
         let (sector, aabb) = self.sector_and_box();
         let apex = self.apex_in_world;
         let mut best: Option<ConeHit> = None;

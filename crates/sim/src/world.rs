@@ -60,7 +60,7 @@ impl Arena {
     }
 
     /// The four walls as axis-aligned rectangles inside [min, max]: bottom, top, left, right.
-    pub fn wall_shapes(&self) -> [ObstacleShape; 4] {
+    pub(crate) fn wall_shapes(&self) -> [ObstacleShape; 4] {
         let t = self.wall_thickness.max(MIN_WALL_THICKNESS);
         let (min, max) = (self.min, self.max);
         let rect = |lo: DVec2, hi: DVec2| ObstacleShape::Rectangle {
@@ -324,7 +324,7 @@ impl ObstacleShape {
     /// not) the closed boundary Polyline, completed by a point-in-polygon test in the queries.
     /// Public so that every other user of obstacle geometry (the shortest-path reference) works
     /// on exactly the shapes the simulation senses and collides with.
-    pub fn parry_shape(&self) -> (SharedShape, ParryPose) {
+    pub(crate) fn parry_shape(&self) -> (SharedShape, ParryPose) {
         match self {
             ObstacleShape::Rectangle {
                 center,
@@ -378,7 +378,7 @@ impl Obstacle {
 
     /// The closed boundary as segments (last joins first); circles as `circle_segments` chords,
     /// for drawing only.
-    pub fn boundary_segments(&self, circle_segments: usize) -> Vec<(DVec2, DVec2)> {
+    pub(crate) fn boundary_segments(&self, circle_segments: usize) -> Vec<(DVec2, DVec2)> {
         let outline = self.shape.outline(circle_segments);
         let n = outline.len();
         (0..n).map(|i| (outline[i], outline[(i + 1) % n])).collect()
@@ -636,7 +636,7 @@ impl World {
     }
 
     /// Like [`World::new`] but fails on the first invalid obstacle (its index) or arena.
-    pub fn try_new(
+    pub(crate) fn try_new(
         arena: Arena,
         obstacles: Vec<Obstacle>,
     ) -> Result<World, (Option<usize>, ShapeError)> {

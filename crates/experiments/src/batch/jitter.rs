@@ -61,7 +61,7 @@ pub enum Jittered {
 
 impl Jitter {
     /// Whether any position moves (noise alone needs no re-validation).
-    pub fn moves_anything(&self) -> bool {
+    pub(crate) fn moves_anything(&self) -> bool {
         self.start_m > 0.0 || self.target_m > 0.0 || self.obstacle_m > 0.0
     }
 

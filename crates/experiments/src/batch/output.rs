@@ -58,7 +58,7 @@ pub fn write_csv(rows: &[RunSummary], out: impl Write) -> csv::Result<()> {
 
 /// One run's cells in [`CSV_COLUMNS`] order, shared by `batch` and `suite` (which adds its
 /// `family` column in front).
-pub fn csv_record(r: &RunSummary) -> [String; 19] {
+pub(crate) fn csv_record(r: &RunSummary) -> [String; 19] {
     [
         r.scenario.clone(),
         r.method.name().to_string(),
@@ -173,7 +173,7 @@ pub fn summary_table(summary: &[SummaryRow]) -> String {
 /// Text columns padded to their widest cell: the first two (names) left-aligned, the numbers
 /// right-aligned, two spaces apart, a dashed rule under the header and before each row index in
 /// `rules_before`. What the batch and suite summaries print, so they line up the same way.
-pub fn aligned_table<const N: usize>(
+pub(crate) fn aligned_table<const N: usize>(
     header: &[&str; N],
     body: &[[String; N]],
     rules_before: &[usize],
@@ -212,7 +212,7 @@ pub fn aligned_table<const N: usize>(
 }
 
 /// A missing statistic prints as "-", a present one with `decimals` places.
-pub fn optional_cell(value: Option<f64>, decimals: usize) -> String {
+pub(crate) fn optional_cell(value: Option<f64>, decimals: usize) -> String {
     match value {
         Some(v) => format!("{v:.decimals$}"),
         None => "-".to_string(),

@@ -52,7 +52,7 @@ pub enum BatchError {
 
 /// The most runs one batch, or one shard of a batch, accepts (its rows are kept in memory:
 /// about 0.5 KB each).
-pub const MAX_RUNS: u64 = 10_000_000;
+pub(crate) const MAX_RUNS: u64 = 10_000_000;
 
 /// One scenario of a batch: its label in the tables and files, and the loaded definition.
 #[derive(Debug, Clone, PartialEq)]
@@ -228,7 +228,7 @@ fn find_ron_files(dir: &Path, out: &mut Vec<PathBuf>) -> std::io::Result<()> {
 }
 
 /// Appends the file stem (or a counter) to labels that occur more than once.
-pub fn make_labels_unique(scenarios: &mut [BatchScenario]) {
+pub(crate) fn make_labels_unique(scenarios: &mut [BatchScenario]) {
     for i in 0..scenarios.len() {
         let repeated = scenarios
             .iter()
@@ -441,7 +441,7 @@ fn run_in_pool(
 /// way when `base` as written has one, i.e. `base_optimal` is `Some`). `Err(draws)` when every
 /// draw failed. Public so that a caller (the suite's failure renders) can rebuild the exact
 /// layout of a run from its seed.
-pub fn run_layout(
+pub(crate) fn run_layout(
     base: &Scenario,
     base_optimal: Option<f64>,
     seed: u64,

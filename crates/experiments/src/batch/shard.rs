@@ -78,7 +78,7 @@ impl Shard {
     }
 
     /// Whether this is the whole batch.
-    pub fn is_whole(&self) -> bool {
+    pub(crate) fn is_whole(&self) -> bool {
         self.count == 1
     }
 }
@@ -133,7 +133,7 @@ pub struct WorkScenario {
     pub label: String,
     /// FNV-1a (64 bits, hex) of the scenario's RON text (and of its controllers' FLL when
     /// they are not the batch's own).
-    pub digest: String,
+    pub(crate) digest: String,
 }
 
 /// What a batch runs, in the order of its rows: enough to place any row at its work-list
@@ -248,9 +248,9 @@ impl fmt::Display for OutputFormat {
 }
 
 /// The `format` field of every manifest.
-pub const MANIFEST_FORMAT: &str = "fuzzynav-shard";
+pub(crate) const MANIFEST_FORMAT: &str = "fuzzynav-shard";
 /// The manifest layout version this build writes and reads.
-pub const MANIFEST_VERSION: u32 = 1;
+pub(crate) const MANIFEST_VERSION: u32 = 1;
 
 /// What `merge` needs to know about one shard's output file, written beside it as
 /// `FILE.shard.json` so the file itself stays a plain batch file.
@@ -296,7 +296,7 @@ impl ShardManifest {
     }
 
     /// The manifest as pretty JSON (what [`write_manifest`] writes).
-    pub fn to_json(&self) -> String {
+    pub(crate) fn to_json(&self) -> String {
         // Plain data with string keys: serialising it cannot fail.
         serde_json::to_string_pretty(self).unwrap_or_default() + "\n"
     }
@@ -402,7 +402,7 @@ pub struct Merged {
 }
 
 /// Reads the manifest of `path`.
-pub fn read_manifest(path: &Path) -> Result<ShardManifest, MergeError> {
+pub(crate) fn read_manifest(path: &Path) -> Result<ShardManifest, MergeError> {
     let manifest = manifest_path(path);
     let text = match std::fs::read_to_string(&manifest) {
         Ok(text) => text,

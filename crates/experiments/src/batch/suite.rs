@@ -115,14 +115,14 @@ impl SuiteConfig {
     }
 
     /// The layout seeds of every family.
-    pub fn layout_seeds(&self) -> std::ops::Range<u64> {
+    pub(crate) fn layout_seeds(&self) -> std::ops::Range<u64> {
         self.layout_seed..self.layout_seed.saturating_add(self.layouts)
     }
 }
 
 /// Generates every family's layouts in parallel (on the current rayon pool), in a fixed order;
 /// the seeds the generator gave up on are returned apart.
-pub fn generate_layouts(
+pub(crate) fn generate_layouts(
     config: &SuiteConfig,
 ) -> (Vec<SuiteLayout>, Vec<(Family, u64, GenerateError)>) {
     let jobs: Vec<(Family, u64)> = config
@@ -244,7 +244,7 @@ pub fn run_file_stem(run: &SuiteRun) -> String {
 }
 
 /// The header of the suite CSV: `family`, `level`, then the batch columns.
-pub fn suite_csv_columns() -> Vec<&'static str> {
+pub(crate) fn suite_csv_columns() -> Vec<&'static str> {
     ["family", "level"]
         .into_iter()
         .chain(CSV_COLUMNS.iter().copied())

@@ -86,17 +86,17 @@ pub struct RunStats {
     /// Timed out because the loop detector fired.
     pub loops: usize,
     /// Timed out at the time limit.
-    pub time_limits: usize,
+    pub(crate) time_limits: usize,
     /// Course length Lt (m) over the runs that reached the target.
     pub lt_m: Statistic,
     /// Course duration Dc (s) over the runs that reached the target.
-    pub dc_s: Statistic,
+    pub(crate) dc_s: Statistic,
     /// Rate of oscillations Ro (rad/s) over the runs that reached the target.
-    pub ro_rad_s: Statistic,
+    pub(crate) ro_rad_s: Statistic,
     /// Path efficiency L_optimal / Lt over the runs that reached the target.
     pub efficiency: Statistic,
     /// Arrival-time ratio Dc / (L_optimal / v_max) over the runs that reached the target.
-    pub arrival_ratio: Statistic,
+    pub(crate) arrival_ratio: Statistic,
 }
 
 impl RunStats {

@@ -16,7 +16,7 @@ use scene::BenchScene;
 /// `min_calls` times, and returns the wall-clock time all the calls took: the one timing loop
 /// of every measurement, so they all stop the same way. The first error ends the loop and is
 /// returned.
-pub fn repeat_for<E>(
+pub(crate) fn repeat_for<E>(
     budget: Duration,
     min_calls: u64,
     mut body: impl FnMut() -> Result<(), E>,

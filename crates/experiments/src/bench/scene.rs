@@ -18,7 +18,7 @@ const REFERENCE_SIDE: f64 = 20.0;
 
 /// Side of the square arena of a bench scene with `count` obstacles: 20 m for 50, growing with
 /// the square root of the count so the density stays one obstacle per 8 m².
-pub fn bench_scene_side(count: usize) -> f64 {
+pub(crate) fn bench_scene_side(count: usize) -> f64 {
     REFERENCE_SIDE * (count.max(1) as f64 / REFERENCE_COUNT).sqrt().max(1.0)
 }
 
@@ -26,7 +26,7 @@ pub fn bench_scene_side(count: usize) -> f64 {
 /// polygons of 0.2–0.8 m, kept off the corners (1.5, 1.5) and (side − 1.5, side − 1.5) where the
 /// default run starts and ends. 50 obstacles give the 20 × 20 m scene `fuzzynav bench` has
 /// always measured.
-pub fn bench_scene(count: usize, seed: u64) -> SimulationConfig {
+pub(crate) fn bench_scene(count: usize, seed: u64) -> SimulationConfig {
     let side = bench_scene_side(count);
     let mut rng = Pcg64Mcg::seed_from_u64(seed);
     let arena = Arena {
@@ -93,7 +93,7 @@ pub struct BenchScene {
     /// 1,024 seeded free poses, in pairs within one 20 × 20 m tile.
     pub poses: Vec<Pose>,
     /// 512 start/target pairs: the pairs of poses.
-    pub endpoints: Vec<(Pose, DVec2)>,
+    pub(crate) endpoints: Vec<(Pose, DVec2)>,
 }
 
 impl BenchScene {

@@ -148,7 +148,7 @@ pub fn throughput_table(rows: &[Throughput]) -> String {
 /// CPU time (user + system) this process has used so far, all threads together; `None` where
 /// `/proc/self/stat` cannot be read (not Linux). Linux counts in USER_HZ = 100 ticks, so the
 /// value moves in 10 ms steps: compare spans of a second or more.
-pub fn process_cpu_time() -> Option<Duration> {
+pub(crate) fn process_cpu_time() -> Option<Duration> {
     let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
     // Fields after the command name (which may hold spaces, inside parentheses): state is the
     // first, utime and stime are the 12th and 13th.

@@ -24,7 +24,7 @@ use fuzzynav_scenario::{
 use crate::shortest_path::{ReferenceOptions, scenario_shortest_path};
 
 /// Largest body radius (m) the obstacle size ranges are made for (U shapes must let it in).
-pub const MAX_BODY_RADIUS: f64 = 0.6;
+pub(crate) const MAX_BODY_RADIUS: f64 = 0.6;
 
 /// What kind of layouts to draw; SI units. The defaults give the paper's 12 × 8 m arena with
 /// six convex and two concave obstacles.

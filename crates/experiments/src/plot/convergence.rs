@@ -9,14 +9,14 @@ use super::{FONT, bitmap, draw_boxed_legend, write_png};
 use crate::tune::GenerationRow;
 
 /// The plot's size in pixels.
-pub const PLOT_SIZE: (u32, u32) = (1200, 700);
+pub(crate) const PLOT_SIZE: (u32, u32) = (1200, 700);
 
 /// One plotted line: its legend, its colour and the value it reads from a row.
 type Series = (&'static str, RGBColor, fn(&GenerationRow) -> f64);
 
 /// The convergence plot's RGB pixels: best and mean training score and the validation scores
 /// of each generation's best and of CMA-ES's mean, generation 0 being the starting controller.
-pub fn convergence_pixels(rows: &[GenerationRow], title: &str) -> Result<Vec<u8>, ChartError> {
+pub(crate) fn convergence_pixels(rows: &[GenerationRow], title: &str) -> Result<Vec<u8>, ChartError> {
     if rows.is_empty() {
         return Err(ChartError::Empty);
     }

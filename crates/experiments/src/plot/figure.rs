@@ -21,7 +21,7 @@ use fuzzynav_sim::{Arena, NavOverlay, Simulation, SimulationConfig, TraceRow, Wo
 type MapChart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
 /// The figure's width (px, also the SVG's user units).
-pub const FIGURE_WIDTH: u32 = 1000;
+pub(crate) const FIGURE_WIDTH: u32 = 1000;
 /// Height of one wheel-speed panel (px).
 const PANEL_HEIGHT: u32 = 230;
 /// Height of the title row (px).
@@ -32,7 +32,7 @@ const MAP_Y_LABELS: u32 = 55;
 const MAP_X_LABELS: u32 = 45;
 /// At most this many points per drawn line: a 100 s run has 10 000 steps, more than a figure
 /// can show, and an SVG with every one of them is needlessly large.
-pub const MAX_LINE_POINTS: usize = 2000;
+pub(crate) const MAX_LINE_POINTS: usize = 2000;
 
 /// Line colours of the methods, in the order given (repeating).
 const COLOURS: [RGBColor; 4] = [

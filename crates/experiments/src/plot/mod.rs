@@ -21,10 +21,10 @@ use plotters::prelude::*;
 
 /// The font family every chart's text names; [`register_font`] binds it to the bundled font
 /// (SVG viewers substitute their own sans-serif).
-pub const FONT: &str = "sans-serif";
+pub(crate) const FONT: &str = "sans-serif";
 
 /// The drawing area of an RGB bitmap, what the PNG charts draw on.
-pub type Bitmap<'a> = DrawingArea<BitMapBackend<'a, RGBPixel>, Shift>;
+pub(crate) type Bitmap<'a> = DrawingArea<BitMapBackend<'a, RGBPixel>, Shift>;
 
 /// Why a chart could not be drawn or written. Each carries the name of what was drawn
 /// ("chart", "figure", "surface") so that one error type words every chart's failure.
@@ -54,14 +54,14 @@ impl PlotError {
 
 /// Binds [`FONT`] to the bundled Ubuntu-Light, before anything draws text (registering again
 /// is harmless, so every chart calls it).
-pub fn register_font(subject: &'static str) -> Result<(), PlotError> {
+pub(crate) fn register_font(subject: &'static str) -> Result<(), PlotError> {
     plotters::style::register_font(FONT, FontStyle::Normal, epaint_default_fonts::UBUNTU_LIGHT)
         .map_err(|_| PlotError::Font(subject))
 }
 
 /// The RGB pixels (row-major, white background) of what `draw` puts on a `size` bitmap, with
 /// the font registered, and what `draw` returned: the set-up every PNG chart shares.
-pub fn bitmap<T, E: From<PlotError>>(
+pub(crate) fn bitmap<T, E: From<PlotError>>(
     subject: &'static str,
     size: (u32, u32),
     draw: impl FnOnce(&Bitmap<'_>) -> Result<T, E>,
@@ -84,7 +84,7 @@ pub fn bitmap<T, E: From<PlotError>>(
 
 /// An RGB8 image (row-major, `size` pixels) encoded as PNG: what every bitmap chart produces
 /// before it is written.
-pub fn png_from_rgb(pixels: &[u8], size: (u32, u32)) -> Result<Vec<u8>, image::ImageError> {
+pub(crate) fn png_from_rgb(pixels: &[u8], size: (u32, u32)) -> Result<Vec<u8>, image::ImageError> {
     use image::ImageEncoder;
     let mut png = Vec::new();
     image::codecs::png::PngEncoder::new(&mut png).write_image(
@@ -97,7 +97,7 @@ pub fn png_from_rgb(pixels: &[u8], size: (u32, u32)) -> Result<Vec<u8>, image::I
 }
 
 /// Encodes `pixels` (`size`, from [`bitmap`]) and writes the PNG at `path` atomically.
-pub fn write_png(
+pub(crate) fn write_png(
     subject: &'static str,
     pixels: &[u8],
     size: (u32, u32),
@@ -110,7 +110,7 @@ pub fn write_png(
 
 /// The series legend in the upper right corner, on a translucent white box with a black
 /// border: how the suite chart and the convergence plot show theirs.
-pub fn draw_boxed_legend<'a, DB, CT>(
+pub(crate) fn draw_boxed_legend<'a, DB, CT>(
     chart: &mut ChartContext<'a, DB, CT>,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>>
 where

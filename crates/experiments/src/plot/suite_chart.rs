@@ -10,7 +10,7 @@ use crate::generate::families::Family;
 use fuzzynav_nav::Method;
 
 /// The chart's size in pixels.
-pub const CHART_SIZE: (u32, u32) = (1400, 700);
+pub(crate) const CHART_SIZE: (u32, u32) = (1400, 700);
 
 /// Bar colours of the methods, in order (repeating for more methods).
 const COLOURS: [RGBColor; 6] = [
@@ -50,7 +50,7 @@ fn success(rows: &[SuiteSummaryRow], family: Family, method: Method) -> Option<f
 
 /// Draws the chart of `rows` (from `summarize_suite`) for `families` × `methods` and returns
 /// the RGB pixels, row-major, [`CHART_SIZE`].
-pub fn success_chart_pixels(
+pub(crate) fn success_chart_pixels(
     rows: &[SuiteSummaryRow],
     families: &[Family],
     methods: &[Method],

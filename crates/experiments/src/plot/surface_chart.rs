@@ -17,7 +17,7 @@ fn draw_error(error: impl std::fmt::Display) -> PlotError {
 }
 
 /// Draws the heat map with contours, axes and a colour bar, `size` pixels, as RGB.
-pub fn surface_chart_pixels(
+pub(crate) fn surface_chart_pixels(
     surface: &Surface,
     size: (u32, u32),
     title: &str,

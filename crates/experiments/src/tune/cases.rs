@@ -148,7 +148,7 @@ pub struct SetScore {
     /// The weighted score (lower is better).
     pub score: f64,
     /// F, the share of runs that failed.
-    pub failure_rate: f64,
+    pub(crate) failure_rate: f64,
     /// E, the mean L_optimal/Lt over the runs that arrived (0 if none did).
     pub path_efficiency: f64,
     /// R, the mean Ro (rad/s) over the runs that arrived (0 if none did).

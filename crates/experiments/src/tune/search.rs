@@ -33,9 +33,9 @@ use fuzzynav_fuzzy::Engine;
 use fuzzynav_nav::{ControllerKind, Controllers, Method};
 
 /// The checkpoint's `format` field.
-pub const CHECKPOINT_FORMAT: &str = "fuzzynav-tune-checkpoint";
+pub(crate) const CHECKPOINT_FORMAT: &str = "fuzzynav-tune-checkpoint";
 /// The checkpoint's `version` field.
-pub const CHECKPOINT_VERSION: u32 = 1;
+pub(crate) const CHECKPOINT_VERSION: u32 = 1;
 
 /// Which controller a search hands back.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -207,7 +207,7 @@ pub struct Checkpoint {
     pub version: u32,
     /// A digest of everything the search depends on but the generation count: a checkpoint is
     /// refused by another search.
-    pub fingerprint: String,
+    pub(crate) fingerprint: String,
     /// The CMA-ES seed.
     pub seed: u64,
     /// The generations done, in order.

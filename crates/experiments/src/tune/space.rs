@@ -26,13 +26,13 @@ use fuzzynav_fuzzy::{Engine, EngineParts, Shape, Term, fmt_num};
 use super::TuneError;
 
 /// Coordinates are clamped to ±this before use; `softplus(50)` is 50 to double precision.
-pub const Z_LIMIT: f64 = 50.0;
+pub(crate) const Z_LIMIT: f64 = 50.0;
 
 /// The smallest inner gap, relative to the mean gap (1): vertices stay apart.
-pub const MIN_GAP: f64 = 1e-3;
+pub(crate) const MIN_GAP: f64 = 1e-3;
 
 /// A coordinate as the map reads it: NaN as 0, clamped to ±[`Z_LIMIT`].
-pub fn sanitize(z: f64) -> f64 {
+pub(crate) fn sanitize(z: f64) -> f64 {
     if z.is_nan() {
         0.0
     } else {

@@ -29,32 +29,32 @@ pub fn inputs(perception: &Perception) -> [f64; 4] {
     ]
 }
 /// Output names of β (deg) and ρ (m).
-pub const OUTPUTS: [&str; 2] = ["beta_deg", "rho"];
+pub(crate) const OUTPUTS: [&str; 2] = ["beta_deg", "rho"];
 
 /// Constants of the baseline (paper-spec §6; m, s, rad).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct BaselineParams {
+pub(crate) struct BaselineParams {
     /// A VT closer than this counts as reached.
-    pub reach_tolerance: f64,
+    pub(crate) reach_tolerance: f64,
     /// A new VT is made at least this often.
-    pub renew_period: f64,
+    pub(crate) renew_period: f64,
     /// Trapped: moved less than `trap_displacement` over the last `trap_window`.
-    pub trap_window: f64,
-    pub trap_displacement: f64,
+    pub(crate) trap_window: f64,
+    pub(crate) trap_displacement: f64,
     /// Random escape: ρ += U(0, max_extra_distance), β += U(−max_extra_angle, +max_extra_angle).
-    pub max_extra_distance: f64,
-    pub max_extra_angle: f64,
+    pub(crate) max_extra_distance: f64,
+    pub(crate) max_extra_angle: f64,
     /// A perturbed VT is held this long unless reached.
-    pub escape_hold: f64,
+    pub(crate) escape_hold: f64,
     /// Repulsion gain and range of the virtual force field.
-    pub repulsion_gain: f64,
-    pub repulsion_range: f64,
+    pub(crate) repulsion_gain: f64,
+    pub(crate) repulsion_range: f64,
     /// Readings below this count as this in the repulsion (no division blow-up).
-    pub repulsion_floor: f64,
+    pub(crate) repulsion_floor: f64,
     /// Top linear speed (m/s), heading gain (1/s) and turn-rate limit (rad/s).
-    pub max_speed: f64,
+    pub(crate) max_speed: f64,
     pub heading_gain: f64,
-    pub max_turn_rate: f64,
+    pub(crate) max_turn_rate: f64,
 }
 
 impl Default for BaselineParams {
@@ -100,7 +100,7 @@ impl BaselineNavigator {
     }
 
     /// A baseline navigator with explicit constants.
-    pub fn with_params(
+    pub(crate) fn with_params(
         controllers: &Controllers,
         seed: u64,
         params: BaselineParams,
@@ -134,12 +134,12 @@ impl BaselineNavigator {
     }
 
     /// The VT steered to now.
-    pub fn virtual_target(&self) -> Option<DVec2> {
+    pub(crate) fn virtual_target(&self) -> Option<DVec2> {
         self.virtual_target
     }
 
     /// How many VTs have been made.
-    pub fn virtual_targets_made(&self) -> u64 {
+    pub(crate) fn virtual_targets_made(&self) -> u64 {
         self.virtual_targets_made
     }
 

@@ -69,10 +69,10 @@ pub fn inputs(perception: &Perception) -> [f64; 4] {
     ]
 }
 /// Output name of B_v.
-pub const OUTPUT: &str = "behaviour";
+pub(crate) const OUTPUT: &str = "behaviour";
 
 /// Centres of TR, WF, OA, ESP on the B_v universe (paper-spec §3, severity order).
-pub const CENTRES: [f64; 4] = [0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0];
+pub(crate) const CENTRES: [f64; 4] = [0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0];
 
 /// The behaviour controller bound to its engine.
 #[derive(Debug, Clone)]

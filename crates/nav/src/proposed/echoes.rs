@@ -34,7 +34,7 @@ const CAPACITY: usize = 48;
 
 /// The recent near echoes (see the module documentation).
 #[derive(Debug, Clone, Default)]
-pub struct RecentEchoes {
+pub(crate) struct RecentEchoes {
     /// World position and the time it was read.
     points: Vec<(DVec2, f64)>,
     /// The kept points that no cone held at the last update: the only ones the emergency
@@ -120,7 +120,7 @@ impl RecentEchoes {
 
     /// The kept points no cone held at the last update, in the robot frame at `pose` (x
     /// ahead, y left).
-    pub fn in_robot_frame(&mut self, pose: Pose) -> &[DVec2] {
+    pub(crate) fn in_robot_frame(&mut self, pose: Pose) -> &[DVec2] {
         let rotation = pose.direction();
         self.local.clear();
         self.local.extend(
@@ -138,7 +138,7 @@ fn unrotate(rotation: DVec2, v: DVec2) -> DVec2 {
 }
 
 /// Room for every kept point.
-pub const MAX_RECENT: usize = CAPACITY;
+pub(crate) const MAX_RECENT: usize = CAPACITY;
 
 #[cfg(test)]
 mod tests {

@@ -20,32 +20,32 @@ pub struct GuidanceParams {
     /// The intermediate target lies at most this far along the route. Short enough that the
     /// sensing cap min(d_th, d_it) keeps the sides of a doorway from counting as obstacles
     /// before the robot is in it; long enough to smooth the grid's staircase.
-    pub lookahead: f64,
+    pub(crate) lookahead: f64,
     /// Nearer than this to the lookahead point, the route is followed to its next point.
-    pub min_lookahead: f64,
+    pub(crate) min_lookahead: f64,
     /// A route is planned again at most this often (s) unless memory closed it.
-    pub replan_period: f64,
+    pub(crate) replan_period: f64,
     /// A robot this far from its route has left it: plan again.
-    pub off_route: f64,
+    pub(crate) off_route: f64,
     /// A robot that has stayed within `stuck_radius` of one point for `stuck_time` (s) while
     /// the way on looked open cannot pass where memory says it can (a gap too tight for the
     /// sonar-guided body, a doorway approached at a bad angle): the tightest point of the way
     /// ahead, within `stuck_lookahead`, is closed with a virtual obstacle `closure_width` wide.
-    pub stuck_radius: f64,
-    pub stuck_time: f64,
-    pub stuck_lookahead: f64,
-    pub closure_width: f64,
+    pub(crate) stuck_radius: f64,
+    pub(crate) stuck_time: f64,
+    pub(crate) stuck_lookahead: f64,
+    pub(crate) closure_width: f64,
     /// A route planned anew replaces the one being followed only when it costs less than
     /// this share of what is left of the old one.
-    pub switch_factor: f64,
+    pub(crate) switch_factor: f64,
     /// What a periodic switch to a way starting behind the robot must save on top (m), while
     /// the way being followed leads on ahead.
-    pub turn_penalty: f64,
+    pub(crate) turn_penalty: f64,
     /// The target is steered to directly only while the straight way to it keeps off every
     /// remembered obstacle by about 0.3 m (proximity at most this; past the first 0.5 m,
     /// which the robot's own surroundings decide). Nearer passes go by the route, which runs
     /// through the middle of a doorway rather than at its edge.
-    pub direct_max_proximity: u16,
+    pub(crate) direct_max_proximity: u16,
 }
 
 impl Default for GuidanceParams {
@@ -109,7 +109,7 @@ pub struct Guidance {
 
 /// A passage memory called open that the robot failed to pass, closed by the guidance layer.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Closure {
+pub(crate) struct Closure {
     /// The closing segment across the way (m, world frame).
     pub segment: [DVec2; 2],
     restore: Vec<(DVec2, Evidence)>,
@@ -140,7 +140,7 @@ impl Guidance {
     }
 
     /// The route being followed, if any.
-    pub fn route(&self) -> Option<&Route> {
+    pub(crate) fn route(&self) -> Option<&Route> {
         match self.heading {
             Heading::Route(_) => self.route.as_ref(),
             _ => None,
@@ -158,7 +158,7 @@ impl Guidance {
     }
 
     /// The passages closed so far because the robot could not pass them.
-    pub fn closures(&self) -> &[Closure] {
+    pub(crate) fn closures(&self) -> &[Closure] {
         &self.closures
     }
 
@@ -241,7 +241,7 @@ impl Guidance {
     }
 
     /// Marks a virtual obstacle's polyline in memory, so routes respect it like a wall.
-    pub fn remember_virtual_obstacle(&mut self, points: &[DVec2]) {
+    pub(crate) fn remember_virtual_obstacle(&mut self, points: &[DVec2]) {
         let Some(memory) = self.memory.as_mut() else {
             return;
         };
@@ -256,7 +256,7 @@ impl Guidance {
 
     /// The cost of the cheapest way memory leaves from `from` to `to`: `None` when there is
     /// none, `Some(0)` before the first reading.
-    pub fn route_cost(&mut self, from: DVec2, to: DVec2) -> Option<f64> {
+    pub(crate) fn route_cost(&mut self, from: DVec2, to: DVec2) -> Option<f64> {
         match self.memory.as_ref() {
             Some(memory) => self.planner.plan(memory, from, to).map(|route| route.cost),
             None => Some(0.0),

@@ -3,10 +3,10 @@
 
 pub mod behaviour;
 pub mod echoes;
-pub mod guidance;
+pub(crate) mod guidance;
 pub mod motion;
-pub mod safety;
-pub mod virtual_obstacle;
+pub(crate) mod safety;
+pub(crate) mod virtual_obstacle;
 
 use std::sync::Arc;
 
@@ -34,22 +34,22 @@ use fuzzynav_sim::{
 /// so a reading hovering at d_th does not toggle the behaviour every step (see
 /// [`perceive_with_hysteresis`]). 0.1 m: 0.05 left some toggling in the complex field's deep
 /// trap; 0.2 m made the robot hug the deep U's arm longer.
-pub const SENSING_HYSTERESIS: f64 = 0.1;
+pub(crate) const SENSING_HYSTERESIS: f64 = 0.1;
 
 /// Which parts of the method run: the paper's own (behaviour and motion controllers, virtual
 /// obstacle algorithm) always; the memory-guided intermediate targets and the emergency layer
 /// only in the default configuration (docs/method.md says why each was added).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ProposedConfig {
+pub(crate) struct ProposedConfig {
     pub virtual_obstacles: VirtualObstacleParams,
     /// Intermediate targets from a route through the remembered readings; `None` in the
     /// paper's variant.
-    pub guidance: Option<GuidanceParams>,
+    pub(crate) guidance: Option<GuidanceParams>,
     /// The layer that keeps the body off what the sonars see; `None` in the paper's variant.
     pub safety: Option<SafetyParams>,
     /// Leave a wall once the way to the current target opens
     /// ([`crate::perception::way_open_toward_target`]); off in the paper's variant.
-    pub leave_when_open: bool,
+    pub(crate) leave_when_open: bool,
 }
 
 impl ProposedConfig {
@@ -140,7 +140,7 @@ impl ProposedNavigator {
     }
 
     /// The paper's variant with explicit virtual obstacle constants.
-    pub fn with_params(
+    pub(crate) fn with_params(
         controllers: &Controllers,
         params: VirtualObstacleParams,
     ) -> Result<Self, BindError> {
@@ -154,7 +154,7 @@ impl ProposedNavigator {
     }
 
     /// A navigator with an explicit configuration.
-    pub fn with_config(
+    pub(crate) fn with_config(
         controllers: &Controllers,
         config: ProposedConfig,
     ) -> Result<Self, BindError> {
@@ -190,7 +190,7 @@ impl ProposedNavigator {
     }
 
     /// The virtual obstacle algorithm's state.
-    pub fn virtual_obstacle_algorithm(&self) -> &VirtualObstacleAlgorithm {
+    pub(crate) fn virtual_obstacle_algorithm(&self) -> &VirtualObstacleAlgorithm {
         &self.virtual_obstacles
     }
 
@@ -215,7 +215,7 @@ impl ProposedNavigator {
     }
 
     /// The guidance layer (memory and route), when it runs.
-    pub fn guidance(&self) -> Option<&Guidance> {
+    pub(crate) fn guidance(&self) -> Option<&Guidance> {
         self.guidance.as_ref()
     }
 }

@@ -27,7 +27,7 @@ pub fn inputs(behaviour_value: f64, perception: &Perception, side: Side) -> [f64
     ]
 }
 /// Output names of ω_l and ω_r.
-pub const OUTPUTS: [&str; 2] = ["omega_left", "omega_right"];
+pub(crate) const OUTPUTS: [&str; 2] = ["omega_left", "omega_right"];
 /// σ is re-chosen when μ_TR(B_v) falls below this.
 const TR_RELEASE: f64 = 0.5;
 /// A side is nearer than the other only by more than this margin (m).
@@ -221,7 +221,7 @@ impl MotionController {
     /// Carries the latch (side, and the memberships its onsets are measured against) over
     /// from the controller this one replaces (live tuning), so a re-bound controller does not
     /// re-choose the side mid-manoeuvre.
-    pub fn take_latch_from(&mut self, previous: &MotionController) {
+    pub(crate) fn take_latch_from(&mut self, previous: &MotionController) {
         self.side = previous.side;
         self.previous_mu_tr = previous.previous_mu_tr;
         self.previous_mu_oa = previous.previous_mu_oa;

@@ -17,12 +17,12 @@ use fuzzynav_sim::{Pose, RobotParams, SonarReadings, WheelSpeeds};
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SafetyParams {
     /// How far ahead in time the disc's path is checked.
-    pub horizon: f64,
+    pub(crate) horizon: f64,
     /// Clearance kept beyond the body radius (covers sonar noise of a few centimetres).
     pub margin: f64,
     /// When the forward speed had to go, the robot turns at least this fast (rad/s) toward
     /// the more open side, so it never stands still.
-    pub min_turn: f64,
+    pub(crate) min_turn: f64,
     /// Cruise: with the body's clearance ahead (d_F) at `cruise_from` or less, the wheel
     /// speeds are the motion controller's; from there to `cruise_full` they are scaled up,
     /// turn radius kept, until the faster wheel runs at the motor limit. `None` leaves the
@@ -53,7 +53,7 @@ const SPEED_FRACTIONS: [f64; 2] = [0.6, 0.3];
 /// turn flipped with it, and a robot wedged between two poles rocked on the spot until the
 /// loop timeout.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct SpinLatch {
+pub(crate) struct SpinLatch {
     direction: Option<f64>,
 }
 
@@ -309,7 +309,7 @@ pub fn cruise(
 /// cones see the side walls of a corridor: in a 1.5 m corridor d_F read "near" with nothing
 /// ahead, and the motion rules for target reaching spun or crept (44 % of the steps of a
 /// dead-end run below 0.2 m/s). This is the clearance those rules mean.
-pub fn free_travel_ahead(
+pub(crate) fn free_travel_ahead(
     readings: &SonarReadings,
     frame: &RingFrame,
     body_radius: f64,

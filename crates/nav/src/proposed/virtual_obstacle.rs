@@ -12,68 +12,68 @@ use fuzzynav_sim::{Pose, SonarReadings, SonarRing};
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct VirtualObstacleParams {
     /// A hit point is stored each time the robot has moved this far.
-    pub memory_spacing: f64,
+    pub(crate) memory_spacing: f64,
     /// At most this many hit points are kept (oldest dropped).
-    pub memory_capacity: usize,
+    pub(crate) memory_capacity: usize,
     /// B_v at or above this counts toward the trigger (μ_ESP ≥ 0.4).
-    pub trigger_behaviour_value: f64,
+    pub(crate) trigger_behaviour_value: f64,
     /// ... for this many consecutive steps.
-    pub trigger_steps: u32,
+    pub(crate) trigger_steps: u32,
     /// No new episode for this long after one ends.
-    pub cooldown: f64,
+    pub(crate) cooldown: f64,
     /// An episode still open after this long is aborted.
-    pub episode_timeout: f64,
+    pub(crate) episode_timeout: f64,
     /// The episode ends when the robot is this close to G.
-    pub goal_tolerance: f64,
+    pub(crate) goal_tolerance: f64,
     /// The pending virtual obstacle activates when the robot is this far outside the mouth
     /// line, beyond its body radius.
-    pub activation_margin: f64,
+    pub(crate) activation_margin: f64,
     /// The episode also ends, with the obstacle active, once the robot is this far outside the
     /// mouth line beyond its body radius: it is "outside of the local minimum" (paper §1), even
     /// if G, placed in unexplored space, turns out to be hard to reach.
-    pub exit_margin: f64,
+    pub(crate) exit_margin: f64,
     /// Lateral extent of each side's search band (t ≤ this).
-    pub side_band: f64,
+    pub(crate) side_band: f64,
     /// Points nearer the pocket axis than this belong to neither side.
-    pub axis_gap: f64,
+    pub(crate) axis_gap: f64,
     /// Outward extent of the search (s ≤ this) and inward slack (s ≥ −this).
-    pub search_depth: f64,
-    pub search_inward: f64,
+    pub(crate) search_depth: f64,
+    pub(crate) search_inward: f64,
     /// A side must have a point this near the robot (s ≤ this).
-    pub side_start: f64,
+    pub(crate) side_start: f64,
     /// Walking outward along a side stops at a gap longer than this.
-    pub max_gap: f64,
+    pub(crate) max_gap: f64,
     /// The mouth segment is extended by this at each end.
-    pub mouth_extension: f64,
+    pub(crate) mouth_extension: f64,
     /// Length of the flaps that reach from the mouth into the pocket.
-    pub flap_length: f64,
+    pub(crate) flap_length: f64,
     /// Accepted mouth widths.
-    pub min_mouth: f64,
-    pub max_mouth: f64,
+    pub(crate) min_mouth: f64,
+    pub(crate) max_mouth: f64,
     /// G is placed this far outside the mouth at first, growing by `goal_offset_step` up to
     /// `goal_offset_max` until it keeps `goal_clearance` (beyond the body radius) from every
     /// remembered hit.
-    pub goal_offset: f64,
-    pub goal_offset_step: f64,
-    pub goal_offset_max: f64,
-    pub goal_clearance: f64,
+    pub(crate) goal_offset: f64,
+    pub(crate) goal_offset_step: f64,
+    pub(crate) goal_offset_max: f64,
+    pub(crate) goal_clearance: f64,
     /// paper-spec §5's fallback when no valid mouth is found: G `fallback_backoff` back from
     /// the robot, away from the target, with no virtual obstacle. Off by default: in our runs
     /// every trigger without a valid mouth was a false alarm (a gap between two obstacles or a
     /// flat wall with the target behind it), and backing off only made the robot come back to
     /// it again and again; without an episode the ESP motion rules carry it on.
     pub fallback: bool,
-    pub fallback_backoff: f64,
+    pub(crate) fallback_backoff: f64,
     /// The pocket must be closed toward the target: the sonar aimed closest to the target
     /// reads at most this (m). A narrow passage or a gap between two obstacles with the target
     /// beyond also reads as ESP (every group counts obstacles), but the way ahead is open and
     /// there is nothing to escape from.
-    pub bottom_search_depth: f64,
+    pub(crate) bottom_search_depth: f64,
     /// Both arms must reach at least this far outward past the robot (s_tip ≥ this): a flat
     /// wall with the target behind it also reads as ESP, but it has no mouth to close.
-    pub min_pocket_depth: f64,
+    pub(crate) min_pocket_depth: f64,
     /// At most this many virtual obstacles are kept.
-    pub max_virtual_obstacles: usize,
+    pub(crate) max_virtual_obstacles: usize,
 }
 
 impl Default for VirtualObstacleParams {
@@ -141,14 +141,14 @@ pub struct Episode {
     pub mouth: Option<Mouth>,
     /// The virtual obstacle waiting for the robot to leave the pocket.
     pub pending: Option<Vec<DVec2>>,
-    pub started_at: f64,
+    pub(crate) started_at: f64,
     /// No valid mouth was found; G is a plain back-off and no obstacle is built.
-    pub degraded: bool,
+    pub(crate) degraded: bool,
 }
 
 /// How an episode ended, for counters and the log.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum EpisodeEnd {
+pub(crate) enum EpisodeEnd {
     ReachedGoal,
     /// Far enough outside the mouth, with the virtual obstacle active.
     LeftPocket,
@@ -205,7 +205,7 @@ impl VirtualObstacleAlgorithm {
     }
 
     /// Segments of the active virtual obstacles (sensed by the virtual sonar pass).
-    pub fn active_segments(&self) -> &[(DVec2, DVec2)] {
+    pub(crate) fn active_segments(&self) -> &[(DVec2, DVec2)] {
         &self.active_segments
     }
 
@@ -222,32 +222,32 @@ impl VirtualObstacleAlgorithm {
     }
 
     /// The virtual obstacle activated last, if any.
-    pub fn last_active(&self) -> Option<&VirtualObstacle> {
+    pub(crate) fn last_active(&self) -> Option<&VirtualObstacle> {
         self.obstacles.last()
     }
 
     /// Number of active virtual obstacles.
-    pub fn active_count(&self) -> usize {
+    pub(crate) fn active_count(&self) -> usize {
         self.obstacles.len()
     }
 
     /// The open episode, if ESP is in charge.
-    pub fn episode(&self) -> Option<&Episode> {
+    pub(crate) fn episode(&self) -> Option<&Episode> {
         self.episode.as_ref()
     }
 
     /// Every intermediate target computed so far.
-    pub fn intermediate_targets(&self) -> &[DVec2] {
+    pub(crate) fn intermediate_targets(&self) -> &[DVec2] {
         &self.intermediate_targets
     }
 
     /// Episodes started, and how many of them found no valid mouth.
-    pub fn episode_counts(&self) -> (u32, u32) {
+    pub(crate) fn episode_counts(&self) -> (u32, u32) {
         (self.episodes_started, self.episodes_degraded)
     }
 
     /// The remembered hit points (for display and tests).
-    pub fn remembered_hits(&self) -> &[DVec2] {
+    pub(crate) fn remembered_hits(&self) -> &[DVec2] {
         &self.hits_in_world
     }
 
@@ -258,7 +258,7 @@ impl VirtualObstacleAlgorithm {
 
     /// Step 2: remember the on-axis hit point of every reading shorter than the maximum range,
     /// each time the robot has moved `memory_spacing`.
-    pub fn remember(&mut self, pose: Pose, readings: &SonarReadings, sonar: &SonarRing) {
+    pub(crate) fn remember(&mut self, pose: Pose, readings: &SonarReadings, sonar: &SonarRing) {
         let moved_enough = self
             .last_store_position
             .is_none_or(|last| last.distance(pose.position) >= self.params.memory_spacing);
@@ -287,7 +287,7 @@ impl VirtualObstacleAlgorithm {
 
     /// Step 3: activate the pending obstacle once the robot is outside the mouth, end the
     /// episode at G, abort it after the timeout.
-    pub fn update_episode(
+    pub(crate) fn update_episode(
         &mut self,
         position: DVec2,
         time: f64,
@@ -328,7 +328,7 @@ impl VirtualObstacleAlgorithm {
 
     /// Ends the open episode without building its virtual obstacle (the guidance layer found
     /// that G lies far round a wall, so the mouth was misjudged); the cooldown starts.
-    pub fn abandon_episode(&mut self, time: f64) {
+    pub(crate) fn abandon_episode(&mut self, time: f64) {
         if self.episode.take().is_some() {
             self.cooldown_until = time + self.params.cooldown;
         }
@@ -336,7 +336,7 @@ impl VirtualObstacleAlgorithm {
 
     /// Removes the most recently activated virtual obstacle: the guidance layer found that it
     /// closes the last way to the target, so it cannot be the mouth of a trap.
-    pub fn discard_last(&mut self) -> Option<VirtualObstacle> {
+    pub(crate) fn discard_last(&mut self) -> Option<VirtualObstacle> {
         let removed = self.obstacles.pop()?;
         let segments = removed.points.len().saturating_sub(1);
         let keep = self.active_segments.len().saturating_sub(segments);
@@ -361,7 +361,7 @@ impl VirtualObstacleAlgorithm {
     /// reached outside an episode and its cooldown, start an episode. `way_ahead` is the reading
     /// of the sonar aimed closest to the target (the pocket's bottom, if any). Returns whether
     /// one started.
-    pub fn consider_trigger(
+    pub(crate) fn consider_trigger(
         &mut self,
         previous_behaviour_value: f64,
         way_ahead: f64,
@@ -403,7 +403,7 @@ impl VirtualObstacleAlgorithm {
 
     /// Estimates the mouth of the pocket the robot at `origin` is in, and plans G and the
     /// virtual obstacle (paper-spec §5 step 4).
-    pub fn plan_episode(
+    pub(crate) fn plan_episode(
         &mut self,
         origin: DVec2,
         final_target: DVec2,

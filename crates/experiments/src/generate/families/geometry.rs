@@ -153,7 +153,7 @@ impl Piece {
     }
 
     /// Mirrors the piece across its local x axis (y → −y), e.g. a spiral turning the other way.
-    pub fn mirror_y(&mut self) {
+    pub(crate) fn mirror_y(&mut self) {
         let flip = |p: DVec2| DVec2::new(p.x, -p.y);
         for shape in &mut self.shapes {
             *shape = shape.mirrored_y();
@@ -163,7 +163,7 @@ impl Piece {
     }
 
     /// The box around every obstacle, or `None` for a piece without obstacles.
-    pub fn obstacle_bounds(&self) -> Option<(DVec2, DVec2)> {
+    pub(crate) fn obstacle_bounds(&self) -> Option<(DVec2, DVec2)> {
         self.shapes
             .iter()
             .map(bounds)
@@ -173,7 +173,7 @@ impl Piece {
     /// Moves the piece by a random offset so that its obstacles stay `obstacle_margin` and its
     /// start and target `point_margin` inside the region `[lo, hi]`; `false` (piece unchanged)
     /// when it does not fit.
-    pub fn fit_into(
+    pub(crate) fn fit_into(
         &mut self,
         lo: DVec2,
         hi: DVec2,

@@ -135,7 +135,7 @@ impl Family {
 
     /// The scenario name of the layout drawn for `seed`; unique per family and seed, so batch
     /// labels (and the jitter seeded from them) tell layouts apart.
-    pub fn scenario_name(self, seed: u64) -> String {
+    pub(crate) fn scenario_name(self, seed: u64) -> String {
         format!("{} {seed}", self.file_prefix())
     }
 
@@ -196,7 +196,7 @@ impl Family {
 
 /// Reachability margin (m) of the densest pole level: the way through may be just the body
 /// disc plus 3 cm wide on each side.
-pub const DENSE_POLES_MARGIN: f64 = 0.03;
+pub(crate) const DENSE_POLES_MARGIN: f64 = 0.03;
 
 impl std::fmt::Display for Family {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
