@@ -119,9 +119,10 @@ pub fn optimal_length(scenario: &Scenario) -> Option<f64> {
 
 /// The inflated outline of one obstacle shape as the reference uses it: the circumscribed
 /// polygon of the shape grown by `radius`, counter-clockwise, with arc pieces of at most
-/// `arc_step` rad at convex corners (concave corners contribute no vertex). For drawing and
-/// tests.
-pub(crate) fn inflated_outline(shape: &ObstacleShape, radius: f64, arc_step: f64) -> Vec<DVec2> {
+/// `arc_step` rad at convex corners (concave corners contribute no vertex); the unit tests
+/// check the graph's nodes against it.
+#[cfg(test)]
+fn inflated_outline(shape: &ObstacleShape, radius: f64, arc_step: f64) -> Vec<DVec2> {
     outline_nodes(shape, radius, arc_step.max(MIN_ARC_STEP_RAD))
         .into_iter()
         .map(|node| node.position)

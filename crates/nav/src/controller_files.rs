@@ -6,9 +6,9 @@
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use fuzzynav_fuzzy::Engine;
 use crate::controllers::{BindError, ControllerKind, Controllers};
 use crate::{Method, baseline, build_navigator, proposed};
+use fuzzynav_fuzzy::Engine;
 
 /// A file format the fuzzy engine reads.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -10,7 +10,8 @@ pub const BEHAVIOUR_FLL: &str = include_str!("../../../assets/controllers/behavi
 /// The default motion controller (paper-spec §4): B_v, d_it, φ_it, d_F → ω_l, ω_r, centroid.
 pub const MOTION_FLL: &str = include_str!("../../../assets/controllers/motion.fll");
 /// The baseline's virtual-target generator (paper-spec §6): d_L, d_F, d_R, φ_t → β, ρ.
-pub(crate) const VIRTUAL_TARGETS_FLL: &str = include_str!("../../../assets/controllers/virtual_targets.fll");
+pub(crate) const VIRTUAL_TARGETS_FLL: &str =
+    include_str!("../../../assets/controllers/virtual_targets.fll");
 
 /// Names one of the controllers, for the CLI (`fis export --controller`) and the tuning panel.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -179,10 +180,5 @@ impl BoundController {
         for (out, &slot) in outputs.iter_mut().zip(&self.output_slots) {
             *out = self.engine_outputs[slot];
         }
-    }
-
-    /// The inputs of the last evaluation, in the engine's order (for the explanation panel).
-    pub(crate) fn last_engine_inputs(&self) -> &[f64] {
-        &self.engine_inputs
     }
 }

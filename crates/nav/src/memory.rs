@@ -197,11 +197,6 @@ impl OccupancyMemory {
         self.revision
     }
 
-    /// How many cells are occupied now.
-    pub(crate) fn occupied_count(&self) -> usize {
-        self.occupied_count
-    }
-
     /// The cell holding a world point (possibly outside the grid).
     pub fn cell_of(&self, point: DVec2) -> Cell {
         let local = (point - self.origin) / self.params.cell;
@@ -294,13 +289,6 @@ impl OccupancyMemory {
             soft: &self.soft,
             evidence: &self.evidence,
         }
-    }
-
-    /// Cells occupied now, for display and tests.
-    pub(crate) fn occupied_cells(&self) -> impl Iterator<Item = Cell> + '_ {
-        (0..self.height)
-            .flat_map(move |y| (0..self.width).map(move |x| (x, y)))
-            .filter(|&c| self.is_occupied(c))
     }
 
     /// Folds a scan in when the robot has moved or turned enough since the last one (or the

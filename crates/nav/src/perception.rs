@@ -118,20 +118,6 @@ pub(crate) const OPEN_WAY_LENGTH: f64 = 0.8;
 /// Clearance the corridor keeps beyond the body radius (m).
 pub(crate) const OPEN_WAY_MARGIN: f64 = 0.05;
 
-/// Whether the way to the current target is open for the body: the target's bearing lies in
-/// the sonars' field, and the disc translated toward it by min(d_it, 0.8 m) keeps its radius
-/// plus 5 cm from every point the readings allow an obstacle at. A robot following a wall
-/// with the target beside it then *leaves* the wall, as Bug2 and TangentBug leave a boundary;
-/// without this the paper's wall following drives straight past a doorway, because the wall
-/// keeps n_R (or n_L) above zero until the doorway is behind (a proposal beyond paper-spec §3).
-pub(crate) fn way_open_toward_target(
-    perception: &Perception,
-    sonar: &fuzzynav_sim::SonarRing,
-    body_radius: f64,
-) -> bool {
-    way_open_with_memory(perception, sonar, body_radius, None)
-}
-
 /// [`way_open_toward_target`], with the arcs of the cones that do not face the target
 /// replaced by what memory knows, when there is a memory. A sonar cannot tell where on its
 /// 30° arc an echo came from, so the arc test alone calls a doorway closed whenever a door post

@@ -49,7 +49,12 @@ impl Camera {
 
     /// Like [`Camera::fit`] with a separate free space on each side, `[left, top, right,
     /// bottom]` in pixels (e.g. a taller bottom inset keeps the legend strip clear).
-    pub(crate) fn fit_with_insets(min: DVec2, max: DVec2, viewport_size: DVec2, insets: [f64; 4]) -> Self {
+    pub(crate) fn fit_with_insets(
+        min: DVec2,
+        max: DVec2,
+        viewport_size: DVec2,
+        insets: [f64; 4],
+    ) -> Self {
         let [left, top, right, bottom] = insets;
         let extent = (max - min).max(DVec2::splat(1e-6));
         let usable =

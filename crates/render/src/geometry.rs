@@ -96,7 +96,7 @@ impl Stroke {
 /// Triangles in the scene vertex format, built up shape by shape and uploaded as one batch
 /// (one draw call however many shapes it holds).
 pub struct Mesh {
-    pub buffers: VertexBuffers<Vertex, u32>,
+    pub(crate) buffers: VertexBuffers<Vertex, u32>,
     fill: FillTessellator,
     stroke: StrokeTessellator,
 }
@@ -154,7 +154,13 @@ impl Mesh {
     }
 
     /// Appends one trail segment (see [`trail_segment`]); a zero-length one adds nothing.
-    pub(crate) fn push_trail_segment(&mut self, from: DVec2, to: DVec2, width_px: f32, color: Rgba) {
+    pub(crate) fn push_trail_segment(
+        &mut self,
+        from: DVec2,
+        to: DVec2,
+        width_px: f32,
+        color: Rgba,
+    ) {
         let base = self.buffers.vertices.len() as u32;
         if let Some((v, i)) = trail_segment(from, to, width_px, color, base) {
             self.buffers.vertices.extend_from_slice(&v);
@@ -269,23 +275,15 @@ impl Mesh {
     }
 
     /// Strokes a circle of a radius in pixels around a world anchor.
-    pub(crate) fn marker_ring(&mut self, anchor: DVec2, radius_px: f32, width_px: f32, color: Rgba) {
-        let path = circle_path(point(0.0, 0.0), radius_px);
-        self.stroke_marker_path(&path, anchor, width_px, color);
-    }
-
-    /// Strokes a polyline given in pixels around a world anchor.
-    pub(crate) fn marker_polyline(
+    pub(crate) fn marker_ring(
         &mut self,
         anchor: DVec2,
-        points_px: &[DVec2],
-        closed: bool,
+        radius_px: f32,
         width_px: f32,
         color: Rgba,
     ) {
-        if let Some(path) = polygon_path(points_px, closed) {
-            self.stroke_marker_path(&path, anchor, width_px, color);
-        }
+        let path = circle_path(point(0.0, 0.0), radius_px);
+        self.stroke_marker_path(&path, anchor, width_px, color);
     }
 
     /// Strokes a path given in pixels about a world anchor, `width_px` wide: the stroke is

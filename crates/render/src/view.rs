@@ -81,9 +81,10 @@ pub struct SceneView<'a> {
 }
 
 impl<'a> SceneView<'a> {
-    /// A hand-made scene (tests, benches, previews): `obstacles` in `arena`, the default robot
-    /// and sonar at the arena's lower-left quarter heading +x, no readings, no trail, no
-    /// modes, the target near the right wall. Override fields with struct update syntax.
+    /// A hand-made scene for the unit tests: `obstacles` in `arena`, the default robot and
+    /// sonar at the arena's lower-left quarter heading +x, no readings, no trail, no modes, the
+    /// target near the right wall. Override fields with struct update syntax.
+    #[cfg(test)]
     pub(crate) fn hand_made(
         arena: Arena,
         obstacles: &'a [Obstacle],

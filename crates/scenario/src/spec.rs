@@ -49,7 +49,7 @@ fn default_wall_thickness() -> f64 {
 
 impl ArenaSpec {
     /// The sim's arena; no unit conversion is needed.
-    pub(crate) fn to_arena(&self) -> Arena {
+    pub(crate) fn to_arena(self) -> Arena {
         Arena {
             min: self.min.to_dvec2(),
             max: self.max.to_dvec2(),
@@ -78,7 +78,7 @@ impl StartSpec {
     }
 
     /// The sim's pose: heading converted to radians and wrapped to (−π, π].
-    pub(crate) fn to_pose(&self) -> Pose {
+    pub(crate) fn to_pose(self) -> Pose {
         Pose {
             position: self.position(),
             heading: wrap_angle(self.heading_deg.to_radians()),
@@ -320,7 +320,7 @@ impl Default for RobotSpec {
 
 impl RobotSpec {
     /// The sim's parameters; already SI.
-    pub(crate) fn to_params(&self) -> RobotParams {
+    pub(crate) fn to_params(self) -> RobotParams {
         RobotParams {
             wheel_radius: self.wheel_radius,
             half_track: self.half_track,

@@ -58,11 +58,6 @@ impl Pose {
         let d = point_in_world - self.position;
         DVec2::new(cos * d.x + sin * d.y, -sin * d.x + cos * d.y)
     }
-
-    /// The same transform as a parry2d pose, for shape queries.
-    pub(crate) fn to_parry(&self) -> parry2d::math::Pose {
-        parry2d::math::Pose::new(self.position, self.heading)
-    }
 }
 
 /// Wheel angular speeds in rad/s. A named pair so left and right can never be swapped or read

@@ -485,11 +485,6 @@ impl Simulation {
         &self.readings
     }
 
-    /// The nearest obstacle point seen by each sensor in the last reading, for drawing echoes.
-    pub(crate) fn sonar_hits(&self) -> &[Option<DVec2>; SONAR_COUNT] {
-        &self.sonar_hits
-    }
-
     /// The last decision as applied (speeds after sanitising and clamping).
     pub fn last_decision(&self) -> &Decision {
         &self.last_decision

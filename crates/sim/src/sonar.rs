@@ -85,15 +85,6 @@ impl SonarReadings {
             .copied()
             .fold(f64::INFINITY, f64::min)
     }
-
-    /// Element-wise minimum with another set of ranges: real and virtual sonar combined.
-    pub(crate) fn merged_min(&self, other: &[f64; SONAR_COUNT]) -> Self {
-        let mut ranges = self.ranges;
-        for (r, o) in ranges.iter_mut().zip(other) {
-            *r = r.min(*o);
-        }
-        Self { ranges }
-    }
 }
 
 /// One sensor's field of view in the world: the sector the reading is taken over and the shape
@@ -287,16 +278,6 @@ impl Cone {
         }
         let (wedges, count) = self.wedges();
         wedges[..count].iter().any(|w| w.contains_relative(q))
-    }
-
-    /// The nearest point of a segment inside the sector, if any.
-    pub(crate) fn nearest_on_segment(&self, a: DVec2, b: DVec2) -> Option<ConeHit> {
-        self.sector().nearest_on_segment(a, b)
-    }
-
-    /// The nearest point of a solid disc inside the sector, if any (exact, no polygon).
-    pub(crate) fn nearest_on_disc(&self, center: DVec2, radius: f64) -> Option<ConeHit> {
-        self.sector().nearest_on_disc(center, radius)
     }
 
     /// The wedges and range, computed once per cone and reused for every primitive.

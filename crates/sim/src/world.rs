@@ -375,14 +375,6 @@ impl Obstacle {
     pub fn new(shape: ObstacleShape) -> Self {
         Self { name: None, shape }
     }
-
-    /// The closed boundary as segments (last joins first); circles as `circle_segments` chords,
-    /// for drawing only.
-    pub(crate) fn boundary_segments(&self, circle_segments: usize) -> Vec<(DVec2, DVec2)> {
-        let outline = self.shape.outline(circle_segments);
-        let n = outline.len();
-        (0..n).map(|i| (outline[i], outline[(i + 1) % n])).collect()
-    }
 }
 
 /// The world-frame boundary of a collider, in the form the exact queries use.
@@ -633,18 +625,6 @@ impl World {
     /// into [`World::obstacles`], and why); empty for a validated configuration.
     pub fn skipped(&self) -> &[(usize, ShapeError)] {
         &self.skipped
-    }
-
-    /// Like [`World::new`] but fails on the first invalid obstacle (its index) or arena.
-    pub(crate) fn try_new(
-        arena: Arena,
-        obstacles: Vec<Obstacle>,
-    ) -> Result<World, (Option<usize>, ShapeError)> {
-        arena.validate().map_err(|e| (None, e))?;
-        for (index, obstacle) in obstacles.iter().enumerate() {
-            obstacle.shape.validate().map_err(|e| (Some(index), e))?;
-        }
-        Ok(World::new(arena, obstacles))
     }
 
     fn collider(shape: &ObstacleShape, obstacle: Option<usize>) -> Collider {

@@ -13,9 +13,9 @@ use rayon::prelude::*;
 use super::jitter::{Jitter, JitterError, Jittered};
 use super::shard::{Shard, ShardError};
 use crate::experiment::{RunSummary, build_simulation};
+use crate::shortest_path::optimal_length;
 use fuzzynav_nav::{BindError, ControllerFileError, ControllerFiles, Controllers, Method};
 use fuzzynav_scenario::{Scenario, ScenarioError};
-use crate::shortest_path::optimal_length;
 
 /// Why a batch could not start. Problems of single runs do not stop a batch; they are
 /// reported in its rows.

@@ -76,11 +76,6 @@ impl Shard {
     pub fn contains(&self, position: u64) -> bool {
         position % self.count == self.index
     }
-
-    /// Whether this is the whole batch.
-    pub(crate) fn is_whole(&self) -> bool {
-        self.count == 1
-    }
 }
 
 impl Default for Shard {

@@ -17,9 +17,9 @@ use super::summary::RunStats;
 use crate::experiment::RunSummary;
 use crate::generate::families::{Family, generate_family};
 use crate::generate::{GenerateError, GeneratorParams};
+use crate::shortest_path::optimal_length;
 use fuzzynav_nav::{Controllers, Method};
 use fuzzynav_scenario::Scenario;
-use crate::shortest_path::optimal_length;
 
 /// What a suite runs; see `docs/batch.md`.
 #[derive(Debug, Clone, PartialEq)]

@@ -16,12 +16,12 @@ use glam::DVec2;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64Mcg;
 
+use crate::shortest_path::{ReferenceOptions, scenario_shortest_path};
 use fuzzynav_nav::Method;
 use fuzzynav_scenario::{
     ArenaSpec, Coord, DEFAULT_ARRIVAL_RADIUS, DEFAULT_DT_S, ObstacleSpec, PointSpec, RobotSpec,
     Scenario, SonarSpec, StartSpec,
 };
-use crate::shortest_path::{ReferenceOptions, scenario_shortest_path};
 
 /// Largest body radius (m) the obstacle size ranges are made for (U shapes must let it in).
 pub(crate) const MAX_BODY_RADIUS: f64 = 0.6;

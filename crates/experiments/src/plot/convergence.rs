@@ -16,7 +16,10 @@ type Series = (&'static str, RGBColor, fn(&GenerationRow) -> f64);
 
 /// The convergence plot's RGB pixels: best and mean training score and the validation scores
 /// of each generation's best and of CMA-ES's mean, generation 0 being the starting controller.
-pub(crate) fn convergence_pixels(rows: &[GenerationRow], title: &str) -> Result<Vec<u8>, ChartError> {
+pub(crate) fn convergence_pixels(
+    rows: &[GenerationRow],
+    title: &str,
+) -> Result<Vec<u8>, ChartError> {
     if rows.is_empty() {
         return Err(ChartError::Empty);
     }

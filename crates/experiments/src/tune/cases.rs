@@ -12,9 +12,9 @@ use crate::batch::runner::{BatchConfig, run_layout};
 use crate::experiment::build_simulation;
 use crate::generate::GeneratorParams;
 use crate::generate::families::{Family, generate_family};
+use crate::shortest_path::optimal_length;
 use fuzzynav_nav::{Controllers, Method};
 use fuzzynav_scenario::Scenario;
-use crate::shortest_path::optimal_length;
 
 use super::TuneError;
 

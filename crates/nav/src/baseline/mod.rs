@@ -133,14 +133,10 @@ impl BaselineNavigator {
         Ok(())
     }
 
-    /// The VT steered to now.
-    pub(crate) fn virtual_target(&self) -> Option<DVec2> {
+    /// The VT steered to now, for the unit tests.
+    #[cfg(test)]
+    fn virtual_target(&self) -> Option<DVec2> {
         self.virtual_target
-    }
-
-    /// How many VTs have been made.
-    pub(crate) fn virtual_targets_made(&self) -> u64 {
-        self.virtual_targets_made
     }
 
     /// The last perception (relative to the final target).

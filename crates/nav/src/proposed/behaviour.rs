@@ -4,9 +4,9 @@
 
 use std::sync::Arc;
 
-use fuzzynav_fuzzy::Engine;
 use crate::controllers::{BindError, BoundController};
 use crate::perception::Perception;
+use fuzzynav_fuzzy::Engine;
 use fuzzynav_sim::Mode;
 
 /// The four reactive behaviours of the paper. The simulation sees them only as the opaque

@@ -139,14 +139,6 @@ impl Guidance {
         self.memory.as_ref()
     }
 
-    /// The route being followed, if any.
-    pub(crate) fn route(&self) -> Option<&Route> {
-        match self.heading {
-            Heading::Route(_) => self.route.as_ref(),
-            _ => None,
-        }
-    }
-
     /// What the layer decided at the last step.
     pub fn heading(&self) -> Heading {
         self.heading
@@ -155,11 +147,6 @@ impl Guidance {
     /// Routes planned so far.
     pub fn plans(&self) -> u32 {
         self.plans
-    }
-
-    /// The passages closed so far because the robot could not pass them.
-    pub(crate) fn closures(&self) -> &[Closure] {
-        &self.closures
     }
 
     /// Closes the tightest point of `way` (points ahead of the robot, nearest first) within

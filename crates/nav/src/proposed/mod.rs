@@ -20,10 +20,10 @@ pub use virtual_obstacle::{
     Episode, Mouth, VirtualObstacle, VirtualObstacleAlgorithm, VirtualObstacleParams,
 };
 
-use fuzzynav_fuzzy::Engine;
 use crate::controllers::{BindError, Controllers};
 use crate::perception::{Perception, perceive_with_hysteresis, way_open_with_memory};
 use crate::ring::RingFrame;
+use fuzzynav_fuzzy::Engine;
 use fuzzynav_sim::robot::wrap_angle;
 use fuzzynav_sim::{
     Decision, Mode, NavInput, NavOverlay, Navigator, OverlayPolyline, Pose, SonarReadings,
@@ -139,20 +139,6 @@ impl ProposedNavigator {
         Self::with_config(controllers, ProposedConfig::paper())
     }
 
-    /// The paper's variant with explicit virtual obstacle constants.
-    pub(crate) fn with_params(
-        controllers: &Controllers,
-        params: VirtualObstacleParams,
-    ) -> Result<Self, BindError> {
-        Self::with_config(
-            controllers,
-            ProposedConfig {
-                virtual_obstacles: params,
-                ..ProposedConfig::paper()
-            },
-        )
-    }
-
     /// A navigator with an explicit configuration.
     pub(crate) fn with_config(
         controllers: &Controllers,
@@ -189,11 +175,6 @@ impl ProposedNavigator {
         Ok(())
     }
 
-    /// The virtual obstacle algorithm's state.
-    pub(crate) fn virtual_obstacle_algorithm(&self) -> &VirtualObstacleAlgorithm {
-        &self.virtual_obstacles
-    }
-
     /// The last perception the controllers saw.
     pub fn last_perception(&self) -> Option<&Perception> {
         self.last_perception.as_ref()
@@ -212,11 +193,6 @@ impl ProposedNavigator {
     /// The current target given the final one.
     pub fn current_target(&self, final_target: DVec2) -> DVec2 {
         self.steering_target.unwrap_or(final_target)
-    }
-
-    /// The guidance layer (memory and route), when it runs.
-    pub(crate) fn guidance(&self) -> Option<&Guidance> {
-        self.guidance.as_ref()
     }
 }
 

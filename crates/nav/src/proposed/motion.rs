@@ -7,9 +7,9 @@
 
 use std::sync::Arc;
 
-use fuzzynav_fuzzy::Engine;
 use crate::controllers::{BindError, BoundController};
 use crate::perception::Perception;
+use fuzzynav_fuzzy::Engine;
 use fuzzynav_sim::WheelSpeeds;
 
 /// Input names the motion controller must declare, in the order we feed them.

@@ -246,11 +246,6 @@ impl VirtualObstacleAlgorithm {
         (self.episodes_started, self.episodes_degraded)
     }
 
-    /// The remembered hit points (for display and tests).
-    pub(crate) fn remembered_hits(&self) -> &[DVec2] {
-        &self.hits_in_world
-    }
-
     /// The target to steer to: G while an episode is open, otherwise the final target.
     pub fn current_target(&self, final_target: DVec2) -> DVec2 {
         self.episode.as_ref().map_or(final_target, |e| e.goal)

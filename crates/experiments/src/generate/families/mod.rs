@@ -31,8 +31,8 @@ use rand_pcg::Pcg64Mcg;
 
 use self::geometry::{Piece, mm};
 use super::{GenerateError, GeneratorParams, generate, layout_scenario};
-use fuzzynav_scenario::{Scenario, signed_distance};
 use crate::shortest_path::{ReferenceOptions, scenario_shortest_path};
+use fuzzynav_scenario::{Scenario, signed_distance};
 
 /// The kinds of layout `fuzzynav generate --family` and `fuzzynav suite` draw.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
