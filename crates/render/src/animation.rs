@@ -16,7 +16,7 @@
 //! every frame): a palette per changed rectangle would learn from few pixels and shift colours
 //! that later frames keep.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use image::RgbaImage;
 
@@ -45,7 +45,9 @@ impl AnimationFormat {
         {
             Some("gif") => Ok(AnimationFormat::Gif),
             Some("apng" | "png") => Ok(AnimationFormat::Apng),
-            _ => Err(AnimationError::Format(path.display().to_string())),
+            _ => Err(AnimationError::Format {
+                path: path.to_path_buf(),
+            }),
         }
     }
 }
@@ -71,8 +73,11 @@ pub(crate) const MAX_FRAMES: usize = 5000;
 #[derive(Debug, thiserror::Error)]
 pub enum AnimationError {
     /// The output's extension names no animated format.
-    #[error("{0}: an animation is written as .gif or .apng (from the file name)")]
-    Format(String),
+    #[error("{}: an animation is written as .gif or .apng (from the file name)", path.display())]
+    Format {
+        /// The output file as given.
+        path: PathBuf,
+    },
     /// Options out of range.
     #[error("{0}")]
     Options(String),

@@ -6,7 +6,7 @@
 //! Everything drawn comes from the simulation's trace and the navigator's overlay after the
 //! run, so a figure shows exactly the trajectory `fuzzynav run` measures.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use glam::DVec2;
 use plotters::coord::Shift;
@@ -55,8 +55,11 @@ pub enum FigureError {
     #[error("a figure needs at least one run")]
     Empty,
     /// The output's extension names no format this writes.
-    #[error("{0}: the figure is written as .svg or .png (from the file name)")]
-    Format(String),
+    #[error("{}: the figure is written as .svg or .png (from the file name)", path.display())]
+    Format {
+        /// The output file as given.
+        path: PathBuf,
+    },
     /// Drawing, encoding or writing failed.
     #[error(transparent)]
     Plot(#[from] PlotError),
@@ -89,7 +92,9 @@ impl FigureFormat {
         {
             Some("svg") => Ok(FigureFormat::Svg),
             Some("png") => Ok(FigureFormat::Png),
-            _ => Err(FigureError::Format(path.display().to_string())),
+            _ => Err(FigureError::Format {
+                path: path.to_path_buf(),
+            }),
         }
     }
 }
