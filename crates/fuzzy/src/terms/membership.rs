@@ -9,6 +9,25 @@ fn logistic(x: f64, inflection: f64, slope: f64) -> f64 {
     1.0 / (1.0 + (-slope * (x - inflection)).exp())
 }
 
+/// `exp(-(x - mean)^2 / (2 sigma^2))`: one home for the Gaussian formula, which the Gaussian,
+/// both halves of the GaussianProduct and their slopes (`slope.rs`) must round alike.
+#[inline]
+pub(super) fn gaussian(x: f64, mean: f64, sigma: f64) -> f64 {
+    let z = x - mean;
+    (-(z * z) / (2.0 * sigma * sigma)).exp()
+}
+
+/// One flank of the GaussianProduct: the Gaussian `beyond` its mean, 1 on the plateau side.
+/// Why: both flanks (and `slope.rs`) share the one branch rule.
+#[inline]
+fn gaussian_flank(beyond: bool, x: f64, mean: f64, sigma: f64) -> f64 {
+    if beyond {
+        gaussian(x, mean, sigma)
+    } else {
+        1.0
+    }
+}
+
 impl Shape {
     /// Membership degree of `x`, following fuzzylite 6 formulas but with exact comparisons.
     /// A NaN `x` gives 0 so that a missing input fires no rule. `Linear` has no membership
@@ -59,10 +78,7 @@ impl Shape {
                     0.0
                 }
             }
-            Shape::Gaussian { mean, sigma } => {
-                let z = x - mean;
-                (-(z * z) / (2.0 * sigma * sigma)).exp()
-            }
+            Shape::Gaussian { mean, sigma } => gaussian(x, mean, sigma),
             Shape::Constant { value } => value,
             Shape::Ramp { start, end } => {
                 if start == end {
@@ -146,19 +162,8 @@ impl Shape {
                 mean_b,
                 sigma_b,
             } => {
-                let a = if x <= mean_a {
-                    let z = x - mean_a;
-                    (-(z * z) / (2.0 * sigma_a * sigma_a)).exp()
-                } else {
-                    1.0
-                };
-                let b = if x >= mean_b {
-                    let z = x - mean_b;
-                    (-(z * z) / (2.0 * sigma_b * sigma_b)).exp()
-                } else {
-                    1.0
-                };
-                a * b
+                gaussian_flank(x <= mean_a, x, mean_a, sigma_a)
+                    * gaussian_flank(x >= mean_b, x, mean_b, sigma_b)
             }
             Shape::Linear { .. } => 0.0,
             Shape::PiShape {

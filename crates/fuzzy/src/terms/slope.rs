@@ -4,6 +4,7 @@
 //! `sqrt(eps)` of the range.
 
 use super::Shape;
+use super::membership::gaussian;
 
 /// The logistic and its derivative `slope * s * (1 - s)`.
 #[inline]
@@ -109,33 +110,19 @@ impl Shape {
                 sigma_a,
                 mean_b,
                 sigma_b,
-            } => {
-                let (a, da) = if x <= mean_a {
-                    let z = x - mean_a;
-                    let g = (-(z * z) / (2.0 * sigma_a * sigma_a)).exp();
-                    (g, gaussian_slope(x, mean_a, sigma_a))
-                } else {
-                    (1.0, 0.0)
-                };
-                let (b, db) = if x >= mean_b {
-                    let z = x - mean_b;
-                    let g = (-(z * z) / (2.0 * sigma_b * sigma_b)).exp();
-                    (g, gaussian_slope(x, mean_b, sigma_b))
-                } else {
-                    (1.0, 0.0)
-                };
-                da * b + a * db
-            }
+            } => product_slope(
+                gaussian_flank(x <= mean_a, x, mean_a, sigma_a),
+                gaussian_flank(x >= mean_b, x, mean_b, sigma_b),
+            ),
             Shape::PiShape {
                 bottom_left,
                 top_left,
                 top_right,
                 bottom_right,
-            } => {
-                let (s, ds) = s_shape(x, bottom_left, top_left);
-                let (z, dz) = z_shape(x, top_right, bottom_right);
-                ds * z + s * dz
-            }
+            } => product_slope(
+                s_shape(x, bottom_left, top_left),
+                z_shape(x, top_right, bottom_right),
+            ),
             Shape::Sigmoid { inflection, slope } => logistic(x, inflection, slope).1,
             Shape::SigmoidDifference {
                 left,
@@ -152,11 +139,7 @@ impl Shape {
                 rising,
                 falling,
                 right,
-            } => {
-                let (a, da) = logistic(x, left, rising);
-                let (b, db) = logistic(x, right, falling);
-                da * b + a * db
-            }
+            } => product_slope(logistic(x, left, rising), logistic(x, right, falling)),
             Shape::Spike { center, width } => {
                 let k = 10.0 / width;
                 let m = (-(k * (x - center)).abs()).exp();
@@ -172,6 +155,24 @@ impl Shape {
             Shape::ZShape { start, end } => z_shape(x, start, end).1,
         };
         if d.is_finite() { d } else { 0.0 }
+    }
+}
+
+/// The product rule `(a b)' = a' b + a b'` on `(value, derivative)` pairs: one home for the
+/// slope of the three product terms (GaussianProduct, PiShape, SigmoidProduct).
+#[inline]
+fn product_slope((a, da): (f64, f64), (b, db): (f64, f64)) -> f64 {
+    da * b + a * db
+}
+
+/// One flank of the GaussianProduct with its derivative: the Gaussian `beyond` its mean,
+/// flat 1 on the plateau side (the same branch as the membership's flank).
+#[inline]
+fn gaussian_flank(beyond: bool, x: f64, mean: f64, sigma: f64) -> (f64, f64) {
+    if beyond {
+        (gaussian(x, mean, sigma), gaussian_slope(x, mean, sigma))
+    } else {
+        (1.0, 0.0)
     }
 }
 
