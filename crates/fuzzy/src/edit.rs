@@ -155,7 +155,7 @@ mod tests {
     use super::*;
 
     fn engine() -> Engine {
-        Engine::from_fll(
+        crate::test_support::engine(
             "Engine: e
 InputVariable: x
   enabled: true
@@ -170,17 +170,9 @@ OutputVariable: y
   default: nan
   term: small Triangle 0 0 0.5
   term: big Triangle 0.5 1 1
-RuleBlock:
-  enabled: true
-  conjunction: Minimum
-  disjunction: Maximum
-  implication: Minimum
-  activation: General
-  rule: if x is low then y is small
-  rule: if x is high then y is big
 ",
+            &["if x is low then y is small", "if x is high then y is big"],
         )
-        .expect("test engine")
     }
 
     #[test]

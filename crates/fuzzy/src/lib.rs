@@ -35,3 +35,24 @@ pub use ops::{SNORMS, SNorm, TNORMS, TNorm};
 pub use rule::{Consequent, Node, Rule, RuleError};
 pub use terms::{AxisPlaces, Segment, Shape, ShapeError, TAIL_LEVEL, Term, fmt_num};
 pub mod surface;
+
+/// Helpers shared by the unit tests of several modules.
+#[cfg(test)]
+pub(crate) mod test_support {
+    use crate::Engine;
+
+    /// Builds a test engine from its variables (FLL text) and rule texts under the one rule
+    /// block the unit tests use (minimum / maximum / minimum, general activation), so that
+    /// block is spelt in one place rather than in every fixture.
+    pub(crate) fn engine(variables: &str, rules: &[&str]) -> Engine {
+        let mut fll = format!(
+            "{variables}RuleBlock:\n  enabled: true\n  conjunction: Minimum\n  disjunction: Maximum\n  implication: Minimum\n  activation: General\n"
+        );
+        for rule in rules {
+            fll.push_str("  rule: ");
+            fll.push_str(rule);
+            fll.push('\n');
+        }
+        Engine::from_fll(&fll).expect("test engine")
+    }
+}

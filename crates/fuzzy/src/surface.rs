@@ -263,7 +263,7 @@ mod tests {
     use super::*;
 
     fn engine() -> Engine {
-        Engine::from_fll(
+        crate::test_support::engine(
             "Engine: plane
 InputVariable: a
   enabled: true
@@ -287,17 +287,12 @@ OutputVariable: z
   default: nan
   term: zero Constant 0
   term: one Constant 1
-RuleBlock:
-  enabled: true
-  conjunction: Minimum
-  disjunction: Maximum
-  implication: Minimum
-  activation: General
-  rule: if a is lo and c is mid then z is zero
-  rule: if a is hi and c is mid then z is one
 ",
+            &[
+                "if a is lo and c is mid then z is zero",
+                "if a is hi and c is mid then z is one",
+            ],
         )
-        .unwrap()
     }
 
     fn spec(held_c: f64) -> SurfaceSpec {
