@@ -426,10 +426,33 @@ mod tests {
         2.0 * (tangent + r * arc) + side
     }
 
+    /// The path with the default options, for the tests that do not vary them.
+    fn default_path(
+        obstacles: &[Obstacle],
+        radius: f64,
+        start: DVec2,
+        target: DVec2,
+    ) -> Option<ShortestPath> {
+        let options = ReferenceOptions::default();
+        shortest_path(&arena(), obstacles, radius, start, target, &options)
+    }
+
+    /// Asserts with the simulation's own sweep that a 0.2 m disc follows `path` clear of
+    /// `obstacles`: the check every collision-free test makes.
+    fn assert_swept_clear(obstacles: Vec<Obstacle>, path: &ShortestPath) {
+        let world = fuzzynav_sim::World::new(arena(), obstacles);
+        for pair in path.waypoints.windows(2) {
+            assert!(
+                world.cast_body(pair[0], pair[1], 0.2 - 1e-6).is_none(),
+                "{pair:?} collides"
+            );
+        }
+    }
+
     #[test]
     fn empty_arena_is_a_straight_line() {
         let (a, b) = (DVec2::new(1.0, 1.0), DVec2::new(9.0, 7.0));
-        let path = shortest_path(&arena(), &[], 0.2, a, b, &ReferenceOptions::default()).unwrap();
+        let path = default_path(&[], 0.2, a, b).unwrap();
         assert!((path.length - a.distance(b)).abs() < 1e-12);
         assert_eq!(path.waypoints, vec![a, b]);
     }
@@ -485,22 +508,8 @@ mod tests {
             }),
         ];
         let (start, target) = (DVec2::new(1.0, 4.0), DVec2::new(9.0, 4.0));
-        let path = shortest_path(
-            &arena(),
-            &obstacles,
-            0.2,
-            start,
-            target,
-            &ReferenceOptions::default(),
-        )
-        .unwrap();
-        let world = fuzzynav_sim::World::new(arena(), obstacles);
-        for pair in path.waypoints.windows(2) {
-            assert!(
-                world.cast_body(pair[0], pair[1], 0.2 - 1e-6).is_none(),
-                "{pair:?} collides"
-            );
-        }
+        let path = default_path(&obstacles, 0.2, start, target).unwrap();
+        assert_swept_clear(obstacles, &path);
         assert!(path.length > start.distance(target));
     }
 
@@ -526,22 +535,11 @@ mod tests {
     fn concave_u_trap_is_walked_around() {
         let (start, target) = (DVec2::new(4.5, 4.0), DVec2::new(8.5, 4.0));
         let obstacles = vec![u_trap()];
-        let path = shortest_path(
-            &arena(),
-            &obstacles,
-            0.2,
-            start,
-            target,
-            &ReferenceOptions::default(),
-        )
-        .unwrap();
+        let path = default_path(&obstacles, 0.2, start, target).unwrap();
         // Out of the mouth (x = 3), round an arm's end, along the outside of that arm (3 m) and
         // back to the middle: the straight-line lower bound of that detour is well above 7 m.
         assert!(path.length > 7.0, "{}", path.length);
-        let world = fuzzynav_sim::World::new(arena(), obstacles);
-        for pair in path.waypoints.windows(2) {
-            assert!(world.cast_body(pair[0], pair[1], 0.2 - 1e-6).is_none());
-        }
+        assert_swept_clear(obstacles, &path);
     }
 
     #[test]
@@ -560,14 +558,7 @@ mod tests {
                 thickness: 0.3,
             })
         });
-        let path = shortest_path(
-            &arena(),
-            &walls,
-            0.2,
-            DVec2::new(1.0, 4.0),
-            DVec2::new(8.0, 4.0),
-            &ReferenceOptions::default(),
-        );
+        let path = default_path(&walls, 0.2, DVec2::new(1.0, 4.0), DVec2::new(8.0, 4.0));
         assert!(path.is_none());
     }
 
@@ -588,9 +579,8 @@ mod tests {
             }),
         ];
         let (a, b) = (DVec2::new(1.0, 4.0), DVec2::new(9.0, 4.0));
-        let options = ReferenceOptions::default();
-        assert!(shortest_path(&arena(), &boxes, 0.2, a, b, &options).is_none());
-        let small = shortest_path(&arena(), &boxes, 0.1, a, b, &options).unwrap();
+        assert!(default_path(&boxes, 0.2, a, b).is_none());
+        let small = default_path(&boxes, 0.1, a, b).unwrap();
         assert!((small.length - 8.0).abs() < 1e-6, "{}", small.length);
     }
 
@@ -641,10 +631,7 @@ mod tests {
         );
         assert!((ten.length / five.length - 1.0).abs() < 0.01);
         assert!(ten.length > start.distance(target));
-        let world = fuzzynav_sim::World::new(arena(), poles);
-        for pair in ten.waypoints.windows(2) {
-            assert!(world.cast_body(pair[0], pair[1], 0.2 - 1e-6).is_none());
-        }
+        assert_swept_clear(poles, &ten);
     }
 
     #[test]

@@ -17,7 +17,7 @@ use std::path::{Path, PathBuf};
 use glam::DVec2;
 use serde::Deserialize;
 
-use super::error::Diagnostic;
+use super::error::{Diagnostic, IoFailure};
 use super::locate::LineCol;
 use super::outline::{Outline, TraceOptions, trace};
 use super::spec::{ArenaSpec, Coord, ObstacleSpec, PointSpec, StartSpec};
@@ -35,13 +35,8 @@ pub(crate) const MAX_CELLS: usize = 16_000_000;
 #[derive(Debug, thiserror::Error)]
 pub enum MapError {
     /// A file could not be read.
-    #[error("{origin}: {action}")]
-    Io {
-        origin: String,
-        action: &'static str,
-        #[source]
-        cause: std::io::Error,
-    },
+    #[error(transparent)]
+    Io(IoFailure),
     /// The YAML is malformed, misses a field or has a wrong type.
     #[error("{0}")]
     Yaml(Diagnostic),
@@ -158,10 +153,12 @@ impl OccupancyMap {
                 options.unknown_occupied,
             ));
         }
-        let text = std::fs::read_to_string(path).map_err(|cause| MapError::Io {
-            origin: origin_name.clone(),
-            action: "cannot read",
-            cause,
+        let text = std::fs::read_to_string(path).map_err(|cause| {
+            MapError::Io(IoFailure {
+                origin: origin_name.clone(),
+                action: "cannot read",
+                cause,
+            })
         })?;
         let yaml: MapYaml = serde_yaml_ng::from_str(&text).map_err(|error| {
             MapError::Yaml(Diagnostic {
@@ -478,15 +475,20 @@ fn check_resolution(origin: &str, field: &str, resolution: f64) -> Result<(), Ma
     }
 }
 
+/// The failure to open `origin` for reading, as both opens of an image word it.
+fn cannot_read(origin: &str, cause: std::io::Error) -> MapError {
+    MapError::Io(IoFailure {
+        origin: origin.to_owned(),
+        action: "cannot read",
+        cause,
+    })
+}
+
 fn read_image(path: &Path) -> Result<image::RgbaImage, MapError> {
     let origin = path.display().to_string();
     let reader = image::ImageReader::open(path)
         .and_then(|r| r.with_guessed_format())
-        .map_err(|cause| MapError::Io {
-            origin: origin.clone(),
-            action: "cannot read",
-            cause,
-        })?;
+        .map_err(|cause| cannot_read(&origin, cause))?;
     let (width, height) = reader.into_dimensions().map_err(|source| MapError::Image {
         origin: origin.clone(),
         source,
@@ -500,11 +502,7 @@ fn read_image(path: &Path) -> Result<image::RgbaImage, MapError> {
     }
     let image = image::ImageReader::open(path)
         .and_then(|r| r.with_guessed_format())
-        .map_err(|cause| MapError::Io {
-            origin: origin.clone(),
-            action: "cannot read",
-            cause,
-        })?
+        .map_err(|cause| cannot_read(&origin, cause))?
         .decode()
         .map_err(|source| MapError::Image { origin, source })?;
     Ok(image.to_rgba8())
@@ -593,16 +591,10 @@ pub fn is_map_file(path: &Path) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::outline::test_grid::{cells, walled_room};
 
     fn map(rows_top_first: &[&str]) -> OccupancyMap {
-        let height = rows_top_first.len();
-        let width = rows_top_first[0].len();
-        let mut occupied = vec![false; width * height];
-        for (y, line) in rows_top_first.iter().enumerate() {
-            for (x, ch) in line.chars().enumerate() {
-                occupied[(height - 1 - y) * width + x] = ch == '#';
-            }
-        }
+        let (width, height, occupied) = cells(rows_top_first);
         OccupancyMap {
             width,
             height,
@@ -641,11 +633,7 @@ mod tests {
 
     #[test]
     fn suggested_start_and_target_have_room_and_are_far_apart() {
-        let mut rows = vec!["#".repeat(20)];
-        for _ in 0..8 {
-            rows.push(format!("#{}#", ".".repeat(18)));
-        }
-        rows.push("#".repeat(20));
+        let rows = walled_room(20, 8, 1);
         let rows: Vec<&str> = rows.iter().map(String::as_str).collect();
         let m = map(&rows);
         let (start, target) = m

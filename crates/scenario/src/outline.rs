@@ -519,19 +519,24 @@ fn douglas_peucker(points: &[IVec2], tolerance: f64) -> Vec<usize> {
         .collect()
 }
 
+/// Grids drawn as text rows (`#` occupied, `.` free), shared by the outline and the map tests
+/// so both read a drawing the same way.
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use fuzzynav_sim::geometry::polygon_contains;
+pub(crate) mod test_grid {
+    /// The rows of a walled room `width` cells wide: a full row of wall above and below
+    /// `inner_rows` rows with `side` wall cells at each end.
+    pub(crate) fn walled_room(width: usize, inner_rows: usize, side: usize) -> Vec<String> {
+        let wall = "#".repeat(side);
+        let mut rows = vec!["#".repeat(width)];
+        for _ in 0..inner_rows {
+            rows.push(format!("{wall}{}{wall}", ".".repeat(width - 2 * side)));
+        }
+        rows.push("#".repeat(width));
+        rows
+    }
 
-    const OPTIONS: TraceOptions = TraceOptions {
-        resolution_m: 0.1,
-        origin: DVec2::ZERO,
-        drop_specks: false,
-    };
-
-    /// Rows listed top first, `#` occupied.
-    fn cells(rows_top_first: &[&str]) -> (usize, usize, Vec<bool>) {
+    /// Rows listed top first: width, height and the cells row by row from the bottom.
+    pub(crate) fn cells(rows_top_first: &[&str]) -> (usize, usize, Vec<bool>) {
         let height = rows_top_first.len();
         let width = rows_top_first[0].len();
         let mut occupied = vec![false; width * height];
@@ -542,6 +547,19 @@ mod tests {
         }
         (width, height, occupied)
     }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::test_grid::{cells, walled_room};
+    use super::*;
+    use fuzzynav_sim::geometry::polygon_contains;
+
+    const OPTIONS: TraceOptions = TraceOptions {
+        resolution_m: 0.1,
+        origin: DVec2::ZERO,
+        drop_specks: false,
+    };
 
     fn contains(outline: &Outline, p: DVec2) -> bool {
         match outline {
@@ -570,11 +588,7 @@ mod tests {
 
     #[test]
     fn a_ring_is_cut_into_simple_pieces_and_its_hole_stays_free() {
-        let mut rows = vec!["#".repeat(30)];
-        for _ in 0..12 {
-            rows.push(format!("###{}###", ".".repeat(24)));
-        }
-        rows.push("#".repeat(30));
+        let rows = walled_room(30, 12, 3);
         let rows: Vec<&str> = rows.iter().map(String::as_str).collect();
         let (w, h, c) = cells(&rows);
         let out = trace(w, h, &c, OPTIONS);

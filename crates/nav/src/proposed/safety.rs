@@ -517,23 +517,33 @@ mod tests {
     use super::*;
     use fuzzynav_sim::{SonarParams, SonarRing};
 
-    #[test]
-    fn a_wall_just_ahead_stops_the_forward_motion_but_not_the_turn() {
+    /// [`limit`] with the default parameters and ring, at the origin, with no memory, no
+    /// points and a fresh latch: the one setting the single-step tests share.
+    fn limit_at_origin(
+        speeds: WheelSpeeds,
+        readings: &SonarReadings,
+        robot: &RobotParams,
+    ) -> WheelSpeeds {
         let sonar = SonarRing::with_body_radius(SonarParams::default(), 0.2);
-        let robot = RobotParams::default();
-        let readings = SonarReadings::new([3.0, 3.0, 3.0, 0.08, 3.0, 3.0, 3.0]);
-        let fast = WheelSpeeds::new(9.0, 9.0);
-        let out = limit(
+        limit(
             &SafetyParams::default(),
-            fast,
-            &readings,
+            speeds,
+            readings,
             &RingFrame::new(&sonar),
-            &robot,
+            robot,
             None,
             &[],
             Pose::new(DVec2::ZERO, 0.0),
             &mut SpinLatch::default(),
-        );
+        )
+    }
+
+    #[test]
+    fn a_wall_just_ahead_stops_the_forward_motion_but_not_the_turn() {
+        let robot = RobotParams::default();
+        let readings = SonarReadings::new([3.0, 3.0, 3.0, 0.08, 3.0, 3.0, 3.0]);
+        let fast = WheelSpeeds::new(9.0, 9.0);
+        let out = limit_at_origin(fast, &readings, &robot);
         let v = 0.5 * robot.wheel_radius * (out.left + out.right);
         assert!(v.abs() < 1e-9, "forward speed {v}");
         assert!((out.right - out.left).abs() > 1.0, "it turns: {out:?}");
@@ -581,21 +591,10 @@ mod tests {
 
     #[test]
     fn open_space_changes_nothing() {
-        let sonar = SonarRing::with_body_radius(SonarParams::default(), 0.2);
         let robot = RobotParams::default();
         let readings = SonarReadings::new([3.0; 7]);
         let speeds = WheelSpeeds::new(9.0, 7.0);
-        let out = limit(
-            &SafetyParams::default(),
-            speeds,
-            &readings,
-            &RingFrame::new(&sonar),
-            &robot,
-            None,
-            &[],
-            Pose::new(DVec2::ZERO, 0.0),
-            &mut SpinLatch::default(),
-        );
+        let out = limit_at_origin(speeds, &readings, &robot);
         assert_eq!(out, speeds);
     }
 
