@@ -206,18 +206,6 @@ impl GrowableBuffer {
         self.capacity = capacity;
     }
 
-    /// Replaces the whole contents; returns the bytes uploaded.
-    pub fn replace(
-        &mut self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        encoder: &mut wgpu::CommandEncoder,
-        data: &[u8],
-    ) -> u64 {
-        self.len = 0;
-        self.append(device, queue, encoder, data)
-    }
-
     /// Appends bytes after the current contents; returns the bytes uploaded.
     pub(crate) fn append(
         &mut self,

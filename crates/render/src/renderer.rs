@@ -110,17 +110,32 @@ impl CachedLayer {
         mesh: &Mesh,
     ) -> u64 {
         self.index_count = mesh.buffers.indices.len() as u32;
-        self.vertices.replace(
+        self.vertices.len = 0;
+        self.indices.len = 0;
+        self.append(
             device,
             queue,
             encoder,
-            bytemuck::cast_slice(&mesh.buffers.vertices),
-        ) + self.indices.replace(
-            device,
-            queue,
-            encoder,
-            bytemuck::cast_slice(&mesh.buffers.indices),
+            &mesh.buffers.vertices,
+            &mesh.buffers.indices,
         )
+    }
+
+    /// Appends vertices and indices after the contents; returns the bytes uploaded. The one
+    /// upload of both buffers, for the whole-layer rebuild and the trails' appends alike.
+    fn append(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        vertices: &[Vertex],
+        indices: &[u32],
+    ) -> u64 {
+        self.vertices
+            .append(device, queue, encoder, bytemuck::cast_slice(vertices))
+            + self
+                .indices
+                .append(device, queue, encoder, bytemuck::cast_slice(indices))
     }
 
     /// Tessellates (`build`, into `scratch`) and uploads the layer when `key` differs from the
@@ -245,16 +260,12 @@ impl TrailLayer {
                 self.segments += 1;
             }
         }
-        let bytes = self.layer.vertices.append(
+        let bytes = self.layer.append(
             device,
             queue,
             encoder,
-            bytemuck::cast_slice(&self.new_vertices),
-        ) + self.layer.indices.append(
-            device,
-            queue,
-            encoder,
-            bytemuck::cast_slice(&self.new_indices),
+            &self.new_vertices,
+            &self.new_indices,
         );
         self.vertex_count += self.new_vertices.len() as u32;
         self.layer.index_count += self.new_indices.len() as u32;

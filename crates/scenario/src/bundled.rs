@@ -4,7 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
-use super::{Scenario, ScenarioError};
+use super::{IoFailure, Scenario, ScenarioError};
 
 /// One built-in scenario: its name (the file stem) and the file's text.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -110,15 +110,15 @@ impl Scenario {
             return Ok((bundled.scenario()?, ScenarioSource::Bundled(bundled.name)));
         }
         match Scenario::load(arg) {
-            Err(ScenarioError::Io { origin, cause, .. })
+            Err(ScenarioError::Io(IoFailure { origin, cause, .. }))
                 if cause.kind() == std::io::ErrorKind::NotFound =>
             {
-                Err(ScenarioError::Io {
+                Err(ScenarioError::Io(IoFailure {
                     origin,
                     action: "no such file, nor a built-in scenario of that name \
                              (`fuzzynav scenarios` lists them)",
                     cause,
-                })
+                }))
             }
             other => other.map(|s| (s, ScenarioSource::File(arg.to_path_buf()))),
         }

@@ -58,17 +58,23 @@ pub enum ScenarioError {
     #[error("{0}")]
     Invalid(Diagnostic),
     /// The file could not be read or written.
-    #[error("{origin}: {action}")]
-    Io {
-        /// The path involved.
-        origin: String,
-        /// What was being done ("cannot read", "cannot write", …).
-        action: &'static str,
-        /// The OS error, kept as the error's source: a chain (`anyhow`'s `{:#}`,
-        /// [`fuzzynav_files::error_chain`]) prints it once, and a caller can inspect its kind.
-        #[source]
-        cause: std::io::Error,
-    },
+    #[error(transparent)]
+    Io(IoFailure),
+}
+
+/// A file that could not be read or written, with what was being done: the one I/O failure
+/// of both [`ScenarioError`] and [`MapError`](crate::map::MapError), so both word it alike.
+#[derive(Debug, thiserror::Error)]
+#[error("{origin}: {action}")]
+pub struct IoFailure {
+    /// The path involved.
+    pub origin: String,
+    /// What was being done ("cannot read", "cannot write", …).
+    pub action: &'static str,
+    /// The OS error, kept as the error's source: a chain (`anyhow`'s `{:#}`,
+    /// [`fuzzynav_files::error_chain`]) prints it once, and a caller can inspect its kind.
+    #[source]
+    pub cause: std::io::Error,
 }
 
 impl ScenarioError {
@@ -84,7 +90,7 @@ impl ScenarioError {
     pub fn origin(&self) -> &str {
         match self {
             ScenarioError::Syntax(d) | ScenarioError::Invalid(d) => &d.origin,
-            ScenarioError::Io { origin, .. } => origin,
+            ScenarioError::Io(failure) => &failure.origin,
         }
     }
 
@@ -104,7 +110,7 @@ impl ScenarioError {
     pub fn message(&self) -> String {
         match self {
             ScenarioError::Syntax(d) | ScenarioError::Invalid(d) => d.message.clone(),
-            ScenarioError::Io { action, cause, .. } => format!("{action}: {cause}"),
+            ScenarioError::Io(IoFailure { action, cause, .. }) => format!("{action}: {cause}"),
         }
     }
 }

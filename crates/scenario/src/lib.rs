@@ -23,7 +23,7 @@ use fuzzynav_nav::Method;
 use fuzzynav_sim::{Obstacle, SimulationConfig};
 
 pub use bundled::{BUNDLED, BundledScenario, ScenarioSource};
-pub use error::{Diagnostic, ScenarioError};
+pub use error::{Diagnostic, IoFailure, ScenarioError};
 pub use locate::{FieldPath, LineCol, PathSeg};
 pub use spec::{
     ArenaSpec, ControllersSpec, Coord, ObstacleSpec, PointSpec, RobotSpec, SonarSpec, StartSpec,
@@ -103,10 +103,12 @@ impl Scenario {
     /// Reads, parses and validates a scenario file; errors name the file as given.
     pub fn load(path: &Path) -> Result<Scenario, ScenarioError> {
         let origin = path.display().to_string();
-        let text = fs::read_to_string(path).map_err(|cause| ScenarioError::Io {
-            origin: origin.clone(),
-            action: "cannot read",
-            cause,
+        let text = fs::read_to_string(path).map_err(|cause| {
+            ScenarioError::Io(IoFailure {
+                origin: origin.clone(),
+                action: "cannot read",
+                cause,
+            })
         })?;
         Scenario::from_ron_str(&text, &origin)
     }
@@ -194,16 +196,20 @@ impl Scenario {
             }
             other => other,
         })?;
-        let text = self.try_to_ron_string().map_err(|e| ScenarioError::Io {
-            origin: origin.clone(),
-            action: "cannot serialise",
-            cause: std::io::Error::other(e.to_string()),
+        let text = self.try_to_ron_string().map_err(|e| {
+            ScenarioError::Io(IoFailure {
+                origin: origin.clone(),
+                action: "cannot serialise",
+                cause: std::io::Error::other(e.to_string()),
+            })
         })?;
         fuzzynav_files::write_atomically(path, text.as_bytes()).map_err(
-            |fuzzynav_files::WriteError { action, source }| ScenarioError::Io {
-                origin,
-                action,
-                cause: source,
+            |fuzzynav_files::WriteError { action, source }| {
+                ScenarioError::Io(IoFailure {
+                    origin,
+                    action,
+                    cause: source,
+                })
             },
         )
     }

@@ -123,6 +123,13 @@ pub enum ObstacleShape {
     },
 }
 
+/// The unit vector along a wall from `from` to `to` (zero for a zero-length wall): one
+/// definition for the wall's corners and its point test, so the two cannot drift apart.
+#[inline]
+fn wall_axis(from: DVec2, to: DVec2) -> DVec2 {
+    (to - from).normalize_or_zero()
+}
+
 impl ObstacleShape {
     /// Checks finiteness, positive sizes and (for polygons) ≥ 3 distinct vertices, non-zero area
     /// and no self-intersection, so that an invalid scenario is rejected with a reason instead of
@@ -199,8 +206,7 @@ impl ObstacleShape {
                 to,
                 thickness,
             } => {
-                let along = (*to - *from).normalize_or_zero();
-                let side = along.perp() * (thickness / 2.0);
+                let side = wall_axis(*from, *to).perp() * (thickness / 2.0);
                 Some(vec![*from - side, *to - side, *to + side, *from + side])
             }
             ObstacleShape::Polygon { vertices } => Some(vertices.clone()),
@@ -311,7 +317,7 @@ impl ObstacleShape {
                 to,
                 thickness,
             } => {
-                let along = (*to - *from).normalize_or_zero();
+                let along = wall_axis(*from, *to);
                 let d = point_in_world - *from;
                 let s = d.dot(along);
                 s >= 0.0 && s <= to.distance(*from) && along.perp_dot(d).abs() <= thickness / 2.0
