@@ -55,9 +55,8 @@ pub struct BatchArgs {
     /// Draws of a jittered layout before it is skipped.
     #[arg(long, default_value_t = DEFAULT_MAX_DRAWS)]
     pub max_draws: u32,
-    /// Worker threads (default: one per core).
-    #[arg(long)]
-    pub threads: Option<usize>,
+    #[command(flatten)]
+    pub workers: super::ThreadsArg,
     /// CSV output, one row per run. With neither --csv nor --json, both go to their defaults
     /// (out/batch.csv, out/batch.jsonl); naming one writes only that one.
     #[arg(long, value_name = "FILE")]
@@ -116,17 +115,9 @@ pub fn output_files(args: &BatchArgs) -> (Option<PathBuf>, Option<PathBuf>) {
     }
 }
 
-/// Creates the parent folder of an output file.
-fn create_parent(path: &Path) -> anyhow::Result<()> {
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-    }
-    Ok(())
-}
-
 /// Creates the parent folder of `path` and writes `bytes` to it atomically.
 pub(crate) fn save(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
-    create_parent(path)?;
+    super::create_parent(path)?;
     crate::files::write_atomically(path, bytes)
         .with_context(|| format!("writing {}", path.display()))
 }
@@ -146,7 +137,7 @@ pub fn run(args: &BatchArgs) -> anyhow::Result<()> {
             sonar_noise_std_m: args.sonar_noise,
             max_draws: args.max_draws,
         },
-        threads: args.threads,
+        threads: args.workers.threads,
         progress: !args.no_progress,
         reference: !args.no_reference,
         shard: args.shard.unwrap_or_default(),

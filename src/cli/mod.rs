@@ -210,6 +210,14 @@ impl ControllerArgs {
     }
 }
 
+/// `--threads`, shared by `batch`, `suite` and `tune`, so the three word it alike.
+#[derive(Debug, Clone, clap::Args)]
+pub struct ThreadsArg {
+    /// Worker threads (default: one per core).
+    #[arg(long)]
+    pub threads: Option<usize>,
+}
+
 /// `--methods`, shared by `compare`, `batch` and `suite`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct MethodsArg {
@@ -279,6 +287,21 @@ pub fn is_stdout_closed(error: &anyhow::Error) -> bool {
                 .downcast_ref::<std::io::Error>()
                 .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
         })
+}
+
+/// Creates a folder and its parents, naming it in the error: the one wording of every command
+/// that writes into a folder.
+pub(crate) fn create_dir(dir: &std::path::Path) -> anyhow::Result<()> {
+    use anyhow::Context;
+    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))
+}
+
+/// Creates the parent folder of an output file (none for a bare file name).
+pub(crate) fn create_parent(path: &std::path::Path) -> anyhow::Result<()> {
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        create_dir(dir)?;
+    }
+    Ok(())
 }
 
 /// Formats a float for a table: fixed decimals, or "-" when it is not finite.

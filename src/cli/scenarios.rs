@@ -18,7 +18,7 @@ pub struct ScenariosArgs {
 /// Runs the subcommand.
 pub fn run(args: &ScenariosArgs) -> anyhow::Result<()> {
     if let Some(dir) = &args.write {
-        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+        super::create_dir(dir)?;
         let mut out = String::new();
         for bundled in BUNDLED {
             let path = dir.join(format!("{}.ron", bundled.name));

@@ -57,9 +57,8 @@ pub struct SuiteArgs {
     /// Time limit of every run (s).
     #[arg(long, default_value_t = 300.0, allow_negative_numbers = true)]
     pub max_time: f64,
-    /// Worker threads (default: one per core).
-    #[arg(long)]
-    pub threads: Option<usize>,
+    #[command(flatten)]
+    pub workers: super::ThreadsArg,
     /// CSV output, one row per run (the batch columns with `family` in front).
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
@@ -114,21 +113,13 @@ impl SuiteArgs {
                     obstacle_m: self.obstacle_jitter,
                     ..self.disturbance.jitter(self.max_draws)
                 },
-                threads: self.threads,
+                threads: self.workers.threads,
                 progress: !self.no_progress,
                 reference: true,
                 shard: self.shard.unwrap_or_default(),
             },
         }
     }
-}
-
-/// Creates the parent folder of an output file.
-fn create_parent(path: &Path) -> anyhow::Result<()> {
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-    }
-    Ok(())
 }
 
 /// Runs the subcommand.
@@ -185,7 +176,7 @@ pub fn run(args: &SuiteArgs) -> anyhow::Result<()> {
         ))?;
     }
     if let Some(path) = &args.chart {
-        create_parent(path)?;
+        super::create_parent(path)?;
         write_success_chart(&summary, &config.families, &config.batch.methods, path)
             .with_context(|| format!("writing {}", path.display()))?;
         super::print_out(&format!("chart in {}\n", path.display()))?;
@@ -218,7 +209,7 @@ pub fn run(args: &SuiteArgs) -> anyhow::Result<()> {
 
 /// Writes every generated layout as `FAMILY_SEED.ron`.
 fn save_layouts(layouts: &[SuiteLayout], dir: &Path) -> anyhow::Result<()> {
-    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    super::create_dir(dir)?;
     for layout in layouts {
         let name = format!("{}_{:06}.ron", layout.family.file_prefix(), layout.seed);
         layout.scenario.save(&dir.join(name))?;
@@ -235,7 +226,7 @@ fn render_failures(
     dir: &Path,
     args: &SuiteArgs,
 ) -> anyhow::Result<usize> {
-    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    super::create_dir(dir)?;
     let layouts: HashMap<(Family, u64), &SuiteLayout> = report
         .layouts
         .iter()

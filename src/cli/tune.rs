@@ -96,9 +96,8 @@ pub struct TuneArgs {
     /// Time limit of the generated layouts (s).
     #[arg(long, default_value_t = 300.0, allow_negative_numbers = true)]
     pub max_time: f64,
-    /// Worker threads (default: one per core).
-    #[arg(long)]
-    pub threads: Option<usize>,
+    #[command(flatten)]
+    pub workers: super::ThreadsArg,
     /// Output folder: tuned.fll, generations.csv, convergence.png, checkpoint.json.
     #[arg(long, default_value = "out/tune", value_name = "DIR")]
     pub out: PathBuf,
@@ -195,7 +194,7 @@ impl TuneArgs {
                 efficiency: self.weight_efficiency,
                 oscillation: self.weight_ro,
             },
-            threads: self.threads,
+            threads: self.workers.threads,
             pick: match self.pick {
                 PickArg::Mean => Pick::Mean,
                 PickArg::Best => Pick::Best,

@@ -101,15 +101,6 @@ pub fn scene_ui(ui: &mut Ui, view: &mut View, editor: &mut Editor, runner: &Runn
                     Color32::WHITE,
                 );
             }
-            paint_gpu_labels(
-                &painter,
-                rect,
-                pixels_per_point,
-                runner,
-                editor,
-                &view.camera,
-            );
-            draw_edit_markers(&painter, &frame, editor.scenario(), editor.selection());
         }
         None => {
             // No scene layer (no GPU, or `--scene egui`): the renderer's own geometry,
@@ -120,17 +111,18 @@ pub fn scene_ui(ui: &mut Ui, view: &mut View, editor: &mut Editor, runner: &Runn
             let overlay = runner.primary.sim.navigator_overlay();
             let scene = scene_view(runner, editor.revision(), &overlay, &options);
             crate::render::egui_paint::paint_scene(&painter, &scene, &frame.camera);
-            paint_gpu_labels(
-                &painter,
-                rect,
-                pixels_per_point,
-                runner,
-                editor,
-                &view.camera,
-            );
-            draw_edit_markers(&painter, &frame, editor.scenario(), editor.selection());
         }
     }
+    // Labels and edit markers go over the scene, whichever way it was painted.
+    paint_gpu_labels(
+        &painter,
+        rect,
+        pixels_per_point,
+        runner,
+        editor,
+        &view.camera,
+    );
+    draw_edit_markers(&painter, &frame, editor.scenario(), editor.selection());
     draw_editor_overlay(&painter, &frame, editor, pointer_in_world);
     draw_run_names(&painter, rect, runner);
     changes
