@@ -12,7 +12,7 @@ const LIMIT: usize = 200;
 
 /// The undo and redo stacks of controller definitions.
 #[derive(Debug, Clone, Default)]
-pub struct ControllerHistory {
+pub(crate) struct ControllerHistory {
     undo: Vec<(ControllerKind, Arc<Engine>)>,
     redo: Vec<(ControllerKind, Arc<Engine>)>,
     /// A drag or a typed value in progress on this controller: its later frames join the
@@ -39,7 +39,7 @@ impl ControllerHistory {
     }
 
     /// Starts a group: the edits of `kind` until [`ControllerHistory::end_group`] are one step.
-    pub fn begin_group(&mut self, kind: ControllerKind) {
+    pub(crate) fn begin_group(&mut self, kind: ControllerKind) {
         if self.group != Some(kind) {
             self.group = Some(kind);
             self.group_recorded = false;
@@ -47,7 +47,7 @@ impl ControllerHistory {
     }
 
     /// Closes the open group.
-    pub fn end_group(&mut self) {
+    pub(crate) fn end_group(&mut self) {
         self.group = None;
         self.group_recorded = false;
     }
@@ -58,7 +58,7 @@ impl ControllerHistory {
     }
 
     /// Whether there is an undone edit to redo.
-    pub fn can_redo(&self) -> bool {
+    pub(crate) fn can_redo(&self) -> bool {
         !self.redo.is_empty()
     }
 
@@ -75,7 +75,7 @@ impl ControllerHistory {
     }
 
     /// Makes the last undone edit again.
-    pub fn redo(
+    pub(crate) fn redo(
         &mut self,
         current: impl Fn(ControllerKind) -> Arc<Engine>,
     ) -> Option<(ControllerKind, Arc<Engine>)> {

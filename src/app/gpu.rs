@@ -17,13 +17,13 @@ use crate::render::pipeline::colour_pass;
 #[derive(Debug, Clone, Copy, Default)]
 pub struct PaintTimes {
     /// Waiting for the next surface texture.
-    pub acquire: std::time::Duration,
+    pub(crate) acquire: std::time::Duration,
     /// egui's tessellation.
     pub tessellate: std::time::Duration,
     /// Recording the scene and egui passes.
     pub encode: std::time::Duration,
     /// Submitting and presenting.
-    pub submit_present: std::time::Duration,
+    pub(crate) submit_present: std::time::Duration,
     /// egui's clipped primitives (draw calls) and vertices this frame.
     pub primitives: usize,
     pub vertices: usize,
@@ -63,7 +63,7 @@ fn scene_samples(adapter: &wgpu::Adapter, format: wgpu::TextureFormat, msaa: Opt
 impl Gpu {
     /// Sets up wgpu for `window` (size in physical pixels). A machine with no driver gets a
     /// [`WindowError::NoAdapter`] saying what to install.
-    pub fn for_window(
+    pub(crate) fn for_window(
         event_loop: &ActiveEventLoop,
         window: Arc<Window>,
         size: [u32; 2],
@@ -173,7 +173,7 @@ impl Gpu {
     }
 
     /// The largest texture egui may upload.
-    pub fn max_texture_side(&self) -> usize {
+    pub(crate) fn max_texture_side(&self) -> usize {
         self.max_texture_side
     }
 

@@ -41,7 +41,7 @@ impl ControllerInputs {
 
 /// The shared end between the window and the running navigator.
 #[derive(Debug, Default)]
-pub struct LiveLink {
+pub(crate) struct LiveLink {
     pending: Vec<(ControllerKind, Arc<Engine>)>,
     inputs: [Option<ControllerInputs>; 3],
     last_error: Option<BindError>,
@@ -85,7 +85,7 @@ fn kind_index(kind: ControllerKind) -> usize {
 
 /// The method's navigator plus the live link (see the module doc).
 #[derive(Debug, Clone)]
-pub struct LiveNavigator {
+pub(crate) struct LiveNavigator {
     inner: MethodNavigator,
     link: LinkHandle,
 }

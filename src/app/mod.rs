@@ -7,7 +7,7 @@
 //! event loop, the wgpu surface and the clock.
 
 pub mod change;
-pub mod controller_history;
+pub(crate) mod controller_history;
 pub mod document;
 pub mod editor;
 pub mod live;

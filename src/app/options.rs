@@ -41,12 +41,12 @@ pub struct WindowOptions {
     /// The present mode (falls back to vsync where the surface lacks it).
     pub present: Present,
     /// egui's anti-aliasing feathering (off saves fill on a software rasteriser).
-    pub feathering: bool,
+    pub(crate) feathering: bool,
     /// egui's dithering (off by default: a noise computation per pixel, no visible banding
     /// in this flat UI).
-    pub dithering: bool,
+    pub(crate) dithering: bool,
     /// Print frame-time statistics to stderr every few seconds.
-    pub frame_stats: bool,
+    pub(crate) frame_stats: bool,
 }
 
 impl WindowOptions {
@@ -59,7 +59,7 @@ impl WindowOptions {
     }
 
     /// [`WindowOptions::from_env`] over any source of variables (tests pass a map).
-    pub fn from_lookup(var: impl Fn(&str) -> Option<String>) -> WindowOptions {
+    pub(crate) fn from_lookup(var: impl Fn(&str) -> Option<String>) -> WindowOptions {
         let get = |name: &str| var(name);
         WindowOptions {
             scene: match get("FUZZYNAV_SCENE").as_deref() {

@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 
 /// How many files the list keeps.
-pub const RECENT_FILES: usize = 8;
+pub(crate) const RECENT_FILES: usize = 8;
 
 const FILE: &str = "recent.txt";
 

@@ -18,11 +18,11 @@ use crate::scenario::{Scenario, ScenarioError};
 use super::document::Document;
 
 /// The environment variable that overrides the state folder.
-pub const STATE_DIR_ENV: &str = "FUZZYNAV_STATE_DIR";
+pub(crate) const STATE_DIR_ENV: &str = "FUZZYNAV_STATE_DIR";
 /// Seconds after the last edit before the copy is written.
-pub const DEBOUNCE_S: f64 = 0.5;
+pub(crate) const DEBOUNCE_S: f64 = 0.5;
 /// While edits keep coming (a long drag), the copy is written at least this often (s).
-pub const MAX_DELAY_S: f64 = 3.0;
+pub(crate) const MAX_DELAY_S: f64 = 3.0;
 
 const SCENARIO_FILE: &str = "recovery.ron";
 const SOURCE_FILE: &str = "recovery-source.txt";
@@ -39,7 +39,7 @@ pub struct Recovered {
 /// Why the recovery copy could not be written; reported once as `no recovery copy: …`, with
 /// its cause (through [`crate::error_chain`]).
 #[derive(Debug, thiserror::Error)]
-pub enum RecoveryError {
+pub(crate) enum RecoveryError {
     /// The state folder could not be created.
     #[error("{}: cannot create the folder", dir.display())]
     Folder {

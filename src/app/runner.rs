@@ -13,12 +13,12 @@ use crate::sim::{Outcome, Simulation};
 use super::live::{LinkHandle, LiveNavigator};
 
 /// Most steps one frame may take, whatever the speed; beyond it the backlog is dropped.
-pub const MAX_STEPS_PER_FRAME: u64 = 20_000;
+pub(crate) const MAX_STEPS_PER_FRAME: u64 = 20_000;
 /// Wall-clock budget for stepping in one frame, so the window stays responsive.
-pub const STEP_BUDGET: Duration = Duration::from_millis(9);
+pub(crate) const STEP_BUDGET: Duration = Duration::from_millis(9);
 /// Real time (s) longer than this between frames counts as this much (the window was
 /// dragged or the machine paused): no burst of catch-up steps afterwards.
-pub const MAX_FRAME_DT: f64 = 0.1;
+pub(crate) const MAX_FRAME_DT: f64 = 0.1;
 
 /// How fast simulated time runs.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -31,7 +31,7 @@ pub enum Speed {
 
 impl Speed {
     /// The speeds the control bar offers, slowest first.
-    pub const PRESETS: [Speed; 8] = [
+    pub(crate) const PRESETS: [Speed; 8] = [
         Speed::Factor(0.1),
         Speed::Factor(0.25),
         Speed::Factor(0.5),
@@ -190,7 +190,7 @@ pub struct Arrival {
     /// L* / v_max (s).
     pub fastest_time_s: f64,
     /// Dc / (L* / v_max).
-    pub time_ratio: f64,
+    pub(crate) time_ratio: f64,
     /// L* / Lt.
     pub path_efficiency: f64,
 }
@@ -259,7 +259,7 @@ impl Runner {
     }
 
     /// Keeps the clock settings of `previous` (play state and speed) after a rebuild.
-    pub fn with_clock_of(mut self, previous: &Runner) -> Runner {
+    pub(crate) fn with_clock_of(mut self, previous: &Runner) -> Runner {
         self.playing = previous.playing;
         self.speed = previous.speed;
         self
@@ -355,7 +355,7 @@ impl Runner {
 }
 
 /// The method a compare run puts next to `method`.
-pub fn other_method(method: Method) -> Method {
+pub(crate) fn other_method(method: Method) -> Method {
     match method {
         Method::Proposed | Method::Paper => Method::Baseline,
         Method::Baseline => Method::Proposed,

@@ -21,7 +21,7 @@ use super::state::App;
 
 /// The format the scene renderer draws in for the egui-image mode: sRGB, so it blends in
 /// linear light exactly as `fuzzynav render` does for its PNGs.
-pub const SCENE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+pub(crate) const SCENE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
 
 /// The storage format of the scene image egui samples. egui expects texels that are already
 /// gamma-encoded (its own textures are plain `Rgba8Unorm`): sampling the sRGB view would
@@ -296,7 +296,7 @@ impl SceneLayer {
 /// The options the window draws its scene with: what `fuzzynav render` draws, except that
 /// the labels and the legend are painted by the window's own egui pass over the image (crisper
 /// text, one egui context) with the renderer's [`crate::render::labels::paint_labels`].
-pub fn window_render_options() -> RenderOptions {
+pub(crate) fn window_render_options() -> RenderOptions {
     RenderOptions {
         builtin_labels: false,
         ..RenderOptions::default()
@@ -305,7 +305,7 @@ pub fn window_render_options() -> RenderOptions {
 
 /// What the window's scene shows this frame: the primary run, its navigator's `overlay`, the
 /// ghost run if any, and the editor's `revision` (so edited geometry is rebuilt at once).
-pub fn scene_view<'a>(
+pub(crate) fn scene_view<'a>(
     runner: &'a Runner,
     revision: u64,
     overlay: &'a crate::sim::NavOverlay,
@@ -327,7 +327,7 @@ pub fn scene_view<'a>(
 
 /// The renderer's pixel camera for the window's point `camera`, drawing into a texture of
 /// `size` pixels (the scene rectangle's size rounded to whole pixels, its origin at 0).
-pub fn render_camera(camera: &Camera, pixels_per_point: f32, size: [u32; 2]) -> Camera {
+pub(crate) fn render_camera(camera: &Camera, pixels_per_point: f32, size: [u32; 2]) -> Camera {
     let mut camera = camera.scaled(f64::from(pixels_per_point));
     camera.set_viewport(
         glam::DVec2::ZERO,

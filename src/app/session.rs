@@ -37,7 +37,7 @@ pub struct Session {
     pub controllers: Controllers,
     defaults: Controllers,
     /// Undo and redo of controller edits (the designer's Undo, Ctrl+Z in its panel).
-    pub controller_history: ControllerHistory,
+    pub(crate) controller_history: ControllerHistory,
     /// The method chosen in the control bar.
     pub method: Method,
     /// Whether the other method runs alongside as a ghost.
@@ -54,7 +54,7 @@ impl Session {
 
     /// A paused run of `scenario` with its own method and `controllers` (a user's files in
     /// place of some built-in ones).
-    pub fn with_controllers(
+    pub(crate) fn with_controllers(
         scenario: &Scenario,
         controllers: Controllers,
     ) -> Result<Session, StartError> {
@@ -83,7 +83,7 @@ impl Session {
 
     /// Starts the runs over from the editor's scenario (Reset), keeping play state and
     /// speed. Returns why the run could not start, if it could not (the old runs stay).
-    pub fn restart(&mut self, editor: &Editor) -> Option<Notice> {
+    pub(crate) fn restart(&mut self, editor: &Editor) -> Option<Notice> {
         let problem = match Runner::new(
             editor.scenario(),
             self.method,
@@ -104,7 +104,7 @@ impl Session {
     }
 
     /// Runs `method` from now on: the run restarts from the start with that navigator.
-    pub fn set_method(&mut self, method: Method, editor: &Editor) -> Option<Notice> {
+    pub(crate) fn set_method(&mut self, method: Method, editor: &Editor) -> Option<Notice> {
         if method == self.method {
             return None;
         }
@@ -114,7 +114,7 @@ impl Session {
 
     /// Starts the runs over with `method`, switched to or not: a newly opened scenario runs
     /// with the method it names, from its start.
-    pub fn restart_with(&mut self, method: Method, editor: &Editor) -> Option<Notice> {
+    pub(crate) fn restart_with(&mut self, method: Method, editor: &Editor) -> Option<Notice> {
         self.method = method;
         self.restart(editor)
     }
@@ -129,7 +129,7 @@ impl Session {
     }
 
     /// Toggles play/pause (Space). Playing a finished run restarts it.
-    pub fn toggle_play(&mut self, editor: &Editor) -> Option<Notice> {
+    pub(crate) fn toggle_play(&mut self, editor: &Editor) -> Option<Notice> {
         let mut problem = None;
         if !self.runner.playing && self.runner.runs().all(|r| r.finished().is_some()) {
             problem = self.restart(editor);
@@ -145,7 +145,7 @@ impl Session {
     }
 
     /// Sets the clock's speed.
-    pub fn set_speed(&mut self, speed: Speed) {
+    pub(crate) fn set_speed(&mut self, speed: Speed) {
         self.runner.speed = speed;
     }
 
@@ -167,14 +167,14 @@ impl Session {
 
     /// Takes back the last controller edit. Returns the controller it changed, for the
     /// designer to show, or `None` when there was nothing to undo.
-    pub fn undo_controller(&mut self) -> Option<ControllerKind> {
+    pub(crate) fn undo_controller(&mut self) -> Option<ControllerKind> {
         let controllers = &self.controllers;
         let step = self.controller_history.undo(|k| controllers.get(k).clone());
         self.restore_controller(step)
     }
 
     /// Makes the last undone controller edit again; returns the controller it changed.
-    pub fn redo_controller(&mut self) -> Option<ControllerKind> {
+    pub(crate) fn redo_controller(&mut self) -> Option<ControllerKind> {
         let controllers = &self.controllers;
         let step = self.controller_history.redo(|k| controllers.get(k).clone());
         self.restore_controller(step)
@@ -192,14 +192,14 @@ impl Session {
 
     /// Puts the built-in definition of `kind` back (one undoable step); returns the message
     /// that says so.
-    pub fn reset_controller(&mut self, kind: ControllerKind) -> Notice {
+    pub(crate) fn reset_controller(&mut self, kind: ControllerKind) -> Notice {
         let engine = self.defaults.get(kind).as_ref().clone();
         self.set_controller(kind, engine);
         Notice::info(format!("{} controller reset to its default", kind.name()))
     }
 
     /// The built-in definition of `kind`, to tell tuned terms from default ones.
-    pub fn default_controller(&self, kind: ControllerKind) -> &Arc<Engine> {
+    pub(crate) fn default_controller(&self, kind: ControllerKind) -> &Arc<Engine> {
         self.defaults.get(kind)
     }
 }

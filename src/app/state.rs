@@ -46,7 +46,7 @@ impl App {
 
     /// [`App::new`] with the command line's controller files in place of the scene's own
     /// and the built-in ones.
-    pub fn with_controller_files(
+    pub(crate) fn with_controller_files(
         scenario: Scenario,
         path: Option<PathBuf>,
         controller_files: ControllerFiles,
@@ -79,7 +79,7 @@ impl App {
 
     /// Once a frame: keeps the recovery copy up to date (not while the offer to restore a
     /// previous one waits: that one must not be overwritten first).
-    pub fn keep_recovery(&mut self, now_s: f64) {
+    pub(crate) fn keep_recovery(&mut self, now_s: f64) {
         if self.view.dialogs.recovered.is_some() {
             return;
         }
@@ -92,7 +92,7 @@ impl App {
     /// The answer to the offer of a previous session's edits: restore them into the editor
     /// (unsaved, on their file if they had one), or discard them. Either way the old copy
     /// is gone afterwards (a restored scenario gets its own copy at once).
-    pub fn answer_recovery(&mut self, restore: bool) {
+    pub(crate) fn answer_recovery(&mut self, restore: bool) {
         let offered = self.view.dialogs.recovered.take();
         if restore && let Some(Ok(Recovered { scenario, source })) = offered {
             let method = scenario.method;
@@ -138,7 +138,7 @@ impl App {
     }
 
     /// Asks to open `path`; with unsaved changes this waits for confirmation.
-    pub fn request_open(&mut self, path: PathBuf) {
+    pub(crate) fn request_open(&mut self, path: PathBuf) {
         if self.document.is_dirty() {
             self.view.dialogs.pending = Some(PendingAction::Open(path));
         } else {
@@ -210,7 +210,7 @@ impl App {
     }
 
     /// Opens the file named in the path field (Enter in it).
-    pub fn open_path_field(&mut self) {
+    pub(crate) fn open_path_field(&mut self) {
         let path = self.view.files.path_field.trim().to_owned();
         if path.is_empty() {
             self.view
@@ -309,7 +309,7 @@ impl App {
 
     /// Save (Ctrl+S): to the document's file, or through the Save As dialog when the
     /// scenario has no file yet.
-    pub fn save_or_browse(&mut self) {
+    pub(crate) fn save_or_browse(&mut self) {
         if self.document.path.is_some() {
             self.save();
         } else {
@@ -318,7 +318,7 @@ impl App {
     }
 
     /// Opens the file browser for `purpose` (see [`FileBrowser::near`]).
-    pub fn browse(&mut self, purpose: Purpose) {
+    pub(crate) fn browse(&mut self, purpose: Purpose) {
         self.view.dialogs.file_browser = Some(FileBrowser::near(
             purpose,
             self.document.path.as_deref(),
@@ -328,7 +328,7 @@ impl App {
     }
 
     /// Does what a file dialog was opened for with the path chosen in it.
-    pub fn carry_out(&mut self, purpose: Purpose, path: &Path) {
+    pub(crate) fn carry_out(&mut self, purpose: Purpose, path: &Path) {
         match purpose {
             Purpose::Open => self.request_open(path.to_path_buf()),
             Purpose::SaveAs => {
@@ -357,7 +357,7 @@ impl App {
 
     /// The window was asked to close: closes at once if nothing would be lost, otherwise
     /// asks first.
-    pub fn request_quit(&mut self) {
+    pub(crate) fn request_quit(&mut self) {
         if self.document.is_dirty() {
             self.view.dialogs.pending = Some(PendingAction::Quit);
         } else {
@@ -366,7 +366,7 @@ impl App {
     }
 
     /// Carries out the pending action, discarding unsaved changes.
-    pub fn confirm_pending(&mut self) {
+    pub(crate) fn confirm_pending(&mut self) {
         match self.view.dialogs.pending.take() {
             Some(PendingAction::Open(path)) => {
                 self.open_now(&path);
@@ -381,7 +381,7 @@ impl App {
     }
 
     /// Does what the user answered to the unsaved-changes prompt.
-    pub fn answer_pending(&mut self, answer: PendingAnswer) {
+    pub(crate) fn answer_pending(&mut self, answer: PendingAnswer) {
         match answer {
             PendingAnswer::Save => self.save_then_pending(),
             PendingAnswer::Discard => self.confirm_pending(),
@@ -390,7 +390,7 @@ impl App {
     }
 
     /// Saves, then carries out the pending action if the save worked.
-    pub fn save_then_pending(&mut self) {
+    pub(crate) fn save_then_pending(&mut self) {
         if self.save() {
             self.confirm_pending();
         } else {

@@ -48,7 +48,7 @@ pub enum PendingAction {
 
 /// What the user answered to the unsaved-changes prompt.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum PendingAnswer {
+pub(crate) enum PendingAnswer {
     /// Save first, then go on if the save worked.
     Save,
     /// Go on and lose the changes.
@@ -80,7 +80,8 @@ pub struct Dialogs {
     pub pending: Option<PendingAction>,
     /// Edits a previous session left unsaved, waiting for "restore or discard?" (or why
     /// the copy it left does not load).
-    pub recovered: Option<Result<super::recovery::Recovered, crate::scenario::ScenarioError>>,
+    pub(crate) recovered:
+        Option<Result<super::recovery::Recovered, crate::scenario::ScenarioError>>,
 }
 
 /// How many metres across the scene shows at most when following the robot starts.
@@ -98,7 +99,7 @@ pub struct View {
     /// otherwise a few pixels. Panning clears it.
     pub follow_robot: bool,
     /// Set when following starts: the next frame may zoom in (see [`View::follow`]).
-    pub follow_zoom_pending: bool,
+    pub(crate) follow_zoom_pending: bool,
     /// Whether the fuzzy designer (right panel) is shown.
     pub show_tuning: bool,
     /// Whether the telemetry panel is shown.
@@ -125,14 +126,14 @@ pub struct View {
     /// Set by the window, whose painter clears each frame with the panel colour: the panels
     /// then skip their own background fill, which on a software rasteriser saves shading
     /// every pixel of the window once more per frame.
-    pub panels_on_cleared_frame: bool,
+    pub(crate) panels_on_cleared_frame: bool,
     /// Plots without grid and background (see [`crate::app::ui::lean_plots`]); the window
     /// sets it from its options and adapter.
     pub lean_plots: bool,
     /// Set when Space was held for panning, so its release does not toggle play.
-    pub space_pan_used: bool,
+    pub(crate) space_pan_used: bool,
     /// Set once the user confirmed quitting (or there was nothing to lose).
-    pub quit_confirmed: bool,
+    pub(crate) quit_confirmed: bool,
 }
 
 impl View {
@@ -172,7 +173,7 @@ impl View {
     /// Turns following the robot on or off. Turned on over a view wider than
     /// [`FOLLOW_SPAN_M`], the scene zooms in to that span on its next frame, so the robot is
     /// large enough to watch.
-    pub fn toggle_follow(&mut self) {
+    pub(crate) fn toggle_follow(&mut self) {
         self.follow_robot = !self.follow_robot;
         self.follow_zoom_pending = self.follow_robot;
         if self.follow_robot {
@@ -199,14 +200,14 @@ impl View {
 
     /// Shows `notice` if there is one; an operation that may fail returns its message for
     /// this.
-    pub fn notify(&mut self, notice: Option<Notice>) {
+    pub(crate) fn notify(&mut self, notice: Option<Notice>) {
         if let Some(notice) = notice {
             self.notice = Some(notice);
         }
     }
 
     /// Shows an informational message.
-    pub fn inform(&mut self, text: impl Into<String>) {
+    pub(crate) fn inform(&mut self, text: impl Into<String>) {
         self.notice = Some(Notice::info(text));
     }
 
@@ -218,7 +219,7 @@ impl View {
 
 /// The `.ron` files in `dir`, sorted by name; when the folder is missing (the binary runs
 /// outside a checkout), the built-in scenarios by name, which open without a file.
-pub fn bundled_scenarios(dir: &Path) -> Vec<PathBuf> {
+pub(crate) fn bundled_scenarios(dir: &Path) -> Vec<PathBuf> {
     let Ok(entries) = std::fs::read_dir(dir) else {
         return crate::scenario::BUNDLED
             .iter()

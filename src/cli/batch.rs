@@ -32,7 +32,7 @@ pub struct BatchArgs {
         value_name = "M",
         allow_negative_numbers = true
     )]
-    pub start_jitter: f64,
+    pub(crate) start_jitter: f64,
     /// Move the target by up to this much (m), per run.
     #[arg(
         long,
@@ -40,7 +40,7 @@ pub struct BatchArgs {
         value_name = "M",
         allow_negative_numbers = true
     )]
-    pub target_jitter: f64,
+    pub(crate) target_jitter: f64,
     /// Translate each obstacle by up to this much (m), per run.
     #[arg(
         long,
@@ -48,15 +48,15 @@ pub struct BatchArgs {
         value_name = "M",
         allow_negative_numbers = true
     )]
-    pub obstacle_jitter: f64,
+    pub(crate) obstacle_jitter: f64,
     /// Sonar range noise standard deviation (m); overrides the scenarios' own.
     #[arg(long, value_name = "M", allow_negative_numbers = true)]
-    pub sonar_noise: Option<f64>,
+    pub(crate) sonar_noise: Option<f64>,
     /// Draws of a jittered layout before it is skipped.
     #[arg(long, default_value_t = DEFAULT_MAX_DRAWS)]
     pub max_draws: u32,
     #[command(flatten)]
-    pub workers: super::ThreadsArg,
+    pub(crate) workers: super::ThreadsArg,
     /// CSV output, one row per run. With neither --csv nor --json, both go to their defaults
     /// (out/batch.csv, out/batch.jsonl); naming one writes only that one.
     #[arg(long, value_name = "FILE")]
@@ -66,10 +66,10 @@ pub struct BatchArgs {
     pub json: Option<PathBuf>,
     /// Skip the shortest-path reference (no L_optimal / path efficiency).
     #[arg(long)]
-    pub no_reference: bool,
+    pub(crate) no_reference: bool,
     /// Never draw the progress bar.
     #[arg(long)]
-    pub no_progress: bool,
+    pub(crate) no_progress: bool,
     /// Run only shard K of N (0 <= K < N) of the work list, e.g. `--shard
     /// "$SLURM_ARRAY_TASK_ID/8"`, and write a `FILE.shard.json` manifest beside each output for
     /// `fuzzynav merge`.
@@ -80,7 +80,7 @@ pub struct BatchArgs {
 }
 
 /// Parses `A..B`, `A..=B` or `N` into a half-open range of seeds.
-pub fn parse_seeds(text: &str) -> Result<Range<u64>, String> {
+pub(crate) fn parse_seeds(text: &str) -> Result<Range<u64>, String> {
     let number = |s: &str| {
         s.trim()
             .parse::<u64>()
@@ -105,7 +105,7 @@ pub fn parse_seeds(text: &str) -> Result<Range<u64>, String> {
 
 /// Where the rows go: the files named, or with none named both defaults, so that no file is
 /// written that was not asked for.
-pub fn output_files(args: &BatchArgs) -> (Option<PathBuf>, Option<PathBuf>) {
+pub(crate) fn output_files(args: &BatchArgs) -> (Option<PathBuf>, Option<PathBuf>) {
     match (&args.csv, &args.json) {
         (None, None) => (
             Some(PathBuf::from("out/batch.csv")),

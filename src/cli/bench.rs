@@ -33,10 +33,10 @@ pub struct BenchArgs {
     pub seed: u64,
     /// Skip the whole-scenario throughput of the paper's four scenarios.
     #[arg(long)]
-    pub no_scenarios: bool,
+    pub(crate) no_scenarios: bool,
     /// Skip the batch scaling measurement (1 thread, then 2).
     #[arg(long)]
-    pub no_scaling: bool,
+    pub(crate) no_scaling: bool,
 }
 
 /// Ring reads per second at the scene's free poses, in turn.

@@ -131,7 +131,7 @@ pub fn compare(items: &[Compared], seed: Option<u64>) -> anyhow::Result<Vec<RunS
 }
 
 /// The Table 3 layout: one row per scenario and method.
-pub fn comparison_table(summaries: &[RunSummary]) -> String {
+pub(crate) fn comparison_table(summaries: &[RunSummary]) -> String {
     use super::fixed;
     let name_width = summaries
         .iter()

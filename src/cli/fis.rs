@@ -366,7 +366,7 @@ fn read_row<R: std::io::Read>(
 /// Evaluates `engine` on a CSV (header of input names, any order; missing inputs are NaN)
 /// and writes a CSV of outputs (header of output names, Rust `{}` floats). Separate from
 /// `run` so it can be tested and reused.
-pub fn eval_csv(
+pub(crate) fn eval_csv(
     engine: &Engine,
     input: impl std::io::Read,
     out: impl std::io::Write,

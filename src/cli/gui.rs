@@ -21,7 +21,7 @@ pub struct GuiArgs {
     pub speed: f64,
     /// Open paused instead of driving at once.
     #[arg(long)]
-    pub paused: bool,
+    pub(crate) paused: bool,
     /// Follow the robot with the camera from the first frame (as the key F does).
     #[arg(long)]
     pub follow: bool,
@@ -42,20 +42,20 @@ pub struct GuiArgs {
     pub present: Option<String>,
     /// Turn off egui's anti-aliasing feathering (or FUZZYNAV_FEATHERING=0).
     #[arg(long)]
-    pub no_feathering: bool,
+    pub(crate) no_feathering: bool,
     /// Turn on egui's dithering (or FUZZYNAV_DITHERING=1).
     #[arg(long)]
-    pub dithering: bool,
+    pub(crate) dithering: bool,
     /// Print frame-time statistics every few seconds (or FUZZYNAV_FRAME_STATS=1).
     #[arg(long)]
-    pub frame_stats: bool,
+    pub(crate) frame_stats: bool,
     #[command(flatten)]
     pub controllers: super::ControllerArgs,
 }
 
 impl GuiArgs {
     /// The window's options: the environment's switches, then the flags over them.
-    pub fn window_options(&self) -> WindowOptions {
+    pub(crate) fn window_options(&self) -> WindowOptions {
         let mut options = WindowOptions::from_env();
         match self.scene.as_deref() {
             Some("image") => options.scene = ScenePath::Image,

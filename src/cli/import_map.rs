@@ -61,7 +61,7 @@ fn numbers(text: &str, count: usize, what: &str) -> Result<Vec<f64>, String> {
 }
 
 /// Parses `X,Y,HEADING_DEG`.
-pub fn parse_start(text: &str) -> Result<StartSpec, String> {
+pub(crate) fn parse_start(text: &str) -> Result<StartSpec, String> {
     let v = numbers(text, 3, "X,Y,HEADING_DEG")?;
     Ok(StartSpec {
         x: v[0],
@@ -71,7 +71,7 @@ pub fn parse_start(text: &str) -> Result<StartSpec, String> {
 }
 
 /// Parses `X,Y`.
-pub fn parse_target(text: &str) -> Result<PointSpec, String> {
+pub(crate) fn parse_target(text: &str) -> Result<PointSpec, String> {
     let v = numbers(text, 2, "X,Y")?;
     Ok(PointSpec { x: v[0], y: v[1] })
 }

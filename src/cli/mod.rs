@@ -7,7 +7,7 @@ pub mod figure;
 pub mod fis;
 pub mod generate;
 #[cfg(feature = "window")]
-pub mod gui;
+pub(crate) mod gui;
 pub mod import_map;
 pub mod merge;
 pub mod render;
@@ -66,7 +66,7 @@ pub enum Command {
 }
 
 /// The scenario opened when none is named.
-pub const DEFAULT_SCENARIO: &str = "complex_field_deep_trap";
+pub(crate) const DEFAULT_SCENARIO: &str = "complex_field_deep_trap";
 
 /// Runs the parsed command line.
 pub fn dispatch(cli: Cli) -> anyhow::Result<()> {
@@ -98,7 +98,7 @@ pub fn dispatch(cli: Cli) -> anyhow::Result<()> {
 /// The disturbances of generated runs that `suite` and `tune` both take, with the same
 /// defaults, so a controller tuned under them is measured under them.
 #[derive(Debug, Clone, clap::Args)]
-pub struct DisturbanceArgs {
+pub(crate) struct DisturbanceArgs {
     /// Sonar range noise standard deviation (m).
     #[arg(
         long,
@@ -106,7 +106,7 @@ pub struct DisturbanceArgs {
         value_name = "M",
         allow_negative_numbers = true
     )]
-    pub sonar_noise: f64,
+    pub(crate) sonar_noise: f64,
     /// Move the start by up to this much (m, uniform in a disc), per run.
     #[arg(
         long,
@@ -114,7 +114,7 @@ pub struct DisturbanceArgs {
         value_name = "M",
         allow_negative_numbers = true
     )]
-    pub start_jitter: f64,
+    pub(crate) start_jitter: f64,
     /// Move the target by up to this much (m), per run.
     #[arg(
         long,
@@ -122,7 +122,7 @@ pub struct DisturbanceArgs {
         value_name = "M",
         allow_negative_numbers = true
     )]
-    pub target_jitter: f64,
+    pub(crate) target_jitter: f64,
 }
 
 impl DisturbanceArgs {
@@ -193,7 +193,7 @@ impl ControllerArgs {
 
     /// The controllers a run of `scenario` (read from `source`) uses: these flags' files,
     /// else the scenario's, else the built-in ones.
-    pub fn for_scenario(
+    pub(crate) fn for_scenario(
         &self,
         scenario: &crate::scenario::Scenario,
         source: &crate::scenario::ScenarioSource,
@@ -212,7 +212,7 @@ impl ControllerArgs {
 
 /// `--threads`, shared by `batch`, `suite` and `tune`, so the three word it alike.
 #[derive(Debug, Clone, clap::Args)]
-pub struct ThreadsArg {
+pub(crate) struct ThreadsArg {
     /// Worker threads (default: one per core).
     #[arg(long)]
     pub threads: Option<usize>,
@@ -250,7 +250,10 @@ pub struct ScenarioMethodsArg {
 
 impl ScenarioMethodsArg {
     /// The methods `scenario` is run with.
-    pub fn for_scenario(&self, scenario: &crate::scenario::Scenario) -> Vec<crate::nav::Method> {
+    pub(crate) fn for_scenario(
+        &self,
+        scenario: &crate::scenario::Scenario,
+    ) -> Vec<crate::nav::Method> {
         use crate::nav::Method;
         match &self.list {
             Some(list) => list.clone(),
@@ -264,11 +267,11 @@ impl ScenarioMethodsArg {
 /// Not a failure of the command: whoever reads stopped reading, so `main` ends quietly.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
 #[error("standard output was closed")]
-pub struct StdoutClosed;
+pub(crate) struct StdoutClosed;
 
 /// Writes `text` to standard output and flushes it, so that a closed pipe comes back as
 /// [`StdoutClosed`] instead of the panic `print!` gives.
-pub fn print_out(text: &str) -> anyhow::Result<()> {
+pub(crate) fn print_out(text: &str) -> anyhow::Result<()> {
     use std::io::Write;
     let mut out = std::io::stdout().lock();
     match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {

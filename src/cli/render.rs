@@ -33,7 +33,7 @@ pub struct RenderArgs {
     pub size: Option<(u32, u32)>,
     /// Never draw the animation's progress bar (drawn only when standard error is a terminal).
     #[arg(long)]
-    pub no_progress: bool,
+    pub(crate) no_progress: bool,
     /// Navigation method that drives the robot; defaults to the scenario's `method` (so a
     /// failure written by `suite --render-failures` renders the method that failed).
     #[arg(long, value_parser = super::values::method())]
@@ -48,7 +48,7 @@ pub struct RenderArgs {
     pub time_s: Option<f64>,
     /// Run until the simulation ends (the default when --time-s is not given).
     #[arg(long)]
-    pub until_end: bool,
+    pub(crate) until_end: bool,
     /// Use the software rasterizer (lavapipe/llvmpipe) for a reproducible image; the same as
     /// FUZZYNAV_SOFTWARE_RENDER=1.
     #[arg(long)]
@@ -59,7 +59,7 @@ pub struct RenderArgs {
 
 /// Which part of a `WxH` argument was refused, so that each option words it its own way.
 #[derive(Debug, Clone, PartialEq, Eq)]
-pub enum SizeError {
+pub(crate) enum SizeError {
     /// There is no `x` (or `X`) between two sides.
     NotWxH,
     /// A side, as written, that is no whole number in the allowed range.
@@ -68,7 +68,7 @@ pub enum SizeError {
 
 /// Parses "1280x800" (also "1280X800") into (width, height), each side in `sides`: the one
 /// `WxH` parser of the image sizes (`u32`) and the surface's sample counts (`usize`).
-pub fn parse_wxh<T: FromStr + PartialOrd>(
+pub(crate) fn parse_wxh<T: FromStr + PartialOrd>(
     text: &str,
     sides: RangeInclusive<T>,
 ) -> Result<(T, T), SizeError> {
@@ -84,7 +84,7 @@ pub fn parse_wxh<T: FromStr + PartialOrd>(
 }
 
 /// The image size of `render` and `suite --render-failures`, 1 to 16384 px a side.
-pub fn parse_size(text: &str) -> Result<(u32, u32), String> {
+pub(crate) fn parse_size(text: &str) -> Result<(u32, u32), String> {
     parse_wxh(text, 1..=16384).map_err(|e| match e {
         SizeError::NotWxH => format!("expected WIDTHxHEIGHT, e.g. 1280x800, got {text:?}"),
         SizeError::Side(s) => format!("{s:?} is not a size between 1 and 16384 px"),
@@ -110,7 +110,7 @@ pub fn advance(sim: &mut Simulation, time_s: Option<f64>) {
 }
 
 /// The default PNG when neither -o nor --animate is given.
-pub const DEFAULT_OUTPUT: &str = "scene.png";
+pub(crate) const DEFAULT_OUTPUT: &str = "scene.png";
 
 /// Loads the scenario, runs it headless and renders the final state to the PNG and/or the
 /// whole run to the animation asked for; nothing else is written.

@@ -31,7 +31,7 @@ pub struct RunArgs {
     pub trace: Option<PathBuf>,
     /// Never draw the progress bar (it is drawn only when standard error is a terminal).
     #[arg(long)]
-    pub no_progress: bool,
+    pub(crate) no_progress: bool,
     #[command(flatten)]
     pub controllers: super::ControllerArgs,
 }
@@ -177,7 +177,7 @@ pub fn summary_table(summary: &RunSummary, path: &Path) -> String {
 }
 
 /// Writes the per-step trace: one row per step, SI units with the unit in the column name.
-pub fn write_trace(sim: &Simulation, path: &Path) -> anyhow::Result<()> {
+pub(crate) fn write_trace(sim: &Simulation, path: &Path) -> anyhow::Result<()> {
     let mut writer = csv::Writer::from_path(path)?;
     let mut header: Vec<String> = [
         "t_s",

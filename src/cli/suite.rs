@@ -42,7 +42,7 @@ pub struct SuiteArgs {
     #[command(flatten)]
     pub methods: MethodsArg,
     #[command(flatten)]
-    pub disturbance: DisturbanceArgs,
+    pub(crate) disturbance: DisturbanceArgs,
     /// Translate each obstacle by up to this much (m), per run.
     #[arg(
         long,
@@ -50,7 +50,7 @@ pub struct SuiteArgs {
         value_name = "M",
         allow_negative_numbers = true
     )]
-    pub obstacle_jitter: f64,
+    pub(crate) obstacle_jitter: f64,
     /// Draws of a jittered layout before it is skipped.
     #[arg(long, default_value_t = DEFAULT_MAX_DRAWS)]
     pub max_draws: u32,
@@ -58,7 +58,7 @@ pub struct SuiteArgs {
     #[arg(long, default_value_t = 300.0, allow_negative_numbers = true)]
     pub max_time: f64,
     #[command(flatten)]
-    pub workers: super::ThreadsArg,
+    pub(crate) workers: super::ThreadsArg,
     /// CSV output, one row per run (the batch columns with `family` in front).
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
@@ -68,19 +68,19 @@ pub struct SuiteArgs {
     /// For every run that failed: `FAMILY_LAYOUTSEED_METHOD_SEED.png` (its final state) and
     /// `.ron` (its jittered scenario, method and seed, for `fuzzynav run`) in this folder.
     #[arg(long, value_name = "DIR")]
-    pub render_failures: Option<PathBuf>,
+    pub(crate) render_failures: Option<PathBuf>,
     /// Size of the failure renders, WIDTHxHEIGHT.
     #[arg(long, default_value = "1280x800", value_parser = parse_size)]
-    pub render_size: (u32, u32),
+    pub(crate) render_size: (u32, u32),
     /// Render the failures with the software rasterizer (as `fuzzynav render --software`).
     #[arg(long)]
     pub software: bool,
     /// Write the generated layouts (before jitter) as `FAMILY_SEED.ron` to this folder.
     #[arg(long, value_name = "DIR")]
-    pub save_layouts: Option<PathBuf>,
+    pub(crate) save_layouts: Option<PathBuf>,
     /// Never draw the progress bar.
     #[arg(long)]
-    pub no_progress: bool,
+    pub(crate) no_progress: bool,
     /// Run only shard K of N (0 <= K < N) of the runs (every shard draws all the layouts) and
     /// write `FILE.shard.json` beside `--csv` for `fuzzynav merge`; the tables and the chart
     /// then cover this shard only.

@@ -27,7 +27,7 @@ pub struct TuneArgs {
     pub scenarios: Vec<PathBuf>,
     /// Validation scenario files; default: the training files with `--validation-seeds`.
     #[arg(long, value_name = "FILES", value_delimiter = ',')]
-    pub validation_scenarios: Vec<PathBuf>,
+    pub(crate) validation_scenarios: Vec<PathBuf>,
     /// The controller to tune.
     #[arg(long, value_parser = super::values::controller_kind(), default_value = "virtual-targets")]
     pub controller: ControllerKind,
@@ -56,17 +56,17 @@ pub struct TuneArgs {
     pub layout_seed: u64,
     /// Validation layouts per family.
     #[arg(long, default_value_t = 8)]
-    pub validation_layouts: u64,
+    pub(crate) validation_layouts: u64,
     /// First validation layout seed (its range must not meet the training one).
     #[arg(long, default_value_t = 5000, value_name = "BASE")]
-    pub validation_layout_seed: u64,
+    pub(crate) validation_layout_seed: u64,
     /// Run seeds of the training runs: `A..B`, `A..=B` or one seed.
     #[arg(long, value_parser = parse_seeds, default_value = "0..1")]
     pub seeds: Range<u64>,
     /// Run seeds of the validation runs; with the same scenario files they must not meet
     /// `--seeds`.
     #[arg(long, value_parser = parse_seeds, default_value = "1000..1001")]
-    pub validation_seeds: Range<u64>,
+    pub(crate) validation_seeds: Range<u64>,
     /// Generations of CMA-ES.
     #[arg(long, default_value_t = 10)]
     pub generations: usize,
@@ -84,20 +84,20 @@ pub struct TuneArgs {
     pub pick: PickArg,
     /// Weight of the failure rate in the score.
     #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
-    pub weight_failure: f64,
+    pub(crate) weight_failure: f64,
     /// Weight of the path-efficiency shortfall 1 - Lopt/Lt.
     #[arg(long, default_value_t = 0.5, allow_negative_numbers = true)]
-    pub weight_efficiency: f64,
+    pub(crate) weight_efficiency: f64,
     /// Weight of Ro (rad/s).
     #[arg(long, default_value_t = 0.1, allow_negative_numbers = true)]
-    pub weight_ro: f64,
+    pub(crate) weight_ro: f64,
     #[command(flatten)]
-    pub disturbance: super::DisturbanceArgs,
+    pub(crate) disturbance: super::DisturbanceArgs,
     /// Time limit of the generated layouts (s).
     #[arg(long, default_value_t = 300.0, allow_negative_numbers = true)]
     pub max_time: f64,
     #[command(flatten)]
-    pub workers: super::ThreadsArg,
+    pub(crate) workers: super::ThreadsArg,
     /// Output folder: tuned.fll, generations.csv, convergence.png, checkpoint.json.
     #[arg(long, default_value = "out/tune", value_name = "DIR")]
     pub out: PathBuf,
@@ -106,7 +106,7 @@ pub struct TuneArgs {
     pub resume: Option<PathBuf>,
     /// Never draw the progress bar.
     #[arg(long)]
-    pub no_progress: bool,
+    pub(crate) no_progress: bool,
     #[command(flatten)]
     pub controllers: super::ControllerArgs,
 }

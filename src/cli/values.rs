@@ -46,7 +46,7 @@ pub fn method() -> impl TypedValueParser<Value = Method> {
 
 /// `--controller`: kebab case on the command line; the file names keep the snake case of
 /// `name()`, accepted as an alias.
-pub fn controller_kind() -> impl TypedValueParser<Value = ControllerKind> {
+pub(crate) fn controller_kind() -> impl TypedValueParser<Value = ControllerKind> {
     enum_parser(&ControllerKind::ALL, |kind| match kind {
         ControllerKind::Behaviour => PossibleValue::new("behaviour"),
         ControllerKind::Motion => PossibleValue::new("motion"),
@@ -64,7 +64,7 @@ pub fn family() -> impl TypedValueParser<Value = Family> {
 }
 
 /// `--format` of `fis export`.
-pub fn controller_format() -> impl TypedValueParser<Value = ControllerFormat> {
+pub(crate) fn controller_format() -> impl TypedValueParser<Value = ControllerFormat> {
     enum_parser(
         &[ControllerFormat::Fll, ControllerFormat::Fis],
         |format| match format {

@@ -4,7 +4,7 @@
 use crate::scenario::Scenario;
 
 /// How many edits can be undone; older ones are forgotten so memory stays bounded.
-pub const HISTORY_LIMIT: usize = 200;
+pub(crate) const HISTORY_LIMIT: usize = 200;
 
 /// The undo and redo stacks of one document.
 #[derive(Debug, Clone, Default)]
@@ -31,7 +31,7 @@ impl History {
     }
 
     /// Steps forward again after an undo.
-    pub fn redo(&mut self, current: &Scenario) -> Option<Scenario> {
+    pub(crate) fn redo(&mut self, current: &Scenario) -> Option<Scenario> {
         let next = self.redo.pop()?;
         self.undo.push(current.clone());
         Some(next)
@@ -43,7 +43,7 @@ impl History {
     }
 
     /// Whether there is anything to redo.
-    pub fn can_redo(&self) -> bool {
+    pub(crate) fn can_redo(&self) -> bool {
         !self.redo.is_empty()
     }
 

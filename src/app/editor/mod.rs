@@ -8,7 +8,7 @@
 //! reports why in [`Editor::error`]. During a drag the shape follows the pointer only through
 //! valid positions.
 
-pub mod history;
+pub(crate) mod history;
 pub mod shapes;
 
 use crate::scenario::{Coord, ObstacleSpec, Scenario, signed_distance};
@@ -114,16 +114,16 @@ impl Snap {
     }
 
     /// The rotation step when snapping is on.
-    pub fn angle_step(&self) -> Option<f64> {
+    pub(crate) fn angle_step(&self) -> Option<f64> {
         (self.enabled && self.angle > 0.0).then_some(self.angle)
     }
 }
 
 /// Length (m) of the start heading arrow whose tip is the heading handle.
-pub const HEADING_HANDLE_LENGTH: f64 = 0.6;
+pub(crate) const HEADING_HANDLE_LENGTH: f64 = 0.6;
 
 /// Default thickness (m) of a new wall.
-pub const DEFAULT_WALL_THICKNESS: f64 = 0.1;
+pub(crate) const DEFAULT_WALL_THICKNESS: f64 = 0.1;
 
 /// A drag in progress: the scenario as it was when the drag began, so each pointer move
 /// recomputes from there and the whole drag is one undo step.
@@ -205,18 +205,13 @@ impl Editor {
         self.error.as_ref()
     }
 
-    /// Forgets the last refusal (the user dismissed it).
-    pub fn clear_error(&mut self) {
-        self.error = None;
-    }
-
     /// The corners clicked so far with the polygon tool.
-    pub fn polygon_draft(&self) -> &[DVec2] {
+    pub(crate) fn polygon_draft(&self) -> &[DVec2] {
         &self.polygon_draft
     }
 
     /// Whether a drag is in progress (the view must not pan then).
-    pub fn is_dragging(&self) -> bool {
+    pub(crate) fn is_dragging(&self) -> bool {
         self.drag.is_some()
     }
 
@@ -226,12 +221,12 @@ impl Editor {
     }
 
     /// Whether redo has something to restore.
-    pub fn can_redo(&self) -> bool {
+    pub(crate) fn can_redo(&self) -> bool {
         self.history.can_redo()
     }
 
     /// Replaces the document (a file was opened): history, selection and drafts are dropped.
-    pub fn replace_scenario(&mut self, scenario: Scenario) {
+    pub(crate) fn replace_scenario(&mut self, scenario: Scenario) {
         self.open_group = None;
         self.scenario = scenario;
         self.history.clear();
@@ -254,7 +249,7 @@ impl Editor {
     /// is dragged or typed in) make a single undo step until [`Editor::end_group`]: dragging a
     /// value changes it every frame and typing changes it every keystroke, and Ctrl+Z must
     /// undo the whole change, not its last frame.
-    pub fn apply_in_group(
+    pub(crate) fn apply_in_group(
         &mut self,
         group: u64,
         edit: impl FnOnce(&mut Scenario),
@@ -267,7 +262,7 @@ impl Editor {
     }
 
     /// Closes the open edit group: the next edit is a new undo step.
-    pub fn end_group(&mut self) {
+    pub(crate) fn end_group(&mut self) {
         self.open_group = None;
     }
 
@@ -314,7 +309,7 @@ impl Editor {
     }
 
     /// Redoes an undone edit (Ctrl+Shift+Z). Returns whether anything changed.
-    pub fn redo(&mut self) -> bool {
+    pub(crate) fn redo(&mut self) -> bool {
         self.cancel();
         match self.history.redo(&self.scenario) {
             Some(next) => {
@@ -475,7 +470,7 @@ impl Editor {
     }
 
     /// The obstacle a creation drag would add if released at `point`, for drawing a preview.
-    pub fn creation_preview(&self, point: DVec2) -> Option<ObstacleSpec> {
+    pub(crate) fn creation_preview(&self, point: DVec2) -> Option<ObstacleSpec> {
         let drag = self.drag.as_ref()?;
         match drag.kind {
             DragKind::Create(tool) => created_obstacle(tool, drag.grab, self.snap.point(point)),
@@ -485,7 +480,7 @@ impl Editor {
 
     /// Closes the polygon being drawn (double-click or Enter). Needs three corners; an
     /// invalid polygon (e.g. self-intersecting) is refused and the draft kept.
-    pub fn finish_polygon(&mut self) -> Result<(), EditError> {
+    pub(crate) fn finish_polygon(&mut self) -> Result<(), EditError> {
         if self.polygon_draft.len() < 3 {
             self.error = Some(EditError::TooFewCorners);
             return Err(EditError::TooFewCorners);
@@ -518,7 +513,7 @@ impl Editor {
 }
 
 /// The first validation problem of `scenario`, with its field.
-pub fn first_issue(scenario: &Scenario) -> Option<EditError> {
+pub(crate) fn first_issue(scenario: &Scenario) -> Option<EditError> {
     scenario
         .issues()
         .into_iter()
@@ -547,7 +542,7 @@ pub enum EditError {
 }
 
 /// Where the start's heading handle is: the tip of the heading arrow.
-pub fn heading_handle(scenario: &Scenario) -> DVec2 {
+pub(crate) fn heading_handle(scenario: &Scenario) -> DVec2 {
     let heading = scenario.start.heading_deg.to_radians();
     scenario.start.position() + DVec2::from_angle(heading) * HEADING_HANDLE_LENGTH
 }

@@ -7,9 +7,9 @@ use crate::sim::DVec2;
 use crate::sim::geometry::box_corners;
 
 /// How far (m) the rotation handle sits beyond the top edge of a shape.
-pub const ROTATE_HANDLE_OFFSET: f64 = 0.35;
+pub(crate) const ROTATE_HANDLE_OFFSET: f64 = 0.35;
 /// Smallest width/height/radius/length (m) a drag may make; a smaller drag creates a default.
-pub const MIN_SIZE: f64 = 0.05;
+pub(crate) const MIN_SIZE: f64 = 0.05;
 
 /// A handle of one obstacle that changes its shape rather than moving it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -46,7 +46,7 @@ pub fn centre(o: &ObstacleSpec) -> DVec2 {
 
 /// The four corners of a (rotated) rectangle in world coordinates, in [`Handle::Corner`] order
 /// (the simulation's own corners of the same box).
-pub fn rectangle_corners(min: Coord, max: Coord, angle_deg: f64) -> [DVec2; 4] {
+pub(crate) fn rectangle_corners(min: Coord, max: Coord, angle_deg: f64) -> [DVec2; 4] {
     let (min, max) = (min.to_dvec2(), max.to_dvec2());
     box_corners((min + max) * 0.5, (max - min) * 0.5, angle_deg.to_radians())
 }
@@ -102,7 +102,7 @@ pub fn handles(o: &ObstacleSpec) -> Vec<(Handle, DVec2)> {
 
 /// Rotates the shape by `angle` (rad, CCW) about its [`centre`]. Rectangles keep their box
 /// and change `angle_deg`; polygons and walls move their points; circles do not change.
-pub fn rotate(o: &mut ObstacleSpec, angle: f64) {
+pub(crate) fn rotate(o: &mut ObstacleSpec, angle: f64) {
     let c = centre(o);
     let rotation = DVec2::from_angle(angle);
     let turn = |p: &mut Coord| *p = Coord::from(c + rotation.rotate(p.to_dvec2() - c));
@@ -121,7 +121,7 @@ pub fn rotate(o: &mut ObstacleSpec, angle: f64) {
 
 /// Wraps degrees to (−180, 180] and rounds off float noise below 1e-9°, so rotated files
 /// stay readable.
-pub fn normalise_degrees(degrees: f64) -> f64 {
+pub(crate) fn normalise_degrees(degrees: f64) -> f64 {
     let mut wrapped = degrees.rem_euclid(360.0);
     if wrapped > 180.0 {
         wrapped -= 360.0;
@@ -132,7 +132,7 @@ pub fn normalise_degrees(degrees: f64) -> f64 {
 
 /// The shape after dragging `handle` of `original` (the shape when the drag began) from
 /// `grab` to `point`. `snap_angle` rounds rotations (rad) when set.
-pub fn drag_handle(
+pub(crate) fn drag_handle(
     original: &ObstacleSpec,
     handle: Handle,
     grab: DVec2,

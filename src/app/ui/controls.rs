@@ -17,7 +17,7 @@ use super::ERROR;
 /// The control bar: the run's controls (which edit the session), the editor's tools (the
 /// editor) and the panel toggles (the view), in one wrapped row. Returns the messages of
 /// refused actions.
-pub fn controls_ui(
+pub(crate) fn controls_ui(
     ui: &mut Ui,
     session: &mut Session,
     editor: &mut Editor,
@@ -162,7 +162,12 @@ fn panel_toggles_ui(ui: &mut Ui, view: &mut View) {
 
 /// "method · behaviour · outcome · t · steps/s", a refused edit, and the last message (which
 /// the user may dismiss).
-pub fn status_ui(ui: &mut Ui, runner: &Runner, editor: &Editor, notice: &mut Option<Notice>) {
+pub(crate) fn status_ui(
+    ui: &mut Ui,
+    runner: &Runner,
+    editor: &Editor,
+    notice: &mut Option<Notice>,
+) {
     ui.horizontal(|ui| {
         let sim = &runner.primary.sim;
         let behaviour = sim

@@ -109,7 +109,7 @@ fn has_extension(path: &Path, extension: &str) -> bool {
 }
 
 /// The path a save dialog writes: the chosen one, with `extension` added when it has none.
-pub fn with_default_extension(path: &Path, extension: &str) -> PathBuf {
+pub(crate) fn with_default_extension(path: &Path, extension: &str) -> PathBuf {
     if path.extension().is_some() {
         path.to_path_buf()
     } else {
@@ -154,7 +154,7 @@ impl FileBrowser {
 /// with what it is for. A save asks first before it replaces an existing file other than the
 /// document's own (`document`); Open goes through the caller's unsaved-changes prompt. Beside
 /// an Open dialog, the `recent` files (newest first) are one click each.
-pub fn file_browser_ui(
+pub(crate) fn file_browser_ui(
     ctx: &egui::Context,
     dialogs: &mut Dialogs,
     document: Option<&Path>,

@@ -15,7 +15,7 @@ use super::file_dialog::Purpose;
 
 /// The top of the files panel: the scenario's name with the unsaved marker, the path field
 /// (Enter opens what it names), Open…, Save and Save As…. Returns what was asked for.
-pub fn files_ui(ui: &mut Ui, document: &Document, files: &mut FilesPanel) -> Vec<Change> {
+pub(crate) fn files_ui(ui: &mut Ui, document: &Document, files: &mut FilesPanel) -> Vec<Change> {
     let mut changes = Vec::new();
     ui.heading("Scenario");
     let marker = if document.is_dirty() {
@@ -62,7 +62,11 @@ pub fn files_ui(ui: &mut Ui, document: &Document, files: &mut FilesPanel) -> Vec
 
 /// The bundled scenarios, the document's own (`current`) highlighted; returns the one
 /// clicked, to open.
-pub fn bundled_ui(ui: &mut Ui, current: Option<&Path>, bundled: &[PathBuf]) -> Option<Change> {
+pub(crate) fn bundled_ui(
+    ui: &mut Ui,
+    current: Option<&Path>,
+    bundled: &[PathBuf],
+) -> Option<Change> {
     if bundled.is_empty() {
         return None;
     }
@@ -88,7 +92,7 @@ pub fn bundled_ui(ui: &mut Ui, current: Option<&Path>, bundled: &[PathBuf]) -> O
 /// (or ROS map) asked to be opened (through the unsaved-changes prompt). egui-winit
 /// delivers the operating system's drops as egui input, so this is the same code under a
 /// test harness.
-pub fn dropped_files_ui(ui: &mut Ui) -> Option<Change> {
+pub(crate) fn dropped_files_ui(ui: &mut Ui) -> Option<Change> {
     let (hovering, dropped) = ui.input(|i| {
         let dropped: Vec<_> = i
             .raw
@@ -129,7 +133,7 @@ pub fn dropped_files_ui(ui: &mut Ui) -> Option<Change> {
 
 /// The "unsaved changes" prompt before `pending` would lose anything; returns the user's
 /// answer once given.
-pub fn pending_ui(ui: &mut Ui, pending: Option<&PendingAction>) -> Option<PendingAnswer> {
+pub(crate) fn pending_ui(ui: &mut Ui, pending: Option<&PendingAction>) -> Option<PendingAnswer> {
     let pending = pending?;
     let what = match pending {
         PendingAction::Open(path) => format!("open {}", path.display()),
@@ -158,7 +162,7 @@ pub fn pending_ui(ui: &mut Ui, pending: Option<&PendingAction>) -> Option<Pendin
 
 /// The offer to restore the unsaved edits a previous session left (or the notice that its
 /// copy does not load); returns `Some(true)` for Restore, `Some(false)` for Discard.
-pub fn recovery_ui(
+pub(crate) fn recovery_ui(
     ui: &mut Ui,
     recovered: Option<&Result<crate::app::recovery::Recovered, crate::scenario::ScenarioError>>,
 ) -> Option<bool> {

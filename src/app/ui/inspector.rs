@@ -46,7 +46,7 @@ fn number_ui(
 
 /// The selected thing's fields, editable by typing (degrees in the UI, metres elsewhere).
 /// Returns why an edit was refused.
-pub fn inspector_ui(ui: &mut Ui, editor: &mut Editor) -> Vec<Change> {
+pub(crate) fn inspector_ui(ui: &mut Ui, editor: &mut Editor) -> Vec<Change> {
     let mut changes = Vec::new();
     ui.heading("Selection");
     let Some(selection) = editor.selection() else {

@@ -4,12 +4,12 @@
 //! returning what it asks of the rest as [`Change`](crate::app::change::Change)s, which the
 //! frame applies as soon as the panel returns.
 
-pub mod controls;
+pub(crate) mod controls;
 pub mod file_dialog;
 pub mod files;
-pub mod inspector;
+pub(crate) mod inspector;
 pub mod scene;
-pub mod shortcuts;
+pub(crate) mod shortcuts;
 pub mod telemetry;
 pub mod tune_panel;
 pub mod tuning;
@@ -41,13 +41,13 @@ pub fn lean_plots(ui: &Ui) -> bool {
 }
 
 /// `plot` in the window's plot style (see [`lean_plots`]).
-pub fn styled_plot<'a>(ui: &Ui, plot: egui_plot::Plot<'a>) -> egui_plot::Plot<'a> {
+pub(crate) fn styled_plot<'a>(ui: &Ui, plot: egui_plot::Plot<'a>) -> egui_plot::Plot<'a> {
     let full = !lean_plots(ui);
     plot.show_grid(full).show_background(full)
 }
 
 /// Draws the thin frame a lean plot has in place of its background, once it is shown.
-pub fn frame_lean_plot<R>(ui: &Ui, response: &egui_plot::PlotResponse<R>) {
+pub(crate) fn frame_lean_plot<R>(ui: &Ui, response: &egui_plot::PlotResponse<R>) {
     if lean_plots(ui) {
         ui.painter().rect_stroke(
             *response.transform.frame(),

@@ -60,7 +60,12 @@ impl SceneFrame {
 /// Draws the scene into the rest of `ui` and turns the pointer into camera moves (`view`)
 /// and edits (`editor`; the runs follow them by the editor's revision). Returns the refusal
 /// of an edit, to show.
-pub fn scene_ui(ui: &mut Ui, view: &mut View, editor: &mut Editor, runner: &Runner) -> Vec<Change> {
+pub(crate) fn scene_ui(
+    ui: &mut Ui,
+    view: &mut View,
+    editor: &mut Editor,
+    runner: &Runner,
+) -> Vec<Change> {
     let (rect, response) = ui.allocate_exact_size(ui.available_size(), Sense::click_and_drag());
     if view.fit_requested && rect.width() > 10.0 && rect.height() > 10.0 {
         let arena = editor.scenario().arena;

@@ -7,9 +7,9 @@ use egui::{Key, Modifiers, Ui};
 
 /// The shortcuts pressed this frame.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub struct Keys {
+pub(crate) struct Keys {
     /// Ctrl+Shift+Z or Ctrl+Y.
-    pub redo: bool,
+    pub(crate) redo: bool,
     /// Ctrl+Z.
     pub undo: bool,
     /// Ctrl+S.
@@ -17,7 +17,7 @@ pub struct Keys {
     /// Ctrl+O.
     pub open: bool,
     /// Delete or Backspace.
-    pub delete: bool,
+    pub(crate) delete: bool,
     /// Escape.
     pub escape: bool,
     /// Enter (finishes a polygon).
@@ -27,9 +27,9 @@ pub struct Keys {
     /// `F`: follow the robot with the camera, or stop.
     pub follow: bool,
     /// Space went down (panning may follow).
-    pub space_pressed: bool,
+    pub(crate) space_pressed: bool,
     /// Space came up (play/pause, unless it was held to pan).
-    pub space_released: bool,
+    pub(crate) space_released: bool,
 }
 
 impl Keys {

@@ -100,7 +100,7 @@ fn strip_column<'a>(
 }
 
 /// Four plots side by side for the primary run (and the ghost's metrics in compare mode).
-pub fn telemetry_ui(ui: &mut Ui, primary: &Run, ghost: Option<&Run>) {
+pub(crate) fn telemetry_ui(ui: &mut Ui, primary: &Run, ghost: Option<&Run>) {
     let width = (ui.available_width() / 4.0 - 8.0).max(110.0);
     let height = (ui.available_height() - 4.0).max(80.0);
     let samples = &primary.samples;

@@ -251,7 +251,7 @@ fn comparison(
 }
 
 /// Collects a finished background job (called every frame).
-pub fn poll(tuner: &mut TunePanel) {
+pub(crate) fn poll(tuner: &mut TunePanel) {
     let done = tuner
         .job
         .as_ref()
@@ -313,7 +313,7 @@ pub fn apply(tuner: &mut TunePanel) -> Vec<Change> {
 
 /// The Tune window, when open. Closing it cancels a running tuning.
 /// Returns what Apply hands over.
-pub fn tune_window_ui(
+pub(crate) fn tune_window_ui(
     ctx: &egui::Context,
     tuner: &mut TunePanel,
     session: &Session,
@@ -342,7 +342,7 @@ pub fn tune_window_ui(
 
 /// The window's contents: what to tune, the budget, Tune/Cancel, progress, the comparison
 /// and Apply. Returns what Apply hands over (see [`apply`]).
-pub fn tune_ui(
+pub(crate) fn tune_ui(
     ui: &mut Ui,
     tuner: &mut TunePanel,
     session: &Session,

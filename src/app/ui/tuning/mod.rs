@@ -32,7 +32,7 @@ const CURVE_SAMPLES: usize = 160;
 
 /// Why the designer refused an edit; the controller stays as it was and the panel shows it.
 #[derive(Debug, thiserror::Error)]
-pub enum DesignError {
+pub(crate) enum DesignError {
     /// A typed value that is not a number.
     #[error("'{text}' is not a number")]
     NotANumber {
@@ -82,7 +82,7 @@ pub struct ParamKey {
     /// The term's (or rule's) index.
     pub term: usize,
     /// The parameter's index in FLL order.
-    pub param: usize,
+    pub(crate) param: usize,
     /// Which kind of field.
     pub part: Part,
 }
@@ -139,12 +139,12 @@ pub struct TuningState {
     /// pointer can find it.
     pub vertices: Vec<(ParamKey, egui::Pos2)>,
     /// The FLL file last imported or exported, where the next FLL dialog starts.
-    pub fll_path: Option<std::path::PathBuf>,
+    pub(crate) fll_path: Option<std::path::PathBuf>,
     /// Whether the panel was the last place the user pressed in: Ctrl+Z then undoes a
     /// controller edit instead of a scene edit.
     pub focused: bool,
     /// Rules as a table or as text.
-    pub rule_view: RuleView,
+    pub(crate) rule_view: RuleView,
     /// The text typed into the "new rule" line.
     pub new_rule: String,
     /// The control-surface view.
@@ -180,7 +180,7 @@ impl TuningState {
     }
 
     /// Shows `kind` after an undo or redo changed it, so the user sees what came back.
-    pub fn show_restored(&mut self, kind: ControllerKind) {
+    pub(crate) fn show_restored(&mut self, kind: ControllerKind) {
         self.kind = kind;
         self.error = None;
     }
@@ -198,7 +198,11 @@ pub(crate) fn kind_label(kind: ControllerKind) -> &'static str {
 /// The whole panel: edits the session's controllers (each edit goes into the running
 /// navigators and the undo history at once) and reports what it asks of the rest of the
 /// window (a message, a file dialog, the Tune window).
-pub fn tuning_ui(ui: &mut Ui, designer: &mut TuningState, session: &mut Session) -> Vec<Change> {
+pub(crate) fn tuning_ui(
+    ui: &mut Ui,
+    designer: &mut TuningState,
+    session: &mut Session,
+) -> Vec<Change> {
     let changes = header_ui(ui, designer, session);
     let kind = designer.kind;
     let engine = session.controllers.get(kind).clone();
@@ -426,7 +430,7 @@ fn fll_files_ui(ui: &mut Ui, kind: ControllerKind) -> Option<Change> {
 
 /// Writes the `kind` controller to `path` as FLL, atomically; the next FLL dialog starts
 /// there. Returns what to tell the user.
-pub fn export_fll_file(
+pub(crate) fn export_fll_file(
     session: &Session,
     designer: &mut TuningState,
     kind: ControllerKind,
@@ -448,7 +452,7 @@ pub fn export_fll_file(
 
 /// Replaces the `kind` controller with the FLL file at `path`, if it parses and the
 /// navigators can drive it; otherwise keeps the current one. Returns what to tell the user.
-pub fn import_fll_file(
+pub(crate) fn import_fll_file(
     session: &mut Session,
     designer: &mut TuningState,
     kind: ControllerKind,
