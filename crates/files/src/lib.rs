@@ -1,5 +1,6 @@
 //! Writing files so that a crash or a full disk never loses what was there before: write a
-//! temporary file beside the target, sync it, then rename it over the target.
+//! temporary file beside the target, sync it, then rename it over the target. And one way to
+//! show such an error to a person with its causes, [`error_chain`].
 
 use std::fs;
 use std::io::Write;
