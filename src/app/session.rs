@@ -20,12 +20,12 @@ use super::view::Notice;
 pub enum StartError {
     /// The built-in controllers failed to parse (a build defect).
     #[error("the built-in controller definitions do not load: {0}")]
-    Controllers(String),
+    Controllers(crate::fuzzy::FllError),
     /// The navigator cannot use the controllers.
-    #[error("{0}")]
+    #[error(transparent)]
     Bind(#[from] crate::nav::BindError),
     /// A controller file (from the command line or named by the scenario) cannot be used.
-    #[error("{0}")]
+    #[error(transparent)]
     ControllerFile(#[from] crate::nav::ControllerFileError),
 }
 
@@ -37,7 +37,7 @@ pub struct Session {
     pub controllers: Controllers,
     defaults: Controllers,
     /// Undo and redo of controller edits (the designer's Undo, Ctrl+Z in its panel).
-    pub controller_history: ControllerHistory,
+    pub(crate) controller_history: ControllerHistory,
     /// The method chosen in the control bar.
     pub method: Method,
     /// Whether the other method runs alongside as a ghost.
@@ -48,19 +48,17 @@ pub struct Session {
 impl Session {
     /// A paused run of `scenario` with its own method and the built-in controllers.
     pub fn new(scenario: &Scenario) -> Result<Session, StartError> {
-        let defaults =
-            Controllers::defaults().map_err(|e| StartError::Controllers(e.to_string()))?;
+        let defaults = Controllers::defaults().map_err(StartError::Controllers)?;
         Session::with_controllers(scenario, defaults)
     }
 
     /// A paused run of `scenario` with its own method and `controllers` (a user's files in
     /// place of some built-in ones).
-    pub fn with_controllers(
+    pub(crate) fn with_controllers(
         scenario: &Scenario,
         controllers: Controllers,
     ) -> Result<Session, StartError> {
-        let defaults =
-            Controllers::defaults().map_err(|e| StartError::Controllers(e.to_string()))?;
+        let defaults = Controllers::defaults().map_err(StartError::Controllers)?;
         let method = scenario.method;
         let runner = Runner::new(scenario, method, false, &controllers)?;
         Ok(Session {
@@ -85,7 +83,7 @@ impl Session {
 
     /// Starts the runs over from the editor's scenario (Reset), keeping play state and
     /// speed. Returns why the run could not start, if it could not (the old runs stay).
-    pub fn restart(&mut self, editor: &Editor) -> Option<Notice> {
+    pub(crate) fn restart(&mut self, editor: &Editor) -> Option<Notice> {
         let problem = match Runner::new(
             editor.scenario(),
             self.method,
@@ -96,14 +94,17 @@ impl Session {
                 self.runner = runner.with_clock_of(&self.runner);
                 None
             }
-            Err(error) => Some(Notice::error(format!("cannot start the run: {error}"))),
+            Err(error) => Some(Notice::error(format!(
+                "cannot start the run: {}",
+                crate::error_chain(&error)
+            ))),
         };
         self.built_revision = editor.revision();
         problem
     }
 
     /// Runs `method` from now on: the run restarts from the start with that navigator.
-    pub fn set_method(&mut self, method: Method, editor: &Editor) -> Option<Notice> {
+    pub(crate) fn set_method(&mut self, method: Method, editor: &Editor) -> Option<Notice> {
         if method == self.method {
             return None;
         }
@@ -113,7 +114,7 @@ impl Session {
 
     /// Starts the runs over with `method`, switched to or not: a newly opened scenario runs
     /// with the method it names, from its start.
-    pub fn restart_with(&mut self, method: Method, editor: &Editor) -> Option<Notice> {
+    pub(crate) fn restart_with(&mut self, method: Method, editor: &Editor) -> Option<Notice> {
         self.method = method;
         self.restart(editor)
     }
@@ -128,7 +129,7 @@ impl Session {
     }
 
     /// Toggles play/pause (Space). Playing a finished run restarts it.
-    pub fn toggle_play(&mut self, editor: &Editor) -> Option<Notice> {
+    pub(crate) fn toggle_play(&mut self, editor: &Editor) -> Option<Notice> {
         let mut problem = None;
         if !self.runner.playing && self.runner.runs().all(|r| r.finished().is_some()) {
             problem = self.restart(editor);
@@ -144,7 +145,7 @@ impl Session {
     }
 
     /// Sets the clock's speed.
-    pub fn set_speed(&mut self, speed: Speed) {
+    pub(crate) fn set_speed(&mut self, speed: Speed) {
         self.runner.speed = speed;
     }
 
@@ -166,14 +167,14 @@ impl Session {
 
     /// Takes back the last controller edit. Returns the controller it changed, for the
     /// designer to show, or `None` when there was nothing to undo.
-    pub fn undo_controller(&mut self) -> Option<ControllerKind> {
+    pub(crate) fn undo_controller(&mut self) -> Option<ControllerKind> {
         let controllers = &self.controllers;
         let step = self.controller_history.undo(|k| controllers.get(k).clone());
         self.restore_controller(step)
     }
 
     /// Makes the last undone controller edit again; returns the controller it changed.
-    pub fn redo_controller(&mut self) -> Option<ControllerKind> {
+    pub(crate) fn redo_controller(&mut self) -> Option<ControllerKind> {
         let controllers = &self.controllers;
         let step = self.controller_history.redo(|k| controllers.get(k).clone());
         self.restore_controller(step)
@@ -191,14 +192,14 @@ impl Session {
 
     /// Puts the built-in definition of `kind` back (one undoable step); returns the message
     /// that says so.
-    pub fn reset_controller(&mut self, kind: ControllerKind) -> Notice {
+    pub(crate) fn reset_controller(&mut self, kind: ControllerKind) -> Notice {
         let engine = self.defaults.get(kind).as_ref().clone();
         self.set_controller(kind, engine);
         Notice::info(format!("{} controller reset to its default", kind.name()))
     }
 
     /// The built-in definition of `kind`, to tell tuned terms from default ones.
-    pub fn default_controller(&self, kind: ControllerKind) -> &Arc<Engine> {
+    pub(crate) fn default_controller(&self, kind: ControllerKind) -> &Arc<Engine> {
         self.defaults.get(kind)
     }
 }

@@ -7,14 +7,14 @@ use std::path::PathBuf;
 use anyhow::Context;
 use rayon::prelude::*;
 
-use crate::batch::families::{Family, generate_family_level};
-use crate::batch::generate::GeneratorParams;
+use crate::generate::GeneratorParams;
+use crate::generate::families::{Family, generate_family_level};
 
 /// Arguments of `fuzzynav generate`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct GenerateArgs {
     /// The kind of layout; `clutter` is the original random generator.
-    #[arg(long, value_enum, default_value_t = Family::Clutter)]
+    #[arg(long, value_parser = super::values::family(), default_value = "clutter")]
     pub family: Family,
     /// How many scenarios to write.
     #[arg(long, default_value_t = 10)]

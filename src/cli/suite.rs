@@ -11,9 +11,6 @@ use anyhow::Context;
 use super::batch::parse_seeds;
 use super::render::parse_size;
 use super::{DisturbanceArgs, MethodsArg};
-use crate::batch::chart::write_success_chart;
-use crate::batch::families::Family;
-use crate::batch::generate::GeneratorParams;
 use crate::batch::jitter::{DEFAULT_MAX_DRAWS, Jitter};
 use crate::batch::runner::BatchConfig;
 use crate::batch::shard::{OutputFormat, Shard, ShardManifest, WorkList, write_manifest};
@@ -22,13 +19,16 @@ use crate::batch::suite::{
     run_scenario_file, run_suite, suite_table, summarize_levels, summarize_suite, write_suite_csv,
 };
 use crate::experiment::{RunSummary, build_simulation};
+use crate::generate::GeneratorParams;
+use crate::generate::families::Family;
 use crate::nav::Controllers;
+use crate::plot::suite_chart::write_success_chart;
 
 /// Arguments of `fuzzynav suite`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct SuiteArgs {
     /// Families to run, comma-separated (default: all).
-    #[arg(long, value_enum, value_delimiter = ',')]
+    #[arg(long, value_parser = super::values::family(), value_delimiter = ',')]
     pub families: Vec<Family>,
     /// Layouts per family.
     #[arg(long, default_value_t = 200)]
@@ -42,7 +42,7 @@ pub struct SuiteArgs {
     #[command(flatten)]
     pub methods: MethodsArg,
     #[command(flatten)]
-    pub disturbance: DisturbanceArgs,
+    pub(crate) disturbance: DisturbanceArgs,
     /// Translate each obstacle by up to this much (m), per run.
     #[arg(
         long,
@@ -50,16 +50,15 @@ pub struct SuiteArgs {
         value_name = "M",
         allow_negative_numbers = true
     )]
-    pub obstacle_jitter: f64,
+    pub(crate) obstacle_jitter: f64,
     /// Draws of a jittered layout before it is skipped.
     #[arg(long, default_value_t = DEFAULT_MAX_DRAWS)]
     pub max_draws: u32,
     /// Time limit of every run (s).
     #[arg(long, default_value_t = 300.0, allow_negative_numbers = true)]
     pub max_time: f64,
-    /// Worker threads (default: one per core).
-    #[arg(long)]
-    pub threads: Option<usize>,
+    #[command(flatten)]
+    pub(crate) workers: super::ThreadsArg,
     /// CSV output, one row per run (the batch columns with `family` in front).
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
@@ -69,19 +68,19 @@ pub struct SuiteArgs {
     /// For every run that failed: `FAMILY_LAYOUTSEED_METHOD_SEED.png` (its final state) and
     /// `.ron` (its jittered scenario, method and seed, for `fuzzynav run`) in this folder.
     #[arg(long, value_name = "DIR")]
-    pub render_failures: Option<PathBuf>,
+    pub(crate) render_failures: Option<PathBuf>,
     /// Size of the failure renders, WIDTHxHEIGHT.
     #[arg(long, default_value = "1280x800", value_parser = parse_size)]
-    pub render_size: (u32, u32),
+    pub(crate) render_size: (u32, u32),
     /// Render the failures with the software rasterizer (as `fuzzynav render --software`).
     #[arg(long)]
     pub software: bool,
     /// Write the generated layouts (before jitter) as `FAMILY_SEED.ron` to this folder.
     #[arg(long, value_name = "DIR")]
-    pub save_layouts: Option<PathBuf>,
+    pub(crate) save_layouts: Option<PathBuf>,
     /// Never draw the progress bar.
     #[arg(long)]
-    pub no_progress: bool,
+    pub(crate) no_progress: bool,
     /// Run only shard K of N (0 <= K < N) of the runs (every shard draws all the layouts) and
     /// write `FILE.shard.json` beside `--csv` for `fuzzynav merge`; the tables and the chart
     /// then cover this shard only.
@@ -114,21 +113,13 @@ impl SuiteArgs {
                     obstacle_m: self.obstacle_jitter,
                     ..self.disturbance.jitter(self.max_draws)
                 },
-                threads: self.threads,
+                threads: self.workers.threads,
                 progress: !self.no_progress,
                 reference: true,
                 shard: self.shard.unwrap_or_default(),
             },
         }
     }
-}
-
-/// Creates the parent folder of an output file.
-fn create_parent(path: &Path) -> anyhow::Result<()> {
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-    }
-    Ok(())
 }
 
 /// Runs the subcommand.
@@ -185,7 +176,7 @@ pub fn run(args: &SuiteArgs) -> anyhow::Result<()> {
         ))?;
     }
     if let Some(path) = &args.chart {
-        create_parent(path)?;
+        super::create_parent(path)?;
         write_success_chart(&summary, &config.families, &config.batch.methods, path)
             .with_context(|| format!("writing {}", path.display()))?;
         super::print_out(&format!("chart in {}\n", path.display()))?;
@@ -218,7 +209,7 @@ pub fn run(args: &SuiteArgs) -> anyhow::Result<()> {
 
 /// Writes every generated layout as `FAMILY_SEED.ron`.
 fn save_layouts(layouts: &[SuiteLayout], dir: &Path) -> anyhow::Result<()> {
-    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    super::create_dir(dir)?;
     for layout in layouts {
         let name = format!("{}_{:06}.ron", layout.family.file_prefix(), layout.seed);
         layout.scenario.save(&dir.join(name))?;
@@ -235,7 +226,7 @@ fn render_failures(
     dir: &Path,
     args: &SuiteArgs,
 ) -> anyhow::Result<usize> {
-    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    super::create_dir(dir)?;
     let layouts: HashMap<(Family, u64), &SuiteLayout> = report
         .layouts
         .iter()

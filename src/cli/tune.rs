@@ -9,15 +9,15 @@ use anyhow::Context;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use super::batch::parse_seeds;
-use crate::batch::families::Family;
-use crate::batch::generate::GeneratorParams;
 use crate::batch::jitter::DEFAULT_MAX_DRAWS;
+use crate::generate::GeneratorParams;
+use crate::generate::families::Family;
 use crate::nav::{ControllerKind, Controllers, Method};
+use crate::plot::convergence::write_convergence_chart;
 use crate::scenario::Scenario;
 use crate::tune::{
     Case, Checkpoint, GenerationRow, Observer, Pick, ScoreWeights, SetScore, TuneConfig,
     TuneProblem, cases_from_families, cases_from_scenarios, generations_csv, tune,
-    write_convergence_chart,
 };
 
 /// Arguments of `fuzzynav tune`.
@@ -27,12 +27,12 @@ pub struct TuneArgs {
     pub scenarios: Vec<PathBuf>,
     /// Validation scenario files; default: the training files with `--validation-seeds`.
     #[arg(long, value_name = "FILES", value_delimiter = ',')]
-    pub validation_scenarios: Vec<PathBuf>,
+    pub(crate) validation_scenarios: Vec<PathBuf>,
     /// The controller to tune.
-    #[arg(long, value_enum, default_value = "virtual-targets")]
+    #[arg(long, value_parser = super::values::controller_kind(), default_value = "virtual-targets")]
     pub controller: ControllerKind,
     /// The method the runs use; default: baseline for virtual-targets, proposed otherwise.
-    #[arg(long, value_enum)]
+    #[arg(long, value_parser = super::values::method())]
     pub method: Option<Method>,
     /// Variables whose terms are tuned, comma-separated (default: every input variable).
     #[arg(long, value_delimiter = ',', value_name = "NAMES")]
@@ -46,7 +46,7 @@ pub struct TuneArgs {
     #[arg(long, value_name = "FILE")]
     pub initial: Option<PathBuf>,
     /// Families to generate when no scenario file is named (default: u-trap,comb,doorway).
-    #[arg(long, value_enum, value_delimiter = ',')]
+    #[arg(long, value_parser = super::values::family(), value_delimiter = ',')]
     pub families: Vec<Family>,
     /// Training layouts per family.
     #[arg(long, default_value_t = 8)]
@@ -56,17 +56,17 @@ pub struct TuneArgs {
     pub layout_seed: u64,
     /// Validation layouts per family.
     #[arg(long, default_value_t = 8)]
-    pub validation_layouts: u64,
+    pub(crate) validation_layouts: u64,
     /// First validation layout seed (its range must not meet the training one).
     #[arg(long, default_value_t = 5000, value_name = "BASE")]
-    pub validation_layout_seed: u64,
+    pub(crate) validation_layout_seed: u64,
     /// Run seeds of the training runs: `A..B`, `A..=B` or one seed.
     #[arg(long, value_parser = parse_seeds, default_value = "0..1")]
     pub seeds: Range<u64>,
     /// Run seeds of the validation runs; with the same scenario files they must not meet
     /// `--seeds`.
     #[arg(long, value_parser = parse_seeds, default_value = "1000..1001")]
-    pub validation_seeds: Range<u64>,
+    pub(crate) validation_seeds: Range<u64>,
     /// Generations of CMA-ES.
     #[arg(long, default_value_t = 10)]
     pub generations: usize,
@@ -84,21 +84,20 @@ pub struct TuneArgs {
     pub pick: PickArg,
     /// Weight of the failure rate in the score.
     #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
-    pub weight_failure: f64,
+    pub(crate) weight_failure: f64,
     /// Weight of the path-efficiency shortfall 1 - Lopt/Lt.
     #[arg(long, default_value_t = 0.5, allow_negative_numbers = true)]
-    pub weight_efficiency: f64,
+    pub(crate) weight_efficiency: f64,
     /// Weight of Ro (rad/s).
     #[arg(long, default_value_t = 0.1, allow_negative_numbers = true)]
-    pub weight_ro: f64,
+    pub(crate) weight_ro: f64,
     #[command(flatten)]
-    pub disturbance: super::DisturbanceArgs,
+    pub(crate) disturbance: super::DisturbanceArgs,
     /// Time limit of the generated layouts (s).
     #[arg(long, default_value_t = 300.0, allow_negative_numbers = true)]
     pub max_time: f64,
-    /// Worker threads (default: one per core).
-    #[arg(long)]
-    pub threads: Option<usize>,
+    #[command(flatten)]
+    pub(crate) workers: super::ThreadsArg,
     /// Output folder: tuned.fll, generations.csv, convergence.png, checkpoint.json.
     #[arg(long, default_value = "out/tune", value_name = "DIR")]
     pub out: PathBuf,
@@ -107,7 +106,7 @@ pub struct TuneArgs {
     pub resume: Option<PathBuf>,
     /// Never draw the progress bar.
     #[arg(long)]
-    pub no_progress: bool,
+    pub(crate) no_progress: bool,
     #[command(flatten)]
     pub controllers: super::ControllerArgs,
 }
@@ -195,7 +194,7 @@ impl TuneArgs {
                 efficiency: self.weight_efficiency,
                 oscillation: self.weight_ro,
             },
-            threads: self.threads,
+            threads: self.workers.threads,
             pick: match self.pick {
                 PickArg::Mean => Pick::Mean,
                 PickArg::Best => Pick::Best,

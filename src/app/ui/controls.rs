@@ -8,6 +8,7 @@ use crate::app::editor::{Editor, Selection, Tool};
 use crate::app::runner::{Runner, Speed};
 use crate::app::session::Session;
 use crate::app::view::{Notice, View};
+use crate::experiment::RunOutcome;
 use crate::nav::Method;
 use crate::sim::{Mode, Outcome, TimeoutReason};
 
@@ -16,7 +17,7 @@ use super::ERROR;
 /// The control bar: the run's controls (which edit the session), the editor's tools (the
 /// editor) and the panel toggles (the view), in one wrapped row. Returns the messages of
 /// refused actions.
-pub fn controls_ui(
+pub(crate) fn controls_ui(
     ui: &mut Ui,
     session: &mut Session,
     editor: &mut Editor,
@@ -161,7 +162,12 @@ fn panel_toggles_ui(ui: &mut Ui, view: &mut View) {
 
 /// "method · behaviour · outcome · t · steps/s", a refused edit, and the last message (which
 /// the user may dismiss).
-pub fn status_ui(ui: &mut Ui, runner: &Runner, editor: &Editor, notice: &mut Option<Notice>) {
+pub(crate) fn status_ui(
+    ui: &mut Ui,
+    runner: &Runner,
+    editor: &Editor,
+    notice: &mut Option<Notice>,
+) {
     ui.horizontal(|ui| {
         let sim = &runner.primary.sim;
         let behaviour = sim
@@ -170,7 +176,7 @@ pub fn status_ui(ui: &mut Ui, runner: &Runner, editor: &Editor, notice: &mut Opt
             .map(Mode::abbreviation)
             .unwrap_or("-");
         let outcome = match sim.outcome() {
-            None if runner.playing => "running".to_owned(),
+            None if runner.playing => RunOutcome::Running.to_string(),
             None => "paused".to_owned(),
             Some(outcome) => match runner.primary.arrival(runner.optimal_length()) {
                 Some(arrival) => format!("{} in {}", outcome_text(outcome), arrival.text()),
@@ -190,7 +196,7 @@ pub fn status_ui(ui: &mut Ui, runner: &Runner, editor: &Editor, notice: &mut Opt
                 .sim
                 .outcome()
                 .map(outcome_text)
-                .unwrap_or_else(|| "running".to_owned());
+                .unwrap_or_else(|| RunOutcome::Running.to_string());
             ui.separator();
             ui.label(format!("ghost {}: {}", ghost.method, ghost_outcome));
         }

@@ -1,0 +1,58 @@
+//! Generic fuzzy inference. Knows nothing of robots.
+//!
+//! An [`Engine`] is an immutable controller definition (variables, terms, rules, operators),
+//! usually imported from FLL ([`Engine::from_fll`]). [`Engine::evaluate`] runs it with a
+//! reusable [`Scratch`] and allocates nothing; [`Engine::explain`] exposes memberships, rule
+//! activations and the aggregated output set for plotting. Centroid, bisector and mean of
+//! maximum are integrated exactly for piecewise-linear terms; centroid and bisector of curved
+//! sets by closed forms and adaptive Gauss–Kronrod quadrature (`quadrature.rs`); smallest,
+//! mean and largest of maximum of any set by a derivative search (`maximum.rs`).
+//! `Integration::Fuzzylite` reproduces fuzzylite 6's arithmetic instead. See
+//! `docs/fuzzy-engine.md`.
+
+mod edit;
+mod engine;
+mod fis;
+mod fixed_rule;
+mod fll;
+mod hedge;
+mod integrate;
+mod maximum;
+mod ops;
+mod program;
+mod quadrature;
+mod rule;
+mod terms;
+
+pub use engine::{
+    AggregatedSet, Defuzzifier, Engine, EngineError, EngineParts, Explanation, InputVariable,
+    Integration, Outcome, OutputExplanation, OutputVariable, RuleBlock, Scratch, valid_name,
+};
+pub use fis::{FIS_RESOLUTION, FisError, FisExportError, FisRuleError};
+pub use fll::FllError;
+pub use hedge::{HEDGES, Hedge, Hedges, MAX_HEDGES};
+pub use ops::{SNORMS, SNorm, TNORMS, TNorm};
+pub use rule::{Consequent, Node, Rule, RuleError};
+pub use terms::{AxisPlaces, Segment, Shape, ShapeError, TAIL_LEVEL, Term, fmt_num};
+pub mod surface;
+
+/// Helpers shared by the unit tests of several modules.
+#[cfg(test)]
+pub(crate) mod test_support {
+    use crate::Engine;
+
+    /// Builds a test engine from its variables (FLL text) and rule texts under the one rule
+    /// block the unit tests use (minimum / maximum / minimum, general activation), so that
+    /// block is spelt in one place rather than in every fixture.
+    pub(crate) fn engine(variables: &str, rules: &[&str]) -> Engine {
+        let mut fll = format!(
+            "{variables}RuleBlock:\n  enabled: true\n  conjunction: Minimum\n  disjunction: Maximum\n  implication: Minimum\n  activation: General\n"
+        );
+        for rule in rules {
+            fll.push_str("  rule: ");
+            fll.push_str(rule);
+            fll.push('\n');
+        }
+        Engine::from_fll(&fll).expect("test engine")
+    }
+}
