@@ -2,7 +2,7 @@
 # Regenerates the fuzzylite 6 reference data under tests/fll/ used by crates/fuzzy/tests/fuzzy_parity.rs.
 #
 # For each engine tests/fll/NAME.fll:
-#   NAME.export.fll  our exporter's output (written by `UPDATE_SNAPSHOTS=1 cargo test --test fuzzy_parity`)
+#   NAME.export.fll  our exporter's output (written by `UPDATE_SNAPSHOTS=1 cargo test -p fuzzynav-fuzzy --test fuzzy_parity`)
 #   NAME.in.fld      input grid (engine input order, space separated, no header)
 #   NAME.ref.fld     fuzzylite 6 outputs for NAME.export.fll on that grid, 17 decimals
 #   NAME.fl6.fll     fuzzylite 6's own re-export of NAME.export.fll (17 decimals)
@@ -11,7 +11,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 DIR=tests/fll
 
-UPDATE_SNAPSHOTS=1 cargo test --test fuzzy_parity bless_exports -- --exact >/dev/null
+UPDATE_SNAPSHOTS=1 cargo test -p fuzzynav-fuzzy --test fuzzy_parity bless_exports -- --exact >/dev/null
 
 python3 - "$DIR" <<'PY'
 import itertools, sys
