@@ -209,7 +209,7 @@ fn rightmost_at_least(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64, level: f64
 impl OutputSet<'_> {
     /// Term `t`'s implied membership at `x`, fired at `h`, and its derivative: what each
     /// contribution brings to the aggregation.
-    fn contribution_slope(&self, t: usize, h: f64, x: f64) -> (f64, f64) {
+    pub(super) fn contribution_slope(&self, t: usize, h: f64, x: f64) -> (f64, f64) {
         let shape = &self.terms[t].shape;
         let m = shape.membership(x);
         (

@@ -11,7 +11,9 @@
 //! * in closed form when one scaled or clipped Gaussian (or a constant) remains;
 //! * otherwise by 15-point Gauss–Kronrod; under Maximum, where the top contribution changes
 //!   between two nodes, the interval is split at the exact crossing (a root search) so that
-//!   each part is smooth.
+//!   each part is smooth. Where one contribution is on top at both ends and at every node,
+//!   a finer bracketing of each other contribution's slope difference looks for a peak above
+//!   it between the nodes (two rising curves that touch twice), and splits there.
 //!
 //! Every Gauss–Kronrod piece carries QUADPACK's error estimate; pieces whose estimate exceeds
 //! their share of `REL_TOL * area` (share proportional to width) are bisected until it does.
@@ -415,6 +417,20 @@ impl OutputSet<'_> {
                 _ => {}
             }
             let (leaf, change, single_top) = self.gk15(&buf.contribs, &buf.live, u, v, depth);
+            // The same contribution on top at every node and both ends can still hide a
+            // narrow stretch where another one rises above it between two nodes (two
+            // increasing curves that touch twice); neither the closed form nor the nodes see
+            // it. Split at its peak: each side then has a flip, found above.
+            if let Some(i) = single_top
+                && buf.live.len() >= 2
+                && top + 2 <= stack.len()
+                && let Some(r) = self.hidden_peak(buf, i, u, v)
+            {
+                stack[top] = (u, r, depth);
+                stack[top + 1] = (r, v, depth);
+                top += 2;
+                continue;
+            }
             // The same contribution on top at every node and both ends: the set is that
             // contribution here unless another one peeks above between nodes, which would
             // make the closed form and the quadrature disagree.
@@ -483,6 +499,50 @@ impl OutputSet<'_> {
             }
         }
         buf.live.truncate(kept);
+    }
+
+    /// Under Maximum, with live contribution `i` on top at both ends of `(u, v)` and at the
+    /// quadrature's nodes: a point inside where another live contribution is above it, if
+    /// there is one. Each difference `c_j - c_i` is smooth here; its interior maxima are the
+    /// roots of its slope where the slope turns from rising to falling, bracketed on a grid
+    /// finer than the nodes' spacing.
+    fn hidden_peak(&self, buf: &QuadBuf, i: usize, u: f64, v: f64) -> Option<f64> {
+        const GRID: usize = 24;
+        let (ti, hi) = buf.contribs[i];
+        if !self.terms[ti].shape.monotone_between_knots() {
+            return None;
+        }
+        let eps = 1e-12 * (v - u);
+        let (xl, xr) = (u + eps, v - eps);
+        let step = (xr - xl) / GRID as f64;
+        for &j in &buf.live {
+            if j == i {
+                continue;
+            }
+            let (tj, hj) = buf.contribs[j];
+            if !self.terms[tj].shape.monotone_between_knots() {
+                continue;
+            }
+            let slope = |x: f64| {
+                self.contribution_slope(tj, hj, x).1 - self.contribution_slope(ti, hi, x).1
+            };
+            let mut a = xl;
+            let mut sa = slope(a);
+            for k in 1..=GRID {
+                let b = if k == GRID { xr } else { xl + k as f64 * step };
+                let sb = slope(b);
+                if sa > 0.0 && sb <= 0.0 {
+                    let x = root(slope, a, b);
+                    let above = self.contribution(buf.contribs[j], x)
+                        - self.contribution(buf.contribs[i], x);
+                    if above > 1e-12 && x > u && x < v {
+                        return Some(x);
+                    }
+                }
+                (a, sa) = (b, sb);
+            }
+        }
+        None
     }
 
     /// Where the live contribution on top at the start of `(u, v)` and the one on top at its
