@@ -56,7 +56,7 @@ impl std::fmt::Display for RunOutcome {
 }
 
 /// Seconds spent in each mode the run's navigator declares, in its declaration order, so
-/// tables list a method's own modes (none for a method without modes). Serialized as a map
+/// tables list a method's own modes (none for a navigator that declares none). Serialized as a map
 /// from each mode's tag to its seconds, e.g. `{"TR": 12.3, "WF": 4.0, ...}`.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct ModeTimes(Vec<(Mode, f64)>);
@@ -116,14 +116,15 @@ pub struct RunSummary {
     /// ESP episodes (proposed) or random VT perturbations (baseline).
     pub escapes: u32,
     pub virtual_obstacles: usize,
-    /// Seconds in each mode the navigator declares (TR, WF, OA, ESP for the proposed method,
-    /// none for the baseline). Its JSON key is the one the four-behaviour array had.
+    /// Seconds in each mode the navigator declares: TR, WF, OA, ESP for the proposed method;
+    /// the baseline declares the same four for its legend and spends 0 s in each. Its JSON key
+    /// is the one the four-behaviour array had.
     #[serde(rename = "time_per_behaviour_s")]
     pub time_per_mode_s: ModeTimes,
     /// Wall-clock time of the run (s); the only non-deterministic field.
     pub wall_time_s: f64,
     /// L_optimal (m): the shortest-path reference from the start to the arrival circle
-    /// (`batch::shortest_path`); filled by `batch`, `None` elsewhere or when none was found.
+    /// (`shortest_path`); filled by `batch`, `None` elsewhere or when none was found.
     pub optimal_length_m: Option<f64>,
     /// Path efficiency L_optimal / Lt, about (0, 1] (1 = the shortest possible course), for runs
     /// that reached the target; filled by `batch`, `None` otherwise.
