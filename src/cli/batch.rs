@@ -7,6 +7,8 @@ use std::path::{Path, PathBuf};
 use anyhow::Context;
 
 use super::MethodsArg;
+use super::arg_kinds::ArgKinds;
+use super::jitter::{AsWritten, PlacementJitterArgs};
 use crate::batch::jitter::{DEFAULT_MAX_DRAWS, Jitter};
 use crate::batch::output::{summarize, summary_table, write_csv, write_json_lines};
 use crate::batch::runner::{BatchConfig, attach_controllers, collect_scenarios, run_batch};
@@ -25,32 +27,13 @@ pub struct BatchArgs {
     /// Run seeds: `A..B` (B excluded), `A..=B`, or one seed.
     #[arg(long, value_parser = parse_seeds, default_value = "0..10")]
     pub seeds: Range<u64>,
-    /// Move the start by up to this much (m, uniform in a disc), per run.
-    #[arg(
-        long,
-        default_value_t = 0.0,
-        value_name = "M",
-        allow_negative_numbers = true
-    )]
-    pub(crate) start_jitter: f64,
-    /// Move the target by up to this much (m), per run.
-    #[arg(
-        long,
-        default_value_t = 0.0,
-        value_name = "M",
-        allow_negative_numbers = true
-    )]
-    pub(crate) target_jitter: f64,
+    #[command(flatten)]
+    pub(crate) placement: PlacementJitterArgs<AsWritten>,
     /// Translate each obstacle by up to this much (m), per run.
-    #[arg(
-        long,
-        default_value_t = 0.0,
-        value_name = "M",
-        allow_negative_numbers = true
-    )]
+    #[arg(long, default_value_t = 0.0, metres())]
     pub(crate) obstacle_jitter: f64,
     /// Sonar range noise standard deviation (m); overrides the scenarios' own.
-    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    #[arg(long, metres())]
     pub(crate) sonar_noise: Option<f64>,
     /// Draws of a jittered layout before it is skipped.
     #[arg(long, default_value_t = DEFAULT_MAX_DRAWS)]
@@ -131,8 +114,8 @@ pub fn run(args: &BatchArgs) -> anyhow::Result<()> {
         methods: args.methods.list.clone(),
         seeds: args.seeds.clone(),
         jitter: Jitter {
-            start_m: args.start_jitter,
-            target_m: args.target_jitter,
+            start_m: args.placement.start_jitter,
+            target_m: args.placement.target_jitter,
             obstacle_m: args.obstacle_jitter,
             sonar_noise_std_m: args.sonar_noise,
             max_draws: args.max_draws,

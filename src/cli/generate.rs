@@ -7,6 +7,7 @@ use std::path::PathBuf;
 use anyhow::Context;
 use rayon::prelude::*;
 
+use super::arg_kinds::ArgKinds;
 use crate::generate::GeneratorParams;
 use crate::generate::families::{Family, generate_family_level};
 
@@ -39,12 +40,7 @@ pub struct GenerateArgs {
     #[arg(long, default_value_t = 8.0, allow_negative_numbers = true)]
     pub height: f64,
     /// Extra clearance (m) beyond the body radius that the reachability check demands.
-    #[arg(
-        long,
-        default_value_t = 0.1,
-        value_name = "M",
-        allow_negative_numbers = true
-    )]
+    #[arg(long, default_value_t = 0.1, metres())]
     pub margin: f64,
     /// Time limit written to each scenario (s).
     #[arg(long, default_value_t = 300.0, allow_negative_numbers = true)]

@@ -5,6 +5,7 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 
+use super::arg_kinds::ArgKinds;
 use crate::scenario::map::{MapOptions, OccupancyMap, import_map};
 use crate::scenario::{PointSpec, StartSpec};
 
@@ -14,24 +15,14 @@ pub struct ImportMapArgs {
     /// The map: a map_server YAML file (naming its image), or a PGM/PNG image.
     pub map: PathBuf,
     /// Metres per pixel: required for a bare image, overrides the YAML's `resolution`.
-    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    #[arg(long, metres())]
     pub resolution: Option<f64>,
     /// The start pose as X,Y,HEADING_DEG (m, m, degrees counter-clockwise from +x). A value
     /// may start with a minus (`--start -12,-20,90`): real maps usually have a negative origin.
-    #[arg(
-        long,
-        value_name = "X,Y,HEADING_DEG",
-        value_parser = parse_start,
-        allow_hyphen_values = true
-    )]
+    #[arg(long, value_parser = parse_start, coordinates("X,Y,HEADING_DEG"))]
     pub start: Option<StartSpec>,
     /// The target as X,Y (m); may start with a minus (`--target -3,4`).
-    #[arg(
-        long,
-        value_name = "X,Y",
-        value_parser = parse_target,
-        allow_hyphen_values = true
-    )]
+    #[arg(long, value_parser = parse_target, coordinates("X,Y"))]
     pub target: Option<PointSpec>,
     /// Count unknown cells (between free_thresh and occupied_thresh, or transparent) as
     /// obstacles; by default they are free.
@@ -193,7 +184,7 @@ mod tests {
         else {
             panic!("not batch");
         };
-        assert_eq!(batch.start_jitter, -0.1);
+        assert_eq!(batch.placement.start_jitter, -0.1);
         let Some(crate::cli::Command::Generate(generate)) =
             parse(&["generate", "--width", "-3", "--margin", "-0.5"]).command
         else {

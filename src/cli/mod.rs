@@ -1,5 +1,6 @@
 //! The command line (clap derive). Each subcommand is a few lines that call the library.
 
+mod arg_kinds;
 pub mod batch;
 pub mod bench;
 pub mod compare;
@@ -9,6 +10,7 @@ pub mod generate;
 #[cfg(feature = "window")]
 pub(crate) mod gui;
 pub mod import_map;
+mod jitter;
 pub mod merge;
 pub mod render;
 pub mod run;
@@ -18,6 +20,8 @@ pub mod tune;
 mod values;
 
 use clap::{Parser, Subcommand};
+
+pub(crate) use jitter::DisturbanceArgs;
 
 /// fuzzynav: fuzzy behaviour control + virtual obstacle navigation for a differential-drive
 /// robot, with its baseline, a scenario editor and a GPU visualizer.
@@ -92,49 +96,6 @@ pub fn dispatch(cli: Cli) -> anyhow::Result<()> {
         None => anyhow::bail!(
             "this build has no window (built without the `window` feature); try `fuzzynav run {DEFAULT_SCENARIO}`"
         ),
-    }
-}
-
-/// The disturbances of generated runs that `suite` and `tune` both take, with the same
-/// defaults, so a controller tuned under them is measured under them.
-#[derive(Debug, Clone, clap::Args)]
-pub(crate) struct DisturbanceArgs {
-    /// Sonar range noise standard deviation (m).
-    #[arg(
-        long,
-        default_value_t = 0.02,
-        value_name = "M",
-        allow_negative_numbers = true
-    )]
-    pub(crate) sonar_noise: f64,
-    /// Move the start by up to this much (m, uniform in a disc), per run.
-    #[arg(
-        long,
-        default_value_t = 0.2,
-        value_name = "M",
-        allow_negative_numbers = true
-    )]
-    pub(crate) start_jitter: f64,
-    /// Move the target by up to this much (m), per run.
-    #[arg(
-        long,
-        default_value_t = 0.2,
-        value_name = "M",
-        allow_negative_numbers = true
-    )]
-    pub(crate) target_jitter: f64,
-}
-
-impl DisturbanceArgs {
-    /// The jitter these flags ask for, obstacles left in place.
-    pub fn jitter(&self, max_draws: u32) -> crate::batch::Jitter {
-        crate::batch::Jitter {
-            start_m: self.start_jitter,
-            target_m: self.target_jitter,
-            obstacle_m: 0.0,
-            sonar_noise_std_m: Some(self.sonar_noise),
-            max_draws,
-        }
     }
 }
 

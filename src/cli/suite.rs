@@ -8,6 +8,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 
+use super::arg_kinds::ArgKinds;
 use super::batch::parse_seeds;
 use super::render::parse_size;
 use super::{DisturbanceArgs, MethodsArg};
@@ -44,12 +45,7 @@ pub struct SuiteArgs {
     #[command(flatten)]
     pub(crate) disturbance: DisturbanceArgs,
     /// Translate each obstacle by up to this much (m), per run.
-    #[arg(
-        long,
-        default_value_t = 0.0,
-        value_name = "M",
-        allow_negative_numbers = true
-    )]
+    #[arg(long, default_value_t = 0.0, metres())]
     pub(crate) obstacle_jitter: f64,
     /// Draws of a jittered layout before it is skipped.
     #[arg(long, default_value_t = DEFAULT_MAX_DRAWS)]
