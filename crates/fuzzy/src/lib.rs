@@ -33,7 +33,10 @@ pub use fll::FllError;
 pub use hedge::{HEDGES, Hedge, Hedges, MAX_HEDGES};
 pub use ops::{SNORMS, SNorm, TNORMS, TNorm};
 pub use rule::{Consequent, Node, Rule, RuleError};
-pub use terms::{AxisPlaces, Segment, Shape, ShapeError, TAIL_LEVEL, Term, fmt_num};
+pub use terms::{
+    AxisPlaces, PiCorners, Segment, Shape, ShapeError, TAIL_LEVEL, Term, TwoGaussians,
+    TwoLogistics, fmt_num,
+};
 pub mod surface;
 
 /// Helpers shared by the unit tests of several modules.

@@ -65,25 +65,16 @@ impl Shape {
                 }
             }
             Shape::Cosine { center, width } => (center - 0.5 * width, center + 0.5 * width),
-            Shape::PiShape {
-                bottom_left,
-                bottom_right,
-                ..
-            } => (bottom_left, bottom_right),
+            Shape::PiShape(pi) => (pi.bottom_left, pi.bottom_right),
             Shape::SShape { start, .. } => (start, inf),
             Shape::ZShape { end, .. } => (-inf, end),
             Shape::Gaussian { mean, sigma } => {
                 let r = sigma * gauss_reach();
                 (mean - r, mean + r)
             }
-            Shape::GaussianProduct {
-                mean_a,
-                sigma_a,
-                mean_b,
-                sigma_b,
-            } => (
-                mean_a - sigma_a * gauss_reach(),
-                mean_b + sigma_b * gauss_reach(),
+            Shape::GaussianProduct(g) => (
+                g.mean_a - g.sigma_a * gauss_reach(),
+                g.mean_b + g.sigma_b * gauss_reach(),
             ),
             Shape::Bell {
                 center,
@@ -134,7 +125,7 @@ impl Shape {
                     _ => (range.0, range.0),
                 }
             }
-            Shape::SigmoidDifference { .. } | Shape::SigmoidProduct { .. } => {
+            Shape::SigmoidDifference(_) | Shape::SigmoidProduct(_) => {
                 scan(self, range, |m| m >= TAIL_LEVEL).unwrap_or((range.0, range.0))
             }
             Shape::Constant { .. } | Shape::Linear { .. } => (-inf, inf),
@@ -163,18 +154,14 @@ impl Shape {
             | Shape::Bell { center, .. }
             | Shape::Spike { center, .. } => (center, center),
             Shape::Gaussian { mean, .. } => (mean, mean),
-            Shape::PiShape {
-                top_left,
-                top_right,
-                ..
-            } => (top_left, top_right),
+            Shape::PiShape(pi) => (pi.top_left, pi.top_right),
             Shape::SShape { end, .. } => (end, inf),
             Shape::ZShape { start, .. } => (-inf, start),
-            Shape::GaussianProduct { mean_a, mean_b, .. } => {
-                if mean_a <= mean_b {
-                    (mean_a, mean_b)
+            Shape::GaussianProduct(g) => {
+                if g.mean_a <= g.mean_b {
+                    (g.mean_a, g.mean_b)
                 } else {
-                    let m = 0.5 * (mean_a + mean_b);
+                    let m = 0.5 * (g.mean_a + g.mean_b);
                     (m, m)
                 }
             }
@@ -210,7 +197,7 @@ impl Shape {
                     _ => (range.0, range.1),
                 }
             }
-            Shape::SigmoidDifference { .. } | Shape::SigmoidProduct { .. } => {
+            Shape::SigmoidDifference(_) | Shape::SigmoidProduct(_) => {
                 let top = scan_max(self, range);
                 scan(self, range, |m| m >= top - 1e-12).unwrap_or(range)
             }

@@ -87,19 +87,14 @@ impl Shape {
                 push(center);
                 push(center + 0.5 * width);
             }
-            Shape::PiShape {
-                bottom_left,
-                top_left,
-                top_right,
-                bottom_right,
-            } => {
+            Shape::PiShape(pi) => {
                 for x in [
-                    bottom_left,
-                    0.5 * (bottom_left + top_left),
-                    top_left,
-                    top_right,
-                    0.5 * (top_right + bottom_right),
-                    bottom_right,
+                    pi.bottom_left,
+                    0.5 * (pi.bottom_left + pi.top_left),
+                    pi.top_left,
+                    pi.top_right,
+                    0.5 * (pi.top_right + pi.bottom_right),
+                    pi.bottom_right,
                 ] {
                     push(x);
                 }
@@ -109,40 +104,30 @@ impl Shape {
                 push(0.5 * (start + end));
                 push(end);
             }
-            Shape::GaussianProduct {
-                mean_a,
-                sigma_a,
-                mean_b,
-                sigma_b,
-            } => {
-                push(mean_a);
-                push(mean_b);
-                push(mean_a - sigma_a);
-                push(mean_b + sigma_b);
-                if mean_a > mean_b {
-                    let (va, vb) = (sigma_a * sigma_a, sigma_b * sigma_b);
-                    push((mean_a * vb + mean_b * va) / (va + vb));
+            Shape::GaussianProduct(g) => {
+                push(g.mean_a);
+                push(g.mean_b);
+                push(g.mean_a - g.sigma_a);
+                push(g.mean_b + g.sigma_b);
+                if g.mean_a > g.mean_b {
+                    let (va, vb) = (g.sigma_a * g.sigma_a, g.sigma_b * g.sigma_b);
+                    push((g.mean_a * vb + g.mean_b * va) / (va + vb));
                 }
             }
             Shape::Concave { end, .. } => push(end),
-            Shape::SigmoidDifference {
-                left,
-                rising,
-                falling,
-                right,
-            } => {
+            Shape::SigmoidDifference(s) => {
                 // |a - b| has a kink where the two logistics are equal; the logistics'
                 // inflections bound its steep flanks.
-                if rising != falling {
-                    push((rising * left - falling * right) / (rising - falling));
+                if s.rising != s.falling {
+                    push((s.rising * s.left - s.falling * s.right) / (s.rising - s.falling));
                 }
-                push(left);
-                push(right);
+                push(s.left);
+                push(s.right);
             }
             Shape::Sigmoid { inflection, .. } => push(inflection),
-            Shape::SigmoidProduct { left, right, .. } => {
-                push(left);
-                push(right);
+            Shape::SigmoidProduct(s) => {
+                push(s.left);
+                push(s.right);
             }
             Shape::Constant { .. } | Shape::Linear { .. } => {}
         }
@@ -150,10 +135,7 @@ impl Shape {
 
     /// Whether the membership is monotone between consecutive [`knots`](Shape::knots).
     pub(crate) fn monotone_between_knots(&self) -> bool {
-        !matches!(
-            self,
-            Shape::SigmoidDifference { .. } | Shape::SigmoidProduct { .. }
-        )
+        !matches!(self, Shape::SigmoidDifference(_) | Shape::SigmoidProduct(_))
     }
 
     /// Appends the points strictly inside `(lo, hi)` where the membership crosses `level`.

@@ -156,35 +156,21 @@ impl Shape {
                 }
             }
             Shape::Discrete { ref points } => discrete(points, x),
-            Shape::GaussianProduct {
-                mean_a,
-                sigma_a,
-                mean_b,
-                sigma_b,
-            } => {
-                gaussian_flank(x <= mean_a, x, mean_a, sigma_a)
-                    * gaussian_flank(x >= mean_b, x, mean_b, sigma_b)
+            Shape::GaussianProduct(g) => {
+                gaussian_flank(x <= g.mean_a, x, g.mean_a, g.sigma_a)
+                    * gaussian_flank(x >= g.mean_b, x, g.mean_b, g.sigma_b)
             }
             Shape::Linear { .. } => 0.0,
-            Shape::PiShape {
-                bottom_left,
-                top_left,
-                top_right,
-                bottom_right,
-            } => s_shape(x, bottom_left, top_left) * z_shape(x, top_right, bottom_right),
+            Shape::PiShape(pi) => {
+                s_shape(x, pi.bottom_left, pi.top_left) * z_shape(x, pi.top_right, pi.bottom_right)
+            }
             Shape::Sigmoid { inflection, slope } => logistic(x, inflection, slope),
-            Shape::SigmoidDifference {
-                left,
-                rising,
-                falling,
-                right,
-            } => (logistic(x, left, rising) - logistic(x, right, falling)).abs(),
-            Shape::SigmoidProduct {
-                left,
-                rising,
-                falling,
-                right,
-            } => logistic(x, left, rising) * logistic(x, right, falling),
+            Shape::SigmoidDifference(s) => {
+                (logistic(x, s.left, s.rising) - logistic(x, s.right, s.falling)).abs()
+            }
+            Shape::SigmoidProduct(s) => {
+                logistic(x, s.left, s.rising) * logistic(x, s.right, s.falling)
+            }
             Shape::Spike { center, width } => (-(10.0 / width * (x - center)).abs()).exp(),
             Shape::SShape { start, end } => s_shape(x, start, end),
             Shape::ZShape { start, end } => z_shape(x, start, end),

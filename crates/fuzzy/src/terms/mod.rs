@@ -9,6 +9,7 @@
 
 use std::fmt;
 
+mod compound;
 mod error;
 mod geometry;
 mod knots;
@@ -19,6 +20,7 @@ mod places;
 mod slope;
 mod validate;
 
+pub use compound::{PiCorners, TwoGaussians, TwoLogistics};
 pub use error::ShapeError;
 pub use geometry::TAIL_LEVEL;
 pub use piecewise::Segment;
@@ -59,38 +61,18 @@ pub enum Shape {
     Discrete { points: Vec<(f64, f64)> },
     /// Left half of one Gaussian up to `mean_a`, 1 between the means, right half of another
     /// from `mean_b` (MATLAB's gauss2mf).
-    GaussianProduct {
-        mean_a: f64,
-        sigma_a: f64,
-        mean_b: f64,
-        sigma_b: f64,
-    },
+    GaussianProduct(TwoGaussians),
     /// Takagi–Sugeno output term `c_1 x_1 + ... + c_n x_n (+ c_{n+1})` over the engine's
     /// inputs in order; only valid in weighted-average / weighted-sum outputs.
     Linear { coefficients: Vec<f64> },
     /// S-shape up to a plateau, Z-shape after it (MATLAB's pimf).
-    PiShape {
-        bottom_left: f64,
-        top_left: f64,
-        top_right: f64,
-        bottom_right: f64,
-    },
+    PiShape(PiCorners),
     /// Logistic `1 / (1 + exp(-slope (x - inflection)))`.
     Sigmoid { inflection: f64, slope: f64 },
     /// `|s(rising, left) - s(falling, right)|` of two logistics (MATLAB's dsigmf).
-    SigmoidDifference {
-        left: f64,
-        rising: f64,
-        falling: f64,
-        right: f64,
-    },
+    SigmoidDifference(TwoLogistics),
     /// `s(rising, left) * s(falling, right)` of two logistics (MATLAB's psigmf).
-    SigmoidProduct {
-        left: f64,
-        rising: f64,
-        falling: f64,
-        right: f64,
-    },
+    SigmoidProduct(TwoLogistics),
     /// `exp(-|10 (x - center) / width|)`.
     Spike { center: f64, width: f64 },
     /// Smooth (quadratic spline) rise from 0 at `start` to 1 at `end` (MATLAB's smf).
@@ -169,12 +151,12 @@ impl Shape {
             Shape::Concave { .. } => "Concave",
             Shape::Cosine { .. } => "Cosine",
             Shape::Discrete { .. } => "Discrete",
-            Shape::GaussianProduct { .. } => "GaussianProduct",
+            Shape::GaussianProduct(_) => "GaussianProduct",
             Shape::Linear { .. } => "Linear",
-            Shape::PiShape { .. } => "PiShape",
+            Shape::PiShape(_) => "PiShape",
             Shape::Sigmoid { .. } => "Sigmoid",
-            Shape::SigmoidDifference { .. } => "SigmoidDifference",
-            Shape::SigmoidProduct { .. } => "SigmoidProduct",
+            Shape::SigmoidDifference(_) => "SigmoidDifference",
+            Shape::SigmoidProduct(_) => "SigmoidProduct",
             Shape::Spike { .. } => "Spike",
             Shape::SShape { .. } => "SShape",
             Shape::ZShape { .. } => "ZShape",
@@ -203,32 +185,13 @@ impl Shape {
                 vec![center, width]
             }
             Shape::Discrete { points } => points.iter().flat_map(|&(x, y)| [x, y]).collect(),
-            &Shape::GaussianProduct {
-                mean_a,
-                sigma_a,
-                mean_b,
-                sigma_b,
-            } => vec![mean_a, sigma_a, mean_b, sigma_b],
+            Shape::GaussianProduct(g) => vec![g.mean_a, g.sigma_a, g.mean_b, g.sigma_b],
             Shape::Linear { coefficients } => coefficients.clone(),
-            &Shape::PiShape {
-                bottom_left,
-                top_left,
-                top_right,
-                bottom_right,
-            } => vec![bottom_left, top_left, top_right, bottom_right],
+            Shape::PiShape(pi) => vec![pi.bottom_left, pi.top_left, pi.top_right, pi.bottom_right],
             &Shape::Sigmoid { inflection, slope } => vec![inflection, slope],
-            &Shape::SigmoidDifference {
-                left,
-                rising,
-                falling,
-                right,
+            Shape::SigmoidDifference(s) | Shape::SigmoidProduct(s) => {
+                vec![s.left, s.rising, s.falling, s.right]
             }
-            | &Shape::SigmoidProduct {
-                left,
-                rising,
-                falling,
-                right,
-            } => vec![left, rising, falling, right],
         }
     }
 
@@ -262,95 +225,62 @@ impl Shape {
                 return Err(ShapeError::UnknownKind { kind: kind.into() });
             }
         };
-        if p.len() != want {
-            return Err(ShapeError::Arity {
-                kind: kind.into(),
-                expected: want,
-                actual: p.len(),
-            });
-        }
-        Ok(match kind {
-            "Triangle" => Shape::Triangle {
-                a: p[0],
-                b: p[1],
-                c: p[2],
+        // Each kind's pattern names its parameters in FLL order; a wrong count falls through.
+        Ok(match (kind, p) {
+            ("Triangle", &[a, b, c]) => Shape::Triangle { a, b, c },
+            ("Trapezoid", &[a, b, c, d]) => Shape::Trapezoid { a, b, c, d },
+            ("Rectangle", &[start, end]) => Shape::Rectangle { start, end },
+            ("Gaussian", &[mean, sigma]) => Shape::Gaussian { mean, sigma },
+            ("Constant", &[value]) => Shape::Constant { value },
+            ("Ramp", &[start, end]) => Shape::Ramp { start, end },
+            ("Bell", &[center, width, slope]) => Shape::Bell {
+                center,
+                width,
+                slope,
             },
-            "Trapezoid" => Shape::Trapezoid {
-                a: p[0],
-                b: p[1],
-                c: p[2],
-                d: p[3],
-            },
-            "Rectangle" => Shape::Rectangle {
-                start: p[0],
-                end: p[1],
-            },
-            "Gaussian" => Shape::Gaussian {
-                mean: p[0],
-                sigma: p[1],
-            },
-            "Ramp" => Shape::Ramp {
-                start: p[0],
-                end: p[1],
-            },
-            "Bell" => Shape::Bell {
-                center: p[0],
-                width: p[1],
-                slope: p[2],
-            },
-            "Binary" => Shape::Binary {
-                start: p[0],
-                direction: p[1],
-            },
-            "Concave" => Shape::Concave {
-                inflection: p[0],
-                end: p[1],
-            },
-            "Cosine" => Shape::Cosine {
-                center: p[0],
-                width: p[1],
-            },
-            "GaussianProduct" => Shape::GaussianProduct {
-                mean_a: p[0],
-                sigma_a: p[1],
-                mean_b: p[2],
-                sigma_b: p[3],
-            },
-            "PiShape" => Shape::PiShape {
-                bottom_left: p[0],
-                top_left: p[1],
-                top_right: p[2],
-                bottom_right: p[3],
-            },
-            "Sigmoid" => Shape::Sigmoid {
-                inflection: p[0],
-                slope: p[1],
-            },
-            "SigmoidDifference" => Shape::SigmoidDifference {
-                left: p[0],
-                rising: p[1],
-                falling: p[2],
-                right: p[3],
-            },
-            "SigmoidProduct" => Shape::SigmoidProduct {
-                left: p[0],
-                rising: p[1],
-                falling: p[2],
-                right: p[3],
-            },
-            "Spike" => Shape::Spike {
-                center: p[0],
-                width: p[1],
-            },
-            "SShape" => Shape::SShape {
-                start: p[0],
-                end: p[1],
-            },
-            "ZShape" => Shape::ZShape {
-                start: p[0],
-                end: p[1],
-            },
-            _ => Shape::Constant { value: p[0] },
+            ("Binary", &[start, direction]) => Shape::Binary { start, direction },
+            ("Concave", &[inflection, end]) => Shape::Concave { inflection, end },
+            ("Cosine", &[center, width]) => Shape::Cosine { center, width },
+            ("GaussianProduct", &[mean_a, sigma_a, mean_b, sigma_b]) => {
+                Shape::GaussianProduct(TwoGaussians {
+                    mean_a,
+                    sigma_a,
+                    mean_b,
+                    sigma_b,
+                })
+            }
+            ("PiShape", &[bottom_left, top_left, top_right, bottom_right]) => {
+                Shape::PiShape(PiCorners {
+                    bottom_left,
+                    top_left,
+                    top_right,
+                    bottom_right,
+                })
+            }
+            ("Sigmoid", &[inflection, slope]) => Shape::Sigmoid { inflection, slope },
+            (kind @ ("SigmoidDifference" | "SigmoidProduct"), &[left, rising, falling, right]) => {
+                let logistics = TwoLogistics {
+                    left,
+                    rising,
+                    falling,
+                    right,
+                };
+                if kind == "SigmoidDifference" {
+                    Shape::SigmoidDifference(logistics)
+                } else {
+                    Shape::SigmoidProduct(logistics)
+                }
+            }
+            ("Spike", &[center, width]) => Shape::Spike { center, width },
+            ("SShape", &[start, end]) => Shape::SShape { start, end },
+            ("ZShape", &[start, end]) => Shape::ZShape { start, end },
+            _ => {
+                return Err(ShapeError::Arity {
+                    kind: kind.into(),
+                    expected: want,
+                    actual: p.len(),
+                });
+            }
         })
     }
 

@@ -47,7 +47,7 @@ impl Shape {
             | Shape::Rectangle { .. }
             | Shape::SShape { .. }
             | Shape::ZShape { .. }
-            | Shape::PiShape { .. } => AxisPlaces::Ordered,
+            | Shape::PiShape(_) => AxisPlaces::Ordered,
             Shape::Ramp { .. } | Shape::Concave { .. } | Shape::Constant { .. } => {
                 AxisPlaces::Unordered
             }
@@ -57,10 +57,8 @@ impl Shape {
             | Shape::Spike { .. }
             | Shape::Sigmoid { .. }
             | Shape::Binary { .. } => AxisPlaces::Only(&[0]),
-            Shape::GaussianProduct { .. } => AxisPlaces::Only(&[0, 2]),
-            Shape::SigmoidDifference { .. } | Shape::SigmoidProduct { .. } => {
-                AxisPlaces::Only(&[0, 3])
-            }
+            Shape::GaussianProduct(_) => AxisPlaces::Only(&[0, 2]),
+            Shape::SigmoidDifference(_) | Shape::SigmoidProduct(_) => AxisPlaces::Only(&[0, 3]),
             Shape::Discrete { .. } => AxisPlaces::PairXs,
             Shape::Linear { .. } => AxisPlaces::Nothing,
         }

@@ -105,41 +105,24 @@ impl Shape {
                     -0.5 * k * (k * (x - center)).sin()
                 }
             }
-            Shape::GaussianProduct {
-                mean_a,
-                sigma_a,
-                mean_b,
-                sigma_b,
-            } => product_slope(
-                gaussian_flank(x <= mean_a, x, mean_a, sigma_a),
-                gaussian_flank(x >= mean_b, x, mean_b, sigma_b),
+            Shape::GaussianProduct(g) => product_slope(
+                gaussian_flank(x <= g.mean_a, x, g.mean_a, g.sigma_a),
+                gaussian_flank(x >= g.mean_b, x, g.mean_b, g.sigma_b),
             ),
-            Shape::PiShape {
-                bottom_left,
-                top_left,
-                top_right,
-                bottom_right,
-            } => product_slope(
-                s_shape(x, bottom_left, top_left),
-                z_shape(x, top_right, bottom_right),
+            Shape::PiShape(pi) => product_slope(
+                s_shape(x, pi.bottom_left, pi.top_left),
+                z_shape(x, pi.top_right, pi.bottom_right),
             ),
             Shape::Sigmoid { inflection, slope } => logistic(x, inflection, slope).1,
-            Shape::SigmoidDifference {
-                left,
-                rising,
-                falling,
-                right,
-            } => {
-                let (a, da) = logistic(x, left, rising);
-                let (b, db) = logistic(x, right, falling);
+            Shape::SigmoidDifference(s) => {
+                let (a, da) = logistic(x, s.left, s.rising);
+                let (b, db) = logistic(x, s.right, s.falling);
                 if a >= b { da - db } else { db - da }
             }
-            Shape::SigmoidProduct {
-                left,
-                rising,
-                falling,
-                right,
-            } => product_slope(logistic(x, left, rising), logistic(x, right, falling)),
+            Shape::SigmoidProduct(s) => product_slope(
+                logistic(x, s.left, s.rising),
+                logistic(x, s.right, s.falling),
+            ),
             Shape::Spike { center, width } => {
                 let k = 10.0 / width;
                 let m = (-(k * (x - center)).abs()).exp();

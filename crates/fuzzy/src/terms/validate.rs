@@ -202,42 +202,34 @@ impl Shape {
                     _ => return Err(ShapeError::DiscreteZero),
                 }
             }
-            Shape::GaussianProduct {
-                mean_a,
-                sigma_a,
-                mean_b,
-                sigma_b,
-            } => {
-                finite(mean_a, "mean a")?;
-                finite(mean_b, "mean b")?;
-                positive(sigma_a, "sigma a")?;
-                positive(sigma_b, "sigma b")?;
+            Shape::GaussianProduct(g) => {
+                finite(g.mean_a, "mean a")?;
+                finite(g.mean_b, "mean b")?;
+                positive(g.sigma_a, "sigma a")?;
+                positive(g.sigma_b, "sigma b")?;
                 everywhere
             }
-            Shape::PiShape {
-                bottom_left,
-                top_left,
-                top_right,
-                bottom_right,
-            } => {
+            Shape::PiShape(pi) => {
                 for v in &p {
                     finite(*v, "vertices")?;
                 }
-                if !(bottom_left <= top_left && top_left <= top_right && top_right <= bottom_right)
+                if !(pi.bottom_left <= pi.top_left
+                    && pi.top_left <= pi.top_right
+                    && pi.top_right <= pi.bottom_right)
                 {
                     return Err(ShapeError::Unordered { kind, params: p });
                 }
-                if bottom_left >= bottom_right {
+                if pi.bottom_left >= pi.bottom_right {
                     return Err(ShapeError::ZeroWidth { kind, params: p });
                 }
-                (bottom_left, bottom_right)
+                (pi.bottom_left, pi.bottom_right)
             }
             Shape::Sigmoid { inflection, slope } => {
                 finite(inflection, "inflection")?;
                 finite(slope, "slope")?;
                 everywhere
             }
-            Shape::SigmoidDifference { .. } | Shape::SigmoidProduct { .. } => {
+            Shape::SigmoidDifference(_) | Shape::SigmoidProduct(_) => {
                 for v in &p {
                     finite(*v, "parameters")?;
                 }

@@ -77,7 +77,7 @@ fn handles(shape: &Shape) -> Vec<(usize, f64, f64)> {
 fn handle_height(shape: &Shape, p: &[f64], k: usize) -> f64 {
     match shape {
         Shape::Triangle { .. } => [0.0, 1.0, 0.0][k],
-        Shape::Trapezoid { .. } | Shape::PiShape { .. } => [0.0, 1.0, 1.0, 0.0][k],
+        Shape::Trapezoid { .. } | Shape::PiShape(_) => [0.0, 1.0, 1.0, 0.0][k],
         Shape::Rectangle { .. } => 1.0,
         Shape::Ramp { .. }
         | Shape::SShape { .. }
@@ -91,9 +91,9 @@ fn handle_height(shape: &Shape, p: &[f64], k: usize) -> f64 {
         | Shape::Spike { .. }
         | Shape::Sigmoid { .. }
         | Shape::Binary { .. }
-        | Shape::GaussianProduct { .. }
-        | Shape::SigmoidDifference { .. }
-        | Shape::SigmoidProduct { .. }
+        | Shape::GaussianProduct(_)
+        | Shape::SigmoidDifference(_)
+        | Shape::SigmoidProduct(_)
         | Shape::Linear { .. } => shape.membership(p[k]),
     }
 }
