@@ -32,7 +32,7 @@ pub use fis::{FIS_RESOLUTION, FisError, FisExportError, FisRuleError};
 pub use fll::FllError;
 pub use hedge::{HEDGES, Hedge, Hedges, MAX_HEDGES};
 pub use ops::{SNORMS, SNorm, TNORMS, TNorm};
-pub use rule::{Consequent, Node, Rule, RuleError};
+pub use rule::{Consequent, Node, Proposition, Rule, RuleError};
 pub use terms::{
     AxisPlaces, PiCorners, Segment, Shape, ShapeError, TAIL_LEVEL, Term, TwoGaussians,
     TwoLogistics, fmt_num,

@@ -117,16 +117,12 @@ impl Program {
 /// `a and b and c`: `a, b, And(0, 1), c, And(2, 3)`) or a single literal; `false` otherwise.
 fn push_chain(nodes: &[Node], in_off: &[usize], out: &mut Vec<Literal>) -> bool {
     let literal = |n: &Node| match *n {
-        Node::Is {
-            input,
-            term,
-            hedges,
-        } => Some(Literal {
-            memb: in_off[input] + term,
-            input,
-            negated: hedges == Hedges::NOT,
-            hedged: !hedges.is_empty() && hedges != Hedges::NOT,
-            hedges,
+        Node::Is(p) => Some(Literal {
+            memb: in_off[p.input] + p.term,
+            input: p.input,
+            negated: p.hedges == Hedges::NOT,
+            hedged: !p.hedges.is_empty() && p.hedges != Hedges::NOT,
+            hedges: p.hedges,
         }),
         _ => None,
     };

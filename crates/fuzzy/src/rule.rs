@@ -21,18 +21,22 @@ pub struct RuleError {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Node {
     /// `input is [hedges] term` (or `input is [hedges] any`, where `term` is 0 and unused).
-    Is {
-        /// Input variable index.
-        input: usize,
-        /// Term index within that input.
-        term: usize,
-        /// The hedges in written order (`is not` is `[Not]`: `1 - membership`).
-        hedges: Hedges,
-    },
+    Is(Proposition),
     /// Conjunction of two nodes (arena indices).
     And(usize, usize),
     /// Disjunction of two nodes (arena indices).
     Or(usize, usize),
+}
+
+/// `input is [hedges] term` in a rule's antecedent: a leaf of its tree.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Proposition {
+    /// Input variable index.
+    pub input: usize,
+    /// Term index within that input.
+    pub term: usize,
+    /// The hedges in written order (`is not` is `[Not]`: `1 - membership`).
+    pub hedges: Hedges,
 }
 
 /// `output is term` in a rule's consequent.
@@ -88,11 +92,12 @@ impl Rule {
         let mut last = 0.0;
         for (i, n) in self.nodes.iter().enumerate() {
             let v = match *n {
-                Node::Is {
-                    input,
-                    term,
-                    hedges,
-                } => literal_value(memb, offsets[input] + term, hedges, nan_input[input]),
+                Node::Is(p) => literal_value(
+                    memb,
+                    offsets[p.input] + p.term,
+                    p.hedges,
+                    nan_input[p.input],
+                ),
                 Node::And(l, r) => conj.compute(vals[l], vals[r]),
                 Node::Or(l, r) => disj.compute(vals[l], vals[r]),
             };
@@ -148,31 +153,27 @@ fn prec(n: &Node) -> u8 {
     match n {
         Node::Or(..) => 1,
         Node::And(..) => 2,
-        Node::Is { .. } => 3,
+        Node::Is(_) => 3,
     }
 }
 
 fn render_node(nodes: &[Node], idx: usize, inputs: &[(&str, &[Term])], s: &mut String) {
     match nodes[idx] {
-        Node::Is {
-            input,
-            term,
-            hedges,
-        } => {
-            let (vn, terms) = inputs[input];
+        Node::Is(p) => {
+            let (vn, terms) = inputs[p.input];
             s.push_str(vn);
             s.push_str(" is ");
-            for (i, h) in hedges.as_slice().iter().enumerate() {
+            for (i, h) in p.hedges.as_slice().iter().enumerate() {
                 if i > 0 {
                     s.push(' ');
                 }
                 s.push_str(h.name());
             }
-            if !hedges.is_any() {
-                if !hedges.is_empty() {
+            if !p.hedges.is_any() {
+                if !p.hedges.is_empty() {
                     s.push(' ');
                 }
-                s.push_str(&terms[term].name);
+                s.push_str(&terms[p.term].name);
             }
         }
         Node::And(l, r) | Node::Or(l, r) => {
@@ -369,11 +370,11 @@ impl<'a> Parser<'a, '_> {
                 }
                 let hedges = Hedges::from_slice(&list).unwrap_or(Hedges::NONE);
                 if hedges.is_any() {
-                    return Ok(self.push(Node::Is {
+                    return Ok(self.push(Node::Is(Proposition {
                         input,
                         term: 0,
                         hedges,
-                    }));
+                    })));
                 }
                 let tt = self.peek();
                 let terms = self.names.inputs[input].1;
@@ -381,11 +382,11 @@ impl<'a> Parser<'a, '_> {
                     Some(tw) => match terms.iter().position(|term| term.name == tw.word) {
                         Some(term) => {
                             self.pos += 1;
-                            Ok(self.push(Node::Is {
+                            Ok(self.push(Node::Is(Proposition {
                                 input,
                                 term,
                                 hedges,
-                            }))
+                            })))
                         }
                         None => self.err(
                             tt,

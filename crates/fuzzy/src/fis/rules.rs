@@ -32,21 +32,17 @@ pub(super) fn flat(
     ante: &mut [i64],
 ) -> Result<(), FisRuleError> {
     match nodes[idx] {
-        Node::Is {
-            input,
-            term,
-            hedges,
-        } => {
-            let negated = match hedges.as_slice() {
+        Node::Is(p) => {
+            let negated = match p.hedges.as_slice() {
                 [] => false,
                 [Hedge::Not] => true,
                 _ => return Err(FisRuleError::Hedges),
             };
-            if ante[input] != 0 {
+            if ante[p.input] != 0 {
                 return Err(FisRuleError::InputTwice);
             }
-            let k = term as i64 + 1;
-            ante[input] = if negated { -k } else { k };
+            let k = p.term as i64 + 1;
+            ante[p.input] = if negated { -k } else { k };
             Ok(())
         }
         Node::And(l, r) | Node::Or(l, r) => {
