@@ -127,43 +127,52 @@ fn piecewise_linear_outputs(
         .collect()
 }
 
+/// Each input's and each output's name with its terms: what rule texts are parsed against and
+/// rendered from.
+fn term_lists<'a>(
+    inputs: &'a [InputVariable],
+    outputs: &'a [OutputVariable],
+) -> [Vec<(&'a str, &'a [Term])>; 2] {
+    [
+        inputs
+            .iter()
+            .map(|v| (v.name.as_str(), v.terms.as_slice()))
+            .collect(),
+        outputs
+            .iter()
+            .map(|v| (v.name.as_str(), v.terms.as_slice()))
+            .collect(),
+    ]
+}
+
+/// The rules of `parts`, parsed against its variables; the first that fails names its index.
+fn parse_rules(parts: &EngineParts) -> Result<Vec<Rule>, EngineError> {
+    let [inputs, outputs] = term_lists(&parts.inputs, &parts.outputs);
+    let names = Names {
+        inputs: &inputs,
+        outputs: &outputs,
+    };
+    parts
+        .rules
+        .iter()
+        .enumerate()
+        .map(|(index, text)| {
+            parse_rule(text, &names).map_err(|error| EngineError::Rule { index, error })
+        })
+        .collect()
+}
+
 impl Engine {
     /// Validates and builds an engine from parts with textual rules.
     pub fn build(parts: EngineParts) -> Result<Engine, EngineError> {
-        let EngineParts {
-            name,
-            description,
-            inputs,
-            outputs,
-            block,
-            rules,
-        } = parts;
-        let names_in: Vec<(&str, &[Term])> = inputs
-            .iter()
-            .map(|v| (v.name.as_str(), v.terms.as_slice()))
-            .collect();
-        let names_out: Vec<(&str, &[Term])> = outputs
-            .iter()
-            .map(|v| (v.name.as_str(), v.terms.as_slice()))
-            .collect();
-        let names = Names {
-            inputs: &names_in,
-            outputs: &names_out,
-        };
-        let mut parsed = Vec::with_capacity(rules.len());
-        for (index, text) in rules.iter().enumerate() {
-            let r = parse_rule(text, &names).map_err(|error| EngineError::Rule { index, error })?;
-            parsed.push(r);
-        }
-        drop(names_in);
-        drop(names_out);
+        let rules = parse_rules(&parts)?;
         Engine::assemble(
-            name,
-            description,
-            inputs,
-            outputs,
-            block,
-            parsed,
+            parts.name,
+            parts.description,
+            parts.inputs,
+            parts.outputs,
+            parts.block,
+            rules,
             Integration::Exact,
         )
     }
@@ -230,19 +239,8 @@ impl Engine {
     }
 
     fn rerender(&mut self) {
-        let ni: Vec<(&str, &[Term])> = self
-            .inputs
-            .iter()
-            .map(|v| (v.name.as_str(), v.terms.as_slice()))
-            .collect();
-        let no: Vec<(&str, &[Term])> = self
-            .outputs
-            .iter()
-            .map(|v| (v.name.as_str(), v.terms.as_slice()))
-            .collect();
+        let [ni, no] = term_lists(&self.inputs, &self.outputs);
         let texts: Vec<String> = self.rules.iter().map(|r| r.render(&ni, &no)).collect();
-        drop(ni);
-        drop(no);
         for (r, t) in self.rules.iter_mut().zip(texts) {
             r.text = t;
         }
