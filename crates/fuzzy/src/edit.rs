@@ -155,22 +155,21 @@ mod tests {
     use super::*;
 
     fn engine() -> Engine {
+        use crate::test_support::{input, output};
         crate::test_support::engine(
-            "Engine: e
-InputVariable: x
-  enabled: true
-  range: 0 1
-  term: low Triangle 0 0 0.5
-  term: high Triangle 0.5 1 1
-OutputVariable: y
-  enabled: true
-  range: 0 1
-  aggregation: Maximum
-  defuzzifier: Centroid 100
-  default: nan
-  term: small Triangle 0 0 0.5
-  term: big Triangle 0.5 1 1
-",
+            "e",
+            &[
+                input(
+                    "x",
+                    "0 1",
+                    &["low Triangle 0 0 0.5", "high Triangle 0.5 1 1"],
+                ),
+                output(
+                    "y",
+                    "Centroid 100",
+                    &["small Triangle 0 0 0.5", "big Triangle 0.5 1 1"],
+                ),
+            ],
             &["if x is low then y is small", "if x is high then y is big"],
         )
     }

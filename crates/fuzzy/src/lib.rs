@@ -44,12 +44,14 @@ pub mod surface;
 pub(crate) mod test_support {
     use crate::Engine;
 
-    /// Builds a test engine from its variables (FLL text) and rule texts under the one rule
-    /// block the unit tests use (minimum / maximum / minimum, general activation), so that
-    /// block is spelt in one place rather than in every fixture.
-    pub(crate) fn engine(variables: &str, rules: &[&str]) -> Engine {
+    /// Builds a test engine called `name` from its variables (FLL blocks, see [`input`] and
+    /// [`output`]) and rule texts under the one rule block the unit tests use (minimum /
+    /// maximum / minimum, general activation), so that block is spelt in one place rather
+    /// than in every fixture.
+    pub(crate) fn engine(name: &str, variables: &[String], rules: &[&str]) -> Engine {
         let mut fll = format!(
-            "{variables}RuleBlock:\n  enabled: true\n  conjunction: Minimum\n  disjunction: Maximum\n  implication: Minimum\n  activation: General\n"
+            "Engine: {name}\n{}RuleBlock:\n  enabled: true\n  conjunction: Minimum\n  disjunction: Maximum\n  implication: Minimum\n  activation: General\n",
+            variables.concat()
         );
         for rule in rules {
             fll.push_str("  rule: ");
@@ -57,5 +59,27 @@ pub(crate) mod test_support {
             fll.push('\n');
         }
         Engine::from_fll(&fll).expect("test engine")
+    }
+
+    /// An enabled input variable's FLL block: its range (`"0 1"`) and one `term:` line per
+    /// term (`"low Ramp 1 0"`).
+    pub(crate) fn input(name: &str, range: &str, terms: &[&str]) -> String {
+        format!(
+            "InputVariable: {name}\n  enabled: true\n  range: {range}\n{}",
+            term_lines(terms)
+        )
+    }
+
+    /// An enabled output variable's FLL block on `0 1`, aggregated by maximum, with no
+    /// default (`nan`): every output of the unit tests but for its defuzzifier and terms.
+    pub(crate) fn output(name: &str, defuzzifier: &str, terms: &[&str]) -> String {
+        format!(
+            "OutputVariable: {name}\n  enabled: true\n  range: 0 1\n  aggregation: Maximum\n  defuzzifier: {defuzzifier}\n  default: nan\n{}",
+            term_lines(terms)
+        )
+    }
+
+    fn term_lines(terms: &[&str]) -> String {
+        terms.iter().map(|t| format!("  term: {t}\n")).collect()
     }
 }

@@ -263,31 +263,19 @@ mod tests {
     use super::*;
 
     fn engine() -> Engine {
+        use crate::test_support::{input, output};
         crate::test_support::engine(
-            "Engine: plane
-InputVariable: a
-  enabled: true
-  range: 0 1
-  term: lo Ramp 1 0
-  term: hi Ramp 0 1
-InputVariable: b
-  enabled: true
-  range: 0 2
-  term: lo Ramp 2 0
-  term: hi Ramp 0 2
-InputVariable: c
-  enabled: true
-  range: 0 1
-  term: mid Triangle 0 0.5 1
-OutputVariable: z
-  enabled: true
-  range: 0 1
-  aggregation: Maximum
-  defuzzifier: WeightedAverage
-  default: nan
-  term: zero Constant 0
-  term: one Constant 1
-",
+            "plane",
+            &[
+                input("a", "0 1", &["lo Ramp 1 0", "hi Ramp 0 1"]),
+                input("b", "0 2", &["lo Ramp 2 0", "hi Ramp 0 2"]),
+                input("c", "0 1", &["mid Triangle 0 0.5 1"]),
+                output(
+                    "z",
+                    "WeightedAverage",
+                    &["zero Constant 0", "one Constant 1"],
+                ),
+            ],
             &[
                 "if a is lo and c is mid then z is zero",
                 "if a is hi and c is mid then z is one",
