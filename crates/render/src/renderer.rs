@@ -102,40 +102,23 @@ impl CachedLayer {
         }
     }
 
-    fn upload(
-        &mut self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        encoder: &mut wgpu::CommandEncoder,
-        mesh: &Mesh,
-    ) -> u64 {
+    fn upload(&mut self, gpu: &mut Upload<'_>, mesh: &Mesh) -> u64 {
         self.index_count = mesh.buffers.indices.len() as u32;
         self.vertices.len = 0;
         self.indices.len = 0;
-        self.append(
-            device,
-            queue,
-            encoder,
-            &mesh.buffers.vertices,
-            &mesh.buffers.indices,
-        )
+        self.append(gpu, &mesh.buffers.vertices, &mesh.buffers.indices)
     }
 
     /// Appends vertices and indices after the contents; returns the bytes uploaded. The one
     /// upload of both buffers, for the whole-layer rebuild and the trails' appends alike.
-    fn append(
-        &mut self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        encoder: &mut wgpu::CommandEncoder,
-        vertices: &[Vertex],
-        indices: &[u32],
-    ) -> u64 {
+    fn append(&mut self, gpu: &mut Upload<'_>, vertices: &[Vertex], indices: &[u32]) -> u64 {
+        let vertices = bytemuck::cast_slice(vertices);
+        let indices = bytemuck::cast_slice(indices);
         self.vertices
-            .append(device, queue, encoder, bytemuck::cast_slice(vertices))
+            .append(gpu.device, gpu.queue, gpu.encoder, vertices)
             + self
                 .indices
-                .append(device, queue, encoder, bytemuck::cast_slice(indices))
+                .append(gpu.device, gpu.queue, gpu.encoder, indices)
     }
 
     /// Tessellates (`build`, into `scratch`) and uploads the layer when `key` differs from the
@@ -150,11 +133,10 @@ impl CachedLayer {
         if self.key == Some(key) {
             return None;
         }
-        let (device, queue, encoder) = gpu.parts();
         scratch.clear();
         build(scratch);
         self.key = Some(key);
-        Some(self.upload(device, queue, encoder, scratch))
+        Some(self.upload(gpu, scratch))
     }
 
     fn draw(&self, pass: &mut wgpu::RenderPass<'_>, range: std::ops::Range<u32>) -> u32 {
@@ -226,9 +208,7 @@ impl TrailLayer {
     /// Appends the rows not yet seen; returns (bytes uploaded, segments added).
     fn update(
         &mut self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        encoder: &mut wgpu::CommandEncoder,
+        gpu: &mut Upload<'_>,
         trail: &[TraceRow],
         width_px: f32,
         color: fn(Option<Mode>) -> Rgba,
@@ -260,13 +240,9 @@ impl TrailLayer {
                 self.segments += 1;
             }
         }
-        let bytes = self.layer.append(
-            device,
-            queue,
-            encoder,
-            &self.new_vertices,
-            &self.new_indices,
-        );
+        let bytes = self
+            .layer
+            .append(gpu, &self.new_vertices, &self.new_indices);
         self.vertex_count += self.new_vertices.len() as u32;
         self.layer.index_count += self.new_indices.len() as u32;
         (bytes, self.finished.len() as u64)
@@ -451,10 +427,11 @@ impl SceneRenderer {
             device,
             queue,
             encoder,
+            stats: &mut stats,
         };
-        self.upload_static(&mut gpu, view, &mut stats);
-        self.upload_trails(&mut gpu, view, &mut stats);
-        self.upload_dynamic(&mut gpu, view, &mut stats);
+        self.upload_static(&mut gpu, view);
+        self.upload_trails(&mut gpu, view);
+        self.upload_dynamic(&mut gpu, view);
         let labels = if view.options.builtin_labels {
             let layer = self
                 .labels
@@ -471,69 +448,45 @@ impl SceneRenderer {
     }
 
     /// Rebuilds the world and overlay layers when their content changed (by content hash).
-    fn upload_static(
-        &mut self,
-        gpu: &mut Upload<'_>,
-        view: &SceneView<'_>,
-        stats: &mut FrameStats,
-    ) {
+    fn upload_static(&mut self, gpu: &mut Upload<'_>, view: &SceneView<'_>) {
         let key = scene::world_key(view);
         if let Some(bytes) = self.world.refresh(gpu, &mut self.scratch, key, |mesh| {
             scene::build_world(mesh, view);
         }) {
-            stats.bytes_uploaded += bytes;
-            stats.world_rebuilt = true;
+            gpu.stats.bytes_uploaded += bytes;
+            gpu.stats.world_rebuilt = true;
         }
         let key = scene::overlay_key(view);
         if let Some(bytes) = self.overlay.refresh(gpu, &mut self.scratch, key, |mesh| {
             scene::build_overlay(mesh, view);
         }) {
-            stats.bytes_uploaded += bytes;
-            stats.overlay_rebuilt = true;
+            gpu.stats.bytes_uploaded += bytes;
+            gpu.stats.overlay_rebuilt = true;
         }
     }
 
     /// Appends the new finished segments of the robot's and the ghost's trails.
-    fn upload_trails(
-        &mut self,
-        gpu: &mut Upload<'_>,
-        view: &SceneView<'_>,
-        stats: &mut FrameStats,
-    ) {
-        let (device, queue, encoder) = gpu.parts();
+    fn upload_trails(&mut self, gpu: &mut Upload<'_>, view: &SceneView<'_>) {
         let width = view.options.trail_width_px;
-        let (bytes, added) = self.trail.update(
-            device,
-            queue,
-            encoder,
-            view.trail,
-            width,
-            palette::mode_color,
-        );
-        stats.bytes_uploaded += bytes;
-        stats.trail_segments = self.trail.segments;
-        stats.trail_segments_added = added;
+        let (bytes, added) = self
+            .trail
+            .update(gpu, view.trail, width, palette::mode_color);
+        gpu.stats.bytes_uploaded += bytes;
+        gpu.stats.trail_segments = self.trail.segments;
+        gpu.stats.trail_segments_added = added;
         let ghost_trail: &[TraceRow] = view.ghost.map(|g| g.trail).unwrap_or(&[]);
         let (bytes, _) = self.ghost_trail.update(
-            device,
-            queue,
-            encoder,
+            gpu,
             ghost_trail,
             ghost_width(width),
             palette::ghost_mode_color,
         );
-        stats.bytes_uploaded += bytes;
+        gpu.stats.bytes_uploaded += bytes;
     }
 
     /// The dynamic layer, rebuilt every frame: trail tails and cones first, then robot and
     /// targets, in one buffer pair.
-    fn upload_dynamic(
-        &mut self,
-        gpu: &mut Upload<'_>,
-        view: &SceneView<'_>,
-        stats: &mut FrameStats,
-    ) {
-        let (device, queue, encoder) = gpu.parts();
+    fn upload_dynamic(&mut self, gpu: &mut Upload<'_>, view: &SceneView<'_>) {
         let width = view.options.trail_width_px;
         self.scratch.clear();
         self.ghost_trail.add_tail(
@@ -559,7 +512,7 @@ impl SceneRenderer {
             .iter()
             .map(|i| i + cone_vertices);
         self.scratch.buffers.indices.extend(offset_indices);
-        stats.bytes_uploaded += self.dynamic.upload(device, queue, encoder, &self.scratch);
+        gpu.stats.bytes_uploaded += self.dynamic.upload(gpu, &self.scratch);
         self.cones_range = 0..cone_indices;
         self.top_range = cone_indices..self.dynamic.index_count;
     }
@@ -629,18 +582,13 @@ impl SceneRenderer {
     }
 }
 
-/// What an upload needs of the GPU, borrowed for one frame.
+/// What an upload needs of the GPU, borrowed for one frame, and the frame's statistics that
+/// the uploads add to: one value to pass down instead of four.
 struct Upload<'a> {
     device: &'a wgpu::Device,
     queue: &'a wgpu::Queue,
     encoder: &'a mut wgpu::CommandEncoder,
-}
-
-impl Upload<'_> {
-    /// The device, the queue and the encoder, for the layers' upload calls.
-    fn parts(&mut self) -> (&wgpu::Device, &wgpu::Queue, &mut wgpu::CommandEncoder) {
-        (self.device, self.queue, self.encoder)
-    }
+    stats: &'a mut FrameStats,
 }
 
 /// The ghost's trail is drawn a little thinner than the robot's.
