@@ -11,6 +11,7 @@ pub mod runner;
 pub mod shard;
 pub mod suite;
 pub mod summary;
+mod table;
 
 pub use jitter::{Jitter, Jittered};
 pub use output::{CSV_COLUMNS, SummaryRow, summarize, summary_table, write_csv, write_json_lines};

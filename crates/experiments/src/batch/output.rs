@@ -6,6 +6,7 @@ use std::collections::BTreeMap;
 use std::io::Write;
 
 use super::summary::RunStats;
+use super::table::{COLLIDED, RUNS, SUCCESS, StatColumn, optional_cell, stats_table};
 use crate::experiment::RunSummary;
 use fuzzynav_nav::Method;
 
@@ -132,89 +133,26 @@ pub fn summarize(rows: &[RunSummary]) -> Vec<SummaryRow> {
 
 /// The summary as an aligned text table.
 pub fn summary_table(summary: &[SummaryRow]) -> String {
-    let fmt = optional_cell;
-    let header = [
-        "scenario",
-        "method",
-        "runs",
-        "reached",
-        "success",
-        "collided",
-        "timed out",
-        "med Lt (m)",
-        "med Dc (s)",
-        "med Ro (rad/s)",
-        "med Lopt/Lt",
-        "med T/T*",
-    ];
-    let body: Vec<[String; 12]> = summary
+    let rows: Vec<_> = summary
         .iter()
         .map(|row| {
-            let s = &row.stats;
-            [
-                row.scenario.clone(),
-                row.method.name().to_string(),
-                s.runs.to_string(),
-                s.reached.to_string(),
-                format!("{:.1} %", 100.0 * s.success_rate()),
-                s.collided.to_string(),
-                s.timed_out.to_string(),
-                fmt(s.lt_m.median, 2),
-                fmt(s.dc_s.median, 2),
-                fmt(s.ro_rad_s.median, 3),
-                fmt(s.efficiency.median, 3),
-                fmt(s.arrival_ratio.median, 2),
-            ]
+            let names = [row.scenario.clone(), row.method.name().to_string()];
+            (names, &row.stats)
         })
         .collect();
-    aligned_table(&header, &body, &[])
+    stats_table(["scenario", "method"], &rows, &SUMMARY_COLUMNS, &[])
 }
 
-/// Text columns padded to their widest cell: the first two (names) left-aligned, the numbers
-/// right-aligned, two spaces apart, a dashed rule under the header and before each row index in
-/// `rules_before`. What the batch and suite summaries print, so they line up the same way.
-pub(crate) fn aligned_table<const N: usize>(
-    header: &[&str; N],
-    body: &[[String; N]],
-    rules_before: &[usize],
-) -> String {
-    let mut widths = header.map(|h| h.chars().count());
-    for row in body {
-        for (w, cell) in widths.iter_mut().zip(row) {
-            *w = (*w).max(cell.chars().count());
-        }
-    }
-    let line = |cells: &[String]| {
-        let mut text = String::new();
-        for (i, (cell, width)) in cells.iter().zip(widths).enumerate() {
-            let pad = " ".repeat(width - cell.chars().count());
-            if i < 2 {
-                text.push_str(cell);
-                text.push_str(&pad);
-            } else {
-                text.push_str(&pad);
-                text.push_str(cell);
-            }
-            text.push_str("  ");
-        }
-        text.trim_end().to_string() + "\n"
-    };
-    let rule = "-".repeat(widths.iter().sum::<usize>() + 2 * (N.max(1) - 1)) + "\n";
-    let mut table = line(&header.map(String::from));
-    table.push_str(&rule);
-    for (i, row) in body.iter().enumerate() {
-        if rules_before.contains(&i) {
-            table.push_str(&rule);
-        }
-        table.push_str(&line(row));
-    }
-    table
-}
-
-/// A missing statistic prints as "-", a present one with `decimals` places.
-pub(crate) fn optional_cell(value: Option<f64>, decimals: usize) -> String {
-    match value {
-        Some(v) => format!("{v:.decimals$}"),
-        None => "-".to_string(),
-    }
-}
+/// The columns of the batch summary after scenario and method: counts, then medians.
+const SUMMARY_COLUMNS: [StatColumn; 10] = [
+    RUNS,
+    ("reached", |s| s.reached.to_string()),
+    SUCCESS,
+    COLLIDED,
+    ("timed out", |s| s.timed_out.to_string()),
+    ("med Lt (m)", |s| optional_cell(s.lt_m.median, 2)),
+    ("med Dc (s)", |s| optional_cell(s.dc_s.median, 2)),
+    ("med Ro (rad/s)", |s| optional_cell(s.ro_rad_s.median, 3)),
+    ("med Lopt/Lt", |s| optional_cell(s.efficiency.median, 3)),
+    ("med T/T*", |s| optional_cell(s.arrival_ratio.median, 2)),
+];

@@ -14,6 +14,7 @@ use rayon::prelude::*;
 use super::output::{CSV_COLUMNS, csv_record};
 use super::runner::{BatchConfig, BatchReport, BatchScenario, run_batch, run_layout};
 use super::summary::RunStats;
+use super::table::{COLLIDED, RUNS, SUCCESS, StatColumn, optional_cell, stats_table};
 use crate::experiment::RunSummary;
 use crate::generate::families::{Family, generate_family};
 use crate::generate::{GenerateError, GeneratorParams};
@@ -318,45 +319,33 @@ pub fn summarize_suite(
 
 /// The summary as an aligned text table (`all` in the family column for the overall rows).
 pub fn suite_table(rows: &[SuiteSummaryRow]) -> String {
-    let fmt = super::output::optional_cell;
-    let header = [
-        "family",
-        "method",
-        "runs",
-        "success",
-        "collided",
-        "loops",
-        "time limit",
-        "mean Lopt/Lt",
-        "mean Ro (rad/s)",
-        "mean Lt (m)",
-        "med T/T*",
-    ];
-    let body: Vec<[String; 11]> = rows
+    let named: Vec<_> = rows
         .iter()
         .map(|row| {
-            let s = &row.stats;
-            [
-                row.family.map_or("all", Family::name).to_string(),
-                row.method.name().to_string(),
-                s.runs.to_string(),
-                format!("{:.1} %", 100.0 * s.success_rate()),
-                s.collided.to_string(),
-                s.loops.to_string(),
-                s.time_limits.to_string(),
-                fmt(s.efficiency.mean, 3),
-                fmt(s.ro_rad_s.mean, 3),
-                fmt(s.lt_m.mean, 2),
-                fmt(s.arrival_ratio.median, 2),
-            ]
+            let family = row.family.map_or("all", Family::name).to_string();
+            ([family, row.method.name().to_string()], &row.stats)
         })
         .collect();
     // A rule between the per-family rows and the overall ones.
     let overall: Vec<usize> = (1..rows.len())
         .filter(|&i| rows[i].family.is_none() && rows[i - 1].family.is_some())
         .collect();
-    super::output::aligned_table(&header, &body, &overall)
+    stats_table(["family", "method"], &named, &SUITE_COLUMNS, &overall)
 }
+
+/// The columns of the suite summary after family and method: counts, then means (and the
+/// median arrival-time ratio).
+const SUITE_COLUMNS: [StatColumn; 9] = [
+    RUNS,
+    SUCCESS,
+    COLLIDED,
+    ("loops", |s| s.loops.to_string()),
+    ("time limit", |s| s.time_limits.to_string()),
+    ("mean Lopt/Lt", |s| optional_cell(s.efficiency.mean, 3)),
+    ("mean Ro (rad/s)", |s| optional_cell(s.ro_rad_s.mean, 3)),
+    ("mean Lt (m)", |s| optional_cell(s.lt_m.mean, 2)),
+    ("med T/T*", |s| optional_cell(s.arrival_ratio.median, 2)),
+];
 
 /// Success of one level of a family with levels, with one method: what the per-level table
 /// shows, so a suite tells how success falls as a family gets harder.
@@ -407,22 +396,23 @@ pub fn level_table(rows: &[SuiteLevelRow]) -> String {
     if rows.is_empty() {
         return String::new();
     }
-    let header = ["family", "level", "method", "runs", "success", "collided"];
-    let body: Vec<[String; 6]> = rows
+    let named: Vec<_> = rows
         .iter()
         .map(|row| {
-            let s = &row.stats;
-            [
+            let names = [
                 row.family.name().to_string(),
                 row.level.to_string(),
                 row.method.name().to_string(),
-                s.runs.to_string(),
-                format!("{:.1} %", 100.0 * s.success_rate()),
-                s.collided.to_string(),
-            ]
+            ];
+            (names, &row.stats)
         })
         .collect();
-    super::output::aligned_table(&header, &body, &[])
+    stats_table(
+        ["family", "level", "method"],
+        &named,
+        &[RUNS, SUCCESS, COLLIDED],
+        &[],
+    )
 }
 
 #[cfg(test)]
