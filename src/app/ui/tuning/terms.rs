@@ -122,179 +122,283 @@ pub(super) fn variable_ui(
     kind: ControllerKind,
     view: VariableView<'_>,
 ) -> Option<Engine> {
-    let mut edited = header_ui(ui, state, engine, &view);
-    if let Some(new) = plot_ui(ui, state, history, engine, kind, &view) {
+    let mut edit = VariableEdit {
+        state,
+        engine,
+        view: &view,
+    };
+    let mut edited = edit.header_ui(ui);
+    if let Some(new) = edit.plot_ui(ui, history, kind) {
         edited = Some(new);
     }
-    if let Some(new) = term_rows_ui(ui, state, engine, &view) {
+    if let Some(new) = edit.term_rows_ui(ui) {
         edited = Some(new);
     }
     ui.add_space(6.0);
     edited
 }
 
-/// The variable's name, live value and editable range.
-fn header_ui(
-    ui: &mut Ui,
-    state: &mut TuningState,
-    engine: &Engine,
-    view: &VariableView<'_>,
-) -> Option<Engine> {
-    let mut edited = None;
-    let (lo, hi) = view.range;
-    ui.horizontal(|ui| {
-        let mut header = view.name.to_owned();
-        if let Some(value) = view.marker
-            && value.is_finite()
-        {
-            header.push_str(&format!(" = {value:.3}"));
-        }
-        ui.label(egui::RichText::new(header).strong());
-        ui.weak("range");
-        for (end, value) in [(0, lo), (1, hi)] {
-            let key = ParamKey::range(view.name, end);
-            let label = format!(
-                "{} range {}",
-                view.name,
-                if end == 0 { "min" } else { "max" }
-            );
-            if let Some(text) = param_field_ui(ui, state, &key, value, &label) {
-                let result = parse_number(&text).and_then(|v| {
-                    let range = if end == 0 { (v, hi) } else { (lo, v) };
-                    Ok(engine.with_range(view.name, range)?)
-                });
-                edited = accept(state, result);
-            }
-        }
-    });
-    edited
+/// What every part of a variable's editor works on: the tuning state, the engine an edit
+/// starts from and what the variable shows. Each part returns the edited engine, if any.
+struct VariableEdit<'e, 'v> {
+    state: &'e mut TuningState,
+    engine: &'e Engine,
+    view: &'e VariableView<'v>,
 }
 
-/// The plot of the terms, the live value and the handles; dragging a handle edits its term.
-fn plot_ui(
-    ui: &mut Ui,
-    state: &mut TuningState,
-    history: &mut ControllerHistory,
-    engine: &Engine,
-    kind: ControllerKind,
-    view: &VariableView<'_>,
-) -> Option<Engine> {
-    let mut edited = None;
-    let (lo, hi) = view.range;
-    let press_origin = ui.input(|i| i.pointer.press_origin());
-    let margin = ((hi - lo) * 0.02).max(1e-9);
-    let plot = super::super::styled_plot(ui, Plot::new(("term plot", view.name)))
-        .height(96.0)
-        .allow_drag(false)
-        .allow_zoom(false)
-        .allow_scroll(false)
-        .allow_boxed_zoom(false)
-        .allow_double_click_reset(false)
-        .show_x(false)
-        .show_y(false)
-        .default_x_bounds(lo - margin, hi + margin)
-        .default_y_bounds(-0.05, 1.12)
-        .y_axis_min_width(18.0)
-        .sense(egui::Sense::click_and_drag());
-    let dragging = state.dragging.clone();
-    let response = plot.show(ui, |plot_ui| {
-        if let Some(curve) = &view.aggregated {
-            plot_ui.line(
-                Line::new("aggregated", PlotPoints::new(curve.clone()))
-                    .color(Color32::from_rgb(250, 250, 250))
-                    .fill(0.0)
-                    .fill_alpha(0.35)
-                    .width(1.0),
+impl VariableEdit<'_, '_> {
+    /// The variable's name, live value and editable range.
+    fn header_ui(&mut self, ui: &mut Ui) -> Option<Engine> {
+        let (engine, view) = (self.engine, self.view);
+        let mut edited = None;
+        let (lo, hi) = view.range;
+        ui.horizontal(|ui| {
+            let mut header = view.name.to_owned();
+            if let Some(value) = view.marker
+                && value.is_finite()
+            {
+                header.push_str(&format!(" = {value:.3}"));
+            }
+            ui.label(egui::RichText::new(header).strong());
+            ui.weak("range");
+            for (end, value) in [(0, lo), (1, hi)] {
+                let key = ParamKey::range(view.name, end);
+                let label = format!(
+                    "{} range {}",
+                    view.name,
+                    if end == 0 { "min" } else { "max" }
+                );
+                if let Some(text) = param_field_ui(ui, self.state, &key, value, &label) {
+                    let result = parse_number(&text).and_then(|v| {
+                        let range = if end == 0 { (v, hi) } else { (lo, v) };
+                        Ok(engine.with_range(view.name, range)?)
+                    });
+                    edited = accept(self.state, result);
+                }
+            }
+        });
+        edited
+    }
+
+    /// The plot of the terms, the live value and the handles; dragging a handle edits its term.
+    fn plot_ui(
+        &mut self,
+        ui: &mut Ui,
+        history: &mut ControllerHistory,
+        kind: ControllerKind,
+    ) -> Option<Engine> {
+        let (engine, view) = (self.engine, self.view);
+        let mut edited = None;
+        let (lo, hi) = view.range;
+        let press_origin = ui.input(|i| i.pointer.press_origin());
+        let margin = ((hi - lo) * 0.02).max(1e-9);
+        let plot = super::super::styled_plot(ui, Plot::new(("term plot", view.name)))
+            .height(96.0)
+            .allow_drag(false)
+            .allow_zoom(false)
+            .allow_scroll(false)
+            .allow_boxed_zoom(false)
+            .allow_double_click_reset(false)
+            .show_x(false)
+            .show_y(false)
+            .default_x_bounds(lo - margin, hi + margin)
+            .default_y_bounds(-0.05, 1.12)
+            .y_axis_min_width(18.0)
+            .sense(egui::Sense::click_and_drag());
+        let dragging = self.state.dragging.clone();
+        let response = plot.show(ui, |plot_ui| {
+            if let Some(curve) = &view.aggregated {
+                plot_ui.line(
+                    Line::new("aggregated", PlotPoints::new(curve.clone()))
+                        .color(Color32::from_rgb(250, 250, 250))
+                        .fill(0.0)
+                        .fill_alpha(0.35)
+                        .width(1.0),
+                );
+            }
+            for (t, term) in view.terms.iter().enumerate() {
+                let colour = TERM_COLOURS[t % TERM_COLOURS.len()];
+                let degree = view.memberships.as_ref().and_then(|m| m.get(t)).copied();
+                let name = match degree {
+                    Some(d) => format!("{} {d:.2}", term.name),
+                    None => term.name.clone(),
+                };
+                plot_ui.line(
+                    Line::new(name, PlotPoints::new(term_curve(&term.shape, view.range)))
+                        .color(colour)
+                        .width(1.5),
+                );
+            }
+            if let Some(x) = view.marker
+                && x.is_finite()
+            {
+                plot_ui.vline(
+                    VLine::new("value", x)
+                        .color(Color32::from_rgb(255, 80, 80))
+                        .width(1.5),
+                );
+            }
+            let mut positions = Vec::new();
+            for (t, term) in view.terms.iter().enumerate() {
+                for (param, x, y) in handles(&term.shape) {
+                    let at = plot_ui.screen_from_plot(egui_plot::PlotPoint::new(x, y));
+                    positions.push((ParamKey::term(view.name, t, param), at));
+                }
+            }
+            let pointer = plot_ui.pointer_coordinate().map(|p| p.x);
+            (positions, pointer)
+        });
+        super::super::frame_lean_plot(ui, &response);
+        let (positions, pointer_x) = response.inner;
+        let plot_response = response.response;
+        // The panel's painter, not one clipped to the plot: every extra clip rectangle is an
+        // extra draw call, which a software rasteriser pays for across the whole frame.
+        let painter = ui.painter();
+        for (key, at) in &positions {
+            let active = dragging.as_ref() == Some(key);
+            let colour = TERM_COLOURS[key.term % TERM_COLOURS.len()];
+            painter.circle(
+                *at,
+                if active { 5.0 } else { 3.5 },
+                colour,
+                egui::Stroke::new(1.0, Color32::BLACK),
             );
         }
-        for (t, term) in view.terms.iter().enumerate() {
-            let colour = TERM_COLOURS[t % TERM_COLOURS.len()];
-            let degree = view.memberships.as_ref().and_then(|m| m.get(t)).copied();
-            let name = match degree {
-                Some(d) => format!("{} {d:.2}", term.name),
-                None => term.name.clone(),
-            };
-            plot_ui.line(
-                Line::new(name, PlotPoints::new(term_curve(&term.shape, view.range)))
-                    .color(colour)
-                    .width(1.5),
-            );
-        }
-        if let Some(x) = view.marker
-            && x.is_finite()
+        if plot_response.drag_started()
+            && let Some(origin) = press_origin
         {
-            plot_ui.vline(
-                VLine::new("value", x)
-                    .color(Color32::from_rgb(255, 80, 80))
-                    .width(1.5),
-            );
-        }
-        let mut positions = Vec::new();
-        for (t, term) in view.terms.iter().enumerate() {
-            for (param, x, y) in handles(&term.shape) {
-                let at = plot_ui.screen_from_plot(egui_plot::PlotPoint::new(x, y));
-                positions.push((ParamKey::term(view.name, t, param), at));
+            self.state.dragging = nearest_handle(&positions, origin);
+            if self.state.dragging.is_some() {
+                history.begin_group(kind);
             }
         }
-        let pointer = plot_ui.pointer_coordinate().map(|p| p.x);
-        (positions, pointer)
-    });
-    super::super::frame_lean_plot(ui, &response);
-    let (positions, pointer_x) = response.inner;
-    let plot_response = response.response;
-    // The panel's painter, not one clipped to the plot: every extra clip rectangle is an
-    // extra draw call, which a software rasteriser pays for across the whole frame.
-    let painter = ui.painter();
-    for (key, at) in &positions {
-        let active = dragging.as_ref() == Some(key);
-        let colour = TERM_COLOURS[key.term % TERM_COLOURS.len()];
-        painter.circle(
-            *at,
-            if active { 5.0 } else { 3.5 },
-            colour,
-            egui::Stroke::new(1.0, Color32::BLACK),
-        );
-    }
-    if plot_response.drag_started()
-        && let Some(origin) = press_origin
-    {
-        state.dragging = nearest_handle(&positions, origin);
-        if state.dragging.is_some() {
-            history.begin_group(kind);
+        if plot_response.dragged()
+            && let (Some(key), Some(x)) = (&self.state.dragging, pointer_x)
+            && key.variable == view.name
+            && let Some(term) = view.terms.get(key.term)
+        {
+            let x = x.clamp(lo, hi);
+            let x = if term.shape.axis_places() == AxisPlaces::Ordered {
+                let params = term.shape.params();
+                let below = params[..key.param]
+                    .iter()
+                    .copied()
+                    .filter(|v| v.is_finite())
+                    .fold(f64::NEG_INFINITY, f64::max);
+                let above = params[key.param + 1..]
+                    .iter()
+                    .copied()
+                    .filter(|v| v.is_finite())
+                    .fold(f64::INFINITY, f64::min);
+                x.clamp(below, above)
+            } else {
+                x
+            };
+            let result = with_param(&term.shape, key.param, x)
+                .and_then(|shape| set_term(engine, view.name, key.term, &term.name, shape));
+            edited = accept(self.state, result);
         }
+        if plot_response.drag_stopped() {
+            self.state.dragging = None;
+            history.end_group();
+        }
+        self.state.vertices.extend(positions);
+        edited
     }
-    if plot_response.dragged()
-        && let (Some(key), Some(x)) = (&state.dragging, pointer_x)
-        && key.variable == view.name
-        && let Some(term) = view.terms.get(key.term)
-    {
-        let x = x.clamp(lo, hi);
-        let x = if term.shape.axis_places() == AxisPlaces::Ordered {
-            let params = term.shape.params();
-            let below = params[..key.param]
-                .iter()
-                .copied()
-                .filter(|v| v.is_finite())
-                .fold(f64::NEG_INFINITY, f64::max);
-            let above = params[key.param + 1..]
-                .iter()
-                .copied()
-                .filter(|v| v.is_finite())
-                .fold(f64::INFINITY, f64::min);
-            x.clamp(below, above)
-        } else {
-            x
-        };
-        let result = with_param(&term.shape, key.param, x)
-            .and_then(|shape| set_term(engine, view.name, key.term, &term.name, shape));
-        edited = accept(state, result);
+
+    /// A row per term: name, type, parameters and a remove button; then "add a term".
+    fn term_rows_ui(&mut self, ui: &mut Ui) -> Option<Engine> {
+        let (engine, view) = (self.engine, self.view);
+        let mut edited = None;
+        egui::Grid::new(("term fields", view.name))
+            .num_columns(4)
+            .spacing([4.0, 2.0])
+            .show(ui, |ui| {
+                for (t, term) in view.terms.iter().enumerate() {
+                    if let Some(new) = self.term_row_ui(ui, t, term) {
+                        edited = Some(new);
+                    }
+                    ui.end_row();
+                }
+            });
+        let add = ui
+            .small_button("+ term")
+            .on_hover_text(format!("add a term to {}", view.name));
+        if add.clicked() {
+            let result = engine
+                .new_term_for(view.name)
+                .ok_or_else(|| EngineError::NoSuchVariable {
+                    variable: view.name.to_owned(),
+                })
+                .and_then(|term| engine.with_term_added(view.name, term))
+                .map_err(DesignError::from);
+            edited = accept(self.state, result);
+        }
+        edited
     }
-    if plot_response.drag_stopped() {
-        state.dragging = None;
-        history.end_group();
+
+    fn term_row_ui(&mut self, ui: &mut Ui, t: usize, term: &Term) -> Option<Engine> {
+        let (engine, view) = (self.engine, self.view);
+        let mut edited = None;
+        let colour = TERM_COLOURS[t % TERM_COLOURS.len()];
+        // The name, editable: rules follow a renamed term.
+        let key = ParamKey::name(view.name, t);
+        if let Some(text) = text_field_ui(
+            ui,
+            self.state,
+            &key,
+            &term.name,
+            &format!("{} term {} name", view.name, t),
+            52.0,
+            Some(colour),
+        ) {
+            let result = set_term(engine, view.name, t, text.trim(), term.shape.clone());
+            edited = accept(self.state, result);
+        }
+        // The type: the same place and support in another shape.
+        let current = term.shape.kind();
+        let mut chosen = current;
+        let _ = egui::ComboBox::from_id_salt(("term kind", view.name, t))
+            .selected_text(current)
+            .width(84.0)
+            .show_ui(ui, |ui| {
+                for &kind in Shape::kinds() {
+                    ui.selectable_value(&mut chosen, kind, kind);
+                }
+            })
+            .response
+            .accessible_name(format!("{} term {} type", view.name, t));
+        if chosen != current {
+            let result = term
+                .shape
+                .with_kind(chosen, view.range)
+                .map_err(DesignError::from)
+                .and_then(|shape| set_term(engine, view.name, t, &term.name, shape));
+            edited = accept(self.state, result);
+        }
+        ui.horizontal(|ui| {
+            for (param, value) in term.shape.params().into_iter().enumerate() {
+                let key = ParamKey::term(view.name, t, param);
+                let label = format!("{} {} p{}", view.name, term.name, param);
+                if let Some(text) = param_field_ui(ui, self.state, &key, value, &label) {
+                    let result = parse_number(&text)
+                        .and_then(|v| with_param(&term.shape, param, v))
+                        .and_then(|shape| set_term(engine, view.name, t, &term.name, shape));
+                    edited = accept(self.state, result);
+                }
+            }
+        });
+        let remove = ui
+            .small_button("x")
+            .on_hover_text(format!("remove {} from {}", term.name, view.name));
+        if remove.clicked() {
+            let result = engine
+                .with_term_removed(view.name, t)
+                .map_err(DesignError::from);
+            edited = accept(self.state, result);
+        }
+        edited
     }
-    state.vertices.extend(positions);
-    edited
 }
 
 /// The handle within grabbing distance of `origin`, nearest first.
@@ -305,110 +409,6 @@ fn nearest_handle(positions: &[(ParamKey, Pos2)], origin: Pos2) -> Option<ParamK
         .filter(|(_, d)| *d <= GRAB_POINTS)
         .min_by(|a, b| a.1.total_cmp(&b.1))
         .map(|(k, _)| k.clone())
-}
-
-/// A row per term: name, type, parameters and a remove button; then "add a term".
-fn term_rows_ui(
-    ui: &mut Ui,
-    state: &mut TuningState,
-    engine: &Engine,
-    view: &VariableView<'_>,
-) -> Option<Engine> {
-    let mut edited = None;
-    egui::Grid::new(("term fields", view.name))
-        .num_columns(4)
-        .spacing([4.0, 2.0])
-        .show(ui, |ui| {
-            for (t, term) in view.terms.iter().enumerate() {
-                if let Some(new) = term_row_ui(ui, state, engine, view, t, term) {
-                    edited = Some(new);
-                }
-                ui.end_row();
-            }
-        });
-    let add = ui
-        .small_button("+ term")
-        .on_hover_text(format!("add a term to {}", view.name));
-    if add.clicked() {
-        let result = engine
-            .new_term_for(view.name)
-            .ok_or_else(|| EngineError::NoSuchVariable {
-                variable: view.name.to_owned(),
-            })
-            .and_then(|term| engine.with_term_added(view.name, term))
-            .map_err(DesignError::from);
-        edited = accept(state, result);
-    }
-    edited
-}
-
-fn term_row_ui(
-    ui: &mut Ui,
-    state: &mut TuningState,
-    engine: &Engine,
-    view: &VariableView<'_>,
-    t: usize,
-    term: &Term,
-) -> Option<Engine> {
-    let mut edited = None;
-    let colour = TERM_COLOURS[t % TERM_COLOURS.len()];
-    // The name, editable: rules follow a renamed term.
-    let key = ParamKey::name(view.name, t);
-    if let Some(text) = text_field_ui(
-        ui,
-        state,
-        &key,
-        &term.name,
-        &format!("{} term {} name", view.name, t),
-        52.0,
-        Some(colour),
-    ) {
-        let result = set_term(engine, view.name, t, text.trim(), term.shape.clone());
-        edited = accept(state, result);
-    }
-    // The type: the same place and support in another shape.
-    let current = term.shape.kind();
-    let mut chosen = current;
-    let _ = egui::ComboBox::from_id_salt(("term kind", view.name, t))
-        .selected_text(current)
-        .width(84.0)
-        .show_ui(ui, |ui| {
-            for &kind in Shape::kinds() {
-                ui.selectable_value(&mut chosen, kind, kind);
-            }
-        })
-        .response
-        .accessible_name(format!("{} term {} type", view.name, t));
-    if chosen != current {
-        let result = term
-            .shape
-            .with_kind(chosen, view.range)
-            .map_err(DesignError::from)
-            .and_then(|shape| set_term(engine, view.name, t, &term.name, shape));
-        edited = accept(state, result);
-    }
-    ui.horizontal(|ui| {
-        for (param, value) in term.shape.params().into_iter().enumerate() {
-            let key = ParamKey::term(view.name, t, param);
-            let label = format!("{} {} p{}", view.name, term.name, param);
-            if let Some(text) = param_field_ui(ui, state, &key, value, &label) {
-                let result = parse_number(&text)
-                    .and_then(|v| with_param(&term.shape, param, v))
-                    .and_then(|shape| set_term(engine, view.name, t, &term.name, shape));
-                edited = accept(state, result);
-            }
-        }
-    });
-    let remove = ui
-        .small_button("x")
-        .on_hover_text(format!("remove {} from {}", term.name, view.name));
-    if remove.clicked() {
-        let result = engine
-            .with_term_removed(view.name, t)
-            .map_err(DesignError::from);
-        edited = accept(state, result);
-    }
-    edited
 }
 
 /// Keeps an accepted edit, or notes why it was refused.
