@@ -324,17 +324,15 @@ impl Navigator for ProposedNavigator {
                 &readings,
                 input.robot,
             );
-            speeds = safety::limit(
-                safety,
-                speeds,
-                &readings,
-                ring,
-                input.robot,
+            let around = safety::Surroundings {
+                readings: &readings,
+                frame: ring,
+                robot: input.robot,
                 memory,
                 recent,
                 pose,
-                &mut self.spin,
-            );
+            };
+            speeds = safety::limit(safety, speeds, &around, &mut self.spin);
         }
         self.previous_behaviour_value = behaviour_value;
         self.last_perception = Some(perception);

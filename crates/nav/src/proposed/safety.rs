@@ -57,32 +57,30 @@ pub(crate) struct SpinLatch {
     direction: Option<f64>,
 }
 
+/// What the layer judges a command against: the step's readings, the ring's geometry, the
+/// body, memory (none in unit tests), and the near echoes the ring lost sight of (robot
+/// frame), all at the robot's pose.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Surroundings<'a> {
+    pub readings: &'a SonarReadings,
+    pub frame: &'a RingFrame,
+    pub robot: &'a RobotParams,
+    pub memory: Option<&'a OccupancyMemory>,
+    pub recent: &'a [DVec2],
+    pub pose: Pose,
+}
+
 /// Limits `speeds` so the predicted disc keeps clear of every point the readings allow.
 /// Returns the speeds unchanged when nothing is near. `spin` carries the direction of a turn
 /// on the spot from one step to the next; it is updated here only, from what comes out.
-#[allow(clippy::too_many_arguments)]
-pub fn limit(
+pub(crate) fn limit(
     params: &SafetyParams,
     speeds: WheelSpeeds,
-    readings: &SonarReadings,
-    frame: &RingFrame,
-    robot: &RobotParams,
-    memory: Option<&OccupancyMemory>,
-    recent: &[DVec2],
-    pose: Pose,
+    around: &Surroundings<'_>,
     spin: &mut SpinLatch,
 ) -> WheelSpeeds {
-    let limited = limit_once(
-        params,
-        speeds,
-        readings,
-        frame,
-        robot,
-        memory,
-        recent,
-        pose,
-        spin.direction,
-    );
+    let limited = limit_once(params, speeds, around, spin.direction);
+    let robot = around.robot;
     // The latch follows whoever turns on the spot (the motion rules' own spins included, or
     // the layer's spin would undo theirs every other step), and lets go once the robot moves.
     // The motion rules' spins are not exact: a wheel a hundredth of a rad/s faster than the
@@ -102,18 +100,20 @@ pub fn limit(
 /// millimetre ahead in the emergency layer's horizon.
 const ON_THE_SPOT: f64 = 0.002;
 
-#[allow(clippy::too_many_arguments)]
 fn limit_once(
     params: &SafetyParams,
     speeds: WheelSpeeds,
-    readings: &SonarReadings,
-    frame: &RingFrame,
-    robot: &RobotParams,
-    memory: Option<&OccupancyMemory>,
-    recent: &[DVec2],
-    pose: Pose,
+    around: &Surroundings<'_>,
     spin: Option<f64>,
 ) -> WheelSpeeds {
+    let &Surroundings {
+        readings,
+        frame,
+        robot,
+        memory,
+        recent,
+        pose,
+    } = around;
     let r = robot.wheel_radius;
     let l = robot.half_track;
     let v = 0.5 * r * (speeds.left + speeds.right);
@@ -525,15 +525,18 @@ mod tests {
         robot: &RobotParams,
     ) -> WheelSpeeds {
         let sonar = SonarRing::with_body_radius(SonarParams::default(), 0.2);
+        let around = Surroundings {
+            readings,
+            frame: &RingFrame::new(&sonar),
+            robot,
+            memory: None,
+            recent: &[],
+            pose: Pose::new(DVec2::ZERO, 0.0),
+        };
         limit(
             &SafetyParams::default(),
             speeds,
-            readings,
-            &RingFrame::new(&sonar),
-            robot,
-            None,
-            &[],
-            Pose::new(DVec2::ZERO, 0.0),
+            &around,
             &mut SpinLatch::default(),
         )
     }
@@ -616,17 +619,15 @@ mod tests {
         let mut spin = SpinLatch::default();
         let pose = Pose::new(DVec2::ZERO, 0.0);
         let run = |speeds: WheelSpeeds, readings: &SonarReadings, spin: &mut SpinLatch| {
-            limit(
-                &params,
-                speeds,
+            let around = Surroundings {
                 readings,
-                &frame,
-                &robot,
-                None,
-                &[],
+                frame: &frame,
+                robot: &robot,
+                memory: None,
+                recent: &[],
                 pose,
-                spin,
-            )
+            };
+            limit(&params, speeds, &around, spin)
         };
         let first = run(WheelSpeeds::new(9.0, 9.5), &readings, &mut spin);
         // The motion rules now ask to turn the other way: the spin goes on as it was.
@@ -660,15 +661,18 @@ mod tests {
         assert!(memory.segment_clear(pose.position, pose.position - DVec2::new(0.6, 0.0)));
         let backing = WheelSpeeds::new(-5.0, -4.0);
         let back = |memory: &OccupancyMemory| {
+            let around = Surroundings {
+                readings: &readings,
+                frame: &RingFrame::new(&sonar),
+                robot: &robot,
+                memory: Some(memory),
+                recent: &[],
+                pose,
+            };
             limit(
                 &SafetyParams::default(),
                 backing,
-                &readings,
-                &RingFrame::new(&sonar),
-                &robot,
-                Some(memory),
-                &[],
-                pose,
+                &around,
                 &mut SpinLatch::default(),
             )
         };
