@@ -152,7 +152,6 @@ fn compat_matches_fuzzylite_on_curved_benchmark_engines() {
 #[test]
 fn compat_matches_fuzzylite_on_every_feature_engine() {
     let d = dir().join("features");
-    let mut seen = 0;
     let mut names: Vec<PathBuf> = std::fs::read_dir(&d)
         .unwrap()
         .map(|e| e.unwrap().path())
@@ -160,23 +159,26 @@ fn compat_matches_fuzzylite_on_every_feature_engine() {
         .filter(|p| !p.to_string_lossy().ends_with(".fis.fl6.fll"))
         .collect();
     names.sort();
-    for engine in names {
-        let stem = engine.file_stem().unwrap().to_string_lossy().to_string();
-        let reference = if engine.extension().is_some_and(|x| x == "fis") {
-            d.join(format!("{stem}.fis.compat.fld"))
-        } else {
-            d.join(format!("{stem}.ref.fld"))
-        };
-        worst(
-            &engine,
-            &d.join(format!("{stem}.in.fld")),
-            &reference,
-            false,
-        );
-        seen += 1;
-    }
+    // One thread an engine: most sample 100,000 points per output, and one after another
+    // they kept a debug test run waiting on one core.
+    std::thread::scope(|scope| {
+        for engine in &names {
+            scope.spawn(|| compat_engine(&d, engine));
+        }
+    });
     // 24 FLL engines and 3 .fis files.
-    assert!(seen >= 27, "only {seen} feature engines");
+    assert!(names.len() >= 27, "only {} feature engines", names.len());
+}
+
+/// [`worst`] of one feature engine against its reference file.
+fn compat_engine(d: &Path, engine: &Path) {
+    let stem = engine.file_stem().unwrap().to_string_lossy().to_string();
+    let reference = if engine.extension().is_some_and(|x| x == "fis") {
+        d.join(format!("{stem}.fis.compat.fld"))
+    } else {
+        d.join(format!("{stem}.ref.fld"))
+    };
+    worst(engine, &d.join(format!("{stem}.in.fld")), &reference, false);
 }
 
 #[test]

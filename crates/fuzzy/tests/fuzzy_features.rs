@@ -48,6 +48,17 @@ fn fll(name: &str) -> Engine {
     e
 }
 
+/// Runs `check` on every item at once: the norm and defuzzifier engines each sample 100,000
+/// points per output, and one after another they kept a debug test run waiting on one core.
+fn each_in_parallel<T: Sync>(items: &[T], check: impl Fn(&T) + Sync) {
+    std::thread::scope(|scope| {
+        for item in items {
+            let check = &check;
+            scope.spawn(move || check(item));
+        }
+    });
+}
+
 /// How closely an output must match: absolute for non-integral outputs, else relative to
 /// the output's range.
 #[derive(Clone, Copy)]
@@ -152,7 +163,7 @@ fn parity_hedges() {
 
 #[test]
 fn parity_tnorms_as_conjunction_and_implication() {
-    for norm in [
+    let norms = [
         "AlgebraicProduct",
         "BoundedDifference",
         "DrasticProduct",
@@ -160,7 +171,8 @@ fn parity_tnorms_as_conjunction_and_implication() {
         "HamacherProduct",
         "Minimum",
         "NilpotentMinimum",
-    ] {
+    ];
+    each_in_parallel(&norms, |&norm| {
         let name = format!("tnorm_{norm}");
         let e = fll(&name);
         // NilpotentMinimum keeps `min(mu, h)` only where `mu > 1 - h`: with small h, bumps
@@ -187,12 +199,12 @@ fn parity_tnorms_as_conjunction_and_implication() {
             },
             true,
         );
-    }
+    });
 }
 
 #[test]
 fn parity_snorms_as_disjunction_and_aggregation() {
-    for norm in [
+    let norms = [
         "AlgebraicSum",
         "BoundedSum",
         "DrasticSum",
@@ -202,7 +214,8 @@ fn parity_snorms_as_disjunction_and_aggregation() {
         "NilpotentMaximum",
         "NormalizedSum",
         "UnboundedSum",
-    ] {
+    ];
+    each_in_parallel(&norms, |&norm| {
         let name = format!("snorm_{norm}");
         let e = fll(&name);
         let jumps = matches!(norm, "DrasticSum" | "NilpotentMaximum");
@@ -216,7 +229,7 @@ fn parity_snorms_as_disjunction_and_aggregation() {
             },
             true,
         );
-    }
+    });
 }
 
 #[test]
