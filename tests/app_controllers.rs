@@ -4,14 +4,12 @@
 
 #![cfg(feature = "window")]
 
-mod common;
-
-use common::temp_dir;
+use crate::common::temp_dir;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use common::window::{app, harness, type_into};
+use crate::common::window::{app, harness, type_into};
 use fuzzynav::app::App;
 use fuzzynav::nav::{ControllerKind, Controllers};
 use fuzzynav::scenario::Scenario;

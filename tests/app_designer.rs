@@ -5,9 +5,7 @@
 
 #![cfg(feature = "window")]
 
-mod common;
-
-use common::window::{app, drag_along, gpu_harness, harness, render_scene, type_into};
+use crate::common::window::{app, drag_along, gpu_harness, harness, render_scene, type_into};
 use egui::{Key, Modifiers, Vec2};
 use egui_kittest::kittest::Queryable;
 use fuzzynav::app::App;

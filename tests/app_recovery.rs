@@ -4,13 +4,11 @@
 
 #![cfg(feature = "window")]
 
-mod common;
-
-use common::temp_dir;
+use crate::common::temp_dir;
 
 use std::path::Path;
 
-use common::window::{SCENARIO, app, harness};
+use crate::common::window::{SCENARIO, app, harness};
 use egui_kittest::kittest::Queryable;
 use fuzzynav::app::App;
 use fuzzynav::app::recovery::Recovery;

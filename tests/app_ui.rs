@@ -4,9 +4,9 @@
 
 #![cfg(feature = "window")]
 
-mod common;
-
-use common::window::{SCENARIO, app, drag_along, gpu_harness, harness, render_scene, type_into};
+use crate::common::window::{
+    SCENARIO, app, drag_along, gpu_harness, harness, render_scene, type_into,
+};
 
 use std::path::{Path, PathBuf};
 

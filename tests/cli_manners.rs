@@ -2,9 +2,7 @@
 //! it writes only the files asked for, and an absurd time limit is refused with the file and
 //! field named.
 
-mod common;
-
-use common::temp_dir;
+use crate::common::temp_dir;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};

@@ -2,9 +2,7 @@
 //! `--motion`; named by a scenario file; and the commands that need no checkout working from
 //! an empty folder.
 
-mod common;
-
-use common::temp_dir;
+use crate::common::temp_dir;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};

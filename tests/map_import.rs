@@ -3,9 +3,7 @@
 //! robot drives through, and a warehouse-sized scan made here (walls, shelving, pillars,
 //! ragged faces, specks) held to an obstacle count and to its cells.
 
-mod common;
-
-use common::temp_dir;
+use crate::common::temp_dir;
 
 use std::path::{Path, PathBuf};
 

@@ -4,9 +4,7 @@
 //! 0.1 % of pixels may differ). `UPDATE_SNAPSHOTS=1` re-blesses; a failure writes
 //! `NAME.new.png` and `NAME.diff.png` beside the golden.
 
-mod common;
-
-use common::snapshot as snap;
+use crate::common::snapshot as snap;
 
 use std::path::Path;
 

@@ -2,13 +2,12 @@
 //!
 //! Metric (see `tests/common/snapshot.rs`): a pixel differs when a channel differs by more than
 //! 8 counts; at most 0.1 % of pixels may differ. On failure `tests/snapshots/NAME.new.png` and
-//! `NAME.diff.png` are written; `UPDATE_SNAPSHOTS=1 cargo test --test render_snapshots`
-//! re-blesses. A missing golden fails. Adding a scene is three lines:
+//! `NAME.diff.png` are written;
+//! `UPDATE_SNAPSHOTS=1 cargo test --test integration render_snapshots::` re-blesses. A missing
+//! golden fails. Adding a scene is three lines:
 //! `snapshot("name", &view, (1280, 800));`.
 
-mod common;
-
-use common::snapshot as snap;
+use crate::common::snapshot as snap;
 
 use std::path::{Path, PathBuf};
 
@@ -606,7 +605,6 @@ fn a_machine_without_drivers_gets_no_adapter_not_a_panic() {
     };
     let output = std::process::Command::new(exe)
         .args([
-            "--exact",
             "a_machine_without_drivers_gets_no_adapter_not_a_panic",
             "--test-threads=1",
         ])
