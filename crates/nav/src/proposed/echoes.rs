@@ -14,8 +14,15 @@ use fuzzynav_sim::{Pose, SonarReadings};
 /// Echoes read nearer than this (m, from the cone's apex) are kept.
 const KEEP_RANGE: f64 = 0.45;
 /// Points farther than this from the robot's centre (m) are dropped: the emergency layer looks
-/// half a second ahead, well within it.
-const KEEP_RADIUS: f64 = 0.9;
+/// half a second ahead, well within it, and a vanished echo (below) is lost up to about a
+/// metre out.
+const KEEP_RADIUS: f64 = 1.6;
+/// An echo read up to this far from its apex (m) that vanishes from its cone, on the side the
+/// robot is turning toward, where the neighbouring cone read past it, has most likely slipped
+/// into the strip between the two: the sample at that edge of its arc is kept (see
+/// [`RecentEchoes::keep_vanished`]). A 2.6 cm speck lost by the front cone at 0.8 m stayed in
+/// the strip beside it for 0.8 m of a turning approach and was hit.
+const VANISH_RANGE: f64 = 1.5;
 /// Points older than this (s) are dropped, so the samples of an arc that were not the echo do
 /// not stand in the way for ever.
 const MAX_AGE: f64 = 15.0;
@@ -44,6 +51,8 @@ pub(crate) struct RecentEchoes {
     /// `unseen` in the robot frame of the current step (see [`RecentEchoes::in_robot_frame`]).
     local: Vec<DVec2>,
     sampled_at: Option<Pose>,
+    /// The readings at the last sampling, to see an echo vanish.
+    sampled_ranges: Option<[f64; fuzzynav_sim::SONAR_COUNT]>,
 }
 
 impl RecentEchoes {
@@ -58,7 +67,7 @@ impl RecentEchoes {
         if !due {
             return;
         }
-        self.sampled_at = Some(pose);
+        let previous = self.sampled_at.replace(pose);
         let rotation = pose.direction();
         let cos_half = frame.half_aperture.cos();
         let axis = ARC_FRACTIONS.len() / 2;
@@ -112,9 +121,62 @@ impl RecentEchoes {
                 }
             }
         }
+        if let (Some(last), Some(before)) = (previous, self.sampled_ranges) {
+            self.keep_vanished(last, pose, &before, ranges, time, frame);
+        }
+        self.sampled_ranges = Some(*ranges);
         if self.points.len() > CAPACITY {
             let excess = self.points.len() - CAPACITY;
             self.points.drain(..excess);
+        }
+    }
+
+    /// Keeps the arc edge of each echo that vanished since the last sampling (see
+    /// [`VANISH_RANGE`]), placed as it was read from the pose of then: the sample at the edge
+    /// on the side the robot has turned toward, when the neighbouring cone on that side read
+    /// past it. Only there can the echo stay unseen: turning toward a side sweeps what lies
+    /// there back across the cones while driving on carries it outward, and on a turning
+    /// approach the two cancel, so an object that left a cone by that edge stays in the strip
+    /// beside it (the remaining speck collisions lay 13–48° off the heading on the side the
+    /// robot turned to). What leaves by the other edge is carried outward by both, across
+    /// the strip, into the next cone. Keeping both edges stopped more collisions, but cost
+    /// arrivals along combs (docs/method.md, step 15).
+    fn keep_vanished(
+        &mut self,
+        then: Pose,
+        now_pose: Pose,
+        before: &[f64; fuzzynav_sim::SONAR_COUNT],
+        now: &[f64; fuzzynav_sim::SONAR_COUNT],
+        time: f64,
+        frame: &RingFrame,
+    ) {
+        let rotation = then.direction();
+        let turned_left = fuzzynav_sim::robot::wrap_angle(now_pose.heading - then.heading) > 0.0;
+        let edges = [ARC_FRACTIONS.len() - 1, 0];
+        for (i, &range) in before.iter().enumerate() {
+            if !(KEEP_RANGE..VANISH_RANGE).contains(&range) || now[i] < range + STAND_OUT {
+                continue;
+            }
+            // The left edge (toward cone i - 1) or the right one (toward cone i + 1).
+            let (neighbour, edge) = if turned_left {
+                (i.checked_sub(1), edges[0])
+            } else {
+                (Some(i + 1), edges[1])
+            };
+            let Some(&beside) = neighbour.and_then(|j| before.get(j)) else {
+                continue;
+            };
+            if beside < range + STAND_OUT {
+                continue;
+            }
+            let point = then.position + rotation.rotate(frame.apex[i] + range * frame.arc[i][edge]);
+            if self
+                .points
+                .iter()
+                .all(|(kept, _)| kept.distance_squared(point) > DUPLICATE * DUPLICATE)
+            {
+                self.points.push((point, time));
+            }
         }
     }
 
@@ -176,6 +238,40 @@ mod tests {
             let offset = *p - frame.apex[3];
             assert!(offset.dot(frame.arc[3][2]) < offset.length() * frame.half_aperture.cos());
         }
+    }
+
+    #[test]
+    fn a_far_echo_that_vanishes_beside_a_clear_neighbour_leaves_its_edge() {
+        let frame = frame();
+        let mut echoes = RecentEchoes::default();
+        let mut seen = [3.0; 7];
+        seen[3] = 0.8; // the front cone reads a speck 0.8 m out; the +30° cone reads past it
+        seen[4] = 0.9; // and the -30° cone something about as far
+        let pose = Pose::new(DVec2::ZERO, 0.0);
+        echoes.update(pose, 0.0, &SonarReadings::new(seen), &frame);
+        assert!(echoes.points.is_empty(), "a far echo alone is not kept");
+        // A little later, turning left, the front cone reads past it: the speck left the cone.
+        let on = Pose::new(DVec2::new(0.05, 0.0), 0.02);
+        let mut lost = [3.0; 7];
+        lost[4] = 0.9;
+        echoes.update(on, 0.1, &SonarReadings::new(lost), &frame);
+        assert_eq!(echoes.points.len(), 1, "the edge on the turning side");
+        let edge = frame.apex[3] + 0.8 * frame.arc[3][ARC_FRACTIONS.len() - 1];
+        assert!(echoes.points[0].0.distance(edge) < 1e-12);
+        // Turning right instead, what left by the left edge is carried on outward: nothing
+        // is kept (and the right neighbour read about as far, so not that edge either).
+        let mut echoes = RecentEchoes::default();
+        echoes.update(pose, 0.0, &SonarReadings::new(seen), &frame);
+        let right = Pose::new(DVec2::new(0.05, 0.0), -0.02);
+        echoes.update(right, 0.1, &SonarReadings::new(lost), &frame);
+        assert!(echoes.points.is_empty());
+        // An echo that only grows a little (noise, a wall's slope) leaves nothing.
+        let mut echoes = RecentEchoes::default();
+        echoes.update(pose, 0.0, &SonarReadings::new(seen), &frame);
+        let mut nearly = seen;
+        nearly[3] = 0.9;
+        echoes.update(on, 0.1, &SonarReadings::new(nearly), &frame);
+        assert!(echoes.points.is_empty());
     }
 
     #[test]
