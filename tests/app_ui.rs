@@ -984,10 +984,14 @@ fn a_finished_tuning_compares_and_applies_to_the_controller() {
     harness.run_steps(2);
     harness.get_by_label("Start tuning").click();
     harness.run_steps(2);
+    // This budget (one generation of two) can finish within those two frames when a core is
+    // free: it has started, and may already be done. That it runs in the background is the
+    // cancel test's business, with a budget that cannot finish.
+    let tuner = &harness.state().view.tuner;
     assert!(
-        harness.state().view.tuner.running(),
+        tuner.running() || tuner.finished.is_some(),
         "{:?}",
-        harness.state().view.tuner.status
+        tuner.status
     );
     until_tuning_ends(&mut harness, std::time::Duration::from_secs(120));
     let status = harness.state().view.tuner.status.clone();
