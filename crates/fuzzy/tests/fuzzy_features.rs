@@ -48,8 +48,8 @@ fn fll(name: &str) -> Engine {
     e
 }
 
-/// Runs `check` on every item at once: the norm and defuzzifier engines each sample 100,000
-/// points per output, and one after another they kept a debug test run waiting on one core.
+/// Runs `check` on every item at once: the norm engines each sample 100,000 points per
+/// output, and one after another they kept a debug test run waiting on one core.
 fn each_in_parallel<T: Sync>(items: &[T], check: impl Fn(&T) + Sync) {
     std::thread::scope(|scope| {
         for item in items {

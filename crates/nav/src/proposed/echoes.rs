@@ -50,9 +50,8 @@ pub(crate) struct RecentEchoes {
     unseen: Vec<DVec2>,
     /// `unseen` in the robot frame of the current step (see [`RecentEchoes::in_robot_frame`]).
     local: Vec<DVec2>,
-    sampled_at: Option<Pose>,
-    /// The readings at the last sampling, to see an echo vanish.
-    sampled_ranges: Option<[f64; fuzzynav_sim::SONAR_COUNT]>,
+    /// The pose and readings at the last sampling: when to sample again, and what vanished.
+    sampled: Option<(Pose, [f64; fuzzynav_sim::SONAR_COUNT])>,
 }
 
 impl RecentEchoes {
@@ -60,14 +59,14 @@ impl RecentEchoes {
     /// and adds the arcs of the near echoes that stand out from a neighbouring cone's reading,
     /// once the robot has moved or turned a little.
     pub fn update(&mut self, pose: Pose, time: f64, readings: &SonarReadings, frame: &RingFrame) {
-        let due = self.sampled_at.is_none_or(|last| {
+        let due = self.sampled.is_none_or(|(last, _)| {
             last.position.distance(pose.position) >= MOVE
                 || fuzzynav_sim::robot::wrap_angle(last.heading - pose.heading).abs() >= TURN
         });
         if !due {
             return;
         }
-        let previous = self.sampled_at.replace(pose);
+        let previous = self.sampled.replace((pose, readings.ranges));
         let rotation = pose.direction();
         let cos_half = frame.half_aperture.cos();
         let axis = ARC_FRACTIONS.len() / 2;
@@ -112,19 +111,12 @@ impl RecentEchoes {
             }
             for direction in frame.arc[i] {
                 let point = pose.position + rotation.rotate(frame.apex[i] + range * direction);
-                if self
-                    .points
-                    .iter()
-                    .all(|(kept, _)| kept.distance_squared(point) > DUPLICATE * DUPLICATE)
-                {
-                    self.points.push((point, time));
-                }
+                self.add(point, time);
             }
         }
-        if let (Some(last), Some(before)) = (previous, self.sampled_ranges) {
+        if let Some((last, before)) = previous {
             self.keep_vanished(last, pose, &before, ranges, time, frame);
         }
-        self.sampled_ranges = Some(*ranges);
         if self.points.len() > CAPACITY {
             let excess = self.points.len() - CAPACITY;
             self.points.drain(..excess);
@@ -170,13 +162,18 @@ impl RecentEchoes {
                 continue;
             }
             let point = then.position + rotation.rotate(frame.apex[i] + range * frame.arc[i][edge]);
-            if self
-                .points
-                .iter()
-                .all(|(kept, _)| kept.distance_squared(point) > DUPLICATE * DUPLICATE)
-            {
-                self.points.push((point, time));
-            }
+            self.add(point, time);
+        }
+    }
+
+    /// Keeps `point`, read at `time`, unless a kept one lies within [`DUPLICATE`] of it.
+    fn add(&mut self, point: DVec2, time: f64) {
+        if self
+            .points
+            .iter()
+            .all(|(kept, _)| kept.distance_squared(point) > DUPLICATE * DUPLICATE)
+        {
+            self.points.push((point, time));
         }
     }
 
