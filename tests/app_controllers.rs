@@ -149,3 +149,33 @@ fn save_as_writes_a_tuned_controller_beside_the_scene_and_names_it() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_controller_edit_the_running_navigator_refuses_is_reported() {
+    let mut app = app();
+    // A motion controller whose front-clearance input has another name, in its rules too: it
+    // parses, but the default method cannot feed it, so the running navigator keeps the
+    // controller it has.
+    let renamed = fuzzynav::nav::controllers::MOTION_FLL.replace("d_front", "d_ahead");
+    let engine = fuzzynav::fuzzy::Engine::from_fll(&renamed).expect("parses");
+    app.view.notice = None;
+    app.session.set_controller(ControllerKind::Motion, engine);
+    app.sync_simulation();
+    assert!(
+        app.view.notice.is_none(),
+        "the swap is tried at the next step, not before"
+    );
+    app.session.runner.step_once();
+    app.sync_simulation();
+    let notice = app.view.notice.clone().expect("the refusal is shown");
+    assert!(notice.is_error, "{notice:?}");
+    assert!(
+        notice.text.contains("keeps its previous controller") && notice.text.contains("d_front"),
+        "{notice:?}"
+    );
+    // Shown once: the next frame has nothing new to say.
+    app.view.notice = None;
+    app.session.runner.step_once();
+    app.sync_simulation();
+    assert!(app.view.notice.is_none(), "{:?}", app.view.notice);
+}

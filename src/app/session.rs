@@ -165,6 +165,24 @@ impl Session {
         }
     }
 
+    /// The first controller edit a running navigator refused since the last call, as the
+    /// message to show. A refused swap leaves that run on its previous controller; without
+    /// the message the window would go on as if the edit were in use.
+    pub(crate) fn take_refused_swap(&self) -> Option<Notice> {
+        let mut refused = None;
+        for run in self.runner.runs() {
+            // Every run's error is taken, so none is shown again later.
+            if let Some(error) = run.link.take_error() {
+                refused.get_or_insert(error);
+            }
+        }
+        refused.map(|error| {
+            Notice::error(format!(
+                "the running simulation keeps its previous controller: {error}"
+            ))
+        })
+    }
+
     /// Takes back the last controller edit. Returns the controller it changed, for the
     /// designer to show, or `None` when there was nothing to undo.
     pub(crate) fn undo_controller(&mut self) -> Option<ControllerKind> {

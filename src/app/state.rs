@@ -131,10 +131,13 @@ impl App {
         }
     }
 
-    /// Rebuilds the runs if the scenario was edited since they were built.
+    /// Rebuilds the runs if the scenario was edited since they were built, and reports a
+    /// controller edit the running navigators refused.
     pub fn sync_simulation(&mut self) {
         let problem = self.session.sync(&self.document.editor);
         self.view.notify(problem);
+        let refused = self.session.take_refused_swap();
+        self.view.notify(refused);
     }
 
     /// Asks to open `path`; with unsaved changes this waits for confirmation.
