@@ -22,8 +22,6 @@ pub struct PlannerParams {
     /// allowed, so that a robot already there can leave and a passage the grid rounds shut is
     /// still tried, but only when nothing else is open.
     pub(crate) hard_cost: f64,
-    /// At most this many cells are expanded per search.
-    pub(crate) max_expansions: usize,
     /// Cost factor of a cell no reading has covered yet. Above 1, a route prefers the way
     /// the robot has seen open to an equally short guess through unseen space, so it probes
     /// fewer pockets on the way along a comb or a wall of dead ends; the heuristic stays
@@ -40,7 +38,6 @@ impl Default for PlannerParams {
         Self {
             proximity_cost: 0.03,
             hard_cost: 6.0,
-            max_expansions: 60_000,
             unknown_cost: 1.3,
             unplaced_cost: 4.0,
         }
@@ -129,7 +126,11 @@ impl Planner {
     }
 
     /// The cheapest route from `from` to `to` through cells not known occupied, or `None` when
-    /// the memory closes every way (or the search budget ran out).
+    /// the memory closes every way. The search has no budget of its own: each cell is expanded
+    /// at most once, so the grid (the start–target box plus the memory's margin) bounds it. A
+    /// fixed budget of 60,000 cells (2,400 m² of grid) failed on a 120 × 100 m floor
+    /// plan: the robot drove with no route at all and searched again, in vain, at every
+    /// scan.
     pub fn plan(&mut self, memory: &OccupancyMemory, from: DVec2, to: DVec2) -> Option<Route> {
         self.search(memory, from, to, None)
     }
@@ -190,7 +191,6 @@ impl Planner {
         self.cells[s as usize].visit = generation;
         self.heap.push(entry(key(heuristic(start)), s));
         let goal_index = index(goal);
-        let mut expansions = 0;
         let beyond = bound
             .filter(|b| b.is_finite() && *b >= 0.0)
             .map(|b| key(b).saturating_add(2));
@@ -206,10 +206,6 @@ impl Planner {
             self.cells[ci].closed = generation;
             if current == goal_index {
                 return Some(self.route(memory, s, goal_index, &cell_of, from, to));
-            }
-            expansions += 1;
-            if expansions > self.params.max_expansions {
-                return None;
             }
             let c = cell_of(current);
             let current_blocked = layers.occupied[ci] || layers.hard[ci] > 0;
@@ -377,6 +373,29 @@ mod tests {
                 .is_none()
         );
         assert!(planner.plan_below(&memory, from, to, 5.0).is_none());
+    }
+
+    #[test]
+    fn a_route_is_found_across_a_large_floor_plan() {
+        // 120 x 100 m between the corners (a grid of 700 x 600 cells with the margin), and a
+        // wall across nearly all of it: the way round runs about 160 m, and the search covers
+        // far more than any fixed budget of the old kind (60,000 cells) would allow.
+        let (from, to) = (DVec2::new(5.0, 5.0), DVec2::new(115.0, 95.0));
+        let mut memory = OccupancyMemory::new(MemoryParams::default(), from, to);
+        for k in 0..=1100 {
+            memory.mark_occupied(DVec2::new(-5.0 + 0.1 * f64::from(k), 50.0));
+        }
+        let mut planner = Planner::new(PlannerParams::default());
+        let route = planner
+            .plan(&memory, from, to)
+            .expect("a way round the wall");
+        let rightmost = route.points.iter().map(|p| p.x).fold(f64::MIN, f64::max);
+        assert!(
+            rightmost > 105.0,
+            "the route passes the wall's end: {rightmost}"
+        );
+        let length: f64 = route.points.windows(2).map(|w| w[0].distance(w[1])).sum();
+        assert!(length > 150.0 && length < 200.0, "{length}");
     }
 
     #[test]
