@@ -104,3 +104,32 @@ fn every_bundled_scenario_has_a_reach_test() {
         }
     }
 }
+
+/// A wall across a 40 m hall, open only at its far end: the way round leads 25 m past the
+/// window of memory set around the start and the target, which has to grow as the robot
+/// follows the wall (before it did, the robot drove without a route and timed out).
+#[test]
+fn proposed_follows_a_way_that_leaves_its_first_memory_window() {
+    let text = r#"Scenario(
+    name: "long wall",
+    description: "the way round leads 25 m outside the memory's first window",
+    arena: (min: (0.0, 0.0), max: (40.0, 10.0), wall_thickness: 0.1),
+    start: (x: 3.0, y: 3.0, heading_deg: 90.0),
+    target: (x: 3.0, y: 7.0),
+    obstacles: [Rectangle(min: (0.0, 4.9), max: (37.0, 5.1), angle_deg: 0.0)],
+    max_time_s: 400.0,
+)"#;
+    let scenario = Scenario::from_ron_str(text, "long_wall.ron").expect("parses");
+    let controllers = Controllers::defaults().expect("embedded controllers parse");
+    let summary = run_scenario(&scenario, Method::Proposed, None, &controllers)
+        .expect("controllers bind")
+        .0;
+    assert!(
+        summary.reached() && summary.min_clearance_m > 0.0,
+        "ended {} ({:?}) after {:.1} s, Lt {:.2} m",
+        summary.outcome,
+        summary.reason,
+        summary.course_duration_s,
+        summary.course_length_m
+    );
+}

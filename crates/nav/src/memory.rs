@@ -9,7 +9,8 @@
 //! looks through it from nearer; walls seen from many poses add up.
 //!
 //! Nothing here knows the arena: the grid covers a window around the start and the target,
-//! set when the first reading arrives, and cells outside it are unknown (free).
+//! set when the first reading arrives and widened toward the robot when it nears an edge
+//! ([`OccupancyMemory::grow_toward`]); cells outside it are unknown (free).
 
 use glam::DVec2;
 
@@ -80,6 +81,10 @@ impl Default for MemoryParams {
         }
     }
 }
+
+/// The largest grid a window may grow to (cells): 1.5 million, about 245 × 245 m at 0.2 m,
+/// some 70 MB with the planner's search state.
+pub(crate) const MAX_CELLS: usize = 1_500_000;
 
 /// A cell index in the grid.
 pub type Cell = (i32, i32);
@@ -356,6 +361,53 @@ impl OccupancyMemory {
         true
     }
 
+    /// Widens the window by the margin on each side that `point` lies within `distance` of,
+    /// keeping everything remembered; false when nothing was near an edge or the grid would
+    /// exceed [`MAX_CELLS`]. The window is set around the start and the target, but the way
+    /// between them can lead far outside it (round a long wall of a large floor plan), and
+    /// outside the window memory can neither route nor remember.
+    pub(crate) fn grow_toward(&mut self, point: DVec2, distance: f64) -> bool {
+        let cell = self.params.cell;
+        let extra = (self.params.margin / cell).ceil().max(1.0) as i32;
+        let hi = self.origin + DVec2::new(f64::from(self.width), f64::from(self.height)) * cell;
+        let side = |near: bool| if near { extra } else { 0 };
+        let left = side(point.x < self.origin.x + distance);
+        let bottom = side(point.y < self.origin.y + distance);
+        let right = side(point.x > hi.x - distance);
+        let top = side(point.y > hi.y - distance);
+        if left + bottom + right + top == 0 {
+            return false;
+        }
+        let (width, height) = (self.width + left + right, self.height + bottom + top);
+        let count = width as usize * height as usize;
+        if count > MAX_CELLS {
+            return false;
+        }
+        let old = (self.width as usize, self.height as usize);
+        let new = (width as usize, (left as usize, bottom as usize));
+        self.evidence = widen(&self.evidence, old, new, count);
+        self.occupied = widen(&self.occupied, old, new, count);
+        self.placed_evidence = widen(&self.placed_evidence, old, new, count);
+        self.views = widen(&self.views, old, new, count);
+        self.placed = widen(&self.placed, old, new, count);
+        self.stamp = vec![0; count];
+        self.scan = 0;
+        self.origin -= DVec2::new(f64::from(left), f64::from(bottom)) * cell;
+        self.width = width;
+        self.height = height;
+        // The inflation of cells near the old edge was cut off there: build it again.
+        self.hard = vec![0; count];
+        self.soft = vec![0; count];
+        let w = width as usize;
+        for i in 0..count {
+            if self.occupied[i] {
+                self.inflate(((i % w) as i32, (i / w) as i32), true);
+            }
+        }
+        self.revision += 1;
+        true
+    }
+
     fn next_scan(&mut self) {
         self.scan = self.scan.wrapping_add(1);
         if self.scan == 0 {
@@ -591,6 +643,24 @@ impl OccupancyMemory {
     }
 }
 
+/// `old`, a row-major layer `old_size` cells (columns, rows), copied into a zeroed layer of
+/// `count` cells `new.0` columns wide with its first cell at `new.1` (column, row).
+fn widen<T: Copy + Default>(
+    old: &[T],
+    old_size: (usize, usize),
+    new: (usize, (usize, usize)),
+    count: usize,
+) -> Vec<T> {
+    let (width, (column, row)) = new;
+    let mut grown = vec![T::default(); count];
+    for r in 0..old_size.1 {
+        let from = r * old_size.0;
+        let to = (r + row) * width + column;
+        grown[to..to + old_size.0].copy_from_slice(&old[from..from + old_size.0]);
+    }
+    grown
+}
+
 /// `floor` without the libm call (x86-64 without SSE4.1 has no rounding instruction); the
 /// grid's coordinates always fit an i32.
 fn fast_floor(x: f64) -> i32 {
@@ -638,6 +708,30 @@ mod tests {
         assert!(memory.segment_clear(DVec2::new(0.5, 0.0), DVec2::new(1.4, 0.0)));
         // Nothing was remembered behind the robot.
         assert!(!memory.is_blocked(memory.cell_of(DVec2::new(-1.0, 0.0))));
+    }
+
+    #[test]
+    fn the_window_grows_toward_the_robot_and_keeps_what_it_holds() {
+        let mut memory = OccupancyMemory::new(MemoryParams::default(), DVec2::ZERO, DVec2::X * 5.0);
+        let (width, height) = memory.size();
+        // The window spans x = -10 .. 15 m; a wall cell half a cell inside its right edge.
+        let edge = DVec2::new(14.9, 0.0);
+        memory.mark_occupied(edge);
+        let beyond = DVec2::new(15.1, 0.0);
+        assert!(!memory.contains(memory.cell_of(beyond)));
+        assert!(
+            !memory.grow_toward(DVec2::new(2.0, 0.0), 4.0),
+            "far from every edge"
+        );
+        let revision = memory.revision();
+        assert!(memory.grow_toward(DVec2::new(12.0, 0.0), 4.0));
+        assert!(memory.revision() > revision, "routes are checked again");
+        assert_eq!(memory.size(), (width + 50, height), "only toward the right");
+        assert!(memory.is_occupied(memory.cell_of(edge)) && memory.is_placed(memory.cell_of(edge)));
+        // The inflation past the old edge, cut off before, is there now.
+        assert!(memory.contains(memory.cell_of(beyond)));
+        assert!(memory.is_blocked(memory.cell_of(beyond)));
+        assert!(!memory.is_blocked(memory.cell_of(DVec2::new(16.0, 0.0))));
     }
 
     #[test]

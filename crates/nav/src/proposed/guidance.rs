@@ -68,6 +68,10 @@ impl Default for GuidanceParams {
     }
 }
 
+/// A robot this near the edge of memory's window (m: the sonar range and a metre) widens it,
+/// so what it is about to see is remembered and routes can lead on past the old edge.
+const GROW_DISTANCE: f64 = 4.0;
+
 /// Between scans the lookahead point is searched for again once the robot moved this far (m).
 const LOOKAHEAD_MOVE: f64 = 0.03;
 
@@ -262,6 +266,7 @@ impl Guidance {
         let memory = self
             .memory
             .get_or_insert_with(|| OccupancyMemory::new(self.params.memory, pose.position, target));
+        memory.grow_toward(pose.position, GROW_DISTANCE);
         let observed = memory.observe(pose, time, readings, sonar);
         if !observed {
             // Between scans only the lookahead point moves on, once the robot has moved a
