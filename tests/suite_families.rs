@@ -14,26 +14,28 @@ use fuzzynav::shortest_path::{ReferenceOptions, scenario_shortest_path};
 
 /// Success floor (fraction of runs that reach the target) of the proposed method per family on
 /// this test's suite: one run of 20 below what the default method achieved when the floor was
-/// set (the measured value is in the comment, the same in debug and release builds). The nine
-/// older families' floors date from 2026-12-15 and stay; comb sits on its floor since the
-/// sonar's directions became turned mount directions (22ee90a). The pole fields of six levels,
+/// set (the measured value is in the comment, the same in debug and release builds; where it
+/// has moved since, both are given). The nine older families' floors date from 2026-12-15
+/// and stay; comb sits on its floor since the sonar's directions became turned mount
+/// directions (22ee90a); clutter, nested-u and dead-end measured 0.95, on their floors, when
+/// the comments were checked on 2026-12-24. The pole fields (levels 1-6 of docs/batch.md),
 /// the floor plans, the warehouses and the specks were set on 2026-12-23 with the cruise, the
 /// ESP check against memory and the recent echoes. docs/results.md has the full suite (200
 /// layouts x 2 seeds per family).
 const FLOORS: &[(Family, f64)] = &[
-    (Family::Clutter, 0.95),   // measured 1.00
+    (Family::Clutter, 0.95),   // measured 0.95 on 2026-12-24 (1.00 when set)
     (Family::UTrap, 0.95),     // measured 1.00
-    (Family::NestedU, 0.95),   // measured 1.00
+    (Family::NestedU, 0.95),   // measured 0.95 on 2026-12-24 (1.00 when set)
     (Family::Spiral, 0.95),    // measured 1.00
     (Family::Comb, 0.95),      // measured 0.95 (1.00 before 22ee90a)
-    (Family::DeadEnd, 0.95),   // measured 1.00
+    (Family::DeadEnd, 0.95),   // measured 0.95 on 2026-12-24 (1.00 when set)
     (Family::Doorway, 0.90),   // measured 1.00 (0.95 when set)
     (Family::Corner, 0.95),    // measured 1.00
-    (Family::Poles, 0.45),     // measured 0.50 (levels 1-6 of docs/batch.md)
+    (Family::Poles, 0.45),     // measured 0.60 on 2026-12-24 (0.50 when set)
     (Family::Mixed, 0.90),     // measured 0.95
-    (Family::Floorplan, 0.50), // measured 0.55
+    (Family::Floorplan, 0.50), // measured 0.75 on 2026-12-24 (0.55 when set)
     (Family::Warehouse, 0.95), // measured 1.00
-    (Family::Specks, 0.80),    // measured 0.85
+    (Family::Specks, 0.80),    // measured 0.90 on 2026-12-24 (0.85 when set)
 ];
 
 /// Families whose runs may still collide with the default method: among specks of 2-6 cm one
