@@ -377,7 +377,7 @@ mod tests {
 
     #[test]
     fn a_route_is_found_across_a_large_floor_plan() {
-        // 120 x 100 m between the corners (a grid of 700 x 600 cells with the margin), and a
+        // 110 x 90 m between the corners (a grid of 650 x 550 cells with the margin), and a
         // wall across nearly all of it: the way round runs about 170 m, and the search covers
         // far more than any fixed budget of the old kind (60,000 cells) would allow.
         let (from, to) = (DVec2::new(5.0, 5.0), DVec2::new(115.0, 95.0));
