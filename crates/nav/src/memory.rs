@@ -135,6 +135,8 @@ pub struct OccupancyMemory {
     frame: Option<RingFrame>,
     /// Bumped whenever a cell turns occupied or free, so a route knows when to re-check.
     revision: u64,
+    /// Bumped whenever a cell's obstacle is placed or unplaced.
+    placements: u64,
     occupied_count: usize,
 }
 
@@ -183,6 +185,7 @@ impl OccupancyMemory {
             last_update: None,
             frame: None,
             revision: 0,
+            placements: 0,
             occupied_count: 0,
         }
     }
@@ -503,7 +506,16 @@ impl OccupancyMemory {
         // cell are checked again at the next change of the grid, which comes with nearly every
         // scan; a bump here as well re-ran the periodic search for a better route after every
         // placing, and routes flipped between ways round.
+        if self.placed[i] != placed {
+            self.placements += 1;
+        }
         self.placed[i] = placed;
+    }
+
+    /// Changes whenever a cell's obstacle is placed or unplaced, which [`Self::revision`]
+    /// does not count: a route search's result depends on both.
+    pub(crate) fn placements(&self) -> u64 {
+        self.placements
     }
 
     /// The evidence of the cell holding `point`, if it is in the grid (to restore it later).

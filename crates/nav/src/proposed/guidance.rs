@@ -8,7 +8,7 @@
 
 use glam::DVec2;
 
-use crate::memory::{Evidence, MemoryParams, OccupancyMemory};
+use crate::memory::{Cell, Evidence, MemoryParams, OccupancyMemory};
 use crate::planner::{Planner, PlannerParams, Route};
 use fuzzynav_sim::{Pose, SonarReadings, SonarRing};
 
@@ -106,6 +106,9 @@ pub struct Guidance {
     lookahead_from: Option<DVec2>,
     /// Where and when the robot last left the stuck radius.
     anchor: Option<(DVec2, f64)>,
+    /// The memory's revision and placements, the start cell and the goal cell of the last
+    /// search that found no route.
+    found_none: Option<(u64, u64, Cell, Cell)>,
     /// Passages closed because the robot could not pass them: the segment, and the evidence
     /// its cells had before, so they can be reopened when memory closes every other way.
     closures: Vec<Closure>,
@@ -134,6 +137,7 @@ impl Guidance {
             checked_revision: u64::MAX,
             lookahead_from: None,
             anchor: None,
+            found_none: None,
             closures: Vec::new(),
         }
     }
@@ -314,17 +318,38 @@ impl Guidance {
                 && distance_to_route(route, self.progress, position) < self.params.off_route
         });
         if !usable {
-            self.planned_at = time;
-            self.checked_revision = memory.revision();
-            self.plans += 1;
-            self.route = self.planner.plan(memory, position, target);
-            if self.route.is_none() && !self.closures.is_empty() {
-                self.reopen_all();
-                if let Some(memory) = self.memory.as_ref() {
-                    self.route = self.planner.plan(memory, position, target);
+            // The same search on the same memory found no way a moment ago, and would again:
+            // over a large window a failed search visits every cell the robot could reach,
+            // and with an unreachable target it ran at every scan.
+            let search = (
+                memory.revision(),
+                memory.placements(),
+                memory.cell_of(position),
+                memory.cell_of(target),
+            );
+            let repeat = self.route.is_none() && self.found_none == Some(search);
+            if !repeat {
+                self.planned_at = time;
+                self.checked_revision = memory.revision();
+                self.plans += 1;
+                self.route = self.planner.plan(memory, position, target);
+                if self.route.is_none() && !self.closures.is_empty() {
+                    self.reopen_all();
+                    if let Some(memory) = self.memory.as_ref() {
+                        self.route = self.planner.plan(memory, position, target);
+                    }
                 }
+                self.found_none = match (self.route.as_ref(), self.memory.as_ref()) {
+                    (None, Some(memory)) => Some((
+                        memory.revision(),
+                        memory.placements(),
+                        memory.cell_of(position),
+                        memory.cell_of(target),
+                    )),
+                    _ => None,
+                };
+                self.progress = 0;
             }
-            self.progress = 0;
         } else if time - self.planned_at >= self.params.replan_period
             && memory.revision() != self.checked_revision
         {
