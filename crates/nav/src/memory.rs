@@ -84,7 +84,12 @@ impl Default for MemoryParams {
 
 /// The largest grid a window may grow to (cells): 1.5 million, about 245 × 245 m at 0.2 m,
 /// some 70 MB with the planner's search state.
-pub(crate) const MAX_CELLS: usize = 1_500_000;
+const MAX_CELLS: usize = 1_500_000;
+
+/// A scan taken this near the edge of the window (m: the sonar range and a metre) widens it
+/// first, so what the robot is about to see is remembered and routes can lead on past the old
+/// edge.
+const GROW_DISTANCE: f64 = 4.0;
 
 /// A cell index in the grid.
 pub type Cell = (i32, i32);
@@ -300,7 +305,8 @@ impl OccupancyMemory {
     }
 
     /// Folds a scan in when the robot has moved or turned enough since the last one (or the
-    /// update period has passed). Returns whether it did.
+    /// update period has passed), widening the window first if the robot nears its edge (see
+    /// [`Self::grow_toward`]). Returns whether it did.
     pub(crate) fn observe(
         &mut self,
         pose: Pose,
@@ -317,6 +323,7 @@ impl OccupancyMemory {
         if !due {
             return false;
         }
+        self.grow_toward(pose.position, GROW_DISTANCE);
         self.last_update = Some((pose, time));
         let frame = *self.frame.get_or_insert_with(|| RingFrame::new(sonar));
         let max_range = frame.max_range;

@@ -127,7 +127,7 @@ impl Planner {
 
     /// The cheapest route from `from` to `to` through cells not known occupied, or `None` when
     /// the memory closes every way. The search has no budget of its own: each cell is expanded
-    /// at most once, so the grid (the start–target box plus the memory's margin) bounds it. A
+    /// at most once, so memory's grid (which it caps) bounds it. A
     /// fixed budget of 60,000 cells (2,400 m² of grid) failed on a 120 × 100 m floor
     /// plan: the robot drove with no route at all and searched again, in vain, at every
     /// scan.

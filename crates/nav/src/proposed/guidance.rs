@@ -68,10 +68,6 @@ impl Default for GuidanceParams {
     }
 }
 
-/// A robot this near the edge of memory's window (m: the sonar range and a metre) widens it,
-/// so what it is about to see is remembered and routes can lead on past the old edge.
-const GROW_DISTANCE: f64 = 4.0;
-
 /// Between scans the lookahead point is searched for again once the robot moved this far (m).
 const LOOKAHEAD_MOVE: f64 = 0.03;
 
@@ -106,9 +102,8 @@ pub struct Guidance {
     lookahead_from: Option<DVec2>,
     /// Where and when the robot last left the stuck radius.
     anchor: Option<(DVec2, f64)>,
-    /// The memory's revision and placements, the start cell and the goal cell of the last
-    /// search that found no route.
-    found_none: Option<(u64, u64, Cell, Cell)>,
+    /// What the last search that found no route was run on (see [`search_key`]).
+    found_none: Option<SearchKey>,
     /// Passages closed because the robot could not pass them: the segment, and the evidence
     /// its cells had before, so they can be reopened when memory closes every other way.
     closures: Vec<Closure>,
@@ -270,7 +265,6 @@ impl Guidance {
         let memory = self
             .memory
             .get_or_insert_with(|| OccupancyMemory::new(self.params.memory, pose.position, target));
-        memory.grow_toward(pose.position, GROW_DISTANCE);
         let observed = memory.observe(pose, time, readings, sonar);
         if !observed {
             // Between scans only the lookahead point moves on, once the robot has moved a
@@ -321,13 +315,8 @@ impl Guidance {
             // The same search on the same memory found no way a moment ago, and would again:
             // over a large window a failed search visits every cell the robot could reach,
             // and with an unreachable target it ran at every scan.
-            let search = (
-                memory.revision(),
-                memory.placements(),
-                memory.cell_of(position),
-                memory.cell_of(target),
-            );
-            let repeat = self.route.is_none() && self.found_none == Some(search);
+            let repeat = self.route.is_none()
+                && self.found_none == Some(search_key(memory, position, target));
             if !repeat {
                 self.planned_at = time;
                 self.checked_revision = memory.revision();
@@ -339,13 +328,9 @@ impl Guidance {
                         self.route = self.planner.plan(memory, position, target);
                     }
                 }
+                // Keyed after the search: reopening closures changes memory.
                 self.found_none = match (self.route.as_ref(), self.memory.as_ref()) {
-                    (None, Some(memory)) => Some((
-                        memory.revision(),
-                        memory.placements(),
-                        memory.cell_of(position),
-                        memory.cell_of(target),
-                    )),
+                    (None, Some(memory)) => Some(search_key(memory, position, target)),
                     _ => None,
                 };
                 self.progress = 0;
@@ -406,6 +391,20 @@ impl Guidance {
         };
         self.heading
     }
+}
+
+/// Everything whether a route exists depends on: memory's occupied cells (its revision) and
+/// placed ones (its placements), the start cell and the goal cell.
+type SearchKey = (u64, u64, Cell, Cell);
+
+/// The [`SearchKey`] of a search from `from` to `to` on `memory` now.
+fn search_key(memory: &OccupancyMemory, from: DVec2, to: DVec2) -> SearchKey {
+    (
+        memory.revision(),
+        memory.placements(),
+        memory.cell_of(from),
+        memory.cell_of(to),
+    )
 }
 
 /// What is left of a route from the robot on, priced as the planner prices a step now.
