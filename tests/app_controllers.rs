@@ -15,12 +15,13 @@ use fuzzynav::nav::{ControllerKind, Controllers};
 use fuzzynav::scenario::Scenario;
 
 /// `u_trap.ron` naming `motion.fll` beside it: the built-in motion controller with the left
-/// wheel's NM term peaking at -4 rad/s instead of -5.
+/// wheel's PB term peaking at 7 rad/s instead of 7.5 (the term every run drives on in open
+/// space).
 fn scene_with_motion(dir: &Path) -> PathBuf {
     let fll = fuzzynav::nav::controllers::MOTION_FLL;
     let edited = fll.replacen(
-        "term: NM Triangle -7.500 -5.000 -2.500",
-        "term: NM Triangle -7.500 -4.000 -2.500",
+        "term: PB Triangle 5.000 7.500 10.000",
+        "term: PB Triangle 5.000 7.000 10.000",
         1,
     );
     assert_ne!(

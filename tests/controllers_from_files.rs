@@ -21,8 +21,10 @@ fn succeed(command: &mut Command) -> Output {
     output
 }
 
-/// The motion controller exported as `.fis`, with the top of the left wheel's `NM` term moved
-/// from -5 to -4 rad/s: one term changed, the rest as built in.
+/// The motion controller exported as `.fis`, with the top of the left wheel's `PB` term moved
+/// from 7.5 to 7 rad/s: one term changed, the rest as built in. `PB` is the term every run
+/// drives on in open space (a term the rules seldom fire, such as `NM`, may leave a run as
+/// it was).
 fn edited_motion_fis(dir: &Path) -> PathBuf {
     let path = dir.join("motion.fis");
     succeed(
@@ -31,14 +33,14 @@ fn edited_motion_fis(dir: &Path) -> PathBuf {
             .arg(&path),
     );
     let text = std::fs::read_to_string(&path).expect("exported");
-    let original = "MF1='NM':'trimf',[-7.5 -5 -2.5]";
+    let original = "MF5='PB':'trimf',[5 7.5 10]";
     assert_eq!(
         text.matches(original).count(),
         2,
-        "the export names NM alike for both wheels:\n{text}"
+        "the export names PB alike for both wheels:\n{text}"
     );
     // Only the first output's term (omega_left).
-    let edited = text.replacen(original, "MF1='NM':'trimf',[-7.5 -4 -2.5]", 1);
+    let edited = text.replacen(original, "MF5='PB':'trimf',[5 7 10]", 1);
     std::fs::write(&path, edited).expect("written");
     path
 }

@@ -16,33 +16,27 @@ use fuzzynav::shortest_path::{ReferenceOptions, scenario_shortest_path};
 /// this test's suite: one run of 20 below what the default method achieved when the floor was
 /// set (the measured value is in the comment, the same in debug and release builds; where it
 /// has moved since, both are given). The nine older families' floors date from 2026-12-15
-/// and stay; comb sits on its floor since the sonar's directions became turned mount
-/// directions (22ee90a); clutter, nested-u and dead-end measured 0.95, on their floors, when
-/// the comments were checked on 2026-12-24. The pole fields (levels 1-6 of docs/batch.md),
-/// the floor plans, the warehouses and the specks were set on 2026-12-23 with the cruise, the
-/// ESP check against memory and the recent echoes. docs/results.md has the full suite (200
-/// layouts x 2 seeds per family).
+/// and stay; the pole fields (levels 1-6 of docs/batch.md), the floor plans, the warehouses
+/// and the specks were set on 2026-12-23 with the cruise, the ESP check against memory and
+/// the recent echoes, and the pole fields, floor plans and specks raised on 2026-12-24 with
+/// the fine sightings (docs/method.md, steps 5, 15 and 16). No run of this suite collides
+/// since then, in any family. docs/results.md has the full suite (200 layouts x 2 seeds per
+/// family).
 const FLOORS: &[(Family, f64)] = &[
-    (Family::Clutter, 0.95),   // measured 0.95 on 2026-12-24 (1.00 when set)
+    (Family::Clutter, 0.95),   // measured 1.00 (0.95 on 2026-12-23)
     (Family::UTrap, 0.95),     // measured 1.00
-    (Family::NestedU, 0.95),   // measured 0.95 on 2026-12-24 (1.00 when set)
+    (Family::NestedU, 0.95),   // measured 1.00 (0.95 on 2026-12-23)
     (Family::Spiral, 0.95),    // measured 1.00
-    (Family::Comb, 0.95),      // measured 0.95 (1.00 before 22ee90a)
-    (Family::DeadEnd, 0.95),   // measured 0.95 on 2026-12-24 (1.00 when set)
+    (Family::Comb, 0.95),      // measured 1.00 (0.95 from 22ee90a to 2026-12-23)
+    (Family::DeadEnd, 0.95),   // measured 1.00 (0.95 on 2026-12-23)
     (Family::Doorway, 0.90),   // measured 1.00 (0.95 when set)
     (Family::Corner, 0.95),    // measured 1.00
-    (Family::Poles, 0.45),     // measured 0.60 on 2026-12-24 (0.50 when set)
+    (Family::Poles, 0.55),     // measured 0.60 (0.50 when first set)
     (Family::Mixed, 0.90),     // measured 0.95
-    (Family::Floorplan, 0.50), // measured 0.75 on 2026-12-24 (0.55 when set)
+    (Family::Floorplan, 0.80), // measured 0.85 (0.55 when first set)
     (Family::Warehouse, 0.95), // measured 1.00
-    (Family::Specks, 0.80),    // measured 0.90 on 2026-12-24 (0.85 when set)
+    (Family::Specks, 0.85),    // measured 0.90, no collision (0.85 and one when first set)
 ];
-
-/// Families whose runs may still collide with the default method: among specks of 2-6 cm one
-/// run of these 20 touches one (measured 2026-12-23; 7 of 200 in `suite --families specks
-/// --layouts 100`), a speck lying in the strip between two cones while the robot turns toward
-/// it (docs/method.md, known weaknesses). Every other family must have none.
-const COLLISIONS_PROVISIONAL: &[Family] = &[Family::Specks];
 
 /// Layouts per family and the first layout seed (the same as `fuzzynav suite`'s default).
 const LAYOUTS: u64 = 20;
@@ -97,9 +91,7 @@ fn every_family_meets_its_floor_without_collisions() {
             stats.runs as u64, LAYOUTS,
             "{family}: runs skipped\n{table}"
         );
-        if !COLLISIONS_PROVISIONAL.contains(&family) {
-            assert_eq!(stats.collided, 0, "{family}: collisions\n{table}");
-        }
+        assert_eq!(stats.collided, 0, "{family}: collisions\n{table}");
         assert!(
             stats.success_rate() >= floor,
             "{family}: success {:.2} below the floor {floor}\n{table}",

@@ -17,12 +17,15 @@ const KEEP_RANGE: f64 = 0.45;
 /// half a second ahead, well within it, and a vanished echo (below) is lost up to about a
 /// metre out.
 const KEEP_RADIUS: f64 = 1.6;
-/// An echo read up to this far from its apex (m) that vanishes from its cone, on the side the
-/// robot is turning toward, where the neighbouring cone read past it, has most likely slipped
-/// into the strip between the two: the sample at that edge of its arc is kept (see
-/// [`RecentEchoes::keep_vanished`]). A 2.6 cm speck lost by the front cone at 0.8 m stayed in
+/// An echo read up to this far from its apex (m) that vanishes from its cone, on a side where
+/// the neighbouring cone read past it, may have slipped into the strip between the two: the
+/// sample at that edge of its arc is kept (see [`RecentEchoes::keep_vanished`]). A 2.6 cm speck lost by the front cone at 0.8 m stayed in
 /// the strip beside it for 0.8 m of a turning approach and was hit.
 const VANISH_RANGE: f64 = 1.5;
+/// A vanished echo is kept this far (rad) outside the edge of the cone that lost it, in the
+/// strip where it went: on the edge itself, the same cone, reading past, would show it free at
+/// once.
+const OUTSIDE_EDGE: f64 = 0.05;
 /// Points older than this (s) are dropped, so the samples of an arc that were not the echo do
 /// not stand in the way for ever.
 const MAX_AGE: f64 = 15.0;
@@ -58,7 +61,14 @@ impl RecentEchoes {
     /// Folds in this step's readings: drops what the ring now shows free, what is far or old,
     /// and adds the arcs of the near echoes that stand out from a neighbouring cone's reading,
     /// once the robot has moved or turned a little.
-    pub fn update(&mut self, pose: Pose, time: f64, readings: &SonarReadings, frame: &RingFrame) {
+    pub fn update(
+        &mut self,
+        pose: Pose,
+        time: f64,
+        readings: &SonarReadings,
+        frame: &RingFrame,
+        vouched_free: impl Fn(DVec2) -> bool,
+    ) {
         let due = self.sampled.is_none_or(|(last, _)| {
             last.position.distance(pose.position) >= MOVE
                 || fuzzynav_sim::robot::wrap_angle(last.heading - pose.heading).abs() >= TURN
@@ -75,7 +85,10 @@ impl RecentEchoes {
         let unseen = &mut self.unseen;
         self.points.retain(|&(point, read_at)| {
             let local = unrotate(rotation, point - pose.position);
-            if time - read_at > MAX_AGE || local.length_squared() > KEEP_RADIUS * KEEP_RADIUS {
+            if time - read_at > MAX_AGE
+                || local.length_squared() > KEEP_RADIUS * KEEP_RADIUS
+                || vouched_free(point)
+            {
                 return false;
             }
             let mut held = false;
@@ -115,7 +128,7 @@ impl RecentEchoes {
             }
         }
         if let Some((last, before)) = previous {
-            self.keep_vanished(last, pose, &before, ranges, time, frame);
+            self.keep_vanished(last, &before, ranges, time, frame);
         }
         if self.points.len() > CAPACITY {
             let excess = self.points.len() - CAPACITY;
@@ -123,46 +136,45 @@ impl RecentEchoes {
         }
     }
 
-    /// Keeps the arc edge of each echo that vanished since the last sampling (see
-    /// [`VANISH_RANGE`]), placed as it was read from the pose of then: the sample at the edge
-    /// on the side the robot has turned toward, when the neighbouring cone on that side read
-    /// past it. Only there can the echo stay unseen: turning toward a side sweeps what lies
-    /// there back across the cones while driving on carries it outward, and on a turning
-    /// approach the two cancel, so an object that left a cone by that edge stays in the strip
-    /// beside it (the remaining speck collisions lay 13–48° off the heading on the side the
-    /// robot turned to). What leaves by the other edge is carried outward by both, across
-    /// the strip, into the next cone. Keeping both edges stopped more collisions, but cost
-    /// arrivals along combs (docs/method.md, step 15).
+    /// Keeps the arc edges of each echo that vanished since the last sampling (see
+    /// [`VANISH_RANGE`]), placed as they were read from the pose of then, a little outside the
+    /// cone, in the strip: each edge whose neighbouring cone read past the echo, whichever way
+    /// the robot turns. Keeping only the edge on the side the robot had turned toward missed
+    /// specks: the turn at the moment of losing one is not the turn that follows (a speck lost
+    /// by the front cone's left edge while the robot turned right, at 0.5 m, stayed in the
+    /// strip as it then turned left, and was hit a second later). On the edge itself the
+    /// kept sample was no better: the cone that lost the echo still holds its own edge and,
+    /// reading past it, showed it free at the next sampling.
     fn keep_vanished(
         &mut self,
         then: Pose,
-        now_pose: Pose,
         before: &[f64; fuzzynav_sim::SONAR_COUNT],
         now: &[f64; fuzzynav_sim::SONAR_COUNT],
         time: f64,
         frame: &RingFrame,
     ) {
         let rotation = then.direction();
-        let turned_left = fuzzynav_sim::robot::wrap_angle(now_pose.heading - then.heading) > 0.0;
-        let edges = [ARC_FRACTIONS.len() - 1, 0];
+        let last = ARC_FRACTIONS.len() - 1;
+        // Each edge: its arc sample, the neighbour beyond it, and the way out of the cone.
+        let sides = [(last, -1_i32, 1.0_f64), (0, 1, -1.0)];
         for (i, &range) in before.iter().enumerate() {
             if !(KEEP_RANGE..VANISH_RANGE).contains(&range) || now[i] < range + STAND_OUT {
                 continue;
             }
-            // The left edge (toward cone i - 1) or the right one (toward cone i + 1).
-            let (neighbour, edge) = if turned_left {
-                (i.checked_sub(1), edges[0])
-            } else {
-                (Some(i + 1), edges[1])
-            };
-            let Some(&beside) = neighbour.and_then(|j| before.get(j)) else {
-                continue;
-            };
-            if beside < range + STAND_OUT {
-                continue;
+            for (edge, step, out) in sides {
+                let Some(&beside) = i
+                    .checked_add_signed(step as isize)
+                    .and_then(|j| before.get(j))
+                else {
+                    continue;
+                };
+                if beside < range + STAND_OUT {
+                    continue;
+                }
+                let direction = DVec2::from_angle(out * OUTSIDE_EDGE).rotate(frame.arc[i][edge]);
+                let point = then.position + rotation.rotate(frame.apex[i] + range * direction);
+                self.add(point, time);
             }
-            let point = then.position + rotation.rotate(frame.apex[i] + range * frame.arc[i][edge]);
-            self.add(point, time);
         }
     }
 
@@ -216,15 +228,17 @@ mod tests {
         let mut near = far;
         near[3] = 0.3; // the front cone reads something 0.3 m ahead of its apex
         let pose = Pose::new(DVec2::ZERO, 0.0);
-        echoes.update(pose, 0.0, &SonarReadings::new(near), &frame);
+        echoes.update(pose, 0.0, &SonarReadings::new(near), &frame, |_| false);
         assert_eq!(echoes.points.len(), ARC_FRACTIONS.len());
         // The robot turned a little and no cone sees it any more: the echo may be in a strip.
         let turned = Pose::new(DVec2::ZERO, 0.25);
-        echoes.update(turned, 0.1, &SonarReadings::new([3.0; 7]), &frame);
+        echoes.update(turned, 0.1, &SonarReadings::new([3.0; 7]), &frame, |_| {
+            false
+        });
         let kept = echoes.points.len();
         assert!(kept > 0, "samples outside every cone now stay");
         // A cone that holds the samples and reads far past them shows them free.
-        echoes.update(pose, 0.2, &SonarReadings::new(far), &frame);
+        echoes.update(pose, 0.2, &SonarReadings::new(far), &frame, |_| false);
         assert!(
             echoes.points.len() < kept,
             "{} of {kept}",
@@ -245,29 +259,36 @@ mod tests {
         seen[3] = 0.8; // the front cone reads a speck 0.8 m out; the +30° cone reads past it
         seen[4] = 0.9; // and the -30° cone something about as far
         let pose = Pose::new(DVec2::ZERO, 0.0);
-        echoes.update(pose, 0.0, &SonarReadings::new(seen), &frame);
+        echoes.update(pose, 0.0, &SonarReadings::new(seen), &frame, |_| false);
         assert!(echoes.points.is_empty(), "a far echo alone is not kept");
-        // A little later, turning left, the front cone reads past it: the speck left the cone.
-        let on = Pose::new(DVec2::new(0.05, 0.0), 0.02);
+        // A little later the front cone reads past it: the speck left the cone. Whichever way
+        // the robot turned, the edge beside the clear neighbour is kept, just outside the
+        // cone (in the strip), and not the edge beside the -30° cone, which read about as far.
         let mut lost = [3.0; 7];
         lost[4] = 0.9;
-        echoes.update(on, 0.1, &SonarReadings::new(lost), &frame);
-        assert_eq!(echoes.points.len(), 1, "the edge on the turning side");
-        let edge = frame.apex[3] + 0.8 * frame.arc[3][ARC_FRACTIONS.len() - 1];
-        assert!(echoes.points[0].0.distance(edge) < 1e-12);
-        // Turning right instead, what left by the left edge is carried on outward: nothing
-        // is kept (and the right neighbour read about as far, so not that edge either).
-        let mut echoes = RecentEchoes::default();
-        echoes.update(pose, 0.0, &SonarReadings::new(seen), &frame);
-        let right = Pose::new(DVec2::new(0.05, 0.0), -0.02);
-        echoes.update(right, 0.1, &SonarReadings::new(lost), &frame);
-        assert!(echoes.points.is_empty());
+        for turn in [0.02, -0.02] {
+            let mut echoes = RecentEchoes::default();
+            echoes.update(pose, 0.0, &SonarReadings::new(seen), &frame, |_| false);
+            let on = Pose::new(DVec2::new(0.05, 0.0), turn);
+            echoes.update(on, 0.1, &SonarReadings::new(lost), &frame, |_| false);
+            assert_eq!(echoes.points.len(), 1, "turning {turn}");
+            let outside =
+                DVec2::from_angle(OUTSIDE_EDGE).rotate(frame.arc[3][ARC_FRACTIONS.len() - 1]);
+            let kept = frame.apex[3] + 0.8 * outside;
+            assert!(echoes.points[0].0.distance(kept) < 1e-12);
+            let offset = kept - frame.apex[3];
+            assert!(
+                offset.dot(frame.arc[3][2]) < offset.length() * frame.half_aperture.cos(),
+                "outside the cone that lost it"
+            );
+        }
+        let on = Pose::new(DVec2::new(0.05, 0.0), 0.02);
         // An echo that only grows a little (noise, a wall's slope) leaves nothing.
         let mut echoes = RecentEchoes::default();
-        echoes.update(pose, 0.0, &SonarReadings::new(seen), &frame);
+        echoes.update(pose, 0.0, &SonarReadings::new(seen), &frame, |_| false);
         let mut nearly = seen;
         nearly[3] = 0.9;
-        echoes.update(on, 0.1, &SonarReadings::new(nearly), &frame);
+        echoes.update(on, 0.1, &SonarReadings::new(nearly), &frame, |_| false);
         assert!(echoes.points.is_empty());
     }
 
@@ -282,6 +303,7 @@ mod tests {
             0.0,
             &SonarReadings::new(near),
             &frame,
+            |_| false,
         );
         assert!(!echoes.points.is_empty());
         // Driven 2 m away.
@@ -290,6 +312,7 @@ mod tests {
             1.0,
             &SonarReadings::new([3.0; 7]),
             &frame,
+            |_| false,
         );
         assert!(echoes.points.is_empty());
         echoes.update(
@@ -297,6 +320,7 @@ mod tests {
             2.0,
             &SonarReadings::new(near),
             &frame,
+            |_| false,
         );
         assert!(!echoes.points.is_empty());
         echoes.update(
@@ -304,6 +328,7 @@ mod tests {
             2.0 + MAX_AGE + 0.1,
             &SonarReadings::new([0.01; 7]),
             &frame,
+            |_| false,
         );
         assert!(echoes.points.iter().all(|(_, at)| *at > 2.0 + MAX_AGE));
     }

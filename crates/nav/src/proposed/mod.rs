@@ -6,6 +6,7 @@ pub mod echoes;
 pub(crate) mod guidance;
 pub mod motion;
 pub(crate) mod safety;
+pub(crate) mod sightings;
 pub(crate) mod virtual_obstacle;
 
 use std::sync::Arc;
@@ -117,6 +118,8 @@ pub struct ProposedNavigator {
     spin: safety::SpinLatch,
     /// Near echoes the ring has lost sight of, for the emergency layer.
     recent_echoes: echoes::RecentEchoes,
+    /// Where the cones have shown nothing is, finely, for the emergency layer.
+    sightings: sightings::FreeSightings,
     /// The sonar ring's geometry, from the first step's ring.
     ring: Option<RingFrame>,
     /// The target the controllers steered to at the last step.
@@ -154,6 +157,7 @@ impl ProposedNavigator {
             turning_around: false,
             spin: safety::SpinLatch::default(),
             recent_echoes: echoes::RecentEchoes::default(),
+            sightings: sightings::FreeSightings::default(),
             ring: None,
             steering_target: None,
             previous_behaviour_value: 0.0,
@@ -295,25 +299,34 @@ impl Navigator for ProposedNavigator {
         let behaviour_value = self.behaviour.evaluate(&perception);
         let ring = &*self.ring.get_or_insert_with(|| RingFrame::new(input.sonar));
         let recent: &[DVec2] = if self.safety.is_some() {
-            self.recent_echoes.update(pose, input.time, &readings, ring);
+            self.sightings.update(pose, input.time, &readings, ring);
+            let sightings = &self.sightings;
+            self.recent_echoes
+                .update(pose, input.time, &readings, ring, |point| {
+                    sightings.vouches(point)
+                });
             self.recent_echoes.in_robot_frame(pose)
         } else {
             &[]
         };
-        let motion_perception = match &self.safety {
-            Some(safety) => {
-                let mut clearance = perception;
-                clearance.d_front = safety::free_travel_ahead(
-                    &readings,
-                    ring,
-                    body_radius,
-                    safety.margin,
-                    memory.map(|memory| (memory, pose)),
-                    recent,
-                );
-                clearance
-            }
-            None => perception,
+        let known = safety::Known::new(
+            memory,
+            self.safety.is_some().then_some(&self.sightings),
+            pose,
+        );
+        let motion_perception = if self.safety.is_some() {
+            let mut clearance = perception;
+            clearance.d_front = safety::free_travel_ahead(
+                &readings,
+                ring,
+                body_radius,
+                safety::FRONT_MARGIN,
+                &known,
+                recent,
+            );
+            clearance
+        } else {
+            perception
         };
         let mut speeds = self.motion.evaluate(behaviour_value, &motion_perception);
         if let Some(safety) = &self.safety {
@@ -329,6 +342,7 @@ impl Navigator for ProposedNavigator {
                 frame: ring,
                 robot: input.robot,
                 memory,
+                sightings: known.sightings,
                 recent,
                 pose,
             };

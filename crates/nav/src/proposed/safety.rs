@@ -9,6 +9,7 @@
 
 use glam::DVec2;
 
+use super::sightings::FreeSightings;
 use crate::memory::OccupancyMemory;
 use crate::ring::{ARC_FRACTIONS, RingFrame};
 use fuzzynav_sim::{Pose, RobotParams, SonarReadings, WheelSpeeds};
@@ -66,8 +67,41 @@ pub(crate) struct Surroundings<'a> {
     pub frame: &'a RingFrame,
     pub robot: &'a RobotParams,
     pub memory: Option<&'a OccupancyMemory>,
+    pub sightings: Option<&'a FreeSightings>,
     pub recent: &'a [DVec2],
     pub pose: Pose,
+}
+
+/// What the robot knows of its surroundings besides this step's readings, at its pose: the
+/// evidence grid and the fine sightings (either absent in unit tests).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Known<'a> {
+    pub memory: Option<&'a OccupancyMemory>,
+    pub sightings: Option<&'a FreeSightings>,
+    position: DVec2,
+    /// The heading as a unit vector, turned once per step: the layer asks about dozens of
+    /// points, and a sine and cosine for each cost more than the rest of the question.
+    rotation: DVec2,
+}
+
+impl<'a> Known<'a> {
+    pub fn new(
+        memory: Option<&'a OccupancyMemory>,
+        sightings: Option<&'a FreeSightings>,
+        pose: Pose,
+    ) -> Self {
+        Self {
+            memory,
+            sightings,
+            position: pose.position,
+            rotation: pose.direction(),
+        }
+    }
+
+    /// A point of the robot frame in the world.
+    fn world(&self, point: DVec2) -> DVec2 {
+        self.position + self.rotation.rotate(point)
+    }
 }
 
 /// Limits `speeds` so the predicted disc keeps clear of every point the readings allow.
@@ -111,9 +145,11 @@ fn limit_once(
         frame,
         robot,
         memory,
+        sightings,
         recent,
         pose,
     } = around;
+    let known = Known::new(memory, sightings, pose);
     let r = robot.wheel_radius;
     let l = robot.half_track;
     let v = 0.5 * r * (speeds.left + speeds.right);
@@ -152,13 +188,12 @@ fn limit_once(
         .any(|&range| range + frame.body_radius < reach + NEAR_SLACK)
         || recent.iter().any(|p| p.length() < reach + NEAR_SLACK);
     let remembered = |v: f64, w: f64| {
-        memory.is_some_and(|m| hits_memory(m, pose, v, w, params.horizon, robot.body_radius))
+        memory.is_some_and(|m| hits_memory(m, &known, v, w, params.horizon, robot.body_radius))
     };
     if !near && !remembered(v, w) {
         return speeds;
     }
-    let (mut points, mut count) =
-        candidate_points(readings, frame, reach, memory.map(|m| (m, pose)));
+    let (mut points, mut count) = candidate_points(readings, frame, reach, &known);
     for p in recent {
         if count < points.len() && p.length() < reach + 0.3 {
             points[count] = *p;
@@ -167,8 +202,18 @@ fn limit_once(
     }
     let obstacle_points = &points[..count];
     let clearance = robot.body_radius + params.margin;
+    let turning = std::cell::Cell::new(Turning::new(w, params.horizon));
     let clear = |v: f64, w: f64| {
-        path_clear(obstacle_points, v, w, params.horizon, clearance) && !remembered(v, w)
+        if turning.get().w != w {
+            turning.set(Turning::new(w, params.horizon));
+        }
+        path_clear_turning(
+            obstacle_points,
+            v,
+            &turning.get(),
+            params.horizon,
+            clearance,
+        ) && !remembered(v, w)
     };
     if clear(v, w) {
         return speeds;
@@ -303,6 +348,14 @@ pub fn cruise(
     }
 }
 
+/// The margin (m) [`free_travel_ahead`] keeps for the motion rules' d_F: less than the
+/// emergency layer's own 5 cm, which guards the commanded motion anyway. With the layer's
+/// margin here too, a corner 10 cm beside the body (a comb's tooth passed on the way round)
+/// put an arc sample just inside the band, d_F read a few centimetres, and the
+/// target-reaching rules crept past it at 0.05 m/s for seconds while the layer would have let
+/// the robot drive on.
+pub(crate) const FRONT_MARGIN: f64 = 0.02;
+
 /// How far the body can drive straight ahead before it comes within `margin` of a point the
 /// readings allow an obstacle at (memory's seen-through cells excluded, as in [`limit`]),
 /// capped at the sonar range. The paper's d_F is the least reading of sensors 3–5, whose ±30°
@@ -314,11 +367,10 @@ pub(crate) fn free_travel_ahead(
     frame: &RingFrame,
     body_radius: f64,
     margin: f64,
-    memory: Option<(&OccupancyMemory, Pose)>,
+    known: &Known<'_>,
     recent: &[DVec2],
 ) -> f64 {
     let half_width = body_radius + margin;
-    let memory = memory.map(|(m, pose)| (m, pose.position, pose.direction()));
     let mut travel = frame.max_range;
     for p in recent {
         if p.x > 0.0 && p.y.abs() < half_width {
@@ -334,7 +386,7 @@ pub(crate) fn free_travel_ahead(
         if !points.iter().any(in_the_way) {
             continue;
         }
-        for (p, counts) in points.iter().zip(counted(&points, memory, body_radius)) {
+        for (p, counts) in points.iter().zip(counted(&points, known, body_radius)) {
             if counts && in_the_way(p) {
                 travel = travel.min(p.x - (half_width * half_width - p.y * p.y).sqrt());
             }
@@ -343,18 +395,23 @@ pub(crate) fn free_travel_ahead(
     travel.max(0.0)
 }
 
-/// Whether memory has seen through the cell of `point` (robot frame). Never for points
-/// within a cell and a half of the body's edge: the cells the body stands on are cleared every
-/// scan, and they reach beyond its edge, so they cannot vouch for the space right next to it.
-fn seen_through(
-    memory: Option<(&OccupancyMemory, DVec2, DVec2)>,
-    point: DVec2,
-    body_radius: f64,
-) -> bool {
-    memory.is_some_and(|(m, position, rotation)| {
-        point.length() > body_radius + 1.5 * m.params().cell
-            && m.is_seen_free(position + rotation.rotate(point))
-    })
+/// Beyond this distance from the robot's centre (m) the fine sightings are not asked: they
+/// only vouch for what cones saw within 0.6 m of their apexes, on the body's edge.
+const SIGHTINGS_REACH: f64 = 0.8;
+
+/// Whether the space at `point` (robot frame) is known empty: memory has seen through its cell,
+/// or the fine sightings vouch for it. Memory never for points within a cell and a half of the
+/// body's edge: the cells the body stands on are cleared every scan, and they reach beyond its
+/// edge, so they cannot vouch for the space right next to it; the sightings can, since a cone
+/// vouches only for cells wholly inside it.
+fn seen_through(known: &Known<'_>, point: DVec2, body_radius: f64) -> bool {
+    let world = || known.world(point);
+    let distance_squared = point.length_squared();
+    known.memory.is_some_and(|m| {
+        let near = body_radius + 1.5 * m.params().cell;
+        distance_squared > near * near && m.is_seen_free(world())
+    }) || (distance_squared < SIGHTINGS_REACH * SIGHTINGS_REACH
+        && known.sightings.is_some_and(|s| s.vouches(world())))
 }
 
 /// Which of a cone's arc samples count as places the echo may have come from: all but those
@@ -362,10 +419,10 @@ fn seen_through(
 /// the reading, and the reading wins).
 fn counted(
     points: &[DVec2; ARC_SAMPLES.len()],
-    memory: Option<(&OccupancyMemory, DVec2, DVec2)>,
+    known: &Known<'_>,
     body_radius: f64,
 ) -> [bool; ARC_SAMPLES.len()] {
-    let seen = points.map(|p| seen_through(memory, p, body_radius));
+    let seen = points.map(|p| seen_through(known, p, body_radius));
     if seen.iter().all(|&s| s) {
         [true; ARC_SAMPLES.len()]
     } else {
@@ -392,20 +449,16 @@ fn candidate_points(
     readings: &SonarReadings,
     frame: &RingFrame,
     reach: f64,
-    memory: Option<(&OccupancyMemory, Pose)>,
+    known: &Known<'_>,
 ) -> ([DVec2; MAX_POINTS], usize) {
     let mut points = [DVec2::ZERO; MAX_POINTS];
     let mut count = 0;
-    let memory = memory.map(|(m, pose)| (m, pose.position, pose.direction()));
     for (i, &range) in readings.ranges.iter().enumerate() {
         if range >= frame.max_range || range + frame.body_radius >= reach + 0.3 {
             continue;
         }
         let arc = frame.arc[i].map(|direction| frame.apex[i] + range * direction);
-        for (point, counts) in arc
-            .into_iter()
-            .zip(counted(&arc, memory, frame.body_radius))
-        {
+        for (point, counts) in arc.into_iter().zip(counted(&arc, known, frame.body_radius)) {
             if counts {
                 points[count] = point;
                 count += 1;
@@ -423,7 +476,7 @@ fn candidate_points(
             continue;
         }
         let point = frame.strip[i].0 + range * frame.strip[i].1;
-        if !seen_through(memory, point, frame.body_radius) {
+        if !seen_through(known, point, frame.body_radius) {
             points[count] = point;
             count += 1;
         }
@@ -456,17 +509,17 @@ const MEMORY_MARGIN: f64 = 0.03;
 /// but memory may have seen it from another pose.
 fn hits_memory(
     memory: &OccupancyMemory,
-    pose: Pose,
+    known: &Known<'_>,
     v: f64,
     w: f64,
     horizon: f64,
     body_radius: f64,
 ) -> bool {
     // No occupied cell within the proximity radius (0.7 m): nothing to reach in the horizon.
-    if memory.proximity(memory.cell_of(pose.position)) == 0 {
+    if memory.proximity(memory.cell_of(known.position)) == 0 {
         return false;
     }
-    let rotation = pose.direction();
+    let rotation = known.rotation;
     let reach = body_radius + MEMORY_MARGIN;
     let dt = horizon / TIME_SAMPLES.len() as f64;
     let step = DVec2::from_angle(w * dt);
@@ -479,7 +532,7 @@ fn hits_memory(
         } else {
             DVec2::new(v / w * turned.y, v / w * (1.0 - turned.x))
         };
-        let centre = pose.position + rotation.rotate(centre);
+        let centre = known.position + rotation.rotate(centre);
         let heading = rotation.rotate(turned);
         LEADING_EDGE.iter().any(|&edge| {
             // The side of the edge hardly moves toward what is beside it: there the body
@@ -487,29 +540,61 @@ fn hits_memory(
             let reach = if edge.x > 0.5 { reach } else { body_radius };
             let point = centre + reach * heading.rotate(edge);
             memory.is_occupied(memory.cell_of(point))
+                && !known.sightings.is_some_and(|s| s.vouches(point))
         })
     })
 }
 
 /// Whether the disc following (v, w) from the origin keeps `clearance` from every point.
 fn path_clear(points: &[DVec2], v: f64, w: f64, horizon: f64, clearance: f64) -> bool {
-    TIME_SAMPLES.iter().all(|&fraction| {
-        let t = fraction * horizon;
-        let heading = w * t;
-        let centre = if w.abs() < 1e-9 {
-            DVec2::new(v * t, 0.0)
-        } else {
-            DVec2::new(v / w * heading.sin(), v / w * (1.0 - heading.cos()))
-        };
-        // A point already inside the clearance (a pole that slipped in through a blind strip,
-        // sonar noise) must not come nearer, but the robot may leave it: asking for the full
-        // clearance there left only spins on the spot, and a robot beside a 4 cm speck turned
-        // in place until the loop timeout.
-        points.iter().all(|p| {
-            let limit = (clearance * clearance).min(p.length_squared() - 1e-9);
-            p.distance_squared(centre) >= limit
+    path_clear_turning(points, v, &Turning::new(w, horizon), horizon, clearance)
+}
+
+/// The heading's sine and cosine at each of [`TIME_SAMPLES`] for one turn rate: the layer
+/// tries several forward speeds at the same rate, and the sines were a tenth of its time.
+#[derive(Debug, Clone, Copy)]
+struct Turning {
+    w: f64,
+    sin_cos: [(f64, f64); TIME_SAMPLES.len()],
+}
+
+impl Turning {
+    fn new(w: f64, horizon: f64) -> Self {
+        Self {
+            w,
+            sin_cos: TIME_SAMPLES.map(|fraction| (w * (fraction * horizon)).sin_cos()),
+        }
+    }
+}
+
+/// [`path_clear`] with the turn's sines already taken.
+fn path_clear_turning(
+    points: &[DVec2],
+    v: f64,
+    turning: &Turning,
+    horizon: f64,
+    clearance: f64,
+) -> bool {
+    let w = turning.w;
+    TIME_SAMPLES
+        .iter()
+        .zip(turning.sin_cos)
+        .all(|(&fraction, (sin, cos))| {
+            let t = fraction * horizon;
+            let centre = if w.abs() < 1e-9 {
+                DVec2::new(v * t, 0.0)
+            } else {
+                DVec2::new(v / w * sin, v / w * (1.0 - cos))
+            };
+            // A point already inside the clearance (a pole that slipped in through a blind
+            // strip, sonar noise) must not come nearer, but the robot may leave it: asking for
+            // the full clearance there left only spins on the spot, and a robot beside a 4 cm
+            // speck turned in place until the loop timeout.
+            points.iter().all(|p| {
+                let limit = (clearance * clearance).min(p.length_squared() - 1e-9);
+                p.distance_squared(centre) >= limit
+            })
         })
-    })
 }
 
 #[cfg(test)]
@@ -530,6 +615,7 @@ mod tests {
             frame: &RingFrame::new(&sonar),
             robot,
             memory: None,
+            sightings: None,
             recent: &[],
             pose: Pose::new(DVec2::ZERO, 0.0),
         };
@@ -624,6 +710,7 @@ mod tests {
                 frame: &frame,
                 robot: &robot,
                 memory: None,
+                sightings: None,
                 recent: &[],
                 pose,
             };
@@ -666,6 +753,7 @@ mod tests {
                 frame: &RingFrame::new(&sonar),
                 robot: &robot,
                 memory: Some(memory),
+                sightings: None,
                 recent: &[],
                 pose,
             };
