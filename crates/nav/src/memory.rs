@@ -681,8 +681,8 @@ fn widen<T: Copy + Default>(
 }
 
 /// `floor` without the libm call (x86-64 without SSE4.1 has no rounding instruction); the
-/// grid's coordinates always fit an i32.
-fn fast_floor(x: f64) -> i32 {
+/// grid's coordinates always fit an i32. The fine sightings' grid uses it too.
+pub(crate) fn fast_floor(x: f64) -> i32 {
     let truncated = x as i32;
     if f64::from(truncated) > x {
         truncated - 1

@@ -11,6 +11,7 @@
 
 use glam::DVec2;
 
+use crate::memory::fast_floor as floor;
 use crate::ring::RingFrame;
 use fuzzynav_sim::{Pose, SonarReadings};
 
@@ -28,9 +29,9 @@ const CARVE_RANGE: f64 = 0.6;
 /// the sonar noise the suites run with (0.02 m), so a long noisy reading does not clear the
 /// cell the echo came from.
 const NOISE_SLACK: f64 = 0.08;
-/// Cones are carved only while some reading is nearer than this (m): with nothing near, the
-/// emergency layer has nothing to drop, and the cones will be carved again, from nearer, on the
-/// way to whatever comes near later.
+/// A cone is carved only while it or a neighbouring cone reads nearer than this (m): with
+/// nothing near, the emergency layer has nothing to drop, and the cones will be carved again,
+/// from nearer, on the way to whatever comes near later.
 const NEAR: f64 = 1.6;
 /// New sightings are folded in once the robot has moved or turned this much (m, rad).
 const MOVE: f64 = 0.03;
@@ -225,17 +226,6 @@ impl FreeSightings {
             }
             below = above;
         }
-    }
-}
-
-/// `x.floor()` as an integer without the library call the baseline x86-64 target makes of it
-/// (a fifth of the carving's time); `x` is a few hundred cells at most.
-fn floor(x: f64) -> i32 {
-    let truncated = x as i32;
-    if f64::from(truncated) > x {
-        truncated - 1
-    } else {
-        truncated
     }
 }
 
