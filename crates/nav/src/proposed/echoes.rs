@@ -29,6 +29,11 @@ const OUTSIDE_EDGE: f64 = 0.05;
 /// Points older than this (s) are dropped, so the samples of an arc that were not the echo do
 /// not stand in the way for ever.
 const MAX_AGE: f64 = 15.0;
+/// Points nearer than this to the robot's centre (m) do not age: the band beside the body is
+/// narrower than a speck for every cone, so nothing there can be seen again while the robot
+/// stays, and a robot that rocked on the spot for 13 s beside a 2 cm speck, 5 cm from its body,
+/// crept into it once the speck's echo had aged out.
+const BESIDE: f64 = 0.32;
 /// A cone shows a point free when it reads at least this much farther (m): sonar noise of a
 /// few centimetres, and the arc's own samples, must not clear an echo.
 const FREE_SLACK: f64 = 0.06;
@@ -85,7 +90,8 @@ impl RecentEchoes {
         let unseen = &mut self.unseen;
         self.points.retain(|&(point, read_at)| {
             let local = unrotate(rotation, point - pose.position);
-            if time - read_at > MAX_AGE
+            let beside = local.length_squared() < BESIDE * BESIDE;
+            if (time - read_at > MAX_AGE && !beside)
                 || local.length_squared() > KEEP_RADIUS * KEEP_RADIUS
                 || vouched_free(point)
             {
@@ -331,5 +337,32 @@ mod tests {
             |_| false,
         );
         assert!(echoes.points.iter().all(|(_, at)| *at > 2.0 + MAX_AGE));
+    }
+
+    #[test]
+    fn a_point_beside_the_body_does_not_age_while_the_robot_stays() {
+        let frame = frame();
+        let mut echoes = RecentEchoes::default();
+        let mut near = [3.0; 7];
+        near[0] = 0.05; // the left cone reads a speck 5 cm from the body
+        let pose = Pose::new(DVec2::ZERO, 0.0);
+        echoes.update(pose, 0.0, &SonarReadings::new(near), &frame, |_| false);
+        let kept = echoes.points.len();
+        assert!(kept > 0);
+        // Long after, rocking on the spot (no cone holds the speck any more): still kept.
+        let rocked = Pose::new(DVec2::ZERO, 0.3);
+        let open = SonarReadings::new([3.0; 7]);
+        echoes.update(rocked, 3.0 * MAX_AGE, &open, &frame, |_| false);
+        assert!(
+            echoes
+                .points
+                .iter()
+                .any(|(p, _)| p.length() < BESIDE && frame.apex[0].distance(*p) < 0.06),
+            "the speck's samples beside the body stay"
+        );
+        // Once the robot has moved on, they age as any other.
+        let on = Pose::new(DVec2::new(1.0, 0.0), 0.3);
+        echoes.update(on, 3.0 * MAX_AGE + 0.1, &open, &frame, |_| false);
+        assert!(echoes.points.is_empty());
     }
 }
