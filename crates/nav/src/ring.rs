@@ -60,3 +60,15 @@ impl RingFrame {
         }
     }
 }
+
+#[cfg(test)]
+impl RingFrame {
+    /// The default ring on the default body (0.2 m), which the unit tests of the layers that
+    /// use the frame share.
+    pub(crate) fn for_tests() -> Self {
+        Self::new(&fuzzynav_sim::SonarRing::with_body_radius(
+            fuzzynav_sim::SonarParams::default(),
+            0.2,
+        ))
+    }
+}

@@ -19,8 +19,9 @@ const KEEP_RANGE: f64 = 0.45;
 const KEEP_RADIUS: f64 = 1.6;
 /// An echo read up to this far from its apex (m) that vanishes from its cone, on a side where
 /// the neighbouring cone read past it, may have slipped into the strip between the two: the
-/// sample at that edge of its arc is kept (see [`RecentEchoes::keep_vanished`]). A 2.6 cm speck lost by the front cone at 0.8 m stayed in
-/// the strip beside it for 0.8 m of a turning approach and was hit.
+/// sample at that edge of its arc is kept (see [`RecentEchoes::keep_vanished`]). A 2.6 cm
+/// speck lost by the front cone at 0.8 m stayed in the strip beside it for 0.8 m of a turning
+/// approach and was hit.
 const VANISH_RANGE: f64 = 1.5;
 /// A vanished echo is kept this far (rad) outside the edge of the cone that lost it, in the
 /// strip where it went: on the edge itself, the same cone, reading past, would show it free at
@@ -220,15 +221,10 @@ pub(crate) const MAX_RECENT: usize = CAPACITY;
 #[cfg(test)]
 mod tests {
     use super::*;
-    use fuzzynav_sim::{SonarParams, SonarRing};
-
-    fn frame() -> RingFrame {
-        RingFrame::new(&SonarRing::with_body_radius(SonarParams::default(), 0.2))
-    }
 
     #[test]
     fn a_near_echo_is_kept_after_the_ring_loses_it_and_dropped_once_a_cone_reads_past_it() {
-        let frame = frame();
+        let frame = RingFrame::for_tests();
         let mut echoes = RecentEchoes::default();
         let far = [3.0; 7];
         let mut near = far;
@@ -259,7 +255,7 @@ mod tests {
 
     #[test]
     fn a_far_echo_that_vanishes_beside_a_clear_neighbour_leaves_its_edge() {
-        let frame = frame();
+        let frame = RingFrame::for_tests();
         let mut echoes = RecentEchoes::default();
         let mut seen = [3.0; 7];
         seen[3] = 0.8; // the front cone reads a speck 0.8 m out; the +30° cone reads past it
@@ -300,7 +296,7 @@ mod tests {
 
     #[test]
     fn old_and_distant_points_go() {
-        let frame = frame();
+        let frame = RingFrame::for_tests();
         let mut echoes = RecentEchoes::default();
         let mut near = [3.0; 7];
         near[0] = 0.2;
@@ -341,7 +337,7 @@ mod tests {
 
     #[test]
     fn a_point_beside_the_body_does_not_age_while_the_robot_stays() {
-        let frame = frame();
+        let frame = RingFrame::for_tests();
         let mut echoes = RecentEchoes::default();
         let mut near = [3.0; 7];
         near[0] = 0.05; // the left cone reads a speck 5 cm from the body

@@ -341,10 +341,8 @@ impl Navigator for ProposedNavigator {
                 readings: &readings,
                 frame: ring,
                 robot: input.robot,
-                memory,
-                sightings: known.sightings,
+                known,
                 recent,
-                pose,
             };
             speeds = safety::limit(safety, speeds, &around, &mut self.spin);
         }

@@ -59,17 +59,15 @@ pub(crate) struct SpinLatch {
 }
 
 /// What the layer judges a command against: the step's readings, the ring's geometry, the
-/// body, memory (none in unit tests), and the near echoes the ring lost sight of (robot
-/// frame), all at the robot's pose.
+/// body, what the robot knows besides (memory and the fine sightings, none in unit tests), and
+/// the near echoes the ring lost sight of (robot frame), all at the robot's pose.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Surroundings<'a> {
     pub readings: &'a SonarReadings,
     pub frame: &'a RingFrame,
     pub robot: &'a RobotParams,
-    pub memory: Option<&'a OccupancyMemory>,
-    pub sightings: Option<&'a FreeSightings>,
+    pub known: Known<'a>,
     pub recent: &'a [DVec2],
-    pub pose: Pose,
 }
 
 /// What the robot knows of its surroundings besides this step's readings, at its pose: the
@@ -78,7 +76,7 @@ pub(crate) struct Surroundings<'a> {
 pub(crate) struct Known<'a> {
     pub memory: Option<&'a OccupancyMemory>,
     pub sightings: Option<&'a FreeSightings>,
-    position: DVec2,
+    pub pose: Pose,
     /// The heading as a unit vector, turned once per step: the layer asks about dozens of
     /// points, and a sine and cosine for each cost more than the rest of the question.
     rotation: DVec2,
@@ -93,14 +91,14 @@ impl<'a> Known<'a> {
         Self {
             memory,
             sightings,
-            position: pose.position,
+            pose,
             rotation: pose.direction(),
         }
     }
 
     /// A point of the robot frame in the world.
     fn world(&self, point: DVec2) -> DVec2 {
-        self.position + self.rotation.rotate(point)
+        self.pose.position + self.rotation.rotate(point)
     }
 }
 
@@ -144,12 +142,10 @@ fn limit_once(
         readings,
         frame,
         robot,
-        memory,
-        sightings,
+        known,
         recent,
-        pose,
     } = around;
-    let known = Known::new(memory, sightings, pose);
+    let (memory, pose) = (known.memory, known.pose);
     let r = robot.wheel_radius;
     let l = robot.half_track;
     let v = 0.5 * r * (speeds.left + speeds.right);
@@ -157,7 +153,7 @@ fn limit_once(
     let reach = robot.body_radius + params.margin + v.abs() * params.horizon;
     if v < 0.0 {
         // Backing up: only into space memory has seen free.
-        let behind = pose.position - pose.direction() * (robot.body_radius + 0.1 + v.abs());
+        let behind = pose.position - known.rotation * (robot.body_radius + 0.1 + v.abs());
         let clear = memory.is_some_and(|m| {
             m.segment_clear(pose.position, behind)
                 && rear_clear(m, pose, robot.body_radius, 0.1 + v.abs())
@@ -516,7 +512,7 @@ fn hits_memory(
     body_radius: f64,
 ) -> bool {
     // No occupied cell within the proximity radius (0.7 m): nothing to reach in the horizon.
-    if memory.proximity(memory.cell_of(known.position)) == 0 {
+    if memory.proximity(memory.cell_of(known.pose.position)) == 0 {
         return false;
     }
     let rotation = known.rotation;
@@ -532,7 +528,7 @@ fn hits_memory(
         } else {
             DVec2::new(v / w * turned.y, v / w * (1.0 - turned.x))
         };
-        let centre = known.position + rotation.rotate(centre);
+        let centre = known.pose.position + rotation.rotate(centre);
         let heading = rotation.rotate(turned);
         LEADING_EDGE.iter().any(|&edge| {
             // The side of the edge hardly moves toward what is beside it: there the body
@@ -614,10 +610,8 @@ mod tests {
             readings,
             frame: &RingFrame::new(&sonar),
             robot,
-            memory: None,
-            sightings: None,
+            known: Known::new(None, None, Pose::new(DVec2::ZERO, 0.0)),
             recent: &[],
-            pose: Pose::new(DVec2::ZERO, 0.0),
         };
         limit(
             &SafetyParams::default(),
@@ -709,10 +703,8 @@ mod tests {
                 readings,
                 frame: &frame,
                 robot: &robot,
-                memory: None,
-                sightings: None,
+                known: Known::new(None, None, pose),
                 recent: &[],
-                pose,
             };
             limit(&params, speeds, &around, spin)
         };
@@ -752,10 +744,8 @@ mod tests {
                 readings: &readings,
                 frame: &RingFrame::new(&sonar),
                 robot: &robot,
-                memory: Some(memory),
-                sightings: None,
+                known: Known::new(Some(memory), None, pose),
                 recent: &[],
-                pose,
             };
             limit(
                 &SafetyParams::default(),

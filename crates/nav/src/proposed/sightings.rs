@@ -232,15 +232,10 @@ impl FreeSightings {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use fuzzynav_sim::{SonarParams, SonarRing};
-
-    fn frame() -> RingFrame {
-        RingFrame::new(&SonarRing::with_body_radius(SonarParams::default(), 0.2))
-    }
 
     #[test]
     fn a_cone_vouches_for_its_sector_short_of_the_reading_and_nothing_beside_it() {
-        let frame = frame();
+        let frame = RingFrame::for_tests();
         let mut sightings = FreeSightings::default();
         let mut ranges = [3.0; 7];
         ranges[3] = 0.8; // the front cone reads something 0.8 m ahead of its apex
@@ -279,7 +274,7 @@ mod tests {
 
     #[test]
     fn with_nothing_near_nothing_is_carved_and_the_window_follows_the_robot() {
-        let frame = frame();
+        let frame = RingFrame::for_tests();
         let mut sightings = FreeSightings::default();
         let open = SonarReadings::new([3.0; 7]);
         sightings.update(Pose::new(DVec2::ZERO, 0.0), 0.0, &open, &frame);
