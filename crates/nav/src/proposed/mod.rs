@@ -7,6 +7,7 @@ pub(crate) mod guidance;
 pub mod motion;
 pub(crate) mod safety;
 pub(crate) mod sightings;
+pub(crate) mod unstick;
 pub(crate) mod virtual_obstacle;
 
 use std::sync::Arc;
@@ -120,6 +121,8 @@ pub struct ProposedNavigator {
     recent_echoes: echoes::RecentEchoes,
     /// Where the cones have shown nothing is, finely, for the emergency layer.
     sightings: sightings::FreeSightings,
+    /// Drives the robot off a spot it has stood on for seconds (with the emergency layer).
+    unstick: unstick::Unstick,
     /// The sonar ring's geometry, from the first step's ring.
     ring: Option<RingFrame>,
     /// The target the controllers steered to at the last step.
@@ -158,6 +161,7 @@ impl ProposedNavigator {
             spin: safety::SpinLatch::default(),
             recent_echoes: echoes::RecentEchoes::default(),
             sightings: sightings::FreeSightings::default(),
+            unstick: unstick::Unstick::default(),
             ring: None,
             steering_target: None,
             previous_behaviour_value: 0.0,
@@ -330,13 +334,23 @@ impl Navigator for ProposedNavigator {
         };
         let mut speeds = self.motion.evaluate(behaviour_value, &motion_perception);
         if let Some(safety) = &self.safety {
-            speeds = safety::cruise(
-                safety,
-                speeds,
-                motion_perception.d_front,
-                &readings,
-                input.robot,
-            );
+            let look = unstick::Look {
+                readings: &readings,
+                frame: ring,
+                robot: input.robot,
+                known: &known,
+                recent,
+            };
+            speeds = match self.unstick.steer(pose, input.time, current_target, &look) {
+                Some(escape) => escape,
+                None => safety::cruise(
+                    safety,
+                    speeds,
+                    motion_perception.d_front,
+                    &readings,
+                    input.robot,
+                ),
+            };
             let around = safety::Surroundings {
                 readings: &readings,
                 frame: ring,

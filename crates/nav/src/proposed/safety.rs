@@ -255,7 +255,7 @@ fn nearest_side(points: &[DVec2]) -> f64 {
 }
 
 /// The body velocity back to wheel speeds.
-fn from_body(v: f64, w: f64, robot: &RobotParams) -> WheelSpeeds {
+pub(crate) fn from_body(v: f64, w: f64, robot: &RobotParams) -> WheelSpeeds {
     let r = robot.wheel_radius;
     let l = robot.half_track;
     WheelSpeeds {
@@ -366,25 +366,55 @@ pub(crate) fn free_travel_ahead(
     known: &Known<'_>,
     recent: &[DVec2],
 ) -> f64 {
+    free_travel_toward(
+        readings,
+        frame,
+        body_radius,
+        margin,
+        known,
+        recent,
+        DVec2::X,
+    )
+}
+
+/// [`free_travel_ahead`] along `direction` (a unit vector in the robot frame) instead of the
+/// heading, as if the robot had turned on the spot to it with the same readings.
+pub(crate) fn free_travel_toward(
+    readings: &SonarReadings,
+    frame: &RingFrame,
+    body_radius: f64,
+    margin: f64,
+    known: &Known<'_>,
+    recent: &[DVec2],
+    direction: DVec2,
+) -> f64 {
     let half_width = body_radius + margin;
+    // Coordinates along `direction` and across it.
+    let local = |p: &DVec2| DVec2::new(p.dot(direction), direction.perp_dot(*p));
     let mut travel = frame.max_range;
-    for p in recent {
+    let mut cut = |p: DVec2| {
         if p.x > 0.0 && p.y.abs() < half_width {
             travel = travel.min(p.x - (half_width * half_width - p.y * p.y).sqrt());
         }
+    };
+    for p in recent {
+        cut(local(p));
     }
     for (i, &range) in readings.ranges.iter().enumerate() {
         if range >= frame.max_range {
             continue;
         }
-        let points = frame.arc[i].map(|direction| frame.apex[i] + range * direction);
-        let in_the_way = |p: &DVec2| p.x > 0.0 && p.y.abs() < half_width;
+        let points = frame.arc[i].map(|arc| frame.apex[i] + range * arc);
+        let in_the_way = |p: &DVec2| {
+            let p = local(p);
+            p.x > 0.0 && p.y.abs() < half_width
+        };
         if !points.iter().any(in_the_way) {
             continue;
         }
         for (p, counts) in points.iter().zip(counted(&points, known, body_radius)) {
-            if counts && in_the_way(p) {
-                travel = travel.min(p.x - (half_width * half_width - p.y * p.y).sqrt());
+            if counts {
+                cut(local(p));
             }
         }
     }
