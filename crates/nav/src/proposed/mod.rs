@@ -125,7 +125,8 @@ pub struct ProposedNavigator {
     unstick: unstick::Unstick,
     /// The sonar ring's geometry, from the first step's ring.
     ring: Option<RingFrame>,
-    /// The target the controllers steered to at the last step.
+    /// The target the controllers steered to at the last step (the end of a drive off the
+    /// spot while one is under way).
     steering_target: Option<DVec2>,
     /// B_v of the previous step (the trigger looks one step back, paper-spec §5); also what
     /// the panels show as the last behaviour value.
@@ -342,7 +343,10 @@ impl Navigator for ProposedNavigator {
                 recent,
             };
             speeds = match self.unstick.steer(pose, input.time, current_target, &look) {
-                Some(escape) => escape,
+                Some(escape) => {
+                    self.steering_target = self.unstick.goal();
+                    escape
+                }
                 None => safety::cruise(
                     safety,
                     speeds,

@@ -106,6 +106,15 @@ impl Unstick {
     }
 }
 
+impl Unstick {
+    /// Where the drive under way ends if nothing stops it: the window shows it as the current
+    /// target, since the controllers' target is not what the robot steers to meanwhile.
+    pub fn goal(&self) -> Option<DVec2> {
+        self.escape
+            .map(|escape| escape.from + DVec2::from_angle(escape.heading) * ESCAPE_DISTANCE)
+    }
+}
+
 /// The heading to leave by (world frame): the open one nearest the way to `toward`, else the
 /// one with the longest way clear.
 fn open_heading(pose: Pose, toward: DVec2, look: &Look<'_>) -> f64 {
@@ -218,6 +227,8 @@ mod tests {
                 assert!(travel < ESCAPE_TRAVEL, "{offset} rad was open ({travel} m)");
             }
         }
+        let goal = unstick.goal().expect("a goal while driving");
+        assert!((goal - direction * ESCAPE_DISTANCE).length() < 1e-12);
         // Turned to the heading, it drives along it ...
         let turned = Pose::new(DVec2::ZERO, chosen);
         let (v, _) = body(
@@ -229,6 +240,7 @@ mod tests {
         let away = Pose::new(direction * ESCAPE_DISTANCE, chosen);
         assert_eq!(unstick.steer(away, time + 3.0, target, &look), None);
         assert_eq!(unstick.steer(away, time + 3.01, target, &look), None);
+        assert_eq!(unstick.goal(), None);
     }
 
     #[test]
