@@ -222,7 +222,9 @@ fn throughput_reports_steps_and_realtime_factor() {
         methods: vec![Method::Proposed, Method::Baseline],
         min_wall: std::time::Duration::ZERO,
     };
-    let rows = scenario_throughput_with(&["scenarios/simple_field.ron"], &options).unwrap();
+    let controllers = Controllers::defaults().unwrap();
+    let rows =
+        scenario_throughput_with(&["scenarios/simple_field.ron"], &options, &controllers).unwrap();
     assert_eq!(rows.len(), 2);
     for r in &rows {
         assert_eq!(r.runs, 1);
@@ -232,5 +234,5 @@ fn throughput_reports_steps_and_realtime_factor() {
         assert!(r.realtime_factor() > 1.0, "{r:?}");
     }
     assert_eq!(throughput_table(&rows).lines().count(), 3);
-    assert!(scenario_throughput_with(&["no/such.ron"], &options).is_err());
+    assert!(scenario_throughput_with(&["no/such.ron"], &options, &controllers).is_err());
 }

@@ -261,3 +261,40 @@ fn the_controllers_page_lists_every_variable_the_navigators_bind() {
         assert_eq!(rows, expected, "docs/controllers.md, {}", kind.name());
     }
 }
+
+#[test]
+fn bench_measures_with_the_controllers_it_is_given() {
+    let dir = temp_dir("bench-controllers");
+    let fis = edited_motion_fis(&dir);
+    let quick = [
+        "bench",
+        "--seconds",
+        "0.02",
+        "--obstacles",
+        "50",
+        "--no-scaling",
+        "--no-scenarios",
+    ];
+    let output = succeed(fuzzynav().args(quick).arg("--motion").arg(&fis));
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    let line = stdout
+        .lines()
+        .find(|line| line.starts_with("controllers:"))
+        .unwrap_or_else(|| panic!("no controllers line in:\n{stdout}"));
+    assert!(line.contains(&*fis.to_string_lossy()), "{line}");
+    assert!(line.contains("behaviour built-in"), "{line}");
+    assert!(stdout.contains("step, proposed"), "{stdout}");
+    // A broken file stops the bench before it measures anything, and the error names it.
+    let broken = dir.join("broken.fll");
+    std::fs::write(&broken, "Engine: broken\nInputVariable obstacle\n").expect("written");
+    let output = fuzzynav()
+        .args(quick)
+        .arg("--behaviour")
+        .arg(&broken)
+        .output()
+        .expect("the binary starts");
+    assert!(!output.status.success());
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("broken.fll"), "{stderr}");
+    assert!(!String::from_utf8_lossy(&output.stdout).contains("step, proposed"));
+}

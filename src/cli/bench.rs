@@ -9,10 +9,10 @@
 
 use std::time::Duration;
 
-use anyhow::Context;
-
 use crate::bench::scene::{BENCH_SCENE_SIZES, BenchScene};
-use crate::bench::throughput::{ScalingRow, batch_scaling, load_average, scenario_throughput};
+use crate::bench::throughput::{
+    ScalingRow, ThroughputOptions, batch_scaling, load_average, scenario_throughput_with,
+};
 use crate::bench::{Measurement, measure, measure_navigator};
 use crate::nav::{Controllers, Method};
 use crate::sim::SonarRing;
@@ -37,6 +37,9 @@ pub struct BenchArgs {
     /// Skip the batch scaling measurement (1 thread, then 2).
     #[arg(long)]
     pub(crate) no_scaling: bool,
+    /// What a user's controller files cost per step: every measurement runs with them.
+    #[command(flatten)]
+    pub controllers: super::ControllerArgs,
 }
 
 /// Ring reads per second at the scene's free poses, in turn.
@@ -151,7 +154,7 @@ fn print_growth(scenes: &[(usize, Vec<Measurement>)]) -> anyhow::Result<()> {
 
 /// The batch scaling measurement: the paper's four scenarios × both methods × 8 seeds, on one
 /// thread and then on two; rows must be identical.
-fn measure_scaling() -> anyhow::Result<Vec<ScalingRow>> {
+fn measure_scaling(controllers: &Controllers) -> anyhow::Result<Vec<ScalingRow>> {
     let paths: Vec<std::path::PathBuf> = crate::cli::compare::PAPER_SCENARIOS
         .iter()
         .map(std::path::PathBuf::from)
@@ -163,8 +166,7 @@ fn measure_scaling() -> anyhow::Result<Vec<ScalingRow>> {
         progress: false,
         ..crate::batch::BatchConfig::default()
     };
-    let controllers = Controllers::defaults().context("the embedded controllers")?;
-    Ok(batch_scaling(&scenarios, &config, &controllers, &[1, 2])?)
+    Ok(batch_scaling(&scenarios, &config, controllers, &[1, 2])?)
 }
 
 fn print_scaling(rows: &[ScalingRow]) -> anyhow::Result<()> {
@@ -198,17 +200,32 @@ fn print_scaling(rows: &[ScalingRow]) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// Which controller files the figures were measured with, for the first lines of the output.
+fn controller_sources(args: &super::ControllerArgs) -> String {
+    let name = |path: &Option<std::path::PathBuf>| {
+        path.as_ref()
+            .map_or_else(|| "built-in".to_string(), |p| p.display().to_string())
+    };
+    format!(
+        "behaviour {}, motion {}, virtual targets {}",
+        name(&args.behaviour),
+        name(&args.motion),
+        name(&args.virtual_targets)
+    )
+}
+
 /// Runs every measurement and prints one line each.
 pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     if !(args.seconds.is_finite() && args.seconds > 0.0) {
         anyhow::bail!("--seconds must be positive, got {}", args.seconds);
     }
     anyhow::ensure!(!args.obstacles.is_empty(), "--obstacles names no scene");
-    let controllers = Controllers::defaults()?;
+    let controllers = args.controllers.controllers()?;
     out!(
         "load average {}",
         load_average().unwrap_or_else(|| "unknown".into())
     );
+    out!("controllers: {}", controller_sources(&args.controllers));
     let mut scenes = Vec::new();
     for (i, &count) in args.obstacles.iter().enumerate() {
         let scene = BenchScene::new(count, args.seed);
@@ -230,11 +247,15 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     }
     print_growth(&scenes)?;
     if !args.no_scaling {
-        print_scaling(&measure_scaling()?)?;
+        print_scaling(&measure_scaling(&controllers)?)?;
     }
     if !args.no_scenarios {
         out!("\nthe paper's scenarios, one core:");
-        let rows = scenario_throughput(&crate::cli::compare::PAPER_SCENARIOS)?;
+        let rows = scenario_throughput_with(
+            &crate::cli::compare::PAPER_SCENARIOS,
+            &ThroughputOptions::default(),
+            &controllers,
+        )?;
         crate::cli::print_out(&crate::bench::throughput::throughput_table(&rows))?;
     }
     Ok(())

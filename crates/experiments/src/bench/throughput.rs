@@ -69,20 +69,22 @@ impl Throughput {
 /// Measures every scenario file with both methods for at least 0.5 s each, on the calling
 /// thread; [`throughput_table`] formats the rows (the library prints nothing).
 pub fn scenario_throughput(paths: &[impl AsRef<Path>]) -> Result<Vec<Throughput>, ThroughputError> {
-    scenario_throughput_with(paths, &ThroughputOptions::default())
+    let controllers = Controllers::defaults().map_err(ThroughputError::Controllers)?;
+    scenario_throughput_with(paths, &ThroughputOptions::default(), &controllers)
 }
 
-/// [`scenario_throughput`] with explicit options.
+/// [`scenario_throughput`] with explicit options and controllers (a user's files, to see
+/// what they cost).
 pub fn scenario_throughput_with(
     paths: &[impl AsRef<Path>],
     options: &ThroughputOptions,
+    controllers: &Controllers,
 ) -> Result<Vec<Throughput>, ThroughputError> {
-    let controllers = Controllers::defaults().map_err(ThroughputError::Controllers)?;
     let mut rows = Vec::new();
     for path in paths {
         let (scenario, _) = Scenario::open(path.as_ref())?;
         for &method in &options.methods {
-            rows.push(measure(&scenario, method, &controllers, options.min_wall)?);
+            rows.push(measure(&scenario, method, controllers, options.min_wall)?);
         }
     }
     Ok(rows)
