@@ -341,6 +341,7 @@ impl Navigator for ProposedNavigator {
                 robot: input.robot,
                 known: &known,
                 recent,
+                margin: safety.margin,
             };
             speeds = match self.unstick.steer(pose, input.time, current_target, &look) {
                 Some(escape) => {

@@ -59,13 +59,15 @@ pub(crate) struct Unstick {
 }
 
 /// What the heading choice looks at: the step's readings, the ring, the body, what the robot
-/// knows besides and its kept echoes (robot frame).
+/// knows besides, its kept echoes (robot frame) and the emergency layer's margin (m), which
+/// an open heading must keep.
 pub(crate) struct Look<'a> {
     pub readings: &'a SonarReadings,
     pub frame: &'a RingFrame,
     pub robot: &'a RobotParams,
     pub known: &'a Known<'a>,
     pub recent: &'a [DVec2],
+    pub margin: f64,
 }
 
 impl Unstick {
@@ -104,9 +106,7 @@ impl Unstick {
         });
         Some(drive(pose, heading, look.robot))
     }
-}
 
-impl Unstick {
     /// Where the drive under way ends if nothing stops it: the window shows it as the current
     /// target, since the controllers' target is not what the robot steers to meanwhile.
     pub fn goal(&self) -> Option<DVec2> {
@@ -119,7 +119,6 @@ impl Unstick {
 /// one with the longest way clear.
 fn open_heading(pose: Pose, toward: DVec2, look: &Look<'_>) -> f64 {
     let wanted = (toward - pose.position).to_angle();
-    let margin = safety::SafetyParams::default().margin;
     let mut best_open: Option<(f64, f64)> = None;
     let mut longest = (f64::NEG_INFINITY, pose.heading);
     for k in 0..HEADINGS {
@@ -129,7 +128,7 @@ fn open_heading(pose: Pose, toward: DVec2, look: &Look<'_>) -> f64 {
             look.readings,
             look.frame,
             look.robot.body_radius,
-            margin,
+            look.margin,
             look.known,
             look.recent,
             direction,
@@ -186,6 +185,7 @@ mod tests {
             robot: &robot,
             known: &known,
             recent: &recent,
+            margin: 0.05,
         };
         let target = DVec2::new(5.0, 0.0);
         let mut unstick = Unstick::default();
@@ -260,6 +260,7 @@ mod tests {
                 robot: &robot,
                 known: &known,
                 recent: &[],
+                margin: 0.05,
             };
             assert_eq!(unstick.steer(pose, time, DVec2::new(9.0, 0.0), &look), None);
         }
