@@ -101,6 +101,27 @@ fn every_family_meets_its_floor_without_collisions() {
     }
 }
 
+/// Specks layout 1073 at run seed 0 (noise and jitter as above): the robot comes to stand
+/// 5–9 cm from a lone 3.6 cm speck with open ground all round, and before the drive off the
+/// spot (docs/method.md, step 17) it turned back and forth there until the loop timeout.
+#[test]
+fn a_robot_standing_beside_a_lone_speck_drives_off_and_arrives() {
+    let config = SuiteConfig {
+        layout_seed: 1073,
+        ..suite_config(vec![Family::Specks], vec![Method::Proposed], 1)
+    };
+    let report = run_suite(&config, &Controllers::defaults().unwrap()).unwrap();
+    let [run] = report.runs.as_slice() else {
+        panic!("one run expected, got {}", report.runs.len());
+    };
+    assert_eq!(
+        run.summary.outcome,
+        fuzzynav::experiment::RunOutcome::Reached,
+        "{:?}",
+        run.summary
+    );
+}
+
 #[test]
 fn generators_are_deterministic_valid_reachable_and_distinct() {
     let params = GeneratorParams::default();
