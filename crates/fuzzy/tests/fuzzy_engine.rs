@@ -931,7 +931,15 @@ proptest! {
         }
         if a > 0.0 {
             let numeric = m / a;
-            prop_assert!((exact - numeric).abs() <= 1e-9 * width, "exact {} numeric {} diff {}", exact, numeric, (exact - numeric).abs() / width);
+            // The midpoint rule is second order where the set is smooth on the scale of a
+            // cell, but an edge that rises within one cell (a triangle whose foot and peak
+            // nearly meet, clipped low by the implication) acts as a jump the rule places only
+            // to its cell: it moves the numeric centroid by up to that cell's share, peak / a,
+            // of the width. Each term has at most two such edges (1e-9 alone failed on a
+            // triangle rising over 4e-6 of a 0.5 range, clipped at 0.05: off by 2e-8).
+            let edges = 2.0 * terms.len() as f64;
+            let tolerance = (1e-9 + edges * peak / a) * width;
+            prop_assert!((exact - numeric).abs() <= tolerance, "exact {} numeric {} diff {} (tolerance {})", exact, numeric, (exact - numeric).abs() / width, tolerance);
             // The bisector splits the area in halves, to the resolution of the 1e6 grid: the
             // sample the bisector falls beside moves the left share by up to its own share,
             // peak / a (a narrow set spans few samples, so a fixed 1e-5 failed on one).
