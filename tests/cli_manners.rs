@@ -2,7 +2,7 @@
 //! it writes only the files asked for, and an absurd time limit is refused with the file and
 //! field named.
 
-use crate::common::temp_dir;
+use crate::common::{QUICK_BENCH, temp_dir};
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -59,15 +59,7 @@ fn a_closed_pipe_ends_the_command_quietly() {
         vec!["compare", file, "--csv"],
         vec!["compare", file, "--json"],
         vec!["fis", "export", "--controller", "motion"],
-        vec![
-            "bench",
-            "--seconds",
-            "0.02",
-            "--obstacles",
-            "50",
-            "--no-scaling",
-            "--no-scenarios",
-        ],
+        QUICK_BENCH.to_vec(),
         vec![
             "batch",
             file,

@@ -2,7 +2,7 @@
 //! `--motion`; named by a scenario file; and the commands that need no checkout working from
 //! an empty folder.
 
-use crate::common::temp_dir;
+use crate::common::{QUICK_BENCH, temp_dir};
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -266,16 +266,7 @@ fn the_controllers_page_lists_every_variable_the_navigators_bind() {
 fn bench_measures_with_the_controllers_it_is_given() {
     let dir = temp_dir("bench-controllers");
     let fis = edited_motion_fis(&dir);
-    let quick = [
-        "bench",
-        "--seconds",
-        "0.02",
-        "--obstacles",
-        "50",
-        "--no-scaling",
-        "--no-scenarios",
-    ];
-    let output = succeed(fuzzynav().args(quick).arg("--motion").arg(&fis));
+    let output = succeed(fuzzynav().args(QUICK_BENCH).arg("--motion").arg(&fis));
     let stdout = String::from_utf8_lossy(&output.stdout);
     let line = stdout
         .lines()
@@ -288,7 +279,7 @@ fn bench_measures_with_the_controllers_it_is_given() {
     let broken = dir.join("broken.fll");
     std::fs::write(&broken, "Engine: broken\nInputVariable obstacle\n").expect("written");
     let output = fuzzynav()
-        .args(quick)
+        .args(QUICK_BENCH)
         .arg("--behaviour")
         .arg(&broken)
         .output()

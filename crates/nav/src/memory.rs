@@ -315,10 +315,12 @@ impl OccupancyMemory {
         sonar: &SonarRing,
     ) -> bool {
         let due = self.last_update.is_none_or(|(last, at)| {
-            last.position.distance(pose.position) >= self.params.update_distance
-                || fuzzynav_sim::robot::wrap_angle(last.heading - pose.heading).abs()
-                    >= self.params.update_turn
-                || time - at >= self.params.update_period
+            moved_since(
+                last,
+                pose,
+                self.params.update_distance,
+                self.params.update_turn,
+            ) || time - at >= self.params.update_period
         });
         if !due {
             return false;
@@ -678,6 +680,13 @@ fn widen<T: Copy + Default>(
         grown[to..to + old_size.0].copy_from_slice(&old[from..from + old_size.0]);
     }
     grown
+}
+
+/// Whether the robot at `now` has moved `distance` (m) or turned `turn` (rad) since `last`:
+/// when the grid, the fine sightings and the kept echoes fold in a new look.
+pub(crate) fn moved_since(last: Pose, now: Pose, distance: f64, turn: f64) -> bool {
+    last.position.distance(now.position) >= distance
+        || fuzzynav_sim::robot::wrap_angle(last.heading - now.heading).abs() >= turn
 }
 
 /// `floor` without the libm call (x86-64 without SSE4.1 has no rounding instruction); the

@@ -75,10 +75,9 @@ impl RecentEchoes {
         frame: &RingFrame,
         vouched_free: impl Fn(DVec2) -> bool,
     ) {
-        let due = self.sampled.is_none_or(|(last, _)| {
-            last.position.distance(pose.position) >= MOVE
-                || fuzzynav_sim::robot::wrap_angle(last.heading - pose.heading).abs() >= TURN
-        });
+        let due = self
+            .sampled
+            .is_none_or(|(last, _)| crate::memory::moved_since(last, pose, MOVE, TURN));
         if !due {
             return;
         }
@@ -163,16 +162,13 @@ impl RecentEchoes {
         let rotation = then.direction();
         let last = ARC_FRACTIONS.len() - 1;
         // Each edge: its arc sample, the neighbour beyond it, and the way out of the cone.
-        let sides = [(last, -1_i32, 1.0_f64), (0, 1, -1.0)];
+        let sides = [(last, -1_isize, 1.0_f64), (0, 1, -1.0)];
         for (i, &range) in before.iter().enumerate() {
             if !(KEEP_RANGE..VANISH_RANGE).contains(&range) || now[i] < range + STAND_OUT {
                 continue;
             }
             for (edge, step, out) in sides {
-                let Some(&beside) = i
-                    .checked_add_signed(step as isize)
-                    .and_then(|j| before.get(j))
-                else {
+                let Some(&beside) = i.checked_add_signed(step).and_then(|j| before.get(j)) else {
                     continue;
                 };
                 if beside < range + STAND_OUT {

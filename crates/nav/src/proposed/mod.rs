@@ -335,15 +335,17 @@ impl Navigator for ProposedNavigator {
         };
         let mut speeds = self.motion.evaluate(behaviour_value, &motion_perception);
         if let Some(safety) = &self.safety {
-            let look = unstick::Look {
+            let around = safety::Surroundings {
                 readings: &readings,
                 frame: ring,
                 robot: input.robot,
-                known: &known,
+                known,
                 recent,
-                margin: safety.margin,
             };
-            speeds = match self.unstick.steer(pose, input.time, current_target, &look) {
+            speeds = match self
+                .unstick
+                .steer(input.time, current_target, &around, safety.margin)
+            {
                 Some(escape) => {
                     self.steering_target = self.unstick.goal();
                     escape
@@ -355,13 +357,6 @@ impl Navigator for ProposedNavigator {
                     &readings,
                     input.robot,
                 ),
-            };
-            let around = safety::Surroundings {
-                readings: &readings,
-                frame: ring,
-                robot: input.robot,
-                known,
-                recent,
             };
             speeds = safety::limit(safety, speeds, &around, &mut self.spin);
         }

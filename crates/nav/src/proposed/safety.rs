@@ -156,7 +156,7 @@ fn limit_once(
         let behind = pose.position - known.rotation * (robot.body_radius + 0.1 + v.abs());
         let clear = memory.is_some_and(|m| {
             m.segment_clear(pose.position, behind)
-                && rear_clear(m, pose, robot.body_radius, 0.1 + v.abs())
+                && rear_clear(m, &known, robot.body_radius, 0.1 + v.abs())
         }) && path_clear(
             recent,
             v,
@@ -279,8 +279,13 @@ const REAR_EDGE: [DVec2; 7] = [
 /// cells memory holds occupied. The line test along the axis alone let a robot back, turning,
 /// into a pole beside its rear (the line starts in cells the wall's inflation blocks, which
 /// it skips so a robot against a wall can still leave).
-fn rear_clear(memory: &OccupancyMemory, pose: Pose, body_radius: f64, distance: f64) -> bool {
-    let rotation = pose.direction();
+fn rear_clear(
+    memory: &OccupancyMemory,
+    known: &Known<'_>,
+    body_radius: f64,
+    distance: f64,
+) -> bool {
+    let (pose, rotation) = (known.pose, known.rotation);
     let reach = body_radius + MEMORY_MARGIN;
     [0.5, 1.0].iter().all(|&fraction| {
         let centre = pose.position - rotation * (distance * fraction);

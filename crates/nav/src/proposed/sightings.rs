@@ -66,9 +66,7 @@ impl FreeSightings {
     /// Folds in this step's readings once the robot has moved or turned a little.
     pub fn update(&mut self, pose: Pose, time: f64, readings: &SonarReadings, frame: &RingFrame) {
         let due = self.last.is_none_or(|(last, at)| {
-            time - at >= MIN_INTERVAL
-                && (last.position.distance(pose.position) >= MOVE
-                    || fuzzynav_sim::robot::wrap_angle(last.heading - pose.heading).abs() >= TURN)
+            time - at >= MIN_INTERVAL && crate::memory::moved_since(last, pose, MOVE, TURN)
         });
         if !due {
             return;

@@ -15,10 +15,9 @@
 
 use glam::DVec2;
 
-use super::safety::{self, Known};
-use crate::ring::RingFrame;
+use super::safety::{self, Surroundings};
 use fuzzynav_sim::robot::wrap_angle;
-use fuzzynav_sim::{Pose, RobotParams, SonarReadings, WheelSpeeds};
+use fuzzynav_sim::{Pose, RobotParams, WheelSpeeds};
 
 /// The robot counts as standing still while it stays within this distance (m) of a point ...
 const STUCK_RADIUS: f64 = 0.15;
@@ -58,33 +57,23 @@ pub(crate) struct Unstick {
     escape: Option<Escape>,
 }
 
-/// What the heading choice looks at: the step's readings, the ring, the body, what the robot
-/// knows besides, its kept echoes (robot frame) and the emergency layer's margin (m), which
-/// an open heading must keep.
-pub(crate) struct Look<'a> {
-    pub readings: &'a SonarReadings,
-    pub frame: &'a RingFrame,
-    pub robot: &'a RobotParams,
-    pub known: &'a Known<'a>,
-    pub recent: &'a [DVec2],
-    pub margin: f64,
-}
-
 impl Unstick {
     /// The wheel speeds of the drive while one is under way (the controllers' are set aside),
-    /// `None` otherwise. `toward` is the current target.
+    /// `None` otherwise. `toward` is the current target; `around` is what the emergency layer
+    /// judges this step's command against, and an open heading keeps its `margin` (m).
     pub fn steer(
         &mut self,
-        pose: Pose,
         time: f64,
         toward: DVec2,
-        look: &Look<'_>,
+        around: &Surroundings<'_>,
+        margin: f64,
     ) -> Option<WheelSpeeds> {
+        let pose = around.known.pose;
         if let Some(escape) = self.escape {
             if escape.from.distance(pose.position) < ESCAPE_DISTANCE
                 && time - escape.since < ESCAPE_TIME
             {
-                return Some(drive(pose, escape.heading, look.robot));
+                return Some(drive(pose, escape.heading, around.robot));
             }
             self.escape = None;
             self.anchor = Some((pose.position, time));
@@ -98,13 +87,13 @@ impl Unstick {
         if time - since < STUCK_TIME {
             return None;
         }
-        let heading = open_heading(pose, toward, look);
+        let heading = open_heading(toward, around, margin);
         self.escape = Some(Escape {
             heading,
             from: pose.position,
             since: time,
         });
-        Some(drive(pose, heading, look.robot))
+        Some(drive(pose, heading, around.robot))
     }
 
     /// Where the drive under way ends if nothing stops it: the window shows it as the current
@@ -117,7 +106,8 @@ impl Unstick {
 
 /// The heading to leave by (world frame): the open one nearest the way to `toward`, else the
 /// one with the longest way clear.
-fn open_heading(pose: Pose, toward: DVec2, look: &Look<'_>) -> f64 {
+fn open_heading(toward: DVec2, around: &Surroundings<'_>, margin: f64) -> f64 {
+    let pose = around.known.pose;
     let wanted = (toward - pose.position).to_angle();
     let mut best_open: Option<(f64, f64)> = None;
     let mut longest = (f64::NEG_INFINITY, pose.heading);
@@ -125,12 +115,12 @@ fn open_heading(pose: Pose, toward: DVec2, look: &Look<'_>) -> f64 {
         let offset = (k as f64 - (HEADINGS / 2) as f64) * HEADING_STEP;
         let direction = DVec2::from_angle(offset);
         let travel = safety::free_travel_toward(
-            look.readings,
-            look.frame,
-            look.robot.body_radius,
-            look.margin,
-            look.known,
-            look.recent,
+            around.readings,
+            around.frame,
+            around.robot.body_radius,
+            margin,
+            &around.known,
+            around.recent,
             direction,
         );
         let heading = wrap_angle(pose.heading + offset);
@@ -161,6 +151,9 @@ fn drive(pose: Pose, heading: f64, robot: &RobotParams) -> WheelSpeeds {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::ring::RingFrame;
+    use fuzzynav_sim::SonarReadings;
+    use safety::Known;
 
     /// The speeds back to (v, w).
     fn body(speeds: WheelSpeeds, robot: &RobotParams) -> (f64, f64) {
@@ -179,27 +172,30 @@ mod tests {
         // A kept echo 6 cm from the body, ahead and a little left: the way to the target,
         // straight ahead, is shut, and so is every heading up to 30° either side of it.
         let recent = [DVec2::new(0.25, 0.06)];
-        let look = Look {
+        // The echo stays where it was read: the test moves the robot only where that does not
+        // matter (turning on the spot, and driving off once the drive is decided).
+        let at = |pose: Pose| Surroundings {
             readings: &readings,
             frame: &frame,
             robot: &robot,
-            known: &known,
+            known: Known::new(None, None, pose),
             recent: &recent,
-            margin: 0.05,
         };
         let target = DVec2::new(5.0, 0.0);
         let mut unstick = Unstick::default();
         let mut time = 0.0;
         while time < STUCK_TIME - 0.01 {
             assert_eq!(
-                unstick.steer(pose, time, target, &look),
+                unstick.steer(time, target, &at(pose), 0.05),
                 None,
                 "at {time} s"
             );
             time += 0.01;
         }
         time = STUCK_TIME;
-        let first = unstick.steer(pose, time, target, &look).expect("a drive");
+        let first = unstick
+            .steer(time, target, &at(pose), 0.05)
+            .expect("a drive");
         let (v, w) = body(first, &robot);
         assert_eq!(v, 0.0, "it turns on the spot first");
         assert!(
@@ -232,14 +228,16 @@ mod tests {
         // Turned to the heading, it drives along it ...
         let turned = Pose::new(DVec2::ZERO, chosen);
         let (v, _) = body(
-            unstick.steer(turned, time + 1.0, target, &look).unwrap(),
+            unstick
+                .steer(time + 1.0, target, &at(turned), 0.05)
+                .unwrap(),
             &robot,
         );
         assert_eq!(v, DRIVE_SPEED);
         // ... and gives the controllers back the wheel once it is far enough away.
         let away = Pose::new(direction * ESCAPE_DISTANCE, chosen);
-        assert_eq!(unstick.steer(away, time + 3.0, target, &look), None);
-        assert_eq!(unstick.steer(away, time + 3.01, target, &look), None);
+        assert_eq!(unstick.steer(time + 3.0, target, &at(away), 0.05), None);
+        assert_eq!(unstick.steer(time + 3.01, target, &at(away), 0.05), None);
         assert_eq!(unstick.goal(), None);
     }
 
@@ -253,16 +251,17 @@ mod tests {
             let time = step as f64 * 0.01;
             // Creeping at 0.03 m/s: slow, but it leaves the stuck radius every 5 s.
             let pose = Pose::new(DVec2::new(0.03 * time, 0.0), 0.0);
-            let known = Known::new(None, None, pose);
-            let look = Look {
+            let around = Surroundings {
                 readings: &readings,
                 frame: &frame,
                 robot: &robot,
-                known: &known,
+                known: Known::new(None, None, pose),
                 recent: &[],
-                margin: 0.05,
             };
-            assert_eq!(unstick.steer(pose, time, DVec2::new(9.0, 0.0), &look), None);
+            assert_eq!(
+                unstick.steer(time, DVec2::new(9.0, 0.0), &around, 0.05),
+                None
+            );
         }
     }
 
