@@ -624,10 +624,11 @@ fn snapshot_of_the_window_legend_beside_a_trail_of_every_behaviour() {
     app.view.show_tuning = false;
     app.view.show_telemetry = false;
     app.view.fit_requested = false;
-    app.view.camera = Camera::centered(DVec2::new(7.95, 4.1), 560.0, DVec2::ZERO);
-    // 30 simulated seconds: into the trap (WF, ESP, OA between 13 and 17 s) and back out
-    // towards the start (TR), so the robot and its cones have left the picture.
-    for _ in 0..3000 {
+    app.view.camera = Camera::centered(DVec2::new(5.7, 4.1), 160.0, DVec2::ZERO);
+    // 36 simulated seconds: into the trap (OA and ESP between 14 and 17 s), back out towards
+    // the start (TR) and along the trap's arm near its mouth (WF, at about 30 s), so the robot
+    // has left the picture.
+    for _ in 0..3600 {
         app.session.runner.step_once();
     }
     let mut modes: Vec<_> = (app.session.runner.primary.sim.trace().iter())

@@ -79,6 +79,10 @@ impl Default for ProposedConfig {
     }
 }
 
+/// How far off the heading (rad) d_F also looks toward the current target: 23°, inside the
+/// three front cones, so the second look is at ground the ring sees.
+const D_FRONT_LOOK: f64 = 0.4;
+
 /// With wall leaving on, a current target farther off the heading than this (rad), behind
 /// the sonar field, is turned to on the spot: the counts are cleared so the behaviour
 /// controller chooses target reaching, whose rules for a target behind spin the robot. A disc
@@ -321,7 +325,7 @@ impl Navigator for ProposedNavigator {
         );
         let motion_perception = if self.safety.is_some() {
             let mut clearance = perception;
-            clearance.d_front = safety::free_travel_ahead(
+            let ahead = safety::free_travel_ahead(
                 &readings,
                 ring,
                 body_radius,
@@ -329,6 +333,18 @@ impl Navigator for ProposedNavigator {
                 &known,
                 recent,
             );
+            // Where target reaching is about to steer (method.md step 18): an obstacle just
+            // ahead with the way to the target open beside it must not make the rules creep.
+            let toward = safety::free_travel_toward(
+                &readings,
+                ring,
+                body_radius,
+                safety::FRONT_MARGIN,
+                &known,
+                recent,
+                DVec2::from_angle(perception.phi_target.clamp(-D_FRONT_LOOK, D_FRONT_LOOK)),
+            );
+            clearance.d_front = ahead.max(toward);
             clearance
         } else {
             perception
