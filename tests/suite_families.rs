@@ -20,8 +20,9 @@ use fuzzynav::shortest_path::{ReferenceOptions, scenario_shortest_path};
 /// and the specks were set on 2026-12-23 with the cruise, the ESP check against memory and
 /// the recent echoes, and the pole fields, floor plans and specks raised on 2026-12-24 with
 /// the fine sightings (docs/method.md, steps 5, 15 and 16); the pole fields and specks
-/// again on 2026-12-24 with the drive off a spot the robot stands on (step 17). No run of
-/// this suite collides since then, in any family. docs/results.md has the full suite (200
+/// again on 2026-12-24 with the drive off a spot the robot stands on (step 17); the floor
+/// plans and specks again on 2026-12-24 with d_F toward the target and the places a vanished
+/// echo may be (steps 18 and 19). No run of this suite collides since step 17, in any family. docs/results.md has the full suite (200
 /// layouts x 2 seeds per family).
 const FLOORS: &[(Family, f64)] = &[
     (Family::Clutter, 0.95),   // measured 1.00 (0.95 on 2026-12-23)
@@ -32,11 +33,11 @@ const FLOORS: &[(Family, f64)] = &[
     (Family::DeadEnd, 0.95),   // measured 1.00 (0.95 on 2026-12-23)
     (Family::Doorway, 0.90),   // measured 1.00 (0.95 when set)
     (Family::Corner, 0.95),    // measured 1.00
-    (Family::Poles, 0.60),     // measured 0.65 (0.50 when first set)
+    (Family::Poles, 0.60),     // measured 0.60 (0.65 from 2026-12-24, 0.50 first)
     (Family::Mixed, 0.90),     // measured 0.95
-    (Family::Floorplan, 0.80), // measured 0.80 (0.85 from 2026-12-24, 0.55 first)
+    (Family::Floorplan, 0.95), // measured 1.00 (0.80 and 0.85 on 2026-12-24, 0.55 first)
     (Family::Warehouse, 0.95), // measured 1.00
-    (Family::Specks, 0.90),    // measured 0.95, no collision (0.85 and one when first set)
+    (Family::Specks, 0.95),    // measured 1.00, no collision (0.85 and one when first set)
 ];
 
 /// Layouts per family and the first layout seed (the same as `fuzzynav suite`'s default).

@@ -27,6 +27,8 @@ pub(crate) struct RingFrame {
     /// apexes) and its direction (the cones' shared edge direction).
     pub strip: [(DVec2, DVec2); SONAR_COUNT - 1],
     pub half_aperture: f64,
+    /// The cosine of the half aperture, for [`RingFrame::holds`].
+    pub cos_half: f64,
     pub max_range: f64,
     pub body_radius: f64,
 }
@@ -55,9 +57,22 @@ impl RingFrame {
                 (start, direction)
             }),
             half_aperture: half,
+            cos_half: half.cos(),
             max_range: params.max_range,
             body_radius: sonar.body_radius(),
         }
+    }
+
+    /// The distance from cone `i`'s apex to a point in the robot frame, when the cone's wedge
+    /// holds it: a reading past that distance shows the point free.
+    pub fn holds(&self, i: usize, local: DVec2) -> Option<f64> {
+        let offset = local - self.apex[i];
+        let along = offset.dot(self.arc[i][ARC_FRACTIONS.len() / 2]);
+        if along <= 0.0 {
+            return None;
+        }
+        let distance = offset.length();
+        (along >= distance * self.cos_half).then_some(distance)
     }
 }
 

@@ -24,9 +24,20 @@ const KEEP_RADIUS: f64 = 1.6;
 /// approach and was hit.
 const VANISH_RANGE: f64 = 1.5;
 /// A vanished echo is kept this far (rad) outside the edge of the cone that lost it, in the
-/// strip where it went: on the edge itself, the same cone, reading past, would show it free at
-/// once.
+/// strip where it went, for a turn that carried it well out of the cone ...
 const OUTSIDE_EDGE: f64 = 0.05;
+/// ... and at each of these angles (rad, outward from the edge, on the arc it was read on):
+/// the part of the arc the robot's motion since then has carried outside the cone, which is
+/// where the echo may be now; the candidates still inside the cone, which reads past them, are
+/// not kept. Between two samplings the robot moves 3 cm or turns 0.05 rad, which carries at
+/// most about 0.08 rad of a near arc out of its cone. With the outer point alone, a speck that
+/// left the front cone just past its edge lay 4 cm nearer that cone than the kept point: the
+/// neighbouring cone reached the point first, read past it and dropped it, and the body met
+/// the speck in the strip a second later.
+const VANISHED_OFFSETS: [f64; 7] = [OUTSIDE_EDGE, 0.0, -0.01, -0.02, -0.035, -0.05, -0.08];
+/// The candidates of a vanished echo are kept down to this far apart (m), finer than
+/// [`DUPLICATE`], so that the one nearest the cone's edge is not merged into its neighbour.
+const CANDIDATE_SPACING: f64 = 0.01;
 /// Points older than this (s) are dropped, so the samples of an arc that were not the echo do
 /// not stand in the way for ever.
 const MAX_AGE: f64 = 15.0;
@@ -45,8 +56,9 @@ const MOVE: f64 = 0.03;
 const TURN: f64 = 0.05;
 /// A new sample this close to a kept one (m) is not added.
 const DUPLICATE: f64 = 0.03;
-/// At most this many points are kept (the oldest go first).
-const CAPACITY: usize = 48;
+/// At most this many points are kept (the oldest go first): up to 14 candidates of each
+/// vanished echo, besides the arcs of the near ones.
+const CAPACITY: usize = 96;
 
 /// The recent near echoes (see the module documentation).
 #[derive(Debug, Clone, Default)]
@@ -83,8 +95,6 @@ impl RecentEchoes {
         }
         let previous = self.sampled.replace((pose, readings.ranges));
         let rotation = pose.direction();
-        let cos_half = frame.half_aperture.cos();
-        let axis = ARC_FRACTIONS.len() / 2;
         // One pass: drop what is old, far or shown free; note what no cone holds.
         self.unseen.clear();
         let unseen = &mut self.unseen;
@@ -99,13 +109,7 @@ impl RecentEchoes {
             }
             let mut held = false;
             for i in 0..readings.ranges.len() {
-                let offset = local - frame.apex[i];
-                let along = offset.dot(frame.arc[i][axis]);
-                if along <= 0.0 {
-                    continue;
-                }
-                let distance = offset.length();
-                if along >= distance * cos_half {
+                if let Some(distance) = frame.holds(i, local) {
                     // Shown free by a cone that holds it and reads past it.
                     if readings.ranges[i] >= distance + FREE_SLACK {
                         return false;
@@ -134,7 +138,7 @@ impl RecentEchoes {
             }
         }
         if let Some((last, before)) = previous {
-            self.keep_vanished(last, &before, ranges, time, frame);
+            self.keep_vanished(last, pose, &before, ranges, time, frame);
         }
         if self.points.len() > CAPACITY {
             let excess = self.points.len() - CAPACITY;
@@ -142,29 +146,30 @@ impl RecentEchoes {
         }
     }
 
-    /// Keeps the arc edges of each echo that vanished since the last sampling (see
-    /// [`VANISH_RANGE`]), placed as they were read from the pose of then, a little outside the
-    /// cone, in the strip: each edge whose neighbouring cone read past the echo, whichever way
-    /// the robot turns. Keeping only the edge on the side the robot had turned toward missed
-    /// specks: the turn at the moment of losing one is not the turn that follows (a speck lost
-    /// by the front cone's left edge while the robot turned right, at 0.5 m, stayed in the
-    /// strip as it then turned left, and was hit a second later). On the edge itself the
-    /// kept sample was no better: the cone that lost the echo still holds its own edge and,
-    /// reading past it, showed it free at the next sampling.
+    /// Keeps where each echo that vanished since the last sampling may be (see
+    /// [`VANISH_RANGE`]): at each edge whose neighbouring cone read past it, whichever way the
+    /// robot turns, the candidates of [`VANISHED_OFFSETS`] on the arc as it was read from the
+    /// pose of `then` that the cone no longer holds from the pose of `now`. Keeping only the
+    /// edge on the side the robot had turned toward missed specks: the turn at the moment of
+    /// losing one is not the turn that follows (a speck lost by the front cone's left edge
+    /// while the robot turned right, at 0.5 m, stayed in the strip as it then turned left, and
+    /// was hit a second later).
     fn keep_vanished(
         &mut self,
         then: Pose,
+        now: Pose,
         before: &[f64; fuzzynav_sim::SONAR_COUNT],
-        now: &[f64; fuzzynav_sim::SONAR_COUNT],
+        ranges: &[f64; fuzzynav_sim::SONAR_COUNT],
         time: f64,
         frame: &RingFrame,
     ) {
         let rotation = then.direction();
+        let now_rotation = now.direction();
         let last = ARC_FRACTIONS.len() - 1;
         // Each edge: its arc sample, the neighbour beyond it, and the way out of the cone.
         let sides = [(last, -1_isize, 1.0_f64), (0, 1, -1.0)];
         for (i, &range) in before.iter().enumerate() {
-            if !(KEEP_RANGE..VANISH_RANGE).contains(&range) || now[i] < range + STAND_OUT {
+            if !(KEEP_RANGE..VANISH_RANGE).contains(&range) || ranges[i] < range + STAND_OUT {
                 continue;
             }
             for (edge, step, out) in sides {
@@ -174,19 +179,30 @@ impl RecentEchoes {
                 if beside < range + STAND_OUT {
                     continue;
                 }
-                let direction = DVec2::from_angle(out * OUTSIDE_EDGE).rotate(frame.arc[i][edge]);
-                let point = then.position + rotation.rotate(frame.apex[i] + range * direction);
-                self.add(point, time);
+                for offset in VANISHED_OFFSETS {
+                    let direction = DVec2::from_angle(out * offset).rotate(frame.arc[i][edge]);
+                    let point = then.position + rotation.rotate(frame.apex[i] + range * direction);
+                    // Still inside the cone, which now reads past it: not where the echo went.
+                    let local = unrotate(now_rotation, point - now.position);
+                    if frame.holds(i, local).is_none() {
+                        self.add_within(point, time, CANDIDATE_SPACING);
+                    }
+                }
             }
         }
     }
 
     /// Keeps `point`, read at `time`, unless a kept one lies within [`DUPLICATE`] of it.
     fn add(&mut self, point: DVec2, time: f64) {
+        self.add_within(point, time, DUPLICATE);
+    }
+
+    /// Keeps `point` unless a kept one lies within `duplicate` of it.
+    fn add_within(&mut self, point: DVec2, time: f64, duplicate: f64) {
         if self
             .points
             .iter()
-            .all(|(kept, _)| kept.distance_squared(point) > DUPLICATE * DUPLICATE)
+            .all(|(kept, _)| kept.distance_squared(point) > duplicate * duplicate)
         {
             self.points.push((point, time));
         }
@@ -249,6 +265,12 @@ mod tests {
         }
     }
 
+    /// How far outside cone `i`'s wedge (rad) a robot-frame point lies, seen from its apex.
+    fn outside(frame: &RingFrame, i: usize, local: DVec2) -> f64 {
+        let offset = local - frame.apex[i];
+        offset.angle_to(frame.arc[i][ARC_FRACTIONS.len() / 2]).abs() - frame.half_aperture
+    }
+
     #[test]
     fn a_far_echo_that_vanishes_beside_a_clear_neighbour_leaves_its_edge() {
         let frame = RingFrame::for_tests();
@@ -260,25 +282,45 @@ mod tests {
         echoes.update(pose, 0.0, &SonarReadings::new(seen), &frame, |_| false);
         assert!(echoes.points.is_empty(), "a far echo alone is not kept");
         // A little later the front cone reads past it: the speck left the cone. Whichever way
-        // the robot turned, the edge beside the clear neighbour is kept, just outside the
-        // cone (in the strip), and not the edge beside the -30° cone, which read about as far.
+        // the robot turned, candidates are kept beside the clear neighbour, on the arc as it
+        // was read, outside the cone (in the strip), and none beside the -30° cone, which
+        // read about as far.
         let mut lost = [3.0; 7];
         lost[4] = 0.9;
+        let left_edge = frame.arc[3][ARC_FRACTIONS.len() - 1];
         for turn in [0.02, -0.02] {
             let mut echoes = RecentEchoes::default();
             echoes.update(pose, 0.0, &SonarReadings::new(seen), &frame, |_| false);
             let on = Pose::new(DVec2::new(0.05, 0.0), turn);
             echoes.update(on, 0.1, &SonarReadings::new(lost), &frame, |_| false);
-            assert_eq!(echoes.points.len(), 1, "turning {turn}");
-            let outside =
-                DVec2::from_angle(OUTSIDE_EDGE).rotate(frame.arc[3][ARC_FRACTIONS.len() - 1]);
-            let kept = frame.apex[3] + 0.8 * outside;
-            assert!(echoes.points[0].0.distance(kept) < 1e-12);
-            let offset = kept - frame.apex[3];
+            let outer = frame.apex[3] + 0.8 * DVec2::from_angle(OUTSIDE_EDGE).rotate(left_edge);
             assert!(
-                offset.dot(frame.arc[3][2]) < offset.length() * frame.half_aperture.cos(),
-                "outside the cone that lost it"
+                echoes.points.iter().any(|(p, _)| p.distance(outer) < 1e-12),
+                "turning {turn}: the point well outside the edge"
             );
+            let mut nearest = f64::INFINITY;
+            for (p, _) in &echoes.points {
+                let offset = *p - frame.apex[3];
+                assert!((offset.length() - 0.8).abs() < 1e-9, "on the arc read");
+                let from_edge = left_edge.angle_to(offset);
+                assert!(
+                    (-0.081..=OUTSIDE_EDGE + 1e-9).contains(&from_edge),
+                    "{from_edge}"
+                );
+                let local = unrotate(on.direction(), *p - on.position);
+                let out = outside(&frame, 3, local);
+                assert!(out > 0.0, "turning {turn}: outside the cone that lost it");
+                nearest = nearest.min(out);
+            }
+            if turn < 0.0 {
+                // Turning away from the left edge and driving on carried part of the arc out
+                // of the cone: the candidate nearest the cone's new edge is just beside it.
+                assert!(echoes.points.len() > 2, "{}", echoes.points.len());
+                assert!(nearest < 0.015, "{nearest}");
+            } else {
+                // Turning toward it kept nearly all of the arc inside the cone.
+                assert_eq!(echoes.points.len(), 1);
+            }
         }
         let on = Pose::new(DVec2::new(0.05, 0.0), 0.02);
         // An echo that only grows a little (noise, a wall's slope) leaves nothing.
@@ -288,6 +330,61 @@ mod tests {
         nearly[3] = 0.9;
         echoes.update(on, 0.1, &SonarReadings::new(nearly), &frame, |_| false);
         assert!(echoes.points.is_empty());
+    }
+
+    #[test]
+    fn a_speck_lost_just_past_the_edge_stays_kept_after_the_neighbour_clears_the_outer_point() {
+        let frame = RingFrame::for_tests();
+        let mut echoes = RecentEchoes::default();
+        let mut seen = [3.0; 7];
+        seen[3] = 0.8;
+        let open = SonarReadings::new([3.0; 7]);
+        echoes.update(
+            Pose::new(DVec2::ZERO, 0.0),
+            0.0,
+            &SonarReadings::new(seen),
+            &frame,
+            |_| false,
+        );
+        // Driving straight on, the front cone lost it at the next sampling.
+        echoes.update(
+            Pose::new(DVec2::new(0.05, 0.0), 0.0),
+            0.1,
+            &open,
+            &frame,
+            |_| false,
+        );
+        let left_edge = frame.arc[3][ARC_FRACTIONS.len() - 1];
+        let outer = frame.apex[3] + 0.8 * DVec2::from_angle(OUTSIDE_EDGE).rotate(left_edge);
+        assert!(echoes.points.iter().any(|(p, _)| p.distance(outer) < 1e-12));
+        // 0.25 m on, the world has flowed across the strip beside the front cone: the +30°
+        // cone holds the outer point and reads past it, but the candidates nearer the front
+        // cone's edge are still in the strip, where the speck may be.
+        let on = Pose::new(DVec2::new(0.30, 0.0), 0.0);
+        assert!(
+            frame
+                .holds(2, unrotate(on.direction(), outer - on.position))
+                .is_some()
+        );
+        echoes.update(on, 0.6, &open, &frame, |_| false);
+        assert!(echoes.points.iter().all(|(p, _)| p.distance(outer) > 1e-9));
+        let left: Vec<_> = echoes
+            .points
+            .iter()
+            .map(|(p, _)| unrotate(on.direction(), *p - on.position))
+            .filter(|local| local.y > 0.0)
+            .collect();
+        assert!(
+            !left.is_empty(),
+            "the candidates beside the front cone stay"
+        );
+        for local in &left {
+            assert!(
+                (0..7).all(|i| frame.holds(i, *local).is_none()),
+                "{local}: in the strip"
+            );
+        }
+        assert_eq!(echoes.in_robot_frame(on).len(), echoes.points.len());
     }
 
     #[test]

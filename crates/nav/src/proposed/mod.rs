@@ -325,24 +325,19 @@ impl Navigator for ProposedNavigator {
         );
         let motion_perception = if self.safety.is_some() {
             let mut clearance = perception;
-            let ahead = safety::free_travel_ahead(
+            // Where target reaching is about to steer, too (method.md step 18): an obstacle
+            // just ahead with the way to the target open beside it must not make the rules
+            // creep.
+            let toward =
+                DVec2::from_angle(perception.phi_target.clamp(-D_FRONT_LOOK, D_FRONT_LOOK));
+            let [ahead, toward] = safety::free_travels(
                 &readings,
                 ring,
                 body_radius,
                 safety::FRONT_MARGIN,
                 &known,
                 recent,
-            );
-            // Where target reaching is about to steer (method.md step 18): an obstacle just
-            // ahead with the way to the target open beside it must not make the rules creep.
-            let toward = safety::free_travel_toward(
-                &readings,
-                ring,
-                body_radius,
-                safety::FRONT_MARGIN,
-                &known,
-                recent,
-                DVec2::from_angle(perception.phi_target.clamp(-D_FRONT_LOOK, D_FRONT_LOOK)),
+                [DVec2::X, toward],
             );
             clearance.d_front = ahead.max(toward);
             clearance

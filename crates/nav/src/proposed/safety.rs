@@ -349,7 +349,7 @@ pub fn cruise(
     }
 }
 
-/// The margin (m) [`free_travel_ahead`] keeps for the motion rules' d_F: less than the
+/// The margin (m) [`free_travels`] keeps for the motion rules' d_F: less than the
 /// emergency layer's own 5 cm, which guards the commanded motion anyway. With the layer's
 /// margin here too, a corner 10 cm beside the body (a comb's tooth passed on the way round)
 /// put an arc sample just inside the band, d_F read a few centimetres, and the
@@ -357,33 +357,14 @@ pub fn cruise(
 /// the robot drive on.
 pub(crate) const FRONT_MARGIN: f64 = 0.02;
 
-/// How far the body can drive straight ahead before it comes within `margin` of a point the
-/// readings allow an obstacle at (memory's seen-through cells excluded, as in [`limit`]),
-/// capped at the sonar range. The paper's d_F is the least reading of sensors 3–5, whose ±30°
-/// cones see the side walls of a corridor: in a 1.5 m corridor d_F read "near" with nothing
-/// ahead, and the motion rules for target reaching spun or crept (44 % of the steps of a
-/// dead-end run below 0.2 m/s). This is the clearance those rules mean.
-pub(crate) fn free_travel_ahead(
-    readings: &SonarReadings,
-    frame: &RingFrame,
-    body_radius: f64,
-    margin: f64,
-    known: &Known<'_>,
-    recent: &[DVec2],
-) -> f64 {
-    free_travel_toward(
-        readings,
-        frame,
-        body_radius,
-        margin,
-        known,
-        recent,
-        DVec2::X,
-    )
-}
-
-/// [`free_travel_ahead`] along `direction` (a unit vector in the robot frame) instead of the
-/// heading, as if the robot had turned on the spot to it with the same readings.
+/// How far the body can drive along `direction` (a unit vector in the robot frame; `DVec2::X`
+/// is straight ahead) before it comes within `margin` of a point the readings allow an
+/// obstacle at (memory's seen-through cells excluded, as in [`limit`]), capped at the sonar
+/// range: along any other direction, as if the robot had turned on the spot to it with the
+/// same readings. The paper's d_F is the least reading of sensors 3–5, whose ±30° cones see
+/// the side walls of a corridor: in a 1.5 m corridor d_F read "near" with nothing ahead, and
+/// the motion rules for target reaching spun or crept (44 % of the steps of a dead-end run
+/// below 0.2 m/s). This is the clearance those rules mean.
 pub(crate) fn free_travel_toward(
     readings: &SonarReadings,
     frame: &RingFrame,
@@ -393,37 +374,64 @@ pub(crate) fn free_travel_toward(
     recent: &[DVec2],
     direction: DVec2,
 ) -> f64 {
+    let [travel] = free_travels(
+        readings,
+        frame,
+        body_radius,
+        margin,
+        known,
+        recent,
+        [direction],
+    );
+    travel
+}
+
+/// [`free_travel_toward`] along several directions at once: each arc is asked of memory and
+/// the sightings once, whichever directions it lies across, and those questions are most of
+/// the cost.
+pub(crate) fn free_travels<const N: usize>(
+    readings: &SonarReadings,
+    frame: &RingFrame,
+    body_radius: f64,
+    margin: f64,
+    known: &Known<'_>,
+    recent: &[DVec2],
+    directions: [DVec2; N],
+) -> [f64; N] {
     let half_width = body_radius + margin;
-    // Coordinates along `direction` and across it.
-    let local = |p: &DVec2| DVec2::new(p.dot(direction), direction.perp_dot(*p));
-    let mut travel = frame.max_range;
-    let mut cut = |p: DVec2| {
-        if p.x > 0.0 && p.y.abs() < half_width {
-            travel = travel.min(p.x - (half_width * half_width - p.y * p.y).sqrt());
+    // Coordinates along each direction and across it.
+    let local = |p: &DVec2, d: DVec2| DVec2::new(p.dot(d), d.perp_dot(*p));
+    let in_the_way = |p: DVec2| p.x > 0.0 && p.y.abs() < half_width;
+    let mut travel = [frame.max_range; N];
+    let mut cut = |p: &DVec2| {
+        for (travel, &d) in travel.iter_mut().zip(&directions) {
+            let p = local(p, d);
+            if in_the_way(p) {
+                *travel = travel.min(p.x - (half_width * half_width - p.y * p.y).sqrt());
+            }
         }
     };
     for p in recent {
-        cut(local(p));
+        cut(p);
     }
     for (i, &range) in readings.ranges.iter().enumerate() {
         if range >= frame.max_range {
             continue;
         }
         let points = frame.arc[i].map(|arc| frame.apex[i] + range * arc);
-        let in_the_way = |p: &DVec2| {
-            let p = local(p);
-            p.x > 0.0 && p.y.abs() < half_width
-        };
-        if !points.iter().any(in_the_way) {
+        if !points
+            .iter()
+            .any(|p| directions.iter().any(|&d| in_the_way(local(p, d))))
+        {
             continue;
         }
         for (p, counts) in points.iter().zip(counted(&points, known, body_radius)) {
             if counts {
-                cut(local(p));
+                cut(p);
             }
         }
     }
-    travel.max(0.0)
+    travel.map(|t| t.max(0.0))
 }
 
 /// Beyond this distance from the robot's centre (m) the fine sightings are not asked: they

@@ -266,15 +266,26 @@ mod tests {
     }
 
     #[test]
-    fn the_heading_along_the_way_is_free_travel_ahead() {
+    fn free_travel_along_several_directions_at_once_is_each_one_alone() {
         let frame = RingFrame::for_tests();
         let readings = SonarReadings::new([3.0, 3.0, 0.7, 0.9, 3.0, 0.4, 3.0]);
         let known = Known::new(None, None, Pose::new(DVec2::ZERO, 0.0));
         let recent = [DVec2::new(0.5, -0.1), DVec2::new(0.0, 0.6)];
-        let ahead = safety::free_travel_ahead(&readings, &frame, 0.2, 0.05, &known, &recent);
-        let along =
-            safety::free_travel_toward(&readings, &frame, 0.2, 0.05, &known, &recent, DVec2::X);
-        assert_eq!(ahead, along);
+        let directions = [
+            DVec2::X,
+            DVec2::Y,
+            DVec2::from_angle(-0.4),
+            DVec2::from_angle(0.3),
+        ];
+        let together =
+            safety::free_travels(&readings, &frame, 0.2, 0.05, &known, &recent, directions);
+        for (direction, travel) in directions.into_iter().zip(together) {
+            let alone = safety::free_travel_toward(
+                &readings, &frame, 0.2, 0.05, &known, &recent, direction,
+            );
+            assert_eq!(travel, alone, "{direction}");
+        }
+        let ahead = together[0];
         // Turned a quarter turn left, the echo 0.6 m to the left is in the way (the body's
         // 0.25 m of half width short of it), the one ahead is not.
         let left =
