@@ -321,11 +321,17 @@ impl VirtualObstacleAlgorithm {
         end
     }
 
-    /// Ends the open episode without building its virtual obstacle (the guidance layer found
-    /// that G lies far round a wall, so the mouth was misjudged); the cooldown starts.
+    /// Ends the open episode, just started, without building its virtual obstacle (the
+    /// guidance layer found that G lies far round a wall, so the mouth was misjudged); the
+    /// cooldown starts. Its G is no longer among the intermediate targets: the robot never
+    /// steered to it, and drawn, such a G stood beyond walls and outside the arena, where the
+    /// estimate of a mouth that was not there had put it.
     pub(crate) fn abandon_episode(&mut self, time: f64) {
-        if self.episode.take().is_some() {
+        if let Some(episode) = self.episode.take() {
             self.cooldown_until = time + self.params.cooldown;
+            if self.intermediate_targets.last() == Some(&episode.goal) {
+                self.intermediate_targets.pop();
+            }
         }
     }
 
@@ -608,6 +614,31 @@ mod tests {
             points[0].x > points[1].x && points[3].x > points[2].x,
             "flaps point inward"
         );
+    }
+
+    #[test]
+    fn an_abandoned_episode_leaves_no_intermediate_target_behind() {
+        let mut algorithm = VirtualObstacleAlgorithm::new(VirtualObstacleParams::default());
+        u_trap_memory(&mut algorithm);
+        let (robot, target) = (DVec2::new(6.3, 4.0), DVec2::new(10.0, 4.0));
+        let trigger = |algorithm: &mut VirtualObstacleAlgorithm, from: f64| {
+            (0..5).any(|k| {
+                algorithm.consider_trigger(0.9, 0.6, robot, target, from + 0.01 * f64::from(k), 0.2)
+            })
+        };
+        assert!(trigger(&mut algorithm, 0.0));
+        let kept = algorithm.episode().map(|e| e.goal).expect("an episode");
+        // Left by its mouth: its G stays among the intermediate targets.
+        assert_eq!(
+            algorithm.update_episode(DVec2::new(1.25, 4.3), 11.0, 0.2),
+            Some(EpisodeEnd::LeftPocket)
+        );
+        assert!(trigger(&mut algorithm, 20.0));
+        assert_eq!(algorithm.intermediate_targets().len(), 2);
+        algorithm.abandon_episode(20.05);
+        assert!(algorithm.episode().is_none());
+        assert_eq!(algorithm.intermediate_targets(), &[kept][..]);
+        assert_eq!(algorithm.current_target(target), target);
     }
 
     #[test]
