@@ -22,8 +22,8 @@ use fuzzynav::shortest_path::{ReferenceOptions, scenario_shortest_path};
 /// the fine sightings (docs/method.md, steps 5, 15 and 16); the pole fields and specks
 /// again on 2026-12-24 with the drive off a spot the robot stands on (step 17); the floor
 /// plans and specks again on 2026-12-24 with d_F toward the target and the places a vanished
-/// echo may be (steps 18 and 19). No run of this suite collides since step 17, in any family. docs/results.md has the full suite (200
-/// layouts x 2 seeds per family).
+/// echo may be (steps 18 and 19). No run of this suite collides since step 17, in any
+/// family. docs/results.md has the full suite (200 layouts x 2 seeds per family).
 const FLOORS: &[(Family, f64)] = &[
     (Family::Clutter, 0.95),   // measured 1.00 (0.95 on 2026-12-23)
     (Family::UTrap, 0.95),     // measured 1.00

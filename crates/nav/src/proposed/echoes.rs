@@ -260,8 +260,7 @@ mod tests {
         );
         for p in echoes.in_robot_frame(pose) {
             // What stays is outside the front cone's wedge (its edges at ±15°).
-            let offset = *p - frame.apex[3];
-            assert!(offset.dot(frame.arc[3][2]) < offset.length() * frame.half_aperture.cos());
+            assert!(frame.holds(3, *p).is_none(), "{p}");
         }
     }
 

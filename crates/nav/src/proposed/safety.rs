@@ -357,38 +357,16 @@ pub fn cruise(
 /// the robot drive on.
 pub(crate) const FRONT_MARGIN: f64 = 0.02;
 
-/// How far the body can drive along `direction` (a unit vector in the robot frame; `DVec2::X`
-/// is straight ahead) before it comes within `margin` of a point the readings allow an
-/// obstacle at (memory's seen-through cells excluded, as in [`limit`]), capped at the sonar
-/// range: along any other direction, as if the robot had turned on the spot to it with the
-/// same readings. The paper's d_F is the least reading of sensors 3–5, whose ±30° cones see
-/// the side walls of a corridor: in a 1.5 m corridor d_F read "near" with nothing ahead, and
-/// the motion rules for target reaching spun or crept (44 % of the steps of a dead-end run
-/// below 0.2 m/s). This is the clearance those rules mean.
-pub(crate) fn free_travel_toward(
-    readings: &SonarReadings,
-    frame: &RingFrame,
-    body_radius: f64,
-    margin: f64,
-    known: &Known<'_>,
-    recent: &[DVec2],
-    direction: DVec2,
-) -> f64 {
-    let [travel] = free_travels(
-        readings,
-        frame,
-        body_radius,
-        margin,
-        known,
-        recent,
-        [direction],
-    );
-    travel
-}
-
-/// [`free_travel_toward`] along several directions at once: each arc is asked of memory and
-/// the sightings once, whichever directions it lies across, and those questions are most of
-/// the cost.
+/// How far the body can drive along each of `directions` (unit vectors in the robot frame;
+/// `DVec2::X` is straight ahead) before it comes within `margin` of a point the readings allow
+/// an obstacle at (memory's seen-through cells excluded, as in [`limit`]), capped at the sonar
+/// range: as if the robot had turned on the spot to each with the same readings. The paper's
+/// d_F is the least reading of sensors 3–5, whose ±30° cones see the side walls of a
+/// corridor: in a 1.5 m corridor d_F read "near" with nothing ahead, and the motion rules for
+/// target reaching spun or crept (44 % of the steps of a dead-end run below 0.2 m/s). This is
+/// the clearance those rules mean. All directions are measured in one pass: each arc is asked
+/// of memory and the sightings once, whichever directions it lies across, and those questions
+/// are most of the cost.
 pub(crate) fn free_travels<const N: usize>(
     readings: &SonarReadings,
     frame: &RingFrame,

@@ -109,20 +109,20 @@ impl Unstick {
 fn open_heading(toward: DVec2, around: &Surroundings<'_>, margin: f64) -> f64 {
     let pose = around.known.pose;
     let wanted = (toward - pose.position).to_angle();
+    let offsets: [f64; HEADINGS] =
+        std::array::from_fn(|k| (k as f64 - (HEADINGS / 2) as f64) * HEADING_STEP);
+    let travels = safety::free_travels(
+        around.readings,
+        around.frame,
+        around.robot.body_radius,
+        margin,
+        &around.known,
+        around.recent,
+        offsets.map(DVec2::from_angle),
+    );
     let mut best_open: Option<(f64, f64)> = None;
     let mut longest = (f64::NEG_INFINITY, pose.heading);
-    for k in 0..HEADINGS {
-        let offset = (k as f64 - (HEADINGS / 2) as f64) * HEADING_STEP;
-        let direction = DVec2::from_angle(offset);
-        let travel = safety::free_travel_toward(
-            around.readings,
-            around.frame,
-            around.robot.body_radius,
-            margin,
-            &around.known,
-            around.recent,
-            direction,
-        );
+    for (offset, travel) in offsets.into_iter().zip(travels) {
         let heading = wrap_angle(pose.heading + offset);
         if travel > longest.0 {
             longest = (travel, heading);
@@ -154,6 +154,18 @@ mod tests {
     use crate::ring::RingFrame;
     use fuzzynav_sim::SonarReadings;
     use safety::Known;
+
+    /// The clear travel along one direction, as `open_heading` measures it.
+    fn travel_toward(
+        readings: &SonarReadings,
+        frame: &RingFrame,
+        known: &Known<'_>,
+        recent: &[DVec2],
+        direction: DVec2,
+    ) -> f64 {
+        let [travel] = safety::free_travels(readings, frame, 0.2, 0.05, known, recent, [direction]);
+        travel
+    }
 
     /// The speeds back to (v, w).
     fn body(speeds: WheelSpeeds, robot: &RobotParams) -> (f64, f64) {
@@ -204,18 +216,15 @@ mod tests {
         );
         let chosen = unstick.escape.expect("under way").heading;
         let direction = DVec2::from_angle(chosen);
-        let open =
-            safety::free_travel_toward(&readings, &frame, 0.2, 0.05, &known, &recent, direction);
+        let open = travel_toward(&readings, &frame, &known, &recent, direction);
         assert!(open >= ESCAPE_TRAVEL, "{chosen} rad leaves only {open} m");
         // No open heading lies nearer the target's bearing (0) on either side.
         for k in 0..HEADINGS {
             let offset = (k as f64 - (HEADINGS / 2) as f64) * HEADING_STEP;
             if offset.abs() < chosen.abs() - 1e-9 {
-                let travel = safety::free_travel_toward(
+                let travel = travel_toward(
                     &readings,
                     &frame,
-                    0.2,
-                    0.05,
                     &known,
                     &recent,
                     DVec2::from_angle(offset),
@@ -280,16 +289,13 @@ mod tests {
         let together =
             safety::free_travels(&readings, &frame, 0.2, 0.05, &known, &recent, directions);
         for (direction, travel) in directions.into_iter().zip(together) {
-            let alone = safety::free_travel_toward(
-                &readings, &frame, 0.2, 0.05, &known, &recent, direction,
-            );
+            let alone = travel_toward(&readings, &frame, &known, &recent, direction);
             assert_eq!(travel, alone, "{direction}");
         }
         let ahead = together[0];
         // Turned a quarter turn left, the echo 0.6 m to the left is in the way (the body's
         // 0.25 m of half width short of it), the one ahead is not.
-        let left =
-            safety::free_travel_toward(&readings, &frame, 0.2, 0.05, &known, &recent, DVec2::Y);
+        let left = travel_toward(&readings, &frame, &known, &recent, DVec2::Y);
         assert!((left - 0.35).abs() < 1e-9, "{left}");
         assert!(
             (ahead - (0.5 - (0.25f64 * 0.25 - 0.01).sqrt())).abs() < 1e-9,
