@@ -14,7 +14,7 @@
 
 use glam::DVec2;
 
-use super::ring::{RAYS_PER_CONE, RingFrame};
+use super::ring::{RAYS_PER_CONE, RingFrame, stands_out};
 use fuzzynav_sim::{Pose, SonarReadings, SonarRing};
 
 /// The constants of the grid (m, rad).
@@ -55,7 +55,8 @@ pub struct MemoryParams {
     /// A remembered obstacle is *placed* only where echoes from different directions agree
     /// (bins of this many around the circle, by the bearing from the sonar to the cell).
     /// Routes never cross a placed cell; an occupied cell that is not placed only costs
-    /// `PlannerParams::unplaced_cost` to cross. See [`OccupancyMemory::is_placed`].
+    /// `PlannerParams::unplaced_cost` (or `surface_cost`) to cross. See
+    /// [`OccupancyMemory::is_placed`] and [`OccupancyMemory::is_surface`].
     pub(crate) view_bins: u32,
 }
 
@@ -108,6 +109,7 @@ pub(crate) struct Layers<'a> {
     pub hard: &'a [u16],
     pub(crate) soft: &'a [u16],
     pub evidence: &'a [f32],
+    pub surface: &'a [bool],
 }
 
 /// The evidence grid with its inflation layers.
@@ -125,6 +127,9 @@ pub struct OccupancyMemory {
     placed_evidence: Vec<f32>,
     views: Vec<u32>,
     placed: Vec<bool>,
+    /// Occupied cells that an echo not standing out from its neighbours' readings raised (see
+    /// [`Self::is_surface`]).
+    surface: Vec<bool>,
     /// How many occupied cells lie within `hard_radius` (the body cannot be here).
     hard: Vec<u16>,
     /// Summed proximity weights of the occupied cells within `soft_radius`.
@@ -181,6 +186,7 @@ impl OccupancyMemory {
             placed_evidence: vec![0.0; count],
             views: vec![0; count],
             placed: vec![false; count],
+            surface: vec![false; count],
             hard: vec![0; count],
             soft: vec![0; count],
             stamp: vec![0; count],
@@ -248,6 +254,17 @@ impl OccupancyMemory {
         self.index(cell).is_some_and(|i| self.placed[i])
     }
 
+    /// Whether an occupied cell was raised by an echo that did not stand out from its
+    /// neighbouring cones' readings: a surface several cones see alike (a wall, the back of a
+    /// comb's pocket), not the arc of a small thing whose echo fills only part of it. Both
+    /// may be unplaced, seen from one direction only, but a route may cross a small thing's
+    /// arc cheaply (a pole is in one of its cells; the others are likely the gap beside it)
+    /// and a surface's only at the full price: in a comb, cheap crossings of the pockets'
+    /// back walls sent the robot into every pocket in turn.
+    pub(crate) fn is_surface(&self, cell: Cell) -> bool {
+        self.index(cell).is_some_and(|i| self.surface[i])
+    }
+
     /// Whether a route may never cross the cell: its obstacle is placed, or the cell is
     /// occupied and lies between two placed cells (opposite neighbours), a gap of one cell in a
     /// wall, which the body could not pass even if the cell were free. Without the second
@@ -301,6 +318,7 @@ impl OccupancyMemory {
             hard: &self.hard,
             soft: &self.soft,
             evidence: &self.evidence,
+            surface: &self.surface,
         }
     }
 
@@ -368,7 +386,8 @@ impl OccupancyMemory {
             // of it that later grazing cones rightly clear.
             let depth = range + self.params.echo_depth;
             let edge = rotation.rotate(frame.edge[i]);
-            self.spread_echo(apex(i), edge, frame.half_aperture, depth);
+            let surface = !stands_out(&readings.ranges, i);
+            self.spread_echo(apex(i), edge, frame.half_aperture, depth, surface);
         }
         true
     }
@@ -402,6 +421,7 @@ impl OccupancyMemory {
         self.placed_evidence = widen(&self.placed_evidence, old, new, count);
         self.views = widen(&self.views, old, new, count);
         self.placed = widen(&self.placed, old, new, count);
+        self.surface = widen(&self.surface, old, new, count);
         self.stamp = vec![0; count];
         self.scan = 0;
         self.origin -= DVec2::new(f64::from(left), f64::from(bottom)) * cell;
@@ -448,8 +468,9 @@ impl OccupancyMemory {
         }
     }
 
-    /// Spreads one echo over the cells of its arc.
-    fn spread_echo(&mut self, apex: DVec2, edge: DVec2, half: f64, range: f64) {
+    /// Spreads one echo over the cells of its arc; `surface` when the echo did not stand out
+    /// from its neighbours' readings (see [`Self::is_surface`]).
+    fn spread_echo(&mut self, apex: DVec2, edge: DVec2, half: f64, range: f64, surface: bool) {
         self.next_scan();
         let arc = 2.0 * half * range;
         let samples = ((arc / (0.5 * self.params.cell)).ceil() as usize).max(1);
@@ -497,6 +518,9 @@ impl OccupancyMemory {
                 self.views[i] |= view;
                 self.set_placed(i, placed.min(self.params.evidence_cap));
                 self.set_evidence(cell, i, value);
+                if surface && self.occupied[i] {
+                    self.surface[i] = true;
+                }
             }
         }
     }
@@ -563,9 +587,21 @@ impl OccupancyMemory {
         }
     }
 
+    /// [`Self::mark_unplaced`] for an echo of a surface (see [`Self::is_surface`]).
+    #[cfg(test)]
+    pub(crate) fn mark_unplaced_surface(&mut self, point: DVec2) {
+        self.mark_unplaced(point);
+        if let Some(i) = self.index(self.cell_of(point)) {
+            self.surface[i] = true;
+        }
+    }
+
     fn set_evidence(&mut self, cell: Cell, i: usize, value: f32) {
         self.evidence[i] = value;
         let occupied = value >= self.params.occupied_threshold;
+        if !occupied {
+            self.surface[i] = false;
+        }
         if occupied != self.occupied[i] {
             self.occupied[i] = occupied;
             self.revision += 1;
@@ -827,5 +863,38 @@ mod tests {
             assert!(memory.observe(pose, k as f64, &readings, &sonar));
         }
         assert!(memory.is_placed(memory.cell_of(pole + DVec2::new(0.0, 0.06))));
+    }
+
+    #[test]
+    fn a_wall_read_alike_by_neighbouring_cones_is_a_surface_and_a_lone_pole_is_not() {
+        let sonar = SonarRing::with_body_radius(SonarParams::default(), 0.2);
+        let creep = |world: &World| {
+            let mut memory =
+                OccupancyMemory::new(MemoryParams::default(), DVec2::ZERO, DVec2::X * 5.0);
+            for k in 0..5 {
+                let pose = Pose::new(DVec2::new(0.1 * k as f64, 0.0), 0.0);
+                let readings = sonar.read_exact(world, pose);
+                assert!(memory.observe(pose, k as f64, &readings, &sonar));
+            }
+            memory
+        };
+        // Head-on to a wall 2 m across: the front cone and both ±30° cones read it alike.
+        let memory = creep(&world_with_wall());
+        let face = memory.cell_of(DVec2::new(2.05, 0.0));
+        assert!(memory.is_occupied(face) && !memory.is_placed(face));
+        assert!(
+            memory.is_surface(face),
+            "a wall seen from one side is a surface"
+        );
+        // Head-on to a 10 cm pole: its neighbours read past it, so its arc is a guess.
+        let (world, _, pole) = pole_ahead();
+        let memory = creep(&world);
+        let edge = memory.cell_of(pole + DVec2::new(0.1, 0.3));
+        assert!(memory.is_occupied(edge));
+        assert!(
+            !memory.is_surface(edge),
+            "a small thing's arc is not a surface"
+        );
+        assert!(!memory.is_surface(memory.cell_of(pole)));
     }
 }

@@ -20,7 +20,8 @@ pub struct PlannerParams {
     pub(crate) proximity_cost: f64,
     /// Extra cost (m) of entering a cell within the hard radius of an obstacle but not on it:
     /// allowed, so that a robot already there can leave and a passage the grid rounds shut is
-    /// still tried, but only when nothing else is open.
+    /// still tried, but only when nothing else is open. A hole an echo left in a wall costs
+    /// this alone, so at 3 m routes probed every pocket of a comb through such holes.
     pub(crate) hard_cost: f64,
     /// Cost factor of a cell no reading has covered yet. Above 1, a route prefers the way
     /// the robot has seen open to an equally short guess through unseen space, so it probes
@@ -28,9 +29,14 @@ pub struct PlannerParams {
     /// admissible because seen cells still cost 1.
     pub(crate) unknown_cost: f64,
     /// Extra cost (m) of entering an occupied cell whose obstacle is not placed (see
-    /// `OccupancyMemory::is_placed`): such a cell may be an arc's guess, so a route may cross
-    /// it where the way round is longer by more than this and the hard cost together.
+    /// `OccupancyMemory::is_placed`) and that no surface echo raised: such a cell may be the
+    /// guess of a small thing's arc, so a route may cross it where the way round is longer by
+    /// more than this and the hard cost together.
     pub(crate) unplaced_cost: f64,
+    /// The same for an unplaced cell of a surface (`OccupancyMemory::is_surface`): 4 m, with
+    /// the hard cost 10 m, so a route tries a wall seen from one side only when the way round
+    /// is much longer.
+    pub(crate) surface_cost: f64,
 }
 
 impl Default for PlannerParams {
@@ -39,7 +45,8 @@ impl Default for PlannerParams {
             proximity_cost: 0.03,
             hard_cost: 6.0,
             unknown_cost: 1.3,
-            unplaced_cost: 4.0,
+            unplaced_cost: 1.0,
+            surface_cost: 4.0,
         }
     }
 }
@@ -55,6 +62,16 @@ impl PlannerParams {
             1.0
         };
         unknown + self.proximity_cost * f64::from(memory.proximity(cell))
+    }
+
+    /// What entering an unplaced occupied cell costs on top of the hard cost: a surface's
+    /// cell costs more than a small thing's arc (see `surface_cost`).
+    pub(crate) fn crossing_cost(&self, surface: bool) -> f64 {
+        if surface {
+            self.surface_cost
+        } else {
+            self.unplaced_cost
+        }
     }
 }
 
@@ -246,7 +263,7 @@ impl Planner {
                     step += self.params.hard_cost;
                 }
                 if layers.occupied[nu] && !layers.occupied[ci] {
-                    step += self.params.unplaced_cost;
+                    step += self.params.crossing_cost(layers.surface[nu]);
                 }
                 let candidate = self.cells[ci].cost + step;
                 let cell = &mut self.cells[nu];
@@ -347,6 +364,42 @@ mod tests {
         let mut memory = OccupancyMemory::new(MemoryParams::default(), DVec2::ZERO, target);
         ring(&mut memory, true);
         assert!(planner.plan(&memory, DVec2::ZERO, target).is_none());
+    }
+
+    #[test]
+    fn a_route_crosses_a_small_things_arc_sooner_than_a_surface_seen_from_one_side() {
+        let target = DVec2::new(6.0, 0.0);
+        // A wall 10 m long across the way, its cells occupied but not placed: the way round
+        // its end costs more than crossing a small thing's arc (7 m with the hard cost) and
+        // less than crossing a surface (10 m).
+        let wall = |surface: bool| {
+            let mut memory = OccupancyMemory::new(MemoryParams::default(), DVec2::ZERO, target);
+            for k in -50..=50 {
+                let point = DVec2::new(3.0, 0.1 * f64::from(k));
+                if surface {
+                    memory.mark_unplaced_surface(point);
+                } else {
+                    memory.mark_unplaced(point);
+                }
+            }
+            memory
+        };
+        let mut planner = Planner::new(PlannerParams::default());
+        let arcs = planner
+            .plan(&wall(false), DVec2::ZERO, target)
+            .expect("a way");
+        assert!(
+            arcs.crossed.iter().any(|&c| c),
+            "the arcs of small things are crossed"
+        );
+        let surface = wall(true);
+        let round = planner.plan(&surface, DVec2::ZERO, target).expect("a way");
+        assert!(
+            !round.crossed.iter().any(|&c| c),
+            "a surface is not crossed when the way round costs less than its price"
+        );
+        let widest = round.points.iter().map(|p| p.y.abs()).fold(0.0, f64::max);
+        assert!(widest > 4.9, "the route passes the wall's end: {widest}");
     }
 
     #[test]

@@ -12,6 +12,18 @@ pub(crate) const ARC_FRACTIONS: [f64; 5] = [-1.0, -0.5, 0.0, 0.5, 1.0];
 /// Rays per cone when carving free space.
 pub(crate) const RAYS_PER_CONE: usize = 5;
 
+/// An echo stands out when a neighbouring cone reads at least this much farther (m).
+pub(crate) const STAND_OUT: f64 = 0.3;
+
+/// Whether cone `i`'s echo stands out from a neighbouring cone's reading: a small obstacle,
+/// an end or a corner, something whose echo fills only a part of the cone's arc. An echo its
+/// neighbours read alike is a surface they all see (a wall, a shelf's side).
+pub(crate) fn stands_out(ranges: &[f64], i: usize) -> bool {
+    let range = ranges[i];
+    (i > 0 && ranges[i - 1] >= range + STAND_OUT)
+        || (i + 1 < ranges.len() && ranges[i + 1] >= range + STAND_OUT)
+}
+
 /// Unit vectors and apexes of the ring, robot frame (x ahead, y left).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct RingFrame {

@@ -8,7 +8,7 @@
 
 use glam::DVec2;
 
-use crate::ring::{ARC_FRACTIONS, RingFrame};
+use crate::ring::{ARC_FRACTIONS, RingFrame, STAND_OUT, stands_out};
 use fuzzynav_sim::{Pose, SonarReadings};
 
 /// Echoes read nearer than this (m, from the cone's apex) are kept.
@@ -49,8 +49,6 @@ const BESIDE: f64 = 0.32;
 /// A cone shows a point free when it reads at least this much farther (m): sonar noise of a
 /// few centimetres, and the arc's own samples, must not clear an echo.
 const FREE_SLACK: f64 = 0.06;
-/// An echo is kept when a neighbouring cone reads at least this much farther (m).
-const STAND_OUT: f64 = 0.3;
 /// New samples are taken when the robot has moved or turned this much since the last ones.
 const MOVE: f64 = 0.03;
 const TURN: f64 = 0.05;
@@ -127,9 +125,7 @@ impl RecentEchoes {
             // Only an echo that stands out from a neighbour's reading: a small obstacle, an
             // end or a corner, what can slip into a strip. A wall read alike by neighbouring
             // cones is in memory, and its samples slowed the robot in narrow pockets.
-            let stands_out = (i > 0 && ranges[i - 1] >= range + STAND_OUT)
-                || (i + 1 < ranges.len() && ranges[i + 1] >= range + STAND_OUT);
-            if !(range < KEEP_RANGE && stands_out) {
+            if !(range < KEEP_RANGE && stands_out(ranges, i)) {
                 continue;
             }
             for direction in frame.arc[i] {

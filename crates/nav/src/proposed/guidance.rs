@@ -427,7 +427,7 @@ fn remaining_cost(
         }
         let occupied = memory.is_occupied(cell);
         if occupied && !previous_occupied {
-            cost += params.unplaced_cost;
+            cost += params.crossing_cost(memory.is_surface(cell));
         }
         previous = point;
         previous_occupied = occupied;
