@@ -29,13 +29,13 @@ const FLOORS: &[(Family, f64)] = &[
     (Family::UTrap, 0.95),     // measured 1.00
     (Family::NestedU, 0.95),   // measured 1.00 (0.95 on 2026-12-23)
     (Family::Spiral, 0.95),    // measured 1.00
-    (Family::Comb, 0.95),      // measured 1.00 (0.95 from 22ee90a to 2026-12-23)
+    (Family::Comb, 0.95),      // measured 0.95 (1.00 before step 20)
     (Family::DeadEnd, 0.95),   // measured 1.00 (0.95 on 2026-12-23)
     (Family::Doorway, 0.90),   // measured 1.00 (0.95 when set)
     (Family::Corner, 0.95),    // measured 1.00
     (Family::Poles, 0.60),     // measured 0.60 (0.65 from 2026-12-24, 0.50 first)
     (Family::Mixed, 0.90),     // measured 0.95
-    (Family::Floorplan, 0.95), // measured 1.00 (0.80 and 0.85 on 2026-12-24, 0.55 first)
+    (Family::Floorplan, 0.95), // measured 0.95 (1.00 before step 20, 0.55 first)
     (Family::Warehouse, 0.95), // measured 1.00
     (Family::Specks, 0.95),    // measured 1.00, no collision (0.85 and one when first set)
 ];
