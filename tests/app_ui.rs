@@ -1057,3 +1057,37 @@ fn f_makes_the_camera_follow_the_robot_and_a_pan_stops_it() {
     harness.run_steps(2);
     assert!(!harness.state().view.follow_robot);
 }
+
+/// M, or the memory switch at the scene's corner, shows what the robot remembers: the scene
+/// layer draws the navigator's cells and route (the GPU path the window takes), and the legend
+/// keys them; M again, or the switch, hides them.
+#[test]
+fn m_shows_what_the_robot_remembers_and_the_switch_hides_it() {
+    let mut app = app();
+    for _ in 0..1500 {
+        app.session.runner.step_once();
+    }
+    assert!(
+        !app.session
+            .runner
+            .primary
+            .sim
+            .navigator_overlay()
+            .cells
+            .is_empty(),
+        "after 15 s the default method remembers walls"
+    );
+    let (mut harness, mut gpu) = gpu_harness(app);
+    harness.run_steps(3);
+    assert!(!harness.state().view.show_memory, "off at first");
+    harness.key_press(egui::Key::M);
+    harness.run_steps(2);
+    assert!(harness.state().view.show_memory);
+    render_scene(&mut harness, &mut gpu);
+    harness.run_steps(2);
+    render_scene(&mut harness, &mut gpu);
+    harness.snapshot("app_window_memory");
+    harness.get_by_label("memory").click();
+    harness.run_steps(2);
+    assert!(!harness.state().view.show_memory);
+}

@@ -133,3 +133,60 @@ fn proposed_follows_a_way_that_leaves_its_first_memory_window() {
         summary.course_length_m
     );
 }
+
+/// What the window's memory toggle and `render --memory` draw comes from the navigator's own
+/// memory: while the default method goes round the deep U trap, its overlay holds the cells it
+/// remembers occupied (those it is sure of lie on real walls) and the route it follows, which
+/// ends at the target; the paper's variant, which keeps no memory, shows neither.
+#[test]
+fn the_default_methods_overlay_shows_its_memory_and_route() {
+    use fuzzynav::experiment::build_simulation;
+    use fuzzynav::sim::StepStatus;
+
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/deep_u_trap.ron");
+    let scenario = Scenario::load(&path).unwrap_or_else(|e| panic!("{e}"));
+    let controllers = Controllers::defaults().expect("embedded controllers parse");
+    let mut sim = build_simulation(&scenario, Method::Proposed, None, &controllers).expect("binds");
+    let mut routed = None;
+    while let StepStatus::Running = sim.step() {
+        let overlay = sim.navigator_overlay();
+        if overlay.route.len() >= 2 {
+            routed = Some((sim.robot().pose.position, overlay));
+            break;
+        }
+    }
+    let (position, overlay) = routed.expect("the default method follows a route round the U");
+    assert_eq!(overlay.route.last().copied(), Some(sim.target()));
+    assert!(
+        overlay.route[0].distance(position) < 0.5,
+        "the route starts at the robot"
+    );
+    assert!(!overlay.cells.is_empty());
+    assert!(overlay.cells.iter().all(|c| (c.size - 0.2).abs() < 1e-12));
+    let world = sim.world();
+    let arena = world.arena();
+    let on_something = |p: fuzzynav::sim::DVec2| {
+        let wall = (p.x - arena.min.x)
+            .min(arena.max.x - p.x)
+            .min(p.y - arena.min.y)
+            .min(arena.max.y - p.y)
+            - arena.wall_thickness;
+        world.distance_to_obstacles(p).0.min(wall) < 0.3
+    };
+    let certain: Vec<_> = overlay.cells.iter().filter(|c| c.certain).collect();
+    assert!(
+        !certain.is_empty(),
+        "some walls are seen from two directions"
+    );
+    assert!(
+        certain.iter().all(|c| on_something(c.center)),
+        "a cell the method is sure of lies on a real wall"
+    );
+
+    let mut paper = build_simulation(&scenario, Method::Paper, None, &controllers).expect("binds");
+    for _ in 0..2000 {
+        paper.step();
+        let overlay = paper.navigator_overlay();
+        assert!(overlay.cells.is_empty() && overlay.route.is_empty());
+    }
+}

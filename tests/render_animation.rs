@@ -41,6 +41,7 @@ fn options() -> AnimationOptions {
             software: true,
             no_msaa: false,
         },
+        memory: false,
     }
 }
 

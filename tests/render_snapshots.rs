@@ -18,8 +18,8 @@ use fuzzynav::render::{
 };
 use fuzzynav::sim::reference::GoToGoal;
 use fuzzynav::sim::{
-    Arena, DVec2, NavOverlay, Obstacle, ObstacleShape, OverlayPolyline, Pose, RobotParams,
-    Simulation, SimulationConfig, SonarParams, SonarRing, TraceRow, World,
+    Arena, DVec2, NavOverlay, Obstacle, ObstacleShape, OverlayCell, OverlayPolyline, Pose,
+    RobotParams, Simulation, SimulationConfig, SonarParams, SonarRing, TraceRow, World,
 };
 
 fn snapshot_dir() -> PathBuf {
@@ -223,6 +223,7 @@ fn hand_made_overlay() -> NavOverlay {
                 active: false,
             },
         ],
+        ..NavOverlay::default()
     }
 }
 
@@ -280,6 +281,40 @@ impl HandMade {
 fn hand_made_scene_shows_every_element() {
     let scene = HandMade::new();
     snapshot("hand_made_all_elements", &scene.view(), (1280, 800));
+}
+
+/// A memory of 0.2 m cells along the hand-made scene's first rectangle (guessed on its near
+/// face, sure at its corners), a guessed arc across open floor that holds nothing, and a
+/// route round the rectangle to the current target.
+fn hand_made_memory() -> (Vec<OverlayCell>, Vec<DVec2>) {
+    let cell = |x: f64, y: f64, certain: bool| OverlayCell {
+        center: DVec2::new(x, y),
+        size: 0.2,
+        certain,
+    };
+    let mut cells: Vec<OverlayCell> = (0..6)
+        .map(|k| cell(3.1, 3.4 + 0.2 * f64::from(k), k == 0 || k == 5))
+        .collect();
+    cells.extend((0..5).map(|k| cell(6.9 + 0.2 * f64::from(k), 5.3, false)));
+    let route = vec![
+        DVec2::new(9.1, 3.3),
+        DVec2::new(9.3, 3.1),
+        DVec2::new(9.5, 2.7),
+        DVec2::new(9.6, 2.6),
+    ];
+    (cells, route)
+}
+
+#[test]
+fn memory_layer_shows_remembered_cells_and_the_route() {
+    let mut scene = HandMade::new();
+    (scene.overlay.cells, scene.overlay.route) = hand_made_memory();
+    // Off by default: the scene is the one without memory, pixel for pixel.
+    let (without, _) = render(&scene.view(), None, (640, 400));
+    let (plain, _) = render(&HandMade::new().view(), None, (640, 400));
+    assert_eq!(without.as_raw(), plain.as_raw());
+    scene.options.memory = true;
+    snapshot("hand_made_memory", &scene.view(), (1280, 800));
 }
 
 /// paper-spec §8 B: a U 2 m wide and 3 m deep whose opening faces the start.
@@ -345,6 +380,7 @@ fn close_up_shows_cones_intermediate_target_and_virtual_obstacle() {
             ],
             active: false,
         }],
+        ..NavOverlay::default()
     };
     let pose = Pose::new(DVec2::new(4.5, 4.12), 178f64.to_radians());
     let world = World::new(arena(), obstacles.clone());

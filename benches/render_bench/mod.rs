@@ -215,6 +215,7 @@ pub fn run_render_bench(
             ],
             active: true,
         }],
+        ..NavOverlay::default()
     };
     let render_options = RenderOptions::default();
     let mut view = SceneView {

@@ -106,7 +106,7 @@ impl SceneLayer {
             targets: None,
             texture: None,
             origin_px: [0, 0],
-            options: window_render_options(),
+            options: window_render_options(false),
         }
     }
 
@@ -239,6 +239,7 @@ impl SceneLayer {
         };
         self.origin_px = request.origin_px;
         let runner = &app.session.runner;
+        self.options.memory = app.view.show_memory;
         let overlay = runner.primary.sim.navigator_overlay();
         let revision = app.document.editor.revision();
         let view = scene_view(runner, revision, &overlay, &self.options);
@@ -296,9 +297,11 @@ impl SceneLayer {
 /// The options the window draws its scene with: what `fuzzynav render` draws, except that
 /// the labels and the legend are painted by the window's own egui pass over the image (crisper
 /// text, one egui context) with the renderer's [`crate::render::labels::paint_labels`].
-pub(crate) fn window_render_options() -> RenderOptions {
+/// `memory` is the View's memory toggle ([`crate::app::View::show_memory`]).
+pub(crate) fn window_render_options(memory: bool) -> RenderOptions {
     RenderOptions {
         builtin_labels: false,
+        memory,
         ..RenderOptions::default()
     }
 }

@@ -104,6 +104,9 @@ pub struct View {
     pub show_tuning: bool,
     /// Whether the telemetry panel is shown.
     pub show_telemetry: bool,
+    /// Whether the scene shows what the robot remembers and the route it follows
+    /// ([`crate::render::RenderOptions::memory`]): off at first, since it covers the floor.
+    pub show_memory: bool,
     /// The last message.
     pub notice: Option<Notice>,
     /// The files panel.
@@ -151,6 +154,7 @@ impl View {
             follow_zoom_pending: false,
             show_tuning: true,
             show_telemetry: true,
+            show_memory: false,
             notice: None,
             files: FilesPanel {
                 path_field,

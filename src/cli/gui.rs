@@ -25,6 +25,10 @@ pub struct GuiArgs {
     /// Follow the robot with the camera from the first frame (as the key F does).
     #[arg(long)]
     pub follow: bool,
+    /// Show what the robot remembers and the route it follows from the first frame (as the
+    /// key M does).
+    #[arg(long)]
+    pub memory: bool,
     /// How the scene is drawn (default composited, or FUZZYNAV_SCENE): the wgpu image
     /// composited into the frame, always as an egui image, or painted with egui shapes.
     #[arg(long, value_parser = ["composited", "image", "egui"])]
@@ -90,6 +94,7 @@ impl Default for GuiArgs {
             speed: 1.0,
             paused: false,
             follow: false,
+            memory: false,
             scene: None,
             lean_plots: None,
             msaa: None,
@@ -137,6 +142,7 @@ pub fn run(args: GuiArgs) -> anyhow::Result<()> {
     if args.follow {
         app.view.toggle_follow();
     }
+    app.view.show_memory = args.memory;
     app.set_recovery(crate::app::recovery::Recovery::from_env());
     crate::app::window::run(app, options)?;
     Ok(())

@@ -53,6 +53,11 @@ pub struct RenderArgs {
     /// FUZZYNAV_SOFTWARE_RENDER=1.
     #[arg(long)]
     pub software: bool,
+    /// Also draw what the robot remembers (occupied cells of its evidence grid, darker where
+    /// echoes from different directions agree) and the route it follows, dashed: what
+    /// explains a detour or a time-out.
+    #[arg(long)]
+    pub memory: bool,
     #[command(flatten)]
     pub controllers: super::ControllerArgs,
 }
@@ -129,7 +134,11 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
         let mut sim = build_simulation(args)?;
         advance(&mut sim, args.time_s);
         let size = args.size.unwrap_or((1280, 800));
-        crate::render::render_simulation_png_with(&sim, size, &output, adapter)
+        let options = crate::render::RenderOptions {
+            memory: args.memory,
+            ..crate::render::RenderOptions::default()
+        };
+        crate::render::render_simulation_png_with(&sim, size, &output, adapter, &options)
             .with_context(|| format!("rendering {}", output.display()))?;
     }
     Ok(())
@@ -162,6 +171,7 @@ fn animate(
         fps: args.fps,
         every_steps: args.every,
         adapter,
+        memory: args.memory,
     };
     let bar = progress_bar(!args.no_progress);
     let stats = record_animation(make, path, options, |done, total| {

@@ -61,8 +61,9 @@ pub struct SuiteArgs {
     /// Bar chart (PNG) of the success rate per family, one bar per method.
     #[arg(long, value_name = "FILE.png")]
     pub chart: Option<PathBuf>,
-    /// For every run that failed: `FAMILY_LAYOUTSEED_METHOD_SEED.png` (its final state) and
-    /// `.ron` (its jittered scenario, method and seed, for `fuzzynav run`) in this folder.
+    /// For every run that failed: `FAMILY_LAYOUTSEED_METHOD_SEED.png` (its final state, with
+    /// what the robot remembered and the route it followed, as `render --memory` draws them)
+    /// and `.ron` (its jittered scenario, method and seed, for `fuzzynav run`) in this folder.
     #[arg(long, value_name = "DIR")]
     pub(crate) render_failures: Option<PathBuf>,
     /// Size of the failure renders, WIDTHxHEIGHT.
@@ -264,7 +265,11 @@ fn render_failures(
         }
         if let Some(renderer) = renderer.as_mut() {
             let overlay = sim.navigator_overlay();
-            let options = crate::render::RenderOptions::default();
+            // What the robot believed is what explains a failure: show its memory and route.
+            let options = crate::render::RenderOptions {
+                memory: true,
+                ..crate::render::RenderOptions::default()
+            };
             let view = crate::render::SceneView::from_simulation(&sim, &overlay, &options);
             let path = dir.join(format!("{stem}.png"));
             crate::render::save_png(renderer, &view, args.render_size, &path)

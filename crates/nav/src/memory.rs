@@ -287,6 +287,19 @@ impl OccupancyMemory {
     }
 
     /// Whether the body's centre cannot be in this cell (an obstacle within the hard radius).
+    /// Every occupied cell as its centre and whether its obstacle is placed, for display.
+    pub(crate) fn occupied_cells(&self) -> impl Iterator<Item = (DVec2, bool)> + '_ {
+        self.occupied
+            .iter()
+            .enumerate()
+            .filter(|&(_, &occupied)| occupied)
+            .map(|(i, _)| {
+                let i = i as i32;
+                let cell = (i % self.width, i / self.width);
+                (self.center_of(cell), self.placed[i as usize])
+            })
+    }
+
     pub(crate) fn is_blocked(&self, cell: Cell) -> bool {
         self.index(cell)
             .is_some_and(|i| self.occupied[i] || self.hard[i] > 0)

@@ -64,6 +64,8 @@ pub struct AnimationOptions {
     pub every_steps: u64,
     /// Which adapter draws.
     pub adapter: HeadlessOptions,
+    /// Draw what the method remembers and its route ([`RenderOptions::memory`]).
+    pub memory: bool,
 }
 
 /// The most frames one animation may have; past it, ask for a larger `every`.
@@ -137,7 +139,10 @@ pub fn record_animation(
         return Err(AnimationError::Options("--every must be at least 1".into()));
     }
     let mut renderer = HeadlessRenderer::new(options.adapter)?;
-    let render_options = RenderOptions::default();
+    let render_options = RenderOptions {
+        memory: options.memory,
+        ..RenderOptions::default()
+    };
     let (total_steps, last_frame) = {
         let mut sim = make_simulation();
         sim.run_to_end();

@@ -235,6 +235,26 @@ impl Mesh {
         }
     }
 
+    /// Fills an axis-aligned square (world coordinates) as two triangles: the memory layer
+    /// draws thousands of them, which the tessellator would take path by path.
+    pub(crate) fn fill_square(&mut self, center: DVec2, side: f64, color: Rgba) {
+        let base = self.buffers.vertices.len() as u32;
+        let half = 0.5 * side;
+        let fill = Self::world_fill(color);
+        for (dx, dy) in [(-half, -half), (half, -half), (half, half), (-half, half)] {
+            let corner = center + DVec2::new(dx, dy);
+            self.buffers.vertices.push(fill(to_point(corner)));
+        }
+        self.buffers.indices.extend_from_slice(&[
+            base,
+            base + 1,
+            base + 2,
+            base,
+            base + 2,
+            base + 3,
+        ]);
+    }
+
     /// Fills a world-sized disc.
     pub(crate) fn fill_circle(&mut self, center: DVec2, radius: f64, color: Rgba) {
         let path = circle_path(to_point(center), radius as f32);

@@ -165,6 +165,10 @@ enum Swatch {
     Diamond(Rgba),
     Target,
     Cone(Rgba),
+    /// A thin solid line (the memory layer's route).
+    Thin(Rgba),
+    /// Two squares, the memory layer's guessed and certain cells.
+    Cells(Rgba, Rgba),
 }
 
 fn paint_swatch(painter: &egui::Painter, swatch: &Swatch, rect: Rect) {
@@ -208,6 +212,23 @@ fn paint_swatch(painter: &egui::Painter, swatch: &Swatch, rect: Rect) {
             );
             painter.circle_filled(c, 3.0, palette::TARGET.to_egui());
         }
+        Swatch::Thin(color) => {
+            painter.line_segment(
+                [rect.left_center(), rect.right_center()],
+                Stroke::new(2.0, color.to_egui()),
+            );
+        }
+        Swatch::Cells(guessed, certain) => {
+            let side = rect.height().min(rect.width() * 0.5) - 2.0;
+            let first = Rect::from_center_size(c - vec2(0.5 * side, 0.0), vec2(side, side));
+            // Opaque, as each looks on the floor: the legend's own background is not the floor.
+            let on_floor = |color: &Rgba| {
+                let alpha = f32::from(color.0[3]) / 255.0;
+                palette::FLOOR.mix(color.with_alpha(255), alpha).to_egui()
+            };
+            painter.rect_filled(first, 0.0, on_floor(guessed));
+            painter.rect_filled(first.translate(vec2(side, 0.0)), 0.0, on_floor(certain));
+        }
         Swatch::Cone(color) => {
             let apex = rect.left_center() + vec2(2.0, 0.0);
             let points = vec![
@@ -249,6 +270,13 @@ fn legend_entries(view: &SceneView<'_>) -> Vec<(Swatch, String)> {
         Swatch::Dashed(palette::VIRTUAL_OBSTACLE),
         "virtual obstacle".to_string(),
     ));
+    if view.options.memory {
+        entries.push((
+            Swatch::Cells(palette::MEMORY_GUESSED, palette::MEMORY_CERTAIN),
+            "remembered: guessed, sure".to_string(),
+        ));
+        entries.push((Swatch::Thin(palette::ROUTE), "route".to_string()));
+    }
     if view.options.cones {
         entries.push((
             Swatch::Cone(palette::CONE_SENSING),

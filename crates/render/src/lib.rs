@@ -133,19 +133,26 @@ pub fn render_simulation_png(
     size: (u32, u32),
     path: &Path,
 ) -> Result<(), RenderError> {
-    render_simulation_png_with(sim, size, path, HeadlessOptions::from_env())
+    render_simulation_png_with(
+        sim,
+        size,
+        path,
+        HeadlessOptions::from_env(),
+        &RenderOptions::default(),
+    )
 }
 
-/// [`render_simulation_png`] on an explicitly chosen adapter (e.g. `--software`).
+/// [`render_simulation_png`] on an explicitly chosen adapter (e.g. `--software`) with the
+/// given display options (e.g. `--memory`).
 pub fn render_simulation_png_with(
     sim: &Simulation,
     size: (u32, u32),
     path: &Path,
     adapter: HeadlessOptions,
+    options: &RenderOptions,
 ) -> Result<(), RenderError> {
-    let options = RenderOptions::default();
     let overlay = sim.navigator_overlay();
-    let view = SceneView::from_simulation(sim, &overlay, &options);
+    let view = SceneView::from_simulation(sim, &overlay, options);
     let mut renderer = HeadlessRenderer::new(adapter)?;
     save_png(&mut renderer, &view, size, path)
 }

@@ -76,6 +76,12 @@ pub(crate) const OBSTACLE_OUTLINE: Rgba = Rgba::hex(0x414954);
 pub(crate) const VIRTUAL_OBSTACLE: Rgba = Rgba::hex(0x8e3fd1);
 /// Virtual obstacles still pending (built but not yet sensed).
 pub(crate) const VIRTUAL_OBSTACLE_PENDING: Rgba = Rgba::hex(0x8e3fd1).with_alpha(150);
+/// A cell the method remembers occupied but guesses from one view (memory layer).
+pub(crate) const MEMORY_GUESSED: Rgba = Rgba::hex(0xe0a030).with_alpha(90);
+/// A cell the method is sure of (memory layer).
+pub(crate) const MEMORY_CERTAIN: Rgba = Rgba::hex(0xc0561c).with_alpha(120);
+/// The route the method follows (memory layer).
+pub(crate) const ROUTE: Rgba = Rgba::hex(0x8e3fd1).with_alpha(170);
 /// Intermediate targets (G) and the current target ring.
 pub(crate) const INTERMEDIATE_TARGET: Rgba = Rgba::hex(0x8e3fd1);
 /// The final target T.

@@ -14,6 +14,8 @@ use fuzzynav_sim::{ObstacleShape, Pose, RobotParams, SonarRing};
 const OBSTACLE_OUTLINE_PX: f32 = 1.5;
 /// Virtual obstacle widths (px): active and pending.
 const VIRTUAL_OBSTACLE_PX: (f32, f32) = (3.0, 2.0);
+/// Width of the memory layer's route line (px).
+const ROUTE_PX: f32 = 2.0;
 /// Segments per sonar cone arc.
 const CONE_ARC_SEGMENTS: usize = 12;
 
@@ -135,6 +137,19 @@ pub(crate) fn build_world(mesh: &mut Mesh, view: &SceneView<'_>) {
 pub(crate) fn overlay_key(view: &SceneView<'_>) -> u64 {
     let mut hasher = std::hash::DefaultHasher::new();
     let overlay = view.overlay;
+    view.options.memory.hash(&mut hasher);
+    if view.options.memory {
+        overlay.cells.len().hash(&mut hasher);
+        for cell in &overlay.cells {
+            hash_vec(&mut hasher, cell.center);
+            cell.size.to_bits().hash(&mut hasher);
+            cell.certain.hash(&mut hasher);
+        }
+        overlay.route.len().hash(&mut hasher);
+        for p in &overlay.route {
+            hash_vec(&mut hasher, *p);
+        }
+    }
     overlay.markers.len().hash(&mut hasher);
     for g in &overlay.markers {
         hash_vec(&mut hasher, *g);
@@ -163,6 +178,9 @@ fn diamond_px(radius: f64) -> [DVec2; 4] {
 /// faded while pending), and its markers, the intermediate targets (purple diamonds): clearly
 /// not real obstacles.
 pub(crate) fn build_overlay(mesh: &mut Mesh, view: &SceneView<'_>) {
+    if view.options.memory {
+        build_memory(mesh, view);
+    }
     for vo in &view.overlay.polylines {
         let (stroke, end_color) = if vo.active {
             (
@@ -183,6 +201,27 @@ pub(crate) fn build_overlay(mesh: &mut Mesh, view: &SceneView<'_>) {
     for g in &view.overlay.markers {
         mesh.marker_fill(*g, &diamond_px(8.0), Rgba::hex(0xffffff));
         mesh.marker_fill(*g, &diamond_px(6.5), palette::INTERMEDIATE_TARGET);
+    }
+}
+
+/// What the method remembers, as translucent squares (darker where it is sure), and the
+/// route it follows as a thin solid line (virtual obstacles are the dashed ones): drawn over the real obstacles, so a cell that
+/// holds nothing real, or a real thing no cell holds, shows at a glance.
+fn build_memory(mesh: &mut Mesh, view: &SceneView<'_>) {
+    for cell in &view.overlay.cells {
+        let color = if cell.certain {
+            palette::MEMORY_CERTAIN
+        } else {
+            palette::MEMORY_GUESSED
+        };
+        mesh.fill_square(cell.center, cell.size, color);
+    }
+    if view.overlay.route.len() >= 2 {
+        mesh.stroke_polyline(
+            &view.overlay.route,
+            false,
+            Stroke::solid(ROUTE_PX, palette::ROUTE),
+        );
     }
 }
 

@@ -24,6 +24,10 @@ pub struct RenderOptions {
     pub builtin_labels: bool,
     /// Trail line width (px).
     pub trail_width_px: f32,
+    /// What the method remembers ([`NavOverlay::cells`]) and the route it follows
+    /// ([`NavOverlay::route`]), under the robot: off by default, since it hides the floor; on
+    /// in failure renders, where what the robot believed explains what it did.
+    pub memory: bool,
 }
 
 impl Default for RenderOptions {
@@ -35,6 +39,7 @@ impl Default for RenderOptions {
             obstacle_names: true,
             builtin_labels: true,
             trail_width_px: 2.5,
+            memory: false,
         }
     }
 }

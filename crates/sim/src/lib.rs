@@ -29,7 +29,7 @@ pub mod world;
 pub use glam::DVec2;
 pub use metrics::{Metrics, Outcome, StepSample, TimeoutReason};
 pub use mode::{MAX_MODES, Mode};
-pub use navigator::{Decision, NavInput, NavOverlay, Navigator, OverlayPolyline};
+pub use navigator::{Decision, NavInput, NavOverlay, Navigator, OverlayCell, OverlayPolyline};
 pub use robot::{BodyVelocity, Pose, Robot, RobotParams, WheelSpeeds, integrate_pose, wrap_angle};
 pub use simulation::{
     ConfigError, LOOP_MIN_PROGRESS, Simulation, SimulationConfig, StepStatus, TraceRow,

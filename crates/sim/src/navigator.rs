@@ -56,6 +56,25 @@ pub struct NavOverlay {
     pub markers: Vec<DVec2>,
     /// Open polylines the method built, each active (in use) or pending.
     pub polylines: Vec<OverlayPolyline>,
+    /// Squares of the floor the method holds occupied (the proposed method's evidence grid).
+    /// A failure is often explained by what the robot believes rather than by what is there,
+    /// so the renderer can show this under the robot (`RenderOptions::memory`).
+    pub cells: Vec<OverlayCell>,
+    /// The way the method plans to go from the robot on, if it follows a planned one (the
+    /// proposed method's route through its memory); empty while it steers straight.
+    pub route: Vec<DVec2>,
+}
+
+/// One square of a method's map of the floor, for display.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OverlayCell {
+    /// Its centre in the world frame (m).
+    pub center: DVec2,
+    /// Its side (m).
+    pub size: f64,
+    /// Whether the method is sure something is there (the proposed method: echoes from
+    /// different directions agree), rather than guessing it from one view.
+    pub certain: bool,
 }
 
 /// One open polyline of an overlay; drawn solid when active, dashed while pending.

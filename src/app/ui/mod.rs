@@ -254,5 +254,8 @@ impl App {
         if keys.follow {
             self.view.toggle_follow();
         }
+        if keys.memory {
+            self.view.show_memory = !self.view.show_memory;
+        }
     }
 }

@@ -112,7 +112,7 @@ pub(crate) fn scene_ui(
             // painted by egui.
             let [r, g, b, _] = crate::render::palette::BACKGROUND.0;
             painter.rect_filled(rect, 0.0, Color32::from_rgb(r, g, b));
-            let options = window_render_options();
+            let options = window_render_options(view.show_memory);
             let overlay = runner.primary.sim.navigator_overlay();
             let scene = scene_view(runner, editor.revision(), &overlay, &options);
             crate::render::egui_paint::paint_scene(&painter, &scene, &frame.camera);
@@ -126,11 +126,29 @@ pub(crate) fn scene_ui(
         runner,
         editor,
         &view.camera,
+        view.show_memory,
     );
     draw_edit_markers(&painter, &frame, editor.scenario(), editor.selection());
     draw_editor_overlay(&painter, &frame, editor, pointer_in_world);
     draw_run_names(&painter, rect, runner);
+    layer_toggles(ui, rect, view);
     changes
+}
+
+/// The scene's layer switch, at its top-right corner as on a map: what the robot remembers
+/// and the route it follows (key M). The toolbar is full at 1280 px.
+fn layer_toggles(ui: &Ui, rect: Rect, view: &mut View) {
+    egui::Area::new(egui::Id::unique("scene layers"))
+        .fixed_pos(rect.right_top() + Vec2::new(-6.0, 6.0))
+        .pivot(egui::Align2::RIGHT_TOP)
+        .show(ui.ctx(), |ui| {
+            egui::Frame::popup(ui.style()).show(ui, |ui| {
+                ui.checkbox(&mut view.show_memory, "memory").on_hover_text(
+                    "what the robot remembers (cells it holds occupied, darker where echoes \
+                     from different directions agree) and the route it follows; key M",
+                );
+            });
+        });
 }
 
 /// Pans and zooms the camera and hands presses, drags and releases to the editor (in
@@ -276,8 +294,9 @@ fn paint_gpu_labels(
     runner: &Runner,
     editor: &Editor,
     camera: &Camera,
+    memory: bool,
 ) {
-    let options = window_render_options();
+    let options = window_render_options(memory);
     // Labels draw no overlay; an empty one spares building the navigator's.
     let overlay = crate::sim::NavOverlay::default();
     let view = scene_view(runner, editor.revision(), &overlay, &options);

@@ -26,6 +26,8 @@ pub(crate) struct Keys {
     pub step: bool,
     /// `F`: follow the robot with the camera, or stop.
     pub follow: bool,
+    /// `M`: show what the robot remembers, or stop.
+    pub memory: bool,
     /// Space went down (panning may follow).
     pub(crate) space_pressed: bool,
     /// Space came up (play/pause, unless it was held to pan).
@@ -59,6 +61,7 @@ impl Keys {
                 enter: i.consume_key(Modifiers::NONE, Key::Enter),
                 step: i.consume_key(Modifiers::NONE, Key::Period),
                 follow: i.consume_key(Modifiers::NONE, Key::F),
+                memory: i.consume_key(Modifiers::NONE, Key::M),
                 ..Keys::default()
             }
         });

@@ -268,8 +268,7 @@ impl Navigator for BaselineNavigator {
     fn overlay(&self) -> NavOverlay {
         NavOverlay {
             current_target: self.virtual_target,
-            markers: Vec::new(),
-            polylines: Vec::new(),
+            ..NavOverlay::default()
         }
     }
 

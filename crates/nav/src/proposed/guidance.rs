@@ -147,6 +147,17 @@ impl Guidance {
         self.heading
     }
 
+    /// What is left of the route being followed, from the robot on (empty when the robot
+    /// steers straight to the target).
+    pub fn route_ahead(&self) -> &[DVec2] {
+        match (self.heading, self.route.as_ref()) {
+            (Heading::Route(_), Some(route)) => {
+                &route.points[self.progress.min(route.points.len() - 1)..]
+            }
+            _ => &[],
+        }
+    }
+
     /// Routes planned so far.
     pub fn plans(&self) -> u32 {
         self.plans

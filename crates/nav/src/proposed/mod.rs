@@ -28,8 +28,8 @@ use crate::ring::RingFrame;
 use fuzzynav_fuzzy::Engine;
 use fuzzynav_sim::robot::wrap_angle;
 use fuzzynav_sim::{
-    Decision, Mode, NavInput, NavOverlay, Navigator, OverlayPolyline, Pose, SonarReadings,
-    SonarRing,
+    Decision, Mode, NavInput, NavOverlay, Navigator, OverlayCell, OverlayPolyline, Pose,
+    SonarReadings, SonarRing,
 };
 
 /// How far (m) past the sensing threshold a sensor that sensed an obstacle keeps sensing it,
@@ -140,6 +140,22 @@ pub struct ProposedNavigator {
 }
 
 impl ProposedNavigator {
+    /// Memory's occupied cells as display squares (none without guidance).
+    fn remembered_cells(&self) -> Vec<OverlayCell> {
+        let Some(memory) = self.guidance.as_ref().and_then(Guidance::memory) else {
+            return Vec::new();
+        };
+        let size = memory.params().cell;
+        memory
+            .occupied_cells()
+            .map(|(center, certain)| OverlayCell {
+                center,
+                size,
+                certain,
+            })
+            .collect()
+    }
+
     /// A navigator with the given controller definitions in the default configuration.
     pub fn new(controllers: &Controllers) -> Result<Self, BindError> {
         Self::with_config(controllers, ProposedConfig::default())
@@ -400,6 +416,12 @@ impl Navigator for ProposedNavigator {
                     active: vo.active,
                 })
                 .collect(),
+            cells: self.remembered_cells(),
+            route: self
+                .guidance
+                .as_ref()
+                .map(|g| g.route_ahead().to_vec())
+                .unwrap_or_default(),
         }
     }
 
