@@ -286,7 +286,6 @@ impl OccupancyMemory {
             .any(|&(dx, dy)| placed(dx, dy) && placed(-dx, -dy))
     }
 
-    /// Whether the body's centre cannot be in this cell (an obstacle within the hard radius).
     /// Every occupied cell as its centre and whether its obstacle is placed, for display.
     pub(crate) fn occupied_cells(&self) -> impl Iterator<Item = (DVec2, bool)> + '_ {
         self.occupied
@@ -300,6 +299,7 @@ impl OccupancyMemory {
             })
     }
 
+    /// Whether the body's centre cannot be in this cell (an obstacle within the hard radius).
     pub(crate) fn is_blocked(&self, cell: Cell) -> bool {
         self.index(cell)
             .is_some_and(|i| self.occupied[i] || self.hard[i] > 0)
