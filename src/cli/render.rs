@@ -54,7 +54,7 @@ pub struct RenderArgs {
     #[arg(long)]
     pub software: bool,
     /// Also draw what the robot remembers (occupied cells of its evidence grid, darker where
-    /// echoes from different directions agree) and the route it follows, dashed: what
+    /// echoes from different directions agree) and the route it follows, as a thin line: what
     /// explains a detour or a time-out.
     #[arg(long)]
     pub memory: bool,

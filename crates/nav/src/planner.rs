@@ -88,6 +88,14 @@ pub(crate) struct Route {
     pub(crate) crossed: Vec<bool>,
 }
 
+impl Route {
+    /// The points from `progress` on, the last one at least (a route always has one): what is
+    /// left of it once the robot has followed it that far.
+    pub(crate) fn points_from(&self, progress: usize) -> &[DVec2] {
+        &self.points[progress.min(self.points.len() - 1)..]
+    }
+}
+
 /// A* search state, kept between searches so nothing is allocated per plan.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Planner {

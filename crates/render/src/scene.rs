@@ -205,8 +205,9 @@ pub(crate) fn build_overlay(mesh: &mut Mesh, view: &SceneView<'_>) {
 }
 
 /// What the method remembers, as translucent squares (darker where it is sure), and the
-/// route it follows as a thin solid line (virtual obstacles are the dashed ones): drawn over the real obstacles, so a cell that
-/// holds nothing real, or a real thing no cell holds, shows at a glance.
+/// route it follows as a thin solid line (virtual obstacles are the dashed ones): drawn over
+/// the real obstacles, so a cell that holds nothing real, or a real thing no cell holds, shows
+/// at a glance.
 fn build_memory(mesh: &mut Mesh, view: &SceneView<'_>) {
     for cell in &view.overlay.cells {
         let color = if cell.certain {

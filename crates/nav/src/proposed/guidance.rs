@@ -151,9 +151,7 @@ impl Guidance {
     /// steers straight to the target).
     pub fn route_ahead(&self) -> &[DVec2] {
         match (self.heading, self.route.as_ref()) {
-            (Heading::Route(_), Some(route)) => {
-                &route.points[self.progress.min(route.points.len() - 1)..]
-            }
+            (Heading::Route(_), Some(route)) => route.points_from(self.progress),
             _ => &[],
         }
     }
@@ -227,16 +225,14 @@ impl Guidance {
             return false;
         }
         self.anchor = Some((position, time));
-        let way: Vec<DVec2> = match (self.heading, self.route.as_ref()) {
-            (Heading::Route(_), Some(route)) => {
-                route.points[self.progress.min(route.points.len() - 1)..].to_vec()
-            }
-            _ => {
-                let samples = (position.distance(target) / 0.1).ceil().max(1.0) as usize;
-                (0..=samples)
-                    .map(|s| position.lerp(target, s as f64 / samples as f64))
-                    .collect()
-            }
+        let ahead = self.route_ahead();
+        let way: Vec<DVec2> = if ahead.is_empty() {
+            let samples = (position.distance(target) / 0.1).ceil().max(1.0) as usize;
+            (0..=samples)
+                .map(|s| position.lerp(target, s as f64 / samples as f64))
+                .collect()
+        } else {
+            ahead.to_vec()
         };
         self.close_bottleneck(position, &way)
     }
@@ -426,11 +422,10 @@ fn remaining_cost(
     progress: usize,
     position: DVec2,
 ) -> f64 {
-    let from = progress.min(route.points.len() - 1);
     let mut previous = position;
     let mut previous_occupied = memory.is_occupied(memory.cell_of(position));
     let mut cost = 0.0;
-    for &point in &route.points[from..] {
+    for &point in route.points_from(progress) {
         let cell = memory.cell_of(point);
         cost += previous.distance(point) * params.cost_per_metre(memory, cell);
         if memory.is_blocked(cell) {
@@ -467,14 +462,16 @@ const LEADING_DISTANCE: f64 = 0.6;
 /// The direction from the robot to the first point of the route at least
 /// [`LEADING_DISTANCE`] away (from `progress` on): which way following it starts.
 fn leading_direction(route: &Route, progress: usize, position: DVec2) -> Option<DVec2> {
-    route.points[progress.min(route.points.len() - 1)..]
+    route
+        .points_from(progress)
         .iter()
         .find(|p| p.distance(position) >= LEADING_DISTANCE)
         .map(|p| (*p - position).normalize_or_zero())
 }
 
 fn distance_to_route(route: &Route, progress: usize, position: DVec2) -> f64 {
-    route.points[progress.min(route.points.len() - 1)..]
+    route
+        .points_from(progress)
         .iter()
         .take(12)
         .map(|p| p.distance(position))
