@@ -5,7 +5,7 @@
 
 #![cfg(feature = "window")]
 
-use crate::common::window::{app, drag_along, gpu_harness, harness, render_scene, type_into};
+use crate::common::window::{app, drag_along, gpu_harness, harness, render_settled, type_into};
 use egui::{Key, Modifiers, Vec2};
 use egui_kittest::kittest::Queryable;
 use fuzzynav::app::App;
@@ -207,8 +207,6 @@ fn snapshot_of_the_designer_with_the_surface_view() {
     app.view.designer.surface.y = motion.input_index("d_front").unwrap();
     let (mut harness, mut gpu) = gpu_harness(app);
     harness.run_steps(3);
-    render_scene(&mut harness, &mut gpu);
-    harness.run_steps(2);
-    render_scene(&mut harness, &mut gpu);
+    render_settled(&mut harness, &mut gpu);
     harness.snapshot("app_designer_surface");
 }

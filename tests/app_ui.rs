@@ -5,7 +5,7 @@
 #![cfg(feature = "window")]
 
 use crate::common::window::{
-    SCENARIO, app, drag_along, gpu_harness, harness, render_scene, type_into,
+    SCENARIO, app, drag_along, gpu_harness, harness, render_scene, render_settled, type_into,
 };
 
 use std::path::{Path, PathBuf};
@@ -608,9 +608,7 @@ fn snapshot_of_the_window_driving_in_compare_mode() {
     }
     let (mut harness, mut gpu) = gpu_harness(app);
     harness.run_steps(3);
-    render_scene(&mut harness, &mut gpu);
-    harness.run_steps(2);
-    render_scene(&mut harness, &mut gpu);
+    render_settled(&mut harness, &mut gpu);
     harness.snapshot("app_window_compare");
 }
 
@@ -639,9 +637,7 @@ fn snapshot_of_the_window_legend_beside_a_trail_of_every_behaviour() {
     assert_eq!(modes.len(), 4, "the trail shows every behaviour: {modes:?}");
     let (mut harness, mut gpu) = gpu_harness(app);
     harness.run_steps(3);
-    render_scene(&mut harness, &mut gpu);
-    harness.run_steps(2);
-    render_scene(&mut harness, &mut gpu);
+    render_settled(&mut harness, &mut gpu);
     harness.snapshot("app_window_legend_trail");
 }
 
@@ -666,9 +662,7 @@ fn snapshot_of_the_window_after_an_edit() {
     app.view.designer.kind = ControllerKind::Motion;
     let (mut harness, mut gpu) = gpu_harness(app);
     harness.run_steps(3);
-    render_scene(&mut harness, &mut gpu);
-    harness.run_steps(2);
-    render_scene(&mut harness, &mut gpu);
+    render_settled(&mut harness, &mut gpu);
     harness.hover_at(Pos2::new(600.0, 300.0));
     harness.step();
     harness.snapshot("app_window_edit");
@@ -1010,9 +1004,7 @@ fn a_finished_tuning_compares_and_applies_to_the_controller() {
     );
     assert!(finished.rows[1].validation);
     // The window with its comparison, over the scene (the tuning is deterministic).
-    render_scene(&mut harness, &mut gpu);
-    harness.run_steps(2);
-    render_scene(&mut harness, &mut gpu);
+    render_settled(&mut harness, &mut gpu);
     harness.snapshot("app_tune_window");
     harness.get_by_label("Apply").click();
     harness.run_steps(2);
@@ -1083,9 +1075,7 @@ fn m_shows_what_the_robot_remembers_and_the_switch_hides_it() {
     harness.key_press(egui::Key::M);
     harness.run_steps(2);
     assert!(harness.state().view.show_memory);
-    render_scene(&mut harness, &mut gpu);
-    harness.run_steps(2);
-    render_scene(&mut harness, &mut gpu);
+    render_settled(&mut harness, &mut gpu);
     harness.snapshot("app_window_memory");
     harness.get_by_label("memory").click();
     harness.run_steps(2);

@@ -93,6 +93,14 @@ pub fn render_scene(harness: &mut Harness<'static, App>, gpu: &mut Gpu) {
     render_layer(harness, gpu);
 }
 
+/// [`render_scene`], then again once egui's own passes (labels, legend, panels) have run two
+/// more frames over the image: the state every window golden is taken in.
+pub fn render_settled(harness: &mut Harness<'static, App>, gpu: &mut Gpu) {
+    render_scene(harness, gpu);
+    harness.run_steps(2);
+    render_scene(harness, gpu);
+}
+
 pub fn render_layer(harness: &mut Harness<'static, App>, gpu: &mut Gpu) {
     let rs = &gpu.render_state;
     let mut encoder = rs
